@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(findpath VERSION 0.1.0 LANGUAGES CXX)
+
+option(FINDPATH_BUILD_TESTS "Build the Catch2 tests" ON)
+option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+# x86-64-v3 is AVX2 + FMA: Eigen's 4-wide packets. (-march=native would add AVX-512 here, where
+# GCC 12 warns falsely inside its own intrinsics and Zen 4 gains little.) Empty: the default.
+set(FINDPATH_ARCH "x86-64-v3" CACHE STRING "Value of -march for findpath's own code")
+option(FINDPATH_WERROR "Treat warnings as errors (CI)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Flags every findpath target shares, kept off the imported libraries.
+add_library(findpath_flags INTERFACE)
+# GCC 12 reports false -Wrestrict on std::string's operator+ at -O2 (GCC bug 105329).
+target_compile_options(findpath_flags INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  $<$<BOOL:${FINDPATH_WERROR}>:-Werror>
+  $<$<BOOL:${FINDPATH_ARCH}>:-march=${FINDPATH_ARCH}>
+  # Identical bits for identical input: no contraction into FMA behind the source's back.
+  -ffp-contract=off)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(lib/core)
+add_subdirectory(lib/io)
+add_subdirectory(app/findpath)
+
+if(FINDPATH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(app/bench)
+endif()
+
+if(FINDPATH_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,64 @@
+// Benchmarks: the whole Example 1 run and the controller's throughput in pair terms per second.
+#include <benchmark/benchmark.h>
+
+#include "findpath/core/controller.hpp"
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/rk4.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/scenario_json.hpp"
+
+namespace fp = findpath;
+
+namespace {
+
+const fp::Model& example1() {
+  static const fp::Model model(fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json"));
+  return model;
+}
+
+// 4000 RK4 steps of Example 1 with every sample kept, as `findpath simulate` runs them.
+void example1Run(benchmark::State& state) {
+  for (auto _ : state) {
+    fp::Trajectory tr = fp::runRk4(example1(), {1, 1});
+    benchmark::DoNotOptimize(tr.position.back().data());
+  }
+}
+BENCHMARK(example1Run)->Unit(benchmark::kMillisecond);
+
+// The run plus its report (clearances, L at every sample, the certificate).
+void example1RunAndReport(benchmark::State& state) {
+  for (auto _ : state) {
+    fp::Trajectory tr = fp::runRk4(example1(), {1, 1});
+    fp::Report rep = fp::analyse(example1(), tr);
+    benchmark::DoNotOptimize(rep.liapunov.final);
+  }
+}
+BENCHMARK(example1RunAndReport)->Unit(benchmark::kMillisecond);
+
+// One controller call on a generated scene of n objects (no extra obstacles): n(n-1) moving and
+// n(n-1) fixed pair terms. Arguments: n, threads, avoidance (0 point, 1 solid).
+void controllerThroughput(benchmark::State& state) {
+  fp::Scenario sc = fp::latticeScenario(static_cast<int>(state.range(0)), 0, 7);
+  sc.avoidance = state.range(2) ? fp::AvoidanceKind::Solid : fp::AvoidanceKind::Point;
+  const fp::Model model(sc);
+  const int threads = static_cast<int>(state.range(1));
+  fp::Controller controller(model, threads);
+  fp::Points u;
+  for (auto _ : state) {
+    controller.accelerations(model.initialState().position, model.initialState().velocity, u);
+    benchmark::DoNotOptimize(u.data());
+  }
+  const double terms = static_cast<double>(controller.pairTermsPerCall()) * state.iterations();
+  state.counters["pair_terms/s"] = benchmark::Counter(terms, benchmark::Counter::kIsRate);
+  state.counters["per_core"] = benchmark::Counter(terms / threads, benchmark::Counter::kIsRate);
+}
+BENCHMARK(controllerThroughput)
+    ->ArgNames({"n", "threads", "solid"})
+    ->ArgsProduct({{10, 100, 1000, 2000}, {1}, {0, 1}})
+    ->Args({2000, 2, 0})
+    ->Args({2000, 2, 1})
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

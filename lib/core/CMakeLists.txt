@@ -1,0 +1,11 @@
+# findpath::core: the paper's mathematics. Eigen only: no Bullet, GL, JSON or assimp.
+add_library(findpath_core
+  src/controller.cpp
+  src/metrics.cpp
+  src/model.cpp
+  src/rk4.cpp
+  src/scenario.cpp
+  src/synthetic.cpp)
+add_library(findpath::core ALIAS findpath_core)
+target_include_directories(findpath_core PUBLIC include)
+target_link_libraries(findpath_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE findpath_flags)

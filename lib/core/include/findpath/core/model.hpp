@@ -1,0 +1,104 @@
+// The compiled scenario: per object its target, its fixed antitargets (alpha, radius) and its
+// moving antitargets (beta, radius), laid out for the controller's inner loops.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "findpath/core/scenario.hpp"
+
+namespace findpath {
+
+// Positions or velocities of n objects: row i is object i, columns are x, y, z (so each axis is
+// contiguous in memory, which the controller's vector loops rely on).
+using Points = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+// The state x of system (2): positions (x_i, y_i, z_i) and velocities (r_i, s_i, t_i).
+struct State {
+  Points position;
+  Points velocity;
+};
+
+class Model {
+ public:
+  // Compiles a scenario; throws ScenarioError if a name is duplicated, a pair override names no
+  // object or obstacle, or the initial state lies outside D(L).
+  explicit Model(const Scenario& scenario);
+
+  int objectCount() const { return n_; }
+  // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles.
+  int fixedCount() const { return static_cast<int>(fixedRadius_.size()); }
+  int obstacleCount() const { return fixedCount() - n_; }
+
+  ControllerKind controller() const { return controller_; }
+  AvoidanceKind avoidance() const { return avoidance_; }
+  bool solid() const { return avoidance_ == AvoidanceKind::Solid; }
+  double duration() const { return duration_; }
+  double step() const { return step_; }
+  const std::string& name() const { return name_; }
+
+  const State& initialState() const { return initial_; }
+  const Eigen::VectorXd& objectRadius() const { return objectRadius_; }  // rap_i
+  const Eigen::VectorXd& mass() const { return mass_; }
+  const Points& targetCenter() const { return targetCenter_; }  // p_i
+  const Eigen::VectorXd& targetRadius() const { return targetRadius_; }  // rp_i
+  const Points& fixedCenter() const { return fixedCenter_; }
+  const Eigen::VectorXd& fixedRadius() const { return fixedRadius_; }
+  const Points& convergence() const { return convergence_; }  // (rho_i, gamma_i, upsilon_i)
+
+  // alpha_ik: object i avoiding fixed antitarget k (0 for its own target).
+  double alpha(int i, int k) const;
+  // beta_ij: object i avoiding object j (0 for i == j).
+  double beta(int i, int j) const;
+  double defaultAlpha() const { return alpha_; }
+  double defaultBeta() const { return beta_; }
+
+  // Radius of the sphere that W_ik keeps the centre of A_i out of: rp_k, or rp_k + rap_i (solid).
+  double fixedAvoidRadius(int i, int k) const;
+  // Radius of the sphere that V_ij keeps the centre of A_i out of: rap_j, or rap_i + rap_j.
+  double movingAvoidRadius(int i, int j) const;
+
+  const std::string& objectName(int i) const { return objectNames_[i]; }
+  const std::string& fixedName(int k) const { return fixedNames_[k]; }
+
+  // Dense per-pair parameters of the objects whose row or column has an override; the other
+  // objects use the defaults, which lets the controller's inner loop broadcast a constant.
+  struct RowParams {
+    Eigen::VectorXd alphaRow;  // alpha_ik, k < fixedCount()
+    Eigen::VectorXd betaRow;   // beta_ij, j < n
+    Eigen::VectorXd betaCol;   // beta_ji, j < n
+  };
+  // Null if object i uses the defaults throughout.
+  const RowParams* rowParams(int i) const {
+    return rowIndex_[i] < 0 ? nullptr : &rows_[rowIndex_[i]];
+  }
+
+ private:
+  std::string name_;
+  int n_ = 0;
+  double duration_ = 0.0, step_ = 0.0, alpha_ = 0.0, beta_ = 0.0;
+  ControllerKind controller_ = ControllerKind::Gradient;
+  AvoidanceKind avoidance_ = AvoidanceKind::Point;
+  State initial_;
+  Eigen::VectorXd objectRadius_, mass_, targetRadius_, fixedRadius_;
+  Points targetCenter_, fixedCenter_, convergence_;
+  std::vector<std::string> objectNames_, fixedNames_;
+  std::vector<int> rowIndex_;
+  std::vector<RowParams> rows_;
+};
+
+// Where a state leaves D(L): object i's centre inside the avoided sphere of fixed antitarget k
+// (moving = false) or of object k (moving = true), with the W or V value found there.
+struct DomainViolation {
+  int object = -1;
+  int other = -1;
+  bool moving = false;
+  double value = 0.0;
+};
+
+// The first pair (in object order) whose W_ik or V_ij <= 0 while its alpha or beta is > 0;
+// object == -1 if the positions lie in D(L).
+DomainViolation findDomainViolation(const Model& model, const Points& position);
+
+}  // namespace findpath

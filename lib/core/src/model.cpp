@@ -1,0 +1,193 @@
+#include "findpath/core/model.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+namespace findpath {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+std::string objectField(int i) { return "objects[" + std::to_string(i) + "]"; }
+
+}  // namespace
+
+Model::Model(const Scenario& sc)
+    : name_(sc.name),
+      n_(static_cast<int>(sc.objects.size())),
+      duration_(sc.duration),
+      step_(sc.step),
+      alpha_(sc.alpha),
+      beta_(sc.beta),
+      controller_(sc.controller),
+      avoidance_(sc.avoidance) {
+  if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
+  const int m = static_cast<int>(sc.obstacles.size());
+  const int fixed = n_ + m;
+  initial_.position.resize(n_, 3);
+  initial_.velocity.resize(n_, 3);
+  objectRadius_.resize(n_);
+  mass_.resize(n_);
+  targetCenter_.resize(n_, 3);
+  targetRadius_.resize(n_);
+  convergence_.resize(n_, 3);
+  fixedCenter_.resize(fixed, 3);
+  fixedRadius_.resize(fixed);
+
+  // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
+  std::unordered_map<std::string, std::string> fieldOf;
+  std::unordered_map<std::string, int> objectIndex, fixedIndex;
+  auto claim = [&](const std::string& name, const std::string& field) {
+    auto [it, fresh] = fieldOf.emplace(name, field);
+    if (!fresh) {
+      throw ScenarioError("", field, "duplicate name \"" + name + "\" (already used by " +
+                                         it->second + ")");
+    }
+  };
+  for (int i = 0; i < n_; ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    claim(o.name, objectField(i) + ".name");
+    objectIndex[o.name] = i;
+    objectNames_.push_back(o.name);
+    initial_.position.row(i) = o.position.transpose();
+    initial_.velocity.row(i) = o.velocity.transpose();
+    objectRadius_(i) = o.radius;
+    mass_(i) = o.mass;
+    targetCenter_.row(i) = o.target.center.transpose();
+    targetRadius_(i) = o.target.radius;
+    convergence_.row(i) = o.convergence.transpose();
+    fixedCenter_.row(i) = o.target.center.transpose();
+    fixedRadius_(i) = o.target.radius;
+  }
+  for (int i = 0; i < n_; ++i) {
+    claim(sc.objects[i].target.name, objectField(i) + ".target.name");
+    fixedIndex[sc.objects[i].target.name] = i;
+    fixedNames_.push_back(sc.objects[i].target.name);
+  }
+  for (int k = 0; k < m; ++k) {
+    const ObstacleSpec& ob = sc.obstacles[k];
+    claim(ob.name, "obstacles[" + std::to_string(k) + "].name");
+    fixedIndex[ob.name] = n_ + k;
+    fixedNames_.push_back(ob.name);
+    fixedCenter_.row(n_ + k) = ob.center.transpose();
+    fixedRadius_(n_ + k) = ob.radius;
+  }
+
+  // Overrides become dense rows for the objects they touch; everyone else keeps the defaults.
+  rowIndex_.assign(n_, -1);
+  auto rowFor = [&](int i) -> RowParams& {
+    if (rowIndex_[i] < 0) {
+      RowParams r;
+      r.alphaRow = Eigen::VectorXd::Constant(fixed, alpha_);
+      r.alphaRow(i) = 0.0;
+      r.betaRow = Eigen::VectorXd::Constant(n_, beta_);
+      r.betaRow(i) = 0.0;
+      r.betaCol = r.betaRow;
+      rowIndex_[i] = static_cast<int>(rows_.size());
+      rows_.push_back(std::move(r));
+    }
+    return rows_[rowIndex_[i]];
+  };
+  auto objectOf = [&](const PairOverride& p, const std::string& field) {
+    auto it = objectIndex.find(p.object);
+    if (it == objectIndex.end()) {
+      throw ScenarioError("", field + ".object", "\"" + p.object + "\" names no object");
+    }
+    return it->second;
+  };
+  for (size_t q = 0; q < sc.pairs.size(); ++q) {
+    const PairOverride& p = sc.pairs[q];
+    const std::string field = "pairs[" + std::to_string(q) + "]";
+    const int i = objectOf(p, field);
+    if (p.parameter == PairOverride::Parameter::Alpha) {
+      auto it = fixedIndex.find(p.avoid);
+      if (it == fixedIndex.end()) {
+        throw ScenarioError("", field + ".avoid",
+                            "\"" + p.avoid + "\" names no obstacle or target (alpha applies to "
+                                             "targets and obstacles, beta to objects)");
+      }
+      if (it->second == i) {
+        throw ScenarioError("", field + ".avoid",
+                            "\"" + p.avoid + "\" is " + p.object +
+                                "'s own target, which attracts it and cannot repel it");
+      }
+      rowFor(i).alphaRow(it->second) = p.value;
+    } else {
+      auto it = objectIndex.find(p.avoid);
+      if (it == objectIndex.end()) {
+        throw ScenarioError("", field + ".avoid",
+                            "\"" + p.avoid + "\" names no object (beta applies to objects, "
+                                             "alpha to targets and obstacles)");
+      }
+      const int j = it->second;
+      if (j == i) throw ScenarioError("", field + ".avoid", "an object cannot avoid itself");
+      rowFor(i).betaRow(j) = p.value;
+      rowFor(j).betaCol(i) = p.value;
+    }
+  }
+
+  const DomainViolation bad = findDomainViolation(*this, initial_.position);
+  if (bad.object >= 0) {
+    const int i = bad.object;
+    const double radius = bad.moving ? movingAvoidRadius(i, bad.other)
+                                     : fixedAvoidRadius(i, bad.other);
+    const Eigen::Vector3d c = bad.moving ? initial_.position.row(bad.other).transpose()
+                                         : fixedCenter_.row(bad.other).transpose();
+    const double dist = (initial_.position.row(i).transpose() - c).norm();
+    std::string what = bad.moving              ? "object " + objectNames_[bad.other]
+                       : bad.other < n_        ? "target " + fixedNames_[bad.other] + " of " +
+                                                     objectNames_[bad.other]
+                                               : "obstacle " + fixedNames_[bad.other];
+    throw ScenarioError(
+        "", objectField(i) + ".position",
+        objectNames_[i] + " starts inside " + what + ": its centre is " + fmt(dist) +
+            " from that centre, and " + toString(avoidance_) + " avoidance needs more than " +
+            fmt(radius) + " (the initial state must lie in D(L))");
+  }
+}
+
+double Model::alpha(int i, int k) const {
+  if (const RowParams* r = rowParams(i)) return r->alphaRow(k);
+  return k == i ? 0.0 : alpha_;
+}
+
+double Model::beta(int i, int j) const {
+  if (const RowParams* r = rowParams(i)) return r->betaRow(j);
+  return j == i ? 0.0 : beta_;
+}
+
+double Model::fixedAvoidRadius(int i, int k) const {
+  return fixedRadius_(k) + (solid() ? objectRadius_(i) : 0.0);
+}
+
+double Model::movingAvoidRadius(int i, int j) const {
+  return objectRadius_(j) + (solid() ? objectRadius_(i) : 0.0);
+}
+
+DomainViolation findDomainViolation(const Model& model, const Points& x) {
+  const int n = model.objectCount();
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < model.fixedCount(); ++k) {
+      if (model.alpha(i, k) <= 0.0) continue;
+      const double r = model.fixedAvoidRadius(i, k);
+      const double w = 0.5 * ((x.row(i) - model.fixedCenter().row(k)).squaredNorm() - r * r);
+      if (!(w > 0.0)) return {i, k, false, w};
+    }
+    for (int j = 0; j < n; ++j) {
+      if (model.beta(i, j) <= 0.0) continue;
+      const double r = model.movingAvoidRadius(i, j);
+      const double v = 0.5 * ((x.row(i) - x.row(j)).squaredNorm() - r * r);
+      if (!(v > 0.0)) return {i, j, true, v};
+    }
+  }
+  return {};
+}
+
+}  // namespace findpath

@@ -1,0 +1,7 @@
+# findpath::io: scenario files in, results out.
+add_library(findpath_io
+  src/results.cpp
+  src/scenario_json.cpp)
+add_library(findpath::io ALIAS findpath_io)
+target_include_directories(findpath_io PUBLIC include)
+target_link_libraries(findpath_io PUBLIC findpath::core PRIVATE nlohmann_json::nlohmann_json findpath_flags)

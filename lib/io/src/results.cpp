@@ -1,0 +1,111 @@
+#include "findpath/io/results.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+namespace findpath {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+void appendNumber(std::string& out, double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+json clearanceJson(const Clearance& c) {
+  return {{"value", c.value}, {"a", c.a}, {"b", c.b}, {"t", c.t}};
+}
+
+}  // namespace
+
+void prepareOutputDir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw OutputError(dir.string() + ": cannot create the output folder: " + ec.message());
+  if (access(dir.c_str(), W_OK) != 0) {
+    throw OutputError(dir.string() + ": the output folder is not writable");
+  }
+}
+
+void writeFileAtomic(const std::filesystem::path& file, const std::string& content) {
+  std::filesystem::path tmp = file;
+  tmp += ".part";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw OutputError(file.string() + ": cannot be written");
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw OutputError(file.string() + ": writing failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw OutputError(file.string() + ": cannot be replaced: " + ec.message());
+  }
+}
+
+std::string trajectoryCsv(const Model& m, const Trajectory& tr) {
+  std::string out = "t,object,x,y,z,vx,vy,vz,ux,uy,uz\n";
+  const int n = m.objectCount();
+  out.reserve(out.size() + static_cast<size_t>(tr.samples()) * n * 160);
+  for (int s = 0; s < tr.samples(); ++s) {
+    for (int i = 0; i < n; ++i) {
+      appendNumber(out, tr.time[s]);
+      out += ',';
+      out += m.objectName(i);
+      for (const Points* p : {&tr.position[s], &tr.velocity[s], &tr.control[s]}) {
+        for (int a = 0; a < 3; ++a) {
+          out += ',';
+          appendNumber(out, (*p)(i, a));
+        }
+      }
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep,
+                       const RunInfo& info) {
+  json objects = json::array();
+  for (const ObjectResult& o : rep.objects) {
+    objects.push_back({{"name", o.name},
+                       {"final_position", {o.finalPosition(0), o.finalPosition(1), o.finalPosition(2)}},
+                       {"final_distance_to_target", o.finalDistanceToTarget},
+                       {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)}});
+  }
+  const LiapunovSummary& l = rep.liapunov;
+  json doc = {
+      {"scenario", info.scenario},
+      {"engine", info.engine},
+      {"controller", toString(m.controller())},
+      {"avoidance", toString(m.avoidance())},
+      {"duration", m.duration()},
+      {"step", m.step()},
+      {"samples", tr.samples()},
+      {"completed", tr.failure.empty()},
+      {"failure", tr.failure.empty() ? json(nullptr) : json(tr.failure)},
+      {"objects", objects},
+      {"min_clearance",
+       {{"point", clearanceJson(rep.pointClearance)}, {"solid", clearanceJson(rep.solidClearance)}}},
+      {"liapunov",
+       {{"initial", l.initial},
+        {"final", l.final},
+        {"monotone", l.monotone},
+        {"max_increase", l.maxIncrease},
+        {"certificate_residual", l.certificateResidual}}},
+  };
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace findpath

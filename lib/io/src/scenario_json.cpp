@@ -1,0 +1,311 @@
+#include "findpath/io/scenario_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace findpath {
+
+namespace {
+
+using nlohmann::json;
+
+int editDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diag = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string shown(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+std::string typeName(const json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_null()) return "null";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+// A JSON value and where it sits in the file, for errors that name the field.
+class Node {
+ public:
+  Node(const json& v, std::string path, const std::string& file)
+      : v_(v), path_(std::move(path)), file_(file) {}
+
+  [[noreturn]] void fail(const std::string& msg) const { throw ScenarioError(file_, path_, msg); }
+
+  const std::string& path() const { return path_; }
+  const json& raw() const { return v_; }
+
+  // A member of an object; `required` members must be present.
+  std::optional<Node> member(const char* key, bool required) const {
+    auto it = v_.find(key);
+    if (it == v_.end()) {
+      if (required) {
+        throw ScenarioError(file_, path_.empty() ? std::string(key) : path_ + "." + key,
+                            "missing (required)");
+      }
+      return std::nullopt;
+    }
+    return Node(*it, path_.empty() ? std::string(key) : path_ + "." + key, file_);
+  }
+  Node at(const char* key) const { return *member(key, true); }
+
+  void expectObject(std::initializer_list<const char*> keys) const {
+    if (!v_.is_object()) fail("expected an object, got " + typeName(v_));
+    for (auto& [key, value] : v_.items()) {
+      if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) !=
+          keys.end()) {
+        continue;
+      }
+      std::string best;
+      int bestDistance = 3;
+      for (const char* k : keys) {
+        const int d = editDistance(key, k);
+        if (d < bestDistance) bestDistance = d, best = k;
+      }
+      std::string msg = "unknown key \"" + key + "\"";
+      if (!best.empty()) {
+        msg += "; did you mean \"" + best + "\"?";
+      } else {
+        msg += " (expected one of:";
+        for (const char* k : keys) msg += std::string(" ") + k;
+        msg += ")";
+      }
+      throw ScenarioError(file_, path_.empty() ? key : path_ + "." + key, msg);
+    }
+  }
+
+  Node element(size_t i) const { return Node(v_[i], path_ + "[" + std::to_string(i) + "]", file_); }
+
+  std::vector<Node> array(bool nonEmpty) const {
+    if (!v_.is_array()) fail("expected an array, got " + typeName(v_));
+    if (nonEmpty && v_.empty()) fail("expected a non-empty array");
+    std::vector<Node> out;
+    for (size_t i = 0; i < v_.size(); ++i) out.push_back(element(i));
+    return out;
+  }
+
+  std::string string(bool nonEmpty = true) const {
+    if (!v_.is_string()) fail("expected a string, got " + typeName(v_) + " " + shown(v_));
+    std::string s = v_.get<std::string>();
+    if (nonEmpty && s.empty()) fail("expected a non-empty string");
+    return s;
+  }
+
+  double number() const {
+    if (!v_.is_number()) fail("expected a number, got " + typeName(v_) + " " + shown(v_));
+    const double d = v_.get<double>();
+    if (!std::isfinite(d)) fail("expected a finite number, got " + shown(v_));
+    return d;
+  }
+  double positive() const {
+    const double d = number();
+    if (!(d > 0.0)) fail("expected a positive number, got " + shown(v_));
+    return d;
+  }
+  double nonNegative() const {
+    const double d = number();
+    if (!(d >= 0.0)) fail("expected a number >= 0, got " + shown(v_));
+    return d;
+  }
+
+  Eigen::Vector3d vector3() const {
+    if (!v_.is_array() || v_.size() != 3) {
+      fail("expected an array of 3 numbers [x, y, z], got " + shown(v_));
+    }
+    Eigen::Vector3d out;
+    for (int a = 0; a < 3; ++a) out(a) = element(a).number();
+    return out;
+  }
+
+  template <class E>
+  E choice(std::initializer_list<std::pair<const char*, E>> options) const {
+    const std::string s = string();
+    std::string names;
+    for (auto& [name, value] : options) {
+      if (s == name) return value;
+      names += names.empty() ? std::string("\"") + name + "\"" : std::string(" or \"") + name + "\"";
+    }
+    fail("expected " + names + ", got \"" + s + "\"");
+  }
+
+ private:
+  const json& v_;
+  std::string path_;
+  const std::string& file_;
+};
+
+// "line L, column C" of a byte offset, for a parse error a person can find.
+std::string lineColumn(const std::string& text, size_t offset) {
+  offset = std::min(offset, text.size());
+  int line = 1;
+  size_t lineStart = 0;
+  for (size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') ++line, lineStart = i + 1;
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(offset - lineStart + 1);
+}
+
+ObjectSpec readObject(const Node& o, int index) {
+  o.expectObject({"name", "position", "velocity", "radius", "mass", "target", "convergence"});
+  ObjectSpec spec;
+  spec.name = o.at("name").string();
+  spec.position = o.at("position").vector3();
+  spec.velocity = o.member("velocity", false) ? o.at("velocity").vector3() : Eigen::Vector3d::Zero();
+  spec.radius = o.at("radius").positive();
+  if (auto m = o.member("mass", false)) spec.mass = m->positive();
+  const Node t = o.at("target");
+  t.expectObject({"name", "center", "radius"});
+  spec.target.name = t.member("name", false) ? t.at("name").string() : "T" + std::to_string(index + 1);
+  spec.target.center = t.at("center").vector3();
+  spec.target.radius = t.at("radius").positive();
+  const Node c = o.at("convergence");
+  if (c.raw().is_number()) {
+    spec.convergence = Eigen::Vector3d::Constant(c.positive());
+  } else if (c.raw().is_array() && c.raw().size() == 3) {
+    for (int a = 0; a < 3; ++a) spec.convergence(a) = c.element(a).positive();
+  } else {
+    c.fail("expected a positive number or [rho, gamma, upsilon], got " + shown(c.raw()));
+  }
+  return spec;
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& text, const std::string& label) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line ..."; keep
+    // only its explanation and give the position ourselves.
+    const size_t colon = what.rfind(": ");
+    const std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+    throw ScenarioError(label, "",
+                        "malformed JSON at " + lineColumn(text, e.byte == 0 ? 0 : e.byte - 1) +
+                            ": " + reason);
+  }
+  const Node root(doc, "", label);
+  root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
+                     "objects", "obstacles", "pairs", "controller", "avoidance"});
+  if (auto s = root.member("schema", false)) {
+    if (!s->raw().is_number_integer() || s->raw().get<long long>() != 1) {
+      s->fail("expected 1 (the only schema version), got " + shown(s->raw()));
+    }
+  }
+  Scenario sc;
+  sc.name = root.at("name").string();
+  if (auto d = root.member("description", false)) sc.description = d->string(false);
+  sc.duration = root.at("duration").positive();
+  const Node step = root.at("step");
+  sc.step = step.positive();
+  if (sc.step > sc.duration) {
+    step.fail("expected a step no larger than the duration (" + shown(doc["duration"]) + "), got " +
+              shown(step.raw()));
+  }
+  sc.alpha = root.at("alpha").nonNegative();
+  sc.beta = root.at("beta").nonNegative();
+  const auto objects = root.at("objects").array(true);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    sc.objects.push_back(readObject(objects[i], static_cast<int>(i)));
+  }
+  if (auto obs = root.member("obstacles", false)) {
+    for (const Node& o : obs->array(false)) {
+      o.expectObject({"name", "center", "radius"});
+      sc.obstacles.push_back({o.at("name").string(), o.at("center").vector3(), o.at("radius").positive()});
+    }
+  }
+  if (auto pairs = root.member("pairs", false)) {
+    for (const Node& p : pairs->array(false)) {
+      p.expectObject({"object", "avoid", "alpha", "beta"});
+      PairOverride po;
+      po.object = p.at("object").string();
+      po.avoid = p.at("avoid").string();
+      const auto a = p.member("alpha", false), b = p.member("beta", false);
+      if (a.has_value() == b.has_value()) p.fail("expected exactly one of \"alpha\" or \"beta\"");
+      po.parameter = a ? PairOverride::Parameter::Alpha : PairOverride::Parameter::Beta;
+      po.value = a ? a->nonNegative() : b->nonNegative();
+      sc.pairs.push_back(po);
+    }
+  }
+  if (auto c = root.member("controller", false)) {
+    sc.controller = c->choice<ControllerKind>(
+        {{"gradient", ControllerKind::Gradient}, {"paper", ControllerKind::Paper}});
+  }
+  if (auto a = root.member("avoidance", false)) {
+    sc.avoidance = a->choice<AvoidanceKind>(
+        {{"point", AvoidanceKind::Point}, {"solid", AvoidanceKind::Solid}});
+  }
+  return sc;
+}
+
+Model buildModel(const Scenario& scenario, const std::string& label) {
+  try {
+    return Model(scenario);
+  } catch (const ScenarioError& e) {
+    throw e.inFile(label);
+  }
+}
+
+Scenario loadScenario(const std::filesystem::path& file) {
+  const std::string label = file.filename().string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ScenarioError(file.string(), "", "is a folder, expected a scenario file (.json)");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file.string(), "", "cannot be opened (does it exist?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str(), label);
+}
+
+std::string scenarioToJson(const Scenario& sc) {
+  auto vec = [](const Eigen::Vector3d& v) { return json::array({v(0), v(1), v(2)}); };
+  json doc = {{"schema", 1},          {"name", sc.name},   {"duration", sc.duration},
+              {"step", sc.step},      {"alpha", sc.alpha}, {"beta", sc.beta},
+              {"controller", toString(sc.controller)},
+              {"avoidance", toString(sc.avoidance)}};
+  if (!sc.description.empty()) doc["description"] = sc.description;
+  for (const ObjectSpec& o : sc.objects) {
+    doc["objects"].push_back({{"name", o.name},
+                              {"position", vec(o.position)},
+                              {"velocity", vec(o.velocity)},
+                              {"radius", o.radius},
+                              {"mass", o.mass},
+                              {"target",
+                               {{"name", o.target.name},
+                                {"center", vec(o.target.center)},
+                                {"radius", o.target.radius}}},
+                              {"convergence", vec(o.convergence)}});
+  }
+  for (const ObstacleSpec& o : sc.obstacles) {
+    doc["obstacles"].push_back({{"name", o.name}, {"center", vec(o.center)}, {"radius", o.radius}});
+  }
+  for (const PairOverride& p : sc.pairs) {
+    const char* key = p.parameter == PairOverride::Parameter::Alpha ? "alpha" : "beta";
+    doc["pairs"].push_back({{"object", p.object}, {"avoid", p.avoid}, {key, p.value}});
+  }
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace findpath

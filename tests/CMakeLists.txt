@@ -1,0 +1,33 @@
+include(Catch)
+
+add_library(findpath_test_main OBJECT test_main.cpp)
+target_link_libraries(findpath_test_main PUBLIC Catch2::Catch2)
+
+# Where the tests find the committed scenarios and the independently derived vectors.
+set(FINDPATH_TEST_DEFINES
+  FINDPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FINDPATH_VECTORS_DIR="${PROJECT_SOURCE_DIR}/../shared/vectors"
+  FINDPATH_EXE="$<TARGET_FILE:findpath>")
+
+add_executable(core_tests
+  core/controller_test.cpp
+  core/liapunov_test.cpp
+  core/model_test.cpp
+  core/rk4_test.cpp
+  core/metrics_test.cpp)
+target_link_libraries(core_tests PRIVATE findpath_test_main findpath::core findpath::io
+  nlohmann_json::nlohmann_json findpath_flags)
+target_compile_definitions(core_tests PRIVATE ${FINDPATH_TEST_DEFINES})
+catch_discover_tests(core_tests TEST_PREFIX "core: ")
+
+add_executable(io_tests io/scenario_json_test.cpp io/results_test.cpp)
+target_link_libraries(io_tests PRIVATE findpath_test_main findpath::io nlohmann_json::nlohmann_json
+  findpath_flags)
+target_compile_definitions(io_tests PRIVATE ${FINDPATH_TEST_DEFINES})
+catch_discover_tests(io_tests TEST_PREFIX "io: ")
+
+add_executable(cli_tests app/cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE findpath_test_main nlohmann_json::nlohmann_json findpath_flags)
+target_compile_definitions(cli_tests PRIVATE ${FINDPATH_TEST_DEFINES})
+add_dependencies(cli_tests findpath)
+catch_discover_tests(cli_tests TEST_PREFIX "cli: ")
