@@ -2,6 +2,7 @@ include(Catch)
 
 add_library(findpath_test_main OBJECT test_main.cpp)
 target_link_libraries(findpath_test_main PUBLIC Catch2::Catch2)
+target_include_directories(findpath_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Where the tests find the committed scenarios and the independently derived vectors.
 set(FINDPATH_TEST_DEFINES

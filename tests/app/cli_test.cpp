@@ -1,1 +1,139 @@
+// Black-box tests of the findpath executable: exit codes, messages and files, failures included.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "support.hpp"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+// Runs findpath with `args` (shell words) from the source folder.
+Result run(const std::string& args) {
+  // ctest runs test cases in parallel processes: one stderr file each.
+  const auto errFile = std::filesystem::temp_directory_path() /
+                       ("findpath_cli_stderr_" + std::to_string(getpid()) + ".txt");
+  const std::string cmd = "cd '" + findpath::test::sourceDir().string() + "' && '" FINDPATH_EXE
+                          "' " + args + " 2>'" + errFile.string() + "'";
+  Result r{-1, "", ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buf[4096];
+  size_t got;
+  while ((got = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, got);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = findpath::test::readText(errFile);
+  return r;
+}
+
+std::filesystem::path freshDir(const char* name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  // Each test case uses its own folder name, so parallel cases never share one.
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("--help explains the commands and options and exits 0", "[cli]") {
+  const Result top = run("--help");
+  CHECK(top.code == 0);
+  CHECK_THAT(top.out, Catch::Contains("simulate"));
+  const Result sim = run("simulate --help");
+  CHECK(sim.code == 0);
+  for (const char* opt : {"--controller", "--avoidance", "--out", "gradient", "paper", "point", "solid"}) {
+    CHECK_THAT(sim.out, Catch::Contains(opt));
+  }
+}
+
+TEST_CASE("Usage errors exit 2", "[cli][errors]") {
+  CHECK(run("").code == 2);
+  CHECK(run("frobnicate").code == 2);
+  CHECK(run("simulate").code == 2);
+  const Result bad = run("simulate assets/scenarios/example1.json --controller best");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--controller"));
+  CHECK(run("simulate assets/scenarios/example1.json --sample-every 0").code == 2);
+  CHECK(run("simulate assets/scenarios/example1.json --bogus").code == 2);
+}
+
+TEST_CASE("A bad scenario exits 2 with the file, the field and what was expected", "[cli][errors]") {
+  const Result r = run("simulate tests/io/bad_scenarios/negative_radius.json --out /tmp/findpath_never");
+  CHECK(r.code == 2);
+  CHECK(r.err == "findpath: tests/io/bad_scenarios/negative_radius.json: objects[1].radius: "
+                 "expected a positive number, got -4\n");
+  CHECK(r.out.empty());
+  CHECK_FALSE(std::filesystem::exists("/tmp/findpath_never"));
+  const Result missing = run("simulate nowhere.json");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.err, Catch::Contains("nowhere.json: cannot be opened"));
+}
+
+TEST_CASE("A start that --avoidance solid puts outside D(L) is refused", "[cli][errors]") {
+  // Two objects of radius 1 start 1.5 apart: fine as points (1.5 > 1), not as solids (1.5 < 2).
+  const auto dir = freshDir("findpath_cli_solid");
+  std::filesystem::create_directories(dir);
+  const std::string text = R"({"name": "close", "duration": 1, "step": 0.1, "alpha": 1, "beta": 1,
+    "objects": [
+      {"name": "A1", "position": [0, 0, 0], "radius": 1, "target": {"center": [9, 0, 0], "radius": 1}, "convergence": 1},
+      {"name": "A2", "position": [0, 1.5, 0], "radius": 1, "target": {"center": [-9, 0, 0], "radius": 1}, "convergence": 1}]})";
+  std::FILE* f = std::fopen((dir / "close.json").c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  CHECK(run("simulate " + (dir / "close.json").string() + " -q --out " + (dir / "out").string()).code == 0);
+  const Result solid = run("simulate " + (dir / "close.json").string() + " --avoidance solid --out " +
+                           (dir / "out2").string());
+  CHECK(solid.code == 2);
+  CHECK_THAT(solid.err, Catch::Contains("A1 starts inside object A2"));
+  CHECK_THAT(solid.err, Catch::Contains("solid avoidance"));
+}
+
+TEST_CASE("simulate writes trajectory.csv and report.json and prints a summary", "[cli]") {
+  const auto dir = freshDir("findpath_cli_sim");
+  const Result r = run("simulate assets/scenarios/example1.json --out " + dir.string());
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());
+  CHECK_THAT(r.out, Catch::Contains("example1: rk4, gradient controller, point avoidance, 4000 steps"));
+  CHECK_THAT(r.out, Catch::Contains("never rose"));
+  const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
+  CHECK(report["engine"] == "rk4");
+  CHECK(report["objects"].size() == 3);
+  const std::string csv = findpath::test::readText(dir / "trajectory.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 4001 * 3);
+
+  const Result paper = run("simulate assets/scenarios/example1.json --controller paper -q --out " +
+                           dir.string());
+  CHECK(paper.code == 0);
+  CHECK(paper.out.empty());
+  CHECK(nlohmann::json::parse(findpath::test::readText(dir / "report.json"))["controller"] == "paper");
+}
+
+TEST_CASE("An output folder that cannot be written exits 2 and names it", "[cli][errors]") {
+  const Result r = run("simulate assets/scenarios/example1.json --out /proc/findpath/out");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("/proc/findpath/out: cannot create the output folder"));
+}
+
+TEST_CASE("A run that blows up exits 1 and keeps what it computed", "[cli][failure]") {
+  const auto dir = freshDir("findpath_cli_fail");
+  std::filesystem::create_directories(dir);
+  std::string text = findpath::test::readText(findpath::test::scenarioPath("example1"));
+  text.replace(text.find("\"step\": 0.01"), 12, "\"step\": 2.0");
+  std::FILE* f = std::fopen((dir / "big_step.json").c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  const Result r = run("simulate " + (dir / "big_step.json").string() + " --out " + (dir / "out").string());
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("smaller step"));
+  const auto report = nlohmann::json::parse(findpath::test::readText(dir / "out" / "report.json"));
+  CHECK(report["completed"] == false);
+  CHECK(report["failure"].is_string());
+}

@@ -1,1 +1,59 @@
+// Properties of the controller implementation itself: threads, masking, scale.
 #include <catch2/catch.hpp>
+
+#include "findpath/core/controller.hpp"
+#include "findpath/core/synthetic.hpp"
+
+using namespace findpath;
+
+TEST_CASE("Any number of threads gives the same bits", "[controller][determinism]") {
+  for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
+    Scenario sc = latticeScenario(400, 50, 1);
+    sc.avoidance = av;
+    sc.pairs = {{PairOverride::Parameter::Beta, "A7", "A300", 9.0}};
+    const Model m(sc);
+    Controller one(m, 1), two(m, 2), three(m, 3);
+    REQUIRE(one.pairTermsPerCall() == 400LL * 399 + 400LL * 449);
+    Points a, b, c;
+    one.accelerations(m.initialState().position, m.initialState().velocity, a);
+    two.accelerations(m.initialState().position, m.initialState().velocity, b);
+    three.accelerations(m.initialState().position, m.initialState().velocity, c);
+    CHECK((a.array() == b.array()).all());
+    CHECK((a.array() == c.array()).all());
+  }
+}
+
+TEST_CASE("A pair switched off contributes nothing, even on its surface", "[controller]") {
+  Scenario sc = latticeScenario(2, 1, 4);
+  // A1 sits exactly on the surface of O1, where W = 0; its alpha for O1 is 0.
+  sc.objects[0].position = sc.obstacles[0].center + Eigen::Vector3d(sc.obstacles[0].radius, 0, 0);
+  sc.pairs = {{PairOverride::Parameter::Alpha, "A1", "O1", 0.0}};
+  const Model m(sc);
+  Controller ctl(m, 1);
+  Points u;
+  ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
+  CHECK(u.allFinite());
+  // Removing the obstacle altogether gives the same control for A1.
+  Scenario without = sc;
+  without.obstacles.clear();
+  without.pairs.clear();
+  const Model m2(without);
+  Points u2;
+  Controller(m2, 1).accelerations(m2.initialState().position, m2.initialState().velocity, u2);
+  CHECK((u.row(0) - u2.row(0)).norm() <= 1e-12 * u2.row(0).norm());
+}
+
+TEST_CASE("Without avoidance the controller is a damped spring to the target", "[controller]") {
+  Scenario sc = latticeScenario(20, 5, 8);
+  sc.alpha = 0.0;
+  sc.beta = 0.0;
+  const Model m(sc);
+  Controller ctl(m, 1);
+  CHECK(ctl.pairTermsPerCall() == 0);
+  Points u;
+  const State& s = m.initialState();
+  ctl.accelerations(s.position, s.velocity, u);
+  const Points expected =
+      -(s.position - m.targetCenter()) - Points(m.convergence().array() * s.velocity.array());
+  CHECK((u - expected).cwiseAbs().maxCoeff() == 0.0);
+}

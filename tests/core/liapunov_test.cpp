@@ -1,1 +1,220 @@
+// L of eq. (3) and the controllers of eq. (4)-(6): against the sympy vectors, against Eigen's
+// automatic differentiation, and the certificate dL/dt = -sum r^T K r.
 #include <catch2/catch.hpp>
+#include <random>
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "findpath/core/controller.hpp"
+#include "findpath/core/liapunov.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+using Dual = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+
+namespace {
+
+// Largest entry of |a - b|, relative to the largest entry of |b|.
+double relativeError(const Points& a, const Points& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+Points fromJson(const nlohmann::json& rows) {
+  Points p(rows.size(), 3);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    for (int a = 0; a < 3; ++a) p(i, a) = rows[i][a].get<double>();
+  }
+  return p;
+}
+
+// dL/dx (and dL/dr) by forward-mode automatic differentiation of the definition of L.
+struct AutoGradient {
+  double value;
+  Points dx, dr;
+};
+
+AutoGradient autodiff(const Model& m, const Points& x, const Points& r) {
+  const int n = m.objectCount();
+  PointsOf<Dual> xd(n, 3), rd(n, 3);
+  for (int i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      xd(i, a) = Dual(x(i, a), 6 * n, 3 * i + a);
+      rd(i, a) = Dual(r(i, a), 6 * n, 3 * n + 3 * i + a);
+    }
+  }
+  const Dual L = liapunov<Dual>(m, xd, rd);
+  AutoGradient g{L.value(), Points(n, 3), Points(n, 3)};
+  for (int i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      g.dx(i, a) = L.derivatives()(3 * i + a);
+      g.dr(i, a) = L.derivatives()(3 * n + 3 * i + a);
+    }
+  }
+  return g;
+}
+
+// Scenarios that reach every branch of the controller: point and solid, uniform parameters and
+// per-pair overrides (including 0, which switches a pair off), few objects (scalar loop) and
+// enough for the 8-wide loop.
+std::vector<Scenario> variedScenarios() {
+  std::vector<Scenario> out;
+  for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
+    Scenario big = latticeScenario(27, 11, 3);
+    big.avoidance = av;
+    out.push_back(big);
+    Scenario overridden = big;
+    overridden.pairs = {{PairOverride::Parameter::Alpha, "A3", "O2", 0.0},
+                        {PairOverride::Parameter::Alpha, "A3", "T9", 7.5},
+                        {PairOverride::Parameter::Beta, "A3", "A12", 0.0},
+                        {PairOverride::Parameter::Beta, "A20", "A3", 4.0},
+                        {PairOverride::Parameter::Beta, "A5", "A6", 0.25}};
+    out.push_back(overridden);
+    Scenario small = latticeScenario(3, 1, 9);
+    small.avoidance = av;
+    out.push_back(small);
+  }
+  return out;
+}
+
+// A random state near the model's start that stays inside D(L).
+State perturbed(const Model& m, std::mt19937_64& rng) {
+  std::normal_distribution<double> noise(0.0, 1.0);
+  State s = m.initialState();
+  for (;;) {
+    State t = s;
+    for (int i = 0; i < t.position.rows(); ++i) {
+      for (int a = 0; a < 3; ++a) {
+        t.position(i, a) += 0.6 * noise(rng);
+        t.velocity(i, a) = 2.0 * noise(rng);
+      }
+    }
+    if (findDomainViolation(m, t.position).object < 0) return t;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
+  const nlohmann::json vectors = test::liapunovVectors();
+  REQUIRE(vectors["cases"].size() == 12);
+  int index = 0;
+  for (const nlohmann::json& c : vectors["cases"]) {
+    INFO("case " << index++ << ", avoidance " << c["avoidance"].get<std::string>());
+    const Model m(parseScenario(test::vectorCaseScenario(c, "gradient"), "vector"));
+    const State& s = m.initialState();
+    CHECK(liapunov(m, s.position, s.velocity) == Approx(c["L"].get<double>()).epsilon(1e-12));
+    Controller ctl(m, 1);
+    Points g;
+    ctl.minusGradient(s.position, g);
+    CHECK(relativeError(g, fromJson(c["minus_grad_L"])) < 1e-12);
+  }
+}
+
+TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors", "[liapunov][vectors]") {
+  for (const nlohmann::json& c : test::liapunovVectors()["cases"]) {
+    const Model m(parseScenario(test::vectorCaseScenario(c, "paper"), "vector"));
+    Controller ctl(m, 1);
+    Points u;
+    ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
+    // The vectors leave out the damping term -K r.
+    const Points undamped =
+        (u.array() + m.convergence().array() * m.initialState().velocity.array()).matrix();
+    CHECK(relativeError(undamped, fromJson(c["paper_u_without_damping"])) < 1e-12);
+  }
+}
+
+TEST_CASE("The gradient controller equals minus the autodiff gradient of L", "[liapunov][autodiff]") {
+  std::mt19937_64 rng(42);
+  int states = 0;
+  for (const Scenario& sc : variedScenarios()) {
+    const Model m(sc);
+    Controller ctl(m, 1);
+    for (int k = 0; k < 8; ++k, ++states) {
+      const State s = perturbed(m, rng);
+      const AutoGradient ad = autodiff(m, s.position, s.velocity);
+      Points g;
+      ctl.minusGradient(s.position, g);
+      INFO(sc.name << " " << toString(sc.avoidance) << " pairs " << sc.pairs.size());
+      CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);
+      // The velocity part of L is |r|^2 / 2: its gradient is r itself.
+      CHECK(relativeError(ad.dr, s.velocity) < 1e-15);
+    }
+  }
+  CHECK(states == 48);
+}
+
+TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly; not along the paper's",
+          "[liapunov][certificate]") {
+  std::mt19937_64 rng(7);
+  for (const Scenario& base : variedScenarios()) {
+    for (ControllerKind kind : {ControllerKind::Gradient, ControllerKind::Paper}) {
+      Scenario sc = base;
+      sc.controller = kind;
+      const Model m(sc);
+      Controller ctl(m, 1);
+      const State s = perturbed(m, rng);
+      const AutoGradient ad = autodiff(m, s.position, s.velocity);
+      Points u;
+      ctl.accelerations(s.position, s.velocity, u);
+      // dL/dt = dL/dx . xdot + dL/dr . rdot along system (2).
+      const double dldt = (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
+      const double certificate = -(m.convergence().array() * s.velocity.array().square()).sum();
+      if (kind == ControllerKind::Gradient) {
+        CHECK(dldt == Approx(certificate).epsilon(1e-9));
+      } else {
+        CHECK(std::abs(dldt - certificate) > 1e-6 * std::abs(certificate));
+      }
+    }
+  }
+}
+
+TEST_CASE("The paper controller differs from the gradient by twice its last sum", "[liapunov][paper]") {
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  sc.controller = ControllerKind::Paper;
+  const Model paper(sc);
+  sc.controller = ControllerKind::Gradient;
+  const Model gradient(sc);
+  const State& s = gradient.initialState();
+  Points up, ug;
+  Controller(paper, 1).accelerations(s.position, s.velocity, up);
+  Controller(gradient, 1).accelerations(s.position, s.velocity, ug);
+  // The printed sum is + beta_ji G_j / V_ji^2 (x_j - x_i); the derivative of eq. (3) gives
+  // + beta_ji G_j / V_ji^2 (x_i - x_j). So gradient - paper = 2 sum_j beta_ji G_j / V_ji^2 (x_i - x_j).
+  const int n = gradient.objectCount();
+  Points expected = Points::Zero(n, 3);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double r = gradient.movingAvoidRadius(j, i);
+      const double v = 0.5 * ((s.position.row(j) - s.position.row(i)).squaredNorm() - r * r);
+      const double gj = 0.5 * (s.position.row(j) - gradient.targetCenter().row(j)).squaredNorm();
+      expected.row(i) += 2.0 * gradient.beta(j, i) * gj / (v * v) * (s.position.row(i) - s.position.row(j));
+    }
+  }
+  const Points diff = ug - up;
+  CHECK(relativeError(diff, expected) < 1e-12);
+  // How much: at Example 1's start the difference is several percent of the control itself.
+  const double share = diff.rowwise().norm().maxCoeff() / ug.rowwise().norm().maxCoeff();
+  INFO("largest |u_gradient - u_paper| / largest |u_gradient| = " << share);
+  CHECK(share > 0.01);
+}
+
+TEST_CASE("L vanishes at the equilibrium x_e and is positive elsewhere in D(L)", "[liapunov]") {
+  for (const char* name : {"example1", "example2"}) {
+    const Model m(loadScenario(test::scenarioPath(name)));
+    const Points atTargets = m.targetCenter();
+    REQUIRE(findDomainViolation(m, atTargets).object < 0);
+    CHECK(liapunov(m, atTargets, Points::Zero(m.objectCount(), 3)) == 0.0);
+    std::mt19937_64 rng(11);
+    for (int k = 0; k < 50; ++k) {
+      const State s = perturbed(m, rng);
+      CHECK(liapunov(m, s.position, s.velocity) > 0.0);
+    }
+    // A velocity alone, at the targets, is not the equilibrium either.
+    Points v = Points::Zero(m.objectCount(), 3);
+    v(0, 2) = 1e-3;
+    CHECK(liapunov(m, atTargets, v) > 0.0);
+  }
+}

@@ -1,1 +1,84 @@
+// The report of a run, on trajectories whose answers are known by construction.
 #include <catch2/catch.hpp>
+
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/rk4.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+namespace {
+
+Scenario twoObjects() {
+  Scenario sc;
+  sc.name = "pass";
+  sc.duration = 2.0;
+  sc.step = 0.5;
+  sc.alpha = 0.0;
+  sc.beta = 1.0;
+  for (int i = 0; i < 2; ++i) {
+    ObjectSpec o;
+    o.name = i == 0 ? "A1" : "A2";
+    o.position = Eigen::Vector3d(i == 0 ? -10 : 10, i == 0 ? 1.5 : -1.5, 0);
+    o.velocity = Eigen::Vector3d::Zero();
+    o.radius = i == 0 ? 1.0 : 2.0;
+    o.target = {i == 0 ? "T1" : "T2", Eigen::Vector3d(i == 0 ? 10 : -10, 50, 0), 1.0};
+    o.convergence = Eigen::Vector3d::Ones();
+    sc.objects.push_back(o);
+  }
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("Clearances, pairs and times come from the samples", "[metrics]") {
+  const Model m(twoObjects());
+  // A hand-made trajectory: the two pass each other 3 apart (centre to centre) at t = 1.
+  Trajectory tr;
+  for (int s = 0; s <= 4; ++s) {
+    const double t = 0.5 * s;
+    Points x(2, 3);
+    x << -10 + 10 * t, 1.5, 0, 10 - 10 * t, -1.5, 0;
+    tr.append(t, x, Points::Zero(2, 3), Points::Zero(2, 3));
+  }
+  const Report rep = analyse(m, tr);
+  // Point sense: A1's centre to A2's surface (the larger one): 3 - 2.
+  CHECK(rep.pointClearance.value == Approx(1.0));
+  CHECK(rep.pointClearance.a == "A1");
+  CHECK(rep.pointClearance.b == "A2");
+  CHECK(rep.pointClearance.t == 1.0);
+  // Solid sense: 3 - 1 - 2 = 0, touching.
+  CHECK(rep.solidClearance.value == Approx(0.0).margin(1e-12));
+  CHECK_FALSE(rep.objects[0].timeToTarget.has_value());
+  CHECK(rep.objects[0].finalDistanceToTarget == Approx((Eigen::Vector3d(10, 1.5, 0) - Eigen::Vector3d(10, 50, 0)).norm()));
+}
+
+TEST_CASE("Time to target is the first sample with the centre inside the target", "[metrics]") {
+  const Model m(twoObjects());
+  Trajectory tr;
+  for (int s = 0; s <= 4; ++s) {
+    Points x(2, 3);
+    x << 10, 50 + 3.0 - s, 0, -10, 40, 0;  // A1 reaches distance 1 (its target radius) at s = 2
+    tr.append(0.5 * s, x, Points::Zero(2, 3), Points::Zero(2, 3));
+  }
+  const Report rep = analyse(m, tr);
+  REQUIRE(rep.objects[0].timeToTarget.has_value());
+  CHECK(*rep.objects[0].timeToTarget == 1.0);
+}
+
+TEST_CASE("The certificate residual tells the gradient controller from the paper's", "[metrics]") {
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  const Model gradient(sc);
+  const Report g = analyse(gradient, runRk4(gradient));
+  sc.controller = ControllerKind::Paper;
+  const Model paper(sc);
+  const Report p = analyse(paper, runRk4(paper));
+  INFO("gradient residual " << g.liapunov.certificateResidual << ", paper "
+                            << p.liapunov.certificateResidual);
+  CHECK(g.liapunov.certificateResidual < 0.01);
+  CHECK(p.liapunov.certificateResidual > 0.5);
+  CHECK(g.liapunov.monotone);
+  CHECK_FALSE(p.liapunov.monotone);
+  CHECK(p.liapunov.maxIncrease > 1.0);
+}

@@ -1,1 +1,120 @@
+// RK4 as an integrator (its order on a known solution) and on the paper's examples.
 #include <catch2/catch.hpp>
+#include <cmath>
+
+#include "findpath/core/liapunov.hpp"
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/rk4.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+namespace {
+
+// One object, nothing to avoid (alpha = beta = 0): u = -(x - p) - k r, a damped oscillator
+// x'' + k x' + (x - p) = 0 with the closed form p + e^{-kt/2} (A cos wt + B sin wt).
+Scenario oscillator(double step) {
+  Scenario sc;
+  sc.name = "oscillator";
+  sc.duration = 10.0;
+  sc.step = step;
+  ObjectSpec o;
+  o.name = "A1";
+  o.position = Eigen::Vector3d(3.0, -1.0, 2.0);
+  o.velocity = Eigen::Vector3d(0.5, 1.0, -2.0);
+  o.radius = 1.0;
+  o.target = {"T1", Eigen::Vector3d(1.0, 1.0, 1.0), 0.5};
+  o.convergence = Eigen::Vector3d(0.5, 0.5, 0.5);
+  sc.objects.push_back(o);
+  return sc;
+}
+
+Eigen::Vector3d oscillatorExact(const Scenario& sc, double t) {
+  const ObjectSpec& o = sc.objects[0];
+  const double k = 0.5, w = std::sqrt(1.0 - k * k / 4.0);
+  const Eigen::Vector3d a = o.position - o.target.center;
+  const Eigen::Vector3d b = (o.velocity + 0.5 * k * a) / w;
+  return o.target.center + std::exp(-0.5 * k * t) * (a * std::cos(w * t) + b * std::sin(w * t));
+}
+
+}  // namespace
+
+TEST_CASE("RK4's error falls about 16x per halving of the step", "[rk4][order]") {
+  std::vector<double> errors;
+  for (double h : {0.2, 0.1, 0.05, 0.025}) {
+    const Scenario sc = oscillator(h);
+    const Trajectory tr = runRk4(Model(sc));
+    REQUIRE(tr.failure.empty());
+    REQUIRE(tr.time.back() == 10.0);
+    errors.push_back((tr.position.back().row(0).transpose() - oscillatorExact(sc, 10.0)).norm());
+  }
+  for (size_t k = 1; k < errors.size(); ++k) {
+    const double ratio = errors[k - 1] / errors[k];
+    INFO("h halved: error " << errors[k - 1] << " -> " << errors[k] << ", ratio " << ratio);
+    CHECK(ratio > 14.0);
+    CHECK(ratio < 18.0);
+  }
+}
+
+TEST_CASE("A step that does not divide the duration ends exactly on it", "[rk4]") {
+  Scenario sc = oscillator(0.3);
+  const Model m(sc);
+  CHECK(stepCount(m) == 34);
+  const Trajectory tr = runRk4(m, {5, 1});
+  CHECK(tr.time.back() == 10.0);
+  // Steps 0, 5, ..., 30, and the last (34).
+  CHECK(tr.samples() == 8);
+  sc.step = 0.01;
+  CHECK(stepCount(Model(sc)) == 1000);
+}
+
+TEST_CASE("Examples 1 and 2 end inside their targets, and L never rises", "[rk4][examples]") {
+  for (const char* name : {"example1", "example2"}) {
+    for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
+      Scenario sc = loadScenario(test::scenarioPath(name));
+      sc.avoidance = av;
+      const Model m(sc);
+      const Trajectory tr = runRk4(m);
+      INFO(name << ", " << toString(av) << " avoidance");
+      REQUIRE(tr.failure.empty());
+      REQUIRE(tr.samples() == 4001);
+      const Report rep = analyse(m, tr);
+      for (const ObjectResult& o : rep.objects) {
+        INFO(o.name);
+        CHECK(o.finalDistanceToTarget < m.targetRadius()(0));
+        CHECK(o.timeToTarget.has_value());
+      }
+      // Strictly: every sample's L is at most the previous one's.
+      double rises = 0;
+      for (size_t s = 1; s < rep.liapunovSamples.size(); ++s) {
+        rises += rep.liapunovSamples[s] > rep.liapunovSamples[s - 1];
+      }
+      CHECK(rises == 0);
+      CHECK(rep.liapunov.monotone);
+      CHECK(rep.liapunov.final < 1e-4 * rep.liapunov.initial);
+      // Nothing collided in the sense the avoidance mode protects.
+      CHECK((av == AvoidanceKind::Point ? rep.pointClearance : rep.solidClearance).value > 0.0);
+    }
+  }
+}
+
+TEST_CASE("The same scenario gives the same bits", "[rk4][determinism]") {
+  const Model m(loadScenario(test::scenarioPath("example2")));
+  const Trajectory a = runRk4(m, {1, 1}), b = runRk4(m, {1, 2});
+  REQUIRE(a.samples() == b.samples());
+  for (int s = 0; s < a.samples(); s += 97) {
+    CHECK((a.position[s].array() == b.position[s].array()).all());
+    CHECK((a.control[s].array() == b.control[s].array()).all());
+  }
+  CHECK((a.velocity.back().array() == b.velocity.back().array()).all());
+}
+
+TEST_CASE("A step far too large for the scene stops with a diagnostic", "[rk4][failure]") {
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  sc.step = 2.0;
+  const Trajectory tr = runRk4(Model(sc));
+  CHECK_FALSE(tr.failure.empty());
+  CHECK_THAT(tr.failure, Catch::Contains("smaller step"));
+  CHECK(tr.time.back() < 40.0);
+}

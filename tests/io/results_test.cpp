@@ -1,1 +1,74 @@
+// Results out: the CSV layout, the report's keys, and atomic writes.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/rk4.hpp"
+#include "findpath/io/results.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+TEST_CASE("trajectory.csv has a header and one row per sample and object", "[io][results]") {
+  const Model m(loadScenario(test::scenarioPath("example1")));
+  const Trajectory tr = runRk4(m, {100, 1});
+  const std::string csv = trajectoryCsv(m, tr);
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "t,object,x,y,z,vx,vy,vz,ux,uy,uz");
+  int rows = 0;
+  std::string first;
+  while (std::getline(in, line)) {
+    if (rows == 0) first = line;
+    ++rows;
+  }
+  CHECK(rows == tr.samples() * 3);
+  CHECK(tr.samples() == 41);
+  CHECK_THAT(first, Catch::StartsWith("0,A1,200,90,200,5,5,2,"));
+  // Numbers read back to the same doubles.
+  const std::string lastX = csv.substr(csv.rfind("\n40,A3,") + 7);
+  CHECK(std::stod(lastX.substr(0, lastX.find(','))) == tr.position.back()(2, 0));
+}
+
+TEST_CASE("report.json holds the keys of simulate", "[io][results]") {
+  const Model m(loadScenario(test::scenarioPath("example2")));
+  const Trajectory tr = runRk4(m, {10, 1});
+  const Report rep = analyse(m, tr);
+  const auto doc = nlohmann::json::parse(reportJson(m, tr, rep, {"example2", "rk4"}));
+  CHECK(doc["scenario"] == "example2");
+  CHECK(doc["engine"] == "rk4");
+  CHECK(doc["controller"] == "gradient");
+  CHECK(doc["avoidance"] == "point");
+  CHECK(doc["duration"] == 40.0);
+  CHECK(doc["step"] == 0.01);
+  REQUIRE(doc["objects"].size() == 3);
+  CHECK(doc["objects"][1]["name"] == "A2");
+  CHECK(doc["objects"][1]["final_position"].size() == 3);
+  CHECK(doc["objects"][1]["time_to_target"].is_number());
+  for (const char* sense : {"point", "solid"}) {
+    for (const char* key : {"value", "a", "b", "t"}) CHECK(doc["min_clearance"][sense].contains(key));
+  }
+  for (const char* key : {"initial", "final", "monotone", "max_increase", "certificate_residual"}) {
+    CHECK(doc["liapunov"].contains(key));
+  }
+  CHECK(doc["liapunov"]["monotone"] == true);
+}
+
+TEST_CASE("Files are written whole, through a temporary that does not stay", "[io][results]") {
+  const auto dir = std::filesystem::temp_directory_path() / "findpath_results_test";
+  std::filesystem::remove_all(dir);
+  prepareOutputDir(dir / "a" / "b");
+  writeFileAtomic(dir / "a" / "b" / "x.txt", "hello\n");
+  CHECK(test::readText(dir / "a" / "b" / "x.txt") == "hello\n");
+  writeFileAtomic(dir / "a" / "b" / "x.txt", "again\n");
+  CHECK(test::readText(dir / "a" / "b" / "x.txt") == "again\n");
+  CHECK_FALSE(std::filesystem::exists(dir / "a" / "b" / "x.txt.part"));
+  // A folder where the file should go cannot be replaced: an OutputError naming it.
+  std::filesystem::create_directories(dir / "taken");
+  CHECK_THROWS_AS(writeFileAtomic(dir / "taken", "x"), OutputError);
+  CHECK_THROWS_AS(prepareOutputDir("/proc/findpath"), OutputError);
+  std::filesystem::remove_all(dir);
+}

@@ -1,1 +1,99 @@
+// Scenario files: the committed examples, a round trip, and every bad case with its message.
 #include <catch2/catch.hpp>
+
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+TEST_CASE("Example 1 holds Table I", "[io][examples]") {
+  const Scenario sc = loadScenario(test::scenarioPath("example1"));
+  CHECK(sc.duration == 40.0);
+  CHECK(sc.step == 0.01);
+  CHECK(sc.alpha == 6.0);
+  CHECK(sc.beta == 6.0);
+  REQUIRE(sc.objects.size() == 3);
+  CHECK(sc.obstacles.empty());
+  CHECK(sc.objects[0].position == Eigen::Vector3d(200, 90, 200));
+  CHECK(sc.objects[1].velocity == Eigen::Vector3d(4, 4, 2));
+  CHECK(sc.objects[2].target.center == Eigen::Vector3d(250, 50, 200));
+  CHECK(sc.objects[1].convergence == Eigen::Vector3d::Constant(6.0));
+  for (const ObjectSpec& o : sc.objects) {
+    CHECK(o.radius == 4.0);
+    CHECK(o.target.radius == 5.0);
+  }
+  CHECK(sc.controller == ControllerKind::Gradient);
+  CHECK(sc.avoidance == AvoidanceKind::Point);
+}
+
+TEST_CASE("Example 2 holds Table II, with T4 and T5 as obstacles", "[io][examples]") {
+  const Scenario sc = loadScenario(test::scenarioPath("example2"));
+  REQUIRE(sc.objects.size() == 3);
+  REQUIRE(sc.obstacles.size() == 2);
+  CHECK(sc.obstacles[0].name == "T4");
+  CHECK(sc.obstacles[0].center == Eigen::Vector3d(150, 110, 160));
+  CHECK(sc.obstacles[1].center == Eigen::Vector3d(220, 90, 160));
+  CHECK(sc.objects[0].position == Eigen::Vector3d(235, 100, 150));
+  CHECK(sc.objects[2].velocity == Eigen::Vector3d(4, 1, 6));
+  CHECK(sc.objects[0].convergence == Eigen::Vector3d::Constant(7.0));
+  CHECK(sc.objects[1].convergence == Eigen::Vector3d::Constant(5.0));
+}
+
+TEST_CASE("A scenario survives a round trip through JSON", "[io]") {
+  Scenario sc = loadScenario(test::scenarioPath("example2"));
+  sc.controller = ControllerKind::Paper;
+  sc.avoidance = AvoidanceKind::Solid;
+  sc.objects[1].convergence = Eigen::Vector3d(1, 2, 3);
+  sc.objects[2].mass = 2.5;
+  sc.pairs = {{PairOverride::Parameter::Alpha, "A1", "T4", 0.5},
+              {PairOverride::Parameter::Beta, "A2", "A3", 0.0}};
+  const std::string text = scenarioToJson(sc);
+  const Scenario back = parseScenario(text, "roundtrip");
+  CHECK(scenarioToJson(back) == text);
+  CHECK(back.objects[1].convergence == Eigen::Vector3d(1, 2, 3));
+  CHECK(back.pairs.size() == 2);
+  CHECK(back.pairs[1].parameter == PairOverride::Parameter::Beta);
+  CHECK(back.controller == ControllerKind::Paper);
+}
+
+TEST_CASE("Defaults: velocity zero, mass 1, target names T<k>", "[io]") {
+  const Scenario sc = parseScenario(R"({"name": "d", "duration": 1, "step": 0.1, "alpha": 0,
+    "beta": 0, "objects": [{"name": "X", "position": [0, 0, 0], "radius": 1,
+    "target": {"center": [5, 0, 0], "radius": 1}, "convergence": 1}]})",
+                                    "inline");
+  CHECK(sc.objects[0].velocity == Eigen::Vector3d::Zero());
+  CHECK(sc.objects[0].mass == 1.0);
+  CHECK(sc.objects[0].target.name == "T1");
+}
+
+TEST_CASE("Every bad scenario under tests/io/bad_scenarios gives its own message", "[io][errors]") {
+  const auto dir = test::sourceDir() / "tests" / "io";
+  std::filesystem::current_path(dir);
+  int cases = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("bad_scenarios")) {
+    if (entry.path().extension() != ".json") continue;
+    std::filesystem::path expectFile = entry.path();
+    expectFile.replace_extension(".expect");
+    std::string expected = test::readText(expectFile);
+    REQUIRE(!expected.empty());
+    expected.pop_back();  // the newline
+    std::string got = "(no error)";
+    try {
+      const Scenario sc = loadScenario(entry.path());
+      buildModel(sc, entry.path().string());
+    } catch (const ScenarioError& e) {
+      got = e.what();
+    }
+    INFO(entry.path().string());
+    CHECK(got == expected);
+    ++cases;
+  }
+  CHECK(cases >= 28);
+}
+
+TEST_CASE("A missing file and a folder are named as such", "[io][errors]") {
+  CHECK_THROWS_WITH(loadScenario("/nonexistent/x.json"),
+                    "/nonexistent/x.json: cannot be opened (does it exist?)");
+  CHECK_THROWS_WITH(loadScenario(test::sourceDir() / "assets"),
+                    Catch::EndsWith("is a folder, expected a scenario file (.json)"));
+}

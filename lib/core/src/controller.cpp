@@ -1,6 +1,7 @@
 #include "findpath/core/controller.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct Uniform {
   const Lane<L>& mask(int, const Lane<L>& inv) const {
     return inv;
   }
+  template <int L>
+  const Lane<L>& active(int, const Lane<L>& w) const {
+    return w;
+  }
 };
 
 // Per-pair parameters; a pair whose parameter is 0 contributes nothing, even where its W or V is
@@ -46,6 +51,11 @@ struct PerPair {
   Lane<L> mask(int j, const Lane<L>& inv) const {
     return (load<L>(p + j) > 0.0).select(inv, 0.0);
   }
+  // W or V where the pair is avoided, +inf where it is not (so it cannot leave D(L)).
+  template <int L>
+  Lane<L> active(int j, const Lane<L>& w) const {
+    return (load<L>(p + j) > 0.0).select(w, std::numeric_limits<double>::infinity());
+  }
 };
 
 template <int L>
@@ -54,6 +64,18 @@ struct Sums {
   Lane<L> x = Lane<L>::Zero();  // sum of coefficient * (x_i - c)
   Lane<L> y = Lane<L>::Zero();
   Lane<L> z = Lane<L>::Zero();
+  // Smallest W_ik or V_ij of an avoided pair: <= 0 means the state has left D(L).
+  Lane<L> low = Lane<L>::Constant(std::numeric_limits<double>::infinity());
+};
+
+// A row's sums (F_i, then the three components of the avoidance sum) and its smallest W or V.
+struct RowSums {
+  Eigen::Array4d sums = Eigen::Array4d::Zero();
+  double low = std::numeric_limits<double>::infinity();
+  void add(const RowSums& o) {
+    sums += o.sums;
+    low = std::min(low, o.low);
+  }
 };
 
 // What every pair of row i reads: object i's own numbers and the other side's arrays.
@@ -74,11 +96,15 @@ inline void movingTerm(int j, const Row& r, const Bij& bij, const Bji& bji, Sums
   Lane<L> invIj, invJi;
   if constexpr (Solid) {
     const Lane<L> sum = rj + r.ri;
-    const Lane<L> inv = (0.5 * (q - sum * sum)).inverse();
+    const Lane<L> v = 0.5 * (q - sum * sum);
+    const Lane<L> inv = v.inverse();
+    s.low = s.low.min(bij.template active<L>(j, v));
     invIj = bij.template mask<L>(j, inv);
     invJi = bji.template mask<L>(j, inv);
   } else {
-    invIj = bij.template mask<L>(j, (0.5 * (q - rj * rj)).inverse().eval());
+    const Lane<L> vij = 0.5 * (q - rj * rj);
+    s.low = s.low.min(bij.template active<L>(j, vij));
+    invIj = bij.template mask<L>(j, vij.inverse().eval());
     invJi = bji.template mask<L>(j, (0.5 * (q - r.ri * r.ri)).inverse().eval());
   }
   const Lane<L> a = bij.template at<L>(j) * invIj;
@@ -100,7 +126,9 @@ inline void fixedTerm(int k, const Row& r, const A& alpha, Sums<L>& s) {
   const Lane<L> q = dx * dx + dy * dy + dz * dz;
   Lane<L> rk = load<L>(r.radius + k);
   if constexpr (Solid) rk += r.ri;
-  const Lane<L> inv = alpha.template mask<L>(k, (0.5 * (q - rk * rk)).inverse().eval());
+  const Lane<L> w = 0.5 * (q - rk * rk);
+  s.low = s.low.min(alpha.template active<L>(k, w));
+  const Lane<L> inv = alpha.template mask<L>(k, w.inverse().eval());
   const Lane<L> a = alpha.template at<L>(k) * inv;
   s.f += a;
   const Lane<L> c = a * (r.gi * inv);
@@ -111,7 +139,7 @@ inline void fixedTerm(int k, const Row& r, const A& alpha, Sums<L>& s) {
 
 // Sums over [0, skip) and (skip, end): every antitarget but the object itself or its own target.
 template <class Term>
-Eigen::Array4d sumExcept(int skip, int end, Term term) {
+RowSums sumExcept(int skip, int end, Term term) {
   Sums<kWide> wide;
   Sums<1> narrow;
   for (auto [b, e] : {std::pair{0, skip}, std::pair{skip + 1, end}}) {
@@ -119,12 +147,15 @@ Eigen::Array4d sumExcept(int skip, int end, Term term) {
     for (; j + kWide <= e; j += kWide) term(j, wide);
     for (; j < e; ++j) term(j, narrow);
   }
-  return {wide.f.sum() + narrow.f(0), wide.x.sum() + narrow.x(0), wide.y.sum() + narrow.y(0),
-          wide.z.sum() + narrow.z(0)};
+  RowSums out;
+  out.sums << wide.f.sum() + narrow.f(0), wide.x.sum() + narrow.x(0), wide.y.sum() + narrow.y(0),
+      wide.z.sum() + narrow.z(0);
+  out.low = std::min(wide.low.minCoeff(), narrow.low(0));
+  return out;
 }
 
 template <bool Solid, class Bij, class Bji>
-Eigen::Array4d movingSums(int i, int n, const Row& r, const Bij& bij, const Bji& bji) {
+RowSums movingSums(int i, int n, const Row& r, const Bij& bij, const Bji& bji) {
   return sumExcept(i, n, [&](int j, auto& s) {
     movingTerm<std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime, Solid>(j, r, bij, bji,
                                                                                s);
@@ -132,27 +163,27 @@ Eigen::Array4d movingSums(int i, int n, const Row& r, const Bij& bij, const Bji&
 }
 
 template <bool Solid, class A>
-Eigen::Array4d fixedSums(int i, int k, const Row& r, const A& alpha) {
+RowSums fixedSums(int i, int k, const Row& r, const A& alpha) {
   return sumExcept(i, k, [&](int j, auto& s) {
     fixedTerm<std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime, Solid>(j, r, alpha, s);
   });
 }
 
 template <bool Solid>
-Eigen::Array4d rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
+RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
   const int n = m.objectCount();
-  Eigen::Array4d total = Eigen::Array4d::Zero();
+  RowSums total;
   if (const Model::RowParams* p = m.rowParams(i)) {
-    total += movingSums<Solid>(i, n, moving, PerPair{p->betaRow.data()},
-                               PerPair{p->betaCol.data()});
-    total += fixedSums<Solid>(i, m.fixedCount(), fixed, PerPair{p->alphaRow.data()});
+    total.add(movingSums<Solid>(i, n, moving, PerPair{p->betaRow.data()},
+                                PerPair{p->betaCol.data()}));
+    total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, PerPair{p->alphaRow.data()}));
     return total;
   }
   if (m.defaultBeta() > 0.0) {
-    total += movingSums<Solid>(i, n, moving, Uniform{m.defaultBeta()}, Uniform{m.defaultBeta()});
+    total.add(movingSums<Solid>(i, n, moving, Uniform{m.defaultBeta()}, Uniform{m.defaultBeta()}));
   }
   if (m.defaultAlpha() > 0.0) {
-    total += fixedSums<Solid>(i, m.fixedCount(), fixed, Uniform{m.defaultAlpha()});
+    total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, Uniform{m.defaultAlpha()}));
   }
   return total;
 }
@@ -163,7 +194,15 @@ Controller::Controller(const Model& model, int threads)
     : model_(model),
       threads_(threads > 0 ? threads
                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
-      g_(model.objectCount()) {}
+      g_(model.objectCount()),
+      low_(model.objectCount()),
+      f_(model.objectCount()) {}
+
+double Controller::liapunov(const Points& velocity) const {
+  return (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
+}
+
+bool Controller::inDomain() const { return low_.size() == 0 || low_.minCoeff() > 0.0; }
 
 long long Controller::pairTermsPerCall() const {
   const long long n = model_.objectCount();
@@ -172,7 +211,7 @@ long long Controller::pairTermsPerCall() const {
   return moving + fixed;
 }
 
-void Controller::rows(const Points& x, Points& out, int begin, int end, double sign) const {
+void Controller::rows(const Points& x, Points& out, int begin, int end, double sign) {
   const Model& m = model_;
   const Points& p = m.targetCenter();
   for (int i = begin; i < end; ++i) {
@@ -188,10 +227,12 @@ void Controller::rows(const Points& x, Points& out, int begin, int end, double s
     fixed.cy = m.fixedCenter().col(1).data();
     fixed.cz = m.fixedCenter().col(2).data();
     fixed.radius = m.fixedRadius().data();
-    const Eigen::Array4d s =
+    const RowSums r =
         m.solid() ? rowSums<true>(m, i, moving, fixed) : rowSums<false>(m, i, moving, fixed);
     // Eq. (4)-(6) without damping: -(x_i - p_i)(1 + F_i) + the avoidance sums.
-    for (int a = 0; a < 3; ++a) out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + s(0)) + s(1 + a);
+    for (int a = 0; a < 3; ++a) out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
+    low_(i) = r.low;
+    f_(i) = r.sums(0);
   }
 }
 

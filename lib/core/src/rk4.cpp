@@ -13,6 +13,34 @@ int stepCount(const Model& model) {
   return std::max(1, static_cast<int>(std::ceil(ratio - 1e-9 * ratio)));
 }
 
+namespace {
+
+// L may not rise along the gradient controller and rises little along the paper's: a run whose L
+// grows past this multiple of L(0) has diverged, although its numbers may still be finite.
+constexpr double kDivergedGrowth = 100.0;
+
+}  // namespace
+
+std::string describeFailure(const Model& model, const Points& x, const Points& v, double t) {
+  std::ostringstream why;
+  why << "at t = " << t << " s ";
+  const DomainViolation bad = findDomainViolation(model, x);
+  if (!x.allFinite() || !v.allFinite()) {
+    why << "the state stopped being finite";
+  } else if (bad.object >= 0) {
+    why << model.objectName(bad.object) << " entered the avoided sphere of "
+        << (bad.moving ? "object " + model.objectName(bad.other)
+                       : (bad.other < model.objectCount() ? "target " : "obstacle ") +
+                             model.fixedName(bad.other))
+        << " (the state left D(L))";
+  } else {
+    why << "the integration diverged (L grew more than " << kDivergedGrowth
+        << "-fold from its start, or the control stopped being finite)";
+  }
+  why << "; try a smaller step than " << model.step() << " s";
+  return why.str();
+}
+
 Trajectory runRk4(const Model& model, const Rk4Options& options) {
   Controller controller(model, options.threads);
   const int steps = stepCount(model);
@@ -23,6 +51,7 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
   Trajectory out;
   controller.accelerations(x, v, k1);
   out.append(0.0, x, v, k1);
+  const double limit = kDivergedGrowth * controller.liapunov(v);
   for (int s = 1; s <= steps; ++s) {
     const double t0 = (s - 1) * model.step();
     const double t1 = s == steps ? model.duration() : s * model.step();
@@ -40,11 +69,9 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
     x += (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + vs);
     v += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     controller.accelerations(x, v, k1);
-    if (!x.allFinite() || !v.allFinite() || !k1.allFinite()) {
-      std::ostringstream why;
-      why << "the state stopped being finite at t = " << t1
-          << " s; try a smaller step than " << model.step() << " s";
-      out.failure = why.str();
+    if (!x.allFinite() || !v.allFinite() || !k1.allFinite() || !controller.inDomain() ||
+        !(controller.liapunov(v) <= limit)) {
+      out.failure = describeFailure(model, x, v, t1);
       break;
     }
     if (s % every == 0 || s == steps) out.append(t1, x, v, k1);

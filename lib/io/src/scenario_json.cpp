@@ -203,6 +203,10 @@ Scenario parseScenario(const std::string& text, const std::string& label) {
     throw ScenarioError(label, "",
                         "malformed JSON at " + lineColumn(text, e.byte == 0 ? 0 : e.byte - 1) +
                             ": " + reason);
+  } catch (const json::exception& e) {
+    // Numbers too large for a double, and the like, have no position in nlohmann's report.
+    const std::string what = e.what();
+    throw ScenarioError(label, "", "malformed JSON: " + what.substr(what.find(']') + 2));
   }
   const Node root(doc, "", label);
   root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
@@ -267,7 +271,7 @@ Model buildModel(const Scenario& scenario, const std::string& label) {
 }
 
 Scenario loadScenario(const std::filesystem::path& file) {
-  const std::string label = file.filename().string();
+  const std::string label = file.string();
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) {
     throw ScenarioError(file.string(), "", "is a folder, expected a scenario file (.json)");

@@ -19,6 +19,14 @@ class Controller {
   //   paper:    eq. (4)-(6) as printed (the last sum, over beta_ji, with the opposite sign).
   void accelerations(const Points& position, const Points& velocity, Points& u);
 
+  // Whether the state of the last call lay in D(L): every W_ik and V_ij whose alpha or beta is
+  // > 0 was positive there.
+  bool inDomain() const;
+
+  // L of eq. (3) at the positions of the last call and these velocities, from the sums that
+  // call made: sum_i G_i (1 + F_i) + |r_i|^2 / 2. A by-product, for watching a run.
+  double liapunov(const Points& velocity) const;
+
   // -dL/dx_i for every object (the gradient controller without its damping term).
   void minusGradient(const Points& position, Points& out);
 
@@ -29,12 +37,14 @@ class Controller {
   const Model& model() const { return model_; }
 
  private:
-  void rows(const Points& x, Points& out, int begin, int end, double sign) const;
+  void rows(const Points& x, Points& out, int begin, int end, double sign);
   void compute(const Points& x, Points& out, double sign);
 
   const Model& model_;
   int threads_;
-  Eigen::VectorXd g_;  // G_j of every object at the current call
+  Eigen::VectorXd g_;    // G_j of every object at the current call
+  Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
+  Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
 };
 
 }  // namespace findpath

@@ -13,8 +13,13 @@ struct Rk4Options {
 // Steps of the run: duration / step, rounded up; the last step is shortened to end on duration.
 int stepCount(const Model& model);
 
+// Why a run stopped at time t in state (x, v): what became non-finite, or which object entered
+// which avoided sphere, and the advice to take a smaller step.
+std::string describeFailure(const Model& model, const Points& x, const Points& v, double t);
+
 // Integrates from the model's initial state over [0, duration] with the fixed step h. Stops
-// early, with Trajectory::failure set, if the state stops being finite.
+// early, with Trajectory::failure set, if the state stops being finite or leaves D(L); the
+// samples up to the last good step are kept.
 Trajectory runRk4(const Model& model, const Rk4Options& options = {});
 
 }  // namespace findpath
