@@ -7,10 +7,11 @@
 #include <sstream>
 #include <string>
 
-
 namespace findpath::test {
 
-inline std::filesystem::path sourceDir() { return FINDPATH_SOURCE_DIR; }
+inline std::filesystem::path sourceDir() {
+  return FINDPATH_SOURCE_DIR;
+}
 inline std::filesystem::path scenarioPath(const std::string& name) {
   return sourceDir() / "assets" / "scenarios" / (name + ".json");
 }
@@ -24,15 +25,16 @@ inline std::string readText(const std::filesystem::path& p) {
 
 // The cases of shared/vectors/liapunov.json (derived with sympy, independently of this code).
 inline nlohmann::json liapunovVectors() {
-  return nlohmann::json::parse(readText(std::filesystem::path(FINDPATH_VECTORS_DIR) / "liapunov.json"));
+  return nlohmann::json::parse(
+      readText(std::filesystem::path(FINDPATH_VECTORS_DIR) / "liapunov.json"));
 }
 
 // A vector case as scenario JSON text: its own keys plus a name, a duration and a step.
 inline std::string vectorCaseScenario(const nlohmann::json& c, const std::string& controller) {
-  nlohmann::json sc = {{"name", "vector"}, {"duration", 1.0}, {"step", 0.01},
-                       {"alpha", c["alpha"]}, {"beta", c["beta"]},
-                       {"avoidance", c["avoidance"]}, {"controller", controller},
-                       {"objects", c["objects"]}};
+  nlohmann::json sc = {
+      {"name", "vector"},         {"duration", 1.0},        {"step", 0.01},
+      {"alpha", c["alpha"]},      {"beta", c["beta"]},      {"avoidance", c["avoidance"]},
+      {"controller", controller}, {"objects", c["objects"]}};
   if (c.contains("obstacles")) sc["obstacles"] = c["obstacles"];
   return sc.dump();
 }

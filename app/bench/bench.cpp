@@ -12,7 +12,8 @@ namespace fp = findpath;
 namespace {
 
 const fp::Model& example1() {
-  static const fp::Model model(fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json"));
+  static const fp::Model model(
+      fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json"));
   return model;
 }
 
@@ -20,7 +21,7 @@ const fp::Model& example1() {
 void example1Run(benchmark::State& state) {
   for (auto _ : state) {
     fp::Trajectory tr = fp::runRk4(example1(), {1, 1});
-    benchmark::DoNotOptimize(tr.position.back().data());
+    benchmark::DoNotOptimize(tr.position(tr.samples() - 1).data());
   }
 }
 BENCHMARK(example1Run)->Unit(benchmark::kMillisecond);
@@ -54,7 +55,7 @@ void controllerThroughput(benchmark::State& state) {
 }
 BENCHMARK(controllerThroughput)
     ->ArgNames({"n", "threads", "solid"})
-    ->ArgsProduct({{10, 100, 1000, 2000}, {1}, {0, 1}})
+    ->ArgsProduct({{3, 10, 100, 1000, 2000}, {1}, {0, 1}})
     ->Args({2000, 2, 0})
     ->Args({2000, 2, 1})
     ->UseRealTime();

@@ -29,8 +29,7 @@ struct RunArgs {
 };
 
 void addRunOptions(CLI::App* cmd, RunArgs& a) {
-  cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")
-      ->required();
+  cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
   cmd->add_option("--controller", a.controller,
                   "gradient: u = -dL/dx - K r, so L falls as proved (default);\n"
                   "paper: eq. (4)-(6) as printed. Overrides the scenario's choice.")
@@ -68,9 +67,9 @@ std::string num(double v, int precision = 4) {
 void printSummary(const fp::Model& m, const fp::Trajectory& tr, const fp::Report& rep,
                   double seconds) {
   std::cout << m.name() << ": rk4, " << fp::toString(m.controller()) << " controller, "
-            << fp::toString(m.avoidance()) << " avoidance, " << fp::stepCount(m)
-            << " steps of " << num(m.step()) << " s over " << num(m.duration()) << " s ("
-            << num(seconds * 1e3, 3) << " ms)\n";
+            << fp::toString(m.avoidance()) << " avoidance, " << fp::stepCount(m) << " steps of "
+            << num(m.step()) << " s over " << num(m.duration()) << " s (" << num(seconds * 1e3, 3)
+            << " ms)\n";
   for (const fp::ObjectResult& o : rep.objects) {
     std::cout << "  " << o.name << ": ";
     if (o.timeToTarget) {
@@ -81,9 +80,8 @@ void printSummary(const fp::Model& m, const fp::Trajectory& tr, const fp::Report
     std::cout << "; ends " << num(o.finalDistanceToTarget, 3) << " from the target centre\n";
   }
   auto clearance = [](const char* sense, const fp::Clearance& c) {
-    std::cout << "  closest (" << sense << "): " << c.a << " to " << c.b << ", "
-              << num(c.value) << " at t = " << num(c.t) << " s" << (c.value < 0 ? "  OVERLAP" : "")
-              << "\n";
+    std::cout << "  closest (" << sense << "): " << c.a << " to " << c.b << ", " << num(c.value)
+              << " at t = " << num(c.t) << " s" << (c.value < 0 ? "  OVERLAP" : "") << "\n";
   };
   clearance("centre to surface", rep.pointClearance);
   clearance("surface to surface", rep.solidClearance);
@@ -101,7 +99,8 @@ int simulate(const RunArgs& a) {
   fp::prepareOutputDir(dir);
   const auto start = std::chrono::steady_clock::now();
   const fp::Trajectory tr = fp::runRk4(model, {a.sampleEvery, a.threads});
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const fp::Report rep = fp::analyse(model, tr);
   fp::writeFileAtomic(dir / "trajectory.csv", fp::trajectoryCsv(model, tr));
   fp::writeFileAtomic(dir / "report.json", fp::reportJson(model, tr, rep, {sc.name, "rk4"}));
@@ -126,9 +125,10 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success, 1 the run failed, 2 bad input or usage."};
   app.require_subcommand(1);
   RunArgs run;
-  CLI::App* sim = app.add_subcommand(
-      "simulate", "Integrate a scenario with RK4 (the paper's method); write trajectory.csv "
-                  "and report.json");
+  CLI::App* sim =
+      app.add_subcommand("simulate",
+                         "Integrate a scenario with RK4 (the paper's method); write trajectory.csv "
+                         "and report.json");
   addRunOptions(sim, run);
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "support.hpp"
@@ -20,8 +21,8 @@ Result run(const std::string& args) {
   // ctest runs test cases in parallel processes: one stderr file each.
   const auto errFile = std::filesystem::temp_directory_path() /
                        ("findpath_cli_stderr_" + std::to_string(getpid()) + ".txt");
-  const std::string cmd = "cd '" + findpath::test::sourceDir().string() + "' && '" FINDPATH_EXE
-                          "' " + args + " 2>'" + errFile.string() + "'";
+  const std::string cmd = "cd '" + findpath::test::sourceDir().string() +
+                          "' && '" FINDPATH_EXE "' " + args + " 2>'" + errFile.string() + "'";
   Result r{-1, "", ""};
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
@@ -32,6 +33,10 @@ Result run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = findpath::test::readText(errFile);
   return r;
+}
+
+void writeText(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
 }
 
 std::filesystem::path freshDir(const char* name) {
@@ -49,7 +54,8 @@ TEST_CASE("--help explains the commands and options and exits 0", "[cli]") {
   CHECK_THAT(top.out, Catch::Contains("simulate"));
   const Result sim = run("simulate --help");
   CHECK(sim.code == 0);
-  for (const char* opt : {"--controller", "--avoidance", "--out", "gradient", "paper", "point", "solid"}) {
+  for (const char* opt :
+       {"--controller", "--avoidance", "--out", "gradient", "paper", "point", "solid"}) {
     CHECK_THAT(sim.out, Catch::Contains(opt));
   }
 }
@@ -65,11 +71,14 @@ TEST_CASE("Usage errors exit 2", "[cli][errors]") {
   CHECK(run("simulate assets/scenarios/example1.json --bogus").code == 2);
 }
 
-TEST_CASE("A bad scenario exits 2 with the file, the field and what was expected", "[cli][errors]") {
-  const Result r = run("simulate tests/io/bad_scenarios/negative_radius.json --out /tmp/findpath_never");
+TEST_CASE("A bad scenario exits 2 with the file, the field and what was expected",
+          "[cli][errors]") {
+  const Result r =
+      run("simulate tests/io/bad_scenarios/negative_radius.json --out /tmp/findpath_never");
   CHECK(r.code == 2);
-  CHECK(r.err == "findpath: tests/io/bad_scenarios/negative_radius.json: objects[1].radius: "
-                 "expected a positive number, got -4\n");
+  CHECK(r.err ==
+        "findpath: tests/io/bad_scenarios/negative_radius.json: objects[1].radius: "
+        "expected a positive number, got -4\n");
   CHECK(r.out.empty());
   CHECK_FALSE(std::filesystem::exists("/tmp/findpath_never"));
   const Result missing = run("simulate nowhere.json");
@@ -85,12 +94,11 @@ TEST_CASE("A start that --avoidance solid puts outside D(L) is refused", "[cli][
     "objects": [
       {"name": "A1", "position": [0, 0, 0], "radius": 1, "target": {"center": [9, 0, 0], "radius": 1}, "convergence": 1},
       {"name": "A2", "position": [0, 1.5, 0], "radius": 1, "target": {"center": [-9, 0, 0], "radius": 1}, "convergence": 1}]})";
-  std::FILE* f = std::fopen((dir / "close.json").c_str(), "w");
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  CHECK(run("simulate " + (dir / "close.json").string() + " -q --out " + (dir / "out").string()).code == 0);
-  const Result solid = run("simulate " + (dir / "close.json").string() + " --avoidance solid --out " +
-                           (dir / "out2").string());
+  writeText(dir / "close.json", text);
+  CHECK(run("simulate " + (dir / "close.json").string() + " -q --out " + (dir / "out").string())
+            .code == 0);
+  const Result solid = run("simulate " + (dir / "close.json").string() +
+                           " --avoidance solid --out " + (dir / "out2").string());
   CHECK(solid.code == 2);
   CHECK_THAT(solid.err, Catch::Contains("A1 starts inside object A2"));
   CHECK_THAT(solid.err, Catch::Contains("solid avoidance"));
@@ -101,7 +109,8 @@ TEST_CASE("simulate writes trajectory.csv and report.json and prints a summary",
   const Result r = run("simulate assets/scenarios/example1.json --out " + dir.string());
   REQUIRE(r.code == 0);
   CHECK(r.err.empty());
-  CHECK_THAT(r.out, Catch::Contains("example1: rk4, gradient controller, point avoidance, 4000 steps"));
+  CHECK_THAT(r.out,
+             Catch::Contains("example1: rk4, gradient controller, point avoidance, 4000 steps"));
   CHECK_THAT(r.out, Catch::Contains("never rose"));
   const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
   CHECK(report["engine"] == "rk4");
@@ -109,11 +118,12 @@ TEST_CASE("simulate writes trajectory.csv and report.json and prints a summary",
   const std::string csv = findpath::test::readText(dir / "trajectory.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 4001 * 3);
 
-  const Result paper = run("simulate assets/scenarios/example1.json --controller paper -q --out " +
-                           dir.string());
+  const Result paper =
+      run("simulate assets/scenarios/example1.json --controller paper -q --out " + dir.string());
   CHECK(paper.code == 0);
   CHECK(paper.out.empty());
-  CHECK(nlohmann::json::parse(findpath::test::readText(dir / "report.json"))["controller"] == "paper");
+  CHECK(nlohmann::json::parse(findpath::test::readText(dir / "report.json"))["controller"] ==
+        "paper");
 }
 
 TEST_CASE("An output folder that cannot be written exits 2 and names it", "[cli][errors]") {
@@ -127,10 +137,9 @@ TEST_CASE("A run that blows up exits 1 and keeps what it computed", "[cli][failu
   std::filesystem::create_directories(dir);
   std::string text = findpath::test::readText(findpath::test::scenarioPath("example1"));
   text.replace(text.find("\"step\": 0.01"), 12, "\"step\": 2.0");
-  std::FILE* f = std::fopen((dir / "big_step.json").c_str(), "w");
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  const Result r = run("simulate " + (dir / "big_step.json").string() + " --out " + (dir / "out").string());
+  writeText(dir / "big_step.json", text);
+  const Result r =
+      run("simulate " + (dir / "big_step.json").string() + " --out " + (dir / "out").string());
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("smaller step"));
   const auto report = nlohmann::json::parse(findpath::test::readText(dir / "out" / "report.json"));

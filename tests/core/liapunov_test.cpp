@@ -1,8 +1,8 @@
 // L of eq. (3) and the controllers of eq. (4)-(6): against the sympy vectors, against Eigen's
 // automatic differentiation, and the certificate dL/dt = -sum r^T K r.
+#include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <random>
-#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "findpath/core/controller.hpp"
@@ -112,7 +112,8 @@ TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
   }
 }
 
-TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors", "[liapunov][vectors]") {
+TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors",
+          "[liapunov][vectors]") {
   for (const nlohmann::json& c : test::liapunovVectors()["cases"]) {
     const Model m(parseScenario(test::vectorCaseScenario(c, "paper"), "vector"));
     Controller ctl(m, 1);
@@ -125,7 +126,8 @@ TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors", 
   }
 }
 
-TEST_CASE("The gradient controller equals minus the autodiff gradient of L", "[liapunov][autodiff]") {
+TEST_CASE("The gradient controller equals minus the autodiff gradient of L",
+          "[liapunov][autodiff]") {
   std::mt19937_64 rng(42);
   int states = 0;
   for (const Scenario& sc : variedScenarios()) {
@@ -159,7 +161,8 @@ TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly; not along
       Points u;
       ctl.accelerations(s.position, s.velocity, u);
       // dL/dt = dL/dx . xdot + dL/dr . rdot along system (2).
-      const double dldt = (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
+      const double dldt =
+          (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
       const double certificate = -(m.convergence().array() * s.velocity.array().square()).sum();
       if (kind == ControllerKind::Gradient) {
         CHECK(dldt == Approx(certificate).epsilon(1e-9));
@@ -170,7 +173,8 @@ TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly; not along
   }
 }
 
-TEST_CASE("The paper controller differs from the gradient by twice its last sum", "[liapunov][paper]") {
+TEST_CASE("The paper controller differs from the gradient by twice its last sum",
+          "[liapunov][paper]") {
   Scenario sc = loadScenario(test::scenarioPath("example1"));
   sc.controller = ControllerKind::Paper;
   const Model paper(sc);
@@ -181,7 +185,8 @@ TEST_CASE("The paper controller differs from the gradient by twice its last sum"
   Controller(paper, 1).accelerations(s.position, s.velocity, up);
   Controller(gradient, 1).accelerations(s.position, s.velocity, ug);
   // The printed sum is + beta_ji G_j / V_ji^2 (x_j - x_i); the derivative of eq. (3) gives
-  // + beta_ji G_j / V_ji^2 (x_i - x_j). So gradient - paper = 2 sum_j beta_ji G_j / V_ji^2 (x_i - x_j).
+  // + beta_ji G_j / V_ji^2 (x_i - x_j). So gradient - paper = 2 sum_j beta_ji G_j / V_ji^2 (x_i -
+  // x_j).
   const int n = gradient.objectCount();
   Points expected = Points::Zero(n, 3);
   for (int i = 0; i < n; ++i) {
@@ -190,7 +195,8 @@ TEST_CASE("The paper controller differs from the gradient by twice its last sum"
       const double r = gradient.movingAvoidRadius(j, i);
       const double v = 0.5 * ((s.position.row(j) - s.position.row(i)).squaredNorm() - r * r);
       const double gj = 0.5 * (s.position.row(j) - gradient.targetCenter().row(j)).squaredNorm();
-      expected.row(i) += 2.0 * gradient.beta(j, i) * gj / (v * v) * (s.position.row(i) - s.position.row(j));
+      expected.row(i) +=
+          2.0 * gradient.beta(j, i) * gj / (v * v) * (s.position.row(i) - s.position.row(j));
     }
   }
   const Points diff = ug - up;

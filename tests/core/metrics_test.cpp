@@ -51,7 +51,8 @@ TEST_CASE("Clearances, pairs and times come from the samples", "[metrics]") {
   // Solid sense: 3 - 1 - 2 = 0, touching.
   CHECK(rep.solidClearance.value == Approx(0.0).margin(1e-12));
   CHECK_FALSE(rep.objects[0].timeToTarget.has_value());
-  CHECK(rep.objects[0].finalDistanceToTarget == Approx((Eigen::Vector3d(10, 1.5, 0) - Eigen::Vector3d(10, 50, 0)).norm()));
+  CHECK(rep.objects[0].finalDistanceToTarget ==
+        Approx((Eigen::Vector3d(10, 1.5, 0) - Eigen::Vector3d(10, 50, 0)).norm()));
 }
 
 TEST_CASE("Time to target is the first sample with the centre inside the target", "[metrics]") {

@@ -19,7 +19,9 @@ std::string errorOf(const Scenario& sc) {
   return "";
 }
 
-Scenario example2() { return loadScenario(test::scenarioPath("example2")); }
+Scenario example2() {
+  return loadScenario(test::scenarioPath("example2"));
+}
 
 }  // namespace
 
@@ -68,23 +70,26 @@ TEST_CASE("Avoided radii follow the avoidance mode", "[model]") {
 TEST_CASE("Bad names and starts outside D(L) are clear errors", "[model][errors]") {
   Scenario sc = example2();
   sc.obstacles[1].name = "A2";
-  CHECK(errorOf(sc) == "obstacles[1].name: duplicate name \"A2\" (already used by objects[1].name)");
+  CHECK(errorOf(sc) ==
+        "obstacles[1].name: duplicate name \"A2\" (already used by objects[1].name)");
 
   sc = example2();
   sc.pairs = {{PairOverride::Parameter::Alpha, "A9", "T4", 1.0}};
   CHECK(errorOf(sc) == "pairs[0].object: \"A9\" names no object");
   sc.pairs = {{PairOverride::Parameter::Beta, "A1", "T4", 1.0}};
-  CHECK(errorOf(sc) == "pairs[0].avoid: \"T4\" names no object (beta applies to objects, alpha "
-                       "to targets and obstacles)");
+  CHECK(errorOf(sc) ==
+        "pairs[0].avoid: \"T4\" names no object (beta applies to objects, alpha "
+        "to targets and obstacles)");
   sc.pairs = {{PairOverride::Parameter::Alpha, "A1", "T1", 1.0}};
   CHECK_THAT(errorOf(sc), Catch::Contains("own target"));
 
   // 4.5 from T4's centre, inside its radius 5: the message names both and the distances.
   sc = example2();
   sc.objects[0].position = sc.obstacles[0].center + Eigen::Vector3d(4.5, 0, 0);
-  CHECK(errorOf(sc) == "objects[0].position: A1 starts inside obstacle T4: its centre is 4.5 from "
-                       "that centre, and point avoidance needs more than 5 (the initial state "
-                       "must lie in D(L))");
+  CHECK(errorOf(sc) ==
+        "objects[0].position: A1 starts inside obstacle T4: its centre is 4.5 from "
+        "that centre, and point avoidance needs more than 5 (the initial state "
+        "must lie in D(L))");
   // 7 away is outside in the point sense, inside in the solid sense (5 + 4).
   sc.objects[0].position = sc.obstacles[0].center + Eigen::Vector3d(7, 0, 0);
   CHECK(errorOf(sc).empty());
@@ -96,7 +101,8 @@ TEST_CASE("Bad names and starts outside D(L) are clear errors", "[model][errors]
 
   sc = example2();
   sc.objects[2].position = sc.objects[0].target.center + Eigen::Vector3d(0, 1, 0);
-  CHECK_THAT(errorOf(sc), Catch::StartsWith("objects[2].position: A3 starts inside target T1 of A1"));
+  CHECK_THAT(errorOf(sc),
+             Catch::StartsWith("objects[2].position: A3 starts inside target T1 of A1"));
   sc = example2();
   sc.objects[2].position = sc.objects[1].position + Eigen::Vector3d(0, 0, 2);
   CHECK_THAT(errorOf(sc), Catch::StartsWith("objects[1].position: A2 starts inside object A3"));

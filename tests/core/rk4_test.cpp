@@ -47,7 +47,8 @@ TEST_CASE("RK4's error falls about 16x per halving of the step", "[rk4][order]")
     const Trajectory tr = runRk4(Model(sc));
     REQUIRE(tr.failure.empty());
     REQUIRE(tr.time.back() == 10.0);
-    errors.push_back((tr.position.back().row(0).transpose() - oscillatorExact(sc, 10.0)).norm());
+    errors.push_back(
+        (tr.position(tr.samples() - 1).row(0).transpose() - oscillatorExact(sc, 10.0)).norm());
   }
   for (size_t k = 1; k < errors.size(); ++k) {
     const double ratio = errors[k - 1] / errors[k];
@@ -104,10 +105,10 @@ TEST_CASE("The same scenario gives the same bits", "[rk4][determinism]") {
   const Trajectory a = runRk4(m, {1, 1}), b = runRk4(m, {1, 2});
   REQUIRE(a.samples() == b.samples());
   for (int s = 0; s < a.samples(); s += 97) {
-    CHECK((a.position[s].array() == b.position[s].array()).all());
-    CHECK((a.control[s].array() == b.control[s].array()).all());
+    CHECK((a.position(s).array() == b.position(s).array()).all());
+    CHECK((a.control(s).array() == b.control(s).array()).all());
   }
-  CHECK((a.velocity.back().array() == b.velocity.back().array()).all());
+  CHECK((a.velocity(a.samples() - 1).array() == b.velocity(b.samples() - 1).array()).all());
 }
 
 TEST_CASE("A step far too large for the scene stops with a diagnostic", "[rk4][failure]") {

@@ -30,7 +30,7 @@ TEST_CASE("trajectory.csv has a header and one row per sample and object", "[io]
   CHECK_THAT(first, Catch::StartsWith("0,A1,200,90,200,5,5,2,"));
   // Numbers read back to the same doubles.
   const std::string lastX = csv.substr(csv.rfind("\n40,A3,") + 7);
-  CHECK(std::stod(lastX.substr(0, lastX.find(','))) == tr.position.back()(2, 0));
+  CHECK(std::stod(lastX.substr(0, lastX.find(','))) == tr.position(tr.samples() - 1)(2, 0));
 }
 
 TEST_CASE("report.json holds the keys of simulate", "[io][results]") {
@@ -49,7 +49,8 @@ TEST_CASE("report.json holds the keys of simulate", "[io][results]") {
   CHECK(doc["objects"][1]["final_position"].size() == 3);
   CHECK(doc["objects"][1]["time_to_target"].is_number());
   for (const char* sense : {"point", "solid"}) {
-    for (const char* key : {"value", "a", "b", "t"}) CHECK(doc["min_clearance"][sense].contains(key));
+    for (const char* key : {"value", "a", "b", "t"})
+      CHECK(doc["min_clearance"][sense].contains(key));
   }
   for (const char* key : {"initial", "final", "monotone", "max_increase", "certificate_residual"}) {
     CHECK(doc["liapunov"].contains(key));

@@ -142,23 +142,27 @@ template <class Term>
 RowSums sumExcept(int skip, int end, Term term) {
   Sums<kWide> wide;
   Sums<1> narrow;
+  bool usedWide = false;
   for (auto [b, e] : {std::pair{0, skip}, std::pair{skip + 1, end}}) {
     int j = b;
-    for (; j + kWide <= e; j += kWide) term(j, wide);
+    for (; j + kWide <= e; j += kWide, usedWide = true) term(j, wide);
     for (; j < e; ++j) term(j, narrow);
   }
   RowSums out;
-  out.sums << wide.f.sum() + narrow.f(0), wide.x.sum() + narrow.x(0), wide.y.sum() + narrow.y(0),
-      wide.z.sum() + narrow.z(0);
-  out.low = std::min(wide.low.minCoeff(), narrow.low(0));
+  out.sums << narrow.f(0), narrow.x(0), narrow.y(0), narrow.z(0);
+  out.low = narrow.low(0);
+  // Small scenes never fill a wide lane: skip its reduction, which would cost more than the terms.
+  if (usedWide) {
+    out.sums += Eigen::Array4d(wide.f.sum(), wide.x.sum(), wide.y.sum(), wide.z.sum());
+    out.low = std::min(out.low, wide.low.minCoeff());
+  }
   return out;
 }
 
 template <bool Solid, class Bij, class Bji>
 RowSums movingSums(int i, int n, const Row& r, const Bij& bij, const Bji& bji) {
   return sumExcept(i, n, [&](int j, auto& s) {
-    movingTerm<std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime, Solid>(j, r, bij, bji,
-                                                                               s);
+    movingTerm<std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime, Solid>(j, r, bij, bji, s);
   });
 }
 
@@ -174,8 +178,8 @@ RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
   const int n = m.objectCount();
   RowSums total;
   if (const Model::RowParams* p = m.rowParams(i)) {
-    total.add(movingSums<Solid>(i, n, moving, PerPair{p->betaRow.data()},
-                                PerPair{p->betaCol.data()}));
+    total.add(
+        movingSums<Solid>(i, n, moving, PerPair{p->betaRow.data()}, PerPair{p->betaCol.data()}));
     total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, PerPair{p->alphaRow.data()}));
     return total;
   }
@@ -202,7 +206,9 @@ double Controller::liapunov(const Points& velocity) const {
   return (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
 }
 
-bool Controller::inDomain() const { return low_.size() == 0 || low_.minCoeff() > 0.0; }
+bool Controller::inDomain() const {
+  return low_.size() == 0 || low_.minCoeff() > 0.0;
+}
 
 long long Controller::pairTermsPerCall() const {
   const long long n = model_.objectCount();
@@ -215,8 +221,8 @@ void Controller::rows(const Points& x, Points& out, int begin, int end, double s
   const Model& m = model_;
   const Points& p = m.targetCenter();
   for (int i = begin; i < end; ++i) {
-    const Row base{x(i, 0), x(i, 1), x(i, 2), g_(i), m.objectRadius()(i), sign,
-                   nullptr, nullptr, nullptr, nullptr, g_.data()};
+    const Row base{x(i, 0), x(i, 1), x(i, 2), g_(i),    m.objectRadius()(i), sign, nullptr,
+                   nullptr, nullptr, nullptr, g_.data()};
     Row moving = base;
     moving.cx = x.col(0).data();
     moving.cy = x.col(1).data();
@@ -230,7 +236,8 @@ void Controller::rows(const Points& x, Points& out, int begin, int end, double s
     const RowSums r =
         m.solid() ? rowSums<true>(m, i, moving, fixed) : rowSums<false>(m, i, moving, fixed);
     // Eq. (4)-(6) without damping: -(x_i - p_i)(1 + F_i) + the avoidance sums.
-    for (int a = 0; a < 3; ++a) out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
+    for (int a = 0; a < 3; ++a)
+      out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
     low_(i) = r.low;
     f_(i) = r.sums(0);
   }

@@ -13,8 +13,7 @@ namespace {
 // L is a sum of terms of either sign's rounding; rises below this fraction of L(0) are rounding.
 constexpr double kRoundingRise = 1e-12;
 
-void consider(Clearance& best, double value, const std::string& a, const std::string& b,
-              double t) {
+void consider(Clearance& best, double value, const std::string& a, const std::string& b, double t) {
   if (value < best.value) best = {value, a, b, t};
 }
 
@@ -31,7 +30,7 @@ Report analyse(const Model& m, const Trajectory& tr) {
   for (int i = 0; i < n; ++i) rep.objects[i].name = m.objectName(i);
 
   for (int s = 0; s < samples; ++s) {
-    const Points& x = tr.position[s];
+    const Trajectory::View x = tr.position(s);
     const double t = tr.time[s];
     for (int i = 0; i < n; ++i) {
       const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
@@ -61,13 +60,13 @@ Report analyse(const Model& m, const Trajectory& tr) {
 
   for (int i = 0; i < n && samples > 0; ++i) {
     ObjectResult& o = rep.objects[i];
-    o.finalPosition = tr.position.back().row(i).transpose();
+    o.finalPosition = tr.position(tr.samples() - 1).row(i).transpose();
     o.finalDistanceToTarget = (o.finalPosition - m.targetCenter().row(i).transpose()).norm();
   }
 
   std::vector<double>& L = rep.liapunovSamples;
   L.resize(samples);
-  for (int s = 0; s < samples; ++s) L[s] = liapunov(m, tr.position[s], tr.velocity[s]);
+  for (int s = 0; s < samples; ++s) L[s] = liapunov(m, tr.position(s), tr.velocity(s));
   if (samples == 0) return rep;
   LiapunovSummary& ls = rep.liapunov;
   ls.initial = L.front();
@@ -79,8 +78,7 @@ Report analyse(const Model& m, const Trajectory& tr) {
   double worst = 0.0, scale = 0.0;
   for (int s = 1; s + 1 < samples; ++s) {
     const double dldt = (L[s + 1] - L[s - 1]) / (tr.time[s + 1] - tr.time[s - 1]);
-    const double dissipation =
-        (tr.velocity[s].array().square() * m.convergence().array()).sum();
+    const double dissipation = (tr.velocity(s).array().square() * m.convergence().array()).sum();
     worst = std::max(worst, std::abs(dldt + dissipation));
     scale = std::max(scale, dissipation);
   }

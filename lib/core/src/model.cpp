@@ -15,7 +15,9 @@ std::string fmt(double v) {
   return s.str();
 }
 
-std::string objectField(int i) { return "objects[" + std::to_string(i) + "]"; }
+std::string objectField(int i) {
+  return "objects[" + std::to_string(i) + "]";
+}
 
 }  // namespace
 
@@ -47,8 +49,8 @@ Model::Model(const Scenario& sc)
   auto claim = [&](const std::string& name, const std::string& field) {
     auto [it, fresh] = fieldOf.emplace(name, field);
     if (!fresh) {
-      throw ScenarioError("", field, "duplicate name \"" + name + "\" (already used by " +
-                                         it->second + ")");
+      throw ScenarioError("", field,
+                          "duplicate name \"" + name + "\" (already used by " + it->second + ")");
     }
   };
   for (int i = 0; i < n_; ++i) {
@@ -110,8 +112,9 @@ Model::Model(const Scenario& sc)
       auto it = fixedIndex.find(p.avoid);
       if (it == fixedIndex.end()) {
         throw ScenarioError("", field + ".avoid",
-                            "\"" + p.avoid + "\" names no obstacle or target (alpha applies to "
-                                             "targets and obstacles, beta to objects)");
+                            "\"" + p.avoid +
+                                "\" names no obstacle or target (alpha applies to "
+                                "targets and obstacles, beta to objects)");
       }
       if (it->second == i) {
         throw ScenarioError("", field + ".avoid",
@@ -123,8 +126,9 @@ Model::Model(const Scenario& sc)
       auto it = objectIndex.find(p.avoid);
       if (it == objectIndex.end()) {
         throw ScenarioError("", field + ".avoid",
-                            "\"" + p.avoid + "\" names no object (beta applies to objects, "
-                                             "alpha to targets and obstacles)");
+                            "\"" + p.avoid +
+                                "\" names no object (beta applies to objects, "
+                                "alpha to targets and obstacles)");
       }
       const int j = it->second;
       if (j == i) throw ScenarioError("", field + ".avoid", "an object cannot avoid itself");
@@ -136,20 +140,20 @@ Model::Model(const Scenario& sc)
   const DomainViolation bad = findDomainViolation(*this, initial_.position);
   if (bad.object >= 0) {
     const int i = bad.object;
-    const double radius = bad.moving ? movingAvoidRadius(i, bad.other)
-                                     : fixedAvoidRadius(i, bad.other);
+    const double radius =
+        bad.moving ? movingAvoidRadius(i, bad.other) : fixedAvoidRadius(i, bad.other);
     const Eigen::Vector3d c = bad.moving ? initial_.position.row(bad.other).transpose()
                                          : fixedCenter_.row(bad.other).transpose();
     const double dist = (initial_.position.row(i).transpose() - c).norm();
-    std::string what = bad.moving              ? "object " + objectNames_[bad.other]
-                       : bad.other < n_        ? "target " + fixedNames_[bad.other] + " of " +
-                                                     objectNames_[bad.other]
-                                               : "obstacle " + fixedNames_[bad.other];
-    throw ScenarioError(
-        "", objectField(i) + ".position",
-        objectNames_[i] + " starts inside " + what + ": its centre is " + fmt(dist) +
-            " from that centre, and " + toString(avoidance_) + " avoidance needs more than " +
-            fmt(radius) + " (the initial state must lie in D(L))");
+    std::string what = bad.moving ? "object " + objectNames_[bad.other]
+                       : bad.other < n_
+                           ? "target " + fixedNames_[bad.other] + " of " + objectNames_[bad.other]
+                           : "obstacle " + fixedNames_[bad.other];
+    throw ScenarioError("", objectField(i) + ".position",
+                        objectNames_[i] + " starts inside " + what + ": its centre is " +
+                            fmt(dist) + " from that centre, and " + toString(avoidance_) +
+                            " avoidance needs more than " + fmt(radius) +
+                            " (the initial state must lie in D(L))");
   }
 }
 

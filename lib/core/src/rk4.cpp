@@ -49,6 +49,7 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
   Points x = model.initialState().position, v = model.initialState().velocity;
   Points k1, k2, k3, k4, xs(n, 3), vs(n, 3), v2, v3;
   Trajectory out;
+  out.reserve(steps / every + 2, n);
   controller.accelerations(x, v, k1);
   out.append(0.0, x, v, k1);
   const double limit = kDivergedGrowth * controller.liapunov(v);

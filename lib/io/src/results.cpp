@@ -1,9 +1,9 @@
 #include "findpath/io/results.hpp"
 
+#include <unistd.h>
 #include <charconv>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 namespace findpath {
 
@@ -63,10 +63,10 @@ std::string trajectoryCsv(const Model& m, const Trajectory& tr) {
       appendNumber(out, tr.time[s]);
       out += ',';
       out += m.objectName(i);
-      for (const Points* p : {&tr.position[s], &tr.velocity[s], &tr.control[s]}) {
+      for (const Trajectory::View& p : {tr.position(s), tr.velocity(s), tr.control(s)}) {
         for (int a = 0; a < 3; ++a) {
           out += ',';
-          appendNumber(out, (*p)(i, a));
+          appendNumber(out, p(i, a));
         }
       }
       out += '\n';
@@ -79,10 +79,11 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep,
                        const RunInfo& info) {
   json objects = json::array();
   for (const ObjectResult& o : rep.objects) {
-    objects.push_back({{"name", o.name},
-                       {"final_position", {o.finalPosition(0), o.finalPosition(1), o.finalPosition(2)}},
-                       {"final_distance_to_target", o.finalDistanceToTarget},
-                       {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)}});
+    objects.push_back(
+        {{"name", o.name},
+         {"final_position", {o.finalPosition(0), o.finalPosition(1), o.finalPosition(2)}},
+         {"final_distance_to_target", o.finalDistanceToTarget},
+         {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)}});
   }
   const LiapunovSummary& l = rep.liapunov;
   json doc = {
@@ -97,7 +98,8 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep,
       {"failure", tr.failure.empty() ? json(nullptr) : json(tr.failure)},
       {"objects", objects},
       {"min_clearance",
-       {{"point", clearanceJson(rep.pointClearance)}, {"solid", clearanceJson(rep.solidClearance)}}},
+       {{"point", clearanceJson(rep.pointClearance)},
+        {"solid", clearanceJson(rep.solidClearance)}}},
       {"liapunov",
        {{"initial", l.initial},
         {"final", l.final},

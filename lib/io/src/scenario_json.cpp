@@ -142,7 +142,8 @@ class Node {
     std::string names;
     for (auto& [name, value] : options) {
       if (s == name) return value;
-      names += names.empty() ? std::string("\"") + name + "\"" : std::string(" or \"") + name + "\"";
+      names +=
+          names.empty() ? std::string("\"") + name + "\"" : std::string(" or \"") + name + "\"";
     }
     fail("expected " + names + ", got \"" + s + "\"");
   }
@@ -169,12 +170,14 @@ ObjectSpec readObject(const Node& o, int index) {
   ObjectSpec spec;
   spec.name = o.at("name").string();
   spec.position = o.at("position").vector3();
-  spec.velocity = o.member("velocity", false) ? o.at("velocity").vector3() : Eigen::Vector3d::Zero();
+  spec.velocity =
+      o.member("velocity", false) ? o.at("velocity").vector3() : Eigen::Vector3d::Zero();
   spec.radius = o.at("radius").positive();
   if (auto m = o.member("mass", false)) spec.mass = m->positive();
   const Node t = o.at("target");
   t.expectObject({"name", "center", "radius"});
-  spec.target.name = t.member("name", false) ? t.at("name").string() : "T" + std::to_string(index + 1);
+  spec.target.name =
+      t.member("name", false) ? t.at("name").string() : "T" + std::to_string(index + 1);
   spec.target.center = t.at("center").vector3();
   spec.target.radius = t.at("radius").positive();
   const Node c = o.at("convergence");
@@ -200,9 +203,9 @@ Scenario parseScenario(const std::string& text, const std::string& label) {
     // only its explanation and give the position ourselves.
     const size_t colon = what.rfind(": ");
     const std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw ScenarioError(label, "",
-                        "malformed JSON at " + lineColumn(text, e.byte == 0 ? 0 : e.byte - 1) +
-                            ": " + reason);
+    throw ScenarioError(
+        label, "",
+        "malformed JSON at " + lineColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + reason);
   } catch (const json::exception& e) {
     // Numbers too large for a double, and the like, have no position in nlohmann's report.
     const std::string what = e.what();
@@ -235,7 +238,8 @@ Scenario parseScenario(const std::string& text, const std::string& label) {
   if (auto obs = root.member("obstacles", false)) {
     for (const Node& o : obs->array(false)) {
       o.expectObject({"name", "center", "radius"});
-      sc.obstacles.push_back({o.at("name").string(), o.at("center").vector3(), o.at("radius").positive()});
+      sc.obstacles.push_back(
+          {o.at("name").string(), o.at("center").vector3(), o.at("radius").positive()});
     }
   }
   if (auto pairs = root.member("pairs", false)) {
@@ -285,22 +289,25 @@ Scenario loadScenario(const std::filesystem::path& file) {
 
 std::string scenarioToJson(const Scenario& sc) {
   auto vec = [](const Eigen::Vector3d& v) { return json::array({v(0), v(1), v(2)}); };
-  json doc = {{"schema", 1},          {"name", sc.name},   {"duration", sc.duration},
-              {"step", sc.step},      {"alpha", sc.alpha}, {"beta", sc.beta},
+  json doc = {{"schema", 1},
+              {"name", sc.name},
+              {"duration", sc.duration},
+              {"step", sc.step},
+              {"alpha", sc.alpha},
+              {"beta", sc.beta},
               {"controller", toString(sc.controller)},
               {"avoidance", toString(sc.avoidance)}};
   if (!sc.description.empty()) doc["description"] = sc.description;
   for (const ObjectSpec& o : sc.objects) {
-    doc["objects"].push_back({{"name", o.name},
-                              {"position", vec(o.position)},
-                              {"velocity", vec(o.velocity)},
-                              {"radius", o.radius},
-                              {"mass", o.mass},
-                              {"target",
-                               {{"name", o.target.name},
-                                {"center", vec(o.target.center)},
-                                {"radius", o.target.radius}}},
-                              {"convergence", vec(o.convergence)}});
+    doc["objects"].push_back(
+        {{"name", o.name},
+         {"position", vec(o.position)},
+         {"velocity", vec(o.velocity)},
+         {"radius", o.radius},
+         {"mass", o.mass},
+         {"target",
+          {{"name", o.target.name}, {"center", vec(o.target.center)}, {"radius", o.target.radius}}},
+         {"convergence", vec(o.convergence)}});
   }
   for (const ObstacleSpec& o : sc.obstacles) {
     doc["obstacles"].push_back({{"name", o.name}, {"center", vec(o.center)}, {"radius", o.radius}});

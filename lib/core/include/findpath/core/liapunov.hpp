@@ -29,9 +29,8 @@ S liapunov(const Model& m, const PointsOf<S>& x, const PointsOf<S>& r) {
       const double a = m.alpha(i, k);
       if (a <= 0.0) continue;
       const double rad = m.fixedAvoidRadius(i, k);
-      const S w =
-          S(0.5) * ((x.row(i) - m.fixedCenter().row(k).template cast<S>()).squaredNorm() -
-                    S(rad * rad));
+      const S w = S(0.5) * ((x.row(i) - m.fixedCenter().row(k).template cast<S>()).squaredNorm() -
+                            S(rad * rad));
       f += S(a) / w;
     }
     for (int j = 0; j < n; ++j) {

@@ -25,8 +25,8 @@ struct ObjectResult {
 
 struct LiapunovSummary {
   double initial = 0.0, final = 0.0;
-  bool monotone = true;       // L never rose between samples (beyond rounding, see metrics.cpp)
-  double maxIncrease = 0.0;   // largest L_{k+1} - L_k, 0 if it never rose
+  bool monotone = true;      // L never rose between samples (beyond rounding, see metrics.cpp)
+  double maxIncrease = 0.0;  // largest L_{k+1} - L_k, 0 if it never rose
   // max_k |dL/dt(t_k) + sum_i r_i^T K_i r_i| / max_k |sum_i r_i^T K_i r_i|, dL/dt by central
   // differences of the samples: O(h^2) for the gradient controller, O(1) if it is not a gradient.
   double certificateResidual = 0.0;

@@ -41,7 +41,7 @@ class Model {
   const State& initialState() const { return initial_; }
   const Eigen::VectorXd& objectRadius() const { return objectRadius_; }  // rap_i
   const Eigen::VectorXd& mass() const { return mass_; }
-  const Points& targetCenter() const { return targetCenter_; }  // p_i
+  const Points& targetCenter() const { return targetCenter_; }           // p_i
   const Eigen::VectorXd& targetRadius() const { return targetRadius_; }  // rp_i
   const Points& fixedCenter() const { return fixedCenter_; }
   const Eigen::VectorXd& fixedRadius() const { return fixedRadius_; }

@@ -26,27 +26,27 @@ enum class AvoidanceKind {
 
 // A sphere that an object must not enter, besides the other objects' targets.
 struct ObstacleSpec {
-  std::string name;          // unique among objects, targets and obstacles
-  Eigen::Vector3d center;    // centre, scene units
-  double radius = 0.0;       // radius, scene units, > 0
+  std::string name;        // unique among objects, targets and obstacles
+  Eigen::Vector3d center;  // centre, scene units
+  double radius = 0.0;     // radius, scene units, > 0
 };
 
 // The target T_i of one object: a sphere around the point it is steered to.
 struct TargetSpec {
-  std::string name;          // unique; defaults to "T<k>" for the k-th object (1-based)
-  Eigen::Vector3d center;    // (p_i1, p_i2, p_i3), scene units
-  double radius = 0.0;       // rp_i, scene units, > 0
+  std::string name;        // unique; defaults to "T<k>" for the k-th object (1-based)
+  Eigen::Vector3d center;  // (p_i1, p_i2, p_i3), scene units
+  double radius = 0.0;     // rp_i, scene units, > 0
 };
 
 // One moving object A_i of system (2).
 struct ObjectSpec {
-  std::string name;                    // unique, e.g. "A1"
-  Eigen::Vector3d position;            // (x_i, y_i, z_i) at t = 0, scene units
-  Eigen::Vector3d velocity;            // (r_i, s_i, t_i) at t = 0, scene units per second
-  double radius = 0.0;                 // rap_i, scene units, > 0
-  double mass = 1.0;                   // mass of the rigid body (physics engine only), > 0
-  TargetSpec target;                   // T_i
-  Eigen::Vector3d convergence;         // (rho_i, gamma_i, upsilon_i), 1/s, each > 0
+  std::string name;             // unique, e.g. "A1"
+  Eigen::Vector3d position;     // (x_i, y_i, z_i) at t = 0, scene units
+  Eigen::Vector3d velocity;     // (r_i, s_i, t_i) at t = 0, scene units per second
+  double radius = 0.0;          // rap_i, scene units, > 0
+  double mass = 1.0;            // mass of the rigid body (physics engine only), > 0
+  TargetSpec target;            // T_i
+  Eigen::Vector3d convergence;  // (rho_i, gamma_i, upsilon_i), 1/s, each > 0
 };
 
 // A per-pair override of a control parameter: alpha_ij (object avoids a target or obstacle)
@@ -55,21 +55,22 @@ struct PairOverride {
   enum class Parameter { Alpha, Beta };
   Parameter parameter = Parameter::Alpha;
   std::string object;  // name of A_i
-  std::string avoid;   // name of an obstacle, another object's target (alpha) or another object (beta)
+  std::string
+      avoid;  // name of an obstacle, another object's target (alpha) or another object (beta)
   double value = 0.0;  // the parameter, >= 0; 0 turns that avoidance off
 };
 
 // A whole scenario, schema version 1.
 struct Scenario {
-  std::string name;                    // short name, used for output folders
-  std::string description;             // free text, may be empty
-  double duration = 0.0;               // simulated time span [0, duration], seconds, > 0
-  double step = 0.0;                   // fixed RK4 step h, seconds, 0 < h <= duration
-  double alpha = 0.0;                  // default alpha_ij of eq. (3), >= 0
-  double beta = 0.0;                   // default beta_ij of eq. (3), >= 0
-  std::vector<ObjectSpec> objects;     // A_1 ... A_n, n >= 1
-  std::vector<ObstacleSpec> obstacles; // extra fixed antitargets of every object
-  std::vector<PairOverride> pairs;     // per-pair overrides of alpha and beta, in file order
+  std::string name;                     // short name, used for output folders
+  std::string description;              // free text, may be empty
+  double duration = 0.0;                // simulated time span [0, duration], seconds, > 0
+  double step = 0.0;                    // fixed RK4 step h, seconds, 0 < h <= duration
+  double alpha = 0.0;                   // default alpha_ij of eq. (3), >= 0
+  double beta = 0.0;                    // default beta_ij of eq. (3), >= 0
+  std::vector<ObjectSpec> objects;      // A_1 ... A_n, n >= 1
+  std::vector<ObstacleSpec> obstacles;  // extra fixed antitargets of every object
+  std::vector<PairOverride> pairs;      // per-pair overrides of alpha and beta, in file order
   ControllerKind controller = ControllerKind::Gradient;
   AvoidanceKind avoidance = AvoidanceKind::Point;
 };
