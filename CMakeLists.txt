@@ -30,9 +30,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's Bullet 3.24 in double precision (BT_USE_DOUBLE_PRECISION comes with the flags).
+pkg_check_modules(Bullet REQUIRED IMPORTED_TARGET bullet-float64)
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/io)
+add_subdirectory(lib/physics)
 add_subdirectory(app/findpath)
 
 if(FINDPATH_BUILD_BENCH)

@@ -32,3 +32,9 @@ target_link_libraries(cli_tests PRIVATE findpath_test_main nlohmann_json::nlohma
 target_compile_definitions(cli_tests PRIVATE ${FINDPATH_TEST_DEFINES})
 add_dependencies(cli_tests findpath)
 catch_discover_tests(cli_tests TEST_PREFIX "cli: ")
+
+add_executable(physics_tests physics/bullet_test.cpp)
+target_link_libraries(physics_tests PRIVATE findpath_test_main findpath::physics findpath::io
+  findpath_flags)
+target_compile_definitions(physics_tests PRIVATE ${FINDPATH_TEST_DEFINES})
+catch_discover_tests(physics_tests TEST_PREFIX "physics: ")

@@ -2,12 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "findpath/physics/bullet_engine.hpp"
 
 namespace fp = findpath;
 
@@ -116,6 +118,112 @@ int simulate(const RunArgs& a) {
   return kExitOk;
 }
 
+struct ValidateArgs {
+  std::vector<std::string> scenarios;
+  std::string controller, avoidance, out;
+  double physicsStep = 0.0;
+  bool contactResponse = false;
+  int threads = 0;
+  bool quiet = false;
+};
+
+// One validated scenario, for the summary table.
+struct Verdict {
+  std::string scenario, line;
+  int code = kExitOk;
+  fp::Validation validation;
+};
+
+std::string verdictLine(const fp::Model& m, const fp::Trajectory& tr, const fp::Validation& v) {
+  std::string line;
+  if (v.collisionFree()) {
+    const fp::Clearance& c = v.bulletMinClearance;
+    line = "collision-free: no contact in " + num(tr.time.back()) + " s; closest: " + c.a +
+           "\u2013" + c.b + ", " + num(c.value, 3) + " apart at t = " + num(c.t) + " s";
+  } else {
+    const fp::ContactEvent& c = v.contacts.front();
+    line = "CONTACT: " + c.a + " touches " + c.b + " from t = " + num(c.tStart) + " to " +
+           num(c.tEnd) + " s, up to " + num(c.maxDepth, 3) + " deep";
+    if (v.contacts.size() > 1) {
+      line += " (and " + std::to_string(v.contacts.size() - 1) + " more contact" +
+              (v.contacts.size() > 2 ? "s" : "") + ")";
+    }
+  }
+  if (!tr.failure.empty()) line += "; RUN FAILED: " + tr.failure;
+  if (!v.bound.held) {
+    line += "; WARNING: a body moved " + num(v.bound.maxMove, 3) + " in one substep (limit " +
+            num(v.bound.limit, 3) + "): contacts may slip between substeps";
+  }
+  (void)m;
+  return line;
+}
+
+Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
+  RunArgs run{file, a.controller, a.avoidance, a.out, 1, a.threads, a.quiet};
+  const fp::Scenario sc = loadWithOverrides(run);
+  const fp::Model model = fp::buildModel(sc, file);
+  std::filesystem::path dir = a.out.empty() ? "renders/" + sc.name : a.out;
+  if (many && !a.out.empty()) dir /= sc.name;
+  fp::prepareOutputDir(dir);
+  const fp::Trajectory reference = fp::runRk4(model, {1, a.threads});
+  fp::BulletOptions opt;
+  opt.physicsStep = a.physicsStep;
+  opt.reference = &reference;
+  opt.contactResponse = a.contactResponse;
+  fp::BulletRun bullet;
+  try {
+    bullet = fp::runBullet(sc, opt);
+  } catch (const fp::ScenarioError& e) {
+    throw e.inFile(file);
+  }
+  bullet.validation.deviationFromRk4 = fp::largestDeviation(bullet.trajectory, reference);
+  const fp::Report rep = fp::analyse(model, bullet.trajectory);
+  fp::writeFileAtomic(dir / "trajectory.csv", fp::trajectoryCsv(model, bullet.trajectory));
+  fp::writeFileAtomic(dir / "report.json", fp::reportJson(model, bullet.trajectory, rep,
+                                                          {sc.name, "bullet"}, &bullet.validation));
+  Verdict v{sc.name, verdictLine(model, bullet.trajectory, bullet.validation), kExitOk,
+            bullet.validation};
+  if (!bullet.validation.collisionFree() || !bullet.trajectory.failure.empty())
+    v.code = kExitFailed;
+  return v;
+}
+
+int validate(const ValidateArgs& a) {
+  const bool many = a.scenarios.size() > 1;
+  std::vector<Verdict> verdicts;
+  int code = kExitOk;
+  for (const std::string& file : a.scenarios) {
+    try {
+      verdicts.push_back(validateOne(a, file, many));
+      code = std::max(code, verdicts.back().code);
+      if (!a.quiet) {
+        std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";
+      }
+    } catch (const fp::ScenarioError& e) {
+      std::cerr << "findpath: " << e.what() << "\n";
+      code = kExitBadInput;
+    }
+  }
+  if (many && !a.quiet && !verdicts.empty()) {
+    std::cout << "\n"
+              << std::left << std::setw(16) << "scenario" << std::setw(16) << "verdict"
+              << std::setw(10) << "contacts" << std::setw(24) << "closest (Bullet)" << std::setw(12)
+              << "clearance" << std::setw(14) << "vs RK4"
+              << "substep\n";
+    for (const Verdict& v : verdicts) {
+      const fp::Validation& x = v.validation;
+      std::cout << std::setw(16) << v.scenario << std::setw(16)
+                << (x.collisionFree() ? "collision-free" : "CONTACT") << std::setw(10)
+                << x.contacts.size() << std::setw(24)
+                << (x.bulletMinClearance.a + "-" + x.bulletMinClearance.b + " at " +
+                    num(x.bulletMinClearance.t) + " s")
+                << std::setw(12) << num(x.bulletMinClearance.value, 4) << std::setw(14)
+                << num(x.deviationFromRk4, 3) << num(x.bound.physicsStep, 3) << " s\n";
+    }
+  }
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,6 +238,32 @@ int main(int argc, char** argv) {
                          "Integrate a scenario with RK4 (the paper's method); write trajectory.csv "
                          "and report.json");
   addRunOptions(sim, run);
+  ValidateArgs val;
+  CLI::App* vc = app.add_subcommand(
+      "validate",
+      "Run scenarios in Bullet Physics beside the RK4 reference: Bullet's own contact detection "
+      "judges whether any two solids touched. Exit 0 collision-free, 1 contact, 2 bad input.");
+  vc->add_option("scenarios", val.scenarios,
+                 "Scenario files (several give one line each and a table)")
+      ->required();
+  vc->add_option("--controller", val.controller,
+                 "gradient (default) or paper; overrides the scenario")
+      ->check(CLI::IsMember({"gradient", "paper"}));
+  vc->add_option("--avoidance", val.avoidance, "point (default) or solid; overrides the scenario")
+      ->check(CLI::IsMember({"point", "solid"}));
+  vc->add_option(
+        "--physics-step", val.physicsStep,
+        "Bullet substep H in seconds, a divisor of the scenario step (default: the largest "
+        "for which no body moves more than 10% of the smallest radius per substep)")
+      ->check(CLI::PositiveNumber);
+  vc->add_flag("--contact-response", val.contactResponse,
+               "Let Bullet resolve contacts physically (default: it only observes)");
+  vc->add_option("--out", val.out,
+                 "Output folder (default renders/<scenario name>/; with several scenarios, "
+                 "DIR/<scenario name>/)");
+  vc->add_option("--threads", val.threads, "Controller threads (default 0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  vc->add_flag("-q,--quiet", val.quiet, "Print nothing but errors");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -137,6 +271,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (sim->parsed()) return simulate(run);
+    if (vc->parsed()) return validate(val);
   } catch (const fp::ScenarioError& e) {
     std::cerr << "findpath: " << e.what() << "\n";
     return kExitBadInput;

@@ -5,7 +5,8 @@ add_library(findpath_core
   src/model.cpp
   src/rk4.cpp
   src/scenario.cpp
-  src/synthetic.cpp)
+  src/synthetic.cpp
+  src/validation.cpp)
 add_library(findpath::core ALIAS findpath_core)
 target_include_directories(findpath_core PUBLIC include)
 target_link_libraries(findpath_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE findpath_flags)

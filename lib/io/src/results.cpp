@@ -75,8 +75,8 @@ std::string trajectoryCsv(const Model& m, const Trajectory& tr) {
   return out;
 }
 
-std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep,
-                       const RunInfo& info) {
+std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep, const RunInfo& info,
+                       const Validation* val) {
   json objects = json::array();
   for (const ObjectResult& o : rep.objects) {
     objects.push_back(
@@ -107,6 +107,29 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep,
         {"max_increase", l.maxIncrease},
         {"certificate_residual", l.certificateResidual}}},
   };
+  if (val != nullptr) {
+    json contacts = json::array();
+    for (const ContactEvent& c : val->contacts) {
+      contacts.push_back({{"a", c.a},
+                          {"b", c.b},
+                          {"t_start", c.tStart},
+                          {"t_end", c.tEnd},
+                          {"max_depth", c.maxDepth},
+                          {"where", {c.where(0), c.where(1), c.where(2)}}});
+    }
+    const StepBound& b = val->bound;
+    doc["contacts"] = contacts;
+    doc["collision_free"] = val->collisionFree();
+    doc["bullet_min_clearance"] = clearanceJson(val->bulletMinClearance);
+    doc["deviation_from_rk4"] = val->deviationFromRk4;
+    doc["step_bound"] = {{"physics_step", b.physicsStep},
+                         {"substeps_per_sample", b.substepsPerSample},
+                         {"max_move_per_substep", b.maxMove},
+                         {"limit", b.limit},
+                         {"held", b.held},
+                         {"chosen", b.automatic ? "automatic" : "given"}};
+    doc["substeps"] = val->substeps;
+  }
   return doc.dump(2) + "\n";
 }
 

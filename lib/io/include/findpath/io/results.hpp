@@ -7,6 +7,7 @@
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/model.hpp"
 #include "findpath/core/trajectory.hpp"
+#include "findpath/core/validation.hpp"
 
 namespace findpath {
 
@@ -33,8 +34,9 @@ struct RunInfo {
   std::string engine;    // "rk4" or "bullet"
 };
 
-// The report of a run as JSON text (the keys of `findpath simulate`).
+// The report of a run as JSON text (the keys of `findpath simulate`), and with a validation also
+// `contacts`, `collision_free`, `bullet_min_clearance`, `deviation_from_rk4` and `step_bound`.
 std::string reportJson(const Model& model, const Trajectory& trajectory, const Report& report,
-                       const RunInfo& info);
+                       const RunInfo& info, const Validation* validation = nullptr);
 
 }  // namespace findpath

@@ -1,0 +1,66 @@
+// The Liapunov controller as a Bullet plug-in: attach it to your own btDiscreteDynamicsWorld,
+// register sphere bodies as controlled objects and static spheres as obstacles, and every
+// internal substep steers the bodies with the force m_i u_i of eq. (4)-(6) (or -dL/dx_i).
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "findpath/core/controller.hpp"
+#include "findpath/core/model.hpp"
+
+namespace findpath {
+
+struct SteeringParams {
+  double alpha = 6.0;  // default alpha_ij (targets and obstacles), >= 0
+  double beta = 6.0;   // default beta_ij (other objects), >= 0
+  ControllerKind controller = ControllerKind::Gradient;
+  AvoidanceKind avoidance = AvoidanceKind::Point;
+  std::vector<PairOverride> pairs;  // per-pair overrides, by the names given below
+};
+
+class LiapunovSteering {
+ public:
+  // Takes the world's internal pre-tick callback (and its world user info) until destroyed.
+  LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params);
+  ~LiapunovSteering();
+  LiapunovSteering(const LiapunovSteering&) = delete;
+  LiapunovSteering& operator=(const LiapunovSteering&) = delete;
+
+  // A dynamic body whose shape is a btSphereShape (its radius is rap_i), steered to the target
+  // sphere (center, radius) with convergence (rho, gamma, upsilon). Returns its index.
+  int addObject(btRigidBody& body, const std::string& name, const btVector3& targetCenter,
+                double targetRadius, const btVector3& convergence,
+                const std::string& targetName = "");
+  // A collision object whose shape is a btSphereShape, avoided by every object.
+  int addObstacle(btCollisionObject& obstacle, const std::string& name);
+
+  // Compiles the controller from what was registered and the bodies' current states; from the
+  // next substep on it steers. Throws ScenarioError (for instance, a start outside D(L)).
+  void start();
+
+  // After start(): the compiled model (names, radii, parameters) and the controller.
+  const Model& model() const { return *model_; }
+  Controller& controller() { return *controller_; }
+  // Positions and velocities of the registered bodies now, row i = object i.
+  void readState(Points& position, Points& velocity) const;
+  long long substeps() const { return substeps_; }
+
+ private:
+  static void preTick(btDynamicsWorld* world, btScalar timeStep);
+  void steer();
+
+  btDiscreteDynamicsWorld& world_;
+  SteeringParams params_;
+  Scenario scenario_;
+  std::vector<btRigidBody*> bodies_;
+  std::unique_ptr<Model> model_;
+  std::unique_ptr<Controller> controller_;
+  Points x_, v_, u_;
+  long long substeps_ = 0;
+};
+
+}  // namespace findpath

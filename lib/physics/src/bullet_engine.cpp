@@ -1,0 +1,276 @@
+#include "findpath/physics/bullet_engine.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "findpath/core/rk4.hpp"
+#include "findpath/physics/liapunov_steering.hpp"
+
+namespace findpath {
+
+namespace {
+
+// What a collision object stands for: its user index is its id (objects 0..n-1, then fixed
+// antitargets n + k), its second user index its kind.
+enum Kind { kObject = 1, kTarget = 2, kObstacle = 3 };
+
+// Broadphase filter: an object's own target is where it is going, not an obstacle, and two
+// static spheres never matter.
+struct JudgeFilter : btOverlapFilterCallback {
+  int n = 0;
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
+    const bool aObject = a->getUserIndex2() == kObject, bObject = b->getUserIndex2() == kObject;
+    if (!aObject && !bObject) return false;
+    if (aObject && !bObject && b->getUserIndex() == n + a->getUserIndex()) return false;
+    if (bObject && !aObject && a->getUserIndex() == n + b->getUserIndex()) return false;
+    return true;
+  }
+};
+
+struct ClosestDistance : btCollisionWorld::ContactResultCallback {
+  double distance = std::numeric_limits<double>::infinity();
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    distance = std::min(distance, static_cast<double>(cp.getDistance()));
+    return 0;
+  }
+};
+
+// The Bullet world of one scenario; owns every Bullet object it creates.
+class World {
+ public:
+  World(const Model& m, bool response) : model_(m) {
+    world_.setGravity(btVector3(0, 0, 0));
+    filter_.n = m.objectCount();
+    world_.getPairCache()->setOverlapFilterCallback(&filter_);
+    const int n = m.objectCount();
+    for (int i = 0; i < n; ++i) {
+      btSphereShape* shape = sphere(m.objectRadius()(i));
+      btRigidBody::btRigidBodyConstructionInfo info(m.mass()(i), nullptr, shape);
+      shape->calculateLocalInertia(m.mass()(i), info.m_localInertia);
+      auto body = std::make_unique<btRigidBody>(info);
+      const auto& p = m.initialState().position;
+      const auto& v = m.initialState().velocity;
+      body->setWorldTransform(
+          btTransform(btQuaternion::getIdentity(), btVector3(p(i, 0), p(i, 1), p(i, 2))));
+      body->setLinearVelocity(btVector3(v(i, 0), v(i, 1), v(i, 2)));
+      body->setDamping(0, 0);
+      body->setActivationState(DISABLE_DEACTIVATION);
+      if (!response)
+        body->setCollisionFlags(body->getCollisionFlags() |
+                                btCollisionObject::CF_NO_CONTACT_RESPONSE);
+      body->setUserIndex(i);
+      body->setUserIndex2(kObject);
+      world_.addRigidBody(body.get());
+      bodies_.push_back(std::move(body));
+    }
+    for (int k = 0; k < m.fixedCount(); ++k) {
+      auto o = std::make_unique<btCollisionObject>();
+      o->setCollisionShape(sphere(m.fixedRadius()(k)));
+      const auto c = m.fixedCenter().row(k);
+      o->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(c(0), c(1), c(2))));
+      int flags = o->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT;
+      if (!response) flags |= btCollisionObject::CF_NO_CONTACT_RESPONSE;
+      o->setCollisionFlags(flags);
+      o->setUserIndex(n + k);
+      o->setUserIndex2(k < n ? kTarget : kObstacle);
+      world_.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
+                                btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      statics_.push_back(std::move(o));
+    }
+  }
+
+  ~World() {
+    for (auto& b : bodies_) world_.removeRigidBody(b.get());
+    for (auto& o : statics_) world_.removeCollisionObject(o.get());
+  }
+
+  btDiscreteDynamicsWorld& world() { return world_; }
+  btRigidBody& body(int i) { return *bodies_[i]; }
+  btCollisionObject& fixed(int k) { return *statics_[k]; }
+
+  std::string name(const btCollisionObject* o) const {
+    const int id = o->getUserIndex();
+    return id < model_.objectCount() ? model_.objectName(id)
+                                     : model_.fixedName(id - model_.objectCount());
+  }
+
+  // Bullet's closest distance between two collision objects (negative: penetration).
+  double closest(btCollisionObject& a, btCollisionObject& b) {
+    ClosestDistance cb;
+    cb.m_closestDistanceThreshold = std::numeric_limits<double>::max() / 4;
+    world_.contactPairTest(&a, &b, cb);
+    return cb.distance;
+  }
+
+ private:
+  btSphereShape* sphere(double r) {
+    shapes_.push_back(std::make_unique<btSphereShape>(r));
+    return shapes_.back().get();
+  }
+
+  const Model& model_;
+  btDefaultCollisionConfiguration config_;
+  btCollisionDispatcher dispatcher_{&config_};
+  btDbvtBroadphase broadphase_;
+  btSequentialImpulseConstraintSolver solver_;
+  btDiscreteDynamicsWorld world_{&dispatcher_, &broadphase_, &solver_, &config_};
+  JudgeFilter filter_;
+  std::vector<std::unique_ptr<btSphereShape>> shapes_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;
+  std::vector<std::unique_ptr<btCollisionObject>> statics_;
+};
+
+// Reads the narrowphase after every substep: negative distances are contact; consecutive
+// substeps of one pair make one event.
+class ContactMonitor {
+ public:
+  explicit ContactMonitor(World& w) : w_(w) {}
+
+  void afterSubstep(double t) {
+    btCollisionDispatcher* d = static_cast<btCollisionDispatcher*>(w_.world().getDispatcher());
+    std::map<std::pair<int, int>, int> touching;
+    for (int k = 0; k < d->getNumManifolds(); ++k) {
+      const btPersistentManifold* m = d->getManifoldByIndexInternal(k);
+      double depth = 0.0;
+      btVector3 where(0, 0, 0);
+      for (int c = 0; c < m->getNumContacts(); ++c) {
+        const btManifoldPoint& p = m->getContactPoint(c);
+        if (p.getDistance() < -depth) depth = -p.getDistance(), where = p.getPositionWorldOnA();
+      }
+      if (depth <= 0.0) continue;
+      const btCollisionObject* a = m->getBody0();
+      const btCollisionObject* b = m->getBody1();
+      if (a->getUserIndex() > b->getUserIndex()) std::swap(a, b);
+      const std::pair key{a->getUserIndex(), b->getUserIndex()};
+      auto it = open_.find(key);
+      if (it == open_.end()) {
+        it = open_.emplace(key, static_cast<int>(events_.size())).first;
+        events_.push_back({w_.name(a), w_.name(b), t, t, 0.0, Eigen::Vector3d::Zero()});
+      }
+      ContactEvent& e = events_[it->second];
+      e.tEnd = t;
+      if (depth > e.maxDepth) e.maxDepth = depth, e.where = {where.x(), where.y(), where.z()};
+      touching.emplace(key, 0);
+    }
+    std::erase_if(open_, [&](const auto& kv) { return !touching.contains(kv.first); });
+  }
+
+  std::vector<ContactEvent> events() const { return events_; }
+
+ private:
+  World& w_;
+  std::map<std::pair<int, int>, int> open_;  // pair -> index of its event, while touching
+  std::vector<ContactEvent> events_;
+};
+
+double largestSpeed(const Trajectory& tr) {
+  double v = 0.0;
+  for (int s = 0; s < tr.samples(); ++s)
+    v = std::max(v, tr.velocity(s).rowwise().norm().maxCoeff());
+  return v;
+}
+
+}  // namespace
+
+BulletRun runBullet(const Scenario& scenario, const BulletOptions& opt) {
+  const Model model(scenario);
+  const int n = model.objectCount();
+  const double rmin = model.objectRadius().minCoeff();
+  BulletRun run;
+  StepBound& bound = run.validation.bound;
+  bound.limit = opt.maxMoveFraction * rmin;
+  if (opt.physicsStep > 0.0) {
+    const double ratio = model.step() / opt.physicsStep;
+    bound.substepsPerSample = static_cast<int>(std::lround(ratio));
+    if (bound.substepsPerSample < 1 || std::abs(ratio - bound.substepsPerSample) > 1e-9 * ratio) {
+      throw ScenarioError("", "--physics-step",
+                          "expected a divisor of the scenario step " +
+                              std::to_string(model.step()) + " s, got " +
+                              std::to_string(opt.physicsStep));
+    }
+    bound.automatic = false;
+  } else {
+    const double speed = opt.reference ? largestSpeed(*opt.reference)
+                                       : model.initialState().velocity.rowwise().norm().maxCoeff();
+    bound.substepsPerSample =
+        std::max(1, static_cast<int>(std::ceil(model.step() * speed / bound.limit)));
+  }
+  bound.physicsStep = model.step() / bound.substepsPerSample;
+
+  World world(model, opt.contactResponse);
+  SteeringParams params{scenario.alpha, scenario.beta, scenario.controller, scenario.avoidance,
+                        scenario.pairs};
+  LiapunovSteering steering(world.world(), params);
+  for (int i = 0; i < n; ++i) {
+    const ObjectSpec& o = scenario.objects[i];
+    const Eigen::Vector3d& c = o.target.center;
+    steering.addObject(world.body(i), o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
+                       btVector3(o.convergence(0), o.convergence(1), o.convergence(2)),
+                       o.target.name);
+  }
+  for (int k = n; k < model.fixedCount(); ++k)
+    steering.addObstacle(world.fixed(k), model.fixedName(k));
+  steering.start();
+  ContactMonitor monitor(world);
+
+  Trajectory& tr = run.trajectory;
+  const int steps = stepCount(model);
+  tr.reserve(steps + 1, n);
+  Points x, v, u, before;
+  auto sample = [&](double t) {
+    steering.readState(x, v);
+    steering.controller().accelerations(x, v, u);
+    tr.append(t, x, v, u);
+    if (!opt.clearanceQueries) return;
+    Clearance& best = run.validation.bulletMinClearance;
+    auto consider = [&](btCollisionObject& a, btCollisionObject& b) {
+      const double d = world.closest(a, b);
+      if (d < best.value) best = {d, world.name(&a), world.name(&b), t};
+    };
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) consider(world.body(i), world.body(j));
+      for (int k = 0; k < model.fixedCount(); ++k) {
+        if (k != i) consider(world.body(i), world.fixed(k));
+      }
+    }
+  };
+  run.validation.bulletMinClearance.value = std::numeric_limits<double>::infinity();
+  world.world().performDiscreteCollisionDetection();
+  monitor.afterSubstep(0.0);
+  sample(0.0);
+  for (int s = 1; s <= steps; ++s) {
+    const double t0 = (s - 1) * model.step();
+    const double t1 = s == steps ? model.duration() : s * model.step();
+    const int k =
+        s == steps ? std::max(1, static_cast<int>(std::ceil((t1 - t0) / bound.physicsStep - 1e-9)))
+                   : bound.substepsPerSample;
+    const double h = (t1 - t0) / k;
+    for (int q = 1; q <= k; ++q) {
+      steering.readState(before, v);
+      world.world().stepSimulation(h, 1, h);
+      steering.readState(x, v);
+      bound.maxMove = std::max(bound.maxMove, (x - before).rowwise().norm().maxCoeff());
+      // Detection at the substep's end state, so that each contact is stamped with its time.
+      world.world().performDiscreteCollisionDetection();
+      monitor.afterSubstep(q == k ? t1 : t0 + q * h);
+    }
+    sample(t1);
+    if (!x.allFinite() || !v.allFinite() || !steering.controller().inDomain()) {
+      tr.failure = describeFailure(model, x, v, t1);
+      break;
+    }
+  }
+  bound.held = bound.maxMove <= bound.limit;
+  run.validation.contacts = monitor.events();
+  run.validation.substeps = steering.substeps();
+  return run;
+}
+
+}  // namespace findpath

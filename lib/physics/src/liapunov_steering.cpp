@@ -1,0 +1,108 @@
+#include "findpath/physics/liapunov_steering.hpp"
+
+#include <stdexcept>
+
+namespace findpath {
+
+namespace {
+
+double sphereRadius(const btCollisionObject& o, const std::string& name) {
+  const btCollisionShape* shape = o.getCollisionShape();
+  if (shape == nullptr || shape->getShapeType() != SPHERE_SHAPE_PROXYTYPE) {
+    throw std::invalid_argument("LiapunovSteering: " + name + " must have a btSphereShape");
+  }
+  return static_cast<const btSphereShape*>(shape)->getRadius();
+}
+
+Eigen::Vector3d toEigen(const btVector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+}  // namespace
+
+LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params)
+    : world_(world), params_(std::move(params)) {
+  scenario_.name = "bullet";
+  scenario_.alpha = params_.alpha;
+  scenario_.beta = params_.beta;
+  scenario_.controller = params_.controller;
+  scenario_.avoidance = params_.avoidance;
+  scenario_.pairs = params_.pairs;
+  // Duration and step belong to whoever steps the world; the model only needs them positive.
+  scenario_.duration = 1.0;
+  scenario_.step = 1.0;
+}
+
+LiapunovSteering::~LiapunovSteering() {
+  if (controller_) world_.setInternalTickCallback(nullptr, nullptr, true);
+}
+
+int LiapunovSteering::addObject(btRigidBody& body, const std::string& name,
+                                const btVector3& targetCenter, double targetRadius,
+                                const btVector3& convergence, const std::string& targetName) {
+  if (controller_) throw std::logic_error("LiapunovSteering: addObject after start()");
+  ObjectSpec o;
+  o.name = name;
+  o.radius = sphereRadius(body, name);
+  o.mass = body.getInvMass() > 0 ? 1.0 / body.getInvMass() : 0.0;
+  if (o.mass <= 0.0) throw std::invalid_argument("LiapunovSteering: " + name + " must be dynamic");
+  o.target.name = targetName.empty() ? "T" + std::to_string(bodies_.size() + 1) : targetName;
+  o.target.center = toEigen(targetCenter);
+  o.target.radius = targetRadius;
+  o.convergence = toEigen(convergence);
+  scenario_.objects.push_back(o);
+  bodies_.push_back(&body);
+  return static_cast<int>(bodies_.size()) - 1;
+}
+
+int LiapunovSteering::addObstacle(btCollisionObject& obstacle, const std::string& name) {
+  if (controller_) throw std::logic_error("LiapunovSteering: addObstacle after start()");
+  scenario_.obstacles.push_back(
+      {name, toEigen(obstacle.getWorldTransform().getOrigin()), sphereRadius(obstacle, name)});
+  return static_cast<int>(scenario_.obstacles.size()) - 1;
+}
+
+void LiapunovSteering::readState(Points& x, Points& v) const {
+  const int n = static_cast<int>(bodies_.size());
+  x.resize(n, 3);
+  v.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const btVector3& p = bodies_[i]->getWorldTransform().getOrigin();
+    const btVector3& r = bodies_[i]->getLinearVelocity();
+    for (int a = 0; a < 3; ++a) {
+      x(i, a) = p[a];
+      v(i, a) = r[a];
+    }
+  }
+}
+
+void LiapunovSteering::start() {
+  readState(x_, v_);
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    scenario_.objects[i].position = x_.row(i).transpose();
+    scenario_.objects[i].velocity = v_.row(i).transpose();
+  }
+  model_ = std::make_unique<Model>(scenario_);
+  controller_ = std::make_unique<Controller>(*model_);
+  world_.setInternalTickCallback(&LiapunovSteering::preTick, this, true);
+}
+
+void LiapunovSteering::preTick(btDynamicsWorld* world, btScalar) {
+  static_cast<LiapunovSteering*>(world->getWorldUserInfo())->steer();
+}
+
+// Runs before the substep integrates: its force is exactly m_i u_i of the substep's start state.
+// Bullet clears forces only after the last substep of stepSimulation, so the force is replaced,
+// not added to.
+void LiapunovSteering::steer() {
+  readState(x_, v_);
+  controller_->accelerations(x_, v_, u_);
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    btRigidBody& b = *bodies_[i];
+    b.clearForces();
+    b.applyCentralForce(btVector3(u_(i, 0), u_(i, 1), u_(i, 2)) / b.getInvMass());
+  }
+  ++substeps_;
+}
+
+}  // namespace findpath

@@ -1,0 +1,204 @@
+// The Bullet plug-in and Bullet as the judge of contact.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "findpath/core/rk4.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "findpath/physics/bullet_engine.hpp"
+#include "findpath/physics/liapunov_steering.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+namespace {
+
+ObjectSpec object(const char* name, Eigen::Vector3d from, Eigen::Vector3d to, double k = 0.5) {
+  ObjectSpec o;
+  o.name = name;
+  o.position = from;
+  o.velocity = Eigen::Vector3d::Zero();
+  o.radius = 1.0;
+  o.target = {std::string("T") + name, to, 1.0};
+  o.convergence = Eigen::Vector3d::Constant(k);
+  return o;
+}
+
+// A1 from (-10, 0, 0) to (30, 0, 0) and A2 from (10, offset, 0) to (-30, offset, 0): head-on,
+// `offset` apart sideways. With alpha = beta = 0 each is a damped spring, x2(t) = -x1(t).
+Scenario crossing(double offset, double beta) {
+  Scenario sc;
+  sc.name = "crossing";
+  sc.duration = 6.0;
+  sc.step = 0.01;
+  sc.alpha = 0.0;
+  sc.beta = beta;
+  sc.avoidance = AvoidanceKind::Solid;
+  sc.objects = {object("A1", {-10, 0, 0}, {30, 0, 0}),
+                object("A2", {10, offset, 0}, {-30, offset, 0})};
+  return sc;
+}
+
+// x1(t) of the damped spring x'' + k x' + (x - 30) = 0 from x = -10 at rest.
+double springX(double t) {
+  const double k = 0.5, w = std::sqrt(1.0 - k * k / 4.0), a = -40.0, b = 0.5 * k * a / w;
+  return 30.0 + std::exp(-0.5 * k * t) * (a * std::cos(w * t) + b * std::sin(w * t));
+}
+
+// First time the two unit spheres touch: |x1 - x2|^2 + offset^2 = 4, i.e. x1 = -sqrt(4 - o^2)/2.
+double analyticContact(double offset) {
+  const double x = -0.5 * std::sqrt(4.0 - offset * offset);
+  double lo = 0.0, hi = 3.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (springX(mid) < x ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+BulletRun validate(const Scenario& sc, double physicsStep = 0.0) {
+  const Model m(sc);
+  const Trajectory ref = runRk4(m, {1, 1});
+  BulletOptions opt;
+  opt.physicsStep = physicsStep;
+  opt.reference = &ref;
+  BulletRun run = runBullet(sc, opt);
+  run.validation.deviationFromRk4 = largestDeviation(run.trajectory, ref);
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("Bullet approaches the RK4 reference at first order as the substep shrinks",
+          "[physics][order]") {
+  const Scenario sc = loadScenario(test::scenarioPath("example1"));
+  std::vector<double> dev;
+  for (double h : {0.01, 0.005, 0.0025}) dev.push_back(validate(sc, h).validation.deviationFromRk4);
+  for (size_t k = 1; k < dev.size(); ++k) {
+    const double ratio = dev[k - 1] / dev[k];
+    INFO("deviation " << dev[k - 1] << " -> " << dev[k] << ", ratio " << ratio);
+    // Semi-implicit Euler is first order: halving H halves the deviation. A force applied one
+    // substep late, or accumulated over substeps, would show as a ratio off 2 or no convergence.
+    CHECK(ratio > 1.9);
+    CHECK(ratio < 2.1);
+  }
+}
+
+TEST_CASE("Bullet and RK4 agree on Examples 1 and 2", "[physics][examples]") {
+  for (const char* name : {"example1", "example2"}) {
+    for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
+      Scenario sc = loadScenario(test::scenarioPath(name));
+      sc.avoidance = av;
+      const BulletRun run = validate(sc);
+      const Validation& v = run.validation;
+      INFO(name << " " << toString(av) << ": deviation " << v.deviationFromRk4
+                << " at H = " << v.bound.physicsStep);
+      REQUIRE(run.trajectory.failure.empty());
+      CHECK(v.bound.held);
+      // First order with a measured constant of 32-44 scene units per second of H (0.32 and
+      // 0.44 at H = 0.01 s, halving with H): 60 H leaves room, and is 0.3% of the scene's 200.
+      CHECK(v.deviationFromRk4 < 60.0 * v.bound.physicsStep);
+      CHECK(v.collisionFree());
+      // Bullet's closest distance is the analytic solid clearance of its own run.
+      const Report rep = analyse(Model(sc), run.trajectory);
+      CHECK(v.bulletMinClearance.value == Approx(rep.solidClearance.value).margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("Crossing paths without avoidance are a contact, at the analytic time",
+          "[physics][contact]") {
+  const double offset = 0.5;
+  const BulletRun run = validate(crossing(offset, 0.0));
+  const Validation& v = run.validation;
+  REQUIRE(v.contacts.size() == 1);
+  const ContactEvent& c = v.contacts.front();
+  CHECK(c.a == "A1");
+  CHECK(c.b == "A2");
+  const double t = analyticContact(offset);
+  INFO("analytic contact at " << t << " s, Bullet from " << c.tStart << " to " << c.tEnd);
+  CHECK(std::abs(c.tStart - t) <= 0.01);
+  CHECK(c.maxDepth > 1.0);
+  CHECK_FALSE(v.collisionFree());
+}
+
+TEST_CASE("The same crossing with avoidance on is collision-free", "[physics][contact]") {
+  const BulletRun run = validate(crossing(0.5, 5.0));
+  CHECK(run.trajectory.failure.empty());
+  CHECK(run.validation.collisionFree());
+  CHECK(run.validation.bulletMinClearance.value > 0.0);
+}
+
+TEST_CASE("A near miss of 0.3 is not a contact; a graze 0.3 deep is", "[physics][contact]") {
+  const BulletRun miss = validate(crossing(2.3, 0.0));
+  CHECK(miss.validation.collisionFree());
+  CHECK(miss.validation.bulletMinClearance.value == Approx(0.3).margin(0.01));
+  const BulletRun graze = validate(crossing(1.7, 0.0));
+  REQUIRE(graze.validation.contacts.size() == 1);
+  CHECK(graze.validation.contacts[0].maxDepth == Approx(0.3).margin(0.01));
+}
+
+TEST_CASE("Contacts with an obstacle and with another object's target are detected",
+          "[physics][contact]") {
+  Scenario sc;
+  sc.name = "through";
+  sc.duration = 8.0;
+  sc.step = 0.01;
+  sc.alpha = 0.0;
+  sc.beta = 0.0;
+  // A1 runs straight through obstacle O1; A2 runs straight through A3's target.
+  sc.objects = {object("A1", {0, 0, 0}, {20, 0, 0}, 2.0),
+                object("A2", {0, 10, 0}, {20, 10, 0}, 2.0),
+                object("A3", {0, -20, 5}, {10, 10.5, 0}, 2.0)};
+  sc.obstacles = {{"O1", {10, 0.5, 0}, 1.0}};
+  const BulletRun run = validate(sc);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const ContactEvent& c : run.validation.contacts) pairs.emplace_back(c.a, c.b);
+  CHECK(std::count(pairs.begin(), pairs.end(), std::pair<std::string, std::string>{"A1", "O1"}) ==
+        1);
+  CHECK(std::count(pairs.begin(), pairs.end(), std::pair<std::string, std::string>{"A2", "TA3"}) ==
+        1);
+  // Arriving in its own target is not a contact.
+  for (const auto& [a, b] : pairs) CHECK_FALSE((a == "A3" && b == "TA3"));
+}
+
+TEST_CASE("The plug-in steers a user's own world, several substeps per stepSimulation",
+          "[physics][plugin]") {
+  const Scenario sc = loadScenario(test::scenarioPath("example1"));
+  // The reference: findpath's own driver, one substep per call.
+  const BulletRun ours = validate(sc, 0.005);
+
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, 0));
+  btSphereShape shape(4.0);
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  LiapunovSteering steering(world, {sc.alpha, sc.beta, sc.controller, sc.avoidance, {}});
+  for (const ObjectSpec& o : sc.objects) {
+    btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape);
+    auto b = std::make_unique<btRigidBody>(info);
+    b->setWorldTransform(btTransform(btQuaternion::getIdentity(),
+                                     btVector3(o.position(0), o.position(1), o.position(2))));
+    b->setLinearVelocity(btVector3(o.velocity(0), o.velocity(1), o.velocity(2)));
+    b->setActivationState(DISABLE_DEACTIVATION);
+    b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    world.addRigidBody(b.get());
+    const Eigen::Vector3d& c = o.target.center;
+    steering.addObject(*b, o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
+                       btVector3(o.convergence(0), o.convergence(1), o.convergence(2)));
+    bodies.push_back(std::move(b));
+  }
+  steering.start();
+  // 10 frames of 0.1 s, each 20 internal substeps of 0.005 s.
+  for (int frame = 0; frame < 10; ++frame) world.stepSimulation(0.1, 20, 0.005);
+  CHECK(steering.substeps() == 200);
+  Points x, v;
+  steering.readState(x, v);
+  // After 1 s (sample 100 of ours) the two drivers agree to rounding.
+  const double gap = (x - ours.trajectory.position(100)).cwiseAbs().maxCoeff();
+  INFO("gap " << gap);
+  CHECK(gap < 1e-9);
+  for (auto& b : bodies) world.removeRigidBody(b.get());
+}
