@@ -1,5 +1,5 @@
 add_executable(findpath-bench bench.cpp)
-target_link_libraries(findpath-bench PRIVATE findpath::core findpath::io benchmark::benchmark findpath_flags)
+target_link_libraries(findpath-bench PRIVATE findpath::core findpath::io findpath::physics benchmark::benchmark findpath_flags)
 target_compile_definitions(findpath-bench PRIVATE FINDPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # `cmake --build build --target bench` runs them and reports medians of repeated runs.
 add_custom_target(bench

@@ -6,6 +6,7 @@
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "findpath/physics/bullet_engine.hpp"
 
 namespace fp = findpath;
 
@@ -58,6 +59,31 @@ BENCHMARK(controllerThroughput)
     ->ArgsProduct({{3, 10, 100, 1000, 2000}, {1}, {0, 1}})
     ->Args({2000, 2, 0})
     ->Args({2000, 2, 1})
+    ->UseRealTime();
+
+// Bullet substeps per second: the steered world with the contact monitor after every substep.
+// Arguments: n (3 = Example 1, else a generated lattice), substeps per sample.
+void bulletSubsteps(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  fp::Scenario sc = n == 3 ? fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json")
+                           : fp::latticeScenario(n, 0, 7);
+  sc.duration = n == 3 ? 40.0 : 2.0;
+  fp::BulletOptions opt;
+  opt.physicsStep = sc.step / static_cast<double>(state.range(1));
+  opt.clearanceQueries = false;
+  long long substeps = 0;
+  for (auto _ : state) {
+    const fp::BulletRun run = fp::runBullet(sc, opt);
+    substeps += run.validation.substeps;
+  }
+  state.counters["substeps/s"] =
+      benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(bulletSubsteps)
+    ->ArgNames({"n", "per_sample"})
+    ->Args({3, 1})
+    ->Args({1000, 1})
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 }  // namespace

@@ -134,7 +134,7 @@ struct Verdict {
   fp::Validation validation;
 };
 
-std::string verdictLine(const fp::Model& m, const fp::Trajectory& tr, const fp::Validation& v) {
+std::string verdictLine(const fp::Trajectory& tr, const fp::Validation& v) {
   std::string line;
   if (v.collisionFree()) {
     const fp::Clearance& c = v.bulletMinClearance;
@@ -154,7 +154,6 @@ std::string verdictLine(const fp::Model& m, const fp::Trajectory& tr, const fp::
     line += "; WARNING: a body moved " + num(v.bound.maxMove, 3) + " in one substep (limit " +
             num(v.bound.limit, 3) + "): contacts may slip between substeps";
   }
-  (void)m;
   return line;
 }
 
@@ -181,8 +180,7 @@ Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   fp::writeFileAtomic(dir / "trajectory.csv", fp::trajectoryCsv(model, bullet.trajectory));
   fp::writeFileAtomic(dir / "report.json", fp::reportJson(model, bullet.trajectory, rep,
                                                           {sc.name, "bullet"}, &bullet.validation));
-  Verdict v{sc.name, verdictLine(model, bullet.trajectory, bullet.validation), kExitOk,
-            bullet.validation};
+  Verdict v{sc.name, verdictLine(bullet.trajectory, bullet.validation), kExitOk, bullet.validation};
   if (!bullet.validation.collisionFree() || !bullet.trajectory.failure.empty())
     v.code = kExitFailed;
   return v;

@@ -202,3 +202,21 @@ TEST_CASE("The plug-in steers a user's own world, several substeps per stepSimul
   CHECK(gap < 1e-9);
   for (auto& b : bodies) world.removeRigidBody(b.get());
 }
+
+TEST_CASE("With contact response Bullet resolves the contact instead of only observing it",
+          "[physics][contact]") {
+  const Scenario sc = crossing(0.5, 0.0);
+  const Model m(sc);
+  const Trajectory ref = runRk4(m, {1, 1});
+  BulletOptions observe;
+  observe.reference = &ref;
+  BulletOptions respond = observe;
+  respond.contactResponse = true;
+  const BulletRun a = runBullet(sc, observe), b = runBullet(sc, respond);
+  REQUIRE_FALSE(b.validation.contacts.empty());
+  // Observing, the spheres pass through each other to 1.5 deep (2 - offset); resolved, pushed apart
+  // within a few substeps, so the deepest overlap stays far smaller and the paths differ.
+  CHECK(a.validation.contacts.front().maxDepth > 1.4);
+  CHECK(b.validation.contacts.front().maxDepth < 0.5 * a.validation.contacts.front().maxDepth);
+  CHECK(largestDeviation(a.trajectory, b.trajectory) > 1.0);
+}
