@@ -61,28 +61,32 @@ BENCHMARK(controllerThroughput)
     ->Args({2000, 2, 1})
     ->UseRealTime();
 
-// Bullet substeps per second: the steered world with the contact monitor after every substep.
-// Arguments: n (3 = Example 1, else a generated lattice), substeps per sample.
+// Bullet substeps per second: the steered world with the contact monitor after every substep,
+// at the automatic substep (no body moves more than 10% of the smallest radius per substep).
+// Argument: n (3 = Example 1, 40 s; else a generated lattice, 0.1 s). World set-up included.
 void bulletSubsteps(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   fp::Scenario sc = n == 3 ? fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json")
                            : fp::latticeScenario(n, 0, 7);
-  sc.duration = n == 3 ? 40.0 : 2.0;
+  if (n != 3) sc.duration = 0.1;
+  const fp::Model model(sc);
+  const fp::Trajectory reference = fp::runRk4(model);
   fp::BulletOptions opt;
-  opt.physicsStep = sc.step / static_cast<double>(state.range(1));
+  opt.reference = &reference;
   opt.clearanceQueries = false;
   long long substeps = 0;
   for (auto _ : state) {
     const fp::BulletRun run = fp::runBullet(sc, opt);
     substeps += run.validation.substeps;
+    state.counters["physics_step"] = run.validation.bound.physicsStep;
   }
   state.counters["substeps/s"] =
       benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(bulletSubsteps)
-    ->ArgNames({"n", "per_sample"})
-    ->Args({3, 1})
-    ->Args({1000, 1})
+    ->ArgName("n")
+    ->Arg(3)
+    ->Arg(1000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -52,14 +52,17 @@ class World {
     const int n = m.objectCount();
     for (int i = 0; i < n; ++i) {
       btSphereShape* shape = sphere(m.objectRadius()(i));
-      btRigidBody::btRigidBodyConstructionInfo info(m.mass()(i), nullptr, shape);
-      shape->calculateLocalInertia(m.mass()(i), info.m_localInertia);
-      auto body = std::make_unique<btRigidBody>(info);
       const auto& p = m.initialState().position;
       const auto& v = m.initialState().velocity;
-      body->setWorldTransform(
-          btTransform(btQuaternion::getIdentity(), btVector3(p(i, 0), p(i, 1), p(i, 2))));
+      btRigidBody::btRigidBodyConstructionInfo info(m.mass()(i), nullptr, shape);
+      shape->calculateLocalInertia(m.mass()(i), info.m_localInertia);
+      // The start transform, not a later setWorldTransform: Bullet also keeps an interpolation
+      // transform from construction, and the first AABB would span from the origin to the body
+      // (590 000 broadphase pairs for 1000 spheres, cleaned up over many frames).
+      info.m_startWorldTransform.setOrigin(btVector3(p(i, 0), p(i, 1), p(i, 2)));
+      auto body = std::make_unique<btRigidBody>(info);
       body->setLinearVelocity(btVector3(v(i, 0), v(i, 1), v(i, 2)));
+      body->setInterpolationLinearVelocity(body->getLinearVelocity());
       body->setDamping(0, 0);
       body->setActivationState(DISABLE_DEACTIVATION);
       if (!response)
