@@ -7,6 +7,7 @@ option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 # GCC 12 warns falsely inside its own intrinsics and Zen 4 gains little.) Empty: the default.
 set(FINDPATH_ARCH "x86-64-v3" CACHE STRING "Value of -march for findpath's own code")
 option(FINDPATH_WERROR "Treat warnings as errors (CI)" OFF)
+option(FINDPATH_WITH_EGL "Also offer an EGL surfaceless GL context beside OSMesa" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -37,6 +38,9 @@ pkg_check_modules(Bullet REQUIRED IMPORTED_TARGET bullet-float64)
 add_subdirectory(lib/core)
 add_subdirectory(lib/io)
 add_subdirectory(lib/physics)
+add_subdirectory(lib/render)
+add_subdirectory(lib/platform)
+add_subdirectory(lib/media)
 add_subdirectory(app/findpath)
 
 if(FINDPATH_BUILD_BENCH)

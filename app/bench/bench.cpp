@@ -7,6 +7,13 @@
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/physics/bullet_engine.hpp"
+#include "findpath/platform/context.hpp"
+#include "findpath/render/renderer.hpp"
+#include "findpath/render/scene_builder.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
 
 namespace fp = findpath;
 
@@ -89,6 +96,54 @@ BENCHMARK(bulletSubsteps)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// Frames of Example 1 at 1280x720 drawn and read back on OSMesa (llvmpipe), walking through the
+// run at 30 frames per second of simulated time. Argument: 0 OSMesa, 1 EGL surfaceless.
+void renderFrames(benchmark::State& state) {
+  const fp::Trajectory tr = fp::runRk4(example1());
+  const fp::Report rep = fp::analyse(example1(), tr);
+  const fp::SceneBuilder scene(example1(), tr, rep, nullptr, {}, {});
+  std::unique_ptr<fp::GlContext> ctx;
+  try {
+    ctx = fp::makeHeadlessContext(state.range(0) ? "egl" : "osmesa");
+  } catch (const fp::ContextError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  fp::Renderer renderer([&](const char* name) { return ctx->proc(name); }, 1280, 720);
+  const fp::CameraView camera = scene.camera("iso");
+  int k = 0;
+  for (auto _ : state) {
+    renderer.draw(scene.frame((k++ % 1200) / 30.0, camera));
+    benchmark::DoNotOptimize(renderer.readBack().rgb.data());
+  }
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
+}
+BENCHMARK(renderFrames)
+    ->ArgName("egl")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The whole Example 1 job as a user runs it: Bullet, 1200 frames at 1280x720 to PNG, the H.264
+// video and the poster (`findpath render assets/scenarios/example1.json`).
+void renderJobExample1(benchmark::State& state) {
+  const auto out = std::filesystem::temp_directory_path() / "findpath_bench_render";
+  const std::string cmd = std::string("'") + FINDPATH_EXE +
+                          "' render '" FINDPATH_SOURCE_DIR
+                          "/assets/scenarios/example1.json' -q --out '" +
+                          out.string() + "'";
+  for (auto _ : state) {
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError("findpath render failed");
+      return;
+    }
+  }
+  std::filesystem::remove_all(out);
+}
+BENCHMARK(renderJobExample1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 

@@ -1,2 +1,3 @@
 add_executable(findpath main.cpp)
-target_link_libraries(findpath PRIVATE findpath::core findpath::io findpath::physics CLI11::CLI11 findpath_flags)
+target_link_libraries(findpath PRIVATE findpath::core findpath::io findpath::physics findpath::render
+  findpath::platform findpath::media CLI11::CLI11 findpath_flags)

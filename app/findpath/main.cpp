@@ -1,6 +1,10 @@
 // findpath: the command-line tool.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -9,7 +13,11 @@
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "findpath/media/frame_pipeline.hpp"
 #include "findpath/physics/bullet_engine.hpp"
+#include "findpath/platform/context.hpp"
+#include "findpath/render/renderer.hpp"
+#include "findpath/render/scene_builder.hpp"
 
 namespace fp = findpath;
 
@@ -222,6 +230,143 @@ int validate(const ValidateArgs& a) {
   return code;
 }
 
+struct RenderArgs {
+  RunArgs run;
+  std::string engine = "bullet", camera = "iso", gl = "osmesa";
+  int width = 1280, height = 720;
+  double fps = 30.0, physicsStep = 0.0;
+  bool noFrames = false, noVideo = false, ghost = false;
+};
+
+// A one-line progress bar on a terminal; nothing otherwise.
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), on_(!quiet && isatty(STDERR_FILENO)) {}
+  void update(int done) {
+    if (!on_) return;
+    const double s = seconds();
+    const int width = 30, filled = total_ > 0 ? width * done / total_ : width;
+    std::fprintf(stderr, "\rrender [%s%s] %d/%d frames, %.0f frames/s, %.0f s left ",
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done,
+                 total_, done / std::max(s, 1e-9), done > 0 ? s * (total_ - done) / done : 0.0);
+  }
+  void done() {
+    if (on_) std::fprintf(stderr, "\r%*s\r", 90, "");
+  }
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  int total_;
+  bool on_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+int render(const RenderArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const fp::Scenario sc = loadWithOverrides(a.run);
+  const std::string label = a.run.scenario;
+  const fp::Model model = fp::buildModel(sc, label);
+  if (a.width % 2 || a.height % 2) {
+    throw fp::ScenarioError("", a.width % 2 ? "--width" : "--height",
+                            "expected an even number of pixels (H.264 video in yuv420p needs it)");
+  }
+  const std::filesystem::path dir = a.run.out.empty() ? "renders/" + sc.name : a.run.out;
+  fp::Trajectory tr;
+  fp::Validation validation;
+  const fp::Trajectory reference = fp::runRk4(model, {1, a.run.threads});
+  if (a.engine == "bullet") {
+    fp::BulletOptions opt;
+    opt.physicsStep = a.physicsStep;
+    opt.reference = &reference;
+    fp::BulletRun run;
+    try {
+      run = fp::runBullet(sc, opt);
+    } catch (const fp::ScenarioError& e) {
+      throw e.inFile(label);
+    }
+    tr = std::move(run.trajectory);
+    validation = std::move(run.validation);
+    validation.deviationFromRk4 = fp::largestDeviation(tr, reference);
+  } else {
+    tr = reference;
+  }
+  const fp::Report rep = fp::analyse(model, tr);
+  fp::SceneStyle style;
+  style.ghost = a.ghost;
+  style.engine = a.engine == "bullet" ? "Bullet" : "RK4";
+  const fp::SceneBuilder scene(
+      model, tr, rep, a.engine == "bullet" ? &validation.contacts : nullptr, sc.views, style);
+  try {
+    scene.camera(a.camera);
+  } catch (const std::invalid_argument& e) {
+    throw fp::ScenarioError("", "--camera", e.what());
+  }
+
+  fp::prepareOutputDir(dir);
+  const std::filesystem::path frames = dir / "frames";
+  if (!a.noFrames) {
+    fp::prepareOutputDir(frames);
+    // Frames of an earlier, longer render would otherwise linger past the new last one.
+    for (const auto& e : std::filesystem::directory_iterator(frames)) {
+      if (e.path().extension() == ".png" && e.path().filename().string().rfind("frame_", 0) == 0) {
+        std::filesystem::remove(e.path());
+      }
+    }
+  }
+  fp::writeFileAtomic(dir / "trajectory.csv", fp::trajectoryCsv(model, tr));
+  fp::writeFileAtomic(
+      dir / "report.json",
+      fp::reportJson(model, tr, rep, {sc.name, a.engine == "bullet" ? "bullet" : "rk4"},
+                     a.engine == "bullet" ? &validation : nullptr));
+
+  const auto context = fp::makeHeadlessContext(a.gl);
+  fp::Renderer renderer([&](const char* name) { return context->proc(name); }, a.width, a.height);
+  const int count = std::max(1, static_cast<int>(std::lround(tr.time.back() * a.fps)));
+  const double aspect = static_cast<double>(a.width) / a.height;
+  fp::PipelineOptions po;
+  po.framesDir = a.noFrames ? std::filesystem::path() : frames;
+  po.video = a.noVideo ? std::filesystem::path() : dir / (sc.name + ".mp4");
+  po.width = a.width;
+  po.height = a.height;
+  po.fps = a.fps;
+  po.pngThreads = 1;
+  Progress progress(count, a.run.quiet);
+  double drawSeconds = 0.0;
+  {
+    fp::FramePipeline pipeline(po);
+    for (int k = 0; k < count; ++k) {
+      const double t = k / a.fps;
+      const auto t0 = std::chrono::steady_clock::now();
+      renderer.draw(scene.frame(t, scene.camera(a.camera, t, aspect)));
+      const fp::Image& img = renderer.readBack();
+      drawSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!a.noFrames || !a.noVideo) pipeline.push(img, k);
+      if (k % 10 == 0) progress.update(k);
+    }
+    pipeline.finish();
+  }
+  progress.done();
+  renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
+  fp::writePng(dir / (sc.name + ".png"), renderer.readBack());
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!a.run.quiet) {
+    std::cout << sc.name << ": " << count << " frames at " << a.width << "x" << a.height << ", "
+              << num(a.fps) << " frames/s of simulated time, camera " << a.camera << ", engine "
+              << a.engine << " (" << context->kind() << ", " << renderer.glRenderer() << ")\n"
+              << "  drawing and read-back: " << num(count / drawSeconds, 3)
+              << " frames/s; whole job " << num(total, 3) << " s\n";
+    if (a.engine == "bullet") std::cout << "  " << verdictLine(tr, validation) << "\n";
+    std::cout << "wrote " << (dir / (sc.name + ".png")).string();
+    if (!a.noVideo) std::cout << ", " << po.video.string();
+    if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";
+    std::cout << "\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -230,6 +375,8 @@ int main(int argc, char** argv) {
       "(Solving the Three-Dimensional Findpath Problem via Liapunov's Method).\n"
       "Exit codes: 0 success, 1 the run failed, 2 bad input or usage."};
   app.require_subcommand(1);
+  // A dead ffmpeg must be an error from write(), not a silent death by SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   RunArgs run;
   CLI::App* sim =
       app.add_subcommand("simulate",
@@ -262,6 +409,29 @@ int main(int argc, char** argv) {
   vc->add_option("--threads", val.threads, "Controller threads (default 0: all cores)")
       ->check(CLI::NonNegativeNumber);
   vc->add_flag("-q,--quiet", val.quiet, "Print nothing but errors");
+  RenderArgs ren;
+  CLI::App* rc = app.add_subcommand(
+      "render",
+      "Render a run off-screen (OSMesa, no display): PNG frames, an H.264 video and a poster of "
+      "the whole paths");
+  addRunOptions(rc, ren.run);
+  rc->add_option("--engine", ren.engine, "bullet (default: contacts drawn as they happen) or rk4")
+      ->check(CLI::IsMember({"rk4", "bullet"}));
+  rc->add_option("--width", ren.width, "Image width in pixels, even (default 1280)")
+      ->check(CLI::Range(16, 8192));
+  rc->add_option("--height", ren.height, "Image height in pixels, even (default 720)")
+      ->check(CLI::Range(16, 8192));
+  rc->add_option("--fps", ren.fps, "Frames per second of simulated time (default 30)")
+      ->check(CLI::Range(1.0, 240.0));
+  rc->add_option("--camera", ren.camera,
+                 "iso (default), top, front, side, orbit, or a view the scenario defines");
+  rc->add_option("--physics-step", ren.physicsStep, "Bullet substep (see validate)")
+      ->check(CLI::PositiveNumber);
+  rc->add_option("--gl", ren.gl, "osmesa (default) or egl (surfaceless)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
+  rc->add_flag("--no-frames", ren.noFrames, "Skip the PNG frames");
+  rc->add_flag("--no-video", ren.noVideo, "Skip the video");
+  rc->add_flag("--ghost", ren.ghost, "Draw each whole path faintly from the start");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -270,12 +440,22 @@ int main(int argc, char** argv) {
   try {
     if (sim->parsed()) return simulate(run);
     if (vc->parsed()) return validate(val);
+    if (rc->parsed()) return render(ren);
   } catch (const fp::ScenarioError& e) {
     std::cerr << "findpath: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const fp::OutputError& e) {
     std::cerr << "findpath: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const fp::ContextError& e) {
+    std::cerr << "findpath: no off-screen OpenGL: " << e.what() << "\n";
+    return kExitFailed;
+  } catch (const fp::RenderError& e) {
+    std::cerr << "findpath: rendering failed: " << e.what() << "\n";
+    return kExitFailed;
+  } catch (const fp::MediaError& e) {
+    std::cerr << "findpath: " << e.what() << "\n";
+    return kExitFailed;
   }
   return kExitBadInput;
 }

@@ -201,3 +201,47 @@ TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
   CHECK(run("validate").code == 2);
   CHECK(run("validate assets/scenarios/example1.json --physics-step -1").code == 2);
 }
+
+TEST_CASE("render: frames, a video that ffprobe reads, and the poster", "[cli][render]") {
+  const auto dir = freshDir("findpath_cli_render");
+  std::filesystem::create_directories(dir);
+  // Example 1 cut to 2 s, small, so that the test is quick.
+  std::string text = findpath::test::readText(findpath::test::scenarioPath("example1"));
+  text.replace(text.find("\"duration\": 40"), 14, "\"duration\": 2");
+  writeText(dir / "short.json", text);
+  const Result r = run("render " + (dir / "short.json").string() +
+                       " --width 320 --height 180 --fps 15 --out " + (dir / "out").string());
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("example1: 30 frames at 320x180"));
+  CHECK_THAT(r.out, Catch::Contains("collision-free"));
+  int frames = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "out" / "frames")) {
+    frames += e.path().extension() == ".png";
+  }
+  CHECK(frames == 30);
+  CHECK(std::filesystem::exists(dir / "out" / "example1.png"));
+  // ffprobe reads the video back: codec, pixel format, frames and duration.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,pix_fmt,nb_read_frames -of csv=p=0 '" +
+      (dir / "out" / "example1.mp4").string() + "'";
+  FILE* p = popen(probe.c_str(), "r");
+  char buf[256] = {0};
+  REQUIRE(std::fgets(buf, sizeof buf, p) != nullptr);
+  pclose(p);
+  CHECK(std::string(buf) == "h264,yuv420p,30\n");
+}
+
+TEST_CASE("render: bad options exit 2 and say what was expected", "[cli][render][errors]") {
+  const Result cam =
+      run("render assets/scenarios/example1.json --camera fisheye --out /tmp/findpath_cli_cam");
+  CHECK(cam.code == 2);
+  CHECK_THAT(cam.err,
+             Catch::Contains("--camera: unknown camera \"fisheye\" (expected one of: iso, top"));
+  const Result odd =
+      run("render assets/scenarios/example1.json --width 321 --out /tmp/findpath_cli_odd");
+  CHECK(odd.code == 2);
+  CHECK_THAT(odd.err, Catch::Contains("--width: expected an even number of pixels"));
+  CHECK(run("render assets/scenarios/example1.json --engine euler").code == 2);
+  CHECK(run("render assets/scenarios/example1.json --fps 0").code == 2);
+}

@@ -29,9 +29,11 @@ Report analyse(const Model& m, const Trajectory& tr) {
   rep.objects.resize(n);
   for (int i = 0; i < n; ++i) rep.objects[i].name = m.objectName(i);
 
+  rep.solidClearanceSamples.assign(samples, inf);
   for (int s = 0; s < samples; ++s) {
     const Trajectory::View x = tr.position(s);
     const double t = tr.time[s];
+    double here = inf;  // this sample's smallest solid clearance
     for (int i = 0; i < n; ++i) {
       const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
       if (!rep.objects[i].timeToTarget && toTarget <= m.targetRadius()(i)) {
@@ -48,14 +50,17 @@ Report analyse(const Model& m, const Trajectory& tr) {
           consider(rep.pointClearance, d - ri, m.objectName(j), m.objectName(i), t);
         }
         consider(rep.solidClearance, d - ri - rj, m.objectName(i), m.objectName(j), t);
+        here = std::min(here, d - ri - rj);
       }
       for (int k = 0; k < m.fixedCount(); ++k) {
         if (k == i) continue;
         const double d = (x.row(i) - m.fixedCenter().row(k)).norm() - m.fixedRadius()(k);
         consider(rep.pointClearance, d, m.objectName(i), m.fixedName(k), t);
         consider(rep.solidClearance, d - ri, m.objectName(i), m.fixedName(k), t);
+        here = std::min(here, d - ri);
       }
     }
+    rep.solidClearanceSamples[s] = here;
   }
 
   for (int i = 0; i < n && samples > 0; ++i) {

@@ -213,7 +213,7 @@ Scenario parseScenario(const std::string& text, const std::string& label) {
   }
   const Node root(doc, "", label);
   root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
-                     "objects", "obstacles", "pairs", "controller", "avoidance"});
+                     "objects", "obstacles", "pairs", "controller", "avoidance", "views"});
   if (auto s = root.member("schema", false)) {
     if (!s->raw().is_number_integer() || s->raw().get<long long>() != 1) {
       s->fail("expected 1 (the only schema version), got " + shown(s->raw()));
@@ -253,6 +253,20 @@ Scenario parseScenario(const std::string& text, const std::string& label) {
       po.parameter = a ? PairOverride::Parameter::Alpha : PairOverride::Parameter::Beta;
       po.value = a ? a->nonNegative() : b->nonNegative();
       sc.pairs.push_back(po);
+    }
+  }
+  if (auto views = root.member("views", false)) {
+    for (const Node& v : views->array(false)) {
+      v.expectObject({"name", "eye", "look_at", "fov"});
+      ViewSpec spec{v.at("name").string(), v.at("eye").vector3(), v.at("look_at").vector3(), 40.0};
+      if (auto fov = v.member("fov", false)) {
+        spec.fov = fov->positive();
+        if (spec.fov >= 180.0)
+          fov->fail("expected a field of view below 180 degrees, got " + shown(fov->raw()));
+      }
+      if ((spec.eye - spec.lookAt).norm() == 0.0)
+        v.at("look_at").fail("expected a point other than the eye");
+      sc.views.push_back(spec);
     }
   }
   if (auto c = root.member("controller", false)) {
@@ -315,6 +329,10 @@ std::string scenarioToJson(const Scenario& sc) {
   for (const PairOverride& p : sc.pairs) {
     const char* key = p.parameter == PairOverride::Parameter::Alpha ? "alpha" : "beta";
     doc["pairs"].push_back({{"object", p.object}, {"avoid", p.avoid}, {key, p.value}});
+  }
+  for (const ViewSpec& v : sc.views) {
+    doc["views"].push_back(
+        {{"name", v.name}, {"eye", vec(v.eye)}, {"look_at", vec(v.lookAt)}, {"fov", v.fov}});
   }
   return doc.dump(2) + "\n";
 }

@@ -36,7 +36,8 @@ struct Report {
   std::vector<ObjectResult> objects;
   Clearance pointClearance, solidClearance;
   LiapunovSummary liapunov;
-  std::vector<double> liapunovSamples;  // L at each sample
+  std::vector<double> liapunovSamples;        // L at each sample
+  std::vector<double> solidClearanceSamples;  // smallest surface-to-surface clearance per sample
 };
 
 Report analyse(const Model& model, const Trajectory& trajectory);

@@ -60,6 +60,14 @@ struct PairOverride {
   double value = 0.0;  // the parameter, >= 0; 0 turns that avoidance off
 };
 
+// A camera a scenario defines for rendering, besides the named ones (iso, top, front, side, orbit).
+struct ViewSpec {
+  std::string name;
+  Eigen::Vector3d eye;     // camera position, scene units
+  Eigen::Vector3d lookAt;  // the point at the image centre, scene units
+  double fov = 40.0;       // vertical field of view, degrees, in (0, 180)
+};
+
 // A whole scenario, schema version 1.
 struct Scenario {
   std::string name;                     // short name, used for output folders
@@ -73,6 +81,7 @@ struct Scenario {
   std::vector<PairOverride> pairs;      // per-pair overrides of alpha and beta, in file order
   ControllerKind controller = ControllerKind::Gradient;
   AvoidanceKind avoidance = AvoidanceKind::Point;
+  std::vector<ViewSpec> views;  // cameras for rendering (optional)
 };
 
 // A scenario that cannot be run: where (file, field as a JSON path) and what was expected.

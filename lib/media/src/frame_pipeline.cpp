@@ -1,0 +1,179 @@
+#include "findpath/media/frame_pipeline.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <sstream>
+
+namespace findpath {
+
+namespace {
+
+// Frames waiting per queue: enough to ride out a slow PNG, little enough to bound memory
+// (8 frames of 1280x720 RGB are 22 MB).
+constexpr size_t kQueueDepth = 8;
+
+std::string quoted(const std::filesystem::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string frameName(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%05d.png", index);
+  return buf;
+}
+
+}  // namespace
+
+FramePipeline::FramePipeline(const PipelineOptions& options) : opt_(options) {
+  if (!opt_.video.empty()) {
+    if (opt_.width % 2 != 0 || opt_.height % 2 != 0) {
+      throw MediaError("video: H.264 in yuv420p needs even dimensions, got " +
+                       std::to_string(opt_.width) + "x" + std::to_string(opt_.height));
+    }
+    if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) {
+      throw MediaError(
+          "video: ffmpeg is not installed (apt-get install ffmpeg), or use --no-video");
+    }
+    videoPart_ = opt_.video;
+    videoPart_ += ".part";
+    std::ostringstream cmd;
+    cmd << "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " << opt_.width << "x"
+        << opt_.height << " -r " << opt_.fps
+        << " -i - -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart"
+        << " -f mp4 " << quoted(videoPart_);
+    ffmpeg_ = popen(cmd.str().c_str(), "w");
+    if (ffmpeg_ == nullptr) throw MediaError("video: cannot start ffmpeg");
+    workers_.emplace_back(&FramePipeline::videoWorker, this);
+  }
+  if (!opt_.framesDir.empty()) {
+    for (int k = 0; k < std::max(1, opt_.pngThreads); ++k) {
+      workers_.emplace_back(&FramePipeline::pngWorker, this);
+    }
+  }
+}
+
+FramePipeline::~FramePipeline() {
+  try {
+    finish();
+  } catch (const MediaError&) {
+    // The owner that cared called finish() itself and saw the error.
+  }
+}
+
+void FramePipeline::fail(const std::string& why) {
+  std::lock_guard lock(m_);
+  if (error_.empty()) error_ = why;
+  changed_.notify_all();
+}
+
+void FramePipeline::push(const Image& image, int index) {
+  auto shared = std::make_shared<const Image>(image);
+  std::unique_lock lock(m_);
+  changed_.wait(lock, [&] {
+    return !error_.empty() || (pngQueue_.size() < kQueueDepth && videoQueue_.size() < kQueueDepth);
+  });
+  if (!error_.empty()) throw MediaError(error_);
+  if (!opt_.framesDir.empty()) pngQueue_.emplace_back(index, shared);
+  if (ffmpeg_ != nullptr) videoQueue_.emplace_back(index, shared);
+  changed_.notify_all();
+}
+
+void FramePipeline::pngWorker() {
+  for (;;) {
+    std::pair<int, std::shared_ptr<const Image>> job;
+    {
+      std::unique_lock lock(m_);
+      changed_.wait(lock, [&] { return closing_ || !pngQueue_.empty(); });
+      if (pngQueue_.empty()) return;
+      job = std::move(pngQueue_.front());
+      pngQueue_.pop_front();
+      changed_.notify_all();
+    }
+    try {
+      writePng(opt_.framesDir / frameName(job.first), *job.second, opt_.pngLevel);
+    } catch (const MediaError& e) {
+      fail(e.what());
+      return;
+    }
+  }
+}
+
+void FramePipeline::videoWorker() {
+  for (;;) {
+    std::shared_ptr<const Image> img;
+    {
+      std::unique_lock lock(m_);
+      changed_.wait(lock, [&] { return closing_ || !videoQueue_.empty(); });
+      if (videoQueue_.empty()) return;
+      img = std::move(videoQueue_.front().second);
+      videoQueue_.pop_front();
+      changed_.notify_all();
+    }
+    if (std::fwrite(img->rgb.data(), 1, img->rgb.size(), ffmpeg_) != img->rgb.size()) {
+      fail("video: ffmpeg stopped taking frames (see its message above)");
+      return;
+    }
+  }
+}
+
+void FramePipeline::finish() {
+  {
+    std::lock_guard lock(m_);
+    if (finished_) return;
+    finished_ = true;
+    closing_ = true;
+    changed_.notify_all();
+  }
+  for (std::thread& t : workers_) t.join();
+  workers_.clear();
+  if (ffmpeg_ != nullptr) {
+    const int status = pclose(ffmpeg_);
+    ffmpeg_ = nullptr;
+    std::error_code ec;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::filesystem::remove(videoPart_, ec);
+      if (error_.empty())
+        error_ = "video: ffmpeg failed (exit status " + std::to_string(status) + ")";
+    } else {
+      std::filesystem::rename(videoPart_, opt_.video, ec);
+      if (ec && error_.empty())
+        error_ = opt_.video.string() + ": cannot be written: " + ec.message();
+    }
+  }
+  if (!error_.empty()) throw MediaError(error_);
+}
+
+VideoInfo probeVideo(const std::filesystem::path& file) {
+  const std::string cmd =
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames:format=duration "
+      "-of default=noprint_wrappers=1 " +
+      quoted(file) + " 2>/dev/null";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) throw MediaError("ffprobe cannot be started");
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  if (status != 0 || out.empty()) throw MediaError(file.string() + ": ffprobe cannot read it");
+  VideoInfo info;
+  std::istringstream lines(out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const size_t eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+    if (key == "codec_name") info.codec = value;
+    if (key == "pix_fmt") info.pixelFormat = value;
+    if (key == "width") info.width = std::stoi(value);
+    if (key == "height") info.height = std::stoi(value);
+    if (key == "nb_read_frames") info.frames = std::stoi(value);
+    if (key == "duration") info.duration = std::stod(value);
+  }
+  return info;
+}
+
+}  // namespace findpath

@@ -1,0 +1,53 @@
+// Draws a SceneView into the current GL 3.3 core context, off-screen with 4x multisampling, and
+// reads the image back. It never creates a context: give it the context's proc loader.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "findpath/core/image.hpp"
+#include "findpath/render/scene_view.hpp"
+
+namespace findpath {
+
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Renderer {
+ public:
+  using ProcLoader = std::function<void (*(const char*))()>;
+
+  // fontFile: a TrueType font (DejaVu Sans by default). Throws RenderError.
+  Renderer(const ProcLoader& proc, int width, int height, const std::string& fontFile = "");
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  void draw(const SceneView& view);
+  // The last drawn frame; valid until the next draw.
+  const Image& readBack();
+
+  int width() const;
+  int height() const;
+  // GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+  std::string glRenderer() const;
+
+  // Pixel coordinates (x right, y down) where the camera projects a point; false if behind.
+  static bool project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p,
+                      double& x, double& y);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The font findpath uses when none is given.
+std::string defaultFontFile();
+
+}  // namespace findpath

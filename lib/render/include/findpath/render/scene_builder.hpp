@@ -1,0 +1,65 @@
+// From a run to SceneViews: objects, targets, obstacles, trails, grid with ticks, labels and the
+// overlay, at any time of the run; and the cameras that frame it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/model.hpp"
+#include "findpath/core/trajectory.hpp"
+#include "findpath/core/validation.hpp"
+#include "findpath/render/scene_view.hpp"
+
+namespace findpath {
+
+struct SceneStyle {
+  bool trails = true;  // the path travelled so far
+  bool ghost = false;  // the whole path, faint
+  bool labels = true;  // A1, T1, ... beside objects and targets
+  bool grid = true;    // ground grid and axes with tick labels
+  std::string engine;  // shown in the overlay
+};
+
+class SceneBuilder {
+ public:
+  // contacts may be null (an RK4 run). The references must outlive the builder.
+  SceneBuilder(const Model& model, const Trajectory& trajectory, const Report& report,
+               const std::vector<ContactEvent>* contacts, std::vector<ViewSpec> views,
+               SceneStyle style);
+
+  // The scene at time t (interpolated between samples), seen by `camera`.
+  SceneView frame(double t, const CameraView& camera) const;
+  // The whole paths and the final state, like the paper's figures.
+  SceneView poster(const CameraView& camera) const;
+
+  // A named camera: iso, top, front, side, orbit (turning once per 40 s of t), or a view the
+  // scenario defines; framed from the scene's bounds. Throws std::invalid_argument naming the
+  // choices for an unknown name.
+  // aspect: image width / height, for the framing.
+  CameraView camera(const std::string& name, double t = 0.0, double aspect = 16.0 / 9.0) const;
+  std::vector<std::string> cameraNames() const;
+
+  // Colour of object i (its target shares it).
+  static Rgba objectColour(int i);
+
+ private:
+  void addStatic(SceneView& v) const;
+  CameraView fit(CameraView c, double aspect) const;
+  void addGrid(SceneView& v) const;
+  Points positionsAt(double t) const;
+  int sampleBefore(double t) const;
+
+  const Model& model_;
+  const Trajectory& tr_;
+  const Report& report_;
+  const std::vector<ContactEvent>* contacts_;
+  std::vector<ViewSpec> views_;
+  SceneStyle style_;
+  Eigen::Vector3d lo_, hi_;                // bounds of everything drawn
+  double spacing_ = 1.0, zSpacing_ = 1.0;  // grid spacing in x and y, tick spacing in z
+  Eigen::Vector3d boxLo_, boxHi_;          // the grid's box: the bounds rounded out to ticks
+  std::vector<double> closestSoFar_;
+};
+
+}  // namespace findpath

@@ -1,0 +1,52 @@
+// A plain description of one frame: what to draw and from where. Built from a run by
+// scene_builder, drawn by Renderer; knows nothing of GL, Bullet or the engines.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace findpath {
+
+using Rgba = Eigen::Vector4f;  // linear 0..1, alpha 1 = opaque
+
+struct CameraView {
+  Eigen::Vector3d eye = Eigen::Vector3d(0, -10, 5);
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double fovY = 40.0;  // vertical field of view, degrees
+};
+
+struct SphereItem {
+  Eigen::Vector3d center;
+  double radius = 1.0;
+  Rgba colour;  // alpha < 1: drawn translucent, after the opaque ones
+};
+
+// A polyline of constant width in pixels (trails, grid lines, axes).
+struct LineItem {
+  std::vector<Eigen::Vector3f> points;
+  Rgba colour;
+  float width = 2.0f;  // pixels at 720 lines of height; scaled with the image
+};
+
+// Text anchored at a point of the scene, offset in pixels.
+struct LabelItem {
+  Eigen::Vector3d anchor;
+  std::string text;
+  Rgba colour;
+  float dx = 0.0f, dy = 0.0f;
+};
+
+struct SceneView {
+  CameraView camera;
+  Rgba background = Rgba(1.0f, 1.0f, 1.0f, 1.0f);
+  std::vector<SphereItem> spheres;
+  std::vector<LineItem> lines;
+  std::vector<LabelItem> labels;
+  std::vector<std::string> overlay;  // lines of text in the top-left corner
+  Rgba overlayColour = Rgba(0.1f, 0.1f, 0.1f, 1.0f);
+  std::string alert;  // drawn large in red in the top-right corner when not empty
+};
+
+}  // namespace findpath

@@ -1,0 +1,621 @@
+#include "findpath/render/renderer.hpp"
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include "gl.hpp"
+
+namespace findpath {
+
+namespace {
+
+using Mat4 = Eigen::Matrix4d;
+constexpr int kSamples = 4;
+
+Mat4 lookAt(const CameraView& c) {
+  const Eigen::Vector3d f = (c.target - c.eye).normalized();
+  const Eigen::Vector3d s = f.cross(c.up).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Mat4 m = Mat4::Identity();
+  m.row(0) << s.transpose(), -s.dot(c.eye);
+  m.row(1) << u.transpose(), -u.dot(c.eye);
+  m.row(2) << -f.transpose(), f.dot(c.eye);
+  return m;
+}
+
+Mat4 perspective(const CameraView& c, double aspect) {
+  const double dist = (c.target - c.eye).norm();
+  const double n = std::max(1e-3, 0.01 * dist), far = 50.0 * dist;
+  const double t = 1.0 / std::tan(0.5 * c.fovY * M_PI / 180.0);
+  Mat4 m = Mat4::Zero();
+  m(0, 0) = t / aspect;
+  m(1, 1) = t;
+  m(2, 2) = -(far + n) / (far - n);
+  m(2, 3) = -2.0 * far * n / (far - n);
+  m(3, 2) = -1.0;
+  return m;
+}
+
+Mat4 viewProjection(const CameraView& c, int w, int h) {
+  return perspective(c, static_cast<double>(w) / h) * lookAt(c);
+}
+
+// The unit sphere as an icosahedron subdivided three times (1280 triangles).
+void icosphere(std::vector<float>& vertices, std::vector<unsigned>& indices) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : v) p.normalize();
+  std::vector<std::array<unsigned, 3>> f = {
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int level = 0; level < 3; ++level) {
+    std::map<std::pair<unsigned, unsigned>, unsigned> mid;
+    auto middle = [&](unsigned a, unsigned b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back((v[a] + v[b]).normalized());
+      return mid[key] = static_cast<unsigned>(v.size() - 1);
+    };
+    std::vector<std::array<unsigned, 3>> next;
+    for (const auto& tri : f) {
+      const unsigned a = middle(tri[0], tri[1]), b = middle(tri[1], tri[2]),
+                     c = middle(tri[2], tri[0]);
+      next.push_back({tri[0], a, c});
+      next.push_back({tri[1], b, a});
+      next.push_back({tri[2], c, b});
+      next.push_back({a, b, c});
+    }
+    f = next;
+  }
+  for (const auto& p : v) {
+    for (int a = 0; a < 3; ++a) vertices.push_back(static_cast<float>(p(a)));
+  }
+  for (const auto& tri : f) indices.insert(indices.end(), tri.begin(), tri.end());
+}
+
+const char* kSphereVs = R"(#version 330 core
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec4 aCenterRadius;
+layout(location = 2) in vec4 aColour;
+uniform mat4 uViewProj;
+out vec3 vNormal;
+out vec3 vWorld;
+out vec4 vColour;
+void main() {
+  vec3 w = aCenterRadius.xyz + aCenterRadius.w * aPos;
+  vNormal = aPos;
+  vWorld = w;
+  vColour = aColour;
+  gl_Position = uViewProj * vec4(w, 1.0);
+})";
+
+const char* kSphereFs = R"(#version 330 core
+in vec3 vNormal;
+in vec3 vWorld;
+in vec4 vColour;
+uniform vec3 uEye;
+uniform vec3 uLight;
+out vec4 fragColour;
+void main() {
+  vec3 n = normalize(vNormal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 v = normalize(uEye - vWorld);
+  vec3 h = normalize(uLight + v);
+  float diffuse = max(dot(n, uLight), 0.0);
+  float fill = 0.3 * max(dot(n, v), 0.0);
+  float spec = pow(max(dot(n, h), 0.0), 40.0) * (vColour.a < 1.0 ? 0.25 : 0.45);
+  vec3 c = vColour.rgb * (0.22 + 0.62 * diffuse + fill) + vec3(spec);
+  fragColour = vec4(c, vColour.a);
+})";
+
+const char* kLineVs = R"(#version 330 core
+layout(location = 0) in vec3 aA;
+layout(location = 1) in vec3 aB;
+layout(location = 2) in vec2 aSide;
+layout(location = 3) in vec4 aColour;
+layout(location = 4) in float aWidth;
+uniform mat4 uViewProj;
+uniform vec2 uViewport;
+out vec4 vColour;
+void main() {
+  vec4 ca = uViewProj * vec4(aA, 1.0);
+  vec4 cb = uViewProj * vec4(aB, 1.0);
+  vec2 sa = ca.xy / ca.w * uViewport * 0.5;
+  vec2 sb = cb.xy / cb.w * uViewport * 0.5;
+  vec2 d = sb - sa;
+  d = length(d) > 1e-6 ? normalize(d) : vec2(1.0, 0.0);
+  vec2 normal = vec2(-d.y, d.x);
+  vec4 c = aSide.x < 0.5 ? ca : cb;
+  c.xy += normal * aSide.y * aWidth * 0.5 / (uViewport * 0.5) * c.w;
+  gl_Position = c;
+  vColour = aColour;
+})";
+
+const char* kFlatFs = R"(#version 330 core
+in vec4 vColour;
+out vec4 fragColour;
+void main() { fragColour = vColour; })";
+
+const char* kTextVs = R"(#version 330 core
+layout(location = 0) in vec2 aPixel;
+layout(location = 1) in vec2 aUv;
+layout(location = 2) in vec4 aColour;
+uniform vec2 uViewport;
+out vec2 vUv;
+out vec4 vColour;
+void main() {
+  gl_Position = vec4(aPixel.x / uViewport.x * 2.0 - 1.0, 1.0 - aPixel.y / uViewport.y * 2.0, 0.0, 1.0);
+  vUv = aUv;
+  vColour = aColour;
+})";
+
+const char* kTextFs = R"(#version 330 core
+in vec2 vUv;
+in vec4 vColour;
+uniform sampler2D uAtlas;
+uniform int uSolid;
+out vec4 fragColour;
+void main() {
+  float a = uSolid == 1 ? 1.0 : texture(uAtlas, vUv).r;
+  fragColour = vec4(vColour.rgb, vColour.a * a);
+})";
+
+struct Glyph {
+  float u0, v0, u1, v1;  // in the atlas
+  int w, h, left, top;   // bitmap size and bearing, pixels
+  float advance;         // pixels
+};
+
+// ASCII glyphs of one font at one pixel size, rasterised by FreeType into one R8 texture.
+struct Font {
+  std::map<char, Glyph> glyphs;
+  int pixelSize = 0, ascent = 0, lineHeight = 0;
+  GLuint texture = 0;
+};
+
+}  // namespace
+
+std::string defaultFontFile() {
+  return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+}
+
+struct Renderer::Impl {
+  Gl gl;
+  int width = 0, height = 0;
+  GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0;
+  GLuint sphereProg = 0, lineProg = 0, textProg = 0;
+  GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, instanceVbo = 0;
+  GLsizei sphereIndexCount = 0;
+  GLuint lineVao = 0, lineVbo = 0, textVao = 0, textVbo = 0;
+  Font small, large;
+  Image image;
+  std::string rendererName;
+
+  GLuint shader(GLenum type, const char* src) {
+    const GLuint s = gl.CreateShader(type);
+    gl.ShaderSource(s, 1, &src, nullptr);
+    gl.CompileShader(s);
+    GLint ok = 0;
+    gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048];
+      gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
+      throw RenderError(std::string("shader does not compile: ") + log);
+    }
+    return s;
+  }
+
+  GLuint program(const char* vs, const char* fs) {
+    const GLuint p = gl.CreateProgram(), v = shader(GL_VERTEX_SHADER, vs),
+                 f = shader(GL_FRAGMENT_SHADER, fs);
+    gl.AttachShader(p, v);
+    gl.AttachShader(p, f);
+    gl.LinkProgram(p);
+    gl.DeleteShader(v);
+    gl.DeleteShader(f);
+    GLint ok = 0;
+    gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048];
+      gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
+      throw RenderError(std::string("shader program does not link: ") + log);
+    }
+    return p;
+  }
+
+  void attrib(GLuint index, int size, int stride, int offset, int divisor = 0) {
+    gl.EnableVertexAttribArray(index);
+    gl.VertexAttribPointer(
+        index, size, GL_FLOAT, GL_FALSE, stride * sizeof(float),
+        reinterpret_cast<const void*>(static_cast<size_t>(offset) * sizeof(float)));
+    gl.VertexAttribDivisor(index, divisor);
+  }
+
+  void makeFramebuffers() {
+    gl.GenRenderbuffers(1, &msColour);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, msColour);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, width, height);
+    gl.GenRenderbuffers(1, &msDepth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, msDepth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT24, width,
+                                      height);
+    gl.GenFramebuffers(1, &msFbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, msFbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msColour);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msDepth);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError("the multisampled framebuffer is incomplete");
+    }
+    gl.GenRenderbuffers(1, &colour);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, colour);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl.GenFramebuffers(1, &fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError("the resolve framebuffer is incomplete");
+    }
+  }
+
+  void makeFont(Font& font, FT_Face face, int pixelSize) {
+    FT_Set_Pixel_Sizes(face, 0, pixelSize);
+    font.pixelSize = pixelSize;
+    font.ascent = static_cast<int>(face->size->metrics.ascender >> 6);
+    font.lineHeight = static_cast<int>(face->size->metrics.height >> 6);
+    const int atlasW = 1024;
+    int x = 1, y = 1, rowH = 0;
+    std::vector<unsigned char> atlas(atlasW * 512, 0);
+    int atlasH = 1;
+    for (char c = 32; c < 127; ++c) {
+      if (FT_Load_Char(face, c, FT_LOAD_RENDER)) continue;
+      const FT_Bitmap& bm = face->glyph->bitmap;
+      const int w = static_cast<int>(bm.width), h = static_cast<int>(bm.rows);
+      if (x + w + 1 > atlasW) x = 1, y += rowH + 1, rowH = 0;
+      if (y + h + 1 > 512) throw RenderError("font atlas too small");
+      for (int r = 0; r < h; ++r)
+        std::memcpy(&atlas[(y + r) * atlasW + x], bm.buffer + r * bm.pitch, w);
+      font.glyphs[c] = {static_cast<float>(x),
+                        static_cast<float>(y),
+                        static_cast<float>(x + w),
+                        static_cast<float>(y + h),
+                        w,
+                        h,
+                        face->glyph->bitmap_left,
+                        face->glyph->bitmap_top,
+                        static_cast<float>(face->glyph->advance.x) / 64.0f};
+      x += w + 1;
+      rowH = std::max(rowH, h);
+      atlasH = std::max(atlasH, y + h + 1);
+    }
+    for (auto& [c, g] : font.glyphs) {
+      g.u0 /= atlasW, g.u1 /= atlasW, g.v0 /= atlasH, g.v1 /= atlasH;
+    }
+    gl.GenTextures(1, &font.texture);
+    gl.BindTexture(GL_TEXTURE_2D, font.texture);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, atlasW, atlasH, 0, GL_RED, GL_UNSIGNED_BYTE,
+                  atlas.data());
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
+  // Text quads in pixels; (x, y) is the top-left of the first line.
+  void addText(std::vector<float>& out, const Font& font, const std::string& text, float x, float y,
+               const Rgba& c) {
+    const float baseline = y + font.ascent;
+    float pen = x;
+    for (char ch : text) {
+      auto it = font.glyphs.find(ch);
+      if (it == font.glyphs.end()) continue;
+      const Glyph& g = it->second;
+      const float x0 = pen + g.left, y0 = baseline - g.top, x1 = x0 + g.w, y1 = y0 + g.h;
+      const float quad[6][4] = {{x0, y0, g.u0, g.v0}, {x1, y0, g.u1, g.v0}, {x1, y1, g.u1, g.v1},
+                                {x0, y0, g.u0, g.v0}, {x1, y1, g.u1, g.v1}, {x0, y1, g.u0, g.v1}};
+      for (const auto& q : quad)
+        out.insert(out.end(), {q[0], q[1], q[2], q[3], c(0), c(1), c(2), c(3)});
+      pen += g.advance;
+    }
+  }
+
+  float textWidth(const Font& font, const std::string& text) const {
+    float w = 0;
+    for (char ch : text) {
+      auto it = font.glyphs.find(ch);
+      if (it != font.glyphs.end()) w += it->second.advance;
+    }
+    return w;
+  }
+
+  void addRect(std::vector<float>& out, float x0, float y0, float x1, float y1, const Rgba& c) {
+    const float quad[6][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}};
+    for (const auto& q : quad) out.insert(out.end(), {q[0], q[1], 0, 0, c(0), c(1), c(2), c(3)});
+  }
+
+  void drawText(const std::vector<float>& quads, const Font* font) {
+    if (quads.empty()) return;
+    gl.UseProgram(textProg);
+    gl.Uniform2f(gl.GetUniformLocation(textProg, "uViewport"), width, height);
+    gl.Uniform1i(gl.GetUniformLocation(textProg, "uSolid"), font == nullptr ? 1 : 0);
+    gl.Uniform1i(gl.GetUniformLocation(textProg, "uAtlas"), 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, font ? font->texture : small.texture);
+    gl.BindVertexArray(textVao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, textVbo);
+    gl.BufferData(GL_ARRAY_BUFFER, quads.size() * sizeof(float), quads.data(), GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 8));
+  }
+
+  void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp) {
+    if (items.empty()) return;
+    std::vector<float> inst;
+    inst.reserve(items.size() * 8);
+    for (const SphereItem* s : items) {
+      inst.insert(inst.end(), {static_cast<float>(s->center(0)), static_cast<float>(s->center(1)),
+                               static_cast<float>(s->center(2)), static_cast<float>(s->radius),
+                               s->colour(0), s->colour(1), s->colour(2), s->colour(3)});
+    }
+    gl.UseProgram(sphereProg);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(sphereProg, "uViewProj"), 1, GL_FALSE, vp.data());
+    gl.BindVertexArray(sphereVao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
+    gl.BufferData(GL_ARRAY_BUFFER, inst.size() * sizeof(float), inst.data(), GL_STREAM_DRAW);
+    gl.DrawElementsInstanced(GL_TRIANGLES, sphereIndexCount, GL_UNSIGNED_INT, nullptr,
+                             static_cast<GLsizei>(items.size()));
+  }
+};
+
+Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::string& fontFile)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& r = *impl_;
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
+    throw RenderError("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                      " out of range (16 to 8192 each)");
+  }
+  r.width = width;
+  r.height = height;
+  Gl& gl = r.gl;
+#define FINDPATH_GL_LOAD(name, NAME)                               \
+  gl.name = reinterpret_cast<PFNGL##NAME##PROC>(proc("gl" #name)); \
+  if (gl.name == nullptr) throw RenderError("the GL context lacks gl" #name);
+  FINDPATH_GL_FUNCTIONS(FINDPATH_GL_LOAD)
+#undef FINDPATH_GL_LOAD
+  const auto* name = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
+  r.rendererName = name ? name : "unknown";
+  r.makeFramebuffers();
+  r.sphereProg = r.program(kSphereVs, kSphereFs);
+  r.lineProg = r.program(kLineVs, kFlatFs);
+  r.textProg = r.program(kTextVs, kTextFs);
+
+  std::vector<float> verts;
+  std::vector<unsigned> idx;
+  icosphere(verts, idx);
+  r.sphereIndexCount = static_cast<GLsizei>(idx.size());
+  gl.GenVertexArrays(1, &r.sphereVao);
+  gl.BindVertexArray(r.sphereVao);
+  gl.GenBuffers(1, &r.sphereVbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.sphereVbo);
+  gl.BufferData(GL_ARRAY_BUFFER, verts.size() * sizeof(float), verts.data(), GL_STATIC_DRAW);
+  r.attrib(0, 3, 3, 0);
+  gl.GenBuffers(1, &r.sphereIbo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.sphereIbo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data(), GL_STATIC_DRAW);
+  gl.GenBuffers(1, &r.instanceVbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.instanceVbo);
+  r.attrib(1, 4, 8, 0, 1);
+  r.attrib(2, 4, 8, 4, 1);
+
+  gl.GenVertexArrays(1, &r.lineVao);
+  gl.BindVertexArray(r.lineVao);
+  gl.GenBuffers(1, &r.lineVbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.lineVbo);
+  r.attrib(0, 3, 13, 0);
+  r.attrib(1, 3, 13, 3);
+  r.attrib(2, 2, 13, 6);
+  r.attrib(3, 4, 13, 8);
+  r.attrib(4, 1, 13, 12);
+
+  gl.GenVertexArrays(1, &r.textVao);
+  gl.BindVertexArray(r.textVao);
+  gl.GenBuffers(1, &r.textVbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.textVbo);
+  r.attrib(0, 2, 8, 0);
+  r.attrib(1, 2, 8, 2);
+  r.attrib(2, 4, 8, 4);
+
+  FT_Library ft;
+  if (FT_Init_FreeType(&ft)) throw RenderError("FreeType cannot start");
+  FT_Face face;
+  const std::string file = fontFile.empty() ? defaultFontFile() : fontFile;
+  if (FT_New_Face(ft, file.c_str(), 0, &face)) {
+    FT_Done_FreeType(ft);
+    throw RenderError(file + ": cannot be read as a font (install fonts-dejavu-core)");
+  }
+  const double scale = height / 720.0;
+  r.makeFont(r.small, face, std::max(9, static_cast<int>(std::lround(17 * scale))));
+  r.makeFont(r.large, face, std::max(12, static_cast<int>(std::lround(30 * scale))));
+  FT_Done_Face(face);
+  FT_Done_FreeType(ft);
+  r.image = {width, height, std::vector<std::uint8_t>(static_cast<size_t>(width) * height * 3)};
+}
+
+Renderer::~Renderer() {
+  Gl& gl = impl_->gl;
+  if (gl.DeleteProgram == nullptr) return;
+  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg}) gl.DeleteProgram(p);
+  GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo, impl_->instanceVbo, impl_->lineVbo,
+                      impl_->textVbo};
+  gl.DeleteBuffers(5, buffers);
+  GLuint vaos[] = {impl_->sphereVao, impl_->lineVao, impl_->textVao};
+  gl.DeleteVertexArrays(3, vaos);
+  GLuint textures[] = {impl_->small.texture, impl_->large.texture};
+  gl.DeleteTextures(2, textures);
+  GLuint rbs[] = {impl_->msColour, impl_->msDepth, impl_->colour};
+  gl.DeleteRenderbuffers(3, rbs);
+  GLuint fbos[] = {impl_->msFbo, impl_->fbo};
+  gl.DeleteFramebuffers(2, fbos);
+}
+
+int Renderer::width() const {
+  return impl_->width;
+}
+int Renderer::height() const {
+  return impl_->height;
+}
+std::string Renderer::glRenderer() const {
+  return impl_->rendererName;
+}
+
+bool Renderer::project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p,
+                       double& x, double& y) {
+  const Eigen::Vector4d c = viewProjection(camera, width, height) * p.homogeneous();
+  if (c(3) <= 0) return false;
+  x = (c(0) / c(3) * 0.5 + 0.5) * width;
+  y = (0.5 - c(1) / c(3) * 0.5) * height;
+  return true;
+}
+
+void Renderer::draw(const SceneView& view) {
+  Impl& r = *impl_;
+  Gl& gl = r.gl;
+  const Eigen::Matrix4f vp = viewProjection(view.camera, r.width, r.height).cast<float>();
+  const float scale = r.height / 720.0f;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, r.msFbo);
+  gl.Viewport(0, 0, r.width, r.height);
+  gl.ClearColor(view.background(0), view.background(1), view.background(2), 1.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.DepthMask(GL_TRUE);
+  gl.Disable(GL_BLEND);
+  gl.Enable(GL_CULL_FACE);
+  gl.CullFace(GL_BACK);
+
+  // A light above the camera's right shoulder, so the lit side faces the viewer.
+  const Eigen::Vector3d fwd = (view.camera.target - view.camera.eye).normalized();
+  const Eigen::Vector3d right = fwd.cross(view.camera.up).normalized();
+  const Eigen::Vector3d up = right.cross(fwd);
+  const Eigen::Vector3f light = (-fwd + 0.6 * up + 0.5 * right).normalized().cast<float>();
+  const Eigen::Vector3f eye = view.camera.eye.cast<float>();
+  gl.UseProgram(r.sphereProg);
+  gl.Uniform3fv(gl.GetUniformLocation(r.sphereProg, "uEye"), 1, eye.data());
+  gl.Uniform3fv(gl.GetUniformLocation(r.sphereProg, "uLight"), 1, light.data());
+
+  std::vector<const SphereItem*> opaque, translucent;
+  for (const SphereItem& s : view.spheres)
+    (s.colour(3) < 1.0f ? translucent : opaque).push_back(&s);
+  r.drawSpheres(opaque, vp);
+
+  // Lines: two triangles per segment, widened in screen space by the vertex shader.
+  std::vector<float> lv;
+  for (const LineItem& l : view.lines) {
+    for (size_t k = 1; k < l.points.size(); ++k) {
+      const Eigen::Vector3f& a = l.points[k - 1];
+      const Eigen::Vector3f& b = l.points[k];
+      const float corners[6][2] = {{0, -1}, {1, -1}, {1, 1}, {0, -1}, {1, 1}, {0, 1}};
+      for (const auto& c : corners) {
+        lv.insert(lv.end(), {a(0), a(1), a(2), b(0), b(1), b(2), c[0], c[1], l.colour(0),
+                             l.colour(1), l.colour(2), l.colour(3), l.width * scale});
+      }
+    }
+  }
+  if (!lv.empty()) {
+    gl.Disable(GL_CULL_FACE);
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.UseProgram(r.lineProg);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(r.lineProg, "uViewProj"), 1, GL_FALSE, vp.data());
+    gl.Uniform2f(gl.GetUniformLocation(r.lineProg, "uViewport"), r.width, r.height);
+    gl.BindVertexArray(r.lineVao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, r.lineVbo);
+    gl.BufferData(GL_ARRAY_BUFFER, lv.size() * sizeof(float), lv.data(), GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(lv.size() / 13));
+    gl.Enable(GL_CULL_FACE);
+  }
+
+  // Translucent spheres far to near, inner (back) faces before outer ones, not writing depth.
+  if (!translucent.empty()) {
+    std::sort(translucent.begin(), translucent.end(),
+              [&](const SphereItem* a, const SphereItem* b) {
+                return (a->center - view.camera.eye).squaredNorm() >
+                       (b->center - view.camera.eye).squaredNorm();
+              });
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.DepthMask(GL_FALSE);
+    gl.UseProgram(r.sphereProg);
+    for (GLenum face : {GL_FRONT, GL_BACK}) {
+      gl.CullFace(face);
+      r.drawSpheres(translucent, vp);
+    }
+    gl.CullFace(GL_BACK);
+    gl.DepthMask(GL_TRUE);
+  }
+
+  // Text on top of everything: labels beside their anchors, the overlay, the alert.
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Disable(GL_CULL_FACE);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  std::vector<float> boxes, text, big;
+  for (const LabelItem& l : view.labels) {
+    double x, y;
+    if (!project(view.camera, r.width, r.height, l.anchor, x, y)) continue;
+    r.addText(text, r.small, l.text, static_cast<float>(x) + l.dx * scale,
+              static_cast<float>(y) + l.dy * scale - r.small.ascent * 0.5f, l.colour);
+  }
+  if (!view.overlay.empty()) {
+    const float pad = 8 * scale;
+    float w = 0;
+    for (const std::string& line : view.overlay) w = std::max(w, r.textWidth(r.small, line));
+    r.addRect(boxes, pad, pad, 3 * pad + w, 3 * pad + view.overlay.size() * r.small.lineHeight,
+              Rgba(1, 1, 1, 0.75f));
+    for (size_t k = 0; k < view.overlay.size(); ++k) {
+      r.addText(text, r.small, view.overlay[k], 2 * pad, 2 * pad + k * r.small.lineHeight,
+                view.overlayColour);
+    }
+  }
+  if (!view.alert.empty()) {
+    const float pad = 8 * scale, w = r.textWidth(r.large, view.alert);
+    r.addRect(boxes, r.width - w - 3 * pad, pad, r.width - pad, 3 * pad + r.large.lineHeight,
+              Rgba(1, 0.92f, 0.92f, 0.9f));
+    r.addText(big, r.large, view.alert, r.width - w - 2 * pad, 2 * pad,
+              Rgba(0.8f, 0.05f, 0.05f, 1));
+  }
+  r.drawText(boxes, nullptr);
+  r.drawText(text, &r.small);
+  r.drawText(big, &r.large);
+
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.msFbo);
+  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r.fbo);
+  gl.BlitFramebuffer(0, 0, r.width, r.height, 0, 0, r.width, r.height, GL_COLOR_BUFFER_BIT,
+                     GL_NEAREST);
+}
+
+const Image& Renderer::readBack() {
+  Impl& r = *impl_;
+  r.gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+  r.gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<std::uint8_t> rows(r.image.rgb.size());
+  r.gl.ReadPixels(0, 0, r.width, r.height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  // GL's rows run bottom to top.
+  const size_t stride = static_cast<size_t>(r.width) * 3;
+  for (int y = 0; y < r.height; ++y) {
+    std::memcpy(r.image.rgb.data() + y * stride, rows.data() + (r.height - 1 - y) * stride, stride);
+  }
+  return r.image;
+}
+
+}  // namespace findpath

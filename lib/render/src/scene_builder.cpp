@@ -1,0 +1,288 @@
+#include "findpath/render/scene_builder.hpp"
+
+#include "findpath/render/renderer.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace findpath {
+
+namespace {
+
+// At most this many points per trail: finer than a pixel at 1280x720 for the paper's scenes.
+constexpr int kTrailPoints = 1500;
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// 1, 2 or 5 times a power of ten, giving about `lines` divisions of `extent`.
+double niceSpacing(double extent, int lines) {
+  const double raw = extent / lines;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10.0 * p;
+}
+
+std::string tick(double v, double spacing) {
+  const int digits = spacing >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(spacing)));
+  return fixed(v, digits);
+}
+
+}  // namespace
+
+Rgba SceneBuilder::objectColour(int i) {
+  // Tableau 10: distinct at a glance, and in the paper's order blue, orange, green first.
+  static const float palette[10][3] = {
+      {0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
+      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
+      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
+  const float* c = palette[i % 10];
+  return Rgba(c[0], c[1], c[2], 1.0f);
+}
+
+SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, const Report& report,
+                           const std::vector<ContactEvent>* contacts, std::vector<ViewSpec> views,
+                           SceneStyle style)
+    : model_(model),
+      tr_(trajectory),
+      report_(report),
+      contacts_(contacts),
+      views_(std::move(views)),
+      style_(std::move(style)) {
+  lo_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  hi_ = -lo_;
+  const double rmax = model.objectRadius().maxCoeff();
+  for (int s = 0; s < tr_.samples(); ++s) {
+    lo_ = lo_.cwiseMin(tr_.position(s).colwise().minCoeff().transpose() -
+                       Eigen::Vector3d::Constant(rmax));
+    hi_ = hi_.cwiseMax(tr_.position(s).colwise().maxCoeff().transpose() +
+                       Eigen::Vector3d::Constant(rmax));
+  }
+  for (int k = 0; k < model.fixedCount(); ++k) {
+    const Eigen::Vector3d c = model.fixedCenter().row(k).transpose();
+    const double r = model.fixedRadius()(k);
+    lo_ = lo_.cwiseMin(c - Eigen::Vector3d::Constant(r));
+    hi_ = hi_.cwiseMax(c + Eigen::Vector3d::Constant(r));
+  }
+  spacing_ = niceSpacing(std::max(hi_(0) - lo_(0), hi_(1) - lo_(1)), 8);
+  zSpacing_ = niceSpacing(std::max(hi_(2) - lo_(2), spacing_), 4);
+  boxLo_ << std::floor(lo_(0) / spacing_) * spacing_, std::floor(lo_(1) / spacing_) * spacing_,
+      std::floor(lo_(2) / zSpacing_) * zSpacing_;
+  boxHi_ << std::ceil(hi_(0) / spacing_) * spacing_, std::ceil(hi_(1) / spacing_) * spacing_,
+      std::max(boxLo_(2) + zSpacing_, std::ceil(hi_(2) / zSpacing_) * zSpacing_);
+  closestSoFar_ = report.solidClearanceSamples;
+  for (size_t s = 1; s < closestSoFar_.size(); ++s) {
+    closestSoFar_[s] = std::min(closestSoFar_[s], closestSoFar_[s - 1]);
+  }
+}
+
+int SceneBuilder::sampleBefore(double t) const {
+  const auto it = std::upper_bound(tr_.time.begin(), tr_.time.end(), t);
+  return std::max(0, static_cast<int>(it - tr_.time.begin()) - 1);
+}
+
+Points SceneBuilder::positionsAt(double t) const {
+  const int s = sampleBefore(t);
+  if (s + 1 >= tr_.samples()) return tr_.position(s);
+  const double f = (t - tr_.time[s]) / (tr_.time[s + 1] - tr_.time[s]);
+  return (1.0 - f) * tr_.position(s) + f * tr_.position(s + 1);
+}
+
+void SceneBuilder::addGrid(SceneView& v) const {
+  const double sp = spacing_, zr = zSpacing_;
+  const double x0 = boxLo_(0), x1 = boxHi_(0), y0 = boxLo_(1), y1 = boxHi_(1);
+  const double z0 = boxLo_(2), z1 = boxHi_(2);
+  const Rgba gridColour(0.80f, 0.80f, 0.82f, 1.0f), axisColour(0.25f, 0.25f, 0.28f, 1.0f);
+  const Rgba tickColour(0.30f, 0.30f, 0.33f, 1.0f);
+  auto line = [&](Eigen::Vector3d a, Eigen::Vector3d b, const Rgba& c, float w) {
+    v.lines.push_back({{a.cast<float>(), b.cast<float>()}, c, w});
+  };
+  for (double x = x0; x <= x1 + 1e-9 * sp; x += sp) {
+    line({x, y0, z0}, {x, y1, z0}, gridColour, 1.0f);
+    v.labels.push_back({{x, y0, z0}, tick(x, sp), tickColour, -8.0f, 14.0f});
+  }
+  for (double y = y0; y <= y1 + 1e-9 * sp; y += sp) {
+    line({x0, y, z0}, {x1, y, z0}, gridColour, 1.0f);
+    v.labels.push_back({{x1, y, z0}, tick(y, sp), tickColour, 8.0f, 0.0f});
+  }
+  line({x0, y0, z0}, {x1, y0, z0}, axisColour, 2.0f);
+  line({x1, y0, z0}, {x1, y1, z0}, axisColour, 2.0f);
+  line({x0, y0, z0}, {x0, y0, z1}, axisColour, 2.0f);
+  for (double z = z0; z <= z1 + 1e-9 * zr; z += zr) {
+    v.labels.push_back({{x0, y0, z}, tick(z, zr), tickColour, -36.0f, 0.0f});
+  }
+  v.labels.push_back({{0.5 * (x0 + x1), y0, z0}, "x", axisColour, 0.0f, 34.0f});
+  v.labels.push_back({{x1, 0.5 * (y0 + y1), z0}, "y", axisColour, 44.0f, 0.0f});
+  v.labels.push_back({{x0, y0, z1}, "z", axisColour, -6.0f, -22.0f});
+}
+
+void SceneBuilder::addStatic(SceneView& v) const {
+  if (style_.grid) addGrid(v);
+  const int n = model_.objectCount();
+  for (int k = 0; k < model_.fixedCount(); ++k) {
+    Rgba c = k < n ? objectColour(k) : Rgba(0.55f, 0.55f, 0.58f, 1.0f);
+    c(3) = k < n ? 0.28f : 0.9f;
+    const Eigen::Vector3d center = model_.fixedCenter().row(k).transpose();
+    v.spheres.push_back({center, model_.fixedRadius()(k), c});
+    if (style_.labels) {
+      Rgba lc = k < n ? objectColour(k) : Rgba(0.3f, 0.3f, 0.33f, 1.0f);
+      v.labels.push_back({center, model_.fixedName(k), lc, 12.0f, 12.0f});
+    }
+  }
+  if (style_.ghost) {
+    for (int i = 0; i < n; ++i) {
+      LineItem l{{}, objectColour(i), 1.5f};
+      l.colour(3) = 0.3f;
+      const int stride = std::max(1, tr_.samples() / kTrailPoints);
+      for (int s = 0; s < tr_.samples(); s += stride)
+        l.points.push_back(tr_.position(s).row(i).transpose().cast<float>());
+      l.points.push_back(tr_.position(tr_.samples() - 1).row(i).transpose().cast<float>());
+      v.lines.push_back(std::move(l));
+    }
+  }
+}
+
+SceneView SceneBuilder::frame(double t, const CameraView& camera) const {
+  SceneView v;
+  v.camera = camera;
+  addStatic(v);
+  const int n = model_.objectCount();
+  const Points x = positionsAt(t);
+  const int last = sampleBefore(t);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = x.row(i).transpose();
+    v.spheres.push_back({p, model_.objectRadius()(i), objectColour(i)});
+    if (style_.labels)
+      v.labels.push_back({p, model_.objectName(i), objectColour(i), 14.0f, -14.0f});
+    if (style_.trails) {
+      LineItem l{{}, objectColour(i), 2.5f};
+      const int stride = std::max(1, tr_.samples() / kTrailPoints);
+      for (int s = 0; s <= last; s += stride)
+        l.points.push_back(tr_.position(s).row(i).transpose().cast<float>());
+      l.points.push_back(p.cast<float>());
+      v.lines.push_back(std::move(l));
+    }
+  }
+  v.overlay.push_back("t = " + fixed(t, 2) + " s");
+  v.overlay.push_back(std::string(toString(model_.controller())) + " controller, " +
+                      toString(model_.avoidance()) + " avoidance" +
+                      (style_.engine.empty() ? "" : ", " + style_.engine));
+  if (!closestSoFar_.empty()) {
+    v.overlay.push_back("closest so far: " + fixed(closestSoFar_[last], 2) +
+                        " (surface to surface)");
+  }
+  if (contacts_ != nullptr) {
+    std::string touching;
+    for (const ContactEvent& c : *contacts_) {
+      if (c.tStart <= t + 1e-9 && t <= c.tEnd + 1e-9) {
+        touching += (touching.empty() ? "" : ", ") + c.a + "-" + c.b;
+        v.spheres.push_back(
+            {c.where, 0.5 * model_.objectRadius().minCoeff(), Rgba(0.9f, 0.05f, 0.05f, 1.0f)});
+        // The point lies inside both spheres: a label on top shows where.
+        v.labels.push_back({c.where, "x contact", Rgba(0.85f, 0.0f, 0.0f, 1.0f), -5.0f, 18.0f});
+      }
+    }
+    if (!touching.empty()) v.alert = "CONTACT " + touching;
+  }
+  return v;
+}
+
+SceneView SceneBuilder::poster(const CameraView& camera) const {
+  SceneView v = frame(tr_.time.back(), camera);
+  v.overlay = {model_.name() + ": " + toString(model_.controller()) + " controller, " +
+               toString(model_.avoidance()) + " avoidance, t = 0 to " + fixed(tr_.time.back(), 1) +
+               " s"};
+  // Where each object started, as a small faint sphere.
+  for (int i = 0; i < model_.objectCount(); ++i) {
+    Rgba c = objectColour(i);
+    c(3) = 0.45f;
+    v.spheres.push_back({tr_.position(0).row(i).transpose(), model_.objectRadius()(i), c});
+  }
+  if (contacts_ != nullptr && !contacts_->empty()) {
+    v.alert = std::to_string(contacts_->size()) + " CONTACT" + (contacts_->size() > 1 ? "S" : "");
+    for (const ContactEvent& c : *contacts_) {
+      v.spheres.push_back(
+          {c.where, 0.5 * model_.objectRadius().minCoeff(), Rgba(0.9f, 0.05f, 0.05f, 1.0f)});
+    }
+  } else {
+    v.alert.clear();
+  }
+  return v;
+}
+
+std::vector<std::string> SceneBuilder::cameraNames() const {
+  std::vector<std::string> names = {"iso", "top", "front", "side", "orbit"};
+  for (const ViewSpec& v : views_) names.push_back(v.name);
+  return names;
+}
+
+CameraView SceneBuilder::camera(const std::string& name, double t, double aspect) const {
+  for (const ViewSpec& v : views_) {
+    if (v.name == name) return {v.eye, v.lookAt, Eigen::Vector3d::UnitZ(), v.fov};
+  }
+  CameraView c;
+  c.fovY = 35.0;
+  const Eigen::Vector3d center = 0.5 * (boxLo_ + boxHi_);
+  const double radius = 0.5 * (boxHi_ - boxLo_).norm();
+  // Far enough that the bounding sphere fits the vertical field of view, with room for labels.
+  const double dist = 1.15 * radius / std::sin(0.5 * c.fovY * M_PI / 180.0);
+  Eigen::Vector3d dir;
+  if (name == "iso") {
+    dir = Eigen::Vector3d(0.55, -1.0, 0.75);
+  } else if (name == "top") {
+    dir = Eigen::Vector3d(0, 0, 1);
+    c.up = Eigen::Vector3d::UnitY();
+  } else if (name == "front") {
+    dir = Eigen::Vector3d(0, -1, 0.08);
+  } else if (name == "side") {
+    dir = Eigen::Vector3d(1, 0, 0.08);
+  } else if (name == "orbit") {
+    const double a = -M_PI / 3 + 2.0 * M_PI * t / 40.0;
+    dir = Eigen::Vector3d(std::cos(a), std::sin(a), 0.7);
+  } else {
+    std::string names;
+    for (const std::string& n : cameraNames()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown camera \"" + name + "\" (expected one of: " + names + ")");
+  }
+  c.target = center;
+  c.eye = center + dist * dir.normalized();
+  return fit(c, aspect);
+}
+
+// Moves the camera along its view direction and sideways until the scene's bounding box fills
+// about 80% of the image and sits in its middle (a few rounds: perspective is not linear).
+CameraView SceneBuilder::fit(CameraView c, double aspect) const {
+  const int h = 1000, w = static_cast<int>(std::lround(aspect * h));
+  for (int round = 0; round < 6; ++round) {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p((corner & 1) ? boxHi_(0) : boxLo_(0),
+                              (corner & 2) ? boxHi_(1) : boxLo_(1),
+                              (corner & 4) ? boxHi_(2) : boxLo_(2));
+      double x, y;
+      if (!Renderer::project(c, w, h, p, x, y)) return c;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    const Eigen::Vector3d fwd = (c.target - c.eye).normalized();
+    const Eigen::Vector3d right = fwd.cross(c.up).normalized(), up = right.cross(fwd);
+    const double d = (c.target - c.eye).norm();
+    const double perPixel = 2.0 * d * std::tan(0.5 * c.fovY * M_PI / 180.0) / h;
+    const Eigen::Vector3d shift =
+        perPixel * (right * (0.5 * (x0 + x1) - 0.5 * w) - up * (0.5 * (y0 + y1) - 0.5 * h));
+    c.target += shift;
+    c.eye += shift;
+    const double fill = std::max((x1 - x0) / w, (y1 - y0) / h);
+    c.eye = c.target - fwd * d * fill / 0.8;
+  }
+  return c;
+}
+
+}  // namespace findpath

@@ -1,0 +1,171 @@
+// The renderer on a real off-screen context: colours where objects project, depth, a golden
+// image, and the same picture through EGL where it exists.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "findpath/core/rk4.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "findpath/media/png.hpp"
+#include "findpath/platform/context.hpp"
+#include "findpath/render/renderer.hpp"
+#include "findpath/render/scene_builder.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+namespace {
+
+// One OSMesa context for the whole test program (a context is current on its thread).
+GlContext& context() {
+  static std::unique_ptr<GlContext> ctx = makeOsMesaContext();
+  return *ctx;
+}
+
+Renderer::ProcLoader loader(GlContext& ctx) {
+  return [&ctx](const char* name) { return ctx.proc(name); };
+}
+
+SceneView threeSpheres() {
+  SceneView v;
+  v.camera.eye = Eigen::Vector3d(0, -30, 8);
+  v.camera.target = Eigen::Vector3d(0, 0, 0);
+  v.spheres = {{{-6, 0, 0}, 2.0, Rgba(0.9f, 0.1f, 0.1f, 1)},
+               {{0, 0, 0}, 2.0, Rgba(0.1f, 0.8f, 0.1f, 1)},
+               {{6, 0, 0}, 2.0, Rgba(0.1f, 0.2f, 0.9f, 1)},
+               {{0, 8, 0}, 3.0, Rgba(0.9f, 0.5f, 0.1f, 0.3f)}};
+  v.lines.push_back({{{-8, -2, -3}, {8, -2, -3}}, Rgba(0.2f, 0.2f, 0.2f, 1), 2.0f});
+  v.labels.push_back({{-6, 0, 0}, "A1", Rgba(0.9f, 0.1f, 0.1f, 1), 14, -14});
+  v.overlay = {"t = 1.00 s", "gradient controller"};
+  return v;
+}
+
+int dominantChannel(const std::uint8_t* p) {
+  return p[0] > p[1] && p[0] > p[2] ? 0 : (p[1] > p[2] ? 1 : 2);
+}
+
+}  // namespace
+
+TEST_CASE("An off-screen render is not blank and each object has its colour where it projects",
+          "[render]") {
+  Renderer r(loader(context()), 320, 180);
+  CHECK_THAT(r.glRenderer(), Catch::Contains("llvmpipe"));
+  const SceneView v = threeSpheres();
+  r.draw(v);
+  const Image& img = r.readBack();
+  REQUIRE(img.width == 320);
+  REQUIRE(img.rgb.size() == 320u * 180u * 3u);
+  int nonWhite = 0;
+  for (size_t k = 0; k < img.rgb.size(); k += 3)
+    nonWhite += img.rgb[k] < 240 || img.rgb[k + 1] < 240 || img.rgb[k + 2] < 240;
+  CHECK(nonWhite > 2000);
+  for (int i = 0; i < 3; ++i) {
+    double x, y;
+    REQUIRE(Renderer::project(v.camera, 320, 180, v.spheres[i].center, x, y));
+    const std::uint8_t* p = img.pixel(static_cast<int>(x), static_cast<int>(y));
+    INFO("sphere " << i << " at (" << x << ", " << y << "): " << int(p[0]) << " " << int(p[1])
+                   << " " << int(p[2]));
+    CHECK(dominantChannel(p) == i);
+  }
+}
+
+TEST_CASE("A nearer sphere hides a farther one, whatever the order they are listed in",
+          "[render][depth]") {
+  Renderer r(loader(context()), 160, 90);
+  for (bool nearFirst : {true, false}) {
+    SceneView v;
+    v.camera.eye = Eigen::Vector3d(0, -20, 0);
+    v.camera.target = Eigen::Vector3d::Zero();
+    const SphereItem nearRed{{0, -5, 0}, 1.5, Rgba(0.9f, 0.1f, 0.1f, 1)};
+    const SphereItem farBlue{{0, 5, 0}, 3.0, Rgba(0.1f, 0.1f, 0.9f, 1)};
+    v.spheres = nearFirst ? std::vector{nearRed, farBlue} : std::vector{farBlue, nearRed};
+    r.draw(v);
+    const Image& img = r.readBack();
+    CHECK(dominantChannel(img.pixel(80, 45)) == 0);
+    // Beside the small red sphere the large blue one still shows.
+    CHECK(dominantChannel(img.pixel(80 + 22, 45)) == 2);
+  }
+}
+
+TEST_CASE("A fixed scene matches its golden image", "[render][golden]") {
+  Renderer r(loader(context()), 320, 180);
+  r.draw(threeSpheres());
+  const Image& img = r.readBack();
+  const auto golden = test::sourceDir() / "tests" / "render" / "golden" / "three_spheres.png";
+  if (std::getenv("FINDPATH_UPDATE_GOLDEN")) writePng(golden, img);
+  const Image ref = readPng(golden);
+  REQUIRE(ref.width == img.width);
+  REQUIRE(ref.height == img.height);
+  double sum = 0;
+  int off = 0;
+  for (size_t k = 0; k < img.rgb.size(); ++k) {
+    const int d = std::abs(int(img.rgb[k]) - int(ref.rgb[k]));
+    sum += d;
+    off += d > 48;
+  }
+  const double mean = sum / img.rgb.size();
+  INFO("mean difference " << mean << ", channels off by more than 48: " << off);
+  // llvmpipe is deterministic for one Mesa and LLVM: here the difference is 0. Another version
+  // may place an anti-aliased edge or a glyph's hinting a sample apart: that moves edge pixels a
+  // lot and the mean little. So: a mean below 1 level in 255, and under 0.5% of the channels
+  // (about 860 of 172 800) off by more than 48.
+  CHECK(mean < 1.0);
+  CHECK(off < static_cast<int>(img.rgb.size() / 200));
+}
+
+TEST_CASE("The scene builder frames a run and follows its objects", "[render][scene]") {
+  const Scenario sc = loadScenario(test::scenarioPath("example2"));
+  const Model m(sc);
+  const Trajectory tr = runRk4(m, {10, 1});
+  const Report rep = analyse(m, tr);
+  const SceneBuilder scene(m, tr, rep, nullptr, sc.views, {});
+  for (const std::string& name : scene.cameraNames()) {
+    const CameraView cam = scene.camera(name, 5.0);
+    // Every object's start projects inside the image.
+    for (int i = 0; i < m.objectCount(); ++i) {
+      double x, y;
+      REQUIRE(
+          Renderer::project(cam, 1280, 720, m.initialState().position.row(i).transpose(), x, y));
+      INFO(name << ": object " << i << " at " << x << ", " << y);
+      CHECK(x > 0);
+      CHECK(x < 1280);
+      CHECK(y > 0);
+      CHECK(y < 720);
+    }
+  }
+  CHECK_THROWS_WITH(scene.camera("fisheye"),
+                    Catch::Contains("expected one of: iso, top, front, side, orbit"));
+  const SceneView v = scene.frame(0.0, scene.camera("iso"));
+  // 3 objects and 5 fixed antitargets, each a sphere; the objects where the run starts.
+  CHECK(v.spheres.size() == 8);
+  CHECK((v.spheres[5].center - m.initialState().position.row(0).transpose()).norm() < 1e-12);
+  CHECK(v.overlay.front() == "t = 0.00 s");
+}
+
+TEST_CASE("EGL surfaceless draws the same picture as OSMesa, where it exists", "[render][egl]") {
+  // EGL needs its own thread: OSMesa's context is current on this one.
+  Image eglImage;
+  std::string why;
+  std::thread([&] {
+    try {
+      auto egl = makeEglContext();
+      Renderer r(loader(*egl), 320, 180);
+      r.draw(threeSpheres());
+      eglImage = r.readBack();
+    } catch (const ContextError& e) {
+      why = e.what();
+    }
+  }).join();
+  if (!why.empty()) {
+    WARN("no EGL here, not compared: " << why);
+    return;
+  }
+  Renderer r(loader(context()), 320, 180);
+  r.draw(threeSpheres());
+  const Image& ref = r.readBack();
+  double sum = 0;
+  for (size_t k = 0; k < ref.rgb.size(); ++k)
+    sum += std::abs(int(ref.rgb[k]) - int(eglImage.rgb[k]));
+  CHECK(sum / ref.rgb.size() < 1.0);
+}
