@@ -23,7 +23,6 @@ add_library(findpath_flags INTERFACE)
 target_compile_options(findpath_flags INTERFACE -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${FINDPATH_WERROR}>:-Werror>
-  $<$<BOOL:${FINDPATH_ARCH}>:-march=${FINDPATH_ARCH}>
   # Identical bits for identical input: no contraction into FMA behind the source's back.
   -ffp-contract=off)
 
