@@ -45,7 +45,7 @@ target_link_libraries(render_tests PRIVATE findpath_test_main findpath::render f
 target_compile_definitions(render_tests PRIVATE ${FINDPATH_TEST_DEFINES})
 catch_discover_tests(render_tests TEST_PREFIX "render: ")
 
-add_executable(media_tests media/media_test.cpp)
-target_link_libraries(media_tests PRIVATE findpath_test_main findpath::media findpath_flags)
+add_executable(media_tests media/media_test.cpp media/plots_test.cpp)
+target_link_libraries(media_tests PRIVATE findpath_test_main findpath::media findpath::io findpath_flags)
 target_compile_definitions(media_tests PRIVATE ${FINDPATH_TEST_DEFINES})
 catch_discover_tests(media_tests TEST_PREFIX "media: ")

@@ -14,6 +14,8 @@
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/frame_pipeline.hpp"
+#include "findpath/media/report_page.hpp"
+#include "findpath/media/run_plots.hpp"
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/platform/context.hpp"
 #include "findpath/render/renderer.hpp"
@@ -36,6 +38,7 @@ struct RunArgs {
   int sampleEvery = 1;
   int threads = 0;
   bool quiet = false;
+  bool noPlots = false;
 };
 
 void addRunOptions(CLI::App* cmd, RunArgs& a) {
@@ -57,6 +60,7 @@ void addRunOptions(CLI::App* cmd, RunArgs& a) {
                   "bit-identical for any value")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
+  cmd->add_flag("--no-plots", a.noPlots, "Skip plots/ and index.html (they need gnuplot)");
 }
 
 fp::Scenario loadWithOverrides(const RunArgs& a) {
@@ -102,6 +106,55 @@ void printSummary(const fp::Model& m, const fp::Trajectory& tr, const fp::Report
   if (!tr.failure.empty()) std::cout << "  FAILED: " << tr.failure << "\n";
 }
 
+// plots/ and index.html of a run; poster and video are shown when they exist.
+void writeRunPage(const std::filesystem::path& dir, const fp::Model& m, const fp::Trajectory& tr,
+                  const fp::Report& rep, const fp::Validation* val, const std::string& engine,
+                  const std::string& verdict, bool good) {
+  const auto plots = fp::writeRunPlots(dir / "plots", m, tr, rep, val);
+  fp::PageContent page;
+  page.title = m.name();
+  page.verdict = verdict;
+  page.good = good;
+  page.facts = {
+      {"engine", engine},
+      {"controller", fp::toString(m.controller())},
+      {"avoidance", fp::toString(m.avoidance())},
+      {"duration", num(m.duration()) + " s, step " + num(m.step()) + " s"},
+      {"L", num(rep.liapunov.initial, 6) + " -> " + num(rep.liapunov.final, 3) +
+                (rep.liapunov.monotone ? ", never rose"
+                                       : ", rose by up to " + num(rep.liapunov.maxIncrease, 3))},
+      {"closest, surface to surface", rep.solidClearance.a + "-" + rep.solidClearance.b + " " +
+                                          num(rep.solidClearance.value) +
+                                          " at t = " + num(rep.solidClearance.t) + " s"}};
+  if (val) {
+    page.facts.push_back({"deviation from RK4", num(val->deviationFromRk4, 3)});
+    page.facts.push_back({"physics substep", num(val->bound.physicsStep, 3) + " s"});
+  }
+  page.header = {"object", "time to target (s)", "final distance to target", "path length",
+                 "largest |u|"};
+  for (const fp::ObjectResult& o : rep.objects) {
+    page.rows.push_back({o.name, o.timeToTarget ? num(*o.timeToTarget) : "never",
+                         num(o.finalDistanceToTarget, 3), num(o.pathLength, 5),
+                         num(o.maxControl, 4)});
+  }
+  const auto poster = dir / (m.name() + ".png");
+  const auto video = dir / (m.name() + ".mp4");
+  if (std::filesystem::exists(poster)) page.poster = poster;
+  if (std::filesystem::exists(video)) page.video = video;
+  page.plots = plots;
+  fp::writeReportPage(dir / "index.html", page);
+}
+
+std::string rk4Verdict(const fp::Trajectory& tr, const fp::Report& rep) {
+  if (!tr.failure.empty()) return "RUN FAILED: " + tr.failure;
+  int arrived = 0;
+  for (const fp::ObjectResult& o : rep.objects) arrived += o.timeToTarget.has_value();
+  return std::to_string(arrived) + " of " + std::to_string(rep.objects.size()) +
+         " objects reached their targets; closest, surface to surface: " + rep.solidClearance.a +
+         "\u2013" + rep.solidClearance.b + " " + num(rep.solidClearance.value, 3) +
+         " at t = " + num(rep.solidClearance.t) + " s";
+}
+
 int simulate(const RunArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a);
   const fp::Model model = fp::buildModel(sc, std::filesystem::path(a.scenario).filename());
@@ -114,6 +167,9 @@ int simulate(const RunArgs& a) {
   const fp::Report rep = fp::analyse(model, tr);
   fp::writeFileAtomic(dir / "trajectory.csv", fp::trajectoryCsv(model, tr));
   fp::writeFileAtomic(dir / "report.json", fp::reportJson(model, tr, rep, {sc.name, "rk4"}));
+  if (!a.noPlots) {
+    writeRunPage(dir, model, tr, rep, nullptr, "rk4", rk4Verdict(tr, rep), tr.failure.empty());
+  }
   if (!a.quiet) {
     printSummary(model, tr, rep, seconds);
     std::cout << "wrote " << (dir / "trajectory.csv").string() << ", "
@@ -133,6 +189,7 @@ struct ValidateArgs {
   bool contactResponse = false;
   int threads = 0;
   bool quiet = false;
+  bool noPlots = false;
 };
 
 // One validated scenario, for the summary table.
@@ -189,8 +246,13 @@ Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   fp::writeFileAtomic(dir / "report.json", fp::reportJson(model, bullet.trajectory, rep,
                                                           {sc.name, "bullet"}, &bullet.validation));
   Verdict v{sc.name, verdictLine(bullet.trajectory, bullet.validation), kExitOk, bullet.validation};
-  if (!bullet.validation.collisionFree() || !bullet.trajectory.failure.empty())
+  if (!bullet.validation.collisionFree() || !bullet.trajectory.failure.empty()) {
     v.code = kExitFailed;
+  }
+  if (!a.noPlots) {
+    writeRunPage(dir, model, bullet.trajectory, rep, &bullet.validation, "bullet", v.line,
+                 v.code == kExitOk);
+  }
   return v;
 }
 
@@ -350,6 +412,12 @@ int render(const RenderArgs& a) {
   progress.done();
   renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
   fp::writePng(dir / (sc.name + ".png"), renderer.readBack());
+  const bool bullet = a.engine == "bullet";
+  const std::string verdict = bullet ? verdictLine(tr, validation) : rk4Verdict(tr, rep);
+  if (!a.run.noPlots) {
+    writeRunPage(dir, model, tr, rep, bullet ? &validation : nullptr, a.engine, verdict,
+                 tr.failure.empty() && (!bullet || validation.collisionFree()));
+  }
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.run.quiet) {
@@ -358,7 +426,7 @@ int render(const RenderArgs& a) {
               << a.engine << " (" << context->kind() << ", " << renderer.glRenderer() << ")\n"
               << "  drawing and read-back: " << num(count / drawSeconds, 3)
               << " frames/s; whole job " << num(total, 3) << " s\n";
-    if (a.engine == "bullet") std::cout << "  " << verdictLine(tr, validation) << "\n";
+    std::cout << "  " << verdict << "\n";
     std::cout << "wrote " << (dir / (sc.name + ".png")).string();
     if (!a.noVideo) std::cout << ", " << po.video.string();
     if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";
@@ -409,6 +477,7 @@ int main(int argc, char** argv) {
   vc->add_option("--threads", val.threads, "Controller threads (default 0: all cores)")
       ->check(CLI::NonNegativeNumber);
   vc->add_flag("-q,--quiet", val.quiet, "Print nothing but errors");
+  vc->add_flag("--no-plots", val.noPlots, "Skip plots/ and index.html (they need gnuplot)");
   RenderArgs ren;
   CLI::App* rc = app.add_subcommand(
       "render",

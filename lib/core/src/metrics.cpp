@@ -63,6 +63,14 @@ Report analyse(const Model& m, const Trajectory& tr) {
     rep.solidClearanceSamples[s] = here;
   }
 
+  for (int s = 0; s < samples; ++s) {
+    const Trajectory::View u = tr.control(s);
+    for (int i = 0; i < n; ++i) {
+      rep.objects[i].maxControl = std::max(rep.objects[i].maxControl, u.row(i).norm());
+      if (s > 0)
+        rep.objects[i].pathLength += (tr.position(s).row(i) - tr.position(s - 1).row(i)).norm();
+    }
+  }
   for (int i = 0; i < n && samples > 0; ++i) {
     ObjectResult& o = rep.objects[i];
     o.finalPosition = tr.position(tr.samples() - 1).row(i).transpose();

@@ -1,5 +1,6 @@
 #include "findpath/render/scene_builder.hpp"
 
+#include "findpath/core/palette.hpp"
 #include "findpath/render/renderer.hpp"
 
 #include <Eigen/Geometry>
@@ -39,12 +40,7 @@ std::string tick(double v, double spacing) {
 }  // namespace
 
 Rgba SceneBuilder::objectColour(int i) {
-  // Tableau 10: distinct at a glance, and in the paper's order blue, orange, green first.
-  static const float palette[10][3] = {
-      {0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
-      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
-      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
-  const float* c = palette[i % 10];
+  const auto c = objectRgb(i);
   return Rgba(c[0], c[1], c[2], 1.0f);
 }
 

@@ -21,6 +21,8 @@ struct ObjectResult {
   Eigen::Vector3d finalPosition;
   double finalDistanceToTarget = 0.0;  // |x_i - p_i| at the last sample
   std::optional<double> timeToTarget;  // first sample with the centre inside T_i
+  double pathLength = 0.0;             // length of the sampled path, scene units
+  double maxControl = 0.0;             // largest |u_i| at any sample, units per second squared
 };
 
 struct LiapunovSummary {

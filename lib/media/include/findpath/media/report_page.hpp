@@ -1,0 +1,28 @@
+// DIR/index.html: one page, readable offline, with the verdict, the results per object, the
+// poster, the video and the plots. Images are embedded; the video, large, is linked beside it.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "findpath/media/png.hpp"
+
+namespace findpath {
+
+struct PageContent {
+  std::string title;                                       // e.g. "example1"
+  std::string verdict;                                     // the one-line verdict
+  bool good = true;                                        // green or red
+  std::vector<std::pair<std::string, std::string>> facts;  // label, value
+  std::vector<std::string> header;                         // the results table
+  std::vector<std::vector<std::string>> rows;
+  std::filesystem::path poster;              // PNG to embed, or empty
+  std::filesystem::path video;               // MP4 beside the page, or empty
+  std::vector<std::filesystem::path> plots;  // PNGs to embed
+};
+
+// Writes the page atomically. Throws MediaError if an image cannot be read.
+void writeReportPage(const std::filesystem::path& file, const PageContent& content);
+
+}  // namespace findpath

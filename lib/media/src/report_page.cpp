@@ -1,0 +1,143 @@
+#include "findpath/media/report_page.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace findpath {
+
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& in) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) |
+                       (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    for (int k = 3; k >= 0; --k) out += table[(v >> (6 * k)) & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v =
+        (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += table[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string embedPng(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw MediaError(file.string() + ": cannot be read for the report page");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return "data:image/png;base64," + base64(bytes.str());
+}
+
+// Marks, on the page itself, any image or video that did not load (and tells a test through
+// data-media on <body>).
+const char* kCheckScript = R"(<script>
+window.addEventListener('load', function () {
+  var imgs = Array.from(document.images), bad = imgs.filter(function (i) { return !i.naturalWidth; });
+  bad.forEach(function (i) { i.insertAdjacentHTML('afterend', '<p class="missing">image missing</p>'); });
+  var v = document.querySelector('video'), done = function (state) {
+    document.body.dataset.media = 'images ' + (imgs.length - bad.length) + '/' + imgs.length + '; video ' + state;
+  };
+  var failed = function () {
+    v.insertAdjacentHTML('afterend', '<p class="missing">video missing or unplayable</p>'); done('error');
+  };
+  if (!v) { done('none'); return; }
+  if (v.readyState >= 1) { done('ok'); return; }
+  if (v.error || v.networkState === 3) { failed(); return; }
+  v.addEventListener('loadedmetadata', function () { done('ok'); });
+  v.addEventListener('error', failed);
+});
+</script>)";
+
+}  // namespace
+
+void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>findpath: "
+    << escape(c.title) << "</title>\n<style>\n"
+    << "body{font-family:'DejaVu Sans',sans-serif;margin:2em auto;max-width:1100px;color:#222}\n"
+    << ".verdict{padding:.6em 1em;border-radius:6px;font-size:1.2em}\n"
+    << ".good{background:#e5f5e0;border:1px solid #74c476}.bad{background:#fee0d2;border:1px solid "
+       "#fb6a4a}\n"
+    << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:.3em "
+       ".7em;text-align:right}\n"
+    << "th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}\n"
+    << "img,video{max-width:100%;border:1px solid #ddd;margin:.5em 0}.missing{color:#c00}\n"
+    << "dl{display:grid;grid-template-columns:max-content auto;gap:.2em 1em}dt{color:#666}\n"
+    << "</style></head>\n<body>\n<h1>findpath: " << escape(c.title) << "</h1>\n"
+    << "<p class=\"verdict " << (c.good ? "good" : "bad") << "\">" << escape(c.verdict)
+    << "</p>\n<dl>\n";
+  for (const auto& [k, v] : c.facts)
+    h << "<dt>" << escape(k) << "</dt><dd>" << escape(v) << "</dd>\n";
+  h << "</dl>\n<h2>Objects</h2>\n<table><tr>";
+  for (const std::string& col : c.header) h << "<th>" << escape(col) << "</th>";
+  h << "</tr>\n";
+  for (const auto& row : c.rows) {
+    h << "<tr>";
+    for (const std::string& cell : row) h << "<td>" << escape(cell) << "</td>";
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+  if (!c.poster.empty())
+    h << "<h2>The paths</h2>\n<img alt=\"poster\" src=\"" << embedPng(c.poster) << "\">\n";
+  if (!c.video.empty()) {
+    h << "<h2>Video</h2>\n<video controls preload=\"metadata\" src=\""
+      << escape(c.video.filename().string()) << "\"></video>\n";
+  }
+  if (!c.plots.empty()) h << "<h2>Plots</h2>\n";
+  for (const auto& p : c.plots) {
+    h << "<figure><img alt=\"" << escape(p.stem().string()) << "\" src=\"" << embedPng(p)
+      << "\"><figcaption>" << escape(p.filename().string())
+      << " (data and gnuplot script beside it in plots/)"
+      << "</figcaption></figure>\n";
+  }
+  h << kCheckScript << "\n</body></html>\n";
+  std::filesystem::path tmp = file;
+  tmp += ".part";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << h.str();
+    if (!out) throw MediaError(file.string() + ": cannot be written");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw MediaError(file.string() + ": cannot be replaced: " + ec.message());
+}
+
+}  // namespace findpath
