@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -20,6 +21,7 @@
 #include "findpath/platform/context.hpp"
 #include "findpath/render/renderer.hpp"
 #include "findpath/render/scene_builder.hpp"
+#include "sweep.hpp"
 
 namespace fp = findpath;
 
@@ -292,6 +294,60 @@ int validate(const ValidateArgs& a) {
   return code;
 }
 
+// Set by SIGINT and SIGTERM during a sweep: the one piece of global state, as a signal handler
+// can reach nothing else.
+std::atomic<bool> gStop{false};
+extern "C" void onStopSignal(int) {
+  gStop = true;
+}
+
+struct SweepArgs {
+  RunArgs run;
+  std::vector<std::string> vary;
+  std::string engine = "rk4";
+  int jobs = 0;
+};
+
+int sweep(const SweepArgs& a) {
+  const fp::Scenario sc = loadWithOverrides(a.run);
+  fp::SweepOptions opt;
+  try {
+    for (const std::string& v : a.vary) opt.vars.push_back(fp::parseVary(v, sc));
+    fp::buildModel(sc, a.run.scenario);
+  } catch (const fp::ScenarioError& e) {
+    throw e.inFile(a.run.scenario);
+  }
+  opt.bulletEngine = a.engine == "bullet";
+  opt.jobs = a.jobs;
+  opt.out = a.run.out.empty() ? "renders/" + sc.name + "-sweep" : a.run.out;
+  opt.quiet = a.run.quiet;
+  opt.plots = !a.run.noPlots;
+  opt.stop = &gStop;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  fp::SweepResult r;
+  try {
+    r = fp::runSweep(sc, opt);
+  } catch (const fp::ScenarioError& e) {
+    throw e.file().empty() ? e.inFile(a.run.scenario) : e;
+  }
+  if (!a.run.quiet) {
+    std::cout << sc.name << ": " << r.done << " runs in " << num(r.seconds, 3) << " s"
+              << (r.resumed ? " (" + std::to_string(r.resumed) + " kept from before)"
+                            : std::string())
+              << ", " << r.runs << " in all; wrote " << (opt.out / "sweep.csv").string()
+              << (opt.plots && !r.interrupted ? " and " + (opt.out / "plots").string() + "/"
+                                              : std::string())
+              << "\n";
+  }
+  if (r.interrupted) {
+    std::cerr << "findpath: sweep interrupted: " << (r.resumed + r.done) << " of " << r.runs
+              << " runs are in sweep.csv; run the same command again to resume\n";
+    return 130;
+  }
+  return kExitOk;
+}
+
 struct RenderArgs {
   RunArgs run;
   std::string engine = "bullet", camera = "iso", gl = "osmesa";
@@ -501,6 +557,23 @@ int main(int argc, char** argv) {
   rc->add_flag("--no-frames", ren.noFrames, "Skip the PNG frames");
   rc->add_flag("--no-video", ren.noVideo, "Skip the video");
   rc->add_flag("--ghost", ren.ghost, "Draw each whole path faintly from the start");
+  SweepArgs sw;
+  CLI::App* swc = app.add_subcommand(
+      "sweep",
+      "The parameter study of section VII: run every combination of the varied parameters, in "
+      "parallel, and write sweep.csv and plots of each outcome against each parameter");
+  addRunOptions(swc, sw.run);
+  swc->add_option(
+         "--vary", sw.vary,
+         "NAME=V1,V2,... with NAME alpha, beta, convergence:OBJECT (rho = gamma = upsilon), "
+         "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for a grid (the first varies slowest)")
+      ->required();
+  swc->add_option("--engine", sw.engine,
+                  "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")
+      ->check(CLI::IsMember({"rk4", "bullet"}));
+  swc->add_option("--jobs", sw.jobs,
+                  "Runs in parallel (default 0: all cores); the CSV is the same for any value")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -510,6 +583,7 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return simulate(run);
     if (vc->parsed()) return validate(val);
     if (rc->parsed()) return render(ren);
+    if (swc->parsed()) return sweep(sw);
   } catch (const fp::ScenarioError& e) {
     std::cerr << "findpath: " << e.what() << "\n";
     return kExitBadInput;

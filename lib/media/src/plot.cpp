@@ -69,7 +69,7 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
            << (s.points ? "linespoints pt 7 ps 0.8" : "lines") << " lw 1.6"
            << (s.dashed ? " dt 2" : "");
       if (!s.colour.empty()) part << " lc rgb " << gpString(s.colour);
-      part << " title " << gpString(s.title);
+      part << " title " << gpString(s.title) << " noenhanced";
       parts.push_back(part.str());
     }
     for (const auto& [y, title] : panel.hlines) {

@@ -10,12 +10,12 @@
   X(GetString, GETSTRING)                                                                          \
   X(GetError, GETERROR)                                                                            \
   X(GetIntegerv, GETINTEGERV)                                                                      \
-  X(Viewport, VIEWPORT) X(ClearColor, CLEARCOLOR) X(Clear, CLEAR) X(Enable, ENABLE) X(             \
-      Disable, DISABLE) X(BlendFunc, BLENDFUNC) X(DepthMask, DEPTHMASK) X(CullFace, CULLFACE)      \
-      X(DepthFunc, DEPTHFUNC) X(Finish, FINISH) X(GenFramebuffers, GENFRAMEBUFFERS) X(             \
-          BindFramebuffer, BINDFRAMEBUFFER) X(FramebufferRenderbuffer,                             \
-                                              FRAMEBUFFERRENDERBUFFER) X(CheckFramebufferStatus,   \
-                                                                         CHECKFRAMEBUFFERSTATUS)   \
+  X(Viewport, VIEWPORT)                                                                            \
+  X(ClearColor, CLEARCOLOR) X(Clear, CLEAR) X(Enable, ENABLE) X(Disable, DISABLE) X(               \
+      BlendFunc, BLENDFUNC) X(DepthMask, DEPTHMASK) X(CullFace, CULLFACE) X(DepthFunc, DEPTHFUNC)  \
+      X(Finish, FINISH) X(GenFramebuffers, GENFRAMEBUFFERS) X(BindFramebuffer, BINDFRAMEBUFFER) X( \
+          FramebufferRenderbuffer, FRAMEBUFFERRENDERBUFFER) X(CheckFramebufferStatus,              \
+                                                              CHECKFRAMEBUFFERSTATUS)              \
           X(DeleteFramebuffers, DELETEFRAMEBUFFERS) X(GenRenderbuffers, GENRENDERBUFFERS) X(       \
               BindRenderbuffer,                                                                    \
               BINDRENDERBUFFER) X(RenderbufferStorageMultisample,                                  \
@@ -36,11 +36,10 @@
                                   Uniform4fv, UNIFORM4FV) X(Uniform2f, UNIFORM2F) X(Uniform1f,     \
                                                                                     UNIFORM1F)     \
                                   X(Uniform1i, UNIFORM1I) X(GenVertexArrays, GENVERTEXARRAYS) X(   \
-                                      BindVertexArray,                                             \
-                                      BINDVERTEXARRAY) X(DeleteVertexArrays, DELETEVERTEXARRAYS)   \
+                                      BindVertexArray, BINDVERTEXARRAY) X(DeleteVertexArrays,      \
+                                                                          DELETEVERTEXARRAYS)      \
                                       X(GenBuffers, GENBUFFERS) X(BindBuffer, BINDBUFFER) X(       \
-                                          BufferData,                                              \
-                                          BUFFERDATA) X(DeleteBuffers, DELETEBUFFERS)              \
+                                          BufferData, BUFFERDATA) X(DeleteBuffers, DELETEBUFFERS)  \
                                           X(EnableVertexAttribArray, ENABLEVERTEXATTRIBARRAY) X(   \
                                               VertexAttribPointer, VERTEXATTRIBPOINTER)            \
                                               X(VertexAttribDivisor, VERTEXATTRIBDIVISOR) X(       \
