@@ -180,15 +180,9 @@ double largestSpeed(const Trajectory& tr) {
   return v;
 }
 
-}  // namespace
-
-BulletRun runBullet(const Scenario& scenario, const BulletOptions& opt) {
-  const Model model(scenario);
-  const int n = model.objectCount();
-  const double rmin = model.objectRadius().minCoeff();
-  BulletRun run;
-  StepBound& bound = run.validation.bound;
-  bound.limit = opt.maxMoveFraction * rmin;
+StepBound chooseStep(const Model& model, const BulletOptions& opt) {
+  StepBound bound;
+  bound.limit = opt.maxMoveFraction * model.objectRadius().minCoeff();
   if (opt.physicsStep > 0.0) {
     const double ratio = model.step() / opt.physicsStep;
     bound.substepsPerSample = static_cast<int>(std::lround(ratio));
@@ -206,73 +200,124 @@ BulletRun runBullet(const Scenario& scenario, const BulletOptions& opt) {
         std::max(1, static_cast<int>(std::ceil(model.step() * speed / bound.limit)));
   }
   bound.physicsStep = model.step() / bound.substepsPerSample;
+  return bound;
+}
 
-  World world(model, opt.contactResponse);
-  SteeringParams params{scenario.alpha, scenario.beta, scenario.controller, scenario.avoidance,
-                        scenario.pairs};
-  LiapunovSteering steering(world.world(), params);
-  for (int i = 0; i < n; ++i) {
-    const ObjectSpec& o = scenario.objects[i];
-    const Eigen::Vector3d& c = o.target.center;
-    steering.addObject(world.body(i), o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
-                       btVector3(o.convergence(0), o.convergence(1), o.convergence(2)),
-                       o.target.name);
+}  // namespace
+
+struct BulletSession::Impl {
+  Impl(const Scenario& sc, const BulletOptions& opt)
+      : model(sc),
+        world(model, opt.contactResponse),
+        steering(world.world(), {sc.alpha, sc.beta, sc.controller, sc.avoidance, sc.pairs}),
+        monitor(world) {
+    bound = chooseStep(model, opt);
+    for (int i = 0; i < model.objectCount(); ++i) {
+      const ObjectSpec& o = sc.objects[i];
+      const Eigen::Vector3d& c = o.target.center;
+      steering.addObject(world.body(i), o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
+                         btVector3(o.convergence(0), o.convergence(1), o.convergence(2)),
+                         o.target.name);
+    }
+    for (int k = model.objectCount(); k < model.fixedCount(); ++k) {
+      steering.addObstacle(world.fixed(k), model.fixedName(k));
+    }
+    steering.start();
+    world.world().performDiscreteCollisionDetection();
+    monitor.afterSubstep(0.0);
   }
-  for (int k = n; k < model.fixedCount(); ++k)
-    steering.addObstacle(world.fixed(k), model.fixedName(k));
-  steering.start();
-  ContactMonitor monitor(world);
+  Model model;
+  World world;
+  LiapunovSteering steering;
+  ContactMonitor monitor;
+  StepBound bound;
+  double time = 0.0;
+  Points x, v, before;
+};
 
+BulletSession::BulletSession(const Scenario& scenario, const BulletOptions& options)
+    : impl_(std::make_unique<Impl>(scenario, options)) {}
+BulletSession::~BulletSession() = default;
+
+const Model& BulletSession::model() const { return impl_->model; }
+double BulletSession::time() const { return impl_->time; }
+const StepBound& BulletSession::bound() const { return impl_->bound; }
+std::vector<ContactEvent> BulletSession::contacts() const { return impl_->monitor.events(); }
+long long BulletSession::substeps() const { return impl_->steering.substeps(); }
+Controller& BulletSession::controller() { return impl_->steering.controller(); }
+void BulletSession::state(Points& x, Points& v) const { impl_->steering.readState(x, v); }
+
+void BulletSession::substep(double h, double tEnd) {
+  Impl& s = *impl_;
+  s.steering.readState(s.before, s.v);
+  s.world.world().stepSimulation(h, 1, h);
+  s.steering.readState(s.x, s.v);
+  s.bound.maxMove = std::max(s.bound.maxMove, (s.x - s.before).rowwise().norm().maxCoeff());
+  s.bound.held = s.bound.maxMove <= s.bound.limit;
+  s.time = tEnd;
+  // Detection at the substep's end state, so that each contact is stamped with its time.
+  s.world.world().performDiscreteCollisionDetection();
+  s.monitor.afterSubstep(tEnd);
+}
+
+void BulletSession::advanceTo(double t) {
+  const double t0 = impl_->time;
+  if (t <= t0) return;
+  const int k = std::max(1, static_cast<int>(std::ceil((t - t0) / impl_->bound.physicsStep - 1e-9)));
+  const double h = (t - t0) / k;
+  for (int q = 1; q <= k; ++q) substep(h, q == k ? t : t0 + q * h);
+}
+
+double BulletSession::closest(int a, int b) {
+  World& w = impl_->world;
+  const int n = impl_->model.objectCount();
+  btCollisionObject& oa = a < n ? static_cast<btCollisionObject&>(w.body(a)) : w.fixed(a - n);
+  btCollisionObject& ob = b < n ? static_cast<btCollisionObject&>(w.body(b)) : w.fixed(b - n);
+  return w.closest(oa, ob);
+}
+
+BulletRun runBullet(const Scenario& scenario, const BulletOptions& opt) {
+  BulletSession session(scenario, opt);
+  const Model& model = session.model();
+  const int n = model.objectCount();
+  BulletRun run;
   Trajectory& tr = run.trajectory;
   const int steps = stepCount(model);
   tr.reserve(steps + 1, n);
-  Points x, v, u, before;
+  Points x, v, u;
+  Clearance& best = run.validation.bulletMinClearance;
+  best.value = std::numeric_limits<double>::infinity();
   auto sample = [&](double t) {
-    steering.readState(x, v);
-    steering.controller().accelerations(x, v, u);
+    session.state(x, v);
+    session.controller().accelerations(x, v, u);
     tr.append(t, x, v, u);
     if (!opt.clearanceQueries) return;
-    Clearance& best = run.validation.bulletMinClearance;
-    auto consider = [&](btCollisionObject& a, btCollisionObject& b) {
-      const double d = world.closest(a, b);
-      if (d < best.value) best = {d, world.name(&a), world.name(&b), t};
+    auto consider = [&](int a, int b) {
+      const double d = session.closest(a, b);
+      if (d < best.value) {
+        best = {d, model.objectName(a), b < n ? model.objectName(b) : model.fixedName(b - n), t};
+      }
     };
     for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) consider(world.body(i), world.body(j));
+      for (int j = i + 1; j < n; ++j) consider(i, j);
       for (int k = 0; k < model.fixedCount(); ++k) {
-        if (k != i) consider(world.body(i), world.fixed(k));
+        if (k != i) consider(i, n + k);
       }
     }
   };
-  run.validation.bulletMinClearance.value = std::numeric_limits<double>::infinity();
-  world.world().performDiscreteCollisionDetection();
-  monitor.afterSubstep(0.0);
   sample(0.0);
   for (int s = 1; s <= steps; ++s) {
-    const double t0 = (s - 1) * model.step();
     const double t1 = s == steps ? model.duration() : s * model.step();
-    const int k =
-        s == steps ? std::max(1, static_cast<int>(std::ceil((t1 - t0) / bound.physicsStep - 1e-9)))
-                   : bound.substepsPerSample;
-    const double h = (t1 - t0) / k;
-    for (int q = 1; q <= k; ++q) {
-      steering.readState(before, v);
-      world.world().stepSimulation(h, 1, h);
-      steering.readState(x, v);
-      bound.maxMove = std::max(bound.maxMove, (x - before).rowwise().norm().maxCoeff());
-      // Detection at the substep's end state, so that each contact is stamped with its time.
-      world.world().performDiscreteCollisionDetection();
-      monitor.afterSubstep(q == k ? t1 : t0 + q * h);
-    }
+    session.advanceTo(t1);
     sample(t1);
-    if (!x.allFinite() || !v.allFinite() || !steering.controller().inDomain()) {
+    if (!x.allFinite() || !v.allFinite() || !session.controller().inDomain()) {
       tr.failure = describeFailure(model, x, v, t1);
       break;
     }
   }
-  bound.held = bound.maxMove <= bound.limit;
-  run.validation.contacts = monitor.events();
-  run.validation.substeps = steering.substeps();
+  run.validation.bound = session.bound();
+  run.validation.contacts = session.contacts();
+  run.validation.substeps = session.substeps();
   return run;
 }
 
