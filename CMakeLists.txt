@@ -7,6 +7,7 @@ option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 # GCC 12 warns falsely inside its own intrinsics and Zen 4 gains little.) Empty: the default.
 set(FINDPATH_ARCH "x86-64-v3" CACHE STRING "Value of -march for findpath's own code")
 option(FINDPATH_WERROR "Treat warnings as errors (CI)" OFF)
+option(FINDPATH_WITH_VIEWER "Build the desktop viewer (GLFW, Dear ImGui): findpath view" ON)
 option(FINDPATH_WITH_EGL "Also offer an EGL surfaceless GL context beside OSMesa" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -22,6 +22,9 @@
 #include "findpath/render/renderer.hpp"
 #include "findpath/render/scene_builder.hpp"
 #include "sweep.hpp"
+#ifdef FINDPATH_WITH_VIEWER
+#include "view.hpp"
+#endif
 
 namespace fp = findpath;
 
@@ -574,6 +577,31 @@ int main(int argc, char** argv) {
   swc->add_option("--jobs", sw.jobs,
                   "Runs in parallel (default 0: all cores); the CSV is the same for any value")
       ->check(CLI::NonNegativeNumber);
+#ifdef FINDPATH_WITH_VIEWER
+  fp::ViewOptions vw;
+  CLI::App* vwc = app.add_subcommand(
+      "view",
+      "Watch a scenario live in a window: Bullet steps in real time with the Liapunov plug-in "
+      "(F1 in the window lists the keys)");
+  vwc->add_option("scenario", vw.scenario, "Scenario file (reloaded when it changes)")->required();
+  vwc->add_option("--controller", vw.controller, "gradient or paper")
+      ->check(CLI::IsMember({"gradient", "paper"}));
+  vwc->add_option("--avoidance", vw.avoidance, "point or solid")
+      ->check(CLI::IsMember({"point", "solid"}));
+  vwc->add_option("--camera", vw.camera,
+                  "The first view (iso, top, front, side, orbit or the scenario's)");
+  vwc->add_option("--width", vw.width, "Window width (default 1280)")->check(CLI::Range(64, 8192));
+  vwc->add_option("--height", vw.height, "Window height (default 720)")
+      ->check(CLI::Range(64, 8192));
+  vwc->add_option("--frames", vw.frames,
+                  "Run N frames (1/60 s each) and exit: for scripts and tests")
+      ->check(CLI::PositiveNumber);
+  vwc->add_option("--screenshot", vw.screenshot, "Write the last frame to this PNG");
+  vwc->add_option("--keys", vw.keys,
+                  "Press keys at frames: KEY@FRAME,... (space right R + - T L C A V P F1 Esc)");
+  vwc->add_option("--report", vw.report, "Write the end state as JSON");
+  vwc->add_flag("-q,--quiet", vw.quiet, "Print nothing but errors");
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -584,6 +612,9 @@ int main(int argc, char** argv) {
     if (vc->parsed()) return validate(val);
     if (rc->parsed()) return render(ren);
     if (swc->parsed()) return sweep(sw);
+#ifdef FINDPATH_WITH_VIEWER
+    if (vwc->parsed()) return fp::runViewer(vw);
+#endif
   } catch (const fp::ScenarioError& e) {
     std::cerr << "findpath: " << e.what() << "\n";
     return kExitBadInput;

@@ -239,13 +239,27 @@ BulletSession::BulletSession(const Scenario& scenario, const BulletOptions& opti
     : impl_(std::make_unique<Impl>(scenario, options)) {}
 BulletSession::~BulletSession() = default;
 
-const Model& BulletSession::model() const { return impl_->model; }
-double BulletSession::time() const { return impl_->time; }
-const StepBound& BulletSession::bound() const { return impl_->bound; }
-std::vector<ContactEvent> BulletSession::contacts() const { return impl_->monitor.events(); }
-long long BulletSession::substeps() const { return impl_->steering.substeps(); }
-Controller& BulletSession::controller() { return impl_->steering.controller(); }
-void BulletSession::state(Points& x, Points& v) const { impl_->steering.readState(x, v); }
+const Model& BulletSession::model() const {
+  return impl_->model;
+}
+double BulletSession::time() const {
+  return impl_->time;
+}
+const StepBound& BulletSession::bound() const {
+  return impl_->bound;
+}
+std::vector<ContactEvent> BulletSession::contacts() const {
+  return impl_->monitor.events();
+}
+long long BulletSession::substeps() const {
+  return impl_->steering.substeps();
+}
+Controller& BulletSession::controller() {
+  return impl_->steering.controller();
+}
+void BulletSession::state(Points& x, Points& v) const {
+  impl_->steering.readState(x, v);
+}
 
 void BulletSession::substep(double h, double tEnd) {
   Impl& s = *impl_;
@@ -263,7 +277,8 @@ void BulletSession::substep(double h, double tEnd) {
 void BulletSession::advanceTo(double t) {
   const double t0 = impl_->time;
   if (t <= t0) return;
-  const int k = std::max(1, static_cast<int>(std::ceil((t - t0) / impl_->bound.physicsStep - 1e-9)));
+  const int k =
+      std::max(1, static_cast<int>(std::ceil((t - t0) / impl_->bound.physicsStep - 1e-9)));
   const double h = (t - t0) / k;
   for (int q = 1; q <= k; ++q) substep(h, q == k ? t : t0 + q * h);
 }

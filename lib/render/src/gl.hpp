@@ -11,9 +11,10 @@
   X(GetError, GETERROR)                                                                            \
   X(GetIntegerv, GETINTEGERV)                                                                      \
   X(Viewport, VIEWPORT)                                                                            \
-  X(ClearColor, CLEARCOLOR) X(Clear, CLEAR) X(Enable, ENABLE) X(Disable, DISABLE) X(               \
-      BlendFunc, BLENDFUNC) X(DepthMask, DEPTHMASK) X(CullFace, CULLFACE) X(DepthFunc, DEPTHFUNC)  \
-      X(Finish, FINISH) X(GenFramebuffers, GENFRAMEBUFFERS) X(BindFramebuffer, BINDFRAMEBUFFER) X( \
+  X(ClearColor, CLEARCOLOR)                                                                        \
+  X(Clear, CLEAR) X(Enable, ENABLE) X(Disable, DISABLE) X(BlendFunc, BLENDFUNC) X(                 \
+      DepthMask, DEPTHMASK) X(CullFace, CULLFACE) X(DepthFunc, DEPTHFUNC) X(Finish, FINISH)        \
+      X(GenFramebuffers, GENFRAMEBUFFERS) X(BindFramebuffer, BINDFRAMEBUFFER) X(                   \
           FramebufferRenderbuffer, FRAMEBUFFERRENDERBUFFER) X(CheckFramebufferStatus,              \
                                                               CHECKFRAMEBUFFERSTATUS)              \
           X(DeleteFramebuffers, DELETEFRAMEBUFFERS) X(GenRenderbuffers, GENRENDERBUFFERS) X(       \

@@ -47,8 +47,11 @@ Mat4 viewProjection(const CameraView& c, int w, int h) {
   return perspective(c, static_cast<double>(w) / h) * lookAt(c);
 }
 
-// The unit sphere as an icosahedron subdivided three times (1280 triangles).
-void icosphere(std::vector<float>& vertices, std::vector<unsigned>& indices) {
+// The unit sphere as an icosahedron subdivided once, twice and three times (80, 320 and 1280
+// triangles): each level's vertices are a prefix of the next's, so one vertex buffer serves all
+// and the indices of the three levels follow one another. lodStart[k] is where level k+1 starts.
+void icosphere(std::vector<float>& vertices, std::vector<unsigned>& indices,
+               std::array<GLsizei, 4>& lodStart) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                     {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
@@ -77,11 +80,13 @@ void icosphere(std::vector<float>& vertices, std::vector<unsigned>& indices) {
       next.push_back({a, b, c});
     }
     f = next;
+    lodStart[level] = static_cast<GLsizei>(indices.size());
+    for (const auto& tri : f) indices.insert(indices.end(), tri.begin(), tri.end());
   }
+  lodStart[3] = static_cast<GLsizei>(indices.size());
   for (const auto& p : v) {
     for (int a = 0; a < 3; ++a) vertices.push_back(static_cast<float>(p(a)));
   }
-  for (const auto& tri : f) indices.insert(indices.end(), tri.begin(), tri.end());
 }
 
 const char* kSphereVs = R"(#version 330 core
@@ -196,7 +201,7 @@ struct Renderer::Impl {
   GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0;
   GLuint sphereProg = 0, lineProg = 0, textProg = 0;
   GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, instanceVbo = 0;
-  GLsizei sphereIndexCount = 0;
+  std::array<GLsizei, 4> lodStart{};
   GLuint lineVao = 0, lineVbo = 0, textVao = 0, textVbo = 0;
   Font small, large;
   Image image;
@@ -358,22 +363,34 @@ struct Renderer::Impl {
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 8));
   }
 
-  void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp) {
+  // Spheres in three levels of detail by their size on screen: a sphere a few pixels across
+  // needs 80 triangles, not 1280 (1000 spheres at full detail are 1.3 million triangles).
+  void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp,
+                   const CameraView& cam) {
     if (items.empty()) return;
-    std::vector<float> inst;
-    inst.reserve(items.size() * 8);
+    const double pixelsPerUnitAtOne = 0.5 * height / std::tan(0.5 * cam.fovY * M_PI / 180.0);
+    std::array<std::vector<float>, 3> inst;
     for (const SphereItem* s : items) {
-      inst.insert(inst.end(), {static_cast<float>(s->center(0)), static_cast<float>(s->center(1)),
-                               static_cast<float>(s->center(2)), static_cast<float>(s->radius),
-                               s->colour(0), s->colour(1), s->colour(2), s->colour(3)});
+      const double dist = std::max(1e-9, (s->center - cam.eye).norm());
+      const double px = s->radius * pixelsPerUnitAtOne / dist;
+      auto& out = inst[px < 6.0 ? 0 : (px < 20.0 ? 1 : 2)];
+      out.insert(out.end(), {static_cast<float>(s->center(0)), static_cast<float>(s->center(1)),
+                             static_cast<float>(s->center(2)), static_cast<float>(s->radius),
+                             s->colour(0), s->colour(1), s->colour(2), s->colour(3)});
     }
     gl.UseProgram(sphereProg);
     gl.UniformMatrix4fv(gl.GetUniformLocation(sphereProg, "uViewProj"), 1, GL_FALSE, vp.data());
     gl.BindVertexArray(sphereVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    gl.BufferData(GL_ARRAY_BUFFER, inst.size() * sizeof(float), inst.data(), GL_STREAM_DRAW);
-    gl.DrawElementsInstanced(GL_TRIANGLES, sphereIndexCount, GL_UNSIGNED_INT, nullptr,
-                             static_cast<GLsizei>(items.size()));
+    for (int lod = 0; lod < 3; ++lod) {
+      if (inst[lod].empty()) continue;
+      gl.BufferData(GL_ARRAY_BUFFER, inst[lod].size() * sizeof(float), inst[lod].data(),
+                    GL_STREAM_DRAW);
+      gl.DrawElementsInstanced(
+          GL_TRIANGLES, lodStart[lod + 1] - lodStart[lod], GL_UNSIGNED_INT,
+          reinterpret_cast<const void*>(static_cast<size_t>(lodStart[lod]) * sizeof(unsigned)),
+          static_cast<GLsizei>(inst[lod].size() / 8));
+    }
   }
 };
 
@@ -401,8 +418,7 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
 
   std::vector<float> verts;
   std::vector<unsigned> idx;
-  icosphere(verts, idx);
-  r.sphereIndexCount = static_cast<GLsizei>(idx.size());
+  icosphere(verts, idx, r.lodStart);
   gl.GenVertexArrays(1, &r.sphereVao);
   gl.BindVertexArray(r.sphereVao);
   gl.GenBuffers(1, &r.sphereVbo);
@@ -516,7 +532,7 @@ void Renderer::draw(const SceneView& view) {
   std::vector<const SphereItem*> opaque, translucent;
   for (const SphereItem& s : view.spheres)
     (s.colour(3) < 1.0f ? translucent : opaque).push_back(&s);
-  r.drawSpheres(opaque, vp);
+  r.drawSpheres(opaque, vp, view.camera);
 
   // Lines: two triangles per segment, widened in screen space by the vertex shader.
   std::vector<float> lv;
@@ -558,7 +574,7 @@ void Renderer::draw(const SceneView& view) {
     gl.UseProgram(r.sphereProg);
     for (GLenum face : {GL_FRONT, GL_BACK}) {
       gl.CullFace(face);
-      r.drawSpheres(translucent, vp);
+      r.drawSpheres(translucent, vp, view.camera);
     }
     gl.CullFace(GL_BACK);
     gl.DepthMask(GL_TRUE);
@@ -604,16 +620,38 @@ void Renderer::draw(const SceneView& view) {
                      GL_NEAREST);
 }
 
-const Image& Renderer::readBack() {
+void Renderer::present(int fbWidth, int fbHeight) {
   Impl& r = *impl_;
   r.gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+  r.gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  r.gl.BlitFramebuffer(0, 0, r.width, r.height, 0, 0, fbWidth, fbHeight, GL_COLOR_BUFFER_BIT,
+                       GL_LINEAR);
+  r.gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  r.gl.Viewport(0, 0, fbWidth, fbHeight);
+}
+
+const Image& Renderer::readBack() {
+  impl_->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, impl_->fbo);
+  return read(impl_->width, impl_->height);
+}
+
+const Image& Renderer::readWindow(int fbWidth, int fbHeight) {
+  impl_->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  return read(fbWidth, fbHeight);
+}
+
+const Image& Renderer::read(int w, int h) {
+  Impl& r = *impl_;
   r.gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  r.image.width = w;
+  r.image.height = h;
+  r.image.rgb.resize(static_cast<size_t>(w) * h * 3);
   std::vector<std::uint8_t> rows(r.image.rgb.size());
-  r.gl.ReadPixels(0, 0, r.width, r.height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  r.gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
   // GL's rows run bottom to top.
-  const size_t stride = static_cast<size_t>(r.width) * 3;
-  for (int y = 0; y < r.height; ++y) {
-    std::memcpy(r.image.rgb.data() + y * stride, rows.data() + (r.height - 1 - y) * stride, stride);
+  const size_t stride = static_cast<size_t>(w) * 3;
+  for (int y = 0; y < h; ++y) {
+    std::memcpy(r.image.rgb.data() + y * stride, rows.data() + (h - 1 - y) * stride, stride);
   }
   return r.image;
 }

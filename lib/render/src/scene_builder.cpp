@@ -15,6 +15,11 @@ namespace {
 
 // At most this many points per trail: finer than a pixel at 1280x720 for the paper's scenes.
 constexpr int kTrailPoints = 1500;
+constexpr int kAllTrailPoints = 20000;
+// Contacts named in the alert and marked; the rest are counted.
+constexpr int kShownContacts = 3;
+// Beyond this many objects, labels would hide the scene: none are drawn.
+constexpr int kMostLabels = 40;
 
 std::string fixed(double v, int digits) {
   char buf[64];
@@ -128,7 +133,7 @@ void SceneBuilder::addStatic(SceneView& v) const {
     c(3) = k < n ? 0.28f : 0.9f;
     const Eigen::Vector3d center = model_.fixedCenter().row(k).transpose();
     v.spheres.push_back({center, model_.fixedRadius()(k), c});
-    if (style_.labels) {
+    if (style_.labels && n <= kMostLabels) {
       Rgba lc = k < n ? objectColour(k) : Rgba(0.3f, 0.3f, 0.33f, 1.0f);
       v.labels.push_back({center, model_.fixedName(k), lc, 12.0f, 12.0f});
     }
@@ -147,22 +152,39 @@ void SceneBuilder::addStatic(SceneView& v) const {
 }
 
 SceneView SceneBuilder::frame(double t, const CameraView& camera) const {
+  const int last = sampleBefore(t);
+  return compose(tr_, last, positionsAt(t), t,
+                 closestSoFar_.empty() ? std::nullopt : std::optional(closestSoFar_[last]),
+                 contacts_, camera);
+}
+
+SceneView SceneBuilder::liveFrame(const Trajectory& live, const std::vector<ContactEvent>& contacts,
+                                  std::optional<double> closestSoFar,
+                                  const CameraView& camera) const {
+  const int last = live.samples() - 1;
+  return compose(live, last, live.position(last), live.time[last], closestSoFar, &contacts, camera);
+}
+
+SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points& x, double t,
+                                std::optional<double> closest,
+                                const std::vector<ContactEvent>* contacts,
+                                const CameraView& camera) const {
   SceneView v;
   v.camera = camera;
   addStatic(v);
   const int n = model_.objectCount();
-  const Points x = positionsAt(t);
-  const int last = sampleBefore(t);
+  // Trails share a budget of points: a crowd gets coarser trails, not a slower frame.
+  const int stride =
+      std::max({1, trail.samples() / kTrailPoints, trail.samples() * n / kAllTrailPoints});
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = x.row(i).transpose();
     v.spheres.push_back({p, model_.objectRadius()(i), objectColour(i)});
-    if (style_.labels)
+    if (style_.labels && n <= kMostLabels)
       v.labels.push_back({p, model_.objectName(i), objectColour(i), 14.0f, -14.0f});
     if (style_.trails) {
       LineItem l{{}, objectColour(i), 2.5f};
-      const int stride = std::max(1, tr_.samples() / kTrailPoints);
       for (int s = 0; s <= last; s += stride)
-        l.points.push_back(tr_.position(s).row(i).transpose().cast<float>());
+        l.points.push_back(trail.position(s).row(i).transpose().cast<float>());
       l.points.push_back(p.cast<float>());
       v.lines.push_back(std::move(l));
     }
@@ -171,21 +193,22 @@ SceneView SceneBuilder::frame(double t, const CameraView& camera) const {
   v.overlay.push_back(std::string(toString(model_.controller())) + " controller, " +
                       toString(model_.avoidance()) + " avoidance" +
                       (style_.engine.empty() ? "" : ", " + style_.engine));
-  if (!closestSoFar_.empty()) {
-    v.overlay.push_back("closest so far: " + fixed(closestSoFar_[last], 2) +
-                        " (surface to surface)");
-  }
-  if (contacts_ != nullptr) {
+  if (closest)
+    v.overlay.push_back("closest so far: " + fixed(*closest, 2) + " (surface to surface)");
+  if (contacts != nullptr) {
     std::string touching;
-    for (const ContactEvent& c : *contacts_) {
+    int now = 0;
+    for (const ContactEvent& c : *contacts) {
       if (c.tStart <= t + 1e-9 && t <= c.tEnd + 1e-9) {
-        touching += (touching.empty() ? "" : ", ") + c.a + "-" + c.b;
         v.spheres.push_back(
             {c.where, 0.5 * model_.objectRadius().minCoeff(), Rgba(0.9f, 0.05f, 0.05f, 1.0f)});
+        if (now++ >= kShownContacts) continue;
+        touching += (touching.empty() ? "" : ", ") + c.a + "-" + c.b;
         // The point lies inside both spheres: a label on top shows where.
         v.labels.push_back({c.where, "x contact", Rgba(0.85f, 0.0f, 0.0f, 1.0f), -5.0f, 18.0f});
       }
     }
+    if (now > kShownContacts) touching += " and " + std::to_string(now - kShownContacts) + " more";
     if (!touching.empty()) v.alert = "CONTACT " + touching;
   }
   return v;

@@ -32,6 +32,11 @@ class Renderer {
   void draw(const SceneView& view);
   // The last drawn frame; valid until the next draw.
   const Image& readBack();
+  // What the context's own framebuffer (a window) shows now, e.g. with a GUI drawn over the
+  // frame; valid until the next draw or read.
+  const Image& readWindow(int framebufferWidth, int framebufferHeight);
+  // Copies the last drawn frame to the context's own framebuffer (a window), scaled to fit.
+  void present(int framebufferWidth, int framebufferHeight);
 
   int width() const;
   int height() const;
@@ -43,6 +48,7 @@ class Renderer {
                       double& x, double& y);
 
  private:
+  const Image& read(int width, int height);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -2,6 +2,7 @@
 // overlay, at any time of the run; and the cameras that frame it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ class SceneBuilder {
 
   // The scene at time t (interpolated between samples), seen by `camera`.
   SceneView frame(double t, const CameraView& camera) const;
+  // A live frame: positions now and trails from `live` (its last sample is now), the contacts
+  // so far, the smallest clearance so far if known.
+  SceneView liveFrame(const Trajectory& live, const std::vector<ContactEvent>& contacts,
+                      std::optional<double> closestSoFar, const CameraView& camera) const;
   // The whole paths and the final state, like the paper's figures.
   SceneView poster(const CameraView& camera) const;
 
@@ -43,8 +48,14 @@ class SceneBuilder {
   // Colour of object i (its target shares it).
   static Rgba objectColour(int i);
 
+  // Trails and labels may be switched while showing.
+  SceneStyle& style() { return style_; }
+
  private:
   void addStatic(SceneView& v) const;
+  SceneView compose(const Trajectory& trail, int last, const Points& x, double t,
+                    std::optional<double> closest, const std::vector<ContactEvent>* contacts,
+                    const CameraView& camera) const;
   CameraView fit(CameraView c, double aspect) const;
   void addGrid(SceneView& v) const;
   Points positionsAt(double t) const;
