@@ -178,7 +178,8 @@ int simulate(const RunArgs& a) {
   if (!a.quiet) {
     printSummary(model, tr, rep, seconds);
     std::cout << "wrote " << (dir / "trajectory.csv").string() << ", "
-              << (dir / "report.json").string() << (a.noPlots ? "" : ", plots/ and index.html") << "\n";
+              << (dir / "report.json").string() << (a.noPlots ? "" : ", plots/ and index.html")
+              << "\n";
   }
   if (!tr.failure.empty()) {
     std::cerr << "findpath: " << a.scenario << ": the run failed: " << tr.failure << "\n";

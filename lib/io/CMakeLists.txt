@@ -1,7 +1,9 @@
 # findpath::io: scenario files in, results out.
+find_package(assimp REQUIRED)
 add_library(findpath_io
+  src/mesh_file.cpp
   src/results.cpp
   src/scenario_json.cpp)
 add_library(findpath::io ALIAS findpath_io)
 target_include_directories(findpath_io PUBLIC include)
-target_link_libraries(findpath_io PUBLIC findpath::core PRIVATE nlohmann_json::nlohmann_json findpath_flags)
+target_link_libraries(findpath_io PUBLIC findpath::core PRIVATE nlohmann_json::nlohmann_json assimp::assimp findpath_flags)

@@ -149,7 +149,7 @@ TEST_CASE("Contacts with an obstacle and with another object's target are detect
   sc.objects = {object("A1", {0, 0, 0}, {20, 0, 0}, 2.0),
                 object("A2", {0, 10, 0}, {20, 10, 0}, 2.0),
                 object("A3", {0, -20, 5}, {10, 10.5, 0}, 2.0)};
-  sc.obstacles = {{"O1", {10, 0.5, 0}, 1.0}};
+  sc.obstacles = {ObstacleSpec::sphere("O1", {10, 0.5, 0}, 1.0)};
   const BulletRun run = validate(sc);
   std::vector<std::pair<std::string, std::string>> pairs;
   for (const ContactEvent& c : run.validation.contacts) pairs.emplace_back(c.a, c.b);

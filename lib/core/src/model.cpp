@@ -32,7 +32,15 @@ Model::Model(const Scenario& sc)
       avoidance_(sc.avoidance) {
   if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
   const int m = static_cast<int>(sc.obstacles.size());
-  const int fixed = n_ + m;
+  // A mesh obstacle becomes the spheres that cover it: the controller avoids those.
+  std::vector<std::vector<CoverSphere>> covers(m);
+  int fixed = n_;
+  for (int k = 0; k < m; ++k) {
+    const ObstacleSpec& ob = sc.obstacles[k];
+    covers[k] = ob.isMesh() ? sphereCover(ob.mesh, ob.coverRadius)
+                            : std::vector<CoverSphere>{{ob.center, ob.radius}};
+    fixed += static_cast<int>(covers[k].size());
+  }
   initial_.position.resize(n_, 3);
   initial_.velocity.resize(n_, 3);
   objectRadius_.resize(n_);
@@ -45,7 +53,8 @@ Model::Model(const Scenario& sc)
 
   // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
   std::unordered_map<std::string, std::string> fieldOf;
-  std::unordered_map<std::string, int> objectIndex, fixedIndex;
+  std::unordered_map<std::string, int> objectIndex;
+  std::unordered_map<std::string, std::vector<int>> fixedIndex;  // a mesh has many spheres
   auto claim = [&](const std::string& name, const std::string& field) {
     auto [it, fresh] = fieldOf.emplace(name, field);
     if (!fresh) {
@@ -58,6 +67,7 @@ Model::Model(const Scenario& sc)
     claim(o.name, objectField(i) + ".name");
     objectIndex[o.name] = i;
     objectNames_.push_back(o.name);
+    objectModels_.push_back(o.model);
     initial_.position.row(i) = o.position.transpose();
     initial_.velocity.row(i) = o.velocity.transpose();
     objectRadius_(i) = o.radius;
@@ -70,17 +80,25 @@ Model::Model(const Scenario& sc)
   }
   for (int i = 0; i < n_; ++i) {
     claim(sc.objects[i].target.name, objectField(i) + ".target.name");
-    fixedIndex[sc.objects[i].target.name] = i;
+    fixedIndex[sc.objects[i].target.name] = {i};
     fixedNames_.push_back(sc.objects[i].target.name);
   }
-  for (int k = 0; k < m; ++k) {
+  fixedOwner_.assign(n_, -1);
+  for (int k = 0, f = n_; k < m; ++k) {
     const ObstacleSpec& ob = sc.obstacles[k];
     claim(ob.name, "obstacles[" + std::to_string(k) + "].name");
-    fixedIndex[ob.name] = n_ + k;
-    fixedNames_.push_back(ob.name);
-    fixedCenter_.row(n_ + k) = ob.center.transpose();
-    fixedRadius_(n_ + k) = ob.radius;
+    obstacleFirst_.push_back(f);
+    for (const CoverSphere& c : covers[k]) {
+      fixedIndex[ob.name].push_back(f);
+      fixedNames_.push_back(ob.name);
+      fixedOwner_.push_back(k);
+      fixedCenter_.row(f) = c.center.transpose();
+      fixedRadius_(f) = c.radius;
+      ++f;
+    }
+    obstacles_.push_back(ob);
   }
+  obstacleFirst_.push_back(fixed);
 
   // Overrides become dense rows for the objects they touch; everyone else keeps the defaults.
   rowIndex_.assign(n_, -1);
@@ -116,12 +134,12 @@ Model::Model(const Scenario& sc)
                                 "\" names no obstacle or target (alpha applies to "
                                 "targets and obstacles, beta to objects)");
       }
-      if (it->second == i) {
+      if (it->second.front() == i) {
         throw ScenarioError("", field + ".avoid",
                             "\"" + p.avoid + "\" is " + p.object +
                                 "'s own target, which attracts it and cannot repel it");
       }
-      rowFor(i).alphaRow(it->second) = p.value;
+      for (int k : it->second) rowFor(i).alphaRow(k) = p.value;
     } else {
       auto it = objectIndex.find(p.avoid);
       if (it == objectIndex.end()) {
@@ -134,6 +152,18 @@ Model::Model(const Scenario& sc)
       if (j == i) throw ScenarioError("", field + ".avoid", "an object cannot avoid itself");
       rowFor(i).betaRow(j) = p.value;
       rowFor(j).betaCol(i) = p.value;
+    }
+  }
+
+  // A mesh's alpha is shared among the spheres of its cover, so that a wall of 2000 spheres
+  // pushes, from afar, like one sphere with that alpha, not like 2000 of them; near it the nearest
+  // spheres' 1/W still grows without bound.
+  for (int q = 0; q < m; ++q) {
+    if (!sc.obstacles[q].isMesh()) continue;
+    const double share = 1.0 / std::sqrt(static_cast<double>(covers[q].size()));
+    for (int i = 0; i < n_; ++i) {
+      RowParams& r = rowFor(i);
+      for (int k = obstacleFirst_[q]; k < obstacleFirst_[q + 1]; ++k) r.alphaRow(k) *= share;
     }
   }
 

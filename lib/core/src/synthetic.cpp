@@ -39,7 +39,7 @@ Scenario latticeScenario(int n, int obstacles, std::uint64_t seed) {
     sc.objects.push_back(o);
   }
   for (int k = 0; k < obstacles; ++k) {
-    sc.obstacles.push_back({"O" + std::to_string(k + 1), site(k, 0.25), 2.0});
+    sc.obstacles.push_back(ObstacleSpec::sphere("O" + std::to_string(k + 1), site(k, 0.25), 2.0));
   }
   return sc;
 }

@@ -1,5 +1,7 @@
 #include "findpath/io/scenario_json.hpp"
 
+#include "findpath/io/mesh_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -165,8 +167,19 @@ std::string lineColumn(const std::string& text, size_t offset) {
   return "line " + std::to_string(line) + ", column " + std::to_string(offset - lineStart + 1);
 }
 
-ObjectSpec readObject(const Node& o, int index) {
-  o.expectObject({"name", "position", "velocity", "radius", "mass", "target", "convergence"});
+// A model mesh centred on its bounding box, its largest half-extent scaled to 1, so that it can
+// be drawn at any object's radius.
+MeshData normalisedModel(MeshData m) {
+  const Eigen::RowVector3d lo = m.vertices.colwise().minCoeff(),
+                           hi = m.vertices.colwise().maxCoeff();
+  const double half = 0.5 * (hi - lo).maxCoeff();
+  m.vertices = ((m.vertices.rowwise() - 0.5 * (lo + hi)) / (half > 0 ? half : 1.0)).eval();
+  return m;
+}
+
+ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& base) {
+  o.expectObject(
+      {"name", "position", "velocity", "radius", "mass", "target", "convergence", "model"});
   ObjectSpec spec;
   spec.name = o.at("name").string();
   spec.position = o.at("position").vector3();
@@ -188,12 +201,21 @@ ObjectSpec readObject(const Node& o, int index) {
   } else {
     c.fail("expected a positive number or [rho, gamma, upsilon], got " + shown(c.raw()));
   }
+  if (auto m = o.member("model", false)) {
+    spec.modelFile = m->string();
+    try {
+      spec.model = normalisedModel(loadMesh(base / spec.modelFile));
+    } catch (const MeshError& e) {
+      m->fail(spec.modelFile + ": " + e.what());
+    }
+  }
   return spec;
 }
 
 }  // namespace
 
-Scenario parseScenario(const std::string& text, const std::string& label) {
+Scenario parseScenario(const std::string& text, const std::string& label,
+                       const std::filesystem::path& base) {
   json doc;
   try {
     doc = json::parse(text);
@@ -233,13 +255,41 @@ Scenario parseScenario(const std::string& text, const std::string& label) {
   sc.beta = root.at("beta").nonNegative();
   const auto objects = root.at("objects").array(true);
   for (size_t i = 0; i < objects.size(); ++i) {
-    sc.objects.push_back(readObject(objects[i], static_cast<int>(i)));
+    sc.objects.push_back(readObject(objects[i], static_cast<int>(i), base));
   }
   if (auto obs = root.member("obstacles", false)) {
     for (const Node& o : obs->array(false)) {
-      o.expectObject({"name", "center", "radius"});
-      sc.obstacles.push_back(
-          {o.at("name").string(), o.at("center").vector3(), o.at("radius").positive()});
+      if (!o.raw().is_object() || !o.raw().contains("mesh")) {
+        o.expectObject({"name", "center", "radius"});
+        sc.obstacles.push_back(ObstacleSpec::sphere(o.at("name").string(), o.at("center").vector3(),
+                                                    o.at("radius").positive()));
+        continue;
+      }
+      o.expectObject({"name", "mesh", "position", "rotation", "scale", "cover_radius"});
+      ObstacleSpec ob;
+      ob.name = o.at("name").string();
+      const Node meshNode = o.at("mesh");
+      ob.meshFile = meshNode.string();
+      if (auto p = o.member("position", false)) ob.position = p->vector3();
+      if (auto r = o.member("rotation", false)) ob.rotation = r->vector3();
+      if (auto sc3 = o.member("scale", false)) {
+        if (sc3->raw().is_number()) {
+          ob.scale = Eigen::Vector3d::Constant(sc3->positive());
+        } else {
+          ob.scale = sc3->vector3();
+          for (int a = 0; a < 3; ++a) {
+            if (!(ob.scale(a) > 0))
+              sc3->element(a).fail("expected a positive number, got " + shown(sc3->raw()[a]));
+          }
+        }
+      }
+      if (auto c = o.member("cover_radius", false)) ob.coverRadius = c->positive();
+      try {
+        ob.mesh = loadMesh(base / ob.meshFile).transformed(ob.position, ob.rotation, ob.scale);
+      } catch (const MeshError& e) {
+        meshNode.fail(ob.meshFile + ": " + e.what());
+      }
+      sc.obstacles.push_back(std::move(ob));
     }
   }
   if (auto pairs = root.member("pairs", false)) {
@@ -298,7 +348,7 @@ Scenario loadScenario(const std::filesystem::path& file) {
   if (!in) throw ScenarioError(file.string(), "", "cannot be opened (does it exist?)");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseScenario(text.str(), label);
+  return parseScenario(text.str(), label, file.parent_path());
 }
 
 std::string scenarioToJson(const Scenario& sc) {
@@ -324,7 +374,17 @@ std::string scenarioToJson(const Scenario& sc) {
          {"convergence", vec(o.convergence)}});
   }
   for (const ObstacleSpec& o : sc.obstacles) {
-    doc["obstacles"].push_back({{"name", o.name}, {"center", vec(o.center)}, {"radius", o.radius}});
+    if (o.isMesh()) {
+      doc["obstacles"].push_back({{"name", o.name},
+                                  {"mesh", o.meshFile},
+                                  {"position", vec(o.position)},
+                                  {"rotation", vec(o.rotation)},
+                                  {"scale", vec(o.scale)},
+                                  {"cover_radius", o.coverRadius}});
+    } else {
+      doc["obstacles"].push_back(
+          {{"name", o.name}, {"center", vec(o.center)}, {"radius", o.radius}});
+    }
   }
   for (const PairOverride& p : sc.pairs) {
     const char* key = p.parameter == PairOverride::Parameter::Alpha ? "alpha" : "beta";

@@ -73,11 +73,37 @@ class World {
       world_.addRigidBody(body.get());
       bodies_.push_back(std::move(body));
     }
+    // Targets and sphere obstacles are spheres; a mesh obstacle is its own triangles, one object
+    // standing for all the spheres of its cover: the judge sees the true geometry.
     for (int k = 0; k < m.fixedCount(); ++k) {
+      const int q = m.fixedOwner(k);
+      if (q >= 0 && m.obstacles()[q].isMesh() && k != m.obstacleFirst(q)) {
+        fixed_.push_back(fixed_.back());
+        continue;
+      }
       auto o = std::make_unique<btCollisionObject>();
-      o->setCollisionShape(sphere(m.fixedRadius()(k)));
-      const auto c = m.fixedCenter().row(k);
-      o->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(c(0), c(1), c(2))));
+      if (q >= 0 && m.obstacles()[q].isMesh()) {
+        const MeshData& mesh = m.obstacles()[q].mesh;
+        auto tris = std::make_unique<btTriangleMesh>();
+        for (int t = 0; t < mesh.triangles.rows(); ++t) {
+          btVector3 v[3];
+          for (int c = 0; c < 3; ++c) {
+            const auto p = mesh.vertices.row(mesh.triangles(t, c));
+            v[c] = btVector3(p(0), p(1), p(2));
+          }
+          tris->addTriangle(v[0], v[1], v[2], false);
+        }
+        meshShapes_.push_back(std::make_unique<btBvhTriangleMeshShape>(tris.get(), true));
+        // No margin: the distance Bullet reports is to the triangles themselves.
+        meshShapes_.back()->setMargin(0);
+        triangles_.push_back(std::move(tris));
+        o->setCollisionShape(meshShapes_.back().get());
+        o->setWorldTransform(btTransform::getIdentity());
+      } else {
+        o->setCollisionShape(sphere(m.fixedRadius()(k)));
+        const auto c = m.fixedCenter().row(k);
+        o->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(c(0), c(1), c(2))));
+      }
       int flags = o->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT;
       if (!response) flags |= btCollisionObject::CF_NO_CONTACT_RESPONSE;
       o->setCollisionFlags(flags);
@@ -85,8 +111,15 @@ class World {
       o->setUserIndex2(k < n ? kTarget : kObstacle);
       world_.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
                                 btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      fixed_.push_back(o.get());
       statics_.push_back(std::move(o));
     }
+    // Closest-distance queries look this far: beyond the whole scene.
+    Eigen::Vector3d lo = m.fixedCenter().colwise().minCoeff(),
+                    hi = m.fixedCenter().colwise().maxCoeff();
+    lo = lo.cwiseMin(m.initialState().position.colwise().minCoeff().transpose());
+    hi = hi.cwiseMax(m.initialState().position.colwise().maxCoeff().transpose());
+    reach_ = 10.0 * ((hi - lo).norm() + m.fixedRadius().maxCoeff() + 1.0);
   }
 
   ~World() {
@@ -96,7 +129,8 @@ class World {
 
   btDiscreteDynamicsWorld& world() { return world_; }
   btRigidBody& body(int i) { return *bodies_[i]; }
-  btCollisionObject& fixed(int k) { return *statics_[k]; }
+  // The Bullet object of fixed antitarget k (for a mesh's cover spheres: the mesh).
+  btCollisionObject& fixed(int k) { return *fixed_[k]; }
 
   std::string name(const btCollisionObject* o) const {
     const int id = o->getUserIndex();
@@ -107,7 +141,7 @@ class World {
   // Bullet's closest distance between two collision objects (negative: penetration).
   double closest(btCollisionObject& a, btCollisionObject& b) {
     ClosestDistance cb;
-    cb.m_closestDistanceThreshold = std::numeric_limits<double>::max() / 4;
+    cb.m_closestDistanceThreshold = reach_;
     world_.contactPairTest(&a, &b, cb);
     return cb.distance;
   }
@@ -128,6 +162,10 @@ class World {
   std::vector<std::unique_ptr<btSphereShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
+  std::vector<btCollisionObject*> fixed_;
+  std::vector<std::unique_ptr<btTriangleMesh>> triangles_;
+  std::vector<std::unique_ptr<btBvhTriangleMeshShape>> meshShapes_;
+  double reach_ = 1e6;
 };
 
 // Reads the narrowphase after every substep: negative distances are contact; consecutive
@@ -219,8 +257,9 @@ struct BulletSession::Impl {
                          btVector3(o.convergence(0), o.convergence(1), o.convergence(2)),
                          o.target.name);
     }
-    for (int k = model.objectCount(); k < model.fixedCount(); ++k) {
-      steering.addObstacle(world.fixed(k), model.fixedName(k));
+    for (int q = 0; q < model.obstacleCount(); ++q) {
+      steering.addObstacle(world.fixed(model.obstacleFirst(q)), model.obstacles()[q].name,
+                           model.obstacles()[q].coverRadius);
     }
     steering.start();
     world.world().performDiscreteCollisionDetection();
@@ -316,7 +355,11 @@ BulletRun runBullet(const Scenario& scenario, const BulletOptions& opt) {
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) consider(i, j);
       for (int k = 0; k < model.fixedCount(); ++k) {
-        if (k != i) consider(i, n + k);
+        // A mesh is one judge object however many spheres cover it: ask once.
+        const int q = model.fixedOwner(k);
+        if (k == i || (q >= 0 && model.obstacles()[q].isMesh() && k != model.obstacleFirst(q)))
+          continue;
+        consider(i, n + k);
       }
     }
   };

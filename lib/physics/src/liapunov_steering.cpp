@@ -9,7 +9,9 @@ namespace {
 double sphereRadius(const btCollisionObject& o, const std::string& name) {
   const btCollisionShape* shape = o.getCollisionShape();
   if (shape == nullptr || shape->getShapeType() != SPHERE_SHAPE_PROXYTYPE) {
-    throw std::invalid_argument("LiapunovSteering: " + name + " must have a btSphereShape");
+    throw std::invalid_argument(
+        "LiapunovSteering: " + name +
+        " must have a btSphereShape (or, for an obstacle, a btBvhTriangleMeshShape)");
   }
   return static_cast<const btSphereShape*>(shape)->getRadius();
 }
@@ -55,10 +57,42 @@ int LiapunovSteering::addObject(btRigidBody& body, const std::string& name,
   return static_cast<int>(bodies_.size()) - 1;
 }
 
-int LiapunovSteering::addObstacle(btCollisionObject& obstacle, const std::string& name) {
+namespace {
+
+// Collects a concave shape's triangles in world coordinates.
+struct TriangleCollector : btTriangleCallback {
+  btTransform transform;
+  std::vector<Eigen::Vector3d> corners;
+  void processTriangle(btVector3* t, int, int) override {
+    for (int c = 0; c < 3; ++c) corners.push_back(toEigen(transform * t[c]));
+  }
+};
+
+}  // namespace
+
+int LiapunovSteering::addObstacle(btCollisionObject& obstacle, const std::string& name,
+                                  double coverRadius) {
   if (controller_) throw std::logic_error("LiapunovSteering: addObstacle after start()");
-  scenario_.obstacles.push_back(
-      {name, toEigen(obstacle.getWorldTransform().getOrigin()), sphereRadius(obstacle, name)});
+  const btCollisionShape* shape = obstacle.getCollisionShape();
+  if (shape != nullptr && shape->getShapeType() == TRIANGLE_MESH_SHAPE_PROXYTYPE) {
+    TriangleCollector collect;
+    collect.transform = obstacle.getWorldTransform();
+    const btVector3 huge(1e30, 1e30, 1e30);
+    static_cast<const btConcaveShape*>(shape)->processAllTriangles(&collect, -huge, huge);
+    ObstacleSpec ob;
+    ob.name = name;
+    ob.meshFile = "(Bullet triangle mesh)";
+    ob.coverRadius = coverRadius;
+    const int tris = static_cast<int>(collect.corners.size() / 3);
+    ob.mesh.vertices.resize(3 * tris, 3);
+    ob.mesh.triangles.resize(tris, 3);
+    for (int k = 0; k < 3 * tris; ++k) ob.mesh.vertices.row(k) = collect.corners[k].transpose();
+    for (int t = 0; t < tris; ++t) ob.mesh.triangles.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
+    scenario_.obstacles.push_back(std::move(ob));
+  } else {
+    scenario_.obstacles.push_back(ObstacleSpec::sphere(
+        name, toEigen(obstacle.getWorldTransform().getOrigin()), sphereRadius(obstacle, name)));
+  }
   return static_cast<int>(scenario_.obstacles.size()) - 1;
 }
 

@@ -105,6 +105,24 @@ void main() {
   gl_Position = uViewProj * vec4(w, 1.0);
 })";
 
+const char* kMeshVs = R"(#version 330 core
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aNormal;
+uniform mat4 uViewProj;
+uniform mat4 uModel;
+uniform mat3 uNormal;
+uniform vec4 uColour;
+out vec3 vNormal;
+out vec3 vWorld;
+out vec4 vColour;
+void main() {
+  vec4 w = uModel * vec4(aPos, 1.0);
+  vNormal = uNormal * aNormal;
+  vWorld = w.xyz;
+  vColour = uColour;
+  gl_Position = uViewProj * w;
+})";
+
 const char* kSphereFs = R"(#version 330 core
 in vec3 vNormal;
 in vec3 vWorld;
@@ -199,7 +217,14 @@ struct Renderer::Impl {
   Gl gl;
   int width = 0, height = 0;
   GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0;
-  GLuint sphereProg = 0, lineProg = 0, textProg = 0;
+  GLuint sphereProg = 0, lineProg = 0, textProg = 0, meshProg = 0;
+  // GPU copies of meshes, by the mesh's address and size (a scene's meshes live as long as it).
+  struct GpuMesh {
+    const MeshData* mesh;
+    Eigen::Index vertices, triangles;
+    GLuint vao, vbo, ibo;
+  };
+  std::vector<GpuMesh> meshes;
   GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, instanceVbo = 0;
   std::array<GLsizei, 4> lodStart{};
   GLuint lineVao = 0, lineVbo = 0, textVao = 0, textVbo = 0;
@@ -349,6 +374,68 @@ struct Renderer::Impl {
     for (const auto& q : quad) out.insert(out.end(), {q[0], q[1], 0, 0, c(0), c(1), c(2), c(3)});
   }
 
+  const GpuMesh& upload(const MeshData& m) {
+    for (const GpuMesh& g : meshes) {
+      if (g.mesh == &m && g.vertices == m.vertices.rows() && g.triangles == m.triangles.rows())
+        return g;
+    }
+    GpuMesh g{&m, m.vertices.rows(), m.triangles.rows(), 0, 0, 0};
+    std::vector<float> v;
+    for (Eigen::Index k = 0; k < m.vertices.rows(); ++k) {
+      for (int a = 0; a < 3; ++a) v.push_back(static_cast<float>(m.vertices(k, a)));
+      for (int a = 0; a < 3; ++a)
+        v.push_back(static_cast<float>(k < m.normals.rows() ? m.normals(k, a) : 0.0));
+    }
+    std::vector<unsigned> idx;
+    for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+      for (int c = 0; c < 3; ++c) idx.push_back(static_cast<unsigned>(m.triangles(t, c)));
+    }
+    gl.GenVertexArrays(1, &g.vao);
+    gl.BindVertexArray(g.vao);
+    gl.GenBuffers(1, &g.vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, v.size() * sizeof(float), v.data(), GL_STATIC_DRAW);
+    attrib(0, 3, 6, 0);
+    attrib(1, 3, 6, 3);
+    gl.GenBuffers(1, &g.ibo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data(),
+                  GL_STATIC_DRAW);
+    // Keep a handful: a viewer restart brings new meshes; the old ones go.
+    if (meshes.size() >= 64) {
+      gl.DeleteVertexArrays(1, &meshes.front().vao);
+      gl.DeleteBuffers(1, &meshes.front().vbo);
+      gl.DeleteBuffers(1, &meshes.front().ibo);
+      meshes.erase(meshes.begin());
+    }
+    meshes.push_back(g);
+    return meshes.back();
+  }
+
+  void drawMeshes(const std::vector<MeshItem>& items, const Eigen::Matrix4f& vp,
+                  const Eigen::Vector3f& eye, const Eigen::Vector3f& light) {
+    if (items.empty()) return;
+    gl.UseProgram(meshProg);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(meshProg, "uViewProj"), 1, GL_FALSE, vp.data());
+    gl.Uniform3fv(gl.GetUniformLocation(meshProg, "uEye"), 1, eye.data());
+    gl.Uniform3fv(gl.GetUniformLocation(meshProg, "uLight"), 1, light.data());
+    // Meshes from files may wind either way: draw both sides, lit from the viewer's side.
+    gl.Disable(GL_CULL_FACE);
+    for (const MeshItem& item : items) {
+      if (item.mesh == nullptr || item.mesh->empty()) continue;
+      const GpuMesh& g = upload(*item.mesh);
+      const Eigen::Matrix4f model = item.transform.cast<float>();
+      const Eigen::Matrix3f normal = model.topLeftCorner<3, 3>().inverse().transpose();
+      gl.UniformMatrix4fv(gl.GetUniformLocation(meshProg, "uModel"), 1, GL_FALSE, model.data());
+      gl.UniformMatrix3fv(gl.GetUniformLocation(meshProg, "uNormal"), 1, GL_FALSE, normal.data());
+      gl.Uniform4fv(gl.GetUniformLocation(meshProg, "uColour"), 1, item.colour.data());
+      gl.BindVertexArray(g.vao);
+      gl.DrawElementsInstanced(GL_TRIANGLES, static_cast<GLsizei>(3 * g.triangles), GL_UNSIGNED_INT,
+                               nullptr, 1);
+    }
+    gl.Enable(GL_CULL_FACE);
+  }
+
   void drawText(const std::vector<float>& quads, const Font* font) {
     if (quads.empty()) return;
     gl.UseProgram(textProg);
@@ -415,6 +502,7 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.sphereProg = r.program(kSphereVs, kSphereFs);
   r.lineProg = r.program(kLineVs, kFlatFs);
   r.textProg = r.program(kTextVs, kTextFs);
+  r.meshProg = r.program(kMeshVs, kSphereFs);
 
   std::vector<float> verts;
   std::vector<unsigned> idx;
@@ -470,7 +558,13 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
 Renderer::~Renderer() {
   Gl& gl = impl_->gl;
   if (gl.DeleteProgram == nullptr) return;
-  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg}) gl.DeleteProgram(p);
+  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg})
+    gl.DeleteProgram(p);
+  for (const auto& m : impl_->meshes) {
+    gl.DeleteVertexArrays(1, &m.vao);
+    gl.DeleteBuffers(1, &m.vbo);
+    gl.DeleteBuffers(1, &m.ibo);
+  }
   GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo, impl_->instanceVbo, impl_->lineVbo,
                       impl_->textVbo};
   gl.DeleteBuffers(5, buffers);
@@ -533,6 +627,7 @@ void Renderer::draw(const SceneView& view) {
   for (const SphereItem& s : view.spheres)
     (s.colour(3) < 1.0f ? translucent : opaque).push_back(&s);
   r.drawSpheres(opaque, vp, view.camera);
+  r.drawMeshes(view.meshes, vp, eye, light);
 
   // Lines: two triangles per segment, widened in screen space by the vertex shader.
   std::vector<float> lv;

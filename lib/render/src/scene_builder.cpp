@@ -44,6 +44,29 @@ std::string tick(double v, double spacing) {
 
 }  // namespace
 
+namespace {
+
+// Scale to the object's radius, turn +x to face the velocity (+z stays as upright as it can), move
+// to the object.
+Eigen::Matrix4d modelTransform(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double radius) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  if (v.norm() > 1e-9) {
+    const Eigen::Vector3d f = v.normalized();
+    Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(f);
+    if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitY();
+    side.normalize();
+    r.col(0) = f;
+    r.col(1) = side;
+    r.col(2) = f.cross(side);
+  }
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = radius * r;
+  m.topRightCorner<3, 1>() = p;
+  return m;
+}
+
+}  // namespace
+
 Rgba SceneBuilder::objectColour(int i) {
   const auto c = objectRgb(i);
   return Rgba(c[0], c[1], c[2], 1.0f);
@@ -128,7 +151,21 @@ void SceneBuilder::addGrid(SceneView& v) const {
 void SceneBuilder::addStatic(SceneView& v) const {
   if (style_.grid) addGrid(v);
   const int n = model_.objectCount();
+  for (int q = 0; q < model_.obstacleCount(); ++q) {
+    const ObstacleSpec& ob = model_.obstacles()[q];
+    if (!ob.isMesh()) continue;
+    v.meshes.push_back({&ob.mesh, Eigen::Matrix4d::Identity(),
+                        Rgba(ob.mesh.colour(0), ob.mesh.colour(1), ob.mesh.colour(2), 1.0f)});
+    if (style_.labels) {
+      const Eigen::Vector3d top = ob.mesh.vertices.colwise().maxCoeff().transpose();
+      const Eigen::Vector3d mid = 0.5 * (ob.mesh.vertices.colwise().minCoeff().transpose() + top);
+      v.labels.push_back({Eigen::Vector3d(mid(0), mid(1), top(2)), ob.name,
+                          Rgba(0.3f, 0.3f, 0.33f, 1.0f), 0.0f, -12.0f});
+    }
+  }
   for (int k = 0; k < model_.fixedCount(); ++k) {
+    // A mesh's cover spheres are the controller's business: the mesh itself is drawn.
+    if (model_.fixedOwner(k) >= 0 && model_.obstacles()[model_.fixedOwner(k)].isMesh()) continue;
     Rgba c = k < n ? objectColour(k) : Rgba(0.55f, 0.55f, 0.58f, 1.0f);
     c(3) = k < n ? 0.28f : 0.9f;
     const Eigen::Vector3d center = model_.fixedCenter().row(k).transpose();
@@ -178,7 +215,14 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
       std::max({1, trail.samples() / kTrailPoints, trail.samples() * n / kAllTrailPoints});
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = x.row(i).transpose();
-    v.spheres.push_back({p, model_.objectRadius()(i), objectColour(i)});
+    if (const MeshData* shape = model_.objectModel(i)) {
+      v.meshes.push_back(
+          {shape,
+           modelTransform(p, trail.velocity(last).row(i).transpose(), model_.objectRadius()(i)),
+           objectColour(i)});
+    } else {
+      v.spheres.push_back({p, model_.objectRadius()(i), objectColour(i)});
+    }
     if (style_.labels && n <= kMostLabels)
       v.labels.push_back({p, model_.objectName(i), objectColour(i), 14.0f, -14.0f});
     if (style_.trails) {

@@ -27,9 +27,10 @@ class Model {
   explicit Model(const Scenario& scenario);
 
   int objectCount() const { return n_; }
-  // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles.
+  // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles'
+  // spheres (a mesh obstacle contributes the spheres of its cover).
   int fixedCount() const { return static_cast<int>(fixedRadius_.size()); }
-  int obstacleCount() const { return fixedCount() - n_; }
+  int obstacleCount() const { return static_cast<int>(obstacles_.size()); }
 
   ControllerKind controller() const { return controller_; }
   AvoidanceKind avoidance() const { return avoidance_; }
@@ -60,6 +61,16 @@ class Model {
   double movingAvoidRadius(int i, int j) const;
 
   const std::string& objectName(int i) const { return objectNames_[i]; }
+  // The scenario's obstacles (meshes with their triangles), and which of them fixed antitarget k
+  // belongs to (-1 for a target). Obstacle q is fixed antitargets [obstacleFirst(q),
+  // obstacleFirst(q + 1)): one for a sphere, its cover for a mesh.
+  const std::vector<ObstacleSpec>& obstacles() const { return obstacles_; }
+  int fixedOwner(int k) const { return fixedOwner_[k]; }
+  int obstacleFirst(int q) const { return obstacleFirst_[q]; }
+  // The mesh drawn in place of object i's sphere, or null (rendering only).
+  const MeshData* objectModel(int i) const {
+    return objectModels_[i].empty() ? nullptr : &objectModels_[i];
+  }
   const std::string& fixedName(int k) const { return fixedNames_[k]; }
 
   // Dense per-pair parameters of the objects whose row or column has an override; the other
@@ -85,6 +96,9 @@ class Model {
   Points targetCenter_, fixedCenter_, convergence_;
   std::vector<std::string> objectNames_, fixedNames_;
   std::vector<int> rowIndex_;
+  std::vector<ObstacleSpec> obstacles_;
+  std::vector<int> fixedOwner_, obstacleFirst_;
+  std::vector<MeshData> objectModels_;
   std::vector<RowParams> rows_;
 };
 

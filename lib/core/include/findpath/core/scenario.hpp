@@ -3,8 +3,10 @@
 
 #include <Eigen/Core>
 #include <stdexcept>
+
 #include <string>
 #include <vector>
+#include "findpath/core/mesh.hpp"
 
 namespace findpath {
 
@@ -25,10 +27,28 @@ enum class AvoidanceKind {
 };
 
 // A sphere that an object must not enter, besides the other objects' targets.
+// A sphere, or a triangle mesh (then center and radius are left 0 and `mesh` holds it, already
+// moved into place), that every object must not enter.
 struct ObstacleSpec {
-  std::string name;        // unique among objects, targets and obstacles
-  Eigen::Vector3d center;  // centre, scene units
-  double radius = 0.0;     // radius, scene units, > 0
+  std::string name;                                  // unique among objects, targets and obstacles
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // sphere: centre, scene units
+  double radius = 0.0;                               // sphere: radius, scene units, > 0
+  // Mesh obstacles: the file (as written in the scenario), its transform, the loaded triangles
+  // in scene coordinates, and the largest sphere of the cover the controller avoids.
+  std::string meshFile;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // scene units
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();  // degrees about x, then y, then z
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  double coverRadius = 0.5;  // scene units, > 0
+  MeshData mesh;
+  bool isMesh() const { return !meshFile.empty(); }
+  static ObstacleSpec sphere(std::string name, const Eigen::Vector3d& center, double radius) {
+    ObstacleSpec o;
+    o.name = std::move(name);
+    o.center = center;
+    o.radius = radius;
+    return o;
+  }
 };
 
 // The target T_i of one object: a sphere around the point it is steered to.
@@ -47,6 +67,8 @@ struct ObjectSpec {
   double mass = 1.0;            // mass of the rigid body (physics engine only), > 0
   TargetSpec target;            // T_i
   Eigen::Vector3d convergence;  // (rho_i, gamma_i, upsilon_i), 1/s, each > 0
+  std::string modelFile;        // a mesh drawn in place of the sphere (rendering only)
+  MeshData model;               // that mesh, centred, largest half-extent scaled to 1
 };
 
 // A per-pair override of a control parameter: alpha_ij (object avoids a target or obstacle)

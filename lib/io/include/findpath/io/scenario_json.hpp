@@ -13,8 +13,9 @@ namespace findpath {
 // field and what was expected (malformed JSON: the line and column).
 Scenario loadScenario(const std::filesystem::path& file);
 
-// The same from text; `label` names the source in errors.
-Scenario parseScenario(const std::string& text, const std::string& label);
+// The same from text; `label` names the source in errors; mesh paths are relative to `base`.
+Scenario parseScenario(const std::string& text, const std::string& label,
+                       const std::filesystem::path& base = {});
 
 // Compiles a loaded scenario (after any command-line overrides); a ScenarioError from the core
 // (duplicate names, unknown pair names, a start outside D(L)) is attributed to `label`.

@@ -35,8 +35,10 @@ class LiapunovSteering {
   int addObject(btRigidBody& body, const std::string& name, const btVector3& targetCenter,
                 double targetRadius, const btVector3& convergence,
                 const std::string& targetName = "");
-  // A collision object whose shape is a btSphereShape, avoided by every object.
-  int addObstacle(btCollisionObject& obstacle, const std::string& name);
+  // A static collision object avoided by every object: a btSphereShape, or a
+  // btBvhTriangleMeshShape, whose triangles the controller avoids through a cover of spheres no
+  // larger than coverRadius (Bullet still judges contact with the triangles).
+  int addObstacle(btCollisionObject& obstacle, const std::string& name, double coverRadius = 0.5);
 
   // Compiles the controller from what was registered and the bodies' current states; from the
   // next substep on it steers. Throws ScenarioError (for instance, a start outside D(L)).

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "findpath/core/mesh.hpp"
+
 namespace findpath {
 
 using Rgba = Eigen::Vector4f;  // linear 0..1, alpha 1 = opaque
@@ -21,6 +23,14 @@ struct SphereItem {
   Eigen::Vector3d center;
   double radius = 1.0;
   Rgba colour;  // alpha < 1: drawn translucent, after the opaque ones
+};
+
+// A triangle mesh drawn lit in one colour, through a transform (scene units). The mesh must
+// outlive the frame; the renderer keeps its GPU copy while the same mesh keeps coming.
+struct MeshItem {
+  const MeshData* mesh = nullptr;
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
+  Rgba colour;
 };
 
 // A polyline of constant width in pixels (trails, grid lines, axes).
@@ -42,6 +52,7 @@ struct SceneView {
   CameraView camera;
   Rgba background = Rgba(1.0f, 1.0f, 1.0f, 1.0f);
   std::vector<SphereItem> spheres;
+  std::vector<MeshItem> meshes;
   std::vector<LineItem> lines;
   std::vector<LabelItem> labels;
   std::vector<std::string> overlay;  // lines of text in the top-left corner

@@ -1,0 +1,35 @@
+// Triangle meshes as plain data (what the assimp loader returns), and the spheres that cover
+// one, which is all the controller knows of it.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace findpath {
+
+struct MeshData {
+  Eigen::Matrix<double, Eigen::Dynamic, 3>
+      vertices;                                      // scene units (after the obstacle's transform)
+  Eigen::Matrix<double, Eigen::Dynamic, 3> normals;  // one per vertex, unit length
+  Eigen::Matrix<int, Eigen::Dynamic, 3> triangles;   // vertex indices
+  Eigen::Vector3f colour = Eigen::Vector3f(0.6f, 0.6f, 0.62f);  // base colour, 0..1
+
+  bool empty() const { return triangles.rows() == 0; }
+  // The mesh scaled, rotated (degrees about x, then y, then z) and moved to `position`.
+  MeshData transformed(const Eigen::Vector3d& position, const Eigen::Vector3d& rotationDegrees,
+                       const Eigen::Vector3d& scale) const;
+};
+
+struct CoverSphere {
+  Eigen::Vector3d center;
+  double radius = 0.0;
+};
+
+// Spheres whose union contains every point of every triangle: each triangle is split into four
+// until the sphere around it (centred on its centroid, through its farthest vertex) has a radius
+// of at most maxRadius, and that sphere holds it since a sphere is convex. Spheres inside others
+// are dropped. Smaller maxRadius: a tighter cover, more spheres.
+std::vector<CoverSphere> sphereCover(const MeshData& mesh, double maxRadius);
+
+}  // namespace findpath
