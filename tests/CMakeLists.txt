@@ -15,7 +15,8 @@ add_executable(core_tests
   core/liapunov_test.cpp
   core/model_test.cpp
   core/rk4_test.cpp
-  core/metrics_test.cpp)
+  core/metrics_test.cpp
+  core/mesh_test.cpp)
 target_link_libraries(core_tests PRIVATE findpath_test_main findpath::core findpath::io
   nlohmann_json::nlohmann_json findpath_flags)
 target_compile_definitions(core_tests PRIVATE ${FINDPATH_TEST_DEFINES})

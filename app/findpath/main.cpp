@@ -162,7 +162,7 @@ std::string rk4Verdict(const fp::Trajectory& tr, const fp::Report& rep) {
 
 int simulate(const RunArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a);
-  const fp::Model model = fp::buildModel(sc, std::filesystem::path(a.scenario).filename());
+  const fp::Model model = fp::buildModel(sc, a.scenario);
   const std::filesystem::path dir = a.out.empty() ? "renders/" + sc.name : a.out;
   fp::prepareOutputDir(dir);
   const auto start = std::chrono::steady_clock::now();

@@ -220,3 +220,25 @@ TEST_CASE("With contact response Bullet resolves the contact instead of only obs
   CHECK(b.validation.contacts.front().maxDepth < 0.5 * a.validation.contacts.front().maxDepth);
   CHECK(largestDeviation(a.trajectory, b.trajectory) > 1.0);
 }
+
+TEST_CASE("Bullet sees a mesh obstacle's triangles: contact with avoidance off, none with it on",
+          "[physics][mesh]") {
+  // One object aimed at the solid part of the window's wall, beside the opening.
+  Scenario sc = loadScenario(test::scenarioPath("window"));
+  sc.objects.resize(1);
+  sc.objects[0].position = {20, -30, 30};
+  sc.objects[0].target.center = {20, 30, 30};
+  sc.alpha = 0.0;
+  const BulletRun off = validate(sc);
+  REQUIRE_FALSE(off.validation.contacts.empty());
+  CHECK(off.validation.contacts.front().a == "A1");
+  CHECK(off.validation.contacts.front().b == "wall");
+  // The wall's near face is at y = -1: the contact starts as the sphere (radius 2) reaches it.
+  const int s = static_cast<int>(std::lround(off.validation.contacts.front().tStart / sc.step));
+  CHECK(off.trajectory.position(s)(0, 1) == Approx(-3.0).margin(0.5));
+  sc.alpha = 2.0;
+  const BulletRun on = validate(sc);
+  CHECK(on.validation.collisionFree());
+  CHECK(on.validation.bulletMinClearance.b == "wall");
+  CHECK(on.validation.bulletMinClearance.value > 0.0);
+}

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "findpath/core/rk4.hpp"
+#include "findpath/io/mesh_file.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
 #include "findpath/platform/context.hpp"
@@ -168,4 +169,28 @@ TEST_CASE("EGL surfaceless draws the same picture as OSMesa, where it exists", "
   for (size_t k = 0; k < ref.rgb.size(); ++k)
     sum += std::abs(int(ref.rgb[k]) - int(eglImage.rgb[k]));
   CHECK(sum / ref.rgb.size() < 1.0);
+}
+
+TEST_CASE("A mesh appears where its transform puts it", "[render][mesh]") {
+  const MeshData pillar = loadMesh(test::sourceDir() / "assets" / "meshes" / "pillar.obj");
+  Renderer r(loader(context()), 320, 180);
+  for (const Eigen::Vector3d& at : {Eigen::Vector3d(-8, 0, -4), Eigen::Vector3d(8, 0, -4)}) {
+    SceneView v;
+    v.camera.eye = Eigen::Vector3d(0, -40, 0);
+    v.camera.target = Eigen::Vector3d::Zero();
+    Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+    t.topLeftCorner<3, 3>() = Eigen::Vector3d(2, 2, 8).asDiagonal();
+    t.topRightCorner<3, 1>() = at;
+    v.meshes.push_back({&pillar, t, Rgba(0.1f, 0.2f, 0.9f, 1)});
+    r.draw(v);
+    const Image& img = r.readBack();
+    double x, y, xo, yo;
+    REQUIRE(Renderer::project(v.camera, 320, 180, at + Eigen::Vector3d(0, 0, 4), x, y));
+    REQUIRE(Renderer::project(v.camera, 320, 180, -at + Eigen::Vector3d(0, 0, 4), xo, yo));
+    INFO("pillar at x = " << at(0));
+    CHECK(dominantChannel(img.pixel(static_cast<int>(x), static_cast<int>(y))) == 2);
+    // Where the other position projects, the background shows.
+    const std::uint8_t* bg = img.pixel(static_cast<int>(xo), static_cast<int>(yo));
+    CHECK(bg[0] + bg[1] + bg[2] > 700);
+  }
 }

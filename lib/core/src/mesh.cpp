@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace findpath {
@@ -85,6 +86,67 @@ std::vector<CoverSphere> sphereCover(const MeshData& mesh, double maxRadius) {
     kept.push_back(s);
   }
   return kept;
+}
+
+namespace {
+
+// Nearest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+}  // namespace
+
+double distanceToMesh(const MeshData& m, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < m.triangles.rows(); ++t) {
+    const Eigen::Vector3d a = m.vertices.row(m.triangles(t, 0)).transpose();
+    const Eigen::Vector3d b = m.vertices.row(m.triangles(t, 1)).transpose();
+    const Eigen::Vector3d c = m.vertices.row(m.triangles(t, 2)).transpose();
+    best = std::min(best, (closestOnTriangle(p, a, b, c) - p).norm());
+  }
+  return best;
+}
+
+bool insideMesh(const MeshData& m, const Eigen::Vector3d& p) {
+  // A slightly tilted ray, so that it does not run along the edges of axis-aligned meshes.
+  const Eigen::Vector3d dir = Eigen::Vector3d(1.0, 1e-3, 2e-3).normalized();
+  int crossings = 0;
+  for (int t = 0; t < m.triangles.rows(); ++t) {
+    const Eigen::Vector3d a = m.vertices.row(m.triangles(t, 0)).transpose();
+    const Eigen::Vector3d e1 = m.vertices.row(m.triangles(t, 1)).transpose() - a;
+    const Eigen::Vector3d e2 = m.vertices.row(m.triangles(t, 2)).transpose() - a;
+    // Moller-Trumbore.
+    const Eigen::Vector3d h = dir.cross(e2);
+    const double det = e1.dot(h);
+    if (std::abs(det) < 1e-14) continue;
+    const Eigen::Vector3d s = p - a;
+    const double u = s.dot(h) / det;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = dir.dot(q) / det;
+    if (v < 0 || u + v > 1) continue;
+    crossings += e2.dot(q) / det > 0;
+  }
+  return crossings % 2 == 1;
 }
 
 }  // namespace findpath

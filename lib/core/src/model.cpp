@@ -167,6 +167,26 @@ Model::Model(const Scenario& sc)
     }
   }
 
+  // A sphere cover is a surface: an object wholly inside a mesh, or cutting its triangles, is not
+  // inside any cover sphere, so meshes are checked against the objects themselves.
+  for (int q = 0; q < m; ++q) {
+    const ObstacleSpec& ob = sc.obstacles[q];
+    if (!ob.isMesh()) continue;
+    for (int i = 0; i < n_; ++i) {
+      const Eigen::Vector3d x = initial_.position.row(i).transpose();
+      const double d = distanceToMesh(ob.mesh, x);
+      if (d < objectRadius_(i) || insideMesh(ob.mesh, x)) {
+        throw ScenarioError(
+            "", objectField(i) + ".position",
+            objectNames_[i] + " starts overlapping mesh obstacle " + ob.name + ": " +
+                (insideMesh(ob.mesh, x)
+                     ? "its centre is inside the mesh"
+                     : "its centre is " + fmt(d) + " from the mesh, within its radius " +
+                           fmt(objectRadius_(i))));
+      }
+    }
+  }
+
   const DomainViolation bad = findDomainViolation(*this, initial_.position);
   if (bad.object >= 0) {
     const int i = bad.object;

@@ -13,9 +13,9 @@
   X(Viewport, VIEWPORT)                                                                           \
   X(ClearColor, CLEARCOLOR)                                                                       \
   X(Clear, CLEAR)                                                                                 \
-  X(Enable, ENABLE) X(Disable, DISABLE) X(BlendFunc, BLENDFUNC) X(DepthMask, DEPTHMASK) X(        \
-      CullFace, CULLFACE) X(DepthFunc, DEPTHFUNC) X(Finish, FINISH) X(GenFramebuffers,            \
-                                                                      GENFRAMEBUFFERS)            \
+  X(Enable, ENABLE)                                                                               \
+  X(Disable, DISABLE) X(BlendFunc, BLENDFUNC) X(DepthMask, DEPTHMASK) X(CullFace, CULLFACE) X(    \
+      DepthFunc, DEPTHFUNC) X(Finish, FINISH) X(GenFramebuffers, GENFRAMEBUFFERS)                 \
       X(BindFramebuffer, BINDFRAMEBUFFER) X(FramebufferRenderbuffer, FRAMEBUFFERRENDERBUFFER) X(  \
           CheckFramebufferStatus, CHECKFRAMEBUFFERSTATUS) X(DeleteFramebuffers,                   \
                                                             DELETEFRAMEBUFFERS)                   \

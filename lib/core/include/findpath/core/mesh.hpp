@@ -32,4 +32,10 @@ struct CoverSphere {
 // are dropped. Smaller maxRadius: a tighter cover, more spheres.
 std::vector<CoverSphere> sphereCover(const MeshData& mesh, double maxRadius);
 
+// Distance from p to the nearest point of any triangle.
+double distanceToMesh(const MeshData& mesh, const Eigen::Vector3d& p);
+
+// Whether p lies inside the closed surface (a ray along +x crosses it an odd number of times).
+bool insideMesh(const MeshData& mesh, const Eigen::Vector3d& p);
+
 }  // namespace findpath
