@@ -20,13 +20,14 @@ struct Result {
   std::string out, err;
 };
 
-// Runs findpath with `args` (shell words) from the source folder.
-Result run(const std::string& args) {
+// Runs findpath with `args` (shell words) from the source folder, after `prefix` (a wrapper such
+// as xvfb-run).
+Result run(const std::string& args, const std::string& prefix = "") {
   // ctest runs test cases in parallel processes: one stderr file each.
   const auto errFile = std::filesystem::temp_directory_path() /
                        ("findpath_cli_stderr_" + std::to_string(getpid()) + ".txt");
-  const std::string cmd = "cd '" + findpath::test::sourceDir().string() +
-                          "' && '" FINDPATH_EXE "' " + args + " 2>'" + errFile.string() + "'";
+  const std::string cmd = "cd '" + findpath::test::sourceDir().string() + "' && " + prefix +
+                          "'" FINDPATH_EXE "' " + args + " 2>'" + errFile.string() + "'";
   Result r{-1, "", ""};
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
@@ -438,7 +439,7 @@ TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][
 
 namespace {
 
-// The viewer under a virtual X server, so that it has a real window.
+// The viewer as it is started here: with no display of its own.
 Result runViewer(const std::string& args) {
   return run("view " + args + " -q");
 }
@@ -447,20 +448,9 @@ std::string xvfb() {
   return "xvfb-run -a -s '-screen 0 1400x900x24' ";
 }
 
+// The viewer under a virtual X server, so that it has a real window.
 Result runUnderX(const std::string& args) {
-  const auto errFile = std::filesystem::temp_directory_path() /
-                       ("findpath_view_stderr_" + std::to_string(getpid()) + ".txt");
-  const std::string cmd = "cd '" + findpath::test::sourceDir().string() + "' && " + xvfb() +
-                          "'" FINDPATH_EXE "' view " + args + " -q 2>'" + errFile.string() + "'";
-  Result r{-1, "", ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t got;
-  while ((got = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, got);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = findpath::test::readText(errFile);
-  return r;
+  return run("view " + args + " -q", xvfb());
 }
 
 }  // namespace

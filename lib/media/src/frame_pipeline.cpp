@@ -1,5 +1,7 @@
 #include "findpath/media/frame_pipeline.hpp"
 
+#include "process.hpp"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -152,12 +154,8 @@ VideoInfo probeVideo(const std::filesystem::path& file) {
       "stream=codec_name,pix_fmt,width,height,nb_read_frames:format=duration "
       "-of default=noprint_wrappers=1 " +
       quoted(file) + " 2>/dev/null";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) throw MediaError("ffprobe cannot be started");
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
+  int status = 0;
+  const std::string out = captureCommand(cmd, status);
   if (status != 0 || out.empty()) throw MediaError(file.string() + ": ffprobe cannot read it");
   VideoInfo info;
   std::istringstream lines(out);

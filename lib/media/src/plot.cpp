@@ -1,5 +1,7 @@
 #include "findpath/media/plot.hpp"
 
+#include "process.hpp"
+
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -87,12 +89,9 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
   std::ofstream(dir / (spec.name + ".dat"), std::ios::binary) << data;
   std::ofstream(dir / (spec.name + ".gp"), std::ios::binary) << gp.str();
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + spec.name + ".gp 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) throw MediaError("plots: cannot start gnuplot");
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
+  int status = 0;
+  const std::string out = captureCommand(cmd, status);
+  if (status < 0) throw MediaError("plots: cannot start gnuplot");
   if (status != 0) {
     throw MediaError((dir / (spec.name + ".gp")).string() + ": gnuplot failed" +
                      (out.find("not found") != std::string::npos
