@@ -456,9 +456,13 @@ int render(const RenderArgs& a) {
   po.pngThreads = 1;
   Progress progress(count, a.run.quiet);
   double drawSeconds = 0.0;
+  // Ctrl-C or SIGTERM: finish the frame under way, close the video so that it plays, say so.
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  int drawn = 0;
   {
     fp::FramePipeline pipeline(po);
-    for (int k = 0; k < count; ++k) {
+    for (int k = 0; k < count && !gStop; ++k, ++drawn) {
       const double t = k / a.fps;
       const auto t0 = std::chrono::steady_clock::now();
       renderer.draw(scene.frame(t, scene.camera(a.camera, t, aspect)));
@@ -470,6 +474,15 @@ int render(const RenderArgs& a) {
     pipeline.finish();
   }
   progress.done();
+  if (gStop) {
+    fp::writeFileAtomic(
+        dir / "report.json",
+        fp::reportJson(model, tr, rep, {sc.name, a.engine == "bullet" ? "bullet" : "rk4", true},
+                       a.engine == "bullet" ? &validation : nullptr));
+    std::cerr << "findpath: render interrupted after " << drawn << " of " << count
+              << " frames; the video and the frames hold those\n";
+    return 130;
+  }
   renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
   fp::writePng(dir / (sc.name + ".png"), renderer.readBack());
   const bool bullet = a.engine == "bullet";

@@ -551,3 +551,52 @@ TEST_CASE("view: a file changed on disk is reloaded, and a bad one shows its err
   CHECK(state["frames"] == 600);
   CHECK(state["sim_time"].get<double>() > 1.0);
 }
+
+TEST_CASE("render: SIGINT closes a playable video, keeps the frames and exits 130",
+          "[cli][render][signal]") {
+  const auto dir = freshDir("findpath_cli_render_int");
+  std::filesystem::create_directories(dir);
+  const std::string cmd =
+      "cd '" + findpath::test::sourceDir().string() +
+      "' && exec '" FINDPATH_EXE
+      "' render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 "
+      "--no-plots -q --out '" +
+      dir.string() + "'";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto frames = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "frames", ec))
+      n += e.path().extension() == ".png";
+    return n;
+  };
+  for (int k = 0; k < 400 && frames() < 20; ++k) usleep(25000);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
+  CHECK(report["interrupted"] == true);
+  CHECK(report["completed"] == false);
+  // The video plays and holds exactly the frames written.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 '" +
+      (dir / "example1.mp4").string() + "'";
+  FILE* p = popen(probe.c_str(), "r");
+  char buf[64] = {0};
+  REQUIRE(std::fgets(buf, sizeof buf, p) != nullptr);
+  pclose(p);
+  const int inVideo = std::atoi(buf);
+  INFO(inVideo << " frames in the video, " << frames() << " PNG frames");
+  CHECK(inVideo >= 20);
+  CHECK(inVideo < 1200);
+  CHECK(inVideo == frames());
+  CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4.part"));
+}

@@ -73,3 +73,16 @@ TEST_CASE("Files are written whole, through a temporary that does not stay", "[i
   CHECK_THROWS_AS(prepareOutputDir("/proc/findpath"), OutputError);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("Example 1's trajectory.csv is pinned by its hash", "[io][determinism]") {
+  const Model m(loadScenario(test::scenarioPath("example1")));
+  const std::string csv = trajectoryCsv(m, runRk4(m, {1, 2}));
+  // FNV-1a, 64 bits, of the whole file. It changes with the controller's arithmetic (order of the
+  // sums, vector width: FINDPATH_ARCH), the compiler or its flags (-ffp-contract), RK4, and the
+  // CSV's number format; not with the thread count or the run. Update it only for such a change,
+  // and say which in the commit.
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : csv) h = (h ^ c) * 0x100000001b3ULL;
+  CHECK(csv.size() == 2275478u);
+  CHECK(h == 0x3aa00a943f3544e5ULL);
+}

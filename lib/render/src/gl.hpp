@@ -15,31 +15,32 @@
   X(Clear, CLEAR)                                                                                  \
   X(Enable, ENABLE)                                                                                \
   X(Disable, DISABLE)                                                                              \
-  X(BlendFunc, BLENDFUNC) X(DepthMask, DEPTHMASK) X(CullFace, CULLFACE) X(DepthFunc, DEPTHFUNC) X( \
-      Finish, FINISH) X(GenFramebuffers, GENFRAMEBUFFERS) X(BindFramebuffer, BINDFRAMEBUFFER)      \
-      X(FramebufferRenderbuffer, FRAMEBUFFERRENDERBUFFER) X(                                       \
-          CheckFramebufferStatus, CHECKFRAMEBUFFERSTATUS) X(DeleteFramebuffers,                    \
-                                                            DELETEFRAMEBUFFERS)                    \
-          X(GenRenderbuffers, GENRENDERBUFFERS) X(BindRenderbuffer, BINDRENDERBUFFER) X(           \
-              RenderbufferStorageMultisample,                                                      \
-              RENDERBUFFERSTORAGEMULTISAMPLE) X(RenderbufferStorage, RENDERBUFFERSTORAGE)          \
-              X(DeleteRenderbuffers, DELETERENDERBUFFERS) X(BlitFramebuffer, BLITFRAMEBUFFER) X(   \
-                  ReadPixels, READPIXELS) X(PixelStorei, PIXELSTOREI) X(CreateShader,              \
-                                                                        CREATESHADER)              \
-                  X(ShaderSource, SHADERSOURCE) X(CompileShader, COMPILESHADER) X(                 \
-                      GetShaderiv, GETSHADERIV) X(GetShaderInfoLog, GETSHADERINFOLOG)              \
-                      X(CreateProgram, CREATEPROGRAM) X(AttachShader, ATTACHSHADER) X(             \
-                          LinkProgram, LINKPROGRAM) X(GetProgramiv,                                \
-                                                      GETPROGRAMIV) X(GetProgramInfoLog,           \
-                                                                      GETPROGRAMINFOLOG)           \
-                          X(DeleteShader, DELETESHADER) X(DeleteProgram, DELETEPROGRAM) X(         \
-                              UseProgram, USEPROGRAM) X(GetUniformLocation,                        \
-                                                        GETUNIFORMLOCATION) X(UniformMatrix4fv,    \
-                                                                              UNIFORMMATRIX4FV)    \
-                              X(UniformMatrix3fv, UNIFORMMATRIX3FV) X(Uniform3fv, UNIFORM3FV) X(   \
-                                  Uniform4fv, UNIFORM4FV) X(Uniform2f, UNIFORM2F) X(Uniform1f,     \
-                                                                                    UNIFORM1F)     \
-                                  X(Uniform1i, UNIFORM1I) X(GenVertexArrays, GENVERTEXARRAYS) X(   \
+  X(BlendFunc, BLENDFUNC)                                                                          \
+  X(DepthMask, DEPTHMASK) X(CullFace, CULLFACE) X(DepthFunc, DEPTHFUNC) X(Finish, FINISH) X(       \
+      GenFramebuffers,                                                                             \
+      GENFRAMEBUFFERS) X(BindFramebuffer,                                                          \
+                         BINDFRAMEBUFFER) X(FramebufferRenderbuffer,                               \
+                                            FRAMEBUFFERRENDERBUFFER) X(CheckFramebufferStatus,     \
+                                                                       CHECKFRAMEBUFFERSTATUS)     \
+      X(DeleteFramebuffers, DELETEFRAMEBUFFERS) X(GenRenderbuffers, GENRENDERBUFFERS) X(           \
+          BindRenderbuffer,                                                                        \
+          BINDRENDERBUFFER) X(RenderbufferStorageMultisample,                                      \
+                              RENDERBUFFERSTORAGEMULTISAMPLE) X(RenderbufferStorage,               \
+                                                                RENDERBUFFERSTORAGE)               \
+          X(DeleteRenderbuffers, DELETERENDERBUFFERS) X(BlitFramebuffer, BLITFRAMEBUFFER) X(       \
+              ReadPixels, READPIXELS) X(PixelStorei, PIXELSTOREI) X(CreateShader, CREATESHADER)    \
+              X(ShaderSource, SHADERSOURCE) X(CompileShader, COMPILESHADER) X(                     \
+                  GetShaderiv, GETSHADERIV) X(GetShaderInfoLog, GETSHADERINFOLOG)                  \
+                  X(CreateProgram, CREATEPROGRAM) X(AttachShader, ATTACHSHADER) X(                 \
+                      LinkProgram, LINKPROGRAM) X(GetProgramiv, GETPROGRAMIV) X(GetProgramInfoLog, \
+                                                                                GETPROGRAMINFOLOG) \
+                      X(DeleteShader, DELETESHADER) X(DeleteProgram, DELETEPROGRAM) X(             \
+                          UseProgram, USEPROGRAM) X(GetUniformLocation, GETUNIFORMLOCATION)        \
+                          X(UniformMatrix4fv, UNIFORMMATRIX4FV) X(                                 \
+                              UniformMatrix3fv, UNIFORMMATRIX3FV) X(Uniform3fv, UNIFORM3FV)        \
+                              X(Uniform4fv, UNIFORM4FV) X(Uniform2f, UNIFORM2F) X(                 \
+                                  Uniform1f, UNIFORM1F) X(Uniform1i, UNIFORM1I)                    \
+                                  X(GenVertexArrays, GENVERTEXARRAYS) X(                           \
                                       BindVertexArray, BINDVERTEXARRAY) X(DeleteVertexArrays,      \
                                                                           DELETEVERTEXARRAYS)      \
                                       X(GenBuffers, GENBUFFERS) X(BindBuffer, BINDBUFFER) X(       \

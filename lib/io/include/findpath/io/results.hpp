@@ -30,8 +30,9 @@ std::string trajectoryCsv(const Model& model, const Trajectory& trajectory);
 
 // What identifies a run beside its report.
 struct RunInfo {
-  std::string scenario;  // the scenario's name
-  std::string engine;    // "rk4" or "bullet"
+  std::string scenario;      // the scenario's name
+  std::string engine;        // "rk4" or "bullet"
+  bool interrupted = false;  // stopped by SIGINT or SIGTERM before its end
 };
 
 // The report of a run as JSON text (the keys of `findpath simulate`), and with a validation also
