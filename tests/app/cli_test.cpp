@@ -44,6 +44,25 @@ void writeText(const std::filesystem::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;
 }
 
+// Starts findpath with `args` from the source folder, waits until `ready()` holds (or 10 s), sends
+// SIGINT, and returns the exit status as waitpid gives it.
+template <class Ready>
+int interruptWhen(const std::string& args, Ready ready) {
+  const std::string cmd =
+      "cd '" + findpath::test::sourceDir().string() + "' && exec '" FINDPATH_EXE "' " + args;
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 400 && !ready(); ++k) usleep(25000);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
 std::filesystem::path freshDir(const char* name) {
   const auto dir = std::filesystem::temp_directory_path() / name;
   // Each test case uses its own folder name, so parallel cases never share one.
@@ -395,27 +414,14 @@ TEST_CASE("sweep: SIGINT finishes the runs under way, keeps the rows and exits 1
           "[cli][sweep][signal]") {
   const auto dir = freshDir("findpath_cli_sweep_int");
   std::filesystem::create_directories(dir);
-  const std::string cmd =
-      "cd '" + findpath::test::sourceDir().string() +
-      "' && exec '" FINDPATH_EXE
-      "' sweep assets/scenarios/example1.json --jobs 1 --no-plots -q --vary "
-      "beta=1,2,3,4,5,6,7,8 --vary convergence:A3=2,3,4,5,6,7,8,9,10,11 --out '" +
-      dir.string() + "'";
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Wait until some rows are in, then interrupt.
-  for (int k = 0; k < 200 && (!std::filesystem::exists(dir / "sweep.csv") ||
-                              csvRows(dir / "sweep.csv").size() < 4);
-       ++k) {
-    usleep(50000);
-  }
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  // Interrupted once some rows are in.
+  const int status = interruptWhen(
+      "sweep assets/scenarios/example1.json --jobs 1 --no-plots -q --vary beta=1,2,3,4,5,6,7,8 "
+      "--vary convergence:A3=2,3,4,5,6,7,8,9,10,11 --out '" +
+          dir.string() + "'",
+      [&] {
+        return std::filesystem::exists(dir / "sweep.csv") && csvRows(dir / "sweep.csv").size() >= 4;
+      });
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const size_t kept = csvRows(dir / "sweep.csv").size() - 1;
@@ -556,29 +562,20 @@ TEST_CASE("render: SIGINT closes a playable video, keeps the frames and exits 13
           "[cli][render][signal]") {
   const auto dir = freshDir("findpath_cli_render_int");
   std::filesystem::create_directories(dir);
-  const std::string cmd =
-      "cd '" + findpath::test::sourceDir().string() +
-      "' && exec '" FINDPATH_EXE
-      "' render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 "
-      "--no-plots -q --out '" +
-      dir.string() + "'";
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   auto frames = [&] {
     int n = 0;
     std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(dir / "frames", ec))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "frames", ec)) {
       n += e.path().extension() == ".png";
+    }
     return n;
   };
-  for (int k = 0; k < 400 && frames() < 20; ++k) usleep(25000);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  // Interrupted once 20 frames are out.
+  const int status = interruptWhen(
+      "render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 --no-plots -q "
+      "--out '" +
+          dir.string() + "'",
+      [&] { return frames() >= 20; });
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
