@@ -8,6 +8,7 @@
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
 #include "findpath/core/synthetic.hpp"
+#include "findpath/io/mesh_file.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "support.hpp"
 
@@ -74,6 +75,20 @@ std::vector<Scenario> variedScenarios() {
     Scenario small = latticeScenario(3, 1, 9);
     small.avoidance = av;
     out.push_back(small);
+    // A mesh obstacle: its cover spheres carry weighted alphas (the Weighted path, and with an
+    // override the per-pair one).
+    Scenario mesh = latticeScenario(12, 0, 4);
+    mesh.avoidance = av;
+    ObstacleSpec pillar;
+    pillar.name = "P1";
+    pillar.meshFile = "pillar.obj";
+    pillar.coverRadius = 0.8;
+    pillar.mesh = loadMesh(test::sourceDir() / "assets" / "meshes" / "pillar.obj")
+                      .transformed({15, 15, -5}, {0, 0, 0}, {1.2, 1.2, 30});
+    mesh.obstacles.push_back(pillar);
+    out.push_back(mesh);
+    mesh.pairs = {{PairOverride::Parameter::Alpha, "A2", "P1", 5.0}};
+    out.push_back(mesh);
   }
   return out;
 }
@@ -144,7 +159,7 @@ TEST_CASE("The gradient controller equals minus the autodiff gradient of L",
       CHECK(relativeError(ad.dr, s.velocity) < 1e-15);
     }
   }
-  CHECK(states == 48);
+  CHECK(states == 80);
 }
 
 TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly; not along the paper's",

@@ -39,6 +39,24 @@ struct Uniform {
   }
 };
 
+// One parameter scaled per antitarget by positive weights (a mesh's share among its cover).
+struct Weighted {
+  double value;
+  const double* w;
+  template <int L>
+  Lane<L> at(int k) const {
+    return value * load<L>(w + k);
+  }
+  template <int L>
+  const Lane<L>& mask(int, const Lane<L>& inv) const {
+    return inv;
+  }
+  template <int L>
+  const Lane<L>& active(int, const Lane<L>& distance) const {
+    return distance;
+  }
+};
+
 // Per-pair parameters; a pair whose parameter is 0 contributes nothing, even where its W or V is
 // 0 (the object may stand on an obstacle it does not avoid), so 1/W is masked rather than scaled.
 struct PerPair {
@@ -187,7 +205,12 @@ RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
     total.add(movingSums<Solid>(i, n, moving, Uniform{m.defaultBeta()}, Uniform{m.defaultBeta()}));
   }
   if (m.defaultAlpha() > 0.0) {
-    total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, Uniform{m.defaultAlpha()}));
+    if (m.unitWeights()) {
+      total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, Uniform{m.defaultAlpha()}));
+    } else {
+      total.add(fixedSums<Solid>(i, m.fixedCount(), fixed,
+                                 Weighted{m.defaultAlpha(), m.fixedWeight().data()}));
+    }
   }
   return total;
 }

@@ -100,12 +100,23 @@ Model::Model(const Scenario& sc)
   }
   obstacleFirst_.push_back(fixed);
 
+  // A mesh's alpha is shared among the spheres of its cover, alpha / sqrt(N) each, so that a wall
+  // of 20 000 spheres does not push, from afar, like 20 000 obstacles; near it the nearest spheres'
+  // 1/W still grows without bound. (alpha / N made the barrier too steep for RK4 at h = 0.01.)
+  fixedWeight_ = Eigen::VectorXd::Ones(fixed);
+  for (int q = 0; q < m; ++q) {
+    if (!sc.obstacles[q].isMesh()) continue;
+    fixedWeight_.segment(obstacleFirst_[q], covers[q].size())
+        .setConstant(1.0 / std::sqrt(static_cast<double>(covers[q].size())));
+  }
+  unitWeights_ = (fixedWeight_.array() == 1.0).all();
+
   // Overrides become dense rows for the objects they touch; everyone else keeps the defaults.
   rowIndex_.assign(n_, -1);
   auto rowFor = [&](int i) -> RowParams& {
     if (rowIndex_[i] < 0) {
       RowParams r;
-      r.alphaRow = Eigen::VectorXd::Constant(fixed, alpha_);
+      r.alphaRow = alpha_ * fixedWeight_;
       r.alphaRow(i) = 0.0;
       r.betaRow = Eigen::VectorXd::Constant(n_, beta_);
       r.betaRow(i) = 0.0;
@@ -139,7 +150,7 @@ Model::Model(const Scenario& sc)
                             "\"" + p.avoid + "\" is " + p.object +
                                 "'s own target, which attracts it and cannot repel it");
       }
-      for (int k : it->second) rowFor(i).alphaRow(k) = p.value;
+      for (int k : it->second) rowFor(i).alphaRow(k) = p.value * fixedWeight_(k);
     } else {
       auto it = objectIndex.find(p.avoid);
       if (it == objectIndex.end()) {
@@ -152,18 +163,6 @@ Model::Model(const Scenario& sc)
       if (j == i) throw ScenarioError("", field + ".avoid", "an object cannot avoid itself");
       rowFor(i).betaRow(j) = p.value;
       rowFor(j).betaCol(i) = p.value;
-    }
-  }
-
-  // A mesh's alpha is shared among the spheres of its cover, so that a wall of 2000 spheres
-  // pushes, from afar, like one sphere with that alpha, not like 2000 of them; near it the nearest
-  // spheres' 1/W still grows without bound.
-  for (int q = 0; q < m; ++q) {
-    if (!sc.obstacles[q].isMesh()) continue;
-    const double share = 1.0 / std::sqrt(static_cast<double>(covers[q].size()));
-    for (int i = 0; i < n_; ++i) {
-      RowParams& r = rowFor(i);
-      for (int k = obstacleFirst_[q]; k < obstacleFirst_[q + 1]; ++k) r.alphaRow(k) *= share;
     }
   }
 
@@ -209,7 +208,7 @@ Model::Model(const Scenario& sc)
 
 double Model::alpha(int i, int k) const {
   if (const RowParams* r = rowParams(i)) return r->alphaRow(k);
-  return k == i ? 0.0 : alpha_;
+  return k == i ? 0.0 : alpha_ * fixedWeight_(k);
 }
 
 double Model::beta(int i, int j) const {

@@ -53,6 +53,10 @@ class Model {
   // beta_ij: object i avoiding object j (0 for i == j).
   double beta(int i, int j) const;
   double defaultAlpha() const { return alpha_; }
+  // alpha_ik = defaultAlpha() * fixedWeight()(k) where no override applies: 1 for targets and
+  // sphere obstacles, 1 / sqrt(N) for each of the N spheres covering a mesh.
+  const Eigen::VectorXd& fixedWeight() const { return fixedWeight_; }
+  bool unitWeights() const { return unitWeights_; }
   double defaultBeta() const { return beta_; }
 
   // Radius of the sphere that W_ik keeps the centre of A_i out of: rp_k, or rp_k + rap_i (solid).
@@ -99,6 +103,8 @@ class Model {
   std::vector<ObstacleSpec> obstacles_;
   std::vector<int> fixedOwner_, obstacleFirst_;
   std::vector<MeshData> objectModels_;
+  Eigen::VectorXd fixedWeight_;
+  bool unitWeights_ = true;
   std::vector<RowParams> rows_;
 };
 
