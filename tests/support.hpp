@@ -23,6 +23,28 @@ inline std::string readText(const std::filesystem::path& p) {
   return s.str();
 }
 
+// Whether `text` matches `pattern`, in which each '*' stands for any run of characters (and
+// nothing else is special: brackets and dots are themselves).
+inline bool globMatch(const std::string& pattern, const std::string& text) {
+  size_t p = 0, t = 0, star = std::string::npos, resume = 0;
+  while (t < text.size()) {
+    if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      resume = t;
+    } else if (p < pattern.size() && pattern[p] == text[t]) {
+      ++p;
+      ++t;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      t = ++resume;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
 // The cases of shared/vectors/liapunov.json (derived with sympy, independently of this code).
 inline nlohmann::json liapunovVectors() {
   return nlohmann::json::parse(

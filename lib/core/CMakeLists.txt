@@ -2,6 +2,7 @@
 add_library(findpath_core
   src/controller.cpp
   src/metrics.cpp
+  src/memory.cpp
   src/mesh.cpp
   src/model.cpp
   src/rk4.cpp

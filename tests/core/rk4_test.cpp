@@ -117,5 +117,25 @@ TEST_CASE("A step far too large for the scene stops with a diagnostic", "[rk4][f
   const Trajectory tr = runRk4(Model(sc));
   CHECK_FALSE(tr.failure.empty());
   CHECK_THAT(tr.failure, Catch::Contains("smaller step"));
+  CHECK_THAT(tr.failure, Catch::StartsWith("at t = "));
+  // The diverged run names the object that ran away.
+  CHECK_THAT(tr.failure, Catch::Matches(".*the fastest object, A[123], moved at .*"));
   CHECK(tr.time.back() < 40.0);
+}
+
+TEST_CASE("A step that jumps into an obstacle names the time, the object and the obstacle",
+          "[rk4][failure]") {
+  const Scenario sc = parseScenario(R"({"name": "jump", "duration": 2, "step": 0.1,
+    "alpha": 1, "beta": 1,
+    "objects": [{"name": "A1", "position": [0, 0, 0], "velocity": [40, 0, 0], "radius": 1,
+                 "target": {"center": [30, 0.5, 0], "radius": 2}, "convergence": 1}],
+    "obstacles": [{"name": "rock", "center": [10, 0, 0], "radius": 2}]})",
+                                    "jump.json");
+  const Trajectory tr = runRk4(Model(sc));
+  CHECK(tr.failure ==
+        "at t = 0.3 s A1 entered the avoided sphere of obstacle rock (the state left D(L)); try a "
+        "smaller step than 0.1 s");
+  // What was computed before is kept: t = 0, 0.1 and 0.2.
+  CHECK(tr.samples() == 3);
+  CHECK(tr.time.back() == Approx(0.2));
 }

@@ -1,6 +1,7 @@
 // Scenario files: the committed examples, a round trip, and every bad case with its message.
 #include <catch2/catch.hpp>
 
+#include "findpath/core/memory.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "support.hpp"
 
@@ -79,13 +80,21 @@ TEST_CASE("Every bad scenario under tests/io/bad_scenarios gives its own message
     expected.pop_back();  // the newline
     std::string got = "(no error)";
     try {
+      // What `findpath simulate` checks before it runs.
       const Scenario sc = loadScenario(entry.path());
-      buildModel(sc, entry.path().string());
+      const Model model = buildModel(sc, entry.path().string());
+      try {
+        requireTrajectoryMemory(model, 1, 1, availableMemory());
+      } catch (const ScenarioError& e) {
+        throw e.inFile(entry.path().string());
+      }
     } catch (const ScenarioError& e) {
       got = e.what();
     }
     INFO(entry.path().string());
-    CHECK(got == expected);
+    INFO("expected: " << expected);
+    // A '*' in the expected message stands for figures of this machine (its free memory).
+    CHECK(test::globMatch(expected, got));
     ++cases;
   }
   CHECK(cases >= 28);
@@ -96,4 +105,12 @@ TEST_CASE("A missing file and a folder are named as such", "[io][errors]") {
                     "/nonexistent/x.json: cannot be opened (does it exist?)");
   CHECK_THROWS_WITH(loadScenario(test::sourceDir() / "assets"),
                     Catch::EndsWith("is a folder, expected a scenario file (.json)"));
+}
+
+TEST_CASE("The glob of the expected messages matches only what it says", "[io][errors]") {
+  CHECK(test::globMatch("a*c", "abbbc"));
+  CHECK(test::globMatch("objects[0].x: * left", "objects[0].x: 3 GiB left"));
+  CHECK_FALSE(test::globMatch("a*c", "abbbd"));
+  CHECK_FALSE(test::globMatch("abc", "abcd"));
+  CHECK(test::globMatch("*", ""));
 }

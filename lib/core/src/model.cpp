@@ -1,8 +1,11 @@
 #include "findpath/core/model.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
+
+#include "findpath/core/memory.hpp"
 
 namespace findpath {
 
@@ -31,7 +34,16 @@ Model::Model(const Scenario& sc)
       controller_(sc.controller),
       avoidance_(sc.avoidance) {
   if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
+  // Step counts and sample indices are ints.
+  const double steps = std::ceil(duration_ / step_);
+  if (!(steps < std::numeric_limits<int>::max() - 2)) {
+    throw ScenarioError("", "step",
+                        "duration / step is " + fmt(steps) + " steps, more than the " +
+                            std::to_string(std::numeric_limits<int>::max() - 3) +
+                            " a run can take; expected a larger step or a shorter duration");
+  }
   const int m = static_cast<int>(sc.obstacles.size());
+  requireCoverMemory(sc, availableMemory());
   // A mesh obstacle becomes the spheres that cover it: the controller avoids those.
   std::vector<std::vector<CoverSphere>> covers(m);
   int fixed = n_;
@@ -203,6 +215,73 @@ Model::Model(const Scenario& sc)
                             fmt(dist) + " from that centre, and " + toString(avoidance_) +
                             " avoidance needs more than " + fmt(radius) +
                             " (the initial state must lie in D(L))");
+  }
+  requireReachableTargets(sc);
+}
+
+void Model::requireCoverMemory(const Scenario& sc, double available) const {
+  // Fixed antitargets are counted in ints; far below that, memory runs out.
+  constexpr double kMostSpheres = 1e8;
+  double total = 0.0;
+  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
+    const ObstacleSpec& ob = sc.obstacles[k];
+    if (!ob.isMesh()) continue;
+    const double count = coverSphereBound(ob.mesh, ob.coverRadius);
+    total += count;
+    const double bytes = total * kBytesPerCoverSphere;
+    const bool tooMany = total > kMostSpheres;
+    if (!tooMany && (available <= 0.0 || bytes <= 0.8 * available)) continue;
+    // The radius, doubled until this mesh alone would fit.
+    double r = ob.coverRadius;
+    const double budget = tooMany ? kMostSpheres : 0.8 * available / kBytesPerCoverSphere;
+    int guard = 0;
+    while (coverSphereBound(ob.mesh, r) > 0.5 * budget && guard++ < 64) r *= 2.0;
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "covering mesh obstacle " << ob.name << " with spheres of radius at most "
+        << ob.coverRadius << " takes up to " << count << " spheres"
+        << (tooMany ? ", more than the " + fmt(kMostSpheres) + " findpath handles"
+                    : ", about " + formatBytes(bytes) +
+                          " while they are built, and findpath uses at most 80% of the " +
+                          formatBytes(available) + " this machine has available")
+        << "; expected a larger cover_radius (" << r << " takes up to "
+        << coverSphereBound(ob.mesh, r) << ")";
+    throw ScenarioError("", "obstacles[" + std::to_string(k) + "].cover_radius", msg.str());
+  }
+}
+
+void Model::requireReachableTargets(const Scenario& sc) const {
+  // A target centre inside something its object avoids can never be reached: the controller
+  // keeps the object out of there for ever.
+  for (int i = 0; i < n_; ++i) {
+    const Eigen::Vector3d p = targetCenter_.row(i).transpose();
+    const std::string field = objectField(i) + ".target.center";
+    const std::string target = "target " + fixedNames_[i] + " of " + objectNames_[i];
+    for (int k = 0; k < fixedCount(); ++k) {
+      if (k == i || alpha(i, k) <= 0.0) continue;
+      const double r = fixedAvoidRadius(i, k);
+      const double d = (p - fixedCenter_.row(k).transpose()).norm();
+      if (d > r) continue;
+      const int q = k < n_ ? -1 : fixedOwner_[k];
+      const std::string what = q < 0 ? "target " + fixedNames_[k] + " of " + objectNames_[k]
+                               : obstacles_[q].isMesh()
+                                   ? "a sphere of the cover of mesh obstacle " + fixedNames_[k]
+                                   : "obstacle " + fixedNames_[k];
+      throw ScenarioError("", field,
+                          "the centre of " + target + " lies inside " + what + ", which " +
+                              objectNames_[i] + " avoids: it is " + fmt(d) +
+                              " from that centre, and " + toString(avoidance_) +
+                              " avoidance keeps " + objectNames_[i] + " more than " + fmt(r) +
+                              " away, so it can never arrive");
+    }
+    for (size_t q = 0; q < sc.obstacles.size(); ++q) {
+      const ObstacleSpec& ob = sc.obstacles[q];
+      if (ob.isMesh() && insideMesh(ob.mesh, p)) {
+        throw ScenarioError("", field,
+                            "the centre of " + target + " lies inside mesh obstacle " + ob.name +
+                                ", which " + objectNames_[i] + " avoids, so it can never arrive");
+      }
+    }
   }
 }
 

@@ -25,8 +25,13 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
   std::ostringstream why;
   why << "at t = " << t << " s ";
   const DomainViolation bad = findDomainViolation(model, x);
-  if (!x.allFinite() || !v.allFinite()) {
-    why << "the state stopped being finite";
+  int badRow = -1;
+  for (int i = 0; i < x.rows() && badRow < 0; ++i) {
+    if (!x.row(i).allFinite() || !v.row(i).allFinite()) badRow = i;
+  }
+  if (badRow >= 0) {
+    why << "the " << (x.row(badRow).allFinite() ? "velocity" : "position") << " of "
+        << model.objectName(badRow) << " stopped being finite";
   } else if (bad.object >= 0) {
     why << model.objectName(bad.object) << " entered the avoided sphere of "
         << (bad.moving ? "object " + model.objectName(bad.other)
@@ -34,8 +39,11 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
                              model.fixedName(bad.other))
         << " (the state left D(L))";
   } else {
+    int fastest = 0;
+    v.rowwise().squaredNorm().maxCoeff(&fastest);
     why << "the integration diverged (L grew more than " << kDivergedGrowth
-        << "-fold from its start, or the control stopped being finite)";
+        << "-fold from its start, or the control stopped being finite); the fastest object, "
+        << model.objectName(fastest) << ", moved at " << v.row(fastest).norm() << " units/s";
   }
   why << "; try a smaller step than " << model.step() << " s";
   return why.str();

@@ -48,6 +48,11 @@ MeshData loadMesh(const std::filesystem::path& file) {
     v0 += static_cast<int>(mesh->mNumVertices);
   }
   if (out.empty()) throw MeshError("the file holds no triangles");
+  for (int v = 0; v < out.vertices.rows(); ++v) {
+    if (!out.vertices.row(v).allFinite()) {
+      throw MeshError("vertex " + std::to_string(v + 1) + " is not a finite point");
+    }
+  }
   if (scene->mNumMaterials > 0) {
     aiColor4D c;
     if (scene->mMaterials[scene->mMeshes[0]->mMaterialIndex]->Get(AI_MATKEY_COLOR_DIFFUSE, c) ==

@@ -23,7 +23,8 @@ struct State {
 class Model {
  public:
   // Compiles a scenario; throws ScenarioError if a name is duplicated, a pair override names no
-  // object or obstacle, or the initial state lies outside D(L).
+  // object or obstacle, the initial state lies outside D(L), a target centre lies inside
+  // something its object avoids, or a mesh's sphere cover would not fit in memory.
   explicit Model(const Scenario& scenario);
 
   int objectCount() const { return n_; }
@@ -90,6 +91,8 @@ class Model {
   }
 
  private:
+  void requireCoverMemory(const Scenario& sc, double available) const;
+  void requireReachableTargets(const Scenario& sc) const;
   std::string name_;
   int n_ = 0;
   double duration_ = 0.0, step_ = 0.0, alpha_ = 0.0, beta_ = 0.0;
