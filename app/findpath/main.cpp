@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <thread>
 
+#include "findpath/core/memory.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/results.hpp"
@@ -46,6 +48,38 @@ struct RunArgs {
   bool noPlots = false;
 };
 
+std::string num(double v, int precision = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  return buf;
+}
+
+// Refuses a --physics-step that does not divide the scenario's step before anything is written.
+void requireSubstep(const fp::Model& model, double physicsStep, const std::string& label) {
+  try {
+    fp::requireSubstepDivides(model, physicsStep);
+  } catch (const fp::ScenarioError& e) {
+    throw e.inFile(label);
+  }
+}
+
+// A number option's bounds, said the way findpath says everything else: what was expected and
+// what came (CLI11's own PositiveNumber prints the largest double in full).
+CLI::Validator atLeast(double lo, bool strict = false) {
+  const std::string want = std::string(strict ? "> " : ">= ") + num(lo, 6);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) ||
+            (strict ? !(v > lo) : !(v >= lo))) {
+          return "expected a number " + want + ", got " + text;
+        }
+        return {};
+      },
+      "NUMBER " + want);
+}
+
 void addRunOptions(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
   cmd->add_option("--controller", a.controller,
@@ -57,13 +91,10 @@ void addRunOptions(CLI::App* cmd, RunArgs& a) {
                   "solid: keep the spheres apart. Overrides the scenario's choice.")
       ->check(CLI::IsMember({"point", "solid"}));
   cmd->add_option("--out", a.out, "Output folder (default: renders/<scenario name>/)");
-  cmd->add_option("--sample-every", a.sampleEvery,
-                  "Keep every K-th step in the trajectory (default 1: every step)")
-      ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", a.threads,
                   "Controller threads for large scenes (default 0: all cores); results are "
                   "bit-identical for any value")
-      ->check(CLI::NonNegativeNumber);
+      ->check(atLeast(0.0));
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   cmd->add_flag("--no-plots", a.noPlots, "Skip plots/ and index.html (they need gnuplot)");
 }
@@ -77,10 +108,14 @@ fp::Scenario loadWithOverrides(const RunArgs& a) {
   return sc;
 }
 
-std::string num(double v, int precision = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-  return buf;
+// Refuses, before anything is allocated or written, a run whose samples would not fit in memory.
+void requireMemory(const fp::Model& model, int sampleEvery, int copies, const std::string& label,
+                   fp::MemoryRemedy remedy = fp::MemoryRemedy::None) {
+  try {
+    fp::requireTrajectoryMemory(model, sampleEvery, copies, fp::availableMemory(), remedy);
+  } catch (const fp::ScenarioError& e) {
+    throw e.inFile(label);
+  }
 }
 
 void printSummary(const fp::Model& m, const fp::Trajectory& tr, const fp::Report& rep,
@@ -163,6 +198,7 @@ std::string rk4Verdict(const fp::Trajectory& tr, const fp::Report& rep) {
 int simulate(const RunArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a);
   const fp::Model model = fp::buildModel(sc, a.scenario);
+  requireMemory(model, a.sampleEvery, 1, a.scenario, fp::MemoryRemedy::SampleEvery);
   const std::filesystem::path dir = a.out.empty() ? "renders/" + sc.name : a.out;
   fp::prepareOutputDir(dir);
   const auto start = std::chrono::steady_clock::now();
@@ -232,6 +268,8 @@ Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   RunArgs run{file, a.controller, a.avoidance, a.out, 1, a.threads, a.quiet};
   const fp::Scenario sc = loadWithOverrides(run);
   const fp::Model model = fp::buildModel(sc, file);
+  requireMemory(model, 1, 2, file);
+  if (a.physicsStep > 0.0) requireSubstep(model, a.physicsStep, file);
   std::filesystem::path dir = a.out.empty() ? "renders/" + sc.name : a.out;
   if (many && !a.out.empty()) dir /= sc.name;
   fp::prepareOutputDir(dir);
@@ -317,7 +355,10 @@ int sweep(const SweepArgs& a) {
   fp::SweepOptions opt;
   try {
     for (const std::string& v : a.vary) opt.vars.push_back(fp::parseVary(v, sc));
-    fp::buildModel(sc, a.run.scenario);
+    const fp::Model model = fp::buildModel(sc, a.run.scenario);
+    const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+    // Each run keeps its RK4 reference and its Bullet trajectory (collision_free is Bullet's).
+    requireMemory(model, 1, 2 * jobs, a.run.scenario, fp::MemoryRemedy::Jobs);
   } catch (const fp::ScenarioError& e) {
     throw e.inFile(a.run.scenario);
   }
@@ -390,6 +431,8 @@ int render(const RenderArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a.run);
   const std::string label = a.run.scenario;
   const fp::Model model = fp::buildModel(sc, label);
+  requireMemory(model, 1, 2, label);
+  if (a.engine == "bullet" && a.physicsStep > 0.0) requireSubstep(model, a.physicsStep, label);
   if (a.width % 2 || a.height % 2) {
     throw fp::ScenarioError("", a.width % 2 ? "--width" : "--height",
                             "expected an even number of pixels (H.264 video in yuv420p needs it)");
@@ -524,6 +567,9 @@ int main(int argc, char** argv) {
                          "Integrate a scenario with RK4 (the paper's method); write trajectory.csv "
                          "and report.json");
   addRunOptions(sim, run);
+  sim->add_option("--sample-every", run.sampleEvery,
+                  "Keep every K-th step in the trajectory (default 1: every step)")
+      ->check(atLeast(1.0));
   ValidateArgs val;
   CLI::App* vc = app.add_subcommand(
       "validate",
@@ -541,14 +587,14 @@ int main(int argc, char** argv) {
         "--physics-step", val.physicsStep,
         "Bullet substep H in seconds, a divisor of the scenario step (default: the largest "
         "for which no body moves more than 10% of the smallest radius per substep)")
-      ->check(CLI::PositiveNumber);
+      ->check(atLeast(0.0, true));
   vc->add_flag("--contact-response", val.contactResponse,
                "Let Bullet resolve contacts physically (default: it only observes)");
   vc->add_option("--out", val.out,
                  "Output folder (default renders/<scenario name>/; with several scenarios, "
                  "DIR/<scenario name>/)");
   vc->add_option("--threads", val.threads, "Controller threads (default 0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(atLeast(0.0));
   vc->add_flag("-q,--quiet", val.quiet, "Print nothing but errors");
   vc->add_flag("--no-plots", val.noPlots, "Skip plots/ and index.html (they need gnuplot)");
   RenderArgs ren;
@@ -568,7 +614,7 @@ int main(int argc, char** argv) {
   rc->add_option("--camera", ren.camera,
                  "iso (default), top, front, side, orbit, or a view the scenario defines");
   rc->add_option("--physics-step", ren.physicsStep, "Bullet substep (see validate)")
-      ->check(CLI::PositiveNumber);
+      ->check(atLeast(0.0, true));
   rc->add_option("--gl", ren.gl, "osmesa (default) or egl (surfaceless)")
       ->check(CLI::IsMember({"osmesa", "egl"}));
   rc->add_flag("--no-frames", ren.noFrames, "Skip the PNG frames");
@@ -590,7 +636,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"rk4", "bullet"}));
   swc->add_option("--jobs", sw.jobs,
                   "Runs in parallel (default 0: all cores); the CSV is the same for any value")
-      ->check(CLI::NonNegativeNumber);
+      ->check(atLeast(0.0));
 #ifdef FINDPATH_WITH_VIEWER
   fp::ViewOptions vw;
   CLI::App* vwc = app.add_subcommand(
@@ -609,7 +655,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(64, 8192));
   vwc->add_option("--frames", vw.frames,
                   "Run N frames (1/60 s each) and exit: for scripts and tests")
-      ->check(CLI::PositiveNumber);
+      ->check(atLeast(1.0));
   vwc->add_option("--screenshot", vw.screenshot, "Write the last frame to this PNG");
   vwc->add_option("--keys", vw.keys,
                   "Press keys at frames: KEY@FRAME,... (space right R + - T L C A V P F1 Esc)");

@@ -25,6 +25,9 @@ json clearanceJson(const Clearance& c) {
 
 void prepareOutputDir(const std::filesystem::path& dir) {
   std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+    throw OutputError(dir.string() + ": is a file, expected an output folder");
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError(dir.string() + ": cannot create the output folder: " + ec.message());
   if (access(dir.c_str(), W_OK) != 0) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include "findpath/core/rk4.hpp"
 #include "findpath/physics/liapunov_steering.hpp"
@@ -222,14 +223,8 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
   StepBound bound;
   bound.limit = opt.maxMoveFraction * model.objectRadius().minCoeff();
   if (opt.physicsStep > 0.0) {
-    const double ratio = model.step() / opt.physicsStep;
-    bound.substepsPerSample = static_cast<int>(std::lround(ratio));
-    if (bound.substepsPerSample < 1 || std::abs(ratio - bound.substepsPerSample) > 1e-9 * ratio) {
-      throw ScenarioError("", "--physics-step",
-                          "expected a divisor of the scenario step " +
-                              std::to_string(model.step()) + " s, got " +
-                              std::to_string(opt.physicsStep));
-    }
+    requireSubstepDivides(model, opt.physicsStep);
+    bound.substepsPerSample = static_cast<int>(std::lround(model.step() / opt.physicsStep));
     bound.automatic = false;
   } else {
     const double speed = opt.reference ? largestSpeed(*opt.reference)
@@ -242,6 +237,17 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
 }
 
 }  // namespace
+
+void requireSubstepDivides(const Model& model, double physicsStep) {
+  const double ratio = model.step() / physicsStep;
+  const long substeps = std::lround(ratio);
+  if (substeps < 1 || std::abs(ratio - substeps) > 1e-9 * ratio) {
+    std::ostringstream msg;
+    msg << "expected a divisor of the scenario step " << model.step() << " s (such as "
+        << model.step() / std::max(1L, std::lround(std::ceil(ratio))) << "), got " << physicsStep;
+    throw ScenarioError("", "--physics-step", msg.str());
+  }
+}
 
 struct BulletSession::Impl {
   Impl(const Scenario& sc, const BulletOptions& opt)

@@ -63,4 +63,8 @@ class BulletSession {
 // "--physics-step") if the given step does not divide the scenario step.
 BulletRun runBullet(const Scenario& scenario, const BulletOptions& options);
 
+// Throws ScenarioError (field "--physics-step") unless physicsStep divides the model's step: a
+// check a command makes before it writes anything.
+void requireSubstepDivides(const Model& model, double physicsStep);
+
 }  // namespace findpath

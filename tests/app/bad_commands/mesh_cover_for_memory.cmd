@@ -1,0 +1,1 @@
+FINDPATH_MEMORY_LIMIT=2M validate assets/scenarios/window.json --out {out}

@@ -1,0 +1,1 @@
+simulate assets/scenarios/example1.json --sample-every 0 --out {out}

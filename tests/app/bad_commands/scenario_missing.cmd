@@ -1,0 +1,1 @@
+simulate assets/scenarios/nowhere.json --out {out}
