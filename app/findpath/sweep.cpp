@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/palette.hpp"
 #include "findpath/core/rk4.hpp"
@@ -404,6 +405,20 @@ SweepResult runSweep(const Scenario& base, const SweepOptions& opt) {
   res.interrupted = static_cast<long long>(lines.size()) < res.runs;
   if (opt.plots && !res.interrupted) writeSweepPlots(opt.out / "plots", base, opt.vars, rows);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // What this sweep holds and whether it is whole; an interrupted one says so, and is resumed by
+  // the same command.
+  nlohmann::json vary = nlohmann::json::array();
+  for (const SweepVariable& v : opt.vars) vary.push_back({{"name", v.name}, {"values", v.values}});
+  const nlohmann::json report = {{"scenario", base.name},
+                                 {"engine", opt.bulletEngine ? "bullet" : "rk4"},
+                                 {"vary", vary},
+                                 {"runs", res.runs},
+                                 {"rows", lines.size()},
+                                 {"run_now", res.done},
+                                 {"kept_from_before", res.resumed},
+                                 {"interrupted", res.interrupted},
+                                 {"seconds", res.seconds}};
+  writeFileAtomic(opt.out / "report.json", report.dump(2) + "\n");
   return res;
 }
 

@@ -1,5 +1,6 @@
 #include "findpath/media/plot.hpp"
 
+#include "atomic_file.hpp"
 #include "process.hpp"
 
 #include <charconv>
@@ -86,11 +87,23 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
   }
   if (n > 1) gp << "unset multiplot\n";
 
-  std::ofstream(dir / (spec.name + ".dat"), std::ios::binary) << data;
-  std::ofstream(dir / (spec.name + ".gp"), std::ios::binary) << gp.str();
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + spec.name + ".gp 2>&1";
+  // Every file whole or not at all: gnuplot draws into NAME.png.part from a script that says so,
+  // and the script kept beside the plot (which writes NAME.png) goes in last.
+  const std::filesystem::path png = dir / (spec.name + ".png");
+  writeTextAtomic(dir / (spec.name + ".dat"), data);
+  const std::string script = gp.str();
+  const std::string output = "set output " + gpString(spec.name + ".png") + "\n";
+  std::string drawing = script;
+  drawing.replace(drawing.find(output), output.size(),
+                  "set output " + gpString(spec.name + ".png.part") + "\n");
+  writeTextAtomic(dir / (spec.name + ".gp.part.gp"), drawing);
+  const std::string cmd =
+      "cd '" + dir.string() + "' && gnuplot '" + spec.name + ".gp.part.gp' 2>&1";
   int status = 0;
   const std::string out = captureCommand(cmd, status);
+  std::error_code ignored;
+  std::filesystem::remove(dir / (spec.name + ".gp.part.gp"), ignored);
+  if (status != 0) std::filesystem::remove(partPath(png), ignored);
   if (status < 0) throw MediaError("plots: cannot start gnuplot");
   if (status != 0) {
     throw MediaError((dir / (spec.name + ".gp")).string() + ": gnuplot failed" +
@@ -98,6 +111,8 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
                           ? " (is gnuplot installed? apt-get install gnuplot-nox)"
                           : ": " + out));
   }
+  commitPart(png);
+  writeTextAtomic(dir / (spec.name + ".gp"), script);
 }
 
 }  // namespace findpath

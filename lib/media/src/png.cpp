@@ -1,5 +1,7 @@
 #include "findpath/media/png.hpp"
 
+#include "atomic_file.hpp"
+
 #include <png.h>
 
 #include <cstdio>
@@ -19,8 +21,7 @@ struct File {
 }  // namespace
 
 void writePng(const std::filesystem::path& file, const Image& image, int level) {
-  std::filesystem::path tmp = file;
-  tmp += ".part";
+  const std::filesystem::path tmp = partPath(file);
   {
     File out{std::fopen(tmp.c_str(), "wb")};
     if (!out.f) throw MediaError(file.string() + ": cannot be written");
@@ -49,9 +50,7 @@ void writePng(const std::filesystem::path& file, const Image& image, int level) 
       throw MediaError(file.string() + ": writing failed (disk full?)");
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw MediaError(file.string() + ": cannot be replaced: " + ec.message());
+  commitPart(file);
 }
 
 Image readPng(const std::filesystem::path& file) {

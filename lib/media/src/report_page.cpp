@@ -1,5 +1,7 @@
 #include "findpath/media/report_page.hpp"
 
+#include "atomic_file.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -128,16 +130,7 @@ void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
       << "</figcaption></figure>\n";
   }
   h << kCheckScript << "\n</body></html>\n";
-  std::filesystem::path tmp = file;
-  tmp += ".part";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << h.str();
-    if (!out) throw MediaError(file.string() + ": cannot be written");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw MediaError(file.string() + ": cannot be replaced: " + ec.message());
+  writeTextAtomic(file, h.str());
 }
 
 }  // namespace findpath
