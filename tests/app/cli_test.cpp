@@ -358,6 +358,11 @@ TEST_CASE("sweep: larger convergence parameters slow an object down, as section 
         "min_clearance_solid_vs_convergence_A2.png"}) {
     CHECK(std::filesystem::file_size(dir / "plots" / plot) > 5000);
   }
+  const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
+  CHECK(report["interrupted"] == false);
+  CHECK(report["runs"] == 6);
+  CHECK(report["rows"] == 6);
+  CHECK(report["vary"][0]["name"] == "convergence:A2");
 }
 
 TEST_CASE("sweep: a row is exactly the single run with its parameters", "[cli][sweep]") {
@@ -428,6 +433,10 @@ TEST_CASE("sweep: SIGINT finishes the runs under way, keeps the rows and exits 1
   INFO(kept << " of 80 rows kept");
   CHECK(kept >= 3);
   CHECK(kept < 80);
+  const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
+  CHECK(report["interrupted"] == true);
+  CHECK(report["runs"] == 80);
+  CHECK(report["rows"] == kept);
 }
 
 TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
@@ -519,7 +528,7 @@ TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
   CHECK(restarted["sim_time"].get<double>() == Approx(20.0 / 60).epsilon(1e-9));
 }
 
-TEST_CASE("view: without a display it says so and points to render; bad input exits 2",
+TEST_CASE("view: without a display it says so and points to render, and bad input exits 2",
           "[cli][view][errors]") {
   const Result none = run("view assets/scenarios/example1.json --frames 1 -q");
   // CI and this test have no DISPLAY of their own (only xvfb-run sets one).
@@ -596,4 +605,43 @@ TEST_CASE("render: SIGINT closes a playable video, keeps the frames and exits 13
   CHECK(inVideo < 1200);
   CHECK(inVideo == frames());
   CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4.part"));
+}
+
+TEST_CASE(
+    "Every bad command under tests/app/bad_commands exits 2 with its message and writes "
+    "nothing",
+    "[cli][errors]") {
+  // NAME.cmd: the arguments of findpath, after any VAR=VALUE for its environment; {out} is a
+  // fresh folder that must not exist afterwards. NAME.expect: standard error, '*' for any text.
+  const auto dir = findpath::test::sourceDir() / "tests" / "app" / "bad_commands";
+  int cases = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".cmd") continue;
+    std::string args = findpath::test::readText(entry.path());
+    while (!args.empty() && args.back() == '\n') args.pop_back();
+    std::string env;
+    for (size_t space; (space = args.find(' ')) != std::string::npos &&
+                       args.substr(0, space).find('=') != std::string::npos && args[0] != '-';) {
+      env += args.substr(0, space + 1);
+      args.erase(0, space + 1);
+    }
+    const auto out = freshDir(("findpath_bad_cmd_" + entry.path().stem().string()).c_str());
+    for (size_t at; (at = args.find("{out}")) != std::string::npos;)
+      args.replace(at, 5, "'" + out.string() + "'");
+    std::filesystem::path expectFile = entry.path();
+    expectFile.replace_extension(".expect");
+    std::string expected = findpath::test::readText(expectFile);
+    REQUIRE(!expected.empty());
+    while (!expected.empty() && expected.back() == '\n') expected.pop_back();
+    const Result r = run(args, env);
+    std::string err = r.err;
+    while (!err.empty() && err.back() == '\n') err.pop_back();
+    INFO(entry.path().filename().string() << ": findpath " << args);
+    INFO("expected: " << expected);
+    CHECK(r.code == 2);
+    CHECK(findpath::test::globMatch(expected, err));
+    CHECK_FALSE(std::filesystem::exists(out));
+    ++cases;
+  }
+  CHECK(cases >= 14);
 }

@@ -84,7 +84,7 @@ std::vector<Scenario> variedScenarios() {
     pillar.meshFile = "pillar.obj";
     pillar.coverRadius = 0.8;
     pillar.mesh = loadMesh(test::sourceDir() / "assets" / "meshes" / "pillar.obj")
-                      .transformed({15, 15, -5}, {0, 0, 0}, {1.2, 1.2, 30});
+                      .transformed({10, 5, -5}, {0, 0, 0}, {1.2, 1.2, 30});  // between the targets
     mesh.obstacles.push_back(pillar);
     out.push_back(mesh);
     mesh.pairs = {{PairOverride::Parameter::Alpha, "A2", "P1", 5.0}};
@@ -129,7 +129,10 @@ TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
 
 TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors",
           "[liapunov][vectors]") {
-  for (const nlohmann::json& c : test::liapunovVectors()["cases"]) {
+  // Held by name: a range-for over test::liapunovVectors()["cases"] would read a destroyed
+  // temporary (AddressSanitizer found it).
+  const nlohmann::json vectors = test::liapunovVectors();
+  for (const nlohmann::json& c : vectors["cases"]) {
     const Model m(parseScenario(test::vectorCaseScenario(c, "paper"), "vector"));
     Controller ctl(m, 1);
     Points u;
@@ -162,7 +165,7 @@ TEST_CASE("The gradient controller equals minus the autodiff gradient of L",
   CHECK(states == 80);
 }
 
-TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly; not along the paper's",
+TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along the paper's",
           "[liapunov][certificate]") {
   std::mt19937_64 rng(7);
   for (const Scenario& base : variedScenarios()) {

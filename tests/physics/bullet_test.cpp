@@ -128,7 +128,7 @@ TEST_CASE("The same crossing with avoidance on is collision-free", "[physics][co
   CHECK(run.validation.bulletMinClearance.value > 0.0);
 }
 
-TEST_CASE("A near miss of 0.3 is not a contact; a graze 0.3 deep is", "[physics][contact]") {
+TEST_CASE("A near miss of 0.3 is not a contact, a graze 0.3 deep is", "[physics][contact]") {
   const BulletRun miss = validate(crossing(2.3, 0.0));
   CHECK(miss.validation.collisionFree());
   CHECK(miss.validation.bulletMinClearance.value == Approx(0.3).margin(0.01));
