@@ -9,6 +9,9 @@ set(FINDPATH_ARCH "x86-64-v3" CACHE STRING "Value of -march for findpath's own c
 option(FINDPATH_WERROR "Treat warnings as errors (CI)" OFF)
 option(FINDPATH_WITH_VIEWER "Build the desktop viewer (GLFW, Dear ImGui): findpath view" ON)
 option(FINDPATH_WITH_EGL "Also offer an EGL surfaceless GL context beside OSMesa" ON)
+# Sanitizers for every target of the build, e.g. "address,undefined" (the CI job .ci/sanitize).
+set(FINDPATH_SANITIZE "" CACHE STRING "Value of -fsanitize= for the whole build (empty: none)")
+option(FINDPATH_FUZZ "Build the libFuzzer scenario fuzzer (clang; see tests/fuzz/run)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -17,6 +20,16 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(FINDPATH_SANITIZE)
+  # Any report is a failure: no recovery, and frames kept for readable stacks.
+  add_compile_options(-fsanitize=${FINDPATH_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FINDPATH_SANITIZE})
+endif()
+if(FINDPATH_FUZZ)
+  # Coverage for libFuzzer in every library the fuzzer reaches.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Flags every findpath target shares, kept off the imported libraries.
 add_library(findpath_flags INTERFACE)
@@ -46,6 +59,10 @@ add_subdirectory(app/findpath)
 if(FINDPATH_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(app/bench)
+endif()
+
+if(FINDPATH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(FINDPATH_BUILD_TESTS)

@@ -72,7 +72,9 @@ class Node {
 
   void expectObject(std::initializer_list<const char*> keys) const {
     if (!v_.is_object()) fail("expected an object, got " + typeName(v_));
-    for (auto& [key, value] : v_.items()) {
+    for (const auto& item : v_.items()) {
+      // A plain name, not a structured binding: clang 14 (the fuzzer's) cannot capture those.
+      const std::string& key = item.key();
       if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) !=
           keys.end()) {
         continue;
