@@ -2,6 +2,7 @@
 #include <EGL/eglext.h>
 
 #include "findpath/platform/context.hpp"
+#include "findpath/platform/driver_allocations.hpp"
 
 namespace findpath {
 
@@ -10,6 +11,7 @@ namespace {
 class EglContext : public GlContext {
  public:
   EglContext() {
+    const DriverAllocations driver;
     auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (getPlatformDisplay == nullptr) throw ContextError("EGL: no eglGetPlatformDisplayEXT");
@@ -33,11 +35,13 @@ class EglContext : public GlContext {
     ctx_ = eglCreateContext(display_, count > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT,
                             ctxAttribs);
     if (ctx_ == EGL_NO_CONTEXT) fail("cannot create an OpenGL 3.3 core context");
+    pinDrivers();
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) {
       fail("cannot make the context current without a surface");
     }
   }
   ~EglContext() override {
+    const DriverAllocations driver;
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (ctx_ != EGL_NO_CONTEXT) eglDestroyContext(display_, ctx_);
     eglTerminate(display_);

@@ -3,6 +3,16 @@
 #include <vector>
 
 #include "findpath/platform/context.hpp"
+#include "findpath/platform/driver_allocations.hpp"
+
+#ifdef FINDPATH_LSAN
+// What Mesa's libraries keep until the process ends (LeakSanitizer reads this hook from the
+// executable; libOSMesa allocates lazily, on first draws too, so a scope cannot cover it all).
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\nleak:libEGL_mesa.so\nleak:libGLX_mesa.so\nleak:libglapi.so\n"
+         "leak:libgallium\nleak:_dri.so\n";
+}
+#endif
 
 namespace findpath {
 
@@ -11,6 +21,7 @@ namespace {
 class OsMesaContext : public GlContext {
  public:
   OsMesaContext() {
+    const DriverAllocations driver;
     const int attribs[] = {OSMESA_FORMAT,
                            OSMESA_RGBA,
                            OSMESA_DEPTH_BITS,

@@ -4,9 +4,12 @@
 
 #include <cstdlib>
 
+#include "findpath/platform/driver_allocations.hpp"
+
 namespace findpath {
 
 Window::Window(int width, int height, const std::string& title) {
+  const DriverAllocations driver;
   if (std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr) {
     throw ContextError("no display (DISPLAY is not set)");
   }
@@ -22,9 +25,11 @@ Window::Window(int width, int height, const std::string& title) {
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
+  pinDrivers();
 }
 
 Window::~Window() {
+  const DriverAllocations driver;
   glfwDestroyWindow(window_);
   glfwTerminate();
 }
@@ -39,6 +44,7 @@ void Window::requestClose() {
   glfwSetWindowShouldClose(window_, GLFW_TRUE);
 }
 void Window::swapBuffers() {
+  const DriverAllocations driver;
   glfwSwapBuffers(window_);
 }
 void Window::pollEvents() {
