@@ -36,7 +36,8 @@ catch_discover_tests(io_tests TEST_PREFIX "io: " EXTRA_ARGS --warn NoAssertions
   PROPERTIES ${FINDPATH_TEST_PROPERTIES})
 
 add_executable(cli_tests app/cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE findpath_test_main nlohmann_json::nlohmann_json findpath_flags)
+target_link_libraries(cli_tests PRIVATE findpath_test_main findpath::io nlohmann_json::nlohmann_json
+  findpath_flags)
 target_compile_definitions(cli_tests PRIVATE ${FINDPATH_TEST_DEFINES})
 add_dependencies(cli_tests findpath)
 catch_discover_tests(cli_tests TEST_PREFIX "cli: " EXTRA_ARGS --warn NoAssertions

@@ -80,6 +80,21 @@ CLI::Validator atLeast(double lo, bool strict = false) {
       "NUMBER " + want);
 }
 
+// A number option within [lo, hi]; NaN is outside (CLI11's Range lets it through).
+CLI::Validator within(double lo, double hi) {
+  const std::string want = "in [" + num(lo, 6) + ", " + num(hi, 6) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !(v >= lo && v <= hi)) {
+          return "expected a number " + want + ", got " + text;
+        }
+        return {};
+      },
+      "NUMBER " + want);
+}
+
 void addRunOptions(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
   cmd->add_option("--controller", a.controller,
@@ -606,11 +621,11 @@ int main(int argc, char** argv) {
   rc->add_option("--engine", ren.engine, "bullet (default: contacts drawn as they happen) or rk4")
       ->check(CLI::IsMember({"rk4", "bullet"}));
   rc->add_option("--width", ren.width, "Image width in pixels, even (default 1280)")
-      ->check(CLI::Range(16, 8192));
+      ->check(within(16, 8192));
   rc->add_option("--height", ren.height, "Image height in pixels, even (default 720)")
-      ->check(CLI::Range(16, 8192));
+      ->check(within(16, 8192));
   rc->add_option("--fps", ren.fps, "Frames per second of simulated time (default 30)")
-      ->check(CLI::Range(1.0, 240.0));
+      ->check(within(1.0, 240.0));
   rc->add_option("--camera", ren.camera,
                  "iso (default), top, front, side, orbit, or a view the scenario defines");
   rc->add_option("--physics-step", ren.physicsStep, "Bullet substep (see validate)")
@@ -650,9 +665,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"point", "solid"}));
   vwc->add_option("--camera", vw.camera,
                   "The first view (iso, top, front, side, orbit or the scenario's)");
-  vwc->add_option("--width", vw.width, "Window width (default 1280)")->check(CLI::Range(64, 8192));
-  vwc->add_option("--height", vw.height, "Window height (default 720)")
-      ->check(CLI::Range(64, 8192));
+  vwc->add_option("--width", vw.width, "Window width (default 1280)")->check(within(64, 8192));
+  vwc->add_option("--height", vw.height, "Window height (default 720)")->check(within(64, 8192));
   vwc->add_option("--frames", vw.frames,
                   "Run N frames (1/60 s each) and exit: for scripts and tests")
       ->check(atLeast(1.0));

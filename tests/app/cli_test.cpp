@@ -11,6 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/scenario_json.hpp"
 #include "support.hpp"
 
 namespace {
@@ -45,9 +47,9 @@ void writeText(const std::filesystem::path& file, const std::string& text) {
 }
 
 // Starts findpath with `args` from the source folder, waits until `ready()` holds (or 10 s), sends
-// SIGINT, and returns the exit status as waitpid gives it.
+// `sig`, and returns the exit status as waitpid gives it.
 template <class Ready>
-int interruptWhen(const std::string& args, Ready ready) {
+int interruptWhen(const std::string& args, Ready ready, int sig = SIGINT) {
   const std::string cmd =
       "cd '" + findpath::test::sourceDir().string() + "' && exec '" FINDPATH_EXE "' " + args;
   const pid_t pid = fork();
@@ -57,7 +59,7 @@ int interruptWhen(const std::string& args, Ready ready) {
     _exit(127);
   }
   for (int k = 0; k < 400 && !ready(); ++k) usleep(25000);
-  kill(pid, SIGINT);
+  kill(pid, sig);
   int status = 0;
   waitpid(pid, &status, 0);
   return status;
@@ -415,8 +417,10 @@ TEST_CASE("sweep: one job or two give the same CSV, and a cut-short sweep resume
   CHECK_THAT(other.err, Catch::Contains("holds another sweep"));
 }
 
-TEST_CASE("sweep: SIGINT finishes the runs under way, keeps the rows and exits 130",
+TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows and exits 130",
           "[cli][sweep][signal]") {
+  const int sig = GENERATE(SIGINT, SIGTERM);
+  INFO("signal " << sig);
   const auto dir = freshDir("findpath_cli_sweep_int");
   std::filesystem::create_directories(dir);
   // Interrupted once some rows are in.
@@ -426,7 +430,8 @@ TEST_CASE("sweep: SIGINT finishes the runs under way, keeps the rows and exits 1
           dir.string() + "'",
       [&] {
         return std::filesystem::exists(dir / "sweep.csv") && csvRows(dir / "sweep.csv").size() >= 4;
-      });
+      },
+      sig);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const size_t kept = csvRows(dir / "sweep.csv").size() - 1;
@@ -567,8 +572,10 @@ TEST_CASE("view: a file changed on disk is reloaded, and a bad one shows its err
   CHECK(state["sim_time"].get<double>() > 1.0);
 }
 
-TEST_CASE("render: SIGINT closes a playable video, keeps the frames and exits 130",
+TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames and exits 130",
           "[cli][render][signal]") {
+  const int sig = GENERATE(SIGINT, SIGTERM);
+  INFO("signal " << sig);
   const auto dir = freshDir("findpath_cli_render_int");
   std::filesystem::create_directories(dir);
   auto frames = [&] {
@@ -584,7 +591,7 @@ TEST_CASE("render: SIGINT closes a playable video, keeps the frames and exits 13
       "render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 --no-plots -q "
       "--out '" +
           dir.string() + "'",
-      [&] { return frames() >= 20; });
+      [&] { return frames() >= 20; }, sig);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const auto report = nlohmann::json::parse(findpath::test::readText(dir / "report.json"));
@@ -644,4 +651,27 @@ TEST_CASE(
     ++cases;
   }
   CHECK(cases >= 14);
+}
+
+TEST_CASE("trajectory.csv is bit-identical run after run and for any --threads",
+          "[cli][determinism]") {
+  const auto dir = freshDir("findpath_cli_threads");
+  std::filesystem::create_directories(dir);
+  // 400 objects and 50 obstacles: 339 000 pair terms a call, enough for the controller to split
+  // its rows across threads.
+  findpath::Scenario sc = findpath::latticeScenario(400, 50, 1);
+  sc.duration = 0.5;
+  writeText(dir / "lattice400.json", findpath::scenarioToJson(sc));
+  std::string first;
+  for (const char* threads : {"1", "2", "2", "3"}) {
+    const auto out = dir / ("out" + std::string(threads));
+    const Result r = run("simulate '" + (dir / "lattice400.json").string() + "' --threads " +
+                         threads + " --no-plots -q --out '" + out.string() + "'");
+    REQUIRE(r.code == 0);
+    const std::string csv = findpath::test::readText(out / "trajectory.csv");
+    REQUIRE(csv.size() > 400u * 51 * 60);
+    if (first.empty()) first = csv;
+    INFO("--threads " << threads);
+    CHECK(csv == first);
+  }
 }

@@ -1,0 +1,1 @@
+render assets/scenarios/example1.json --fps nan --out {out}

@@ -1,0 +1,1 @@
+validate assets/scenarios/example1.json --physics-step inf --out {out}
