@@ -20,6 +20,7 @@
 
 #include "findpath/core/controller.hpp"
 #include "findpath/core/rk4.hpp"
+#include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
 #include "findpath/physics/bullet_engine.hpp"
@@ -503,7 +504,7 @@ int Viewer::run() {
       }
       doc["contacts"] = live_.session->contacts().size();
     }
-    std::ofstream(opt_.report) << doc.dump(2) << "\n";
+    writeFileAtomic(opt_.report, doc.dump(2) + "\n");
   }
   if (!opt_.quiet) {
     std::cout << "view: " << frame << " frames in " << fmt(elapsed) << " s, "

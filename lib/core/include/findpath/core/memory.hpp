@@ -25,7 +25,9 @@ std::string formatBytes(double bytes);
 double coverSphereBound(const MeshData& mesh, double maxRadius);
 
 // Bytes per cover sphere while the cover is built and held by the Model (sorting, the grid, the
-// fixed antitarget's centre, radius, weight, name and owner).
+// fixed antitarget's centre, radius, weight, name and owner). Measured on the window wall: peak
+// RSS of `simulate` grew by 113 to 124 bytes per sphere of coverSphereBound (cover_radius 1.5,
+// 0.5 and 0.25: 24 600, 344 000 and 1.38 million spheres); 160 leaves a margin.
 constexpr double kBytesPerCoverSphere = 160.0;
 
 // Samples a run keeps: one every sampleEvery steps, plus the first and the last.
