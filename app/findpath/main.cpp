@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <thread>
@@ -54,45 +55,39 @@ std::string num(double v, int precision = 4) {
   return buf;
 }
 
-// Refuses a --physics-step that does not divide the scenario's step before anything is written.
-void requireSubstep(const fp::Model& model, double physicsStep, const std::string& label) {
+// Runs f; a ScenarioError it throws (from the core, which knows no file names) is attributed to
+// the scenario file `label`.
+template <class F>
+auto inScenario(const std::string& label, F&& f) {
   try {
-    fp::requireSubstepDivides(model, physicsStep);
+    return f();
   } catch (const fp::ScenarioError& e) {
     throw e.inFile(label);
   }
 }
 
 // A number option's bounds, said the way findpath says everything else: what was expected and
-// what came (CLI11's own PositiveNumber prints the largest double in full).
-CLI::Validator atLeast(double lo, bool strict = false) {
-  const std::string want = std::string(strict ? "> " : ">= ") + num(lo, 6);
+// what came. NaN and infinity are outside every bound (CLI11's Range lets NaN through, and its
+// PositiveNumber prints the largest double in full).
+CLI::Validator bounded(const std::string& want, std::function<bool(double)> ok) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) ||
-            (strict ? !(v > lo) : !(v >= lo))) {
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !ok(v)) {
           return "expected a number " + want + ", got " + text;
         }
         return {};
       },
       "NUMBER " + want);
 }
-
-// A number option within [lo, hi]; NaN is outside (CLI11's Range lets it through).
+CLI::Validator atLeast(double lo, bool strict = false) {
+  return bounded(std::string(strict ? "> " : ">= ") + num(lo, 6),
+                 [=](double v) { return strict ? v > lo : v >= lo; });
+}
 CLI::Validator within(double lo, double hi) {
-  const std::string want = "in [" + num(lo, 6) + ", " + num(hi, 6) + "]";
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !(v >= lo && v <= hi)) {
-          return "expected a number " + want + ", got " + text;
-        }
-        return {};
-      },
-      "NUMBER " + want);
+  return bounded("in [" + num(lo, 6) + ", " + num(hi, 6) + "]",
+                 [=](double v) { return v >= lo && v <= hi; });
 }
 
 void addRunOptions(CLI::App* cmd, RunArgs& a) {
@@ -121,16 +116,6 @@ fp::Scenario loadWithOverrides(const RunArgs& a) {
   if (a.avoidance == "point") sc.avoidance = fp::AvoidanceKind::Point;
   if (a.avoidance == "solid") sc.avoidance = fp::AvoidanceKind::Solid;
   return sc;
-}
-
-// Refuses, before anything is allocated or written, a run whose samples would not fit in memory.
-void requireMemory(const fp::Model& model, int sampleEvery, int copies, const std::string& label,
-                   fp::MemoryRemedy remedy = fp::MemoryRemedy::None) {
-  try {
-    fp::requireTrajectoryMemory(model, sampleEvery, copies, fp::availableMemory(), remedy);
-  } catch (const fp::ScenarioError& e) {
-    throw e.inFile(label);
-  }
 }
 
 void printSummary(const fp::Model& m, const fp::Trajectory& tr, const fp::Report& rep,
@@ -213,7 +198,11 @@ std::string rk4Verdict(const fp::Trajectory& tr, const fp::Report& rep) {
 int simulate(const RunArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a);
   const fp::Model model = fp::buildModel(sc, a.scenario);
-  requireMemory(model, a.sampleEvery, 1, a.scenario, fp::MemoryRemedy::SampleEvery);
+  // Refused before anything is allocated or written: a run whose samples would not fit.
+  inScenario(a.scenario, [&] {
+    fp::requireTrajectoryMemory(model, a.sampleEvery, 1, fp::availableMemory(),
+                                fp::MemoryRemedy::SampleEvery);
+  });
   const std::filesystem::path dir = a.out.empty() ? "renders/" + sc.name : a.out;
   fp::prepareOutputDir(dir);
   const auto start = std::chrono::steady_clock::now();
@@ -283,8 +272,10 @@ Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   RunArgs run{file, a.controller, a.avoidance, a.out, 1, a.threads, a.quiet};
   const fp::Scenario sc = loadWithOverrides(run);
   const fp::Model model = fp::buildModel(sc, file);
-  requireMemory(model, 1, 2, file);
-  if (a.physicsStep > 0.0) requireSubstep(model, a.physicsStep, file);
+  inScenario(file, [&] {
+    fp::requireTrajectoryMemory(model, 1, 2, fp::availableMemory(), fp::MemoryRemedy::None);
+    if (a.physicsStep > 0.0) fp::requireSubstepDivides(model, a.physicsStep);
+  });
   std::filesystem::path dir = a.out.empty() ? "renders/" + sc.name : a.out;
   if (many && !a.out.empty()) dir /= sc.name;
   fp::prepareOutputDir(dir);
@@ -293,12 +284,7 @@ Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   opt.physicsStep = a.physicsStep;
   opt.reference = &reference;
   opt.contactResponse = a.contactResponse;
-  fp::BulletRun bullet;
-  try {
-    bullet = fp::runBullet(sc, opt);
-  } catch (const fp::ScenarioError& e) {
-    throw e.inFile(file);
-  }
+  fp::BulletRun bullet = inScenario(file, [&] { return fp::runBullet(sc, opt); });
   bullet.validation.deviationFromRk4 = fp::largestDeviation(bullet.trajectory, reference);
   const fp::Report rep = fp::analyse(model, bullet.trajectory);
   fp::writeFileAtomic(dir / "trajectory.csv", fp::trajectoryCsv(model, bullet.trajectory));
@@ -368,15 +354,13 @@ struct SweepArgs {
 int sweep(const SweepArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a.run);
   fp::SweepOptions opt;
-  try {
+  inScenario(a.run.scenario, [&] {
     for (const std::string& v : a.vary) opt.vars.push_back(fp::parseVary(v, sc));
     const fp::Model model = fp::buildModel(sc, a.run.scenario);
     const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
     // Each run keeps its RK4 reference and its Bullet trajectory (collision_free is Bullet's).
-    requireMemory(model, 1, 2 * jobs, a.run.scenario, fp::MemoryRemedy::Jobs);
-  } catch (const fp::ScenarioError& e) {
-    throw e.inFile(a.run.scenario);
-  }
+    fp::requireTrajectoryMemory(model, 1, 2 * jobs, fp::availableMemory(), fp::MemoryRemedy::Jobs);
+  });
   opt.bulletEngine = a.engine == "bullet";
   opt.jobs = a.jobs;
   opt.out = a.run.out.empty() ? "renders/" + sc.name + "-sweep" : a.run.out;
@@ -446,8 +430,12 @@ int render(const RenderArgs& a) {
   const fp::Scenario sc = loadWithOverrides(a.run);
   const std::string label = a.run.scenario;
   const fp::Model model = fp::buildModel(sc, label);
-  requireMemory(model, 1, 2, label);
-  if (a.engine == "bullet" && a.physicsStep > 0.0) requireSubstep(model, a.physicsStep, label);
+  inScenario(label, [&] {
+    fp::requireTrajectoryMemory(model, 1, 2, fp::availableMemory(), fp::MemoryRemedy::None);
+    if (a.engine == "bullet" && a.physicsStep > 0.0) {
+      fp::requireSubstepDivides(model, a.physicsStep);
+    }
+  });
   if (a.width % 2 || a.height % 2) {
     throw fp::ScenarioError("", a.width % 2 ? "--width" : "--height",
                             "expected an even number of pixels (H.264 video in yuv420p needs it)");
@@ -460,12 +448,7 @@ int render(const RenderArgs& a) {
     fp::BulletOptions opt;
     opt.physicsStep = a.physicsStep;
     opt.reference = &reference;
-    fp::BulletRun run;
-    try {
-      run = fp::runBullet(sc, opt);
-    } catch (const fp::ScenarioError& e) {
-      throw e.inFile(label);
-    }
+    fp::BulletRun run = inScenario(label, [&] { return fp::runBullet(sc, opt); });
     tr = std::move(run.trajectory);
     validation = std::move(run.validation);
     validation.deviationFromRk4 = fp::largestDeviation(tr, reference);
