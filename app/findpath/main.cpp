@@ -687,6 +687,13 @@ int main(int argc, char** argv) {
   } catch (const fp::MediaError& e) {
     std::cerr << "findpath: " << e.what() << "\n";
     return kExitFailed;
+  } catch (const std::bad_alloc&) {
+    // The estimates refuse what is known to be too large up front; this is what they missed.
+    std::cerr << "findpath: out of memory (try a shorter run, a larger step or fewer --jobs)\n";
+    return kExitFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "findpath: unexpected error: " << e.what() << "\n";
+    return kExitFailed;
   }
   return kExitBadInput;
 }
