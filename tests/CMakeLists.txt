@@ -10,58 +10,38 @@ set(FINDPATH_TEST_DEFINES
   FINDPATH_VECTORS_DIR="${PROJECT_SOURCE_DIR}/../shared/vectors"
   FINDPATH_EXE="$<TARGET_FILE:findpath>")
 
-# A name that matches no test case (a ';' in a name splits it in two for CTest) must fail, not
-# pass having run nothing; and a test case that asserts nothing is a failure too.
-set(FINDPATH_TEST_PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+# One Catch2 executable per folder of lib/ (and the CLI): its tests appear in CTest as
+# "PREFIX: name". A name that matches no test case (a ';' in a name splits it in two for CTest)
+# fails instead of passing having run nothing, and so does a test case that asserts nothing.
+function(findpath_test_suite target prefix)
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "" "SOURCES;LIBS")
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE findpath_test_main ${ARG_LIBS} findpath_flags)
+  target_compile_definitions(${target} PRIVATE ${FINDPATH_TEST_DEFINES})
+  catch_discover_tests(${target} TEST_PREFIX "${prefix}: " EXTRA_ARGS --warn NoAssertions
+    PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+endfunction()
 
-add_executable(core_tests
-  core/controller_test.cpp
-  core/liapunov_test.cpp
-  core/model_test.cpp
-  core/rk4_test.cpp
-  core/metrics_test.cpp
-  core/mesh_test.cpp
-  core/memory_test.cpp)
-target_link_libraries(core_tests PRIVATE findpath_test_main findpath::core findpath::io
-  nlohmann_json::nlohmann_json findpath_flags)
-target_compile_definitions(core_tests PRIVATE ${FINDPATH_TEST_DEFINES})
-catch_discover_tests(core_tests TEST_PREFIX "core: " EXTRA_ARGS --warn NoAssertions
-  PROPERTIES ${FINDPATH_TEST_PROPERTIES})
-
-add_executable(io_tests io/scenario_json_test.cpp io/results_test.cpp)
-target_link_libraries(io_tests PRIVATE findpath_test_main findpath::io nlohmann_json::nlohmann_json
-  findpath_flags)
-target_compile_definitions(io_tests PRIVATE ${FINDPATH_TEST_DEFINES})
-catch_discover_tests(io_tests TEST_PREFIX "io: " EXTRA_ARGS --warn NoAssertions
-  PROPERTIES ${FINDPATH_TEST_PROPERTIES})
-
-add_executable(cli_tests app/cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE findpath_test_main findpath::io nlohmann_json::nlohmann_json
-  findpath_flags)
-target_compile_definitions(cli_tests PRIVATE ${FINDPATH_TEST_DEFINES})
+findpath_test_suite(core_tests core
+  SOURCES core/controller_test.cpp core/liapunov_test.cpp core/model_test.cpp core/rk4_test.cpp
+    core/metrics_test.cpp core/mesh_test.cpp core/memory_test.cpp
+  LIBS findpath::core findpath::io nlohmann_json::nlohmann_json)
+findpath_test_suite(io_tests io
+  SOURCES io/scenario_json_test.cpp io/results_test.cpp
+  LIBS findpath::io nlohmann_json::nlohmann_json)
+findpath_test_suite(cli_tests cli
+  SOURCES app/cli_test.cpp
+  LIBS findpath::io nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests findpath)
-catch_discover_tests(cli_tests TEST_PREFIX "cli: " EXTRA_ARGS --warn NoAssertions
-  PROPERTIES ${FINDPATH_TEST_PROPERTIES})
-
-add_executable(physics_tests physics/bullet_test.cpp)
-target_link_libraries(physics_tests PRIVATE findpath_test_main findpath::physics findpath::io
-  findpath_flags)
-target_compile_definitions(physics_tests PRIVATE ${FINDPATH_TEST_DEFINES})
-catch_discover_tests(physics_tests TEST_PREFIX "physics: " EXTRA_ARGS --warn NoAssertions
-  PROPERTIES ${FINDPATH_TEST_PROPERTIES})
-
-add_executable(render_tests render/renderer_test.cpp)
-target_link_libraries(render_tests PRIVATE findpath_test_main findpath::render findpath::platform
-  findpath::media findpath::io findpath_flags)
-target_compile_definitions(render_tests PRIVATE ${FINDPATH_TEST_DEFINES})
-catch_discover_tests(render_tests TEST_PREFIX "render: " EXTRA_ARGS --warn NoAssertions
-  PROPERTIES ${FINDPATH_TEST_PROPERTIES})
-
-add_executable(media_tests media/media_test.cpp media/plots_test.cpp)
-target_link_libraries(media_tests PRIVATE findpath_test_main findpath::media findpath::io findpath_flags)
-target_compile_definitions(media_tests PRIVATE ${FINDPATH_TEST_DEFINES})
-catch_discover_tests(media_tests TEST_PREFIX "media: " EXTRA_ARGS --warn NoAssertions
-  PROPERTIES ${FINDPATH_TEST_PROPERTIES})
+findpath_test_suite(physics_tests physics
+  SOURCES physics/bullet_test.cpp
+  LIBS findpath::physics findpath::io)
+findpath_test_suite(render_tests render
+  SOURCES render/renderer_test.cpp
+  LIBS findpath::render findpath::platform findpath::media findpath::io)
+findpath_test_suite(media_tests media
+  SOURCES media/media_test.cpp media/plots_test.cpp
+  LIBS findpath::media findpath::io)
 
 # The scenario fuzzer's target with a plain main: the seeds (every committed scenario, good and
 # bad) and every input the fuzzer ever failed on must pass it.
