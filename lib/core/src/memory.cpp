@@ -129,7 +129,7 @@ double trajectoryBytes(const Model& model, int sampleEvery) {
 void requireTrajectoryMemory(const Model& model, int sampleEvery, int copies, double available,
                              MemoryRemedy remedy) {
   const double need = copies * trajectoryBytes(model, sampleEvery);
-  if (available <= 0.0 || need <= 0.8 * available) return;
+  if (available <= 0.0 || need <= kMemoryShare * available) return;
   const int n = model.objectCount();
   char samples[32];
   std::snprintf(samples, sizeof samples, "%.0f", trajectorySamples(model, sampleEvery));
@@ -142,14 +142,15 @@ void requireTrajectoryMemory(const Model& model, int sampleEvery, int copies, do
   const double perSample = (1.0 + 9.0 * n) * 8.0;
   if (remedy == MemoryRemedy::SampleEvery) {
     // The smallest K for which the samples fit.
-    const double fit = 0.8 * available / (copies * perSample) - 2.0;
+    const double fit = kMemoryShare * available / (copies * perSample) - 2.0;
     const double steps = std::ceil(model.duration() / model.step());
     if (fit >= 2.0 && steps / fit < 2e9) {
       msg << ", or keep every K-th step with --sample-every " << std::ceil(steps / fit);
     }
   } else if (remedy == MemoryRemedy::Jobs) {
     // Two trajectories a run.
-    const double runs = std::floor(0.8 * available / (2.0 * trajectoryBytes(model, sampleEvery)));
+    const double runs =
+        std::floor(kMemoryShare * available / (2.0 * trajectoryBytes(model, sampleEvery)));
     if (runs >= 1.0) msg << ", or fewer runs at once with --jobs " << runs;
   }
   throw ScenarioError("", "duration", msg.str());

@@ -230,10 +230,10 @@ void Model::requireCoverMemory(const Scenario& sc, double available) const {
     total += count;
     const double bytes = total * kBytesPerCoverSphere;
     const bool tooMany = total > kMostSpheres;
-    if (!tooMany && (available <= 0.0 || bytes <= 0.8 * available)) continue;
+    if (!tooMany && (available <= 0.0 || bytes <= kMemoryShare * available)) continue;
     // The radius, doubled until this mesh alone would fit.
     double r = ob.coverRadius;
-    const double budget = tooMany ? kMostSpheres : 0.8 * available / kBytesPerCoverSphere;
+    const double budget = tooMany ? kMostSpheres : kMemoryShare * available / kBytesPerCoverSphere;
     int guard = 0;
     while (coverSphereBound(ob.mesh, r) > 0.5 * budget && guard++ < 64) r *= 2.0;
     std::ostringstream msg;

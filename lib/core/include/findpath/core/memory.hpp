@@ -17,6 +17,10 @@ class Model;
 // K, M, G) if that is smaller. 0 if nothing is known (then nothing is refused).
 double availableMemory();
 
+// The share of availableMemory() a run may plan to use; the rest is left to everything else
+// (the messages say "at most 80%").
+constexpr double kMemoryShare = 0.8;
+
 // "1.5 GiB", "730 MiB", "4 KiB", "12 bytes".
 std::string formatBytes(double bytes);
 
