@@ -1,8 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
 project(findpath VERSION 0.1.0 LANGUAGES CXX)
 
-option(FINDPATH_BUILD_TESTS "Build the Catch2 tests" ON)
-option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+# Tests and benchmarks are findpath's own business: off when it is built inside another project.
+option(FINDPATH_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
+option(FINDPATH_BUILD_GL_TESTS
+  "Also build the tests that need OpenGL (OSMesa, EGL), Xvfb or Chromium" ON)
+option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 # x86-64-v3 is AVX2 + FMA: Eigen's 4-wide packets. (-march=native would add AVX-512 here, where
 # GCC 12 warns falsely inside its own intrinsics and Zen 4 gains little.) Empty: the default.
 set(FINDPATH_ARCH "x86-64-v3" CACHE STRING "Value of -march for findpath's own code")

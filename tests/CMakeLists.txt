@@ -4,10 +4,9 @@ add_library(findpath_test_main OBJECT test_main.cpp)
 target_link_libraries(findpath_test_main PUBLIC Catch2::Catch2)
 target_include_directories(findpath_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Where the tests find the committed scenarios and the independently derived vectors.
+# Where the tests find the committed scenarios and data (tests/data/) and the executable.
 set(FINDPATH_TEST_DEFINES
   FINDPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FINDPATH_VECTORS_DIR="${PROJECT_SOURCE_DIR}/../shared/vectors"
   FINDPATH_EXE="$<TARGET_FILE:findpath>")
 
 # One Catch2 executable per folder of lib/ (and the CLI): its tests appear in CTest as
@@ -28,17 +27,28 @@ findpath_test_suite(core_tests core
   LIBS findpath::core findpath::io nlohmann_json::nlohmann_json)
 findpath_test_suite(io_tests io
   SOURCES io/scenario_json_test.cpp io/results_test.cpp
-  LIBS findpath::io nlohmann_json::nlohmann_json)
+  LIBS findpath::io findpath::platform nlohmann_json::nlohmann_json)
+# The CLI, black box: one file per command.
 findpath_test_suite(cli_tests cli
-  SOURCES app/cli_test.cpp
+  SOURCES app/cli_test.cpp app/simulate_test.cpp app/validate_test.cpp app/sweep_test.cpp
   LIBS findpath::io nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests findpath)
+findpath_test_suite(platform_tests platform
+  SOURCES platform/memory_test.cpp
+  LIBS findpath::platform)
 findpath_test_suite(physics_tests physics
   SOURCES physics/bullet_test.cpp
   LIBS findpath::physics findpath::io)
-findpath_test_suite(render_tests render
-  SOURCES render/renderer_test.cpp
-  LIBS findpath::render findpath::platform findpath::media findpath::io)
+# What needs OpenGL (OSMesa, EGL), an X server (Xvfb) or a browser (Chromium).
+if(FINDPATH_BUILD_GL_TESTS)
+  findpath_test_suite(render_tests render
+    SOURCES render/renderer_test.cpp
+    LIBS findpath::render findpath::platform findpath::media findpath::io)
+  findpath_test_suite(cli_gl_tests cli
+    SOURCES app/render_test.cpp app/view_test.cpp app/page_test.cpp
+    LIBS findpath::io nlohmann_json::nlohmann_json)
+  add_dependencies(cli_gl_tests findpath)
+endif()
 findpath_test_suite(media_tests media
   SOURCES media/media_test.cpp media/plots_test.cpp
   LIBS findpath::media findpath::io)

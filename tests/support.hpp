@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace findpath::test {
@@ -45,10 +46,18 @@ inline bool globMatch(const std::string& pattern, const std::string& text) {
   return p == pattern.size();
 }
 
-// The cases of shared/vectors/liapunov.json (derived with sympy, independently of this code).
+// A committed data file of the tests (tests/data/), whole; a missing one is an error naming it.
+inline std::string dataFile(const std::string& name) {
+  const std::filesystem::path file = sourceDir() / "tests" / "data" / name;
+  if (!std::filesystem::is_regular_file(file)) {
+    throw std::runtime_error(file.string() + ": missing test data file (see tests/data/README.md)");
+  }
+  return readText(file);
+}
+
+// The cases of tests/data/liapunov.json (derived with sympy, independently of this code).
 inline nlohmann::json liapunovVectors() {
-  return nlohmann::json::parse(
-      readText(std::filesystem::path(FINDPATH_VECTORS_DIR) / "liapunov.json"));
+  return nlohmann::json::parse(dataFile("liapunov.json"));
 }
 
 // A vector case as scenario JSON text: its own keys plus a name, a duration and a step.

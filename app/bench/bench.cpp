@@ -28,7 +28,7 @@ const fp::Model& example1() {
 // 4000 RK4 steps of Example 1 with every sample kept, as `findpath simulate` runs them.
 void example1Run(benchmark::State& state) {
   for (auto _ : state) {
-    fp::Trajectory tr = fp::runRk4(example1(), {1, 1});
+    fp::Trajectory tr = fp::runRk4(example1(), {1});
     benchmark::DoNotOptimize(tr.position(tr.samples() - 1).data());
   }
 }
@@ -37,7 +37,7 @@ BENCHMARK(example1Run)->Unit(benchmark::kMillisecond);
 // The run plus its report (clearances, L at every sample, the certificate).
 void example1RunAndReport(benchmark::State& state) {
   for (auto _ : state) {
-    fp::Trajectory tr = fp::runRk4(example1(), {1, 1});
+    fp::Trajectory tr = fp::runRk4(example1(), {1});
     fp::Report rep = fp::analyse(example1(), tr);
     benchmark::DoNotOptimize(rep.liapunov.final);
   }
@@ -51,7 +51,8 @@ void controllerThroughput(benchmark::State& state) {
   sc.avoidance = state.range(2) ? fp::AvoidanceKind::Solid : fp::AvoidanceKind::Point;
   const fp::Model model(sc);
   const int threads = static_cast<int>(state.range(1));
-  fp::Controller controller(model, threads);
+  fp::ThreadPool pool(threads);
+  fp::Controller controller(model, &pool);
   fp::Points u;
   for (auto _ : state) {
     controller.accelerations(model.initialState().position, model.initialState().velocity, u);
@@ -64,6 +65,8 @@ void controllerThroughput(benchmark::State& state) {
 BENCHMARK(controllerThroughput)
     ->ArgNames({"n", "threads", "solid"})
     ->ArgsProduct({{3, 10, 100, 1000, 2000}, {1}, {0, 1}})
+    ->Args({400, 2, 0})
+    ->Args({1000, 2, 0})
     ->Args({2000, 2, 0})
     ->Args({2000, 2, 1})
     ->UseRealTime();
@@ -83,7 +86,7 @@ void bulletSubsteps(benchmark::State& state) {
   opt.clearanceQueries = false;
   long long substeps = 0;
   for (auto _ : state) {
-    const fp::BulletRun run = fp::runBullet(sc, opt);
+    const fp::BulletRun run = fp::runBullet(model, opt);
     substeps += run.validation.substeps;
     state.counters["physics_step"] = run.validation.bound.physicsStep;
   }

@@ -1,9 +1,12 @@
-add_executable(findpath main.cpp sweep.cpp)
+# The command-line tool: one file per command, the run pipeline they share, and main.
+add_executable(findpath main.cpp cli.cpp pipeline.cpp progress.cpp verdict.cpp
+  simulate.cpp validate.cpp render.cpp sweep.cpp)
 target_link_libraries(findpath PRIVATE findpath::core findpath::io findpath::physics findpath::render
-  findpath::platform findpath::media CLI11::CLI11 nlohmann_json::nlohmann_json findpath_flags)
+  findpath::platform findpath::media CLI11::CLI11 findpath_flags)
+target_compile_definitions(findpath PRIVATE FINDPATH_VERSION="${PROJECT_VERSION}")
 if(FINDPATH_WITH_VIEWER)
   pkg_check_modules(ImGui REQUIRED IMPORTED_TARGET imgui)
   target_sources(findpath PRIVATE view.cpp)
   target_compile_definitions(findpath PRIVATE FINDPATH_WITH_VIEWER)
-  target_link_libraries(findpath PRIVATE PkgConfig::ImGui nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  target_link_libraries(findpath PRIVATE PkgConfig::ImGui ${CMAKE_DL_LIBS})
 endif()

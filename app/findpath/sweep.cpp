@@ -1,6 +1,7 @@
+// findpath sweep: the parameter study of the paper's section VII. Every combination of the
+// varied parameters runs through the same pipeline as a single validate, in parallel; the rows
+// go to sweep.csv as they come, so that an interrupted sweep resumes.
 #include "sweep.hpp"
-
-#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -8,27 +9,27 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-#include "findpath/core/metrics.hpp"
+#include "commands.hpp"
+#include "findpath/core/format.hpp"
 #include "findpath/core/palette.hpp"
-#include "findpath/core/rk4.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/media/plot.hpp"
-#include "findpath/physics/bullet_engine.hpp"
+#include "pipeline.hpp"
+#include "progress.hpp"
 
 namespace findpath {
 
 namespace {
 
 std::string number(double v) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  return shortestNumber(v);
 }
 
 int objectIndex(const Scenario& sc, const std::string& name) {
@@ -81,15 +82,15 @@ std::vector<std::string> cells(long long run, const Row& r) {
   return c;
 }
 
-Row runOne(const Scenario& sc, const std::vector<double>& values, bool bulletEngine) {
-  const Model model(sc);
-  const Trajectory reference = runRk4(model, {1, 1});
-  BulletOptions opt;
-  opt.reference = &reference;
-  opt.clearanceQueries = false;
-  const BulletRun bullet = runBullet(sc, opt);
-  const Trajectory& tr = bulletEngine ? bullet.trajectory : reference;
-  const Report rep = analyse(model, tr);
+Row runOne(const Scenario& sc, const std::string& file, const std::vector<double>& values,
+           bool bulletEngine) {
+  const Model model = compileModel(sc, file);
+  EngineOptions eo;
+  eo.engine = bulletEngine ? Engine::Bullet : Engine::Rk4;
+  eo.judge = true;  // collision_free is always Bullet's
+  eo.clearanceQueries = false;
+  const RunResult run = runEngines(model, eo, nullptr);
+  const Report& rep = run.report;
   Row r;
   r.values = values;
   r.maxTimeToTarget = 0.0;
@@ -102,9 +103,9 @@ Row runOne(const Scenario& sc, const std::vector<double>& values, bool bulletEng
   }
   r.clearancePoint = rep.pointClearance.value;
   r.clearanceSolid = rep.solidClearance.value;
-  r.collisionFree = bullet.validation.collisionFree();
+  r.collisionFree = run.validation->collisionFree();
   r.monotone = rep.liapunov.monotone;
-  r.completed = tr.failure.empty() && bullet.trajectory.failure.empty();
+  r.completed = run.trajectory.failure.empty() && run.validation->failure.empty();
   return r;
 }
 
@@ -119,8 +120,8 @@ std::map<long long, std::string> previousRows(const std::filesystem::path& file,
   std::string line;
   std::getline(in, line);
   if (line + "\n" != expectedHeader) {
-    throw ScenarioError(file.string(), "",
-                        "holds another sweep (its columns differ); use another --out or delete it");
+    throw OutputError(file.string() +
+                      ": holds another sweep (its columns differ); use another --out or delete it");
   }
   while (std::getline(in, line)) {
     if (line.empty()) continue;
@@ -130,9 +131,9 @@ std::map<long long, std::string> previousRows(const std::filesystem::path& file,
     std::vector<std::string> expect = {std::to_string(run)};
     for (double v : values) expect.push_back(number(v));
     if (line.rfind(csvLine(expect).substr(0, csvLine(expect).size() - 1) + ",", 0) != 0) {
-      throw ScenarioError(
-          file.string(), "",
-          "row of run " + std::to_string(run) + " has other parameter values than this sweep");
+      throw OutputError(file.string() + ": the row of run " + std::to_string(run) +
+                        " has other parameter values than this sweep; use another --out or "
+                        "delete it");
     }
     rows[run] = line + "\n";
   }
@@ -249,9 +250,7 @@ Row parseRow(const std::string& line, size_t vars, size_t objects) {
 
 SweepVariable parseVary(const std::string& text, const Scenario& sc) {
   const size_t eq = text.find('=');
-  auto bad = [&](const std::string& why) -> ScenarioError {
-    return ScenarioError("", "--vary " + text, why);
-  };
+  auto bad = [&](const std::string& why) { return UsageError("--vary " + text, why); };
   if (eq == std::string::npos || eq == 0) throw bad("expected NAME=V1,V2,...");
   SweepVariable v{text.substr(0, eq), {}};
   const std::string& name = v.name;
@@ -335,7 +334,8 @@ SweepResult runSweep(const Scenario& base, const SweepOptions& opt) {
       std::string combo;
       for (size_t q = 0; q < values.size(); ++q)
         combo += (q ? ", " : "") + opt.vars[q].name + " = " + number(values[q]);
-      throw ScenarioError("", "--vary", "the run with " + combo + " cannot start: " + e.what());
+      throw UsageError("--vary",
+                       "the run with " + combo + " cannot start: " + e.inFile(opt.file).what());
     }
   }
   prepareOutputDir(opt.out);
@@ -353,8 +353,8 @@ SweepResult runSweep(const Scenario& base, const SweepOptions& opt) {
   }
   std::mutex m;
   size_t next = 0;
-  std::string failure;
-  const bool bar = !opt.quiet && isatty(STDERR_FILENO);
+  std::exception_ptr failure;  // the first error of any run or write: the sweep stops on it
+  Progress progress("sweep", res.runs, "runs", opt.quiet);
   auto write = [&] {
     std::string text = head;
     for (const auto& [run, line] : lines) text += line;
@@ -365,61 +365,123 @@ SweepResult runSweep(const Scenario& base, const SweepOptions& opt) {
       long long k;
       {
         std::lock_guard lock(m);
-        if (next >= todo.size() || !failure.empty() || (opt.stop && *opt.stop)) return;
+        if (next >= todo.size() || failure || (opt.stop && *opt.stop)) return;
         k = todo[next++];
       }
-      std::vector<double> values;
-      const Scenario sc = sweepScenario(base, opt.vars, k, &values);
-      Row r = runOne(sc, values, opt.bulletEngine);
-      std::lock_guard lock(m);
-      lines[k] = csvLine(cells(k, r));
-      rows[k] = std::move(r);
-      ++res.done;
       try {
+        std::vector<double> values;
+        const Scenario sc = sweepScenario(base, opt.vars, k, &values);
+        Row r = runOne(sc, opt.file, values, opt.bulletEngine);
+        std::lock_guard lock(m);
+        lines[k] = csvLine(cells(k, r));
+        rows[k] = std::move(r);
+        ++res.done;
         write();
-      } catch (const OutputError& e) {
-        failure = e.what();
-      }
-      if (bar) {
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const long long have = static_cast<long long>(lines.size());
-        std::fprintf(stderr, "\rsweep [%-30s] %lld/%lld runs, %.1f s ",
-                     std::string(static_cast<size_t>(30 * have / res.runs), '#').c_str(), have,
-                     res.runs, s);
+        progress.update(static_cast<long long>(lines.size()));
+      } catch (...) {
+        std::lock_guard lock(m);
+        if (!failure) failure = std::current_exception();
+        return;
       }
     }
   };
-  const int jobs = std::max(
-      1,
-      std::min<int>(opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()),
-                    static_cast<int>(std::max<size_t>(1, todo.size()))));
+  const int jobs = std::max(1, std::min<int>(resolveThreads(opt.jobs),
+                                             static_cast<int>(std::max<size_t>(1, todo.size()))));
   {
     std::vector<std::jthread> pool;
     for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
     worker();
   }
-  if (bar) std::fprintf(stderr, "\r%*s\r", 70, "");
-  if (!failure.empty()) throw OutputError(failure);
+  progress.finish();
+  if (failure) std::rethrow_exception(failure);
   write();
   res.interrupted = static_cast<long long>(lines.size()) < res.runs;
   if (opt.plots && !res.interrupted) writeSweepPlots(opt.out / "plots", base, opt.vars, rows);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // What this sweep holds and whether it is whole; an interrupted one says so, and is resumed by
   // the same command.
-  nlohmann::json vary = nlohmann::json::array();
-  for (const SweepVariable& v : opt.vars) vary.push_back({{"name", v.name}, {"values", v.values}});
-  const nlohmann::json report = {{"scenario", base.name},
-                                 {"engine", opt.bulletEngine ? "bullet" : "rk4"},
-                                 {"vary", vary},
-                                 {"runs", res.runs},
-                                 {"rows", lines.size()},
-                                 {"run_now", res.done},
-                                 {"kept_from_before", res.resumed},
-                                 {"interrupted", res.interrupted},
-                                 {"seconds", res.seconds}};
-  writeFileAtomic(opt.out / "report.json", report.dump(2) + "\n");
+  SweepSummary summary{base.name,
+                       opt.bulletEngine ? "bullet" : "rk4",
+                       {},
+                       res.runs,
+                       static_cast<long long>(lines.size()),
+                       res.done,
+                       res.resumed,
+                       res.interrupted,
+                       res.seconds};
+  for (const SweepVariable& v : opt.vars) summary.vary.emplace_back(v.name, v.values);
+  writeFileAtomic(opt.out / "report.json", sweepReportJson(summary));
   return res;
+}
+
+}  // namespace findpath
+namespace findpath {
+
+namespace {
+
+struct SweepArgs {
+  RunOptions run;
+  std::vector<std::string> vary;
+  std::string engine = "rk4";
+  int jobs = 0;
+};
+
+int sweep(const SweepArgs& a) {
+  const Scenario sc = loadScenarioWith(a.run);
+  SweepOptions opt;
+  opt.file = a.run.scenario;
+  for (const std::string& v : a.vary) opt.vars.push_back(parseVary(v, sc));
+  const Model model = compileModel(sc, a.run.scenario);
+  EngineOptions eo;
+  eo.judge = true;  // each run keeps its RK4 reference and its Bullet trajectory
+  checkRun(model, eo, a.run.scenario, MemoryRemedy::Jobs, resolveThreads(a.jobs));
+  opt.bulletEngine = a.engine == "bullet";
+  opt.jobs = a.jobs;
+  opt.out = outputDir(a.run.out, sc.name, "-sweep");
+  opt.quiet = a.run.quiet;
+  opt.plots = !a.run.noPlots;
+  opt.stop = &stopFlag();
+  catchStopSignals();
+  const SweepResult r = runSweep(sc, opt);
+  if (!a.run.quiet) {
+    std::cout << sc.name << ": " << r.done << " runs in " << formatNumber(r.seconds, 3) << " s"
+              << (r.resumed ? " (" + std::to_string(r.resumed) + " kept from before)"
+                            : std::string())
+              << ", " << r.runs << " in all; wrote " << (opt.out / "sweep.csv").string()
+              << (opt.plots && !r.interrupted ? " and " + (opt.out / "plots").string() + "/"
+                                              : std::string())
+              << "\n";
+  }
+  if (r.interrupted) {
+    std::cerr << "findpath: sweep interrupted: " << (r.resumed + r.done) << " of " << r.runs
+              << " runs are in sweep.csv; run the same command again to resume\n";
+    return kExitInterrupted;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addSweep(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  SweepArgs& a = *args;
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "The parameter study of section VII: run every combination of the varied parameters, in "
+      "parallel, and write sweep.csv and plots of each outcome against each parameter");
+  addRunOptions(cmd, a.run);
+  cmd->add_option(
+         "--vary", a.vary,
+         "NAME=V1,V2,... with NAME alpha, beta, convergence:OBJECT (rho = gamma = upsilon), "
+         "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for a grid (the first varies slowest)")
+      ->required();
+  cmd->add_option("--engine", a.engine,
+                  "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")
+      ->check(oneOf({"rk4", "bullet"}));
+  cmd->add_option("--jobs", a.jobs,
+                  "Runs in parallel (default 0: all cores); the CSV is the same for any value")
+      ->check(atLeast(0.0));
+  return {cmd, [args] { return sweep(*args); }};
 }
 
 }  // namespace findpath

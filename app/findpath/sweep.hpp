@@ -17,7 +17,7 @@ struct SweepVariable {
   std::vector<double> values;
 };
 
-// Parses "NAME=V1,V2,..."; throws ScenarioError (field "--vary") naming what was expected.
+// Parses "NAME=V1,V2,..."; throws UsageError (option "--vary ...") naming what was expected.
 SweepVariable parseVary(const std::string& text, const Scenario& scenario);
 
 // The scenario with run `index`'s values: the first variable changes slowest.
@@ -25,6 +25,7 @@ Scenario sweepScenario(const Scenario& base, const std::vector<SweepVariable>& v
                        long long index, std::vector<double>* values = nullptr);
 
 struct SweepOptions {
+  std::string file;  // the scenario file, for messages
   std::vector<SweepVariable> vars;
   bool bulletEngine = false;  // metrics from the Bullet run instead of RK4
   int jobs = 0;               // parallel runs, 0 = the machine's cores
@@ -40,8 +41,8 @@ struct SweepResult {
 };
 
 // Runs every combination (skipping those a previous sweep.csv in `out` already holds), writing
-// sweep.csv after each run. Throws ScenarioError for a combination outside D(L) (before any run)
-// or a sweep.csv of another sweep.
+// sweep.csv after each run. Throws UsageError for a combination outside D(L) (before any run)
+// and OutputError for a sweep.csv of another sweep.
 SweepResult runSweep(const Scenario& base, const SweepOptions& options);
 
 }  // namespace findpath

@@ -1,5 +1,4 @@
 // findpath view: the live Bullet world in a window, drawn by the same renderer as render.
-#include "view.hpp"
 
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
@@ -15,30 +14,42 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "commands.hpp"
 #include "findpath/core/controller.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/core/memory.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/platform/window.hpp"
+#include "findpath/render/camera.hpp"
 #include "findpath/render/renderer.hpp"
 #include "findpath/render/scene_builder.hpp"
+#include "pipeline.hpp"
 
 namespace findpath {
 
 namespace {
 
+struct ViewOptions {
+  std::string scenario, controller, avoidance, camera = "iso";
+  int width = 1280, height = 720;
+  int frames = 0;          // > 0: run this many frames (each 1/60 s of wall time), then exit
+  std::string screenshot;  // PNG of the last frame
+  std::string keys;        // KEY@FRAME,... pressed at those frames
+  std::string report;      // JSON of the end state (for tests)
+  bool quiet = false;
+};
+
 constexpr double kFrameSeconds = 1.0 / 60.0;  // a scripted frame's wall time
 constexpr int kHistory = 2000;                // points in the panel's live plots
 
 std::string fmt(double v, int digits = 3) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  return formatNumber(v, digits);
 }
 
 long long mtimeOf(const std::string& file) {
@@ -48,14 +59,17 @@ long long mtimeOf(const std::string& file) {
              : -1;
 }
 
-// One run of the scenario in Bullet, restarted whenever a parameter changes.
+// One run of the scenario in Bullet, restarted whenever a parameter changes. Held by pointer and
+// never moved: the session and the scene builder refer to its members.
 struct Live {
+  explicit Live(const Scenario& sc, const std::string& file)
+      : scenario(sc), model(compileModel(sc, file)) {}
   Scenario scenario;
-  std::unique_ptr<Model> model;
+  Model model;           // compiled once per restart; the session and the scene read it
   Trajectory reference;  // RK4, for the bounds the cameras frame and the substep
   std::unique_ptr<BulletSession> session;
-  std::unique_ptr<SceneBuilder> scene;
   Report referenceReport;
+  std::unique_ptr<SceneBuilder> scene;
   Trajectory trail;
   std::vector<float> liapunov, clearance;
   double closest = std::numeric_limits<double>::infinity();
@@ -71,18 +85,22 @@ class Viewer {
 
  private:
   void load();
-  void restart();
+  void restart(const Scenario& scenario);
   void stepTo(double t);
   void sample();
   void panel();
   CameraView camera() const;
   void setView(const std::string& name);
 
+  void makeRenderer(int width, int height);
+
   ViewOptions opt_;
   Window window_;
   std::unique_ptr<Renderer> renderer_;
-  Scenario fileScenario_;
-  Live live_;
+  Scenario params_;  // the scenario as the panel and the keys have set it
+  std::unique_ptr<Live> live_;
+  std::unique_ptr<SceneMeshes> meshes_;  // the live scene's meshes in renderer_: goes first
+  ThreadPool pool_{0};
   std::string error_;
   long long mtime_ = -1;
   bool paused_ = false, help_ = false, trails_ = true, labels_ = true;
@@ -111,36 +129,36 @@ void scrollCallback(GLFWwindow* w, double, double dy) {
 void Viewer::load() {
   try {
     Scenario sc = loadScenario(opt_.scenario);
-    if (!opt_.controller.empty())
-      sc.controller = opt_.controller == "paper" ? ControllerKind::Paper : ControllerKind::Gradient;
-    if (!opt_.avoidance.empty())
-      sc.avoidance = opt_.avoidance == "solid" ? AvoidanceKind::Solid : AvoidanceKind::Point;
-    fileScenario_ = sc;
-    live_.scenario = sc;
-    restart();
+    applyOverrides(sc, opt_.controller, opt_.avoidance);
+    params_ = sc;
+    restart(params_);
     setView(opt_.camera);
   } catch (const ScenarioError& e) {
+    error_ = e.what();
+  } catch (const MemoryError& e) {
     error_ = e.what();
   }
 }
 
-void Viewer::restart() {
-  Live next;
-  next.scenario = live_.scenario;
+void Viewer::restart(const Scenario& scenario) {
+  std::unique_ptr<Live> next;
   try {
-    next.model = std::make_unique<Model>(next.scenario);
+    next = std::make_unique<Live>(scenario, opt_.scenario);
     // The RK4 reference frames the cameras and sizes the substep. Its cost grows as n^2: for a
     // large scene only its start is run (about two seconds' worth of pair terms at most).
-    Scenario head = next.scenario;
-    const double terms = Controller(*next.model).pairTermsPerCall() * 4.0 * stepCount(*next.model);
-    if (terms > 4e9) head.duration = std::max(head.step, head.duration * 4e9 / terms);
-    next.reference = runRk4(Model(head), {1, 0});
-
+    const double terms = Controller(next->model).pairTermsPerCall() * 4.0 * stepCount(next->model);
+    const double until =
+        terms > 4e9 ? std::max(next->model.step(), next->model.duration() * 4e9 / terms) : 0.0;
+    next->reference = runRk4(next->model, {1, &pool_, until});
     BulletOptions bo;
-    bo.reference = &next.reference;
+    bo.reference = &next->reference;
     bo.clearanceQueries = false;
-    next.session = std::make_unique<BulletSession>(next.scenario, bo);
+    bo.pool = &pool_;
+    next->session = std::make_unique<BulletSession>(next->model, bo);
   } catch (const ScenarioError& e) {
+    error_ = e.what();
+    return;
+  } catch (const MemoryError& e) {
     error_ = e.what();
     return;
   }
@@ -149,22 +167,38 @@ void Viewer::restart() {
   style.engine = "Bullet";
   style.trails = trails_;
   style.labels = labels_;
-  next.scene = std::make_unique<SceneBuilder>(*next.model, next.reference, next.referenceReport,
-                                              nullptr, next.scenario.views, style);
+  next->scene = std::make_unique<SceneBuilder>(next->model, next->reference, next->referenceReport,
+                                               nullptr, next->scenario.views, style);
+  // The old scene's meshes go before it does; the new one's come into the same renderer.
+  meshes_.reset();
   live_ = std::move(next);
-  live_.trail.reserve(stepCount(*live_.model) + 2, live_.model->objectCount());
+  if (renderer_) {
+    meshes_ = std::make_unique<SceneMeshes>(*renderer_, live_->model);
+    live_->scene->useMeshes(*meshes_);
+  }
+  live_->trail.reserve(stepCount(live_->model) + 2, live_->model.objectCount());
   sample();
   ++restarts_;
 }
 
+void Viewer::makeRenderer(int width, int height) {
+  meshes_.reset();
+  renderer_ =
+      std::make_unique<Renderer>([this](const char* n) { return window_.proc(n); }, width, height);
+  if (live_) {
+    meshes_ = std::make_unique<SceneMeshes>(*renderer_, live_->model);
+    live_->scene->useMeshes(*meshes_);
+  }
+}
+
 void Viewer::sample() {
   Points x, v, u;
-  live_.session->state(x, v);
-  live_.session->controller().accelerations(x, v, u);
-  live_.trail.append(live_.session->time(), x, v, u);
-  const Model& m = *live_.model;
+  live_->session->state(x, v);
+  live_->session->controller().accelerations(x, v, u);
+  live_->trail.append(live_->session->time(), x, v, u);
+  const Model& m = live_->model;
   // The smallest surface-to-surface clearance now; large scenes are checked every 10th sample.
-  if (m.objectCount() <= 200 || live_.trail.samples() % 10 == 1) {
+  if (m.objectCount() <= 200 || live_->trail.samples() % 10 == 1) {
     double c = std::numeric_limits<double>::infinity();
     for (int i = 0; i < m.objectCount(); ++i) {
       for (int j = i + 1; j < m.objectCount(); ++j) {
@@ -176,21 +210,21 @@ void Viewer::sample() {
                               m.objectRadius()(i));
       }
     }
-    live_.closest = std::min(live_.closest, c);
-    live_.clearance.push_back(static_cast<float>(c));
+    live_->closest = std::min(live_->closest, c);
+    live_->clearance.push_back(static_cast<float>(c));
   }
-  live_.liapunov.push_back(
-      static_cast<float>(std::log10(std::max(1e-12, live_.session->controller().liapunov(v)))));
-  for (auto* h : {&live_.liapunov, &live_.clearance}) {
+  live_->liapunov.push_back(
+      static_cast<float>(std::log10(std::max(1e-12, live_->session->controller().liapunov(v)))));
+  for (auto* h : {&live_->liapunov, &live_->clearance}) {
     if (h->size() > kHistory) h->erase(h->begin(), h->begin() + (h->size() - kHistory));
   }
 }
 
 void Viewer::stepTo(double t) {
-  if (!live_.session) return;
-  t = std::min(t, live_.model->duration());
-  if (t <= live_.session->time()) return;
-  live_.session->advanceTo(t);
+  if (!live_) return;
+  t = std::min(t, live_->model.duration());
+  if (t <= live_->session->time()) return;
+  live_->session->advanceTo(t);
   sample();
 }
 
@@ -205,13 +239,13 @@ CameraView Viewer::camera() const {
 }
 
 void Viewer::setView(const std::string& name) {
-  if (!live_.scene) return;
+  if (!live_->scene) return;
   CameraView c;
   try {
     int w, h;
     window_.framebufferSize(w, h);
-    c = live_.scene->camera(name, live_.session ? live_.session->time() : 0.0,
-                            static_cast<double>(std::max(w, 1)) / std::max(h, 1));
+    c = live_->scene->camera(name, live_ ? live_->session->time() : 0.0,
+                             static_cast<double>(std::max(w, 1)) / std::max(h, 1));
   } catch (const std::invalid_argument& e) {
     error_ = e.what();
     return;
@@ -231,10 +265,10 @@ void Viewer::key(int key) {
       paused_ = !paused_;
       break;
     case GLFW_KEY_RIGHT:
-      if (live_.session) stepTo(live_.session->time() + live_.model->step());
+      if (live_) stepTo(live_->session->time() + live_->model.step());
       break;
     case GLFW_KEY_R:
-      restart();
+      restart(params_);
       break;
     case GLFW_KEY_EQUAL:
     case GLFW_KEY_KP_ADD:
@@ -246,27 +280,26 @@ void Viewer::key(int key) {
       break;
     case GLFW_KEY_T:
       trails_ = !trails_;
-      if (live_.scene) live_.scene->style().trails = trails_;
+      if (live_) live_->scene->style().trails = trails_;
       break;
     case GLFW_KEY_L:
       labels_ = !labels_;
-      if (live_.scene) live_.scene->style().labels = labels_;
+      if (live_) live_->scene->style().labels = labels_;
       break;
     case GLFW_KEY_C:
-      live_.scenario.controller = live_.scenario.controller == ControllerKind::Gradient
-                                      ? ControllerKind::Paper
-                                      : ControllerKind::Gradient;
-      restart();
+      params_.controller = params_.controller == ControllerKind::Gradient
+                               ? ControllerKind::Paper
+                               : ControllerKind::Gradient;
+      restart(params_);
       break;
     case GLFW_KEY_A:
-      live_.scenario.avoidance = live_.scenario.avoidance == AvoidanceKind::Point
-                                     ? AvoidanceKind::Solid
-                                     : AvoidanceKind::Point;
-      restart();
+      params_.avoidance =
+          params_.avoidance == AvoidanceKind::Point ? AvoidanceKind::Solid : AvoidanceKind::Point;
+      restart(params_);
       break;
     case GLFW_KEY_V:
-      if (live_.scene) {
-        const auto names = live_.scene->cameraNames();
+      if (live_) {
+        const auto names = live_->scene->cameraNames();
         viewIndex_ = (viewIndex_ + 1) % static_cast<int>(names.size());
         setView(names[viewIndex_]);
       }
@@ -303,7 +336,7 @@ void Viewer::panel() {
     ImGui::PopStyleColor();
     ImGui::Separator();
   }
-  Scenario& sc = live_.scenario;
+  Scenario& sc = params_;
   bool changed = false;
   ImGui::Text("Parameters (a change restarts the run)");
   changed |= ImGui::InputDouble("alpha", &sc.alpha, 0.5, 2.0, "%.3g");
@@ -321,19 +354,19 @@ void Viewer::panel() {
   }
   sc.alpha = std::max(0.0, sc.alpha);
   sc.beta = std::max(0.0, sc.beta);
-  if (changed) restart();
+  if (changed) restart(params_);
   ImGui::Separator();
-  if (live_.session) {
-    ImGui::Text("t = %.2f s, speed %gx%s", live_.session->time(), speed_,
+  if (live_) {
+    ImGui::Text("t = %.2f s, speed %gx%s", live_->session->time(), speed_,
                 paused_ ? ", paused" : "");
     ImGui::Text("%s controller, %s avoidance", toString(sc.controller), toString(sc.avoidance));
     ImGui::Text("log10 L(t)");
-    ImGui::PlotLines("##L", live_.liapunov.data(), static_cast<int>(live_.liapunov.size()), 0,
+    ImGui::PlotLines("##L", live_->liapunov.data(), static_cast<int>(live_->liapunov.size()), 0,
                      nullptr, FLT_MAX, FLT_MAX, ImVec2(300, 80));
     ImGui::Text("smallest clearance (surface to surface)");
-    ImGui::PlotLines("##c", live_.clearance.data(), static_cast<int>(live_.clearance.size()), 0,
+    ImGui::PlotLines("##c", live_->clearance.data(), static_cast<int>(live_->clearance.size()), 0,
                      nullptr, FLT_MAX, FLT_MAX, ImVec2(300, 80));
-    const auto contacts = live_.session->contacts();
+    const auto contacts = live_->session->contacts();
     ImGui::Text("Bullet contacts: %zu", contacts.size());
     for (const ContactEvent& c : contacts) {
       ImGui::BulletText("%s-%s  %.2f-%.2f s, %.2g deep", c.a.c_str(), c.b.c_str(), c.tStart, c.tEnd,
@@ -369,8 +402,8 @@ int Viewer::run() {
     const size_t at = item.find('@');
     auto it = names.find(item.substr(0, at));
     if (at == std::string::npos || it == names.end()) {
-      throw ScenarioError(
-          "", "--keys",
+      throw UsageError(
+          "--keys",
           "expected KEY@FRAME with KEY one of space right R + - T L C A V P F1 Esc, got \"" + item +
               "\"");
     }
@@ -394,22 +427,22 @@ int Viewer::run() {
     const double now = window_.seconds();
     const double dt = scripted ? kFrameSeconds : std::min(0.1, now - last);
     last = now;
-    const double before = live_.session ? live_.session->time() : 0.0;
-    if (!paused_ && live_.session) {
-      const double goal = live_.session->time() + dt * speed_;
+    const double before = live_ ? live_->session->time() : 0.0;
+    if (!paused_ && live_->session) {
+      const double goal = live_->session->time() + dt * speed_;
       if (scripted) {
         stepTo(goal);
       } else {
         // At most 25 ms of physics per frame, so the window stays responsive; a scene too big
         // for real time then runs slower, and the overlay says how much.
         const double budgetEnd = window_.seconds() + 0.025;
-        const double chunk = 10 * live_.session->bound().physicsStep;
-        while (live_.session->time() < std::min(goal, live_.model->duration()) - 1e-12 &&
+        const double chunk = 10 * live_->session->bound().physicsStep;
+        while (live_->session->time() < std::min(goal, live_->model.duration()) - 1e-12 &&
                window_.seconds() < budgetEnd) {
-          stepTo(std::min(goal, live_.session->time() + chunk));
+          stepTo(std::min(goal, live_->session->time() + chunk));
         }
       }
-      achieved_ = 0.9 * achieved_ + 0.1 * (dt > 0 ? (live_.session->time() - before) / dt : 0.0);
+      achieved_ = 0.9 * achieved_ + 0.1 * (dt > 0 ? (live_->session->time() - before) / dt : 0.0);
     }
 
     // Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
@@ -437,14 +470,13 @@ int Viewer::run() {
     window_.framebufferSize(fw, fh);
     fw = std::max(fw, 16), fh = std::max(fh, 16);
     if (!renderer_ || fw != rw || fh != rh) {
-      renderer_ =
-          std::make_unique<Renderer>([this](const char* n) { return window_.proc(n); }, fw, fh);
+      makeRenderer(fw, fh);
       rw = fw, rh = fh;
     }
     SceneView view;
-    if (live_.scene) {
-      view =
-          live_.scene->liveFrame(live_.trail, live_.session->contacts(), live_.closest, camera());
+    if (live_) {
+      view = live_->scene->liveFrame(live_->trail, live_->session->contacts(), live_->closest,
+                                     camera());
       view.overlay.push_back(
           "speed " + fmt(speed_) + "x" + (paused_ ? ", PAUSED" : "") +
           (!paused_ && achieved_ < 0.9 * speed_
@@ -481,30 +513,31 @@ int Viewer::run() {
   }
   const double elapsed = window_.seconds() - start;
   if (!opt_.report.empty()) {
-    nlohmann::json doc = {{"frames", frame},
-                          {"seconds", elapsed},
-                          {"fps", frame / std::max(elapsed, 1e-9)},
-                          {"draw_fps", frame / std::max(drawSeconds, 1e-9)},
-                          {"paused", paused_},
-                          {"restarts", restarts_ - 1},
-                          {"speed", speed_},
-                          {"sim_time", live_.session ? live_.session->time() : 0.0},
-                          {"error", error_},
-                          {"width", rw},
-                          {"height", rh}};
-    if (live_.session) {
+    ViewerState state;
+    state.frames = frame;
+    state.seconds = elapsed;
+    state.fps = frame / std::max(elapsed, 1e-9);
+    state.drawFps = frame / std::max(drawSeconds, 1e-9);
+    state.paused = paused_;
+    state.restarts = restarts_ - 1;
+    state.speed = speed_;
+    state.simTime = live_ ? live_->session->time() : 0.0;
+    state.error = error_;
+    state.width = rw;
+    state.height = rh;
+    if (live_) {
+      state.running = true;
       const CameraView c = camera();
       Points x, v;
-      live_.session->state(x, v);
-      for (int i = 0; i < live_.model->objectCount(); ++i) {
-        double px = 0, py = 0;
-        const bool seen = Renderer::project(c, rw, rh, x.row(i).transpose(), px, py);
-        doc["objects"].push_back(
-            {{"name", live_.model->objectName(i)}, {"pixel", {px, py}}, {"visible", seen}});
+      live_->session->state(x, v);
+      for (int i = 0; i < live_->model.objectCount(); ++i) {
+        ViewerState::Object o{live_->model.objectName(i)};
+        o.visible = project(c, rw, rh, x.row(i).transpose(), o.pixelX, o.pixelY);
+        state.objects.push_back(o);
       }
-      doc["contacts"] = live_.session->contacts().size();
+      state.contacts = static_cast<long long>(live_->session->contacts().size());
     }
-    writeFileAtomic(opt_.report, doc.dump(2) + "\n");
+    writeFileAtomic(opt_.report, viewerStateJson(state));
   }
   if (!opt_.quiet) {
     std::cout << "view: " << frame << " frames in " << fmt(elapsed) << " s, "
@@ -517,11 +550,15 @@ int Viewer::run() {
   return 0;
 }
 
-}  // namespace
-
 int runViewer(const ViewOptions& options) {
-  // The scenario must load before a window opens: a bad file is an error, not an empty window.
-  loadScenario(options.scenario);
+  // The scenario must load before a window opens: a bad file is an error, not an empty window;
+  // and so must every option that `render` refuses.
+  const Scenario sc = loadScenario(options.scenario);
+  try {
+    SceneBuilder::requireCamera(options.camera, sc.views);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("--camera", e.what());
+  }
   std::unique_ptr<Viewer> viewer;
   try {
     viewer = std::make_unique<Viewer>(options);
@@ -532,6 +569,34 @@ int runViewer(const ViewOptions& options) {
     return 1;
   }
   return viewer->run();
+}
+
+}  // namespace
+
+Command addView(CLI::App& app) {
+  auto options = std::make_shared<ViewOptions>();
+  ViewOptions& vw = *options;
+  CLI::App* vwc = app.add_subcommand(
+      "view",
+      "Watch a scenario live in a window: Bullet steps in real time with the Liapunov plug-in "
+      "(F1 in the window lists the keys)");
+  vwc->add_option("scenario", vw.scenario, "Scenario file (reloaded when it changes)")->required();
+  vwc->add_option("--controller", vw.controller, "gradient or paper")
+      ->check(oneOf({"gradient", "paper"}));
+  vwc->add_option("--avoidance", vw.avoidance, "point or solid")->check(oneOf({"point", "solid"}));
+  vwc->add_option("--camera", vw.camera,
+                  "The first view (iso, top, front, side, orbit or the scenario's)");
+  vwc->add_option("--width", vw.width, "Window width (default 1280)")->check(within(64, 8192));
+  vwc->add_option("--height", vw.height, "Window height (default 720)")->check(within(64, 8192));
+  vwc->add_option("--frames", vw.frames,
+                  "Run N frames (1/60 s each) and exit: for scripts and tests")
+      ->check(atLeast(1.0));
+  vwc->add_option("--screenshot", vw.screenshot, "Write the last frame to this PNG");
+  vwc->add_option("--keys", vw.keys,
+                  "Press keys at frames: KEY@FRAME,... (space right R + - T L C A V P F1 Esc)");
+  vwc->add_option("--report", vw.report, "Write the end state as JSON");
+  vwc->add_flag("-q,--quiet", vw.quiet, "Print nothing but errors");
+  return {vwc, [options] { return runViewer(*options); }};
 }
 
 }  // namespace findpath

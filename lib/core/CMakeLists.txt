@@ -1,6 +1,7 @@
 # findpath::core: the paper's mathematics. Eigen only: no Bullet, GL, JSON or assimp.
 add_library(findpath_core
   src/controller.cpp
+  src/format.cpp
   src/metrics.cpp
   src/memory.cpp
   src/mesh.cpp
@@ -8,6 +9,7 @@ add_library(findpath_core
   src/rk4.cpp
   src/scenario.cpp
   src/synthetic.cpp
+  src/thread_pool.cpp
   src/validation.cpp)
 add_library(findpath::core ALIAS findpath_core)
 target_include_directories(findpath_core PUBLIC include)

@@ -2,6 +2,7 @@
 find_package(assimp REQUIRED)
 add_library(findpath_io
   src/mesh_file.cpp
+  src/output.cpp
   src/results.cpp
   src/scenario_json.cpp)
 add_library(findpath::io ALIAS findpath_io)

@@ -4,4 +4,4 @@ add_library(findpath_media src/png.cpp src/frame_pipeline.cpp src/plot.cpp src/r
   src/report_page.cpp)
 add_library(findpath::media ALIAS findpath_media)
 target_include_directories(findpath_media PUBLIC include)
-target_link_libraries(findpath_media PUBLIC findpath::core Threads::Threads PRIVATE PkgConfig::Png findpath_flags)
+target_link_libraries(findpath_media PUBLIC findpath::core Threads::Threads PRIVATE findpath::io PkgConfig::Png findpath_flags)

@@ -1,7 +1,8 @@
-# findpath::platform: GL contexts. OSMesa (headless default) and EGL surfaceless (optional:
-# Mesa 25.1 removed OSMesa, EGL is its successor). The renderer only receives a proc loader.
+# findpath::platform: what this machine offers. GL contexts: OSMesa (headless default) and EGL
+# surfaceless (optional: Mesa 25.1 removed OSMesa, EGL is its successor), the renderer only
+# receiving a proc loader; a desktop window (GLFW); and the memory a run may use.
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
-add_library(findpath_platform src/osmesa_context.cpp src/driver_allocations.cpp)
+add_library(findpath_platform src/osmesa_context.cpp src/driver_allocations.cpp src/memory.cpp)
 if(FINDPATH_WITH_EGL)
   pkg_check_modules(Egl REQUIRED IMPORTED_TARGET egl)
   target_sources(findpath_platform PRIVATE src/egl_context.cpp)

@@ -12,7 +12,8 @@ TEST_CASE("Any number of threads gives the same bits", "[controller][determinism
     sc.avoidance = av;
     sc.pairs = {{PairOverride::Parameter::Beta, "A7", "A300", 9.0}};
     const Model m(sc);
-    Controller one(m, 1), two(m, 2), three(m, 3);
+    ThreadPool pool2(2), pool3(3);
+    Controller one(m), two(m, &pool2), three(m, &pool3);
     REQUIRE(one.pairTermsPerCall() == 400LL * 399 + 400LL * 449);
     Points a, b, c;
     one.accelerations(m.initialState().position, m.initialState().velocity, a);
@@ -29,7 +30,7 @@ TEST_CASE("A pair switched off contributes nothing, even on its surface", "[cont
   sc.objects[0].position = sc.obstacles[0].center + Eigen::Vector3d(sc.obstacles[0].radius, 0, 0);
   sc.pairs = {{PairOverride::Parameter::Alpha, "A1", "O1", 0.0}};
   const Model m(sc);
-  Controller ctl(m, 1);
+  Controller ctl(m);
   Points u;
   ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
   CHECK(u.allFinite());
@@ -39,7 +40,7 @@ TEST_CASE("A pair switched off contributes nothing, even on its surface", "[cont
   without.pairs.clear();
   const Model m2(without);
   Points u2;
-  Controller(m2, 1).accelerations(m2.initialState().position, m2.initialState().velocity, u2);
+  Controller(m2).accelerations(m2.initialState().position, m2.initialState().velocity, u2);
   CHECK((u.row(0) - u2.row(0)).norm() <= 1e-12 * u2.row(0).norm());
 }
 
@@ -48,7 +49,7 @@ TEST_CASE("Without avoidance the controller is a damped spring to the target", "
   sc.alpha = 0.0;
   sc.beta = 0.0;
   const Model m(sc);
-  Controller ctl(m, 1);
+  Controller ctl(m);
   CHECK(ctl.pairTermsPerCall() == 0);
   Points u;
   const State& s = m.initialState();

@@ -120,7 +120,7 @@ TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
     const Model m(parseScenario(test::vectorCaseScenario(c, "gradient"), "vector"));
     const State& s = m.initialState();
     CHECK(liapunov(m, s.position, s.velocity) == Approx(c["L"].get<double>()).epsilon(1e-12));
-    Controller ctl(m, 1);
+    Controller ctl(m);
     Points g;
     ctl.minusGradient(s.position, g);
     CHECK(relativeError(g, fromJson(c["minus_grad_L"])) < 1e-12);
@@ -134,7 +134,7 @@ TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors",
   const nlohmann::json vectors = test::liapunovVectors();
   for (const nlohmann::json& c : vectors["cases"]) {
     const Model m(parseScenario(test::vectorCaseScenario(c, "paper"), "vector"));
-    Controller ctl(m, 1);
+    Controller ctl(m);
     Points u;
     ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
     // The vectors leave out the damping term -K r.
@@ -150,7 +150,7 @@ TEST_CASE("The gradient controller equals minus the autodiff gradient of L",
   int states = 0;
   for (const Scenario& sc : variedScenarios()) {
     const Model m(sc);
-    Controller ctl(m, 1);
+    Controller ctl(m);
     for (int k = 0; k < 8; ++k, ++states) {
       const State s = perturbed(m, rng);
       const AutoGradient ad = autodiff(m, s.position, s.velocity);
@@ -173,7 +173,7 @@ TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along
       Scenario sc = base;
       sc.controller = kind;
       const Model m(sc);
-      Controller ctl(m, 1);
+      Controller ctl(m);
       const State s = perturbed(m, rng);
       const AutoGradient ad = autodiff(m, s.position, s.velocity);
       Points u;
@@ -200,8 +200,8 @@ TEST_CASE("The paper controller differs from the gradient by twice its last sum"
   const Model gradient(sc);
   const State& s = gradient.initialState();
   Points up, ug;
-  Controller(paper, 1).accelerations(s.position, s.velocity, up);
-  Controller(gradient, 1).accelerations(s.position, s.velocity, ug);
+  Controller(paper).accelerations(s.position, s.velocity, up);
+  Controller(gradient).accelerations(s.position, s.velocity, ug);
   // The printed sum is + beta_ji G_j / V_ji^2 (x_j - x_i); the derivative of eq. (3) gives
   // + beta_ji G_j / V_ji^2 (x_i - x_j). So gradient - paper = 2 sum_j beta_ji G_j / V_ji^2 (x_i -
   // x_j).

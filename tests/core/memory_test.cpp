@@ -1,7 +1,7 @@
 // Estimates of what a run holds in memory, and the refusals built on them.
 #include <catch2/catch.hpp>
-#include <cstdlib>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/mesh_file.hpp"
@@ -37,30 +37,30 @@ TEST_CASE("A trajectory's bytes are its samples times 9 doubles an object", "[me
   CHECK(trajectorySamples(m, 10) < trajectorySamples(m, 1) / 9);
 }
 
-TEST_CASE("A run too large is refused with the estimate, and the advice fits", "[memory]") {
+TEST_CASE("A run too large is refused with the estimate and what it needs", "[memory]") {
   const Model m(loadScenario(test::scenarioPath("example1")));
   const double bytes = trajectoryBytes(m, 1);
   CHECK_NOTHROW(requireTrajectoryMemory(m, 1, 1, 10 * bytes));
   CHECK_NOTHROW(requireTrajectoryMemory(m, 1, 1, 0.0));  // nothing known: nothing refused
-  CHECK_THROWS_AS(requireTrajectoryMemory(m, 1, 2, 2 * bytes), ScenarioError);
+  CHECK_THROWS_AS(requireTrajectoryMemory(m, 1, 2, 2 * bytes), MemoryError);
   std::string msg;
   try {
     requireTrajectoryMemory(m, 1, 1, bytes / 4);
-  } catch (const ScenarioError& e) {
+  } catch (const MemoryError& e) {
     msg = e.what();
     CHECK(e.field() == "duration");
+    CHECK(e.need() == bytes);
+    CHECK(e.available() == bytes / 4);
+    CHECK(e.inFile("x.json").what() == "x.json: " + msg);
   }
   INFO(msg);
   // 4002 samples of 1 + 9 * 3 doubles: 896 448 bytes.
-  CHECK_THAT(msg, Catch::StartsWith("duration: keeping 4002 samples of 3 objects needs about "
-                                    "875 KiB, and findpath uses at most 80% of the 219 KiB"));
-  // The --sample-every it suggests is enough.
-  const auto at = msg.find("--sample-every ");
-  REQUIRE(at != std::string::npos);
-  const int k = std::atoi(msg.c_str() + at + 15);
-  CHECK(k > 4);
-  CHECK_NOTHROW(requireTrajectoryMemory(m, k, 1, bytes / 4));
-  CHECK_THROWS(requireTrajectoryMemory(m, k / 2, 1, bytes / 4));
+  CHECK(msg ==
+        "duration: keeping 4002 samples of 3 objects needs about 875 KiB, and findpath uses at "
+        "most 80% of the 219 KiB this machine has available; expected a shorter duration or a "
+        "larger step");
+  // Fewer samples fit.
+  CHECK_NOTHROW(requireTrajectoryMemory(m, 8, 1, bytes / 4));
 }
 
 TEST_CASE("Bytes are shown in binary units", "[memory]") {
@@ -70,28 +70,17 @@ TEST_CASE("Bytes are shown in binary units", "[memory]") {
   CHECK(formatBytes(3.0 * 1024 * 1024 * 1024 * 1024) == "3.0 TiB");
 }
 
-TEST_CASE("FINDPATH_MEMORY_LIMIT lowers what is available", "[memory]") {
-  ::setenv("FINDPATH_MEMORY_LIMIT", "3M", 1);
-  CHECK(availableMemory() == 3.0 * 1024 * 1024);
-  ::setenv("FINDPATH_MEMORY_LIMIT", "junk", 1);
-  const double machine = availableMemory();
-  ::unsetenv("FINDPATH_MEMORY_LIMIT");
-  CHECK(availableMemory() == Approx(machine).epsilon(0.05));
-  CHECK(machine > 0.0);
-}
-
 TEST_CASE("A mesh cover too fine for memory is refused before it is built", "[memory][cover]") {
   Scenario sc = loadScenario(test::scenarioPath("window"));
   sc.obstacles[0].coverRadius = 0.1;
-  ::setenv("FINDPATH_MEMORY_LIMIT", "64M", 1);
   std::string msg;
   try {
-    Model m(sc);
-  } catch (const ScenarioError& e) {
+    Model m(sc, 64.0 * 1024 * 1024);
+  } catch (const MemoryError& e) {
     msg = e.what();
     CHECK(e.field() == "obstacles[0].cover_radius");
+    CHECK(e.need() > 0.8 * e.available());
   }
-  ::unsetenv("FINDPATH_MEMORY_LIMIT");
   INFO(msg);
   CHECK_THAT(msg, Catch::Contains("64 MiB this machine has available"));
   CHECK_THAT(msg, Catch::Contains("expected a larger cover_radius ("));

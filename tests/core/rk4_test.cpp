@@ -62,7 +62,7 @@ TEST_CASE("A step that does not divide the duration ends exactly on it", "[rk4]"
   Scenario sc = oscillator(0.3);
   const Model m(sc);
   CHECK(stepCount(m) == 34);
-  const Trajectory tr = runRk4(m, {5, 1});
+  const Trajectory tr = runRk4(m, {5});
   CHECK(tr.time.back() == 10.0);
   // Steps 0, 5, ..., 30, and the last (34).
   CHECK(tr.samples() == 8);
@@ -102,7 +102,8 @@ TEST_CASE("Examples 1 and 2 end inside their targets, and L never rises", "[rk4]
 
 TEST_CASE("The same scenario gives the same bits", "[rk4][determinism]") {
   const Model m(loadScenario(test::scenarioPath("example2")));
-  const Trajectory a = runRk4(m, {1, 1}), b = runRk4(m, {1, 2});
+  ThreadPool two(2);
+  const Trajectory a = runRk4(m, {1}), b = runRk4(m, {1, &two});
   REQUIRE(a.samples() == b.samples());
   for (int s = 0; s < a.samples(); s += 97) {
     CHECK((a.position(s).array() == b.position(s).array()).all());

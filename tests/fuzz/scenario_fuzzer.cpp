@@ -8,6 +8,7 @@
 #include <string>
 
 #include "findpath/core/controller.hpp"
+#include "findpath/core/memory.hpp"
 #include "findpath/io/scenario_json.hpp"
 
 namespace fp = findpath;
@@ -20,14 +21,6 @@ namespace {
 }
 
 }  // namespace
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  // Mesh covers stay below about 80 000 spheres: a legitimate cover of 200 000 (the window wall at
-  // cover_radius 0.5, 0.8 s in a release build) took 13 s under the sanitizers and coverage and
-  // tripped libFuzzer's timeout. Larger covers are refused with the memory message instead.
-  ::setenv("FINDPATH_MEMORY_LIMIT", "16M", 1);
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -51,16 +44,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (once != twice) finding("the scenario does not survive a round trip", once + "\n" + twice);
   try {
-    const fp::Model model = fp::buildModel(sc, "fuzz.json");
+    // Mesh covers stay below about 80 000 spheres: a legitimate cover of 200 000 (the window wall
+    // at cover_radius 0.5, 0.8 s in a release build) took 13 s under the sanitizers and coverage
+    // and tripped libFuzzer's timeout. Larger covers are refused with the memory message instead.
+    const fp::Model model(sc, 16.0 * 1024 * 1024);
     // One controller call at the start: the model's arrays agree with each other.
-    fp::Controller controller(model, 1);
+    fp::Controller controller(model);
     fp::Points u;
     controller.accelerations(model.initialState().position, model.initialState().velocity, u);
     if (u.rows() != model.objectCount()) finding("the control has the wrong shape", once);
-    if (!controller.inDomain()) finding("buildModel accepted a start outside D(L)", once);
+    if (!controller.inDomain()) finding("the Model accepted a start outside D(L)", once);
   } catch (const fp::ScenarioError& e) {
-    const std::string what = e.what();
-    if (what.rfind("fuzz.json", 0) != 0) finding("an error that does not name the file", what);
+    // The core's errors name the field; the app adds the file.
+    if (e.field().empty()) finding("a model error that names no field", e.what());
+  } catch (const fp::MemoryError& e) {
+    if (e.field().empty()) finding("a memory refusal that names no field", e.what());
   }
   return 0;
 }

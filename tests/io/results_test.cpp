@@ -13,7 +13,7 @@ using namespace findpath;
 
 TEST_CASE("trajectory.csv has a header and one row per sample and object", "[io][results]") {
   const Model m(loadScenario(test::scenarioPath("example1")));
-  const Trajectory tr = runRk4(m, {100, 1});
+  const Trajectory tr = runRk4(m, {100});
   const std::string csv = trajectoryCsv(m, tr);
   std::istringstream in(csv);
   std::string line;
@@ -35,7 +35,7 @@ TEST_CASE("trajectory.csv has a header and one row per sample and object", "[io]
 
 TEST_CASE("report.json holds the keys of simulate", "[io][results]") {
   const Model m(loadScenario(test::scenarioPath("example2")));
-  const Trajectory tr = runRk4(m, {10, 1});
+  const Trajectory tr = runRk4(m, {10});
   const Report rep = analyse(m, tr);
   const auto doc = nlohmann::json::parse(reportJson(m, tr, rep, {"example2", "rk4"}));
   CHECK(doc["scenario"] == "example2");
@@ -76,7 +76,8 @@ TEST_CASE("Files are written whole, through a temporary that does not stay", "[i
 
 TEST_CASE("Example 1's trajectory.csv is pinned by its hash", "[io][determinism]") {
   const Model m(loadScenario(test::scenarioPath("example1")));
-  const std::string csv = trajectoryCsv(m, runRk4(m, {1, 2}));
+  ThreadPool two(2);
+  const std::string csv = trajectoryCsv(m, runRk4(m, {1, &two}));
   // FNV-1a, 64 bits, of the whole file. It changes with the controller's arithmetic (order of the
   // sums, vector width: FINDPATH_ARCH), the compiler or its flags (-ffp-contract), RK4, and the
   // CSV's number format; not with the thread count or the run. Update it only for such a change,

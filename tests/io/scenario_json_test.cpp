@@ -2,10 +2,75 @@
 #include <catch2/catch.hpp>
 
 #include "findpath/core/memory.hpp"
+#include "findpath/core/model.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "findpath/platform/memory.hpp"
 #include "support.hpp"
 
 using namespace findpath;
+
+namespace {
+
+// Every field of two scenarios, one by one (not the writer's text against itself).
+void requireSameScenario(const Scenario& a, const Scenario& b) {
+  CHECK(a.name == b.name);
+  CHECK(a.description == b.description);
+  CHECK(a.duration == b.duration);
+  CHECK(a.step == b.step);
+  CHECK(a.alpha == b.alpha);
+  CHECK(a.beta == b.beta);
+  CHECK(a.controller == b.controller);
+  CHECK(a.avoidance == b.avoidance);
+  REQUIRE(a.objects.size() == b.objects.size());
+  for (size_t i = 0; i < a.objects.size(); ++i) {
+    const ObjectSpec &p = a.objects[i], &q = b.objects[i];
+    INFO("object " << p.name);
+    CHECK(p.name == q.name);
+    CHECK(p.position == q.position);
+    CHECK(p.velocity == q.velocity);
+    CHECK(p.radius == q.radius);
+    CHECK(p.mass == q.mass);
+    CHECK(p.target.name == q.target.name);
+    CHECK(p.target.center == q.target.center);
+    CHECK(p.target.radius == q.target.radius);
+    CHECK(p.convergence == q.convergence);
+    CHECK(p.modelFile == q.modelFile);
+    CHECK(p.model.vertices == q.model.vertices);
+    CHECK(p.model.triangles == q.model.triangles);
+  }
+  REQUIRE(a.obstacles.size() == b.obstacles.size());
+  for (size_t k = 0; k < a.obstacles.size(); ++k) {
+    const ObstacleSpec &p = a.obstacles[k], &q = b.obstacles[k];
+    INFO("obstacle " << p.name);
+    CHECK(p.name == q.name);
+    CHECK(p.isMesh() == q.isMesh());
+    CHECK(p.center == q.center);
+    CHECK(p.radius == q.radius);
+    CHECK(p.meshFile == q.meshFile);
+    CHECK(p.position == q.position);
+    CHECK(p.rotation == q.rotation);
+    CHECK(p.scale == q.scale);
+    CHECK(p.coverRadius == q.coverRadius);
+    CHECK(p.mesh.vertices == q.mesh.vertices);
+    CHECK(p.mesh.triangles == q.mesh.triangles);
+  }
+  REQUIRE(a.pairs.size() == b.pairs.size());
+  for (size_t k = 0; k < a.pairs.size(); ++k) {
+    CHECK(a.pairs[k].parameter == b.pairs[k].parameter);
+    CHECK(a.pairs[k].object == b.pairs[k].object);
+    CHECK(a.pairs[k].avoid == b.pairs[k].avoid);
+    CHECK(a.pairs[k].value == b.pairs[k].value);
+  }
+  REQUIRE(a.views.size() == b.views.size());
+  for (size_t k = 0; k < a.views.size(); ++k) {
+    CHECK(a.views[k].name == b.views[k].name);
+    CHECK(a.views[k].eye == b.views[k].eye);
+    CHECK(a.views[k].lookAt == b.views[k].lookAt);
+    CHECK(a.views[k].fov == b.views[k].fov);
+  }
+}
+
+}  // namespace
 
 TEST_CASE("Example 1 holds Table I", "[io][examples]") {
   const Scenario sc = loadScenario(test::scenarioPath("example1"));
@@ -40,7 +105,7 @@ TEST_CASE("Example 2 holds Table II, with T4 and T5 as obstacles", "[io][example
   CHECK(sc.objects[1].convergence == Eigen::Vector3d::Constant(5.0));
 }
 
-TEST_CASE("A scenario survives a round trip through JSON", "[io]") {
+TEST_CASE("A scenario with overrides survives a round trip through JSON", "[io]") {
   Scenario sc = loadScenario(test::scenarioPath("example2"));
   sc.controller = ControllerKind::Paper;
   sc.avoidance = AvoidanceKind::Solid;
@@ -50,11 +115,27 @@ TEST_CASE("A scenario survives a round trip through JSON", "[io]") {
               {PairOverride::Parameter::Beta, "A2", "A3", 0.0}};
   const std::string text = scenarioToJson(sc);
   const Scenario back = parseScenario(text, "roundtrip");
-  CHECK(scenarioToJson(back) == text);
+  requireSameScenario(sc, back);
   CHECK(back.objects[1].convergence == Eigen::Vector3d(1, 2, 3));
   CHECK(back.pairs.size() == 2);
   CHECK(back.pairs[1].parameter == PairOverride::Parameter::Beta);
   CHECK(back.controller == ControllerKind::Paper);
+}
+
+TEST_CASE("Every committed scenario reads back field by field from what scenarioToJson writes",
+          "[io]") {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(test::sourceDir() / "assets" / "scenarios")) {
+    if (entry.path().extension() != ".json") continue;
+    INFO(entry.path().filename().string());
+    const Scenario original = loadScenario(entry.path());
+    const Scenario back =
+        parseScenario(scenarioToJson(original), "written", entry.path().parent_path());
+    requireSameScenario(original, back);
+    ++count;
+  }
+  CHECK(count >= 6);
 }
 
 TEST_CASE("Defaults: velocity zero, mass 1, target names T<k>", "[io]") {
@@ -80,15 +161,20 @@ TEST_CASE("Every bad scenario under tests/io/bad_scenarios gives its own message
     expected.pop_back();  // the newline
     std::string got = "(no error)";
     try {
-      // What `findpath simulate` checks before it runs.
+      // What `findpath simulate` checks before it runs: the file, the model with this machine's
+      // memory, the trajectory's memory.
       const Scenario sc = loadScenario(entry.path());
-      const Model model = buildModel(sc, entry.path().string());
       try {
+        const Model model(sc, availableMemory());
         requireTrajectoryMemory(model, 1, 1, availableMemory());
       } catch (const ScenarioError& e) {
         throw e.inFile(entry.path().string());
+      } catch (const MemoryError& e) {
+        throw e.inFile(entry.path().string());
       }
     } catch (const ScenarioError& e) {
+      got = e.what();
+    } catch (const MemoryError& e) {
       got = e.what();
     }
     INFO(entry.path().string());

@@ -13,7 +13,7 @@ using namespace findpath;
 
 TEST_CASE("Every plot of a run is a PNG of its size with lines on it", "[media][plots]") {
   const Model m(loadScenario(test::scenarioPath("example2")));
-  const Trajectory tr = runRk4(m, {5, 1});
+  const Trajectory tr = runRk4(m, {5});
   const Report rep = analyse(m, tr);
   const auto dir = std::filesystem::temp_directory_path() / "findpath_plots_test";
   std::filesystem::remove_all(dir);
@@ -42,7 +42,7 @@ TEST_CASE("Every plot of a run is a PNG of its size with lines on it", "[media][
 
 TEST_CASE("The plots say what they show", "[media][plots]") {
   const Model m(loadScenario(test::scenarioPath("example1")));
-  const Trajectory tr = runRk4(m, {20, 1});
+  const Trajectory tr = runRk4(m, {20});
   const Report rep = analyse(m, tr);
   Validation val;
   val.contacts.push_back({"A2", "A3", 1.9, 2.1, 1.2, Eigen::Vector3d::Zero()});

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/physics/liapunov_steering.hpp"
@@ -55,13 +57,23 @@ double analyticContact(double offset) {
   return hi;
 }
 
+// A user's own Bullet world, without gravity, for the plug-in.
+struct UserWorld {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  UserWorld() { world.setGravity(btVector3(0, 0, 0)); }
+};
+
 BulletRun validate(const Scenario& sc, double physicsStep = 0.0) {
   const Model m(sc);
-  const Trajectory ref = runRk4(m, {1, 1});
+  const Trajectory ref = runRk4(m, {1});
   BulletOptions opt;
   opt.physicsStep = physicsStep;
   opt.reference = &ref;
-  BulletRun run = runBullet(sc, opt);
+  BulletRun run = runBullet(m, opt);
   run.validation.deviationFromRk4 = largestDeviation(run.trajectory, ref);
   return run;
 }
@@ -166,13 +178,8 @@ TEST_CASE("The plug-in steers a user's own world, several substeps per stepSimul
   const Scenario sc = loadScenario(test::scenarioPath("example1"));
   // The reference: findpath's own driver, one substep per call.
   const BulletRun ours = validate(sc, 0.005);
-
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, 0));
+  UserWorld user;
+  btDiscreteDynamicsWorld& world = user.world;
   btSphereShape shape(4.0);
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   LiapunovSteering steering(world, {sc.alpha, sc.beta, sc.controller, sc.avoidance, {}});
@@ -207,12 +214,12 @@ TEST_CASE("With contact response Bullet resolves the contact instead of only obs
           "[physics][contact]") {
   const Scenario sc = crossing(0.5, 0.0);
   const Model m(sc);
-  const Trajectory ref = runRk4(m, {1, 1});
+  const Trajectory ref = runRk4(m, {1});
   BulletOptions observe;
   observe.reference = &ref;
   BulletOptions respond = observe;
   respond.contactResponse = true;
-  const BulletRun a = runBullet(sc, observe), b = runBullet(sc, respond);
+  const BulletRun a = runBullet(m, observe), b = runBullet(m, respond);
   REQUIRE_FALSE(b.validation.contacts.empty());
   // Observing, the spheres pass through each other to 1.5 deep (2 - offset); resolved, pushed apart
   // within a few substeps, so the deepest overlap stays far smaller and the paths differ.
@@ -241,4 +248,80 @@ TEST_CASE("Bullet sees a mesh obstacle's triangles: contact with avoidance off, 
   CHECK(on.validation.collisionFree());
   CHECK(on.validation.bulletMinClearance.b == "wall");
   CHECK(on.validation.bulletMinClearance.value > 0.0);
+}
+
+TEST_CASE("The plug-in steers a compiled Model's bodies without compiling it again",
+          "[physics][plugin]") {
+  const Scenario sc = loadScenario(test::scenarioPath("example2"));
+  const Model model(sc);
+  const BulletRun ours = validate(sc, 0.005);
+  UserWorld user;
+  btDiscreteDynamicsWorld& world = user.world;
+  std::vector<std::unique_ptr<btSphereShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<btRigidBody*> raw;
+  for (int i = 0; i < model.objectCount(); ++i) {
+    shapes.push_back(std::make_unique<btSphereShape>(model.objectRadius()(i)));
+    btRigidBody::btRigidBodyConstructionInfo info(model.mass()(i), nullptr, shapes.back().get());
+    const auto p = model.initialState().position.row(i);
+    const auto v = model.initialState().velocity.row(i);
+    info.m_startWorldTransform.setOrigin(btVector3(p(0), p(1), p(2)));
+    auto b = std::make_unique<btRigidBody>(info);
+    b->setLinearVelocity(btVector3(v(0), v(1), v(2)));
+    b->setActivationState(DISABLE_DEACTIVATION);
+    b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    world.addRigidBody(b.get());
+    raw.push_back(b.get());
+    bodies.push_back(std::move(b));
+  }
+  ThreadPool pool(2);
+  LiapunovSteering steering(world, model, raw, &pool);
+  CHECK(&steering.model() == &model);
+  for (int frame = 0; frame < 10; ++frame) world.stepSimulation(0.1, 20, 0.005);
+  CHECK(steering.substeps() == 200);
+  Points x, v;
+  steering.readState(x, v);
+  const double gap = (x - ours.trajectory.position(100)).cwiseAbs().maxCoeff();
+  INFO("gap " << gap);
+  CHECK(gap < 1e-9);
+  CHECK_THROWS_AS(LiapunovSteering(world, model, {raw[0]}), std::invalid_argument);
+  for (auto& b : bodies) world.removeRigidBody(b.get());
+}
+
+namespace {
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("A Bullet run gives the same bits for any thread count, and Example 1's is pinned",
+          "[physics][determinism]") {
+  // 400 objects and 50 obstacles: 339 000 pair terms a call, enough to split rows across threads.
+  Scenario sc = latticeScenario(400, 50, 1);
+  sc.duration = 0.1;
+  const Model m(sc);
+  const Trajectory ref = runRk4(m);
+  std::string first;
+  for (int threads : {1, 2, 3}) {
+    ThreadPool pool(threads);
+    BulletOptions opt;
+    opt.reference = &ref;
+    opt.pool = &pool;
+    opt.clearanceQueries = false;
+    const std::string csv = trajectoryCsv(m, runBullet(m, opt).trajectory);
+    if (first.empty()) first = csv;
+    INFO(threads << " threads");
+    CHECK(csv == first);
+  }
+  // FNV-1a of Example 1's validate trajectory (automatic substep). It changes with the
+  // controller's arithmetic, Bullet's build, the compiler or its flags, as the RK4 pin does.
+  const BulletRun e1 = validate(loadScenario(test::scenarioPath("example1")));
+  const std::string csv =
+      trajectoryCsv(Model(loadScenario(test::scenarioPath("example1"))), e1.trajectory);
+  CHECK(csv.size() == 2276059u);
+  CHECK(fnv1a(csv) == 0xed867091b2470901ULL);
 }

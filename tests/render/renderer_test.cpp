@@ -10,6 +10,7 @@
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
 #include "findpath/platform/context.hpp"
+#include "findpath/render/camera.hpp"
 #include "findpath/render/renderer.hpp"
 #include "findpath/render/scene_builder.hpp"
 #include "support.hpp"
@@ -63,7 +64,7 @@ TEST_CASE("An off-screen render is not blank and each object has its colour wher
   CHECK(nonWhite > 2000);
   for (int i = 0; i < 3; ++i) {
     double x, y;
-    REQUIRE(Renderer::project(v.camera, 320, 180, v.spheres[i].center, x, y));
+    REQUIRE(project(v.camera, 320, 180, v.spheres[i].center, x, y));
     const std::uint8_t* p = img.pixel(static_cast<int>(x), static_cast<int>(y));
     INFO("sphere " << i << " at (" << x << ", " << y << "): " << int(p[0]) << " " << int(p[1])
                    << " " << int(p[2]));
@@ -118,7 +119,7 @@ TEST_CASE("A fixed scene matches its golden image", "[render][golden]") {
 TEST_CASE("The scene builder frames a run and follows its objects", "[render][scene]") {
   const Scenario sc = loadScenario(test::scenarioPath("example2"));
   const Model m(sc);
-  const Trajectory tr = runRk4(m, {10, 1});
+  const Trajectory tr = runRk4(m, {10});
   const Report rep = analyse(m, tr);
   const SceneBuilder scene(m, tr, rep, nullptr, sc.views, {});
   for (const std::string& name : scene.cameraNames()) {
@@ -126,8 +127,7 @@ TEST_CASE("The scene builder frames a run and follows its objects", "[render][sc
     // Every object's start projects inside the image.
     for (int i = 0; i < m.objectCount(); ++i) {
       double x, y;
-      REQUIRE(
-          Renderer::project(cam, 1280, 720, m.initialState().position.row(i).transpose(), x, y));
+      REQUIRE(project(cam, 1280, 720, m.initialState().position.row(i).transpose(), x, y));
       INFO(name << ": object " << i << " at " << x << ", " << y);
       CHECK(x > 0);
       CHECK(x < 1280);
@@ -174,6 +174,7 @@ TEST_CASE("EGL surfaceless draws the same picture as OSMesa, where it exists", "
 TEST_CASE("A mesh appears where its transform puts it", "[render][mesh]") {
   const MeshData pillar = loadMesh(test::sourceDir() / "assets" / "meshes" / "pillar.obj");
   Renderer r(loader(context()), 320, 180);
+  const MeshHandle handle = r.createMesh(pillar);
   for (const Eigen::Vector3d& at : {Eigen::Vector3d(-8, 0, -4), Eigen::Vector3d(8, 0, -4)}) {
     SceneView v;
     v.camera.eye = Eigen::Vector3d(0, -40, 0);
@@ -181,16 +182,51 @@ TEST_CASE("A mesh appears where its transform puts it", "[render][mesh]") {
     Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
     t.topLeftCorner<3, 3>() = Eigen::Vector3d(2, 2, 8).asDiagonal();
     t.topRightCorner<3, 1>() = at;
-    v.meshes.push_back({&pillar, t, Rgba(0.1f, 0.2f, 0.9f, 1)});
+    v.meshes.push_back({handle, t, Rgba(0.1f, 0.2f, 0.9f, 1)});
     r.draw(v);
     const Image& img = r.readBack();
     double x, y, xo, yo;
-    REQUIRE(Renderer::project(v.camera, 320, 180, at + Eigen::Vector3d(0, 0, 4), x, y));
-    REQUIRE(Renderer::project(v.camera, 320, 180, -at + Eigen::Vector3d(0, 0, 4), xo, yo));
+    REQUIRE(project(v.camera, 320, 180, at + Eigen::Vector3d(0, 0, 4), x, y));
+    REQUIRE(project(v.camera, 320, 180, -at + Eigen::Vector3d(0, 0, 4), xo, yo));
     INFO("pillar at x = " << at(0));
     CHECK(dominantChannel(img.pixel(static_cast<int>(x), static_cast<int>(y))) == 2);
     // Where the other position projects, the background shows.
     const std::uint8_t* bg = img.pixel(static_cast<int>(xo), static_cast<int>(yo));
     CHECK(bg[0] + bg[1] + bg[2] > 700);
   }
+}
+
+TEST_CASE("A mesh is drawn by its handle: a new mesh of the same size is never the old one",
+          "[render][mesh]") {
+  // Two meshes with the same vertex and triangle counts, 16 apart: the cache keyed by address and
+  // counts would draw the first where the second was asked for.
+  const MeshData pillar = loadMesh(test::sourceDir() / "assets" / "meshes" / "pillar.obj")
+                              .transformed({-8, 0, -4}, {0, 0, 0}, {2, 2, 8});
+  Renderer r(loader(context()), 320, 180);
+  SceneView v;
+  v.camera.eye = Eigen::Vector3d(0, -40, 0);
+  v.camera.target = Eigen::Vector3d::Zero();
+  double left, right, y;
+  REQUIRE(project(v.camera, 320, 180, {-8, 0, 0}, left, y));
+  REQUIRE(project(v.camera, 320, 180, {8, 0, 0}, right, y));
+  auto blueAt = [&](double x) {
+    const std::uint8_t* p = r.readBack().pixel(static_cast<int>(x), static_cast<int>(y));
+    return p[2] > p[0] + 60 && p[2] > p[1] + 60;  // the white background is not blue
+  };
+  MeshHandle first = r.createMesh(pillar);
+  v.meshes = {{first, Eigen::Matrix4d::Identity(), Rgba(0.1f, 0.2f, 0.9f, 1)}};
+  r.draw(v);
+  CHECK(blueAt(left));
+  CHECK_FALSE(blueAt(right));
+  r.destroyMesh(first);
+  r.draw(v);
+  CHECK_FALSE(blueAt(left));  // a destroyed handle draws nothing
+  const MeshData moved = pillar.transformed({16, 0, 0}, {0, 0, 0}, {1, 1, 1});
+  REQUIRE(moved.vertices.rows() == pillar.vertices.rows());
+  const MeshHandle second = r.createMesh(moved);
+  CHECK(second.id != first.id);
+  v.meshes = {{second, Eigen::Matrix4d::Identity(), Rgba(0.1f, 0.2f, 0.9f, 1)}};
+  r.draw(v);
+  CHECK(blueAt(right));
+  CHECK_FALSE(blueAt(left));
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <thread>
 #include <vector>
 
 namespace findpath {
@@ -217,10 +216,9 @@ RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
 
 }  // namespace
 
-Controller::Controller(const Model& model, int threads)
+Controller::Controller(const Model& model, ThreadPool* pool)
     : model_(model),
-      threads_(threads > 0 ? threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      pool_(pool),
       g_(model.objectCount()),
       low_(model.objectCount()),
       f_(model.objectCount()) {}
@@ -271,16 +269,13 @@ void Controller::compute(const Points& x, Points& out, double sign) {
   out.resize(n, 3);
   // G_i of section V.C.4, needed by every row's moving terms.
   g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
-  const int threads = pairTermsPerCall() >= kThreadedTerms ? std::min(threads_, n) : 1;
-  if (threads <= 1) {
+  const int parts =
+      pool_ != nullptr && pairTermsPerCall() >= kThreadedTerms ? std::min(pool_->size(), n) : 1;
+  if (parts <= 1) {
     rows(x, out, 0, n, sign);
     return;
   }
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < threads; ++t) {
-    pool.emplace_back([&, t] { rows(x, out, n * t / threads, n * (t + 1) / threads, sign); });
-  }
-  rows(x, out, 0, n / threads, sign);
+  pool_->run(parts, [&](int t) { rows(x, out, n * t / parts, n * (t + 1) / parts, sign); });
 }
 
 void Controller::minusGradient(const Points& position, Points& out) {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <unordered_map>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
 
 namespace findpath {
@@ -12,10 +12,7 @@ namespace findpath {
 namespace {
 
 std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
+  return formatNumber(v, 6);
 }
 
 std::string objectField(int i) {
@@ -24,7 +21,7 @@ std::string objectField(int i) {
 
 }  // namespace
 
-Model::Model(const Scenario& sc)
+Model::Model(const Scenario& sc, double availableMemory)
     : name_(sc.name),
       n_(static_cast<int>(sc.objects.size())),
       duration_(sc.duration),
@@ -43,7 +40,7 @@ Model::Model(const Scenario& sc)
                             " a run can take; expected a larger step or a shorter duration");
   }
   const int m = static_cast<int>(sc.obstacles.size());
-  requireCoverMemory(sc, availableMemory());
+  requireCoverMemory(sc, availableMemory);
   // A mesh obstacle becomes the spheres that cover it: the controller avoids those.
   std::vector<std::vector<CoverSphere>> covers(m);
   int fixed = n_;
@@ -67,6 +64,7 @@ Model::Model(const Scenario& sc)
   std::unordered_map<std::string, std::string> fieldOf;
   std::unordered_map<std::string, int> objectIndex;
   std::unordered_map<std::string, std::vector<int>> fixedIndex;  // a mesh has many spheres
+  std::unordered_map<std::string, int> modelIndex;               // by file: shared by objects
   auto claim = [&](const std::string& name, const std::string& field) {
     auto [it, fresh] = fieldOf.emplace(name, field);
     if (!fresh) {
@@ -79,7 +77,15 @@ Model::Model(const Scenario& sc)
     claim(o.name, objectField(i) + ".name");
     objectIndex[o.name] = i;
     objectNames_.push_back(o.name);
-    objectModels_.push_back(o.model);
+    objectModel_.push_back(-1);
+    if (!o.model.empty()) {
+      auto [it, fresh] = modelIndex.emplace(o.modelFile, static_cast<int>(models_.size()));
+      if (fresh || o.modelFile.empty()) {
+        it->second = static_cast<int>(models_.size());
+        models_.push_back(o.model);
+      }
+      objectModel_.back() = it->second;
+    }
     initial_.position.row(i) = o.position.transpose();
     initial_.velocity.row(i) = o.velocity.transpose();
     objectRadius_(i) = o.radius;
@@ -236,17 +242,19 @@ void Model::requireCoverMemory(const Scenario& sc, double available) const {
     const double budget = tooMany ? kMostSpheres : kMemoryShare * available / kBytesPerCoverSphere;
     int guard = 0;
     while (coverSphereBound(ob.mesh, r) > 0.5 * budget && guard++ < 64) r *= 2.0;
-    std::ostringstream msg;
-    msg.precision(3);
-    msg << "covering mesh obstacle " << ob.name << " with spheres of radius at most "
-        << ob.coverRadius << " takes up to " << count << " spheres"
-        << (tooMany ? ", more than the " + fmt(kMostSpheres) + " findpath handles"
-                    : ", about " + formatBytes(bytes) +
-                          " while they are built, and findpath uses at most 80% of the " +
-                          formatBytes(available) + " this machine has available")
-        << "; expected a larger cover_radius (" << r << " takes up to "
-        << coverSphereBound(ob.mesh, r) << ")";
-    throw ScenarioError("", "obstacles[" + std::to_string(k) + "].cover_radius", msg.str());
+    const std::string field = "obstacles[" + std::to_string(k) + "].cover_radius";
+    const std::string expected = "a larger cover_radius (" + formatNumber(r, 3) + " takes up to " +
+                                 formatNumber(coverSphereBound(ob.mesh, r), 3) + ")";
+    const std::string what = "covering mesh obstacle " + ob.name +
+                             " with spheres of radius at most " + formatNumber(ob.coverRadius, 3);
+    if (tooMany) {
+      throw ScenarioError("", field,
+                          what + " takes up to " + formatNumber(count, 3) +
+                              " spheres, more than the " + fmt(kMostSpheres) +
+                              " findpath handles; expected " + expected);
+    }
+    throw MemoryError(field, what + " (up to " + formatNumber(count, 3) + " spheres)", bytes,
+                      available, expected);
   }
 }
 

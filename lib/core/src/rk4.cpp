@@ -50,8 +50,12 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
 }
 
 Trajectory runRk4(const Model& model, const Rk4Options& options) {
-  Controller controller(model, options.threads);
-  const int steps = stepCount(model);
+  Controller controller(model, options.pool);
+  const int allSteps = stepCount(model);
+  int steps = allSteps;
+  if (options.until > 0.0 && options.until < model.duration()) {
+    steps = std::min(steps, std::max(1, static_cast<int>(std::ceil(options.until / model.step()))));
+  }
   const int every = std::max(1, options.sampleEvery);
   const int n = model.objectCount();
   Points x = model.initialState().position, v = model.initialState().velocity;
@@ -63,7 +67,7 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
   const double limit = kDivergedGrowth * controller.liapunov(v);
   for (int s = 1; s <= steps; ++s) {
     const double t0 = (s - 1) * model.step();
-    const double t1 = s == steps ? model.duration() : s * model.step();
+    const double t1 = s == allSteps ? model.duration() : s * model.step();
     const double h = t1 - t0;
     // k1 = (v, a(x, v)) is already known: it is the control of the previous step's end state.
     xs = x + 0.5 * h * v;

@@ -1,8 +1,6 @@
 #include "findpath/io/results.hpp"
 
-#include <unistd.h>
 #include <charconv>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace findpath {
@@ -22,40 +20,6 @@ json clearanceJson(const Clearance& c) {
 }
 
 }  // namespace
-
-void prepareOutputDir(const std::filesystem::path& dir) {
-  std::error_code ec;
-  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
-    throw OutputError(dir.string() + ": is a file, expected an output folder");
-  }
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw OutputError(dir.string() + ": cannot create the output folder: " + ec.message());
-  if (access(dir.c_str(), W_OK) != 0) {
-    throw OutputError(dir.string() + ": the output folder is not writable");
-  }
-}
-
-void writeFileAtomic(const std::filesystem::path& file, const std::string& content) {
-  std::filesystem::path tmp = file;
-  tmp += ".part";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(file.string() + ": cannot be written");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw OutputError(file.string() + ": writing failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw OutputError(file.string() + ": cannot be replaced: " + ec.message());
-  }
-}
 
 std::string trajectoryCsv(const Model& m, const Trajectory& tr) {
   std::string out = "t,object,x,y,z,vx,vy,vz,ux,uy,uz\n";
@@ -133,6 +97,36 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep, 
                          {"held", b.held},
                          {"chosen", b.automatic ? "automatic" : "given"}};
     doc["substeps"] = val->substeps;
+  }
+  return doc.dump(2) + "\n";
+}
+
+std::string sweepReportJson(const SweepSummary& s) {
+  json vary = json::array();
+  for (const auto& [name, values] : s.vary) vary.push_back({{"name", name}, {"values", values}});
+  const json doc = {{"scenario", s.scenario},
+                    {"engine", s.engine},
+                    {"vary", vary},
+                    {"runs", s.runs},
+                    {"rows", s.rows},
+                    {"run_now", s.runNow},
+                    {"kept_from_before", s.keptFromBefore},
+                    {"interrupted", s.interrupted},
+                    {"seconds", s.seconds}};
+  return doc.dump(2) + "\n";
+}
+
+std::string viewerStateJson(const ViewerState& s) {
+  json doc = {{"frames", s.frames},    {"seconds", s.seconds},  {"fps", s.fps},
+              {"draw_fps", s.drawFps}, {"paused", s.paused},    {"restarts", s.restarts},
+              {"speed", s.speed},      {"sim_time", s.simTime}, {"error", s.error},
+              {"width", s.width},      {"height", s.height}};
+  if (s.running) {
+    for (const ViewerState::Object& o : s.objects) {
+      doc["objects"].push_back(
+          {{"name", o.name}, {"pixel", {o.pixelX, o.pixelY}}, {"visible", o.visible}});
+    }
+    doc["contacts"] = s.contacts;
   }
   return doc.dump(2) + "\n";
 }

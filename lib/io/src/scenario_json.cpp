@@ -332,14 +332,6 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   return sc;
 }
 
-Model buildModel(const Scenario& scenario, const std::string& label) {
-  try {
-    return Model(scenario);
-  } catch (const ScenarioError& e) {
-    throw e.inFile(label);
-  }
-}
-
 Scenario loadScenario(const std::filesystem::path& file) {
   const std::string label = file.string();
   std::error_code ec;
@@ -365,15 +357,17 @@ std::string scenarioToJson(const Scenario& sc) {
               {"avoidance", toString(sc.avoidance)}};
   if (!sc.description.empty()) doc["description"] = sc.description;
   for (const ObjectSpec& o : sc.objects) {
-    doc["objects"].push_back(
-        {{"name", o.name},
-         {"position", vec(o.position)},
-         {"velocity", vec(o.velocity)},
-         {"radius", o.radius},
-         {"mass", o.mass},
-         {"target",
-          {{"name", o.target.name}, {"center", vec(o.target.center)}, {"radius", o.target.radius}}},
-         {"convergence", vec(o.convergence)}});
+    json object = {
+        {"name", o.name},
+        {"position", vec(o.position)},
+        {"velocity", vec(o.velocity)},
+        {"radius", o.radius},
+        {"mass", o.mass},
+        {"target",
+         {{"name", o.target.name}, {"center", vec(o.target.center)}, {"radius", o.target.radius}}},
+        {"convergence", vec(o.convergence)}};
+    if (!o.modelFile.empty()) object["model"] = o.modelFile;
+    doc["objects"].push_back(std::move(object));
   }
   for (const ObstacleSpec& o : sc.obstacles) {
     if (o.isMesh()) {

@@ -1,5 +1,6 @@
 #include "findpath/media/frame_pipeline.hpp"
 
+#include "findpath/io/output.hpp"
 #include "process.hpp"
 
 #include <sys/wait.h>
@@ -39,13 +40,12 @@ FramePipeline::FramePipeline(const PipelineOptions& options) : opt_(options) {
       throw MediaError(
           "video: ffmpeg is not installed (apt-get install ffmpeg), or use --no-video");
     }
-    videoPart_ = opt_.video;
-    videoPart_ += ".part";
+    video_ = std::make_unique<AtomicFile>(opt_.video);
     std::ostringstream cmd;
     cmd << "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " << opt_.width << "x"
         << opt_.height << " -r " << opt_.fps
         << " -i - -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart"
-        << " -f mp4 " << quoted(videoPart_);
+        << " -f mp4 " << quoted(video_->temp());
     ffmpeg_ = popen(cmd.str().c_str(), "w");
     if (ffmpeg_ == nullptr) throw MediaError("video: cannot start ffmpeg");
     workers_.emplace_back(&FramePipeline::videoWorker, this);
@@ -134,15 +134,16 @@ void FramePipeline::finish() {
   if (ffmpeg_ != nullptr) {
     const int status = pclose(ffmpeg_);
     ffmpeg_ = nullptr;
-    std::error_code ec;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::filesystem::remove(videoPart_, ec);
+      video_->discard();
       if (error_.empty())
         error_ = "video: ffmpeg failed (exit status " + std::to_string(status) + ")";
     } else {
-      std::filesystem::rename(videoPart_, opt_.video, ec);
-      if (ec && error_.empty())
-        error_ = opt_.video.string() + ": cannot be written: " + ec.message();
+      try {
+        video_->commit();
+      } catch (const OutputError& e) {
+        if (error_.empty()) error_ = e.what();
+      }
     }
   }
   if (!error_.empty()) throw MediaError(error_);

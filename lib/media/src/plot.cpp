@@ -1,6 +1,6 @@
 #include "findpath/media/plot.hpp"
 
-#include "atomic_file.hpp"
+#include "findpath/io/output.hpp"
 #include "process.hpp"
 
 #include <charconv>
@@ -89,21 +89,24 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
 
   // Every file whole or not at all: gnuplot draws into NAME.png.part from a script that says so,
   // and the script kept beside the plot (which writes NAME.png) goes in last.
-  const std::filesystem::path png = dir / (spec.name + ".png");
-  writeTextAtomic(dir / (spec.name + ".dat"), data);
+  writeFileAtomic(dir / (spec.name + ".dat"), data);
   const std::string script = gp.str();
   const std::string output = "set output " + gpString(spec.name + ".png") + "\n";
+  AtomicFile png(dir / (spec.name + ".png"));
   std::string drawing = script;
   drawing.replace(drawing.find(output), output.size(),
-                  "set output " + gpString(spec.name + ".png.part") + "\n");
-  writeTextAtomic(dir / (spec.name + ".gp.part.gp"), drawing);
-  const std::string cmd =
-      "cd '" + dir.string() + "' && gnuplot '" + spec.name + ".gp.part.gp' 2>&1";
+                  "set output " + gpString(png.temp().filename().string()) + "\n");
+  AtomicFile drawingScript(dir / (spec.name + ".draw.gp"));
+  {
+    std::ofstream tmp(drawingScript.temp(), std::ios::binary);
+    tmp << drawing;
+    if (!tmp.flush()) throw OutputError(drawingScript.temp().string() + ": cannot be written");
+  }
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot '" +
+                          drawingScript.temp().filename().string() + "' 2>&1";
   int status = 0;
   const std::string out = captureCommand(cmd, status);
-  std::error_code ignored;
-  std::filesystem::remove(dir / (spec.name + ".gp.part.gp"), ignored);
-  if (status != 0) std::filesystem::remove(partPath(png), ignored);
+  drawingScript.discard();
   if (status < 0) throw MediaError("plots: cannot start gnuplot");
   if (status != 0) {
     throw MediaError((dir / (spec.name + ".gp")).string() + ": gnuplot failed" +
@@ -111,8 +114,8 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
                           ? " (is gnuplot installed? apt-get install gnuplot-nox)"
                           : ": " + out));
   }
-  commitPart(png);
-  writeTextAtomic(dir / (spec.name + ".gp"), script);
+  png.commit();
+  writeFileAtomic(dir / (spec.name + ".gp"), script);
 }
 
 }  // namespace findpath

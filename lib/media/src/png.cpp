@@ -1,6 +1,6 @@
 #include "findpath/media/png.hpp"
 
-#include "atomic_file.hpp"
+#include "findpath/io/output.hpp"
 
 #include <png.h>
 
@@ -21,16 +21,15 @@ struct File {
 }  // namespace
 
 void writePng(const std::filesystem::path& file, const Image& image, int level) {
-  const std::filesystem::path tmp = partPath(file);
+  AtomicFile part(file);
   {
-    File out{std::fopen(tmp.c_str(), "wb")};
+    File out{std::fopen(part.temp().c_str(), "wb")};
     if (!out.f) throw MediaError(file.string() + ": cannot be written");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!info) throw MediaError(file.string() + ": libpng cannot start");
     if (setjmp(png_jmpbuf(png))) {
       png_destroy_write_struct(&png, &info);
-      std::filesystem::remove(tmp);
       throw MediaError(file.string() + ": writing the PNG failed (disk full?)");
     }
     png_init_io(png, out.f);
@@ -45,12 +44,9 @@ void writePng(const std::filesystem::path& file, const Image& image, int level) 
     }
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
-    if (std::fflush(out.f) != 0) {
-      std::filesystem::remove(tmp);
-      throw MediaError(file.string() + ": writing failed (disk full?)");
-    }
+    if (std::fflush(out.f) != 0) throw MediaError(file.string() + ": writing failed (disk full?)");
   }
-  commitPart(file);
+  part.commit();
 }
 
 Image readPng(const std::filesystem::path& file) {

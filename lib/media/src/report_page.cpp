@@ -1,6 +1,6 @@
 #include "findpath/media/report_page.hpp"
 
-#include "atomic_file.hpp"
+#include "findpath/io/output.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -130,7 +130,7 @@ void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
       << "</figcaption></figure>\n";
   }
   h << kCheckScript << "\n</body></html>\n";
-  writeTextAtomic(file, h.str());
+  writeFileAtomic(file, h.str());
 }
 
 }  // namespace findpath

@@ -6,8 +6,9 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
+#include <stdexcept>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/physics/liapunov_steering.hpp"
 
@@ -130,6 +131,11 @@ class World {
 
   btDiscreteDynamicsWorld& world() { return world_; }
   btRigidBody& body(int i) { return *bodies_[i]; }
+  std::vector<btRigidBody*> bodies() {
+    std::vector<btRigidBody*> out;
+    for (auto& b : bodies_) out.push_back(b.get());
+    return out;
+  }
   // The Bullet object of fixed antitarget k (for a mesh's cover spheres: the mesh).
   btCollisionObject& fixed(int k) { return *fixed_[k]; }
 
@@ -223,7 +229,8 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
   StepBound bound;
   bound.limit = opt.maxMoveFraction * model.objectRadius().minCoeff();
   if (opt.physicsStep > 0.0) {
-    requireSubstepDivides(model, opt.physicsStep);
+    const std::string problem = physicsStepProblem(model, opt.physicsStep);
+    if (!problem.empty()) throw std::invalid_argument(problem);
     bound.substepsPerSample = static_cast<int>(std::lround(model.step() / opt.physicsStep));
     bound.automatic = false;
   } else {
@@ -238,50 +245,41 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
 
 }  // namespace
 
-void requireSubstepDivides(const Model& model, double physicsStep) {
-  const double ratio = model.step() / physicsStep;
-  const long substeps = std::lround(ratio);
-  if (substeps < 1 || std::abs(ratio - substeps) > 1e-9 * ratio) {
-    std::ostringstream msg;
-    msg << "expected a divisor of the scenario step " << model.step() << " s (such as "
-        << model.step() / std::max(1L, std::lround(std::ceil(ratio))) << "), got " << physicsStep;
-    throw ScenarioError("", "--physics-step", msg.str());
+std::string physicsStepProblem(const Model& model, double physicsStep) {
+  long suggestion = 1;
+  // A substep of a billionth of the step is taken as no substep at all: it would never end.
+  if (std::isfinite(physicsStep) && physicsStep > 1e-9 * model.step()) {
+    const double ratio = model.step() / physicsStep;
+    const long substeps = std::lround(ratio);
+    if (substeps >= 1 && std::abs(ratio - substeps) <= 1e-9 * ratio) return {};
+    suggestion = std::max(1L, std::lround(std::ceil(ratio)));
   }
+  return "expected a divisor of the scenario step " + formatNumber(model.step(), 6) +
+         " s (such as " + formatNumber(model.step() / suggestion, 6) + "), got " +
+         formatNumber(physicsStep, 6);
 }
 
 struct BulletSession::Impl {
-  Impl(const Scenario& sc, const BulletOptions& opt)
-      : model(sc),
-        world(model, opt.contactResponse),
-        steering(world.world(), {sc.alpha, sc.beta, sc.controller, sc.avoidance, sc.pairs}),
+  Impl(const Model& m, const BulletOptions& opt)
+      : model(m),
+        bound(chooseStep(m, opt)),
+        world(m, opt.contactResponse),
+        steering(world.world(), m, world.bodies(), opt.pool),
         monitor(world) {
-    bound = chooseStep(model, opt);
-    for (int i = 0; i < model.objectCount(); ++i) {
-      const ObjectSpec& o = sc.objects[i];
-      const Eigen::Vector3d& c = o.target.center;
-      steering.addObject(world.body(i), o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
-                         btVector3(o.convergence(0), o.convergence(1), o.convergence(2)),
-                         o.target.name);
-    }
-    for (int q = 0; q < model.obstacleCount(); ++q) {
-      steering.addObstacle(world.fixed(model.obstacleFirst(q)), model.obstacles()[q].name,
-                           model.obstacles()[q].coverRadius);
-    }
-    steering.start();
     world.world().performDiscreteCollisionDetection();
     monitor.afterSubstep(0.0);
   }
-  Model model;
+  const Model& model;
+  StepBound bound;
   World world;
   LiapunovSteering steering;
   ContactMonitor monitor;
-  StepBound bound;
   double time = 0.0;
   Points x, v, before;
 };
 
-BulletSession::BulletSession(const Scenario& scenario, const BulletOptions& options)
-    : impl_(std::make_unique<Impl>(scenario, options)) {}
+BulletSession::BulletSession(const Model& model, const BulletOptions& options)
+    : impl_(std::make_unique<Impl>(model, options)) {}
 BulletSession::~BulletSession() = default;
 
 const Model& BulletSession::model() const {
@@ -336,9 +334,8 @@ double BulletSession::closest(int a, int b) {
   return w.closest(oa, ob);
 }
 
-BulletRun runBullet(const Scenario& scenario, const BulletOptions& opt) {
-  BulletSession session(scenario, opt);
-  const Model& model = session.model();
+BulletRun runBullet(const Model& model, const BulletOptions& opt) {
+  BulletSession session(model, opt);
   const int n = model.objectCount();
   BulletRun run;
   Trajectory& tr = run.trajectory;

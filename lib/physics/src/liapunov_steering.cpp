@@ -35,6 +35,17 @@ LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParam
   scenario_.step = 1.0;
 }
 
+LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, const Model& model,
+                                   std::vector<btRigidBody*> bodies, ThreadPool* pool)
+    : world_(world), bodies_(std::move(bodies)), model_(&model) {
+  if (static_cast<int>(bodies_.size()) != model.objectCount()) {
+    throw std::invalid_argument("LiapunovSteering: " + std::to_string(bodies_.size()) +
+                                " bodies for a model of " + std::to_string(model.objectCount()) +
+                                " objects");
+  }
+  attach(pool);
+}
+
 LiapunovSteering::~LiapunovSteering() {
   if (controller_) world_.setInternalTickCallback(nullptr, nullptr, true);
 }
@@ -81,7 +92,6 @@ int LiapunovSteering::addObstacle(btCollisionObject& obstacle, const std::string
     static_cast<const btConcaveShape*>(shape)->processAllTriangles(&collect, -huge, huge);
     ObstacleSpec ob;
     ob.name = name;
-    ob.meshFile = "(Bullet triangle mesh)";
     ob.coverRadius = coverRadius;
     const int tris = static_cast<int>(collect.corners.size() / 3);
     ob.mesh.vertices.resize(3 * tris, 3);
@@ -110,14 +120,20 @@ void LiapunovSteering::readState(Points& x, Points& v) const {
   }
 }
 
-void LiapunovSteering::start() {
+void LiapunovSteering::start(ThreadPool* pool) {
+  if (controller_) throw std::logic_error("LiapunovSteering: start() twice");
   readState(x_, v_);
   for (size_t i = 0; i < bodies_.size(); ++i) {
     scenario_.objects[i].position = x_.row(i).transpose();
     scenario_.objects[i].velocity = v_.row(i).transpose();
   }
-  model_ = std::make_unique<Model>(scenario_);
-  controller_ = std::make_unique<Controller>(*model_);
+  owned_ = std::make_unique<Model>(scenario_);
+  model_ = owned_.get();
+  attach(pool);
+}
+
+void LiapunovSteering::attach(ThreadPool* pool) {
+  controller_ = std::make_unique<Controller>(*model_, pool);
   world_.setInternalTickCallback(&LiapunovSteering::preTick, this, true);
 }
 

@@ -10,42 +10,14 @@
 #include <cstring>
 #include <map>
 
+#include "findpath/render/camera.hpp"
 #include "gl.hpp"
 
 namespace findpath {
 
 namespace {
 
-using Mat4 = Eigen::Matrix4d;
 constexpr int kSamples = 4;
-
-Mat4 lookAt(const CameraView& c) {
-  const Eigen::Vector3d f = (c.target - c.eye).normalized();
-  const Eigen::Vector3d s = f.cross(c.up).normalized();
-  const Eigen::Vector3d u = s.cross(f);
-  Mat4 m = Mat4::Identity();
-  m.row(0) << s.transpose(), -s.dot(c.eye);
-  m.row(1) << u.transpose(), -u.dot(c.eye);
-  m.row(2) << -f.transpose(), f.dot(c.eye);
-  return m;
-}
-
-Mat4 perspective(const CameraView& c, double aspect) {
-  const double dist = (c.target - c.eye).norm();
-  const double n = std::max(1e-3, 0.01 * dist), far = 50.0 * dist;
-  const double t = 1.0 / std::tan(0.5 * c.fovY * M_PI / 180.0);
-  Mat4 m = Mat4::Zero();
-  m(0, 0) = t / aspect;
-  m(1, 1) = t;
-  m(2, 2) = -(far + n) / (far - n);
-  m(2, 3) = -2.0 * far * n / (far - n);
-  m(3, 2) = -1.0;
-  return m;
-}
-
-Mat4 viewProjection(const CameraView& c, int w, int h) {
-  return perspective(c, static_cast<double>(w) / h) * lookAt(c);
-}
 
 // The unit sphere as an icosahedron subdivided once, twice and three times (80, 320 and 1280
 // triangles): each level's vertices are a prefix of the next's, so one vertex buffer serves all
@@ -218,13 +190,13 @@ struct Renderer::Impl {
   int width = 0, height = 0;
   GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0;
   GLuint sphereProg = 0, lineProg = 0, textProg = 0, meshProg = 0;
-  // GPU copies of meshes, by the mesh's address and size (a scene's meshes live as long as it).
+  // GPU copies of meshes, by the handle createMesh gave out.
   struct GpuMesh {
-    const MeshData* mesh;
-    Eigen::Index vertices, triangles;
+    Eigen::Index triangles;
     GLuint vao, vbo, ibo;
   };
-  std::vector<GpuMesh> meshes;
+  std::map<std::uint64_t, GpuMesh> meshes;
+  std::uint64_t lastHandle = 0;
   GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, instanceVbo = 0;
   std::array<GLsizei, 4> lodStart{};
   GLuint lineVao = 0, lineVbo = 0, textVao = 0, textVbo = 0;
@@ -374,12 +346,8 @@ struct Renderer::Impl {
     for (const auto& q : quad) out.insert(out.end(), {q[0], q[1], 0, 0, c(0), c(1), c(2), c(3)});
   }
 
-  const GpuMesh& upload(const MeshData& m) {
-    for (const GpuMesh& g : meshes) {
-      if (g.mesh == &m && g.vertices == m.vertices.rows() && g.triangles == m.triangles.rows())
-        return g;
-    }
-    GpuMesh g{&m, m.vertices.rows(), m.triangles.rows(), 0, 0, 0};
+  MeshHandle upload(const MeshData& m) {
+    GpuMesh g{m.triangles.rows(), 0, 0, 0};
     std::vector<float> v;
     for (Eigen::Index k = 0; k < m.vertices.rows(); ++k) {
       for (int a = 0; a < 3; ++a) v.push_back(static_cast<float>(m.vertices(k, a)));
@@ -401,15 +369,14 @@ struct Renderer::Impl {
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
     gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data(),
                   GL_STATIC_DRAW);
-    // Keep a handful: a viewer restart brings new meshes; the old ones go.
-    if (meshes.size() >= 64) {
-      gl.DeleteVertexArrays(1, &meshes.front().vao);
-      gl.DeleteBuffers(1, &meshes.front().vbo);
-      gl.DeleteBuffers(1, &meshes.front().ibo);
-      meshes.erase(meshes.begin());
-    }
-    meshes.push_back(g);
-    return meshes.back();
+    meshes.emplace(++lastHandle, g);
+    return {lastHandle};
+  }
+
+  void release(const GpuMesh& g) {
+    gl.DeleteVertexArrays(1, &g.vao);
+    gl.DeleteBuffers(1, &g.vbo);
+    gl.DeleteBuffers(1, &g.ibo);
   }
 
   void drawMeshes(const std::vector<MeshItem>& items, const Eigen::Matrix4f& vp,
@@ -422,8 +389,9 @@ struct Renderer::Impl {
     // Meshes from files may wind either way: draw both sides, lit from the viewer's side.
     gl.Disable(GL_CULL_FACE);
     for (const MeshItem& item : items) {
-      if (item.mesh == nullptr || item.mesh->empty()) continue;
-      const GpuMesh& g = upload(*item.mesh);
+      const auto it = meshes.find(item.mesh.id);
+      if (it == meshes.end()) continue;
+      const GpuMesh& g = it->second;
       const Eigen::Matrix4f model = item.transform.cast<float>();
       const Eigen::Matrix3f normal = model.topLeftCorner<3, 3>().inverse().transpose();
       gl.UniformMatrix4fv(gl.GetUniformLocation(meshProg, "uModel"), 1, GL_FALSE, model.data());
@@ -560,11 +528,7 @@ Renderer::~Renderer() {
   if (gl.DeleteProgram == nullptr) return;
   for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg})
     gl.DeleteProgram(p);
-  for (const auto& m : impl_->meshes) {
-    gl.DeleteVertexArrays(1, &m.vao);
-    gl.DeleteBuffers(1, &m.vbo);
-    gl.DeleteBuffers(1, &m.ibo);
-  }
+  for (const auto& [handle, m] : impl_->meshes) impl_->release(m);
   GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo, impl_->instanceVbo, impl_->lineVbo,
                       impl_->textVbo};
   gl.DeleteBuffers(5, buffers);
@@ -578,6 +542,18 @@ Renderer::~Renderer() {
   gl.DeleteFramebuffers(2, fbos);
 }
 
+MeshHandle Renderer::createMesh(const MeshData& mesh) {
+  if (mesh.empty()) return {};
+  return impl_->upload(mesh);
+}
+
+void Renderer::destroyMesh(MeshHandle handle) {
+  const auto it = impl_->meshes.find(handle.id);
+  if (it == impl_->meshes.end()) return;
+  impl_->release(it->second);
+  impl_->meshes.erase(it);
+}
+
 int Renderer::width() const {
   return impl_->width;
 }
@@ -586,15 +562,6 @@ int Renderer::height() const {
 }
 std::string Renderer::glRenderer() const {
   return impl_->rendererName;
-}
-
-bool Renderer::project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p,
-                       double& x, double& y) {
-  const Eigen::Vector4d c = viewProjection(camera, width, height) * p.homogeneous();
-  if (c(3) <= 0) return false;
-  x = (c(0) / c(3) * 0.5 + 0.5) * width;
-  y = (0.5 - c(1) / c(3) * 0.5) * height;
-  return true;
 }
 
 void Renderer::draw(const SceneView& view) {

@@ -1,7 +1,7 @@
 #include "findpath/render/scene_builder.hpp"
 
 #include "findpath/core/palette.hpp"
-#include "findpath/render/renderer.hpp"
+#include "findpath/render/camera.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -108,6 +108,23 @@ SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, con
   }
 }
 
+SceneMeshes::SceneMeshes(MeshStore& store, const Model& model) : store_(store) {
+  for (const ObstacleSpec& ob : model.obstacles())
+    obstacles.push_back(ob.isMesh() ? store_.createMesh(ob.mesh) : MeshHandle{});
+  for (int k = 0; k < model.modelCount(); ++k) models.push_back(store_.createMesh(model.model(k)));
+}
+
+SceneMeshes::~SceneMeshes() {
+  for (const auto* list : {&obstacles, &models}) {
+    for (MeshHandle h : *list) store_.destroyMesh(h);
+  }
+}
+
+void SceneBuilder::useMeshes(const SceneMeshes& meshes) {
+  obstacleMeshes_ = meshes.obstacles;
+  modelMeshes_ = meshes.models;
+}
+
 int SceneBuilder::sampleBefore(double t) const {
   const auto it = std::upper_bound(tr_.time.begin(), tr_.time.end(), t);
   return std::max(0, static_cast<int>(it - tr_.time.begin()) - 1);
@@ -154,8 +171,10 @@ void SceneBuilder::addStatic(SceneView& v) const {
   for (int q = 0; q < model_.obstacleCount(); ++q) {
     const ObstacleSpec& ob = model_.obstacles()[q];
     if (!ob.isMesh()) continue;
-    v.meshes.push_back({&ob.mesh, Eigen::Matrix4d::Identity(),
-                        Rgba(ob.mesh.colour(0), ob.mesh.colour(1), ob.mesh.colour(2), 1.0f)});
+    if (q < static_cast<int>(obstacleMeshes_.size())) {
+      v.meshes.push_back({obstacleMeshes_[q], Eigen::Matrix4d::Identity(),
+                          Rgba(ob.mesh.colour(0), ob.mesh.colour(1), ob.mesh.colour(2), 1.0f)});
+    }
     if (style_.labels) {
       const Eigen::Vector3d top = ob.mesh.vertices.colwise().maxCoeff().transpose();
       const Eigen::Vector3d mid = 0.5 * (ob.mesh.vertices.colwise().minCoeff().transpose() + top);
@@ -215,9 +234,10 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
       std::max({1, trail.samples() / kTrailPoints, trail.samples() * n / kAllTrailPoints});
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = x.row(i).transpose();
-    if (const MeshData* shape = model_.objectModel(i)) {
+    const int shape = model_.objectModelIndex(i);
+    if (shape >= 0 && shape < static_cast<int>(modelMeshes_.size())) {
       v.meshes.push_back(
-          {shape,
+          {modelMeshes_[shape],
            modelTransform(p, trail.velocity(last).row(i).transpose(), model_.objectRadius()(i)),
            objectColour(i)});
     } else {
@@ -281,10 +301,22 @@ SceneView SceneBuilder::poster(const CameraView& camera) const {
   return v;
 }
 
-std::vector<std::string> SceneBuilder::cameraNames() const {
+std::vector<std::string> SceneBuilder::cameraNames(const std::vector<ViewSpec>& views) {
   std::vector<std::string> names = {"iso", "top", "front", "side", "orbit"};
-  for (const ViewSpec& v : views_) names.push_back(v.name);
+  for (const ViewSpec& v : views) names.push_back(v.name);
   return names;
+}
+
+std::vector<std::string> SceneBuilder::cameraNames() const {
+  return cameraNames(views_);
+}
+
+void SceneBuilder::requireCamera(const std::string& name, const std::vector<ViewSpec>& views) {
+  const std::vector<std::string> all = cameraNames(views);
+  if (std::find(all.begin(), all.end(), name) != all.end()) return;
+  std::string names;
+  for (const std::string& n : all) names += (names.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown camera \"" + name + "\" (expected one of: " + names + ")");
 }
 
 CameraView SceneBuilder::camera(const std::string& name, double t, double aspect) const {
@@ -311,9 +343,7 @@ CameraView SceneBuilder::camera(const std::string& name, double t, double aspect
     const double a = -M_PI / 3 + 2.0 * M_PI * t / 40.0;
     dir = Eigen::Vector3d(std::cos(a), std::sin(a), 0.7);
   } else {
-    std::string names;
-    for (const std::string& n : cameraNames()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown camera \"" + name + "\" (expected one of: " + names + ")");
+    requireCamera(name, views_);
   }
   c.target = center;
   c.eye = center + dist * dir.normalized();
@@ -331,7 +361,7 @@ CameraView SceneBuilder::fit(CameraView c, double aspect) const {
                               (corner & 2) ? boxHi_(1) : boxLo_(1),
                               (corner & 4) ? boxHi_(2) : boxLo_(2));
       double x, y;
-      if (!Renderer::project(c, w, h, p, x, y)) return c;
+      if (!project(c, w, h, p, x, y)) return c;
       x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
     const Eigen::Vector3d fwd = (c.target - c.eye).normalized();

@@ -4,15 +4,16 @@
 #include <Eigen/Core>
 
 #include "findpath/core/model.hpp"
+#include "findpath/core/thread_pool.hpp"
 
 namespace findpath {
 
 class Controller {
  public:
-  // threads: rows are split among this many threads when the scene is large enough to pay for
-  // it (0 = the machine's cores). The result is bit-identical for any thread count, since each
-  // object's row is computed by one thread in one fixed order.
-  explicit Controller(const Model& model, int threads = 0);
+  // pool: the run's threads, among which rows are split when the scene is large enough to pay
+  // for it (null: this thread alone). The result is bit-identical for any pool, since each
+  // object's row is computed by one thread in one fixed order. Both must outlive the controller.
+  explicit Controller(const Model& model, ThreadPool* pool = nullptr);
 
   // u_i = (u_i, v_i, w_i) for every object at state (x, r):
   //   gradient: u_i = -dL/dx_i - K_i r_i, with L of eq. (3), so dL/dt = -sum r_i^T K_i r_i;
@@ -41,7 +42,7 @@ class Controller {
   void compute(const Points& x, Points& out, double sign);
 
   const Model& model_;
-  int threads_;
+  ThreadPool* pool_;
   Eigen::VectorXd g_;    // G_j of every object at the current call
   Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
   Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call

@@ -1,9 +1,9 @@
-// What a run would hold in memory, estimated before anything is allocated, and what the machine
-// has to give: so that a scene too large is refused up front, with the estimate, instead of
-// being killed half-way.
+// What a run would hold in memory, estimated before anything is allocated, so that a scene too
+// large is refused up front, with the estimate, instead of being killed half-way. How much the
+// machine has is the caller's to measure: the core only compares.
 #pragma once
 
-#include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include "findpath/core/mesh.hpp"
@@ -12,17 +12,36 @@ namespace findpath {
 
 class Model;
 
-// Bytes this process can still allocate: /proc/meminfo's MemAvailable, lowered to what the
-// cgroup's memory.max leaves, or the value of FINDPATH_MEMORY_LIMIT (bytes, or with a suffix
-// K, M, G) if that is smaller. 0 if nothing is known (then nothing is refused).
-double availableMemory();
-
-// The share of availableMemory() a run may plan to use; the rest is left to everything else
+// The share of the available memory a run may plan to use; the rest is left to everything else
 // (the messages say "at most 80%").
 constexpr double kMemoryShare = 0.8;
 
-// "1.5 GiB", "730 MiB", "4 KiB", "12 bytes".
-std::string formatBytes(double bytes);
+// A refusal for lack of memory: what needs `need` bytes where `available` are available, in the
+// words of a scenario field (a JSON path), and what would need less. The message reads
+// "FILE: FIELD: WHAT needs about NEED, and findpath uses at most 80% of the AVAILABLE this machine
+// has available; expected EXPECTED".
+class MemoryError : public std::runtime_error {
+ public:
+  MemoryError(std::string field, std::string what, double need, double available,
+              std::string expected, std::string file = "");
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+  const std::string& subject() const { return what_; }
+  double need() const { return need_; }
+  double available() const { return available_; }
+  const std::string& expected() const { return expected_; }
+  // The same refusal with more that would help ("..., or keep every K-th step with ..."), or
+  // attributed to the scenario file it concerns.
+  MemoryError withExpected(const std::string& expected) const;
+  MemoryError inFile(const std::string& file) const;
+  // "WHAT needs about NEED, ...; expected EXPECTED" without the field.
+  std::string message() const;
+
+ private:
+  std::string file_, field_, what_;
+  double need_, available_;
+  std::string expected_;
+};
 
 // The spheres sphereCover(mesh, maxRadius) makes before it drops the nested ones (an upper bound
 // of what it returns), computed from the triangles alone.
@@ -41,18 +60,8 @@ double trajectorySamples(const Model& model, int sampleEvery);
 // every kept sample.
 double trajectoryBytes(const Model& model, int sampleEvery);
 
-// What a command can change to need less memory, besides the duration and the step.
-enum class MemoryRemedy {
-  None,
-  SampleEvery,  // simulate: keep every K-th step (--sample-every)
-  Jobs,         // sweep: fewer runs at once (--jobs)
-};
-
-// Throws ScenarioError (field "duration") if `copies` trajectories of the model at this sampling
-// need more than 80% of `available` bytes (0: no limit); the message gives the estimate and, for
-// `remedy`, the option value that would fit. `copies`: 1 for an RK4 run, 2 for a Bullet run
-// beside its RK4 reference, twice the jobs of a sweep.
-void requireTrajectoryMemory(const Model& model, int sampleEvery, int copies, double available,
-                             MemoryRemedy remedy = MemoryRemedy::SampleEvery);
+// Throws MemoryError (field "duration", expected "a shorter duration or a larger step") if
+// `copies` trajectories at this sampling need more than 80% of `available` bytes (0: no limit).
+void requireTrajectoryMemory(const Model& model, int sampleEvery, int copies, double available);
 
 }  // namespace findpath

@@ -23,9 +23,11 @@ struct State {
 class Model {
  public:
   // Compiles a scenario; throws ScenarioError if a name is duplicated, a pair override names no
-  // object or obstacle, the initial state lies outside D(L), a target centre lies inside
-  // something its object avoids, or a mesh's sphere cover would not fit in memory.
-  explicit Model(const Scenario& scenario);
+  // object or obstacle, the initial state lies outside D(L), or a target centre lies inside
+  // something its object avoids, and MemoryError if a mesh's sphere cover would need more than
+  // kMemoryShare of availableMemory bytes (0: no limit). Compile once per run: every engine of
+  // the run reads the same Model.
+  explicit Model(const Scenario& scenario, double availableMemory = 0.0);
 
   int objectCount() const { return n_; }
   // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles'
@@ -72,9 +74,13 @@ class Model {
   const std::vector<ObstacleSpec>& obstacles() const { return obstacles_; }
   int fixedOwner(int k) const { return fixedOwner_[k]; }
   int obstacleFirst(int q) const { return obstacleFirst_[q]; }
-  // The mesh drawn in place of object i's sphere, or null (rendering only).
+  // The meshes drawn in place of objects' spheres (rendering only), one per model file, and
+  // which of them object i shows (-1: its sphere).
+  int modelCount() const { return static_cast<int>(models_.size()); }
+  const MeshData& model(int k) const { return models_[k]; }
+  int objectModelIndex(int i) const { return objectModel_[i]; }
   const MeshData* objectModel(int i) const {
-    return objectModels_[i].empty() ? nullptr : &objectModels_[i];
+    return objectModel_[i] < 0 ? nullptr : &models_[objectModel_[i]];
   }
   const std::string& fixedName(int k) const { return fixedNames_[k]; }
 
@@ -105,7 +111,8 @@ class Model {
   std::vector<int> rowIndex_;
   std::vector<ObstacleSpec> obstacles_;
   std::vector<int> fixedOwner_, obstacleFirst_;
-  std::vector<MeshData> objectModels_;
+  std::vector<MeshData> models_;
+  std::vector<int> objectModel_;
   Eigen::VectorXd fixedWeight_;
   bool unitWeights_ = true;
   std::vector<RowParams> rows_;

@@ -1,13 +1,15 @@
 // The paper's method: system (2) under the controller, integrated by classical RK4.
 #pragma once
 
+#include "findpath/core/thread_pool.hpp"
 #include "findpath/core/trajectory.hpp"
 
 namespace findpath {
 
 struct Rk4Options {
-  int sampleEvery = 1;  // keep every k-th step (the last step is always kept)
-  int threads = 0;      // controller threads, 0 = the machine's cores
+  int sampleEvery = 1;         // keep every k-th step (the last step is always kept)
+  ThreadPool* pool = nullptr;  // the run's threads for the controller (null: this thread alone)
+  double until = 0.0;          // stop at this time if before the duration (0: the duration)
 };
 
 // Steps of the run: duration / step, rounded up; the last step is shortened to end on duration.

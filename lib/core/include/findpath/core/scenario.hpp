@@ -26,22 +26,22 @@ enum class AvoidanceKind {
   Solid,
 };
 
-// A sphere that an object must not enter, besides the other objects' targets.
 // A sphere, or a triangle mesh (then center and radius are left 0 and `mesh` holds it, already
 // moved into place), that every object must not enter.
 struct ObstacleSpec {
   std::string name;                                  // unique among objects, targets and obstacles
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // sphere: centre, scene units
   double radius = 0.0;                               // sphere: radius, scene units, > 0
-  // Mesh obstacles: the file (as written in the scenario), its transform, the loaded triangles
-  // in scene coordinates, and the largest sphere of the cover the controller avoids.
+  // Mesh obstacles: the file (as written in the scenario; empty for a mesh that came from
+  // elsewhere, such as a Bullet world), its transform, the loaded triangles in scene
+  // coordinates, and the largest sphere of the cover the controller avoids.
   std::string meshFile;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // scene units
   Eigen::Vector3d rotation = Eigen::Vector3d::Zero();  // degrees about x, then y, then z
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   double coverRadius = 0.5;  // scene units, > 0
   MeshData mesh;
-  bool isMesh() const { return !meshFile.empty(); }
+  bool isMesh() const { return !mesh.empty(); }
   static ObstacleSpec sphere(std::string name, const Eigen::Vector3d& center, double radius) {
     ObstacleSpec o;
     o.name = std::move(name);

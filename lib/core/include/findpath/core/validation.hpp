@@ -33,6 +33,7 @@ struct Validation {
   StepBound bound;
   double deviationFromRk4 = 0.0;  // largest |x_judge - x_rk4| of any object at a common sample
   long long substeps = 0;
+  std::string failure;  // empty if the judge's run reached its duration; otherwise why it stopped
   bool collisionFree() const { return contacts.empty(); }
 };
 

@@ -3,26 +3,16 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/model.hpp"
 #include "findpath/core/trajectory.hpp"
 #include "findpath/core/validation.hpp"
+#include "findpath/io/output.hpp"
 
 namespace findpath {
-
-// An output that cannot be written: names the path and the reason.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// Creates the folder (and its parents) or throws OutputError.
-void prepareOutputDir(const std::filesystem::path& dir);
-
-// Writes `content` to a temporary file beside `file`, then renames it over `file`: a reader never
-// sees half a file. Throws OutputError.
-void writeFileAtomic(const std::filesystem::path& file, const std::string& content);
 
 // Header `t,object,x,y,z,vx,vy,vz,ux,uy,uz`, then one row per sample and object, numbers in the
 // shortest form that reads back to the same double.
@@ -39,5 +29,32 @@ struct RunInfo {
 // `contacts`, `collision_free`, `bullet_min_clearance`, `deviation_from_rk4` and `step_bound`.
 std::string reportJson(const Model& model, const Trajectory& trajectory, const Report& report,
                        const RunInfo& info, const Validation* validation = nullptr);
+
+// What a sweep holds and whether it is whole (DIR/report.json of `findpath sweep`).
+struct SweepSummary {
+  std::string scenario, engine;
+  std::vector<std::pair<std::string, std::vector<double>>> vary;  // name, values
+  long long runs = 0, rows = 0, runNow = 0, keptFromBefore = 0;
+  bool interrupted = false;
+  double seconds = 0.0;
+};
+std::string sweepReportJson(const SweepSummary& summary);
+
+// The viewer's end state (`findpath view --report`), for scripts and tests.
+struct ViewerState {
+  struct Object {
+    std::string name;
+    double pixelX = 0, pixelY = 0;  // where the camera shows its centre
+    bool visible = false;
+  };
+  int frames = 0, restarts = 0, width = 0, height = 0;
+  double seconds = 0, fps = 0, drawFps = 0, speed = 1, simTime = 0;
+  bool paused = false;
+  std::string error;
+  bool running = false;  // a run is loaded: objects and contacts below are known
+  std::vector<Object> objects;
+  long long contacts = 0;
+};
+std::string viewerStateJson(const ViewerState& state);
 
 }  // namespace findpath

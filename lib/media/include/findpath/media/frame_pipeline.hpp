@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -14,6 +15,8 @@
 #include "findpath/media/png.hpp"
 
 namespace findpath {
+
+class AtomicFile;
 
 struct PipelineOptions {
   std::filesystem::path framesDir;  // empty: no PNG frames; else frame_00000.png, ...
@@ -44,7 +47,7 @@ class FramePipeline {
 
   PipelineOptions opt_;
   std::FILE* ffmpeg_ = nullptr;
-  std::filesystem::path videoPart_;
+  std::unique_ptr<AtomicFile> video_;
   std::mutex m_;
   std::condition_variable changed_;
   std::deque<std::pair<int, std::shared_ptr<const Image>>> pngQueue_, videoQueue_;

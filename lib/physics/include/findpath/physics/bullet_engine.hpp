@@ -24,6 +24,8 @@ struct BulletOptions {
   bool contactResponse = false;
   // Ask Bullet for each pair's closest distance at every sample (O(pairs) per sample).
   bool clearanceQueries = true;
+  // The run's threads, for the controller (null: the stepping thread alone).
+  ThreadPool* pool = nullptr;
 };
 
 struct BulletRun {
@@ -31,12 +33,15 @@ struct BulletRun {
   Validation validation;  // contacts, Bullet's clearance, the step bound (deviation left 0)
 };
 
-// A scenario's Bullet world stepping on demand: the objects steered by LiapunovSteering, the
-// contact monitor after every substep. runBullet drives one to the end; the viewer live.
+// A compiled scenario's Bullet world stepping on demand: the objects steered by LiapunovSteering
+// with the same Model, the contact monitor after every substep. runBullet drives one to the end;
+// the viewer live.
 class BulletSession {
  public:
-  // Throws ScenarioError (a start outside D(L); --physics-step not dividing the step).
-  BulletSession(const Scenario& scenario, const BulletOptions& options);
+  // The model (and the options' reference and pool) must outlive the session. Throws
+  // std::invalid_argument if options.physicsStep is given and does not divide the model's step
+  // (see physicsStepProblem).
+  BulletSession(const Model& model, const BulletOptions& options);
   ~BulletSession();
   BulletSession(const BulletSession&) = delete;
   BulletSession& operator=(const BulletSession&) = delete;
@@ -59,12 +64,13 @@ class BulletSession {
   std::unique_ptr<Impl> impl_;
 };
 
-// Runs the scenario in Bullet through LiapunovSteering. Throws ScenarioError (field
-// "--physics-step") if the given step does not divide the scenario step.
-BulletRun runBullet(const Scenario& scenario, const BulletOptions& options);
+// Runs the model in Bullet through LiapunovSteering. Throws std::invalid_argument as
+// BulletSession does.
+BulletRun runBullet(const Model& model, const BulletOptions& options);
 
-// Throws ScenarioError (field "--physics-step") unless physicsStep divides the model's step: a
-// check a command makes before it writes anything.
-void requireSubstepDivides(const Model& model, double physicsStep);
+// Why physicsStep cannot be the substep of the model ("expected a divisor of the scenario step
+// 0.01 s (such as 0.0025), got 0.003"), or empty if it can: a check a caller makes before it
+// writes anything.
+std::string physicsStepProblem(const Model& model, double physicsStep);
 
 }  // namespace findpath

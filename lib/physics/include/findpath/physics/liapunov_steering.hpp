@@ -1,6 +1,7 @@
 // The Liapunov controller as a Bullet plug-in: attach it to your own btDiscreteDynamicsWorld,
-// register sphere bodies as controlled objects and static spheres as obstacles, and every
-// internal substep steers the bodies with the force m_i u_i of eq. (4)-(6) (or -dL/dx_i).
+// register sphere bodies as controlled objects and static spheres as obstacles (or hand it a
+// Model compiled from a scenario and the bodies that stand for its objects), and every internal
+// substep steers the bodies with the force m_i u_i of eq. (4)-(6) (or -dL/dx_i).
 #pragma once
 
 #include <btBulletDynamicsCommon.h>
@@ -25,7 +26,15 @@ struct SteeringParams {
 class LiapunovSteering {
  public:
   // Takes the world's internal pre-tick callback (and its world user info) until destroyed.
+  // Register the objects and obstacles with add*, then start().
   LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params);
+  // Steers `bodies` (bodies[i] stands for object i of the model, its radius and mass those of
+  // the model) by the already compiled model from the next substep on: no start() needed, and
+  // nothing is compiled again. pool: the threads of the controller (null: the stepping thread).
+  // The model, the bodies and the pool must outlive the steering. Throws std::invalid_argument
+  // if there are not as many bodies as objects.
+  LiapunovSteering(btDiscreteDynamicsWorld& world, const Model& model,
+                   std::vector<btRigidBody*> bodies, ThreadPool* pool = nullptr);
   ~LiapunovSteering();
   LiapunovSteering(const LiapunovSteering&) = delete;
   LiapunovSteering& operator=(const LiapunovSteering&) = delete;
@@ -40,11 +49,11 @@ class LiapunovSteering {
   // larger than coverRadius (Bullet still judges contact with the triangles).
   int addObstacle(btCollisionObject& obstacle, const std::string& name, double coverRadius = 0.5);
 
-  // Compiles the controller from what was registered and the bodies' current states; from the
-  // next substep on it steers. Throws ScenarioError (for instance, a start outside D(L)).
-  void start();
+  // Compiles the model from what was registered and the bodies' current states; from the next
+  // substep on it steers. Throws ScenarioError (for instance, a start outside D(L)).
+  void start(ThreadPool* pool = nullptr);
 
-  // After start(): the compiled model (names, radii, parameters) and the controller.
+  // Once steering: the model (names, radii, parameters) and the controller.
   const Model& model() const { return *model_; }
   Controller& controller() { return *controller_; }
   // Positions and velocities of the registered bodies now, row i = object i.
@@ -55,11 +64,14 @@ class LiapunovSteering {
   static void preTick(btDynamicsWorld* world, btScalar timeStep);
   void steer();
 
+  void attach(ThreadPool* pool);
+
   btDiscreteDynamicsWorld& world_;
   SteeringParams params_;
-  Scenario scenario_;
+  Scenario scenario_;  // what add* registered
   std::vector<btRigidBody*> bodies_;
-  std::unique_ptr<Model> model_;
+  std::unique_ptr<Model> owned_;  // compiled by start() from scenario_
+  const Model* model_ = nullptr;
   std::unique_ptr<Controller> controller_;
   Points x_, v_, u_;
   long long substeps_ = 0;

@@ -19,15 +19,19 @@ class RenderError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class Renderer {
+class Renderer : public MeshStore {
  public:
   using ProcLoader = std::function<void (*(const char*))()>;
 
   // fontFile: a TrueType font (DejaVu Sans by default). Throws RenderError.
   Renderer(const ProcLoader& proc, int width, int height, const std::string& fontFile = "");
-  ~Renderer();
+  ~Renderer() override;
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
+
+  // Meshes on the GPU for MeshItems to refer to (an empty mesh gives no handle).
+  MeshHandle createMesh(const MeshData& mesh) override;
+  void destroyMesh(MeshHandle handle) override;
 
   void draw(const SceneView& view);
   // The last drawn frame; valid until the next draw.
@@ -42,10 +46,6 @@ class Renderer {
   int height() const;
   // GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   std::string glRenderer() const;
-
-  // Pixel coordinates (x right, y down) where the camera projects a point; false if behind.
-  static bool project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p,
-                      double& x, double& y);
 
  private:
   const Image& read(int width, int height);

@@ -22,12 +22,29 @@ struct SceneStyle {
   std::string engine;  // shown in the overlay
 };
 
+// A model's meshes (mesh obstacles, object models) put into a store, the renderer, and given back
+// to it when this goes: hold it where the store outlives it.
+class SceneMeshes {
+ public:
+  SceneMeshes(MeshStore& store, const Model& model);
+  ~SceneMeshes();
+  SceneMeshes(const SceneMeshes&) = delete;
+  SceneMeshes& operator=(const SceneMeshes&) = delete;
+  std::vector<MeshHandle> obstacles;  // by obstacle (invalid for a sphere)
+  std::vector<MeshHandle> models;     // by model (Model::model)
+
+ private:
+  MeshStore& store_;
+};
+
 class SceneBuilder {
  public:
   // contacts may be null (an RK4 run). The references must outlive the builder.
   SceneBuilder(const Model& model, const Trajectory& trajectory, const Report& report,
                const std::vector<ContactEvent>* contacts, std::vector<ViewSpec> views,
                SceneStyle style);
+  // Frames refer to these meshes from here on (without, they hold none).
+  void useMeshes(const SceneMeshes& meshes);
 
   // The scene at time t (interpolated between samples), seen by `camera`.
   SceneView frame(double t, const CameraView& camera) const;
@@ -44,6 +61,10 @@ class SceneBuilder {
   // aspect: image width / height, for the framing.
   CameraView camera(const std::string& name, double t = 0.0, double aspect = 16.0 / 9.0) const;
   std::vector<std::string> cameraNames() const;
+  // The cameras a scenario with these views offers, and the check that `name` is one of them
+  // (std::invalid_argument naming the choices): for a command to make before any work.
+  static std::vector<std::string> cameraNames(const std::vector<ViewSpec>& views);
+  static void requireCamera(const std::string& name, const std::vector<ViewSpec>& views);
 
   // Colour of object i (its target shares it).
   static Rgba objectColour(int i);
@@ -62,6 +83,7 @@ class SceneBuilder {
   int sampleBefore(double t) const;
 
   const Model& model_;
+  std::vector<MeshHandle> obstacleMeshes_, modelMeshes_;  // by obstacle, by model
   const Trajectory& tr_;
   const Report& report_;
   const std::vector<ContactEvent>* contacts_;

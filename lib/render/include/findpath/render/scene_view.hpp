@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,10 +26,24 @@ struct SphereItem {
   Rgba colour;  // alpha < 1: drawn translucent, after the opaque ones
 };
 
-// A triangle mesh drawn lit in one colour, through a transform (scene units). The mesh must
-// outlive the frame; the renderer keeps its GPU copy while the same mesh keeps coming.
+// A mesh held where it is drawn (the renderer's GPU), by the handle that store gave for it, in
+// the way of Jolt's CreateTriangleBatch: the scene refers to the handle, never to an address.
+struct MeshHandle {
+  std::uint64_t id = 0;  // 0: none
+  bool valid() const { return id != 0; }
+};
+
+// Where meshes go to be drawn. A handle stays valid until destroyMesh or the store's end.
+class MeshStore {
+ public:
+  virtual ~MeshStore() = default;
+  virtual MeshHandle createMesh(const MeshData& mesh) = 0;
+  virtual void destroyMesh(MeshHandle handle) = 0;
+};
+
+// A triangle mesh drawn lit in one colour, through a transform (scene units).
 struct MeshItem {
-  const MeshData* mesh = nullptr;
+  MeshHandle mesh;
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
   Rgba colour;
 };

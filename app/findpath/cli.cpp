@@ -1,0 +1,127 @@
+#include "cli.hpp"
+
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <new>
+
+#include "findpath/core/format.hpp"
+#include "findpath/core/memory.hpp"
+#include "findpath/core/scenario.hpp"
+#include "findpath/io/output.hpp"
+#include "findpath/media/png.hpp"
+#include "findpath/platform/context.hpp"
+#include "findpath/platform/memory.hpp"
+#include "findpath/render/renderer.hpp"
+
+namespace findpath {
+
+namespace {
+
+// Set by SIGINT and SIGTERM: the one piece of global state, as a signal handler can reach
+// nothing else.
+std::atomic<bool> gStop{false};
+extern "C" void onStopSignal(int) {
+  gStop = true;
+}
+
+CLI::Validator bounded(const std::string& want, std::function<bool(double)> ok) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !ok(v)) {
+          return "expected a number " + want + ", got " + text;
+        }
+        return {};
+      },
+      "NUMBER " + want);
+}
+
+}  // namespace
+
+CLI::Validator atLeast(double lo, bool strict) {
+  return bounded(std::string(strict ? "> " : ">= ") + formatNumber(lo, 6),
+                 [=](double v) { return strict ? v > lo : v >= lo; });
+}
+
+CLI::Validator within(double lo, double hi) {
+  return bounded("in [" + formatNumber(lo, 6) + ", " + formatNumber(hi, 6) + "]",
+                 [=](double v) { return v >= lo && v <= hi; });
+}
+
+CLI::Validator oneOf(std::vector<std::string> choices) {
+  std::string list;
+  for (size_t k = 0; k < choices.size(); ++k) {
+    list += (k == 0 ? "" : k + 1 == choices.size() ? " or " : ", ") + choices[k];
+  }
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        for (const std::string& c : choices) {
+          if (text == c) return {};
+        }
+        return "expected " + list + ", got \"" + text + "\"";
+      },
+      list);
+}
+
+void addRunOptions(CLI::App* cmd, RunOptions& a) {
+  cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
+  cmd->add_option("--controller", a.controller,
+                  "gradient: u = -dL/dx - K r, so L falls as proved (default);\n"
+                  "paper: eq. (4)-(6) as printed. Overrides the scenario's choice.")
+      ->check(oneOf({"gradient", "paper"}));
+  cmd->add_option("--avoidance", a.avoidance,
+                  "point: keep each object's centre out of what it avoids (the paper);\n"
+                  "solid: keep the spheres apart. Overrides the scenario's choice.")
+      ->check(oneOf({"point", "solid"}));
+  cmd->add_option("--out", a.out, "Output folder (default: renders/<scenario name>/)");
+  cmd->add_option("--threads", a.threads,
+                  "Controller threads for large scenes (default 0: all cores); results are "
+                  "bit-identical for any value")
+      ->check(atLeast(0.0));
+  cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
+  cmd->add_flag("--no-plots", a.noPlots, "Skip plots/ and index.html (they need gnuplot)");
+}
+
+void catchStopSignals() {
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+}
+
+const std::atomic<bool>& stopFlag() {
+  return gStop;
+}
+
+int reportError(const std::exception_ptr& error) {
+  auto say = [](const std::string& message, int code) {
+    std::cerr << "findpath: " << message << "\n";
+    return code;
+  };
+  try {
+    std::rethrow_exception(error);
+  } catch (const ScenarioError& e) {
+    return say(e.what(), kExitBadInput);
+  } catch (const MemoryError& e) {
+    return say(e.what(), kExitBadInput);
+  } catch (const UsageError& e) {
+    return say(e.what(), kExitBadInput);
+  } catch (const OutputError& e) {
+    return say(e.what(), kExitBadInput);
+  } catch (const MemoryLimitError& e) {
+    return say(e.what(), kExitBadInput);
+  } catch (const ContextError& e) {
+    return say(std::string("no OpenGL context: ") + e.what(), kExitFailed);
+  } catch (const RenderError& e) {
+    return say(std::string("rendering failed: ") + e.what(), kExitFailed);
+  } catch (const MediaError& e) {
+    return say(e.what(), kExitFailed);
+  } catch (const std::bad_alloc&) {
+    // The estimates refuse what is known to be too large up front; this is what they missed.
+    return say("out of memory (try a shorter run, a larger step or fewer --jobs)", kExitFailed);
+  } catch (const std::exception& e) {
+    return say(std::string("unexpected error: ") + e.what(), kExitFailed);
+  }
+}
+
+}  // namespace findpath

@@ -1,0 +1,69 @@
+// What every command of the CLI shares: exit codes, the usage error, the options of a run, the
+// number validators, and the one place where an error becomes a message and an exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace findpath {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;    // the run failed (diverged, left D(L)) or, judged, touched
+constexpr int kExitBadInput = 2;  // a scenario, an option or an output folder is wrong
+constexpr int kExitInterrupted = 130;
+
+// An option the user got wrong: which option, and what was expected. Reads
+// "findpath: OPTION: WHAT".
+class UsageError : public std::runtime_error {
+ public:
+  UsageError(std::string option, const std::string& what)
+      : std::runtime_error(option + ": " + what), option_(std::move(option)) {}
+  const std::string& option() const { return option_; }
+
+ private:
+  std::string option_;
+};
+
+// What every command that runs a scenario takes.
+struct RunOptions {
+  std::string scenario;
+  std::string controller;  // "", "gradient", "paper": overrides the scenario's
+  std::string avoidance;   // "", "point", "solid"
+  std::string out;         // the output folder; empty: renders/<scenario name>/
+  int threads = 0;         // controller threads, 0 = all cores
+  bool quiet = false;
+  bool noPlots = false;
+};
+
+// The scenario positional, --controller, --avoidance, --out, --threads, -q and --no-plots.
+void addRunOptions(CLI::App* command, RunOptions& options);
+
+// Number options as findpath says everything else: what was expected and what came. NaN and
+// infinity are outside every bound (CLI11's Range lets NaN through).
+CLI::Validator atLeast(double lo, bool strict = false);
+CLI::Validator within(double lo, double hi);
+// A word among `choices`: "expected gradient or paper, got \"best\"".
+CLI::Validator oneOf(std::vector<std::string> choices);
+
+// A registered subcommand and what runs it once parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// From here on SIGINT and SIGTERM only set the flag that stopFlag() returns: the command
+// finishes what is under way (a frame, the runs in flight), keeps it, and exits 130.
+void catchStopSignals();
+const std::atomic<bool>& stopFlag();
+
+// Prints the error of a failed command as "findpath: WHERE: WHAT" on standard error and returns
+// its exit code: 2 for bad input (scenario, option, memory, output folder), 1 otherwise.
+int reportError(const std::exception_ptr& error);
+
+}  // namespace findpath

@@ -1,0 +1,16 @@
+// The commands of findpath, one file each; main dispatches to the one that was parsed.
+#pragma once
+
+#include "cli.hpp"
+
+namespace findpath {
+
+Command addSimulate(CLI::App& app);
+Command addValidate(CLI::App& app);
+Command addRender(CLI::App& app);
+Command addSweep(CLI::App& app);
+#ifdef FINDPATH_WITH_VIEWER
+Command addView(CLI::App& app);
+#endif
+
+}  // namespace findpath

@@ -1,0 +1,75 @@
+// The one run pipeline every command uses: load the scenario, apply the command line's
+// overrides, compile the Model once, run the engines (the RK4 reference, and Bullet as the
+// judge), analyse, and write the run's files and page. A command is these steps in order, plus
+// what is its own (a summary, frames, a sweep's grid).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cli.hpp"
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/model.hpp"
+#include "findpath/core/thread_pool.hpp"
+#include "findpath/core/trajectory.hpp"
+#include "findpath/core/validation.hpp"
+
+namespace findpath {
+
+// 1, 2. The scenario file with the command line's --controller and --avoidance applied.
+Scenario loadScenarioWith(const RunOptions& options);
+void applyOverrides(Scenario& scenario, const std::string& controller,
+                    const std::string& avoidance);
+
+// 3. The Model of the run, compiled once with the memory this machine has; the one place where
+// the core's refusals (ScenarioError, MemoryError) get the name of the file they concern.
+Model compileModel(const Scenario& scenario, const std::string& file);
+
+enum class Engine { Rk4, Bullet };
+const char* toString(Engine engine);
+
+// What the engines are to do.
+struct EngineOptions {
+  Engine engine = Engine::Rk4;  // whose trajectory the run reports
+  bool judge = false;           // run Bullet beside an RK4 run as well (its contacts)
+  double physicsStep = 0.0;     // Bullet's substep, s; 0 = automatic
+  bool contactResponse = false;
+  bool clearanceQueries = true;  // Bullet's closest distances at every sample
+  int sampleEvery = 1;
+  bool bullet() const { return engine == Engine::Bullet || judge; }
+};
+
+// What would need less memory, in the words of a command's options.
+enum class MemoryRemedy { None, SampleEvery, Jobs };
+
+// Refuses up front, before anything is written, what the run cannot do: a --physics-step that
+// does not divide the scenario's step (UsageError), or trajectories that would not fit in memory
+// (MemoryError naming `file`, with the option that would help). parallelRuns: how many such runs
+// a command holds at once.
+void checkRun(const Model& model, const EngineOptions& options, const std::string& file,
+              MemoryRemedy remedy = MemoryRemedy::None, int parallelRuns = 1);
+
+// 4, 5. The engines' runs and what they achieved.
+struct RunResult {
+  Engine engine = Engine::Rk4;
+  Trajectory trajectory;                 // the reported engine's samples
+  Report report;                         // the analysis of `trajectory`
+  std::optional<Validation> validation;  // Bullet's verdict, where Bullet ran
+  double seconds = 0.0;                  // wall time of the engines
+};
+RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPool* pool);
+
+// 6. The run's files: DIR/trajectory.csv and DIR/report.json; and DIR/plots/ with
+// DIR/index.html, which shows the poster and the video only where this run made them.
+std::filesystem::path outputDir(const std::string& out, const std::string& scenarioName,
+                                const std::string& suffix = "");
+void writeRunFiles(const std::filesystem::path& dir, const Model& model, const RunResult& run,
+                   bool interrupted = false);
+struct PageMedia {
+  std::filesystem::path poster, video;  // empty: none made by this run
+};
+void writeRunPage(const std::filesystem::path& dir, const Model& model, const RunResult& run,
+                  const std::string& verdict, bool good, const PageMedia& media = {});
+
+}  // namespace findpath

@@ -1,0 +1,163 @@
+// findpath render: a run drawn off-screen (OSMesa or EGL, no display) into PNG frames, an H.264
+// video and a poster of the whole paths, beside the run's files and page.
+#include <iostream>
+
+#include "commands.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/io/output.hpp"
+#include "findpath/media/frame_pipeline.hpp"
+#include "findpath/platform/context.hpp"
+#include "findpath/render/renderer.hpp"
+#include "findpath/render/scene_builder.hpp"
+#include "pipeline.hpp"
+#include "progress.hpp"
+#include "verdict.hpp"
+
+namespace findpath {
+
+namespace {
+
+struct RenderArgs {
+  RunOptions run;
+  std::string engine = "bullet", camera = "iso", gl = "osmesa";
+  int width = 1280, height = 720;
+  double fps = 30.0, physicsStep = 0.0;
+  bool noFrames = false, noVideo = false, ghost = false;
+};
+
+int render(const RenderArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scenario sc = loadScenarioWith(a.run);
+  const std::string& file = a.run.scenario;
+  const Model model = compileModel(sc, file);
+  EngineOptions eo;
+  eo.engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
+  eo.physicsStep = a.physicsStep;
+  checkRun(model, eo, file);
+  try {
+    SceneBuilder::requireCamera(a.camera, sc.views);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("--camera", e.what());
+  }
+  if (a.width % 2 || a.height % 2) {
+    throw UsageError(a.width % 2 ? "--width" : "--height",
+                     "expected an even number of pixels (H.264 video in yuv420p needs it)");
+  }
+  const std::filesystem::path dir = outputDir(a.run.out, sc.name);
+  ThreadPool pool(a.run.threads);
+  const RunResult run = runEngines(model, eo, &pool);
+  const bool bullet = eo.engine == Engine::Bullet;
+  SceneStyle style;
+  style.ghost = a.ghost;
+  style.engine = bullet ? "Bullet" : "RK4";
+  SceneBuilder scene(model, run.trajectory, run.report,
+                     bullet ? &run.validation->contacts : nullptr, sc.views, style);
+
+  prepareOutputDir(dir);
+  const std::filesystem::path frames = dir / "frames";
+  if (!a.noFrames) {
+    prepareOutputDir(frames);
+    // Frames of an earlier, longer render would otherwise linger past the new last one.
+    for (const auto& e : std::filesystem::directory_iterator(frames)) {
+      if (e.path().extension() == ".png" && e.path().filename().string().rfind("frame_", 0) == 0) {
+        std::filesystem::remove(e.path());
+      }
+    }
+  }
+  writeRunFiles(dir, model, run);
+
+  const auto context = makeHeadlessContext(a.gl);
+  Renderer renderer([&](const char* name) { return context->proc(name); }, a.width, a.height);
+  const SceneMeshes meshes(renderer, model);
+  scene.useMeshes(meshes);
+  const int count = std::max(1, static_cast<int>(std::lround(run.trajectory.time.back() * a.fps)));
+  const double aspect = static_cast<double>(a.width) / a.height;
+  PipelineOptions po;
+  po.framesDir = a.noFrames ? std::filesystem::path() : frames;
+  po.video = a.noVideo ? std::filesystem::path() : dir / (sc.name + ".mp4");
+  po.width = a.width;
+  po.height = a.height;
+  po.fps = a.fps;
+  po.pngThreads = 1;
+  Progress progress("render", count, "frames", a.run.quiet);
+  double drawSeconds = 0.0;
+  // Ctrl-C or SIGTERM: finish the frame under way, close the video so that it plays, say so.
+  catchStopSignals();
+  int drawn = 0;
+  {
+    FramePipeline pipeline(po);
+    for (int k = 0; k < count && !stopFlag(); ++k, ++drawn) {
+      const double t = k / a.fps;
+      const auto t0 = std::chrono::steady_clock::now();
+      renderer.draw(scene.frame(t, scene.camera(a.camera, t, aspect)));
+      const Image& img = renderer.readBack();
+      drawSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!a.noFrames || !a.noVideo) pipeline.push(img, k);
+      progress.update(k + 1);
+    }
+    pipeline.finish();
+  }
+  progress.finish();
+  if (stopFlag()) {
+    writeRunFiles(dir, model, run, true);
+    std::cerr << "findpath: render interrupted after " << drawn << " of " << count
+              << " frames; the video and the frames hold those\n";
+    return kExitInterrupted;
+  }
+  renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
+  const std::filesystem::path poster = dir / (sc.name + ".png");
+  writePng(poster, renderer.readBack());
+  const std::string verdict = verdictOf(run);
+  if (!a.run.noPlots) {
+    writeRunPage(dir, model, run, verdict, goodRun(run),
+                 {poster, a.noVideo ? std::filesystem::path() : po.video});
+  }
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!a.run.quiet) {
+    std::cout << sc.name << ": " << count << " frames at " << a.width << "x" << a.height << ", "
+              << formatNumber(a.fps) << " frames/s of simulated time, camera " << a.camera
+              << ", engine " << a.engine << " (" << context->kind() << ", " << renderer.glRenderer()
+              << ")\n"
+              << "  drawing and read-back: " << formatNumber(count / drawSeconds, 3)
+              << " frames/s; whole job " << formatNumber(total, 3) << " s\n";
+    std::cout << "  " << verdict << "\n";
+    std::cout << "wrote " << poster.string();
+    if (!a.noVideo) std::cout << ", " << po.video.string();
+    if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";
+    std::cout << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addRender(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  RenderArgs& a = *args;
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "Render a run off-screen (OSMesa, no display): PNG frames, an H.264 video and a poster of "
+      "the whole paths");
+  addRunOptions(cmd, a.run);
+  cmd->add_option("--engine", a.engine, "bullet (default: contacts drawn as they happen) or rk4")
+      ->check(oneOf({"bullet", "rk4"}));
+  cmd->add_option("--width", a.width, "Image width in pixels, even (default 1280)")
+      ->check(within(16, 8192));
+  cmd->add_option("--height", a.height, "Image height in pixels, even (default 720)")
+      ->check(within(16, 8192));
+  cmd->add_option("--fps", a.fps, "Frames per second of simulated time (default 30)")
+      ->check(within(1.0, 240.0));
+  cmd->add_option("--camera", a.camera,
+                  "iso (default), top, front, side, orbit, or a view the scenario defines");
+  cmd->add_option("--physics-step", a.physicsStep, "Bullet substep (see validate)")
+      ->check(atLeast(0.0, true));
+  cmd->add_option("--gl", a.gl, "osmesa (default) or egl (surfaceless)")
+      ->check(oneOf({"osmesa", "egl"}));
+  cmd->add_flag("--no-frames", a.noFrames, "Skip the PNG frames");
+  cmd->add_flag("--no-video", a.noVideo, "Skip the video");
+  cmd->add_flag("--ghost", a.ghost, "Draw each whole path faintly from the start");
+  return {cmd, [args] { return render(*args); }};
+}
+
+}  // namespace findpath

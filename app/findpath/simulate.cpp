@@ -1,0 +1,92 @@
+// findpath simulate: the paper's method, RK4, on one scenario; trajectory.csv, report.json and
+// the page.
+#include <iostream>
+
+#include "commands.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/core/rk4.hpp"
+#include "findpath/io/output.hpp"
+#include "pipeline.hpp"
+#include "verdict.hpp"
+
+namespace findpath {
+
+namespace {
+
+struct SimulateArgs {
+  RunOptions run;
+  int sampleEvery = 1;
+};
+
+void printSummary(const Model& m, const RunResult& run) {
+  const Report& rep = run.report;
+  std::cout << m.name() << ": rk4, " << toString(m.controller()) << " controller, "
+            << toString(m.avoidance()) << " avoidance, " << stepCount(m) << " steps of "
+            << formatNumber(m.step()) << " s over " << formatNumber(m.duration()) << " s ("
+            << formatNumber(run.seconds * 1e3, 3) << " ms)\n";
+  for (const ObjectResult& o : rep.objects) {
+    std::cout << "  " << o.name << ": ";
+    if (o.timeToTarget) {
+      std::cout << "inside its target from t = " << formatNumber(*o.timeToTarget) << " s";
+    } else {
+      std::cout << "never inside its target";
+    }
+    std::cout << "; ends " << formatNumber(o.finalDistanceToTarget, 3)
+              << " from the target centre\n";
+  }
+  auto clearance = [](const char* sense, const Clearance& c) {
+    std::cout << "  closest (" << sense << "): " << c.a << " to " << c.b << ", "
+              << formatNumber(c.value) << " at t = " << formatNumber(c.t) << " s"
+              << (c.value < 0 ? "  OVERLAP" : "") << "\n";
+  };
+  clearance("centre to surface", rep.pointClearance);
+  clearance("surface to surface", rep.solidClearance);
+  const LiapunovSummary& l = rep.liapunov;
+  std::cout << "  L: " << formatNumber(l.initial, 6) << " -> " << formatNumber(l.final, 3) << ", "
+            << (l.monotone ? "never rose" : "ROSE by up to " + formatNumber(l.maxIncrease, 3))
+            << "; certificate residual " << formatNumber(l.certificateResidual, 2) << "\n";
+  if (!run.trajectory.failure.empty()) std::cout << "  FAILED: " << run.trajectory.failure << "\n";
+}
+
+int simulate(const SimulateArgs& a) {
+  const Scenario sc = loadScenarioWith(a.run);
+  const Model model = compileModel(sc, a.run.scenario);
+  EngineOptions eo;
+  eo.sampleEvery = a.sampleEvery;
+  // Refused before anything is allocated or written: a run whose samples would not fit.
+  checkRun(model, eo, a.run.scenario, MemoryRemedy::SampleEvery);
+  const std::filesystem::path dir = outputDir(a.run.out, sc.name);
+  prepareOutputDir(dir);
+  ThreadPool pool(a.run.threads);
+  const RunResult run = runEngines(model, eo, &pool);
+  writeRunFiles(dir, model, run);
+  if (!a.run.noPlots) writeRunPage(dir, model, run, rk4Verdict(run), goodRun(run));
+  if (!a.run.quiet) {
+    printSummary(model, run);
+    std::cout << "wrote " << (dir / "trajectory.csv").string() << ", "
+              << (dir / "report.json").string() << (a.run.noPlots ? "" : ", plots/ and index.html")
+              << "\n";
+  }
+  if (!run.trajectory.failure.empty()) {
+    std::cerr << "findpath: " << a.run.scenario << ": the run failed: " << run.trajectory.failure
+              << "\n";
+    return kExitFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addSimulate(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Integrate a scenario with RK4 (the paper's method); write trajectory.csv and report.json");
+  addRunOptions(cmd, args->run);
+  cmd->add_option("--sample-every", args->sampleEvery,
+                  "Keep every K-th step in the trajectory (default 1: every step)")
+      ->check(atLeast(1.0));
+  return {cmd, [args] { return simulate(*args); }};
+}
+
+}  // namespace findpath

@@ -1,0 +1,124 @@
+// findpath validate: each scenario in Bullet beside its RK4 reference; Bullet's own contact
+// detection is the judge. One line a scenario, and a table for several.
+#include <iomanip>
+#include <iostream>
+
+#include "commands.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/io/output.hpp"
+#include "pipeline.hpp"
+#include "verdict.hpp"
+
+namespace findpath {
+
+namespace {
+
+struct ValidateArgs {
+  std::vector<std::string> scenarios;
+  RunOptions run;  // its scenario is each of `scenarios` in turn
+  double physicsStep = 0.0;
+  bool contactResponse = false;
+};
+
+// One validated scenario, for the summary table.
+struct Verdict {
+  std::string scenario, line;
+  int code = kExitOk;
+  Validation validation;
+};
+
+Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
+  RunOptions options = a.run;
+  options.scenario = file;
+  const Scenario sc = loadScenarioWith(options);
+  const Model model = compileModel(sc, file);
+  EngineOptions eo;
+  eo.engine = Engine::Bullet;
+  eo.physicsStep = a.physicsStep;
+  eo.contactResponse = a.contactResponse;
+  checkRun(model, eo, file);
+  std::filesystem::path dir = outputDir(a.run.out, sc.name);
+  if (many && !a.run.out.empty()) dir /= sc.name;
+  prepareOutputDir(dir);
+  ThreadPool pool(a.run.threads);
+  const RunResult run = runEngines(model, eo, &pool);
+  writeRunFiles(dir, model, run);
+  Verdict v{sc.name, judgedVerdict(run), goodRun(run) ? kExitOk : kExitFailed, *run.validation};
+  if (!a.run.noPlots) writeRunPage(dir, model, run, v.line, v.code == kExitOk);
+  return v;
+}
+
+void printTable(const std::vector<Verdict>& verdicts) {
+  std::cout << "\n"
+            << std::left << std::setw(16) << "scenario" << std::setw(16) << "verdict"
+            << std::setw(10) << "contacts" << std::setw(24) << "closest (Bullet)" << std::setw(12)
+            << "clearance" << std::setw(14) << "vs RK4"
+            << "substep\n";
+  for (const Verdict& v : verdicts) {
+    const Validation& x = v.validation;
+    std::cout << std::setw(16) << v.scenario << std::setw(16)
+              << (x.collisionFree() ? "collision-free" : "CONTACT") << std::setw(10)
+              << x.contacts.size() << std::setw(24)
+              << (x.bulletMinClearance.a + "-" + x.bulletMinClearance.b + " at " +
+                  formatNumber(x.bulletMinClearance.t) + " s")
+              << std::setw(12) << formatNumber(x.bulletMinClearance.value, 4) << std::setw(14)
+              << formatNumber(x.deviationFromRk4, 3) << formatNumber(x.bound.physicsStep, 3)
+              << " s\n";
+  }
+}
+
+int validate(const ValidateArgs& a) {
+  const bool many = a.scenarios.size() > 1;
+  std::vector<Verdict> verdicts;
+  int code = kExitOk;
+  for (const std::string& file : a.scenarios) {
+    try {
+      verdicts.push_back(validateOne(a, file, many));
+      code = std::max(code, verdicts.back().code);
+      if (!a.run.quiet) {
+        std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";
+      }
+    } catch (...) {
+      // One bad scenario does not stop the others; the worst exit code wins.
+      code = std::max(code, reportError(std::current_exception()));
+    }
+  }
+  if (many && !a.run.quiet && !verdicts.empty()) printTable(verdicts);
+  return code;
+}
+
+}  // namespace
+
+Command addValidate(CLI::App& app) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Run scenarios in Bullet Physics beside the RK4 reference: Bullet's own contact detection "
+      "judges whether any two solids touched. Exit 0 collision-free, 1 contact, 2 bad input.");
+  cmd->add_option("scenarios", args->scenarios,
+                  "Scenario files (several give one line each and a table)")
+      ->required();
+  cmd->add_option("--controller", args->run.controller,
+                  "gradient (default) or paper; overrides the scenario")
+      ->check(oneOf({"gradient", "paper"}));
+  cmd->add_option("--avoidance", args->run.avoidance,
+                  "point (default) or solid; overrides the scenario")
+      ->check(oneOf({"point", "solid"}));
+  cmd->add_option(
+         "--physics-step", args->physicsStep,
+         "Bullet substep H in seconds, a divisor of the scenario step (default: the largest "
+         "for which no body moves more than 10% of the smallest radius per substep)")
+      ->check(atLeast(0.0, true));
+  cmd->add_flag("--contact-response", args->contactResponse,
+                "Let Bullet resolve contacts physically (default: it only observes)");
+  cmd->add_option("--out", args->run.out,
+                  "Output folder (default renders/<scenario name>/; with several scenarios, "
+                  "DIR/<scenario name>/)");
+  cmd->add_option("--threads", args->run.threads, "Controller threads (default 0: all cores)")
+      ->check(atLeast(0.0));
+  cmd->add_flag("-q,--quiet", args->run.quiet, "Print nothing but errors");
+  cmd->add_flag("--no-plots", args->run.noPlots, "Skip plots/ and index.html (they need gnuplot)");
+  return {cmd, [args] { return validate(*args); }};
+}
+
+}  // namespace findpath

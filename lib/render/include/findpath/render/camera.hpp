@@ -1,0 +1,19 @@
+// A camera's projection as plain maths: what the renderer draws with and what the scene builder
+// frames with, so that neither needs the other.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "findpath/render/scene_view.hpp"
+
+namespace findpath {
+
+// The camera's world-to-clip matrix for an image of width x height pixels (OpenGL conventions).
+Eigen::Matrix4d viewProjection(const CameraView& camera, int width, int height);
+
+// Pixel coordinates (x right, y down) where the camera projects p in such an image; false if p
+// is behind the camera.
+bool project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p, double& x,
+             double& y);
+
+}  // namespace findpath

@@ -1,0 +1,1 @@
+FINDPATH_MEMORY_LIMIT=abc simulate assets/scenarios/example1.json --out {out}

@@ -1,0 +1,1 @@
+simualte assets/scenarios/example1.json --out {out}

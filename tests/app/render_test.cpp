@@ -1,0 +1,88 @@
+// findpath render, black box: frames, video, poster, interruption (needs OSMesa and ffmpeg).
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace findpath::test;
+
+TEST_CASE("render: frames, a video that ffprobe reads, and the poster", "[cli][render]") {
+  const auto dir = freshDir("findpath_cli_render");
+  // Example 1 cut to 2 s, small, so that the test is quick.
+  const Result r = run("render " + shortScenario("example1", "2", dir).string() +
+                       " --width 320 --height 180 --fps 15 --out " + (dir / "out").string());
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("example1: 30 frames at 320x180"));
+  CHECK_THAT(r.out, Catch::Contains("collision-free"));
+  int frames = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "out" / "frames")) {
+    frames += e.path().extension() == ".png";
+  }
+  CHECK(frames == 30);
+  CHECK(std::filesystem::exists(dir / "out" / "example1.png"));
+  // ffprobe reads the video back: codec, pixel format, frames and duration.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,pix_fmt,nb_read_frames -of csv=p=0 '" +
+      (dir / "out" / "example1.mp4").string() + "'";
+  FILE* p = popen(probe.c_str(), "r");
+  char buf[256] = {0};
+  REQUIRE(std::fgets(buf, sizeof buf, p) != nullptr);
+  pclose(p);
+  CHECK(std::string(buf) == "h264,yuv420p,30\n");
+}
+
+TEST_CASE("render: bad options exit 2 and say what was expected", "[cli][render][errors]") {
+  const Result cam =
+      run("render assets/scenarios/example1.json --camera fisheye --out /tmp/findpath_cli_cam");
+  CHECK(cam.code == 2);
+  CHECK_THAT(cam.err,
+             Catch::Contains("--camera: unknown camera \"fisheye\" (expected one of: iso, top"));
+  const Result odd =
+      run("render assets/scenarios/example1.json --width 321 --out /tmp/findpath_cli_odd");
+  CHECK(odd.code == 2);
+  CHECK_THAT(odd.err, Catch::Contains("--width: expected an even number of pixels"));
+  CHECK(run("render assets/scenarios/example1.json --engine euler").code == 2);
+  CHECK(run("render assets/scenarios/example1.json --fps 0").code == 2);
+}
+
+TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames and exits 130",
+          "[cli][render][signal]") {
+  const int sig = GENERATE(SIGINT, SIGTERM);
+  INFO("signal " << sig);
+  const auto dir = freshDir("findpath_cli_render_int");
+  std::filesystem::create_directories(dir);
+  auto frames = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "frames", ec)) {
+      n += e.path().extension() == ".png";
+    }
+    return n;
+  };
+  // Interrupted once 20 frames are out.
+  const int status = interruptWhen(
+      "render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 --no-plots -q "
+      "--out '" +
+          dir.string() + "'",
+      [&] { return frames() >= 20; }, sig);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["interrupted"] == true);
+  CHECK(report["completed"] == false);
+  // The video plays and holds exactly the frames written.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 '" +
+      (dir / "example1.mp4").string() + "'";
+  FILE* p = popen(probe.c_str(), "r");
+  char buf[64] = {0};
+  REQUIRE(std::fgets(buf, sizeof buf, p) != nullptr);
+  pclose(p);
+  const int inVideo = std::atoi(buf);
+  INFO(inVideo << " frames in the video, " << frames() << " PNG frames");
+  CHECK(inVideo >= 20);
+  CHECK(inVideo < 1200);
+  CHECK(inVideo == frames());
+  CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4.part"));
+}

@@ -1,0 +1,128 @@
+// findpath sweep, black box: the study of section VII, determinism, resume, interruption.
+#include <charconv>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace findpath::test;
+
+TEST_CASE("sweep: larger convergence parameters slow an object down, as section VII says",
+          "[cli][sweep]") {
+  const auto dir = freshDir("findpath_cli_sweep_conv");
+  const Result r =
+      run("sweep assets/scenarios/example1.json --vary convergence:A2=4,5,6,7,8,10 -q --out " +
+          dir.string());
+  REQUIRE(r.code == 0);
+  const auto rows = csvRows(dir / "sweep.csv");
+  REQUIRE(rows.size() == 7);
+  const auto head = fields(rows[0]);
+  REQUIRE(head[1] == "convergence:A2");
+  REQUIRE(head[3] == "time_to_target:A2");
+  double previous = 0;
+  for (size_t k = 1; k < rows.size(); ++k) {
+    const double t = std::stod(fields(rows[k])[3]);
+    INFO("convergence " << fields(rows[k])[1] << ": A2 reaches its target at " << t << " s");
+    CHECK(t > previous);
+    previous = t;
+  }
+  for (const char* plot :
+       {"max_time_to_target_vs_convergence_A2.png", "time_to_target_vs_convergence_A2.png",
+        "min_clearance_solid_vs_convergence_A2.png"}) {
+    CHECK(std::filesystem::file_size(dir / "plots" / plot) > 5000);
+  }
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["interrupted"] == false);
+  CHECK(report["runs"] == 6);
+  CHECK(report["rows"] == 6);
+  CHECK(report["vary"][0]["name"] == "convergence:A2");
+}
+
+TEST_CASE("sweep: a row is exactly the single run with its parameters", "[cli][sweep]") {
+  const auto dir = freshDir("findpath_cli_sweep_rows");
+  REQUIRE(run("sweep assets/scenarios/example1.json --vary beta=3,6 -q --no-plots --out " +
+              dir.string())
+              .code == 0);
+  const auto row = fields(csvRows(dir / "sweep.csv")[2]);  // beta = 6: Example 1 itself
+  REQUIRE(row[1] == "6");
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --no-plots --out " +
+              (dir / "single").string())
+              .code == 0);
+  const auto rep = nlohmann::json::parse(readText(dir / "single" / "report.json"));
+  auto shortest = [](double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  };
+  for (int i = 0; i < 3; ++i)
+    CHECK(row[2 + i] == shortest(rep["objects"][i]["time_to_target"].get<double>()));
+  CHECK(row[6] == shortest(rep["min_clearance"]["point"]["value"].get<double>()));
+  CHECK(row[7] == shortest(rep["min_clearance"]["solid"]["value"].get<double>()));
+  CHECK(row[8] == "true");
+  CHECK(row[11] == "true");
+}
+
+TEST_CASE("sweep: one job or two give the same CSV, and a cut-short sweep resumes",
+          "[cli][sweep]") {
+  const auto one = freshDir("findpath_cli_sweep_j1"), two = freshDir("findpath_cli_sweep_j2");
+  const std::string vary = " --vary alpha=3,6 --vary convergence:A1=4,5,6 -q --no-plots --out ";
+  REQUIRE(run("sweep assets/scenarios/example2.json --jobs 1" + vary + one.string()).code == 0);
+  REQUIRE(run("sweep assets/scenarios/example2.json --jobs 2" + vary + two.string()).code == 0);
+  const std::string full = readText(one / "sweep.csv");
+  CHECK(csvRows(one / "sweep.csv").size() == 7);
+  CHECK(readText(two / "sweep.csv") == full);
+  // Keep the header and two rows, as an interrupted sweep leaves them; the rerun adds the rest.
+  const auto rows = csvRows(one / "sweep.csv");
+  writeText(one / "sweep.csv", rows[0] + "\n" + rows[1] + "\n" + rows[4] + "\n");
+  const Result again =
+      run("sweep assets/scenarios/example2.json --jobs 2" +
+          std::string(" --vary alpha=3,6 --vary convergence:A1=4,5,6 --no-plots --out ") +
+          one.string());
+  CHECK(again.code == 0);
+  CHECK_THAT(again.out, Catch::Contains("4 runs in"));
+  CHECK_THAT(again.out, Catch::Contains("(2 kept from before)"));
+  CHECK(readText(one / "sweep.csv") == full);
+  // Another sweep's CSV is not mixed in.
+  const Result other =
+      run("sweep assets/scenarios/example2.json --vary beta=1,2 -q --out " + one.string());
+  CHECK(other.code == 2);
+  CHECK_THAT(other.err, Catch::Contains("holds another sweep"));
+}
+
+TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows and exits 130",
+          "[cli][sweep][signal]") {
+  const int sig = GENERATE(SIGINT, SIGTERM);
+  INFO("signal " << sig);
+  const auto dir = freshDir("findpath_cli_sweep_int");
+  std::filesystem::create_directories(dir);
+  // Interrupted once some rows are in.
+  const int status = interruptWhen(
+      "sweep assets/scenarios/example1.json --jobs 1 --no-plots -q --vary beta=1,2,3,4,5,6,7,8 "
+      "--vary convergence:A3=2,3,4,5,6,7,8,9,10,11 --out '" +
+          dir.string() + "'",
+      [&] {
+        return std::filesystem::exists(dir / "sweep.csv") && csvRows(dir / "sweep.csv").size() >= 4;
+      },
+      sig);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const size_t kept = csvRows(dir / "sweep.csv").size() - 1;
+  INFO(kept << " of 80 rows kept");
+  CHECK(kept >= 3);
+  CHECK(kept < 80);
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["interrupted"] == true);
+  CHECK(report["runs"] == 80);
+  CHECK(report["rows"] == kept);
+}
+
+TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
+  const Result name = run("sweep assets/scenarios/example1.json --vary gamma=1,2");
+  CHECK(name.code == 2);
+  CHECK_THAT(name.err, Catch::Contains("expected alpha, beta, convergence:OBJECT"));
+  const Result obj = run("sweep assets/scenarios/example1.json --vary convergence:A9=1,2");
+  CHECK(obj.code == 2);
+  CHECK_THAT(obj.err, Catch::Contains("\"A9\" names no object"));
+  const Result val = run("sweep assets/scenarios/example1.json --vary alpha=1,x");
+  CHECK(val.code == 2);
+  CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, got \"x\""));
+  CHECK(run("sweep assets/scenarios/example1.json --vary convergence:A1=0,1").code == 2);
+}

@@ -1,0 +1,61 @@
+// findpath validate, black box: verdicts, exit codes, several scenarios.
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace findpath::test;
+
+TEST_CASE("validate: collision-free exits 0 with a verdict and the Bullet keys",
+          "[cli][validate]") {
+  const auto dir = freshDir("findpath_cli_validate");
+  const Result r = run("validate assets/scenarios/example1.json --out " + dir.string());
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("collision-free: no contact in 40 s; closest: A1\u2013A3, "));
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["engine"] == "bullet");
+  CHECK(report["collision_free"] == true);
+  CHECK(report["contacts"].empty());
+  for (const char* key : {"value", "a", "b", "t"})
+    CHECK(report["bullet_min_clearance"].contains(key));
+  CHECK(report["deviation_from_rk4"].get<double>() > 0.0);
+  CHECK(report["step_bound"]["held"] == true);
+  CHECK(report.contains("liapunov"));
+}
+
+TEST_CASE("validate: a contact exits 1 and says who touched whom", "[cli][validate]") {
+  const auto dir = freshDir("findpath_cli_contact");
+  const Result r =
+      run("validate assets/scenarios/example1.json --controller paper --out " + dir.string());
+  CHECK(r.code == 1);
+  CHECK_THAT(r.out, Catch::StartsWith("CONTACT: A2 touches A3 from t = "));
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["collision_free"] == false);
+  CHECK(report["contacts"][0]["a"] == "A2");
+  CHECK(report["contacts"][0]["max_depth"].get<double>() > 1.0);
+}
+
+TEST_CASE("validate: several scenarios give a line each and a table", "[cli][validate]") {
+  const auto dir = freshDir("findpath_cli_many");
+  const Result r =
+      run("validate assets/scenarios/example1.json assets/scenarios/example2.json --out " +
+          dir.string());
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("example1: collision-free"));
+  CHECK_THAT(r.out, Catch::Contains("example2: collision-free"));
+  CHECK_THAT(r.out, Catch::Contains("scenario        verdict"));
+  CHECK(std::filesystem::exists(dir / "example1" / "report.json"));
+  CHECK(std::filesystem::exists(dir / "example2" / "trajectory.csv"));
+}
+
+TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
+  const Result step =
+      run("validate assets/scenarios/example1.json --physics-step 0.003 --out "
+          "/tmp/findpath_cli_bad_step");
+  CHECK(step.code == 2);
+  CHECK_THAT(step.err, Catch::Contains("--physics-step: expected a divisor of the scenario step"));
+  const Result bad = run("validate tests/io/bad_scenarios/zero_step.json");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("zero_step.json: step: expected a positive number, got 0"));
+  CHECK(run("validate").code == 2);
+  CHECK(run("validate assets/scenarios/example1.json --physics-step -1").code == 2);
+}

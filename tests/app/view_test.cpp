@@ -1,0 +1,120 @@
+// findpath view under Xvfb, black box: a real window, keys, reload, no display.
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace findpath::test;
+
+namespace {
+
+// The viewer as it is started here: with no display of its own.
+Result runViewer(const std::string& args) {
+  return run("view " + args + " -q");
+}
+
+std::string xvfb() {
+  return "xvfb-run -a -s '-screen 0 1400x900x24' ";
+}
+
+// The viewer under a virtual X server, so that it has a real window.
+Result runUnderX(const std::string& args) {
+  return run("view " + args + " -q", xvfb());
+}
+
+}  // namespace
+
+TEST_CASE("view: a scripted window shows the objects where the camera projects them",
+          "[cli][view]") {
+  const auto dir = freshDir("findpath_cli_view");
+  std::filesystem::create_directories(dir);
+  const Result r =
+      runUnderX("assets/scenarios/example1.json --frames 60 --screenshot '" +
+                (dir / "shot.png").string() + "' --report '" + (dir / "state.json").string() + "'");
+  REQUIRE(r.code == 0);
+  const auto state = nlohmann::json::parse(readText(dir / "state.json"));
+  CHECK(state["frames"] == 60);
+  CHECK(state["error"] == "");
+  CHECK(state["sim_time"].get<double>() == Approx(1.0).epsilon(1e-9));
+  // The screenshot is the window: PNG, its size, and the objects' colours at their pixels
+  // (A1 blue, A2 orange, A3 green in the palette).
+  const std::string png = readText(dir / "shot.png");
+  REQUIRE(png.size() > 10000);
+  CHECK(png.substr(1, 3) == "PNG");
+  const char* dominant[3] = {"blue", "red", "green"};
+  // Decode through ffmpeg's PNG reader into raw RGB, so this test needs no image library.
+  const std::string raw = (dir / "shot.rgb").string();
+  REQUIRE(std::system(("ffmpeg -v error -y -i '" + (dir / "shot.png").string() +
+                       "' -f rawvideo -pix_fmt rgb24 '" + raw + "'")
+                          .c_str()) == 0);
+  const std::string pixels = readText(raw);
+  const int w = state["width"], h = state["height"];
+  REQUIRE(pixels.size() == static_cast<size_t>(w) * h * 3);
+  for (int i = 0; i < 3; ++i) {
+    const int x = static_cast<int>(state["objects"][i]["pixel"][0].get<double>());
+    const int y = static_cast<int>(state["objects"][i]["pixel"][1].get<double>());
+    REQUIRE(state["objects"][i]["visible"] == true);
+    const auto* p = reinterpret_cast<const unsigned char*>(pixels.data()) + 3 * (y * w + x);
+    const int d = p[0] > p[1] && p[0] > p[2] ? 0 : (p[1] > p[2] ? 1 : 2);
+    INFO(state["objects"][i]["name"].get<std::string>()
+         << " at " << x << "," << y << ": " << int(p[0]) << " " << int(p[1]) << " " << int(p[2]));
+    CHECK(std::string(dominant[i]) == std::string(d == 0 ? "red" : d == 1 ? "green" : "blue"));
+  }
+}
+
+TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
+  const auto dir = freshDir("findpath_cli_view_keys");
+  std::filesystem::create_directories(dir);
+  REQUIRE(runUnderX("assets/scenarios/example1.json --frames 40 --keys space@10 --report '" +
+                    (dir / "pause.json").string() + "'")
+              .code == 0);
+  const auto paused = nlohmann::json::parse(readText(dir / "pause.json"));
+  CHECK(paused["paused"] == true);
+  // Ten frames of 1/60 s ran before the pause, none after.
+  CHECK(paused["sim_time"].get<double>() == Approx(10.0 / 60).epsilon(1e-9));
+  REQUIRE(runUnderX("assets/scenarios/example1.json --frames 40 --keys R@30,+@30 --report '" +
+                    (dir / "restart.json").string() + "'")
+              .code == 0);
+  const auto restarted = nlohmann::json::parse(readText(dir / "restart.json"));
+  CHECK(restarted["restarts"] == 1);
+  CHECK(restarted["speed"] == 2.0);
+  // Ten frames after the restart, at twice the speed.
+  CHECK(restarted["sim_time"].get<double>() == Approx(20.0 / 60).epsilon(1e-9));
+}
+
+TEST_CASE("view: without a display it says so and points to render, and bad input exits 2",
+          "[cli][view][errors]") {
+  const Result none = run("view assets/scenarios/example1.json --frames 1 -q");
+  // CI and this test have no DISPLAY of their own (only xvfb-run sets one).
+  if (std::getenv("DISPLAY") == nullptr) {
+    CHECK(none.code == 1);
+    CHECK_THAT(none.err, Catch::Contains("no display"));
+    CHECK_THAT(none.err, Catch::Contains("findpath render"));
+  }
+  const Result bad = runViewer("tests/io/bad_scenarios/negative_radius.json --frames 1");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("objects[1].radius: expected a positive number"));
+  const Result keys = runUnderX("assets/scenarios/example1.json --frames 2 --keys jump@1");
+  CHECK(keys.code == 2);
+  CHECK_THAT(keys.err, Catch::Contains("--keys: expected KEY@FRAME"));
+}
+
+TEST_CASE("view: a file changed on disk is reloaded, and a bad one shows its error in the window",
+          "[cli][view]") {
+  const auto dir = freshDir("findpath_cli_view_reload");
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(scenarioPath("example1"), dir / "live.json");
+  // Half-way through, the file is replaced by one with a negative radius.
+  const std::string swap = "(sleep 1; cp '" +
+                           (sourceDir() / "tests/io/bad_scenarios/negative_radius.json").string() +
+                           "' '" + (dir / "live.json").string() + "') & ";
+  const std::string cmd = swap + xvfb() + "'" FINDPATH_EXE "' view '" +
+                          (dir / "live.json").string() + "' --frames 600 -q --report '" +
+                          (dir / "state.json").string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const auto state = nlohmann::json::parse(readText(dir / "state.json"));
+  CHECK_THAT(state["error"].get<std::string>(),
+             Catch::Contains("objects[1].radius: expected a positive number"));
+  // The run it had goes on: the window did not die.
+  CHECK(state["frames"] == 600);
+  CHECK(state["sim_time"].get<double>() > 1.0);
+}
