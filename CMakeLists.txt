@@ -16,6 +16,9 @@ option(FINDPATH_WITH_EGL "Also offer an EGL surfaceless GL context beside OSMesa
 set(FINDPATH_SANITIZE "" CACHE STRING "Value of -fsanitize= for the whole build (empty: none)")
 option(FINDPATH_FUZZ "Build the libFuzzer scenario fuzzer (clang; see tests/fuzz/run)" OFF)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -58,6 +61,21 @@ add_subdirectory(lib/render)
 add_subdirectory(lib/platform)
 add_subdirectory(lib/media)
 add_subdirectory(app/findpath)
+
+# The Bullet plug-in, installable: `cmake --install build --prefix P`, then in a user's project
+# find_package(findpath CONFIG REQUIRED) and target_link_libraries(app PRIVATE findpath::physics)
+# (findpath::core comes along, with Eigen, double-precision Bullet and the -march it was built
+# for). The findpath executable is installed too.
+install(TARGETS findpath RUNTIME)
+install(EXPORT findpathTargets NAMESPACE findpath:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/findpath)
+configure_package_config_file(cmake/findpathConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/findpathConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/findpath)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/findpathConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/findpathConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/findpathConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/findpath)
 
 if(FINDPATH_BUILD_BENCH)
   find_package(benchmark REQUIRED)

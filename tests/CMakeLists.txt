@@ -62,3 +62,7 @@ target_compile_definitions(fuzz_replay PRIVATE
 add_test(NAME "fuzz: the seeds and the regression inputs replay clean"
   COMMAND fuzz_replay ${PROJECT_SOURCE_DIR}/assets/scenarios
     ${PROJECT_SOURCE_DIR}/tests/io/bad_scenarios ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions)
+
+# The plug-in installed and used from another CMake project (the README's example).
+add_test(NAME "install: a Bullet program of its own finds findpath::physics and steers with it"
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/install/run_consumer ${CMAKE_BINARY_DIR})
