@@ -13,12 +13,16 @@ set(FINDPATH_TEST_DEFINES
 # "PREFIX: name". A name that matches no test case (a ';' in a name splits it in two for CTest)
 # fails instead of passing having run nothing, and so does a test case that asserts nothing.
 function(findpath_test_suite target prefix)
-  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "" "SOURCES;LIBS")
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "LOCK" "SOURCES;LIBS")
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE findpath_test_main ${ARG_LIBS} findpath_flags)
   target_compile_definitions(${target} PRIVATE ${FINDPATH_TEST_DEFINES})
+  set(lock)
+  if(ARG_LOCK)
+    set(lock RESOURCE_LOCK ${ARG_LOCK})
+  endif()
   catch_discover_tests(${target} TEST_PREFIX "${prefix}: " EXTRA_ARGS --warn NoAssertions
-    PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+    PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched" ${lock})
 endfunction()
 
 findpath_test_suite(core_tests core
@@ -45,9 +49,15 @@ if(FINDPATH_BUILD_GL_TESTS)
     SOURCES render/renderer_test.cpp
     LIBS findpath::render findpath::platform findpath::media findpath::io)
   findpath_test_suite(cli_gl_tests cli
-    SOURCES app/render_test.cpp app/view_test.cpp app/page_test.cpp
+    SOURCES app/render_test.cpp app/page_test.cpp
     LIBS findpath::io nlohmann_json::nlohmann_json)
   add_dependencies(cli_gl_tests findpath)
+  # One X server at a time: two xvfb-run -a starting together can pick the same display.
+  findpath_test_suite(cli_view_tests cli
+    SOURCES app/view_test.cpp
+    LIBS findpath::io nlohmann_json::nlohmann_json
+    LOCK xvfb)
+  add_dependencies(cli_view_tests findpath)
 endif()
 findpath_test_suite(media_tests media
   SOURCES media/media_test.cpp media/plots_test.cpp

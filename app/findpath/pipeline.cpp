@@ -1,17 +1,22 @@
 #include "pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/validation.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "findpath/media/png.hpp"
 #include "findpath/media/report_page.hpp"
 #include "findpath/media/run_plots.hpp"
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/platform/memory.hpp"
+#include "verdict.hpp"
 
 namespace findpath {
 
@@ -76,25 +81,40 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
   RunResult run;
   run.engine = options.engine;
   const auto start = std::chrono::steady_clock::now();
-  // The RK4 reference: the paper's method, and what Bullet's substep and deviation are set by.
-  Trajectory reference = runRk4(model, {options.bullet() ? 1 : options.sampleEvery, pool});
-  if (options.bullet()) {
+  // Metrics on every step of the reported engine; the samples only thin what is stored.
+  RunMonitor monitor(model, stepCount(model));
+  Recorder samples(run.trajectory, options.sampleEvery);
+  Observers reported{&samples, &monitor};
+  const Rk4Options rk4{1, pool};
+  if (!options.bullet()) {
+    run.trajectory.failure = runRk4(model, rk4, reported);
+  } else {
+    // The RK4 reference in full: Bullet's automatic substep and its deviation are measured
+    // against it.
+    Trajectory reference;
+    Recorder whole(reference, 1);
+    Observers referenceAndReported{&whole, &samples, &monitor};
+    const bool reportRk4 = options.engine == Engine::Rk4;
+    const std::string referenceFailure =
+        runRk4(model, rk4, reportRk4 ? static_cast<StepObserver&>(referenceAndReported) : whole);
+    whole.finish();
     BulletOptions bo;
     bo.physicsStep = options.physicsStep;
     bo.reference = &reference;
     bo.contactResponse = options.contactResponse;
     bo.clearanceQueries = options.clearanceQueries;
     bo.pool = pool;
-    BulletRun bullet = runBullet(model, bo);
-    bullet.validation.deviationFromRk4 = largestDeviation(bullet.trajectory, reference);
-    bullet.validation.failure = bullet.trajectory.failure;
-    run.validation = std::move(bullet.validation);
-    run.trajectory = std::move(options.engine == Engine::Bullet ? bullet.trajectory : reference);
-  } else {
-    run.trajectory = std::move(reference);
+    DeviationMeter deviation(reference);
+    Observers judged{&deviation, &samples, &monitor};
+    Validation val =
+        runBullet(model, bo, reportRk4 ? static_cast<StepObserver&>(deviation) : judged);
+    val.deviationFromRk4 = deviation.largest();
+    run.trajectory.failure = reportRk4 ? referenceFailure : val.failure;
+    run.validation = std::move(val);
   }
+  samples.finish();
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  run.report = analyse(model, run.trajectory);
+  run.report = monitor.finish();
   return run;
 }
 
@@ -114,15 +134,25 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
                  run.engine == Engine::Bullet && run.validation ? &*run.validation : nullptr));
 }
 
-void writeRunPage(const std::filesystem::path& dir, const Model& m, const RunResult& run,
-                  const std::string& verdict, bool good, const PageMedia& media) {
+bool writeRunPage(const std::filesystem::path& dir, const Model& m, const RunResult& run,
+                  const Verdict& verdict, const PageMedia& media) {
   const Report& rep = run.report;
   const Validation* val = run.validation ? &*run.validation : nullptr;
-  const auto plots = writeRunPlots(dir / "plots", m, run.trajectory, rep, val);
   PageContent page;
+  bool plotted = true;
+  try {
+    page.plots = writeRunPlots(dir / "plots", m, rep, val);
+  } catch (const MediaError& e) {
+    plotted = false;
+    page.notes.push_back(std::string("The plots were skipped: ") + e.what());
+    std::cerr << "findpath: warning: the plots were skipped: " << e.what() << "\n";
+  }
   page.title = m.name();
-  page.verdict = verdict;
-  page.good = good;
+  page.verdict = verdict.line;
+  page.tone = verdict.tone == Tone::Good      ? PageTone::Good
+              : verdict.tone == Tone::Warning ? PageTone::Warning
+                                              : PageTone::Bad;
+  const Clearance& c = rep.solidClearance;
   page.facts = {
       {"engine", toString(run.engine)},
       {"controller", toString(m.controller())},
@@ -132,24 +162,47 @@ void writeRunPage(const std::filesystem::path& dir, const Model& m, const RunRes
                 (rep.liapunov.monotone
                      ? ", never rose"
                      : ", rose by up to " + formatNumber(rep.liapunov.maxIncrease, 3))},
-      {"closest, surface to surface", rep.solidClearance.a + "-" + rep.solidClearance.b + " " +
-                                          formatNumber(rep.solidClearance.value) +
-                                          " at t = " + formatNumber(rep.solidClearance.t) + " s"}};
+      {"closest, surface to surface", c.known() ? c.a + "-" + c.b + " " + formatNumber(c.value) +
+                                                      " at t = " + formatNumber(c.t) + " s"
+                                                : "no pairs"}};
   if (val) {
     page.facts.push_back({"deviation from RK4", formatNumber(val->deviationFromRk4, 3)});
     page.facts.push_back({"physics substep", formatNumber(val->bound.physicsStep, 3) + " s"});
   }
-  page.header = {"object", "time to target (s)", "final distance to target", "path length",
-                 "largest |u|"};
-  for (const ObjectResult& o : rep.objects) {
-    page.rows.push_back({o.name, o.timeToTarget ? formatNumber(*o.timeToTarget) : "never",
-                         formatNumber(o.finalDistanceToTarget, 3), formatNumber(o.pathLength, 5),
-                         formatNumber(o.maxControl, 4)});
+  int arrived = 0, stalled = 0;
+  for (const ObjectResult& o : rep.objects) arrived += o.arrived, stalled += o.stalled.has_value();
+  page.facts.push_back(
+      {"arrived", std::to_string(arrived) + " of " + std::to_string(rep.objects.size()) +
+                      (stalled ? ", " + std::to_string(stalled) + " stalled" : "")});
+  page.header = {
+      "object",      "arrived",     "time to target (s)",          "final distance to target",
+      "path length", "largest |u|", "closest (surface to surface)"};
+  // Many objects: the ones that did worst (not arrived first, then the closest approaches).
+  std::vector<const ObjectResult*> shown;
+  for (const ObjectResult& o : rep.objects) shown.push_back(&o);
+  if (shown.size() > kObjectsShownOneByOne) {
+    std::stable_sort(shown.begin(), shown.end(), [](const ObjectResult* a, const ObjectResult* b) {
+      if (a->arrived != b->arrived) return !a->arrived;
+      return a->minClearance < b->minClearance;
+    });
+    page.notes.push_back("The table shows the " + std::to_string(kObjectsShownOneByOne) +
+                         " objects that did worst of " + std::to_string(shown.size()) +
+                         "; report.json holds them all.");
+    shown.resize(kObjectsShownOneByOne);
+  }
+  for (const ObjectResult* o : shown) {
+    page.rows.push_back({o->name,
+                         o->arrived   ? "yes"
+                         : o->stalled ? "no, stalled since t = " + formatNumber(o->stalled->since)
+                                      : "no",
+                         o->timeToTarget ? formatNumber(*o->timeToTarget) : "never",
+                         formatNumber(o->finalDistanceToTarget, 3), formatNumber(o->pathLength, 5),
+                         formatNumber(o->maxControl, 4), formatNumber(o->minClearance, 4)});
   }
   page.poster = media.poster;
   page.video = media.video;
-  page.plots = plots;
   writeReportPage(dir / "index.html", page);
+  return plotted;
 }
 
 }  // namespace findpath

@@ -69,7 +69,10 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
 struct PageMedia {
   std::filesystem::path poster, video;  // empty: none made by this run
 };
-void writeRunPage(const std::filesystem::path& dir, const Model& model, const RunResult& run,
-                  const std::string& verdict, bool good, const PageMedia& media = {});
+struct Verdict;
+// Returns false (after a warning on standard error) if the plots could not be drawn: the page is
+// written all the same and says why. The run's outcome, not the plots, sets the exit code.
+bool writeRunPage(const std::filesystem::path& dir, const Model& model, const RunResult& run,
+                  const Verdict& verdict, const PageMedia& media = {});
 
 }  // namespace findpath

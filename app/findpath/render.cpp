@@ -107,9 +107,9 @@ int render(const RenderArgs& a) {
   renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
   const std::filesystem::path poster = dir / (sc.name + ".png");
   writePng(poster, renderer.readBack());
-  const std::string verdict = verdictOf(run);
+  const Verdict verdict = verdictOf(model, run);
   if (!a.run.noPlots) {
-    writeRunPage(dir, model, run, verdict, goodRun(run),
+    writeRunPage(dir, model, run, verdict,
                  {poster, a.noVideo ? std::filesystem::path() : po.video});
   }
   const double total =
@@ -121,7 +121,7 @@ int render(const RenderArgs& a) {
               << ")\n"
               << "  drawing and read-back: " << formatNumber(count / drawSeconds, 3)
               << " frames/s; whole job " << formatNumber(total, 3) << " s\n";
-    std::cout << "  " << verdict << "\n";
+    std::cout << "  " << verdict.line << "\n";
     std::cout << "wrote " << poster.string();
     if (!a.noVideo) std::cout << ", " << po.video.string();
     if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";

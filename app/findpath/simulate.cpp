@@ -1,5 +1,6 @@
 // findpath simulate: the paper's method, RK4, on one scenario; trajectory.csv, report.json and
 // the page.
+#include <algorithm>
 #include <iostream>
 
 #include "commands.hpp"
@@ -18,12 +19,23 @@ struct SimulateArgs {
   int sampleEvery = 1;
 };
 
-void printSummary(const Model& m, const RunResult& run) {
-  const Report& rep = run.report;
-  std::cout << m.name() << ": rk4, " << toString(m.controller()) << " controller, "
-            << toString(m.avoidance()) << " avoidance, " << stepCount(m) << " steps of "
-            << formatNumber(m.step()) << " s over " << formatNumber(m.duration()) << " s ("
-            << formatNumber(run.seconds * 1e3, 3) << " ms)\n";
+// One line per object, or for many objects a count and the worst few.
+void printObjects(const Model& m, const Report& rep) {
+  const int n = m.objectCount();
+  if (n > kObjectsShownOneByOne) {
+    int arrived = 0, stalled = 0;
+    double last = 0.0;
+    for (const ObjectResult& o : rep.objects) {
+      arrived += o.arrived;
+      stalled += o.stalled.has_value();
+      if (o.timeToTarget) last = std::max(last, *o.timeToTarget);
+    }
+    std::cout << "  " << arrived << " of " << n << " objects arrived"
+              << (arrived ? " (the last inside its target from t = " + formatNumber(last) + " s)"
+                          : "")
+              << (stalled ? "; " + std::to_string(stalled) + " stalled" : "") << "\n";
+    return;
+  }
   for (const ObjectResult& o : rep.objects) {
     std::cout << "  " << o.name << ": ";
     if (o.timeToTarget) {
@@ -31,10 +43,26 @@ void printSummary(const Model& m, const RunResult& run) {
     } else {
       std::cout << "never inside its target";
     }
-    std::cout << "; ends " << formatNumber(o.finalDistanceToTarget, 3)
-              << " from the target centre\n";
+    std::cout << "; ends " << formatNumber(o.finalDistanceToTarget, 3) << " from the target centre"
+              << (o.arrived   ? ""
+                  : o.stalled ? ", STALLED"
+                              : ", not arrived")
+              << "\n";
   }
+}
+
+void printSummary(const Model& m, const RunResult& run) {
+  const Report& rep = run.report;
+  std::cout << m.name() << ": rk4, " << toString(m.controller()) << " controller, "
+            << toString(m.avoidance()) << " avoidance, " << stepCount(m) << " steps of "
+            << formatNumber(m.step()) << " s over " << formatNumber(m.duration()) << " s ("
+            << formatNumber(run.seconds * 1e3, 3) << " ms)\n";
+  printObjects(m, rep);
   auto clearance = [](const char* sense, const Clearance& c) {
+    if (!c.known()) {
+      std::cout << "  closest (" << sense << "): no pairs\n";
+      return;
+    }
     std::cout << "  closest (" << sense << "): " << c.a << " to " << c.b << ", "
               << formatNumber(c.value) << " at t = " << formatNumber(c.t) << " s"
               << (c.value < 0 ? "  OVERLAP" : "") << "\n";
@@ -45,7 +73,6 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << "  L: " << formatNumber(l.initial, 6) << " -> " << formatNumber(l.final, 3) << ", "
             << (l.monotone ? "never rose" : "ROSE by up to " + formatNumber(l.maxIncrease, 3))
             << "; certificate residual " << formatNumber(l.certificateResidual, 2) << "\n";
-  if (!run.trajectory.failure.empty()) std::cout << "  FAILED: " << run.trajectory.failure << "\n";
 }
 
 int simulate(const SimulateArgs& a) {
@@ -60,19 +87,23 @@ int simulate(const SimulateArgs& a) {
   ThreadPool pool(a.run.threads);
   const RunResult run = runEngines(model, eo, &pool);
   writeRunFiles(dir, model, run);
-  if (!a.run.noPlots) writeRunPage(dir, model, run, rk4Verdict(run), goodRun(run));
+  const Verdict verdict = verdictOf(model, run);
+  const bool plotted = a.run.noPlots || writeRunPage(dir, model, run, verdict);
   if (!a.run.quiet) {
     printSummary(model, run);
+    std::cout << "  " << verdict.line << "\n";
     std::cout << "wrote " << (dir / "trajectory.csv").string() << ", "
-              << (dir / "report.json").string() << (a.run.noPlots ? "" : ", plots/ and index.html")
+              << (dir / "report.json").string()
+              << (a.run.noPlots ? ""
+                  : plotted     ? ", plots/ and index.html"
+                                : " and index.html (without plots)")
               << "\n";
   }
   if (!run.trajectory.failure.empty()) {
     std::cerr << "findpath: " << a.run.scenario << ": the run failed: " << run.trajectory.failure
               << "\n";
-    return kExitFailed;
   }
-  return kExitOk;
+  return verdict.code;
 }
 
 }  // namespace

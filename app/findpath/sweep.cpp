@@ -178,7 +178,7 @@ void writeSweepPlots(const std::filesystem::path& dir, const Scenario& base,
                     {},
                     900,
                     540};
-      PlotPanel panel{o.label, false, {}, {}, {}};
+      PlotPanel panel(o.label, false);
       if (o.name == "min_clearance_solid") panel.hlines.emplace_back(0.0, "contact");
       std::map<std::string, PlotSeries> series;
       for (const auto& [run, r] : rows) {
@@ -207,7 +207,7 @@ void writeSweepPlots(const std::filesystem::path& dir, const Scenario& base,
                     {},
                     900,
                     540};
-      PlotPanel panel{"time to target (s)", false, {}, {}, {}};
+      PlotPanel panel("time to target (s)", false);
       for (int i = 0; i < n; ++i) {
         PlotSeries s{base.objects[i].name, objectHex(i), {}, {}, false, true};
         for (const auto& [run, r] : rows) {

@@ -21,13 +21,13 @@ struct ValidateArgs {
 };
 
 // One validated scenario, for the summary table.
-struct Verdict {
+struct Validated {
   std::string scenario, line;
   int code = kExitOk;
   Validation validation;
 };
 
-Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
+Validated validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   RunOptions options = a.run;
   options.scenario = file;
   const Scenario sc = loadScenarioWith(options);
@@ -43,18 +43,18 @@ Verdict validateOne(const ValidateArgs& a, const std::string& file, bool many) {
   ThreadPool pool(a.run.threads);
   const RunResult run = runEngines(model, eo, &pool);
   writeRunFiles(dir, model, run);
-  Verdict v{sc.name, judgedVerdict(run), goodRun(run) ? kExitOk : kExitFailed, *run.validation};
-  if (!a.run.noPlots) writeRunPage(dir, model, run, v.line, v.code == kExitOk);
-  return v;
+  const Verdict verdict = verdictOf(model, run);
+  if (!a.run.noPlots) writeRunPage(dir, model, run, verdict);
+  return {sc.name, verdict.line, verdict.code, *run.validation};
 }
 
-void printTable(const std::vector<Verdict>& verdicts) {
+void printTable(const std::vector<Validated>& verdicts) {
   std::cout << "\n"
             << std::left << std::setw(16) << "scenario" << std::setw(16) << "verdict"
             << std::setw(10) << "contacts" << std::setw(24) << "closest (Bullet)" << std::setw(12)
             << "clearance" << std::setw(14) << "vs RK4"
             << "substep\n";
-  for (const Verdict& v : verdicts) {
+  for (const Validated& v : verdicts) {
     const Validation& x = v.validation;
     std::cout << std::setw(16) << v.scenario << std::setw(16)
               << (x.collisionFree() ? "collision-free" : "CONTACT") << std::setw(10)
@@ -69,18 +69,18 @@ void printTable(const std::vector<Verdict>& verdicts) {
 
 int validate(const ValidateArgs& a) {
   const bool many = a.scenarios.size() > 1;
-  std::vector<Verdict> verdicts;
+  std::vector<Validated> verdicts;
   int code = kExitOk;
   for (const std::string& file : a.scenarios) {
     try {
       verdicts.push_back(validateOne(a, file, many));
-      code = std::max(code, verdicts.back().code);
+      code = worseExit(code, verdicts.back().code);
       if (!a.run.quiet) {
         std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";
       }
     } catch (...) {
       // One bad scenario does not stop the others; the worst exit code wins.
-      code = std::max(code, reportError(std::current_exception()));
+      code = worseExit(code, reportError(std::current_exception()));
     }
   }
   if (many && !a.run.quiet && !verdicts.empty()) printTable(verdicts);
@@ -94,7 +94,8 @@ Command addValidate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "validate",
       "Run scenarios in Bullet Physics beside the RK4 reference: Bullet's own contact detection "
-      "judges whether any two solids touched. Exit 0 collision-free, 1 contact, 2 bad input.");
+      "judges whether any two solids touched. Exit 0 collision-free and every object home, 1 "
+      "contact or a failed run, 3 collision-free but some object not home, 2 bad input.");
   cmd->add_option("scenarios", args->scenarios,
                   "Scenario files (several give one line each and a table)")
       ->required();

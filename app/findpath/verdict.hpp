@@ -1,4 +1,7 @@
-// The one-line verdict of a run, as the console, the page and the tables say it.
+// The verdict of a run, as the console, the page, the tables and the exit code say it: no contact
+// and every object home is good news (exit 0); a contact or a failed run is not (1); no contact
+// but some object not home is not either (3). L rising under the gradient controller means the
+// step is too large for RK4: said, and amber, whatever the rest.
 #pragma once
 
 #include <string>
@@ -7,12 +10,25 @@
 
 namespace findpath {
 
-// An RK4 run: how many objects reached their targets, and the closest approach.
-std::string rk4Verdict(const RunResult& run);
-// A run judged by Bullet: collision-free or the first contact, and any failure or loose bound.
-std::string judgedVerdict(const RunResult& run);
-// The verdict the run's engine gives, and whether it is good news.
-std::string verdictOf(const RunResult& run);
-bool goodRun(const RunResult& run);
+constexpr int kExitNotArrived = 3;
+
+enum class Tone { Good, Warning, Bad };
+
+struct Verdict {
+  std::string line;
+  int code = kExitOk;
+  Tone tone = Tone::Good;
+};
+
+Verdict verdictOf(const Model& model, const RunResult& run);
+
+// Of two exit codes of several runs, the one to give: bad input (2), then contact or failure (1),
+// then not arrived (3), then success.
+int worseExit(int a, int b);
+
+// Who did not arrive, shortest first: "STALLED: A1 at rest 55.3 from its target since t = 12.4 s
+// (a saddle of L); not arrived in 40 s: A2 (still moving, 3.2 from its target)"; empty if every
+// object arrived. Many objects are summarised with the worst few named.
+std::string arrivalLine(const Model& model, const Report& report, double end);
 
 }  // namespace findpath

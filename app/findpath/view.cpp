@@ -75,9 +75,47 @@ struct Live {
   double closest = std::numeric_limits<double>::infinity();
 };
 
+// A run of the scenario, ready to step: compiled once, a head of its RK4 run (which frames the
+// cameras and sizes the substep), its Bullet session and its scene. Throws ScenarioError or
+// MemoryError (naming `file`) if the scenario cannot run.
+std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file, ThreadPool& pool,
+                               const SceneStyle& style) {
+  auto live = std::make_unique<Live>(scenario, file);
+  // The RK4 reference's cost grows as n^2: for a large scene only its start is run (about two
+  // seconds' worth of pair terms at most).
+  const double terms = Controller(live->model).pairTermsPerCall() * 4.0 * stepCount(live->model);
+  const double until =
+      terms > 4e9 ? std::max(live->model.step(), live->model.duration() * 4e9 / terms) : 0.0;
+  live->reference = runRk4(live->model, {1, &pool, until});
+  BulletOptions bo;
+  bo.reference = &live->reference;
+  bo.clearanceQueries = false;
+  bo.pool = &pool;
+  live->session = std::make_unique<BulletSession>(live->model, bo);
+  live->scene = std::make_unique<SceneBuilder>(live->model, live->reference, live->referenceReport,
+                                               nullptr, live->scenario.views, style);
+  live->trail.reserve(stepCount(live->model) + 2, live->model.objectCount());
+  return live;
+}
+
+SceneStyle liveStyle(bool trails, bool labels) {
+  SceneStyle style;
+  style.engine = "Bullet";
+  style.trails = trails;
+  style.labels = labels;
+  return style;
+}
+
 class Viewer {
  public:
-  Viewer(const ViewOptions& o) : opt_(o), window_(o.width, o.height, "findpath: " + o.scenario) {}
+  // `first`: the run to show first, made before any window opened.
+  Viewer(const ViewOptions& o, std::unique_ptr<ThreadPool> pool, Scenario params,
+         std::unique_ptr<Live> first)
+      : opt_(o),
+        window_(o.width, o.height, "findpath: " + o.scenario),
+        pool_(std::move(pool)),
+        params_(std::move(params)),
+        live_(std::move(first)) {}
 
   int run();
   void key(int key);
@@ -96,11 +134,11 @@ class Viewer {
 
   ViewOptions opt_;
   Window window_;
+  std::unique_ptr<ThreadPool> pool_;  // every run's controller threads
   std::unique_ptr<Renderer> renderer_;
   Scenario params_;  // the scenario as the panel and the keys have set it
   std::unique_ptr<Live> live_;
   std::unique_ptr<SceneMeshes> meshes_;  // the live scene's meshes in renderer_: goes first
-  ThreadPool pool_{0};
   std::string error_;
   long long mtime_ = -1;
   bool paused_ = false, help_ = false, trails_ = true, labels_ = true;
@@ -143,18 +181,7 @@ void Viewer::load() {
 void Viewer::restart(const Scenario& scenario) {
   std::unique_ptr<Live> next;
   try {
-    next = std::make_unique<Live>(scenario, opt_.scenario);
-    // The RK4 reference frames the cameras and sizes the substep. Its cost grows as n^2: for a
-    // large scene only its start is run (about two seconds' worth of pair terms at most).
-    const double terms = Controller(next->model).pairTermsPerCall() * 4.0 * stepCount(next->model);
-    const double until =
-        terms > 4e9 ? std::max(next->model.step(), next->model.duration() * 4e9 / terms) : 0.0;
-    next->reference = runRk4(next->model, {1, &pool_, until});
-    BulletOptions bo;
-    bo.reference = &next->reference;
-    bo.clearanceQueries = false;
-    bo.pool = &pool_;
-    next->session = std::make_unique<BulletSession>(next->model, bo);
+    next = makeLive(scenario, opt_.scenario, *pool_, liveStyle(trails_, labels_));
   } catch (const ScenarioError& e) {
     error_ = e.what();
     return;
@@ -163,12 +190,6 @@ void Viewer::restart(const Scenario& scenario) {
     return;
   }
   error_.clear();
-  SceneStyle style;
-  style.engine = "Bullet";
-  style.trails = trails_;
-  style.labels = labels_;
-  next->scene = std::make_unique<SceneBuilder>(next->model, next->reference, next->referenceReport,
-                                               nullptr, next->scenario.views, style);
   // The old scene's meshes go before it does; the new one's come into the same renderer.
   meshes_.reset();
   live_ = std::move(next);
@@ -176,7 +197,6 @@ void Viewer::restart(const Scenario& scenario) {
     meshes_ = std::make_unique<SceneMeshes>(*renderer_, live_->model);
     live_->scene->useMeshes(*meshes_);
   }
-  live_->trail.reserve(stepCount(live_->model) + 2, live_->model.objectCount());
   sample();
   ++restarts_;
 }
@@ -239,7 +259,7 @@ CameraView Viewer::camera() const {
 }
 
 void Viewer::setView(const std::string& name) {
-  if (!live_->scene) return;
+  if (!live_) return;
   CameraView c;
   try {
     int w, h;
@@ -386,7 +406,8 @@ int Viewer::run() {
   ImGui_ImplGlfw_InitForOpenGL(window_.native(), true);
   ImGui_ImplOpenGL3_Init("#version 330");
   mtime_ = mtimeOf(opt_.scenario);
-  load();
+  sample();
+  setView(opt_.camera);
 
   // --keys: KEY@FRAME, so that tests drive the viewer through the same handler as a person.
   std::vector<std::pair<int, int>> script;
@@ -428,7 +449,7 @@ int Viewer::run() {
     const double dt = scripted ? kFrameSeconds : std::min(0.1, now - last);
     last = now;
     const double before = live_ ? live_->session->time() : 0.0;
-    if (!paused_ && live_->session) {
+    if (!paused_ && live_) {
       const double goal = live_->session->time() + dt * speed_;
       if (scripted) {
         stepTo(goal);
@@ -519,7 +540,7 @@ int Viewer::run() {
     state.fps = frame / std::max(elapsed, 1e-9);
     state.drawFps = frame / std::max(drawSeconds, 1e-9);
     state.paused = paused_;
-    state.restarts = restarts_ - 1;
+    state.restarts = restarts_;
     state.speed = speed_;
     state.simTime = live_ ? live_->session->time() : 0.0;
     state.error = error_;
@@ -551,17 +572,20 @@ int Viewer::run() {
 }
 
 int runViewer(const ViewOptions& options) {
-  // The scenario must load before a window opens: a bad file is an error, not an empty window;
-  // and so must every option that `render` refuses.
-  const Scenario sc = loadScenario(options.scenario);
+  // The scenario must load and compile before a window opens: a bad file is an error, not an
+  // empty window; and so is every option that `render` refuses.
+  Scenario sc = loadScenario(options.scenario);
+  applyOverrides(sc, options.controller, options.avoidance);
   try {
     SceneBuilder::requireCamera(options.camera, sc.views);
   } catch (const std::invalid_argument& e) {
     throw UsageError("--camera", e.what());
   }
+  auto pool = std::make_unique<ThreadPool>(0);
+  auto first = makeLive(sc, options.scenario, *pool, liveStyle(true, true));
   std::unique_ptr<Viewer> viewer;
   try {
-    viewer = std::make_unique<Viewer>(options);
+    viewer = std::make_unique<Viewer>(options, std::move(pool), sc, std::move(first));
   } catch (const ContextError& e) {
     std::cerr << "findpath view: " << e.what()
               << ". The viewer needs a desktop; for headless output use: findpath render "

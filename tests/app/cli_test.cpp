@@ -54,8 +54,11 @@ TEST_CASE("A start that --avoidance solid puts outside D(L) is refused", "[cli][
       {"name": "A1", "position": [0, 0, 0], "radius": 1, "target": {"center": [9, 0, 0], "radius": 1}, "convergence": 1},
       {"name": "A2", "position": [0, 1.5, 0], "radius": 1, "target": {"center": [-9, 0, 0], "radius": 1}, "convergence": 1}]})";
   writeText(dir / "close.json", text);
-  CHECK(run("simulate " + (dir / "close.json").string() + " -q --out " + (dir / "out").string())
-            .code == 0);
+  // As points it runs (the spheres overlap from the start, which the verdict says: exit 1).
+  const Result point =
+      run("simulate " + (dir / "close.json").string() + " --out " + (dir / "out").string());
+  CHECK(point.code == 1);
+  CHECK_THAT(point.out, Catch::Contains("OVERLAP: A1 and A2 overlap by 0.5 at t = 0 s"));
   const Result solid = run("simulate " + (dir / "close.json").string() +
                            " --avoidance solid --out " + (dir / "out2").string());
   CHECK(solid.code == 2);
@@ -116,7 +119,9 @@ TEST_CASE("trajectory.csv is bit-identical run after run and for any --threads",
     const auto out = dir / ("out" + std::string(threads));
     const Result r = run("simulate '" + (dir / "lattice400.json").string() + "' --threads " +
                          threads + " --no-plots -q --out '" + out.string() + "'");
-    REQUIRE(r.code == 0);
+    // Half a second is too short to arrive (exit 3), and passing other targets as points lets
+    // spheres overlap them (exit 1): what matters here is the bits.
+    REQUIRE((r.code == 1 || r.code == 3));
     const std::string csv = readText(out / "trajectory.csv");
     REQUIRE(csv.size() > 400u * 51 * 60);
     if (first.empty()) first = csv;

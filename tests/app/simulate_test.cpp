@@ -21,7 +21,7 @@ TEST_CASE("simulate writes trajectory.csv and report.json and prints a summary",
 
   const Result paper =
       run("simulate assets/scenarios/example1.json --controller paper -q --out " + dir.string());
-  CHECK(paper.code == 0);
+  CHECK(paper.code == 1);  // the printed controller lets A2 and A3 overlap
   CHECK(paper.out.empty());
   CHECK(nlohmann::json::parse(readText(dir / "report.json"))["controller"] == "paper");
 }
@@ -45,4 +45,110 @@ TEST_CASE("A run that blows up exits 1 and keeps what it computed", "[cli][failu
   const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
   CHECK(report["completed"] == false);
   CHECK(report["failure"].is_string());
+}
+
+TEST_CASE("simulate: objects that stall are named, where and since when, and exit 3",
+          "[cli][arrival]") {
+  const auto dir = freshDir("findpath_cli_stall");
+  const Result r = run("simulate assets/scenarios/head-on.json --out " + dir.string());
+  CHECK(r.code == 3);
+  CHECK_THAT(r.out, Catch::Contains("STALLED: 2 of 2 objects at rest outside their targets, A1 at "
+                                    "rest 66.1 from its target since t = "));
+  CHECK_THAT(r.out, Catch::Contains("(a saddle of L)"));
+  CHECK_THAT(r.out, Catch::Contains("no overlap in 40 s"));
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["all_arrived"] == false);
+  for (const auto& o : report["objects"]) {
+    CHECK(o["arrived"] == false);
+    REQUIRE(o["stalled"].is_object());
+    CHECK(o["stalled"]["distance_to_target"].get<double>() == Approx(66.1).margin(0.1));
+    CHECK(o["stalled"]["critical_point"] == "saddle");
+    CHECK(o["stalled"]["t"].get<double>() > 5.0);
+  }
+  CHECK(report["stall_tolerance"]["time"] == 1.0);
+  // Example 1 arrives: exit 0 and every object home.
+  const Result home =
+      run("simulate assets/scenarios/example1.json -q --no-plots --out " + (dir / "e1").string());
+  CHECK(home.code == 0);
+  const auto e1 = nlohmann::json::parse(readText(dir / "e1" / "report.json"));
+  CHECK(e1["all_arrived"] == true);
+  for (const auto& o : e1["objects"]) CHECK(o["stalled"].is_null());
+}
+
+TEST_CASE("simulate: an object still on its way at the end is not arrived, exit 3",
+          "[cli][arrival]") {
+  const auto dir = freshDir("findpath_cli_not_arrived");
+  const Result r = run("simulate " + shortScenario("example1", "5", dir).string() +
+                       " --no-plots --out " + (dir / "out").string());
+  CHECK(r.code == 3);
+  CHECK_THAT(r.out, Catch::Contains("not arrived in 5 s: 3 of 3 still moving, "));
+  CHECK_THAT(r.out, Catch::Contains("A2: never inside its target; ends 64.2 from the target "
+                                    "centre, not arrived"));
+}
+
+TEST_CASE(
+    "simulate: L rising under the gradient controller says the step is too large, and "
+    "the step it suggests holds",
+    "[cli][liapunov]") {
+  const auto dir = freshDir("findpath_cli_rise");
+  std::filesystem::create_directories(dir);
+  std::string text = readText(scenarioPath("example1"));
+  text.replace(text.find("\"step\": 0.01"), 12, "\"step\": 0.4");
+  writeText(dir / "coarse.json", text);
+  const Result r =
+      run("simulate " + (dir / "coarse.json").string() + " --out " + (dir / "out").string());
+  CHECK_THAT(r.out, Catch::Contains("WARNING: L ROSE by up to "));
+  CHECK_THAT(r.out, Catch::Contains("the step 0.4 s is too large for RK4 here; "));
+  const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
+  CHECK(report["liapunov"]["monotone"] == false);
+  const double suggested = report["liapunov"]["suggested_step"].get<double>();
+  CHECK(suggested < 0.4);
+  // The page says so in amber.
+  CHECK_THAT(readText(dir / "out" / "index.html"), Catch::Contains("class=\"verdict warning\""));
+  // At the suggested step L falls throughout.
+  text.replace(text.find("\"step\": 0.4"), 11, "\"step\": " + std::to_string(suggested));
+  writeText(dir / "fine.json", text);
+  REQUIRE(run("simulate " + (dir / "fine.json").string() + " -q --no-plots --out " +
+              (dir / "fine").string())
+              .code != 2);
+  const auto fine = nlohmann::json::parse(readText(dir / "fine" / "report.json"));
+  INFO("suggested step " << suggested);
+  CHECK(fine["liapunov"]["monotone"] == true);
+}
+
+TEST_CASE("simulate: no metric depends on --sample-every", "[cli][sampling]") {
+  const auto dir = freshDir("findpath_cli_sampling");
+  auto report = [&](const std::string& every) {
+    REQUIRE(run("simulate assets/scenarios/example1.json -q --no-plots --sample-every " + every +
+                " --out " + (dir / every).string())
+                .code == 0);
+    return nlohmann::json::parse(readText(dir / every / "report.json"));
+  };
+  const auto all = report("1"), seventh = report("7"), none = report("100000");
+  for (const auto* r : {&seventh, &none}) {
+    CHECK((*r)["min_clearance"] == all["min_clearance"]);
+    CHECK((*r)["liapunov"] == all["liapunov"]);
+    CHECK((*r)["objects"] == all["objects"]);
+    CHECK((*r)["all_arrived"] == all["all_arrived"]);
+  }
+  CHECK(all["min_clearance"]["solid"]["a"] == "A1");
+  CHECK(all["min_clearance"]["solid"]["b"] == "A3");
+  CHECK(none["samples"] == 2);
+  CHECK(all["samples"] == 4001);
+}
+
+TEST_CASE("simulate: one object has no pairs, and says so", "[cli]") {
+  const auto dir = freshDir("findpath_cli_alone");
+  std::filesystem::create_directories(dir);
+  writeText(dir / "alone.json", R"({"name": "alone", "duration": 20, "step": 0.01, "alpha": 1,
+    "beta": 1, "objects": [{"name": "A1", "position": [0, 0, 0], "radius": 1,
+    "target": {"center": [10, 0, 0], "radius": 1}, "convergence": 1}]})");
+  const Result r =
+      run("simulate " + (dir / "alone.json").string() + " --out " + (dir / "out").string());
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("closest (surface to surface): no pairs"));
+  CHECK_THAT(r.out, Catch::Contains("closest: no pairs"));
+  CHECK_THAT(r.out, !Catch::Contains("inf"));
+  const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
+  CHECK(report["min_clearance"]["solid"].is_null());
 }

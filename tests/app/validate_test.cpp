@@ -10,7 +10,9 @@ TEST_CASE("validate: collision-free exits 0 with a verdict and the Bullet keys",
   const auto dir = freshDir("findpath_cli_validate");
   const Result r = run("validate assets/scenarios/example1.json --out " + dir.string());
   REQUIRE(r.code == 0);
-  CHECK_THAT(r.out, Catch::StartsWith("collision-free: no contact in 40 s; closest: A1\u2013A3, "));
+  CHECK_THAT(r.out, Catch::StartsWith("collision-free: no contact in 40 s, and all 3 objects "
+                                      "arrived (the last at t = 20."));
+  CHECK_THAT(r.out, Catch::Contains("; closest: A1\u2013A3, 6.11 apart at t = 2.17 s"));
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));
   CHECK(report["engine"] == "bullet");
   CHECK(report["collision_free"] == true);

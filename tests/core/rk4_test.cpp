@@ -86,13 +86,10 @@ TEST_CASE("Examples 1 and 2 end inside their targets, and L never rises", "[rk4]
         CHECK(o.finalDistanceToTarget < m.targetRadius()(0));
         CHECK(o.timeToTarget.has_value());
       }
-      // Strictly: every sample's L is at most the previous one's.
-      double rises = 0;
-      for (size_t s = 1; s < rep.liapunovSamples.size(); ++s) {
-        rises += rep.liapunovSamples[s] > rep.liapunovSamples[s - 1];
-      }
-      CHECK(rises == 0);
+      // Strictly: every step's L is at most the previous one's.
+      CHECK(rep.liapunov.maxIncrease == 0.0);
       CHECK(rep.liapunov.monotone);
+      CHECK(rep.allArrived);
       CHECK(rep.liapunov.final < 1e-4 * rep.liapunov.initial);
       // Nothing collided in the sense the avoidance mode protects.
       CHECK((av == AvoidanceKind::Point ? rep.pointClearance : rep.solidClearance).value > 0.0);

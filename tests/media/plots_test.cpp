@@ -1,5 +1,6 @@
 // The figures of a run: real PNGs of the size asked, with something drawn, and scripts that
 // gnuplot runs again.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -17,8 +18,8 @@ TEST_CASE("Every plot of a run is a PNG of its size with lines on it", "[media][
   const Report rep = analyse(m, tr);
   const auto dir = std::filesystem::temp_directory_path() / "findpath_plots_test";
   std::filesystem::remove_all(dir);
-  const auto specs = runPlots(m, tr, rep, nullptr);
-  const auto files = writeRunPlots(dir, m, tr, rep, nullptr);
+  const auto specs = runPlots(m, rep, nullptr);
+  const auto files = writeRunPlots(dir, m, rep, nullptr);
   REQUIRE(files.size() == 4);
   for (size_t k = 0; k < files.size(); ++k) {
     INFO(files[k].string());
@@ -46,7 +47,7 @@ TEST_CASE("The plots say what they show", "[media][plots]") {
   const Report rep = analyse(m, tr);
   Validation val;
   val.contacts.push_back({"A2", "A3", 1.9, 2.1, 1.2, Eigen::Vector3d::Zero()});
-  const auto specs = runPlots(m, tr, rep, &val);
+  const auto specs = runPlots(m, rep, &val);
   REQUIRE(specs.size() == 4);
   CHECK(specs[0].name == "controls");
   CHECK(specs[0].panels.size() == 3);
@@ -57,11 +58,18 @@ TEST_CASE("The plots say what they show", "[media][plots]") {
   CHECK(specs[2].panels[1].spans.size() == 1);   // the contact, shaded
   CHECK(specs[2].panels[1].hlines.front().first == 0.0);
   CHECK(specs[3].panels[0].hlines.front().first == 5.0);  // the target radius
-  // Along the gradient controller the estimate follows the certificate.
-  const auto& est = specs[1].panels[1].series[0].y;
-  const auto& cert = specs[1].panels[1].series[1].y;
+  // Along the gradient controller the estimate follows the certificate (compared at the same
+  // times: each series keeps its own peaks).
+  const PlotSeries& est = specs[1].panels[1].series[0];
+  const PlotSeries& cert = specs[1].panels[1].series[1];
+  REQUIRE(est.x.size() > 100);
   double worst = 0, scale = 0;
-  for (size_t k = 0; k < est.size(); ++k)
-    worst = std::max(worst, std::abs(est[k] - cert[k])), scale = std::max(scale, std::abs(cert[k]));
+  for (size_t k = 0; k < est.x.size(); ++k) {
+    const size_t j = std::lower_bound(cert.x.begin(), cert.x.end(), est.x[k]) - cert.x.begin();
+    if (j >= cert.x.size() || cert.x[j] != est.x[k]) continue;
+    worst = std::max(worst, std::abs(est.y[k] - cert.y[j]));
+    scale = std::max(scale, std::abs(cert.y[j]));
+  }
+  CHECK(scale > 0.0);
   CHECK(worst < 0.05 * scale);
 }

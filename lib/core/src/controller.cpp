@@ -282,6 +282,13 @@ void Controller::minusGradient(const Points& position, Points& out) {
   compute(position, out, 1.0);
 }
 
+Eigen::Vector3d Controller::minusGradientRow(const Points& x, int i) {
+  g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
+  row_.resize(model_.objectCount(), 3);
+  rows(x, row_, i, i + 1, 1.0);
+  return row_.row(i).transpose();
+}
+
 void Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
   compute(position, u, model_.controller() == ControllerKind::Gradient ? 1.0 : -1.0);
   u.array() -= model_.convergence().array() * velocity.array();

@@ -1,102 +1,393 @@
 #include "findpath/core/metrics.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
 
 namespace findpath {
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
 // L is a sum of terms of either sign's rounding; rises below this fraction of L(0) are rounding.
 constexpr double kRoundingRise = 1e-12;
+// Buckets of a plotted series: finer than a figure's pixels.
+constexpr int kBuckets = 2000;
+// Pairs whose clearance is followed one by one (few objects and obstacles only).
+constexpr int kMostPairObstacles = 64;
 
 void consider(Clearance& best, double value, const std::string& a, const std::string& b, double t) {
-  if (value < best.value) best = {value, a, b, t};
+  if (value < best.value || !best.known()) best = {value, a, b, t};
 }
 
 }  // namespace
 
-Report analyse(const Model& m, const Trajectory& tr) {
-  const int n = m.objectCount();
-  const int samples = tr.samples();
-  Report rep;
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  rep.pointClearance.value = inf;
-  rep.solidClearance.value = inf;
-  rep.objects.resize(n);
-  for (int i = 0; i < n; ++i) rep.objects[i].name = m.objectName(i);
+Series::Series(std::string name, long long steps, int buckets)
+    : name_(std::move(name)),
+      steps_(std::max(1LL, steps)),
+      buckets_(static_cast<size_t>(std::max(1LL, std::min<long long>(buckets, steps_)))),
+      filled_(buckets_.size(), false) {}
 
-  rep.solidClearanceSamples.assign(samples, inf);
-  for (int s = 0; s < samples; ++s) {
-    const Trajectory::View x = tr.position(s);
-    const double t = tr.time[s];
-    double here = inf;  // this sample's smallest solid clearance
+void Series::add(long long step, double t, double value) {
+  if (buckets_.empty() || !std::isfinite(value)) return;
+  const size_t k =
+      std::min(buckets_.size() - 1,
+               static_cast<size_t>(step * static_cast<long long>(buckets_.size()) / steps_));
+  Bucket& b = buckets_[k];
+  if (!filled_[k]) {
+    b = {t, value, t, value};
+    filled_[k] = true;
+    ++used_;
+    return;
+  }
+  if (value < b.vMin) b.tMin = t, b.vMin = value;
+  if (value > b.vMax) b.tMax = t, b.vMax = value;
+}
+
+std::vector<std::pair<double, double>> Series::points() const {
+  std::vector<std::pair<double, double>> out;
+  for (size_t k = 0; k < buckets_.size(); ++k) {
+    if (!filled_[k]) continue;
+    const Bucket& b = buckets_[k];
+    if (b.tMin == b.tMax) {
+      out.emplace_back(b.tMin, b.vMin);
+    } else if (b.tMin < b.tMax) {
+      out.emplace_back(b.tMin, b.vMin);
+      out.emplace_back(b.tMax, b.vMax);
+    } else {
+      out.emplace_back(b.tMax, b.vMax);
+      out.emplace_back(b.tMin, b.vMin);
+    }
+  }
+  return out;
+}
+
+double Series::minimumUntil(double t) const {
+  double best = kInf;
+  for (size_t k = 0; k < buckets_.size(); ++k) {
+    if (!filled_[k]) continue;
+    if (buckets_[k].tMin <= t) best = std::min(best, buckets_[k].vMin);
+    if (buckets_[k].tMax > t && buckets_[k].tMin > t) break;
+  }
+  return best;
+}
+
+struct RunMonitor::Impl {
+  const Model& m;
+  int n;
+  long long steps;
+  Report rep;
+  // Per object, while the run goes.
+  std::vector<double> restSince;  // NaN: moving (or inside its target)
+  std::vector<Eigen::Vector3d> restAt;
+  Points lastX;
+  long long step = 0;
+  double lastT = 0.0;
+  // L at the last two steps, for central differences and rises.
+  double l1 = 0.0, l2 = 0.0, t1 = 0.0, t2 = 0.0, d1 = 0.0, d2 = 0.0;
+  double worst = 0.0, scale = 0.0;
+  double riseDissipation = 0.0, riseStep = 0.0;
+  // Pairs followed one by one: object pairs, then per object its targets and obstacles.
+  bool byPair = false;
+  std::vector<int> pairOf;                   // object pair (i, j > i) -> index, row-major over i
+  std::vector<double> pairPoint, pairSolid;  // this step's values
+  std::vector<double> scratch;
+
+  Impl(const Model& model, long long expectedSteps)
+      : m(model), n(model.objectCount()), steps(expectedSteps + 1) {
+    rep.objects.resize(n);
+    restSince.assign(n, std::nan(""));
+    restAt.assign(n, Eigen::Vector3d::Zero());
+    const double r = m.objectRadius().minCoeff();
+    rep.stallTolerance = {1e-3 * r, 1e-3 * r, std::min(1.0, 0.1 * m.duration())};
     for (int i = 0; i < n; ++i) {
-      const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
-      if (!rep.objects[i].timeToTarget && toTarget <= m.targetRadius()(i)) {
-        rep.objects[i].timeToTarget = t;
+      rep.objects[i].name = m.objectName(i);
+      rep.objects[i].minClearance = kInf;
+    }
+    rep.pointClearance.value = rep.solidClearance.value = kInf;
+    RunSeries& s = rep.series;
+    s.liapunov = Series("L", steps, kBuckets);
+    s.dLdt = Series("dL/dt", steps, kBuckets);
+    s.dissipation = Series("-sum r^T K r", steps, kBuckets);
+    s.clearancePoint = Series("point", steps, kBuckets);
+    s.clearanceSolid = Series("solid", steps, kBuckets);
+    if (n <= kObjectsShownOneByOne) {
+      for (int i = 0; i < n; ++i) {
+        s.distance.emplace_back(m.objectName(i), steps, kBuckets);
+        s.controlX.emplace_back(m.objectName(i), steps, kBuckets);
+        s.controlY.emplace_back(m.objectName(i), steps, kBuckets);
+        s.controlZ.emplace_back(m.objectName(i), steps, kBuckets);
       }
-      const double ri = m.objectRadius()(i);
+      byPair = m.obstacleCount() <= kMostPairObstacles;
+    } else {
+      for (const char* p : {"min", "median", "90th percentile", "max"}) {
+        s.distancePercentiles.emplace_back(p, steps, kBuckets);
+        s.controlPercentiles.emplace_back(p, steps, kBuckets);
+      }
+    }
+    if (byPair) {
+      pairOf.assign(static_cast<size_t>(n) * n, -1);
+      auto add = [&](const std::string& name) {
+        s.pairs.push_back(
+            {name, Series("point", steps, kBuckets), Series("solid", steps, kBuckets), kInf});
+        return static_cast<int>(s.pairs.size()) - 1;
+      };
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j)
+          pairOf[i * n + j] = add(m.objectName(i) + "-" + m.objectName(j));
+      }
+      // Then object i against each other target and each obstacle: index base + i * (n + q) ...
+      for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < n; ++k) {
+          if (k != i) add(m.objectName(i) + "-" + m.fixedName(k));
+        }
+        for (int q = 0; q < m.obstacleCount(); ++q)
+          add(m.objectName(i) + "-" + m.obstacles()[q].name);
+      }
+      pairPoint.assign(s.pairs.size(), kInf);
+      pairSolid.assign(s.pairs.size(), kInf);
+    }
+  }
+
+  // Index of the pair (object i, fixed antitarget k) among the followed pairs.
+  int fixedPair(int i, int k) const {
+    const int objectPairs = n * (n - 1) / 2;
+    const int perObject = n - 1 + m.obstacleCount();
+    const int q = k < n ? (k < i ? k : k - 1) : n - 1 + m.fixedOwner(k);
+    return objectPairs + i * perObject + q;
+  }
+
+  void clearances(double t, const Points& x) {
+    double stepPoint = kInf, stepSolid = kInf;
+    if (byPair) {
+      std::fill(pairPoint.begin(), pairPoint.end(), kInf);
+      std::fill(pairSolid.begin(), pairSolid.end(), kInf);
+    }
+    const Eigen::VectorXd& r = m.objectRadius();
+    for (int i = 0; i < n; ++i) {
+      const double ri = r(i);
+      ObjectResult& oi = rep.objects[i];
       for (int j = i + 1; j < n; ++j) {
         const double d = (x.row(i) - x.row(j)).norm();
-        const double rj = m.objectRadius()(j);
+        const double rj = r(j);
+        const double solid = d - ri - rj;
         // The point sense is asymmetric: the larger sphere's surface is nearer the other centre.
-        if (rj >= ri) {
-          consider(rep.pointClearance, d - rj, m.objectName(i), m.objectName(j), t);
-        } else {
-          consider(rep.pointClearance, d - ri, m.objectName(j), m.objectName(i), t);
+        const bool jLarger = rj >= ri;
+        const double point = d - (jLarger ? rj : ri);
+        if (point < rep.pointClearance.value || !rep.pointClearance.known()) {
+          consider(rep.pointClearance, point, jLarger ? m.objectName(i) : m.objectName(j),
+                   jLarger ? m.objectName(j) : m.objectName(i), t);
         }
-        consider(rep.solidClearance, d - ri - rj, m.objectName(i), m.objectName(j), t);
-        here = std::min(here, d - ri - rj);
+        if (solid < rep.solidClearance.value || !rep.solidClearance.known()) {
+          consider(rep.solidClearance, solid, m.objectName(i), m.objectName(j), t);
+        }
+        stepPoint = std::min(stepPoint, point);
+        stepSolid = std::min(stepSolid, solid);
+        oi.minClearance = std::min(oi.minClearance, solid);
+        rep.objects[j].minClearance = std::min(rep.objects[j].minClearance, solid);
+        if (byPair) {
+          pairPoint[pairOf[i * n + j]] = point;
+          pairSolid[pairOf[i * n + j]] = solid;
+        }
       }
       for (int k = 0; k < m.fixedCount(); ++k) {
         if (k == i) continue;
-        const double d = (x.row(i) - m.fixedCenter().row(k)).norm() - m.fixedRadius()(k);
-        consider(rep.pointClearance, d, m.objectName(i), m.fixedName(k), t);
-        consider(rep.solidClearance, d - ri, m.objectName(i), m.fixedName(k), t);
-        here = std::min(here, d - ri);
+        const double point = (x.row(i) - m.fixedCenter().row(k)).norm() - m.fixedRadius()(k);
+        const double solid = point - ri;
+        if (point < rep.pointClearance.value || !rep.pointClearance.known()) {
+          consider(rep.pointClearance, point, m.objectName(i), m.fixedName(k), t);
+        }
+        if (solid < rep.solidClearance.value || !rep.solidClearance.known()) {
+          consider(rep.solidClearance, solid, m.objectName(i), m.fixedName(k), t);
+        }
+        stepPoint = std::min(stepPoint, point);
+        stepSolid = std::min(stepSolid, solid);
+        oi.minClearance = std::min(oi.minClearance, solid);
+        if (byPair) {
+          const int p = fixedPair(i, k);
+          pairPoint[p] = std::min(pairPoint[p], point);
+          pairSolid[p] = std::min(pairSolid[p], solid);
+        }
       }
     }
-    rep.solidClearanceSamples[s] = here;
-  }
-
-  for (int s = 0; s < samples; ++s) {
-    const Trajectory::View u = tr.control(s);
-    for (int i = 0; i < n; ++i) {
-      rep.objects[i].maxControl = std::max(rep.objects[i].maxControl, u.row(i).norm());
-      if (s > 0)
-        rep.objects[i].pathLength += (tr.position(s).row(i) - tr.position(s - 1).row(i)).norm();
+    rep.series.clearancePoint.add(step, t, stepPoint);
+    rep.series.clearanceSolid.add(step, t, stepSolid);
+    if (byPair) {
+      for (size_t p = 0; p < pairPoint.size(); ++p) {
+        RunSeries::Pair& pair = rep.series.pairs[p];
+        pair.point.add(step, t, pairPoint[p]);
+        pair.solid.add(step, t, pairSolid[p]);
+        pair.closest = std::min(pair.closest, pairSolid[p]);
+      }
     }
   }
-  for (int i = 0; i < n && samples > 0; ++i) {
-    ObjectResult& o = rep.objects[i];
-    o.finalPosition = tr.position(tr.samples() - 1).row(i).transpose();
-    o.finalDistanceToTarget = (o.finalPosition - m.targetCenter().row(i).transpose()).norm();
+
+  void percentiles(std::vector<Series>& out, double t) {
+    if (out.empty()) return;
+    std::vector<double>& v = scratch;
+    const size_t last = v.size() - 1;
+    auto at = [&](double q) {
+      const size_t k = static_cast<size_t>(std::llround(q * last));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      return v[k];
+    };
+    out[0].add(step, t, *std::min_element(v.begin(), v.end()));
+    out[1].add(step, t, at(0.5));
+    out[2].add(step, t, at(0.9));
+    out[3].add(step, t, *std::max_element(v.begin(), v.end()));
   }
 
-  std::vector<double>& L = rep.liapunovSamples;
-  L.resize(samples);
-  for (int s = 0; s < samples; ++s) L[s] = liapunov(m, tr.position(s), tr.velocity(s));
-  if (samples == 0) return rep;
-  LiapunovSummary& ls = rep.liapunov;
-  ls.initial = L.front();
-  ls.final = L.back();
-  for (int s = 1; s < samples; ++s) ls.maxIncrease = std::max(ls.maxIncrease, L[s] - L[s - 1]);
-  ls.monotone = ls.maxIncrease <= kRoundingRise * std::abs(ls.initial);
-
-  // dL/dt along the samples against the certificate -sum r^T K r at the same instant.
-  double worst = 0.0, scale = 0.0;
-  for (int s = 1; s + 1 < samples; ++s) {
-    const double dldt = (L[s + 1] - L[s - 1]) / (tr.time[s + 1] - tr.time[s - 1]);
-    const double dissipation = (tr.velocity(s).array().square() * m.convergence().array()).sum();
-    worst = std::max(worst, std::abs(dldt + dissipation));
-    scale = std::max(scale, dissipation);
+  void liapunov(double t, const Points& v, double L) {
+    const double dissipation = (v.array().square() * m.convergence().array()).sum();
+    LiapunovSummary& ls = rep.liapunov;
+    rep.series.liapunov.add(step, t, L);
+    rep.series.dissipation.add(step, t, -dissipation);
+    if (step == 0) {
+      ls.initial = L;
+    } else {
+      const double rise = L - l1;
+      if (rise > ls.maxIncrease) {
+        ls.maxIncrease = rise;
+        ls.maxIncreaseAt = t;
+        riseDissipation = 0.5 * (d1 + dissipation);
+        riseStep = t - t1;
+      }
+    }
+    if (step >= 2) {
+      // dL/dt at the previous step, by central differences, against -sum r^T K r there.
+      const double dldt = (L - l2) / (t - t2);
+      rep.series.dLdt.add(step - 1, t1, dldt);
+      worst = std::max(worst, std::abs(dldt + d1));
+      scale = std::max(scale, d1);
+    }
+    l2 = l1, t2 = t1, d2 = d1;
+    l1 = L, t1 = t, d1 = dissipation;
+    ls.final = L;
   }
-  ls.certificateResidual = scale > 0.0 ? worst / scale : 0.0;
-  return rep;
+
+  void observe(double t, const Points& x, const Points& v, const Points& u, double L) {
+    clearances(t, x);
+    const bool few = n <= kObjectsShownOneByOne;
+    if (!few) scratch.resize(n);
+    for (int i = 0; i < n; ++i) {
+      ObjectResult& o = rep.objects[i];
+      const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
+      const bool inside = toTarget <= m.targetRadius()(i);
+      if (inside && !o.timeToTarget) o.timeToTarget = t;
+      const double control = u.row(i).norm();
+      o.maxControl = std::max(o.maxControl, control);
+      if (step > 0) o.pathLength += (x.row(i) - lastX.row(i)).norm();
+      // At rest outside the target: since when.
+      const bool rest = !inside && v.row(i).norm() < rep.stallTolerance.speed &&
+                        control < rep.stallTolerance.acceleration;
+      if (!rest) {
+        restSince[i] = std::nan("");
+      } else if (std::isnan(restSince[i])) {
+        restSince[i] = t;
+        restAt[i] = x.row(i).transpose();
+      }
+      if (few) {
+        rep.series.distance[i].add(step, t, toTarget);
+        rep.series.controlX[i].add(step, t, u(i, 0));
+        rep.series.controlY[i].add(step, t, u(i, 1));
+        rep.series.controlZ[i].add(step, t, u(i, 2));
+      } else {
+        scratch[i] = toTarget;
+      }
+    }
+    if (!few) {
+      percentiles(rep.series.distancePercentiles, t);
+      for (int i = 0; i < n; ++i) scratch[i] = u.row(i).norm();
+      percentiles(rep.series.controlPercentiles, t);
+    }
+    liapunov(t, v, L);
+    lastX = x;
+    lastT = t;
+    ++step;
+  }
+
+  // Whether L's Hessian in object i's own position has a negative eigenvalue at x: by central
+  // differences of -dL/dx_i, the gradient controller's own rows.
+  bool saddleAt(Controller& c, const Points& x, int i) const {
+    const double h = 1e-3 * m.objectRadius()(i);
+    Eigen::Matrix3d hessian;
+    Points moved = x;
+    for (int b = 0; b < 3; ++b) {
+      moved(i, b) = x(i, b) + h;
+      const Eigen::Vector3d plus = c.minusGradientRow(moved, i);
+      moved(i, b) = x(i, b) - h;
+      const Eigen::Vector3d minus = c.minusGradientRow(moved, i);
+      moved(i, b) = x(i, b);
+      hessian.col(b) = -(plus - minus) / (2.0 * h);
+    }
+    const Eigen::Matrix3d sym = 0.5 * (hessian + hessian.transpose());
+    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sym, Eigen::EigenvaluesOnly)
+               .eigenvalues()
+               .minCoeff() < 0.0;
+  }
+
+  Report finish() {
+    LiapunovSummary& ls = rep.liapunov;
+    ls.monotone = ls.maxIncrease <= kRoundingRise * std::abs(ls.initial);
+    ls.certificateResidual = scale > 0.0 ? worst / scale : 0.0;
+    // A rise of L under the gradient controller is RK4's local error, C h^5 over a step, beating
+    // the dissipation D h of that step. With C from the worst step, the largest step for which
+    // C h^5 < D h is h (D h / (rise + D h))^(1/4); half of it, made a whole fraction of the
+    // scenario's step so that the samples stay on the same grid, would likely hold.
+    if (!ls.monotone && m.controller() == ControllerKind::Gradient && riseStep > 0.0) {
+      const double dh = riseDissipation * riseStep;
+      const double bound = 0.5 * riseStep * std::pow(dh / (ls.maxIncrease + dh), 0.25);
+      const double k = std::ceil(m.step() / bound - 1e-9);
+      ls.suggestedStep = m.step() / std::max(2.0, k);
+    }
+    if (step == 0) return std::move(rep);
+    std::unique_ptr<Controller> controller;
+    rep.allArrived = true;
+    for (int i = 0; i < n; ++i) {
+      ObjectResult& o = rep.objects[i];
+      o.finalPosition = lastX.row(i).transpose();
+      o.finalDistanceToTarget = (o.finalPosition - m.targetCenter().row(i).transpose()).norm();
+      o.arrived = o.finalDistanceToTarget <= m.targetRadius()(i);
+      rep.allArrived = rep.allArrived && o.arrived;
+      if (o.arrived || std::isnan(restSince[i]) || lastT - restSince[i] < rep.stallTolerance.time) {
+        continue;
+      }
+      if (!controller) controller = std::make_unique<Controller>(m);
+      Stall s;
+      s.since = restSince[i];
+      s.position = restAt[i];
+      s.distanceToTarget = (restAt[i] - m.targetCenter().row(i).transpose()).norm();
+      s.saddle = saddleAt(*controller, lastX, i);
+      o.stalled = s;
+    }
+    rep.steps = step;
+    return std::move(rep);
+  }
+};
+
+RunMonitor::RunMonitor(const Model& model, long long expectedSteps)
+    : impl_(std::make_unique<Impl>(model, expectedSteps)) {}
+RunMonitor::~RunMonitor() = default;
+
+void RunMonitor::observe(double t, const Points& x, const Points& v, const Points& u, double L) {
+  impl_->observe(t, x, v, u, L);
+}
+
+Report RunMonitor::finish() {
+  return impl_->finish();
+}
+
+Report analyse(const Model& m, const Trajectory& tr) {
+  RunMonitor monitor(m, std::max(0, tr.samples() - 1));
+  for (int s = 0; s < tr.samples(); ++s) {
+    const Points x = tr.position(s), v = tr.velocity(s), u = tr.control(s);
+    monitor.observe(tr.time[s], x, v, u, liapunov(m, x, v));
+  }
+  return monitor.finish();
 }
 
 }  // namespace findpath

@@ -50,21 +50,29 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
 }
 
 Trajectory runRk4(const Model& model, const Rk4Options& options) {
+  Trajectory out;
+  const int every = std::max(1, options.sampleEvery);
+  out.reserve(stepCount(model) / every + 2, model.objectCount());
+  Recorder recorder(out, every);
+  out.failure = runRk4(model, options, recorder);
+  recorder.finish();
+  return out;
+}
+
+std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer) {
   Controller controller(model, options.pool);
   const int allSteps = stepCount(model);
   int steps = allSteps;
   if (options.until > 0.0 && options.until < model.duration()) {
     steps = std::min(steps, std::max(1, static_cast<int>(std::ceil(options.until / model.step()))));
   }
-  const int every = std::max(1, options.sampleEvery);
   const int n = model.objectCount();
   Points x = model.initialState().position, v = model.initialState().velocity;
   Points k1, k2, k3, k4, xs(n, 3), vs(n, 3), v2, v3;
-  Trajectory out;
-  out.reserve(steps / every + 2, n);
   controller.accelerations(x, v, k1);
-  out.append(0.0, x, v, k1);
-  const double limit = kDivergedGrowth * controller.liapunov(v);
+  const double start = controller.liapunov(v);
+  observer.observe(0.0, x, v, k1, start);
+  const double limit = kDivergedGrowth * start;
   for (int s = 1; s <= steps; ++s) {
     const double t0 = (s - 1) * model.step();
     const double t1 = s == allSteps ? model.duration() : s * model.step();
@@ -82,14 +90,14 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
     x += (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + vs);
     v += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     controller.accelerations(x, v, k1);
+    const double l = controller.liapunov(v);
     if (!x.allFinite() || !v.allFinite() || !k1.allFinite() || !controller.inDomain() ||
-        !(controller.liapunov(v) <= limit)) {
-      out.failure = describeFailure(model, x, v, t1);
-      break;
+        !(l <= limit)) {
+      return describeFailure(model, x, v, t1);
     }
-    if (s % every == 0 || s == steps) out.append(t1, x, v, k1);
+    observer.observe(t1, x, v, k1, l);
   }
-  return out;
+  return {};
 }
 
 }  // namespace findpath

@@ -1,6 +1,7 @@
 #include "findpath/io/results.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace findpath {
@@ -16,7 +17,12 @@ void appendNumber(std::string& out, double v) {
 }
 
 json clearanceJson(const Clearance& c) {
+  if (!c.known()) return nullptr;
   return {{"value", c.value}, {"a", c.a}, {"b", c.b}, {"t", c.t}};
+}
+
+json vec3(const Eigen::Vector3d& v) {
+  return {v(0), v(1), v(2)};
 }
 
 }  // namespace
@@ -46,11 +52,23 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep, 
                        const Validation* val) {
   json objects = json::array();
   for (const ObjectResult& o : rep.objects) {
-    objects.push_back(
-        {{"name", o.name},
-         {"final_position", {o.finalPosition(0), o.finalPosition(1), o.finalPosition(2)}},
-         {"final_distance_to_target", o.finalDistanceToTarget},
-         {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)}});
+    json stalled = nullptr;
+    if (o.stalled) {
+      stalled = {{"t", o.stalled->since},
+                 {"position", vec3(o.stalled->position)},
+                 {"distance_to_target", o.stalled->distanceToTarget},
+                 {"critical_point", o.stalled->saddle ? "saddle" : "local minimum"}};
+    }
+    objects.push_back({{"name", o.name},
+                       {"arrived", o.arrived},
+                       {"stalled", stalled},
+                       {"final_position", vec3(o.finalPosition)},
+                       {"final_distance_to_target", o.finalDistanceToTarget},
+                       {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)},
+                       {"path_length", o.pathLength},
+                       {"max_control", o.maxControl},
+                       {"min_clearance_solid",
+                        std::isfinite(o.minClearance) ? json(o.minClearance) : json(nullptr)}});
   }
   const LiapunovSummary& l = rep.liapunov;
   json doc = {
@@ -60,10 +78,16 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep, 
       {"avoidance", toString(m.avoidance())},
       {"duration", m.duration()},
       {"step", m.step()},
+      {"steps", rep.steps},
       {"samples", tr.samples()},
       {"completed", tr.failure.empty() && !info.interrupted},
       {"interrupted", info.interrupted},
       {"failure", tr.failure.empty() ? json(nullptr) : json(tr.failure)},
+      {"all_arrived", rep.allArrived},
+      {"stall_tolerance",
+       {{"speed", rep.stallTolerance.speed},
+        {"acceleration", rep.stallTolerance.acceleration},
+        {"time", rep.stallTolerance.time}}},
       {"objects", objects},
       {"min_clearance",
        {{"point", clearanceJson(rep.pointClearance)},
@@ -73,7 +97,9 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep, 
         {"final", l.final},
         {"monotone", l.monotone},
         {"max_increase", l.maxIncrease},
-        {"certificate_residual", l.certificateResidual}}},
+        {"max_increase_at", l.monotone ? json(nullptr) : json(l.maxIncreaseAt)},
+        {"certificate_residual", l.certificateResidual},
+        {"suggested_step", l.suggestedStep > 0.0 ? json(l.suggestedStep) : json(nullptr)}}},
   };
   if (val != nullptr) {
     json contacts = json::array();

@@ -58,6 +58,13 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
       gp << "set object " << rect++ << " rect from " << a << ", graph 0 to " << b
          << ", graph 1 fc rgb '#e41a1c' fs transparent solid 0.25 noborder behind\n";
     }
+    gp << "unset arrow\nunset label\n";
+    for (const auto& [x, label] : panel.vlines) {
+      gp << "set arrow from " << x << ", graph 0 to " << x
+         << ", graph 1 nohead lw 1.2 dt 3 lc rgb '#e41a1c'\n";
+      if (!label.empty())
+        gp << "set label " << gpString(label) << " at " << x << ", graph 0.95 offset 0.5,0\n";
+    }
     std::vector<std::string> parts;
     for (const PlotSeries& s : panel.series) {
       for (size_t k = 0; k < s.x.size(); ++k) {
@@ -69,7 +76,9 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
       data += "\n\n";
       std::ostringstream part;
       part << gpString(spec.name + ".dat") << " index " << block++ << " using 1:2 with "
-           << (s.points ? "linespoints pt 7 ps 0.8" : "lines") << " lw 1.6"
+           << (s.boxes    ? "boxes fs solid 0.6 noborder"
+               : s.points ? "linespoints pt 7 ps 0.8 lw 1.6"
+                          : "lines lw 1.6")
            << (s.dashed ? " dt 2" : "");
       if (!s.colour.empty()) part << " lc rgb " << gpString(s.colour);
       part << " title " << gpString(s.title) << " noenhanced";

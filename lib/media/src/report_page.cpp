@@ -96,15 +96,20 @@ void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
     << "body{font-family:'DejaVu Sans',sans-serif;margin:2em auto;max-width:1100px;color:#222}\n"
     << ".verdict{padding:.6em 1em;border-radius:6px;font-size:1.2em}\n"
     << ".good{background:#e5f5e0;border:1px solid #74c476}.bad{background:#fee0d2;border:1px solid "
-       "#fb6a4a}\n"
+       "#fb6a4a}.warning{background:#fff3cd;border:1px solid #f0ad4e}\n"
     << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:.3em "
        ".7em;text-align:right}\n"
     << "th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}\n"
     << "img,video{max-width:100%;border:1px solid #ddd;margin:.5em 0}.missing{color:#c00}\n"
     << "dl{display:grid;grid-template-columns:max-content auto;gap:.2em 1em}dt{color:#666}\n"
     << "</style></head>\n<body>\n<h1>findpath: " << escape(c.title) << "</h1>\n"
-    << "<p class=\"verdict " << (c.good ? "good" : "bad") << "\">" << escape(c.verdict)
-    << "</p>\n<dl>\n";
+    << "<p class=\"verdict "
+    << (c.tone == PageTone::Good      ? "good"
+        : c.tone == PageTone::Warning ? "warning"
+                                      : "bad")
+    << "\">" << escape(c.verdict) << "</p>\n";
+  for (const std::string& note : c.notes) h << "<p class=\"missing\">" << escape(note) << "</p>\n";
+  h << "<dl>\n";
   for (const auto& [k, v] : c.facts)
     h << "<dt>" << escape(k) << "</dt><dd>" << escape(v) << "</dd>\n";
   h << "</dl>\n<h2>Objects</h2>\n<table><tr>";

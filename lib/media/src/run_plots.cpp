@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <set>
 
 #include "findpath/core/palette.hpp"
@@ -11,50 +10,60 @@ namespace findpath {
 
 namespace {
 
-// Points per line: finer than the figure's pixels.
-constexpr int kPlotPoints = 2000;
 // Pairs drawn in the clearance figure: the ones that come closest.
 constexpr int kClosestPairs = 8;
+// Bars of the histogram of closest approaches.
+constexpr int kBins = 40;
 
-int strideOf(const Trajectory& tr) {
-  return std::max(1, tr.samples() / kPlotPoints);
+PlotSeries line(const Series& s, const std::string& title, const std::string& colour,
+                bool dashed = false) {
+  PlotSeries out{title, colour, {}, {}, dashed};
+  for (const auto& [t, v] : s.points()) {
+    out.x.push_back(t);
+    out.y.push_back(v);
+  }
+  return out;
 }
 
-// Sample indices to plot: every stride-th and the last.
-std::vector<int> picks(const Trajectory& tr) {
-  std::vector<int> s;
-  for (int k = 0; k < tr.samples(); k += strideOf(tr)) s.push_back(k);
-  if (!s.empty() && s.back() != tr.samples() - 1) s.push_back(tr.samples() - 1);
-  return s;
+// Shades a contact at least a 250th of the run wide, so that a contact of one substep shows.
+void addContacts(PlotPanel& panel, const Validation* val, double duration) {
+  if (val == nullptr) return;
+  for (const ContactEvent& c : val->contacts) {
+    const double mid = 0.5 * (c.tStart + c.tEnd),
+                 half = std::max(0.5 * (c.tEnd - c.tStart), duration / 500.0);
+    panel.spans.emplace_back(mid - half, mid + half);
+  }
 }
 
-struct Pair {
-  int i, k;  // object i and object k (moving) or fixed antitarget k
-  bool moving;
-  double closest;  // smallest solid clearance over the run
-  std::string name;
-};
+const char* kGrey[4] = {"#9ecae1", "#4292c6", "#08519c", "#08306b"};
 
 }  // namespace
 
-std::vector<PlotSpec> runPlots(const Model& m, const Trajectory& tr, const Report& rep,
-                               const Validation* val) {
+std::vector<PlotSpec> runPlots(const Model& m, const Report& rep, const Validation* val) {
   const int n = m.objectCount();
-  const std::vector<int> at = picks(tr);
+  const RunSeries& s = rep.series;
+  const bool few = !s.distance.empty();
+  const bool contact = val ? !val->collisionFree() : rep.overlap();
   std::vector<PlotSpec> out;
 
   PlotSpec controls{"controls", m.name() + ": the controllers against time", "t (s)", {}, 1000,
                     800};
-  const char* axes[3] = {"u_i (x)", "v_i (y)", "w_i (z)"};
-  for (int a = 0; a < 3; ++a) {
-    PlotPanel panel{std::string(axes[a]) + " (units/s^2)", false, {}, {{0.0, ""}}, {}};
-    for (int i = 0; i < n; ++i) {
-      PlotSeries s{m.objectName(i), objectHex(i), {}, {}};
-      for (int k : at) {
-        s.x.push_back(tr.time[k]);
-        s.y.push_back(tr.control(k)(i, a));
-      }
-      panel.series.push_back(std::move(s));
+  if (few) {
+    const char* axes[3] = {"u_i (x)", "v_i (y)", "w_i (z)"};
+    const std::vector<Series>* per[3] = {&s.controlX, &s.controlY, &s.controlZ};
+    for (int a = 0; a < 3; ++a) {
+      PlotPanel panel(std::string(axes[a]) + " (units/s^2)", false, {{0.0, ""}});
+      for (int i = 0; i < n; ++i)
+        panel.series.push_back(line((*per[a])[i], m.objectName(i), objectHex(i)));
+      controls.panels.push_back(std::move(panel));
+    }
+  } else {
+    controls.title = m.name() + ": |u_i| over the " + std::to_string(n) + " objects";
+    controls.height = 600;
+    PlotPanel panel("|u_i| (units/s^2)", false);
+    for (size_t k = 0; k < s.controlPercentiles.size(); ++k) {
+      panel.series.push_back(
+          line(s.controlPercentiles[k], s.controlPercentiles[k].name(), kGrey[k]));
     }
     controls.panels.push_back(std::move(panel));
   }
@@ -62,79 +71,42 @@ std::vector<PlotSpec> runPlots(const Model& m, const Trajectory& tr, const Repor
 
   PlotSpec lia{
       "liapunov", m.name() + ": the Liapunov function and its certificate", "t (s)", {}, 1000, 700};
-  PlotPanel lp{"L(t)", true, {}, {}, {}};
-  PlotSeries ls{"L of eq. (3)", "#333333", {}, {}};
-  for (int k : at) {
-    ls.x.push_back(tr.time[k]);
-    ls.y.push_back(std::max(rep.liapunovSamples[k], std::numeric_limits<double>::min()));
-  }
-  lp.series.push_back(std::move(ls));
-  PlotPanel dp{"dL/dt (1/s)", false, {}, {{0.0, ""}}, {}};
-  PlotSeries est{"dL/dt from the samples", "#d62728", {}, {}};
-  PlotSeries cert{"-sum r^T K r (the certificate)", "#1f77b4", {}, {}, true};
-  for (int k : at) {
-    if (k == 0 || k + 1 >= tr.samples()) continue;
-    const double dldt = (rep.liapunovSamples[k + 1] - rep.liapunovSamples[k - 1]) /
-                        (tr.time[k + 1] - tr.time[k - 1]);
-    est.x.push_back(tr.time[k]);
-    est.y.push_back(dldt);
-    cert.x.push_back(tr.time[k]);
-    cert.y.push_back(-(tr.velocity(k).array().square() * m.convergence().array()).sum());
-  }
-  dp.series.push_back(std::move(est));
-  dp.series.push_back(std::move(cert));
+  PlotPanel lp("L(t)", true);
+  lp.series.push_back(line(s.liapunov, "L of eq. (3)", "#333333"));
+  PlotPanel dp("dL/dt (1/s)", false, {{0.0, ""}});
+  dp.series.push_back(line(s.dLdt, "dL/dt over the steps", "#d62728"));
+  dp.series.push_back(line(s.dissipation, "-sum r^T K r (the certificate)", "#1f77b4", true));
   lia.panels = {std::move(lp), std::move(dp)};
   out.push_back(std::move(lia));
 
-  // Clearance: every pair's closest approach first, to keep the figure to the pairs that matter.
-  std::vector<Pair> pairs;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j)
-      pairs.push_back({i, j, true, 0, m.objectName(i) + "-" + m.objectName(j)});
-    for (int k = 0; k < m.fixedCount(); ++k) {
-      if (k != i) pairs.push_back({i, k, false, 0, m.objectName(i) + "-" + m.fixedName(k)});
-    }
-  }
-  auto clearance = [&](const Pair& p, int s, bool solid) {
-    const auto x = tr.position(s);
-    const double ri = m.objectRadius()(p.i);
-    if (p.moving) {
-      const double d = (x.row(p.i) - x.row(p.k)).norm(), rj = m.objectRadius()(p.k);
-      return solid ? d - ri - rj : d - std::max(ri, rj);
-    }
-    const double d = (x.row(p.i) - m.fixedCenter().row(p.k)).norm() - m.fixedRadius()(p.k);
-    return solid ? d - ri : d;
-  };
-  for (Pair& p : pairs) {
-    p.closest = std::numeric_limits<double>::infinity();
-    for (int s : at) p.closest = std::min(p.closest, clearance(p, s, true));
-  }
-  std::sort(pairs.begin(), pairs.end(),
-            [](const Pair& a, const Pair& b) { return a.closest < b.closest; });
+  // Clearance: the pairs that come closest, or over many objects the smallest of all.
+  std::vector<const RunSeries::Pair*> pairs;
+  for (const RunSeries::Pair& p : s.pairs) pairs.push_back(&p);
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const auto* a, const auto* b) { return a->closest < b->closest; });
+  const size_t allPairs = pairs.size();
   if (pairs.size() > kClosestPairs) pairs.resize(kClosestPairs);
-  PlotSpec cl{"clearance",
-              m.name() + ": clearance of the " + std::to_string(pairs.size()) +
-                  " pairs that come closest" +
-                  (val && !val->contacts.empty() ? " (red: Bullet contacts)" : ""),
-              "t (s)",
-              {},
-              1000,
-              750};
+  std::string what = pairs.empty() ? "the smallest clearance over all pairs"
+                     : allPairs > pairs.size()
+                         ? "clearance of the " + std::to_string(pairs.size()) +
+                               " pairs that come closest (of " + std::to_string(allPairs) + ")"
+                         : "clearance of the " + std::to_string(pairs.size()) + " pairs";
+  PlotSpec cl{
+      "clearance", m.name() + ": " + what + (val && contact ? " (red: Bullet contacts)" : ""),
+      "t (s)",     {},
+      1000,        750};
   for (bool solid : {false, true}) {
-    PlotPanel panel{
-        solid ? "surface to surface" : "centre to surface", false, {}, {{0.0, "contact"}}, {}};
+    PlotPanel panel(solid ? "surface to surface" : "centre to surface", false,
+                    {{0.0, contact ? "contact" : ""}});
+    if (pairs.empty()) {
+      panel.series.push_back(
+          line(solid ? s.clearanceSolid : s.clearancePoint, "closest pair", "#333333"));
+    }
     for (size_t q = 0; q < pairs.size(); ++q) {
-      PlotSeries s{pairs[q].name, objectHex(static_cast<int>(q)), {}, {}};
-      for (int k : at) {
-        s.x.push_back(tr.time[k]);
-        s.y.push_back(clearance(pairs[q], k, solid));
-      }
-      panel.series.push_back(std::move(s));
+      panel.series.push_back(line(solid ? pairs[q]->solid : pairs[q]->point, pairs[q]->name,
+                                  objectHex(static_cast<int>(q))));
     }
-    if (val) {
-      for (const ContactEvent& c : val->contacts)
-        panel.spans.emplace_back(c.tStart, std::max(c.tEnd, c.tStart + 1e-3));
-    }
+    addContacts(panel, val, m.duration());
     cl.panels.push_back(std::move(panel));
   }
   out.push_back(std::move(cl));
@@ -142,31 +114,67 @@ std::vector<PlotSpec> runPlots(const Model& m, const Trajectory& tr, const Repor
   PlotSpec dist{"distance", m.name() + ": distance of each object to its target centre",
                 "t (s)",    {},
                 1000,       600};
-  PlotPanel dpanel{"|x_i - p_i| (units)", true, {}, {}, {}};
-  std::set<double> radii;
-  for (int i = 0; i < n; ++i) {
-    PlotSeries s{m.objectName(i), objectHex(i), {}, {}};
-    for (int k : at) {
-      s.x.push_back(tr.time[k]);
-      s.y.push_back(std::max(1e-9, (tr.position(k).row(i) - m.targetCenter().row(i)).norm()));
+  PlotPanel dpanel("|x_i - p_i| (units)", true);
+  if (few) {
+    for (int i = 0; i < n; ++i)
+      dpanel.series.push_back(line(s.distance[i], m.objectName(i), objectHex(i)));
+  } else {
+    dist.title = m.name() + ": distance to target over the " + std::to_string(n) + " objects";
+    for (size_t k = 0; k < s.distancePercentiles.size(); ++k) {
+      dpanel.series.push_back(
+          line(s.distancePercentiles[k], s.distancePercentiles[k].name(), kGrey[k]));
     }
-    dpanel.series.push_back(std::move(s));
-    radii.insert(m.targetRadius()(i));
   }
-  for (double r : radii) dpanel.hlines.emplace_back(r, radii.size() == 1 ? "target radius" : "");
+  std::set<double> radii(m.targetRadius().data(), m.targetRadius().data() + n);
+  for (double r : radii) {
+    if (radii.size() <= 8) dpanel.hlines.emplace_back(r, radii.size() == 1 ? "target radius" : "");
+  }
   dist.panels.push_back(std::move(dpanel));
   out.push_back(std::move(dist));
+
+  if (!few) {
+    // How close each object came to anything: the distribution of its closest approach.
+    double lo = 1e300, hi = -1e300;
+    for (const ObjectResult& o : rep.objects) {
+      if (!std::isfinite(o.minClearance)) continue;
+      lo = std::min(lo, o.minClearance), hi = std::max(hi, o.minClearance);
+    }
+    if (lo <= hi) {
+      const double width = hi > lo ? (hi - lo) / kBins : 1.0;
+      std::vector<double> count(kBins, 0.0);
+      for (const ObjectResult& o : rep.objects) {
+        if (!std::isfinite(o.minClearance)) continue;
+        count[std::min(kBins - 1, static_cast<int>((o.minClearance - lo) / width))] += 1;
+      }
+      PlotSpec hist{"closest",
+                    m.name() + ": each object's closest approach (surface to surface)",
+                    "closest approach over the run (units)",
+                    {},
+                    1000,
+                    600};
+      PlotPanel panel("objects", false);
+      PlotSeries bars{"objects", "#4292c6", {}, {}};
+      bars.boxes = true;
+      for (int k = 0; k < kBins; ++k) {
+        bars.x.push_back(lo + (k + 0.5) * width);
+        bars.y.push_back(count[k]);
+      }
+      panel.series.push_back(std::move(bars));
+      panel.vlines.emplace_back(0.0, contact ? "contact" : "");
+      hist.panels.push_back(std::move(panel));
+      out.push_back(std::move(hist));
+    }
+  }
   return out;
 }
 
 std::vector<std::filesystem::path> writeRunPlots(const std::filesystem::path& dir, const Model& m,
-                                                 const Trajectory& tr, const Report& rep,
-                                                 const Validation* val) {
+                                                 const Report& rep, const Validation* val) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw MediaError(dir.string() + ": cannot create the plots folder: " + ec.message());
   std::vector<std::filesystem::path> files;
-  for (const PlotSpec& spec : runPlots(m, tr, rep, val)) {
+  for (const PlotSpec& spec : runPlots(m, rep, val)) {
     writePlot(dir, spec);
     files.push_back(dir / (spec.name + ".png"));
   }

@@ -334,21 +334,15 @@ double BulletSession::closest(int a, int b) {
   return w.closest(oa, ob);
 }
 
-BulletRun runBullet(const Model& model, const BulletOptions& opt) {
+Validation runBullet(const Model& model, const BulletOptions& opt, StepObserver& observer) {
   BulletSession session(model, opt);
   const int n = model.objectCount();
-  BulletRun run;
-  Trajectory& tr = run.trajectory;
+  Validation val;
   const int steps = stepCount(model);
-  tr.reserve(steps + 1, n);
   Points x, v, u;
-  Clearance& best = run.validation.bulletMinClearance;
+  Clearance& best = val.bulletMinClearance;
   best.value = std::numeric_limits<double>::infinity();
-  auto sample = [&](double t) {
-    session.state(x, v);
-    session.controller().accelerations(x, v, u);
-    tr.append(t, x, v, u);
-    if (!opt.clearanceQueries) return;
+  auto queries = [&](double t) {
     auto consider = [&](int a, int b) {
       const double d = session.closest(a, b);
       if (d < best.value) {
@@ -366,19 +360,31 @@ BulletRun runBullet(const Model& model, const BulletOptions& opt) {
       }
     }
   };
-  sample(0.0);
-  for (int s = 1; s <= steps; ++s) {
-    const double t1 = s == steps ? model.duration() : s * model.step();
-    session.advanceTo(t1);
-    sample(t1);
-    if (!x.allFinite() || !v.allFinite() || !session.controller().inDomain()) {
-      tr.failure = describeFailure(model, x, v, t1);
+  for (int s = 0; s <= steps; ++s) {
+    const double t = s == 0 ? 0.0 : s == steps ? model.duration() : s * model.step();
+    session.advanceTo(t);
+    session.state(x, v);
+    Controller& c = session.controller();
+    c.accelerations(x, v, u);
+    if (!x.allFinite() || !v.allFinite() || !c.inDomain()) {
+      val.failure = describeFailure(model, x, v, t);
       break;
     }
+    observer.observe(t, x, v, u, c.liapunov(v));
+    if (opt.clearanceQueries) queries(t);
   }
-  run.validation.bound = session.bound();
-  run.validation.contacts = session.contacts();
-  run.validation.substeps = session.substeps();
+  val.bound = session.bound();
+  val.contacts = session.contacts();
+  val.substeps = session.substeps();
+  return val;
+}
+
+BulletRun runBullet(const Model& model, const BulletOptions& opt) {
+  BulletRun run;
+  run.trajectory.reserve(stepCount(model) + 1, model.objectCount());
+  Recorder recorder(run.trajectory, 1);
+  run.validation = runBullet(model, opt, recorder);
+  run.trajectory.failure = run.validation.failure;
   return run;
 }
 

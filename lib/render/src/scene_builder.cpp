@@ -102,10 +102,6 @@ SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, con
       std::floor(lo_(2) / zSpacing_) * zSpacing_;
   boxHi_ << std::ceil(hi_(0) / spacing_) * spacing_, std::ceil(hi_(1) / spacing_) * spacing_,
       std::max(boxLo_(2) + zSpacing_, std::ceil(hi_(2) / zSpacing_) * zSpacing_);
-  closestSoFar_ = report.solidClearanceSamples;
-  for (size_t s = 1; s < closestSoFar_.size(); ++s) {
-    closestSoFar_[s] = std::min(closestSoFar_[s], closestSoFar_[s - 1]);
-  }
 }
 
 SceneMeshes::SceneMeshes(MeshStore& store, const Model& model) : store_(store) {
@@ -210,7 +206,9 @@ void SceneBuilder::addStatic(SceneView& v) const {
 SceneView SceneBuilder::frame(double t, const CameraView& camera) const {
   const int last = sampleBefore(t);
   return compose(tr_, last, positionsAt(t), t,
-                 closestSoFar_.empty() ? std::nullopt : std::optional(closestSoFar_[last]),
+                 report_.series.clearanceSolid.empty()
+                     ? std::nullopt
+                     : std::optional(report_.series.clearanceSolid.minimumUntil(t)),
                  contacts_, camera);
 }
 

@@ -30,6 +30,8 @@ class Controller {
 
   // -dL/dx_i for every object (the gradient controller without its damping term).
   void minusGradient(const Points& position, Points& out);
+  // -dL/dx_i for object i alone, at O(n) (for the Hessian where an object stalls).
+  Eigen::Vector3d minusGradientRow(const Points& position, int i);
 
   // Pair terms evaluated per call: one per (object, other object) and (object, fixed antitarget)
   // pair whose parameter may be > 0; the unit of the controller benchmark.
@@ -46,6 +48,7 @@ class Controller {
   Eigen::VectorXd g_;    // G_j of every object at the current call
   Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
   Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
+  Points row_;           // minusGradientRow's buffer
 };
 
 }  // namespace findpath

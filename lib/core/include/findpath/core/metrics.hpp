@@ -1,6 +1,9 @@
-// What a run achieved: convergence, clearances and the Liapunov certificate.
+// What a run achieved, computed on every step as the engine goes (streaming): convergence,
+// arrival and stalls, clearances, the Liapunov certificate, and the series its plots draw. None of
+// it depends on how often samples are stored.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,36 +15,131 @@ namespace findpath {
 // The closest approach of one pair over a run.
 struct Clearance {
   double value = 0.0;  // scene units; negative means overlap
-  std::string a, b;    // point: a's centre to b's surface; solid: surface to surface
+  std::string a, b;    // point: a's centre to b's surface; solid: surface to surface; "" no pair
   double t = 0.0;      // seconds
+  bool known() const { return !a.empty(); }
+};
+
+// An object at rest outside its target: a critical point of L other than the target.
+struct Stall {
+  double since = 0.0;  // t at which it came to rest, seconds
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double distanceToTarget = 0.0;
+  // L's Hessian in the object's own position has a negative eigenvalue there: a saddle of L
+  // (a way out exists); otherwise a local minimum of L in its own position.
+  bool saddle = false;
+};
+
+// When an object counts as at rest: speed and acceleration below these for this long.
+struct StallTolerance {
+  double speed = 0.0;         // scene units per second (1e-3 of the smallest object radius)
+  double acceleration = 0.0;  // scene units per second squared (likewise)
+  double time = 0.0;          // seconds (1 s, or a tenth of a shorter run)
 };
 
 struct ObjectResult {
   std::string name;
-  Eigen::Vector3d finalPosition;
-  double finalDistanceToTarget = 0.0;  // |x_i - p_i| at the last sample
-  std::optional<double> timeToTarget;  // first sample with the centre inside T_i
-  double pathLength = 0.0;             // length of the sampled path, scene units
-  double maxControl = 0.0;             // largest |u_i| at any sample, units per second squared
+  Eigen::Vector3d finalPosition = Eigen::Vector3d::Zero();
+  double finalDistanceToTarget = 0.0;  // |x_i - p_i| at the end
+  std::optional<double> timeToTarget;  // first step with the centre inside T_i
+  bool arrived = false;                // inside T_i at the end
+  std::optional<Stall> stalled;        // at rest outside T_i at the end
+  double pathLength = 0.0;             // length of the path over every step, scene units
+  double maxControl = 0.0;             // largest |u_i| at any step, units per second squared
+  double minClearance = 0.0;           // its own closest approach, surface to surface
 };
 
 struct LiapunovSummary {
   double initial = 0.0, final = 0.0;
-  bool monotone = true;      // L never rose between samples (beyond rounding, see metrics.cpp)
+  bool monotone = true;      // L never rose between steps (beyond rounding, see metrics.cpp)
   double maxIncrease = 0.0;  // largest L_{k+1} - L_k, 0 if it never rose
+  double maxIncreaseAt = 0.0;
   // max_k |dL/dt(t_k) + sum_i r_i^T K_i r_i| / max_k |sum_i r_i^T K_i r_i|, dL/dt by central
-  // differences of the samples: O(h^2) for the gradient controller, O(1) if it is not a gradient.
+  // differences over the steps: O(h^2) for the gradient controller, O(1) if it is not a gradient.
   double certificateResidual = 0.0;
+  // Under the gradient controller L must never rise: where it did, the step was too large for
+  // RK4, and this is the largest step (a whole fraction of the scenario's) that would likely
+  // hold (see metrics.cpp); 0 where L did not rise or the controller is not a gradient.
+  double suggestedStep = 0.0;
+};
+
+// A per-step series thinned to at most a fixed number of buckets, each keeping its smallest and
+// its largest value and when they came: a peak survives any decimation.
+class Series {
+ public:
+  Series() = default;
+  Series(std::string name, long long steps, int buckets);
+  void add(long long step, double t, double value);
+  // (t, value) in time order: each bucket's minimum and maximum.
+  std::vector<std::pair<double, double>> points() const;
+  // The smallest value at or before t (exact to within one bucket).
+  double minimumUntil(double t) const;
+  const std::string& name() const { return name_; }
+  bool empty() const { return used_ == 0; }
+
+ private:
+  struct Bucket {
+    double tMin, vMin, tMax, vMax;
+  };
+  std::string name_;
+  long long steps_ = 1;
+  std::vector<Bucket> buckets_;
+  std::vector<bool> filled_;
+  long long used_ = 0;
+};
+
+// The series a run's plots draw, step by step.
+struct RunSeries {
+  Series liapunov, dLdt, dissipation;     // L, dL/dt by central differences, -sum r^T K r
+  Series clearancePoint, clearanceSolid;  // smallest over the pairs, each step
+  // Few objects: each object's distance to its target and control, and each pair's clearance.
+  std::vector<Series> distance, controlX, controlY, controlZ;
+  struct Pair {
+    std::string name;
+    Series point, solid;
+    double closest = 0.0;  // smallest solid clearance over the run
+  };
+  std::vector<Pair> pairs;
+  // Many objects: the distribution over objects, each step (min, median, 90th percentile, max).
+  std::vector<Series> distancePercentiles, controlPercentiles;
 };
 
 struct Report {
   std::vector<ObjectResult> objects;
-  Clearance pointClearance, solidClearance;
+  Clearance pointClearance, solidClearance;  // over the pairs that matter (see metrics.cpp)
   LiapunovSummary liapunov;
-  std::vector<double> liapunovSamples;        // L at each sample
-  std::vector<double> solidClearanceSamples;  // smallest surface-to-surface clearance per sample
+  StallTolerance stallTolerance;
+  bool allArrived = false;
+  long long steps = 0;  // steps observed, the start included
+  RunSeries series;
+  // Analytic contact: two spheres (or a sphere and an obstacle) overlapped at some step.
+  bool overlap() const { return solidClearance.known() && solidClearance.value < 0.0; }
 };
 
+// Watches a run: observe() at the start and after every step, finish() at the end.
+class RunMonitor : public StepObserver {
+ public:
+  // expectedSteps: how many steps the run will take (for the series' buckets).
+  RunMonitor(const Model& model, long long expectedSteps);
+  ~RunMonitor() override;
+  RunMonitor(const RunMonitor&) = delete;
+  RunMonitor& operator=(const RunMonitor&) = delete;
+
+  // The state at time t: positions, velocities, the control there and L there.
+  void observe(double t, const Points& x, const Points& v, const Points& u,
+               double liapunov) override;
+  Report finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The report of stored samples, as a monitor would see them if they were every step.
 Report analyse(const Model& model, const Trajectory& trajectory);
+
+// Objects in the report at which the plots and the console switch from one line (or series)
+// per object to a summary.
+constexpr int kObjectsShownOneByOne = 12;
 
 }  // namespace findpath

@@ -19,9 +19,13 @@ int stepCount(const Model& model);
 // which avoided sphere, and the advice to take a smaller step.
 std::string describeFailure(const Model& model, const Points& x, const Points& v, double t);
 
-// Integrates from the model's initial state over [0, duration] with the fixed step h. Stops
-// early, with Trajectory::failure set, if the state stops being finite or leaves D(L); the
-// samples up to the last good step are kept.
+// Integrates from the model's initial state over [0, duration] with the fixed step h, handing
+// the start and every step to `observer` (options.sampleEvery is not used). Stops early if the
+// state stops being finite or leaves D(L), or L grows 100-fold, and returns why (empty: the run
+// reached its end); the steps up to the last good one were observed.
+std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer);
+
+// The same, keeping every options.sampleEvery-th step (and the last) in a Trajectory.
 Trajectory runRk4(const Model& model, const Rk4Options& options = {});
 
 }  // namespace findpath

@@ -1,6 +1,8 @@
 // Samples of a run, whichever engine made it.
 #pragma once
 
+#include <algorithm>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,55 @@ class Trajectory {
   }
   int n_ = 0;
   std::vector<double> data_;
+};
+
+// What an engine hands on at the start and after every step of a run: the state, the control the
+// controller gives there, and L there. The metrics and the stored samples are observers.
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void observe(double t, const Points& x, const Points& v, const Points& u,
+                       double liapunov) = 0;
+};
+
+// Keeps every k-th step of a run, and its last, in a Trajectory.
+class Recorder : public StepObserver {
+ public:
+  Recorder(Trajectory& out, int sampleEvery) : out_(out), every_(std::max(1, sampleEvery)) {}
+  void observe(double t, const Points& x, const Points& v, const Points& u, double) override {
+    if (step_++ % every_ == 0) {
+      out_.append(t, x, v, u);
+      pending_ = false;
+      return;
+    }
+    lastT_ = t, lastX_ = x, lastV_ = v, lastU_ = u;
+    pending_ = true;
+  }
+  // Keeps the last step if it fell between samples.
+  void finish() {
+    if (pending_) out_.append(lastT_, lastX_, lastV_, lastU_);
+    pending_ = false;
+  }
+
+ private:
+  Trajectory& out_;
+  int every_;
+  long long step_ = 0;
+  bool pending_ = false;
+  double lastT_ = 0.0;
+  Points lastX_, lastV_, lastU_;
+};
+
+// Hands each step to several observers, in order.
+class Observers : public StepObserver {
+ public:
+  Observers(std::initializer_list<StepObserver*> list) : list_(list) {}
+  void observe(double t, const Points& x, const Points& v, const Points& u, double l) override {
+    for (StepObserver* o : list_) o->observe(t, x, v, u, l);
+  }
+
+ private:
+  std::vector<StepObserver*> list_;
 };
 
 }  // namespace findpath

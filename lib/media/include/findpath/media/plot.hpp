@@ -16,13 +16,18 @@ struct PlotSeries {
   std::vector<double> x, y;
   bool dashed = false;
   bool points = false;  // points instead of a line
+  bool boxes = false;   // bars (a histogram) instead of a line
 };
 
 struct PlotPanel {
+  explicit PlotPanel(std::string y, bool log = false,
+                     std::vector<std::pair<double, std::string>> lines = {})
+      : ylabel(std::move(y)), logY(log), hlines(std::move(lines)) {}
   std::string ylabel;
   bool logY = false;
   std::vector<PlotSeries> series;
   std::vector<std::pair<double, std::string>> hlines;  // y and its legend title ("" for none)
+  std::vector<std::pair<double, std::string>> vlines;  // x and its label ("" for none)
   std::vector<std::pair<double, double>> spans;        // x intervals shaded red (contacts)
 };
 

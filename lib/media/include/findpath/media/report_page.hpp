@@ -10,16 +10,20 @@
 
 namespace findpath {
 
+// The verdict's colour: green (all well), amber (well, with a warning), red.
+enum class PageTone { Good, Warning, Bad };
+
 struct PageContent {
-  std::string title;                                       // e.g. "example1"
-  std::string verdict;                                     // the one-line verdict
-  bool good = true;                                        // green or red
+  std::string title;    // e.g. "example1"
+  std::string verdict;  // the one-line verdict
+  PageTone tone = PageTone::Good;
   std::vector<std::pair<std::string, std::string>> facts;  // label, value
   std::vector<std::string> header;                         // the results table
   std::vector<std::vector<std::string>> rows;
   std::filesystem::path poster;              // PNG to embed, or empty
   std::filesystem::path video;               // MP4 beside the page, or empty
   std::vector<std::filesystem::path> plots;  // PNGs to embed
+  std::vector<std::string> notes;            // what is missing and why (plots skipped, ...)
 };
 
 // Writes the page atomically. Throws MediaError if an image cannot be read.

@@ -64,8 +64,13 @@ class BulletSession {
   std::unique_ptr<Impl> impl_;
 };
 
-// Runs the model in Bullet through LiapunovSteering. Throws std::invalid_argument as
-// BulletSession does.
+// Runs the model in Bullet through LiapunovSteering, handing the start and the state at every
+// step of the scenario to `observer` (with the control and L there), and returns the judge's
+// verdict (its failure set if the run left D(L) or stopped being finite). Throws
+// std::invalid_argument as BulletSession does.
+Validation runBullet(const Model& model, const BulletOptions& options, StepObserver& observer);
+
+// The same, keeping every step in a Trajectory.
 BulletRun runBullet(const Model& model, const BulletOptions& options);
 
 // Why physicsStep cannot be the substep of the model ("expected a divisor of the scenario step

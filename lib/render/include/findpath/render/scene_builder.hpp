@@ -92,7 +92,6 @@ class SceneBuilder {
   Eigen::Vector3d lo_, hi_;                // bounds of everything drawn
   double spacing_ = 1.0, zSpacing_ = 1.0;  // grid spacing in x and y, tick spacing in z
   Eigen::Vector3d boxLo_, boxHi_;          // the grid's box: the bounds rounded out to ticks
-  std::vector<double> closestSoFar_;
 };
 
 }  // namespace findpath
