@@ -2,6 +2,7 @@
 // detection is the judge. One line a scenario, and a table for several.
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -27,10 +28,19 @@ struct Validated {
   Validation validation;
 };
 
-Validated validateOne(const ValidateArgs& a, const std::string& file, bool many) {
+// names: the scenario name of each file validated so far, whose outputs a second scenario of the
+// same name would overwrite.
+Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
+                      std::map<std::string, std::string>& names) {
   RunOptions options = a.run;
   options.scenario = file;
   const Scenario sc = loadScenarioWith(options);
+  const auto [it, fresh] = names.emplace(sc.name, file);
+  if (!fresh) {
+    throw ScenarioError(file, "name",
+                        "\"" + sc.name + "\" is also the name of " + it->second +
+                            ", whose outputs it would overwrite; expected distinct names");
+  }
   const Model model = compileModel(sc, file);
   EngineOptions eo;
   eo.engine = Engine::Bullet;
@@ -70,10 +80,11 @@ void printTable(const std::vector<Validated>& verdicts) {
 int validate(const ValidateArgs& a) {
   const bool many = a.scenarios.size() > 1;
   std::vector<Validated> verdicts;
+  std::map<std::string, std::string> names;
   int code = kExitOk;
   for (const std::string& file : a.scenarios) {
     try {
-      verdicts.push_back(validateOne(a, file, many));
+      verdicts.push_back(validateOne(a, file, many, names));
       code = worseExit(code, verdicts.back().code);
       if (!a.run.quiet) {
         std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";

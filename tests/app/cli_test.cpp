@@ -129,3 +129,16 @@ TEST_CASE("trajectory.csv is bit-identical run after run and for any --threads",
     CHECK(csv == first);
   }
 }
+
+TEST_CASE("A scenario name is a word: no name lets a run write outside its output folder",
+          "[cli][errors][security]") {
+  // Without --out the outputs go to renders/<name>/: "../../escaped" would land two folders up.
+  for (const char* name : {"name_escaped", "name_dot", "name_slash"}) {
+    const Result r = run("simulate tests/io/bad_scenarios/" + std::string(name) + ".json -q");
+    INFO(name);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("name: expected a word of at most 100 ASCII letters"));
+  }
+  CHECK_FALSE(std::filesystem::exists(sourceDir() / ".." / "escaped"));
+  CHECK_FALSE(std::filesystem::exists(sourceDir() / "renders" / "a"));
+}

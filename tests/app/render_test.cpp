@@ -47,8 +47,11 @@ TEST_CASE("render: bad options exit 2 and say what was expected", "[cli][render]
 
 TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames and exits 130",
           "[cli][render][signal]") {
-  const int sig = GENERATE(SIGINT, SIGTERM);
-  INFO("signal " << sig);
+  // Ctrl-C at a terminal signals the whole process group, ffmpeg included: the video must
+  // survive that too.
+  const auto [sig, group] =
+      GENERATE(table<int, bool>({{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}}));
+  INFO("signal " << sig << (group ? " to the process group" : " to findpath"));
   const auto dir = freshDir("findpath_cli_render_int");
   std::filesystem::create_directories(dir);
   auto frames = [&] {
@@ -64,7 +67,7 @@ TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames a
       "render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 --no-plots -q "
       "--out '" +
           dir.string() + "'",
-      [&] { return frames() >= 20; }, sig);
+      [&] { return frames() >= 20; }, sig, group);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));

@@ -2,6 +2,8 @@
 #include <charconv>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 #include "cli_support.hpp"
 
 using namespace findpath::test;
@@ -84,13 +86,15 @@ TEST_CASE("sweep: one job or two give the same CSV, and a cut-short sweep resume
   const Result other =
       run("sweep assets/scenarios/example2.json --vary beta=1,2 -q --out " + one.string());
   CHECK(other.code == 2);
-  CHECK_THAT(other.err, Catch::Contains("holds another sweep"));
+  CHECK_THAT(other.err, Catch::Contains("holds a sweep of another set-up (--vary was alpha=3,6 "
+                                        "convergence:A1=4,5,6 and is beta=1,2 now)"));
 }
 
 TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows and exits 130",
           "[cli][sweep][signal]") {
-  const int sig = GENERATE(SIGINT, SIGTERM);
-  INFO("signal " << sig);
+  const auto [sig, group] =
+      GENERATE(table<int, bool>({{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}}));
+  INFO("signal " << sig << (group ? " to the process group" : " to findpath"));
   const auto dir = freshDir("findpath_cli_sweep_int");
   std::filesystem::create_directories(dir);
   // Interrupted once some rows are in.
@@ -101,7 +105,7 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
       [&] {
         return std::filesystem::exists(dir / "sweep.csv") && csvRows(dir / "sweep.csv").size() >= 4;
       },
-      sig);
+      sig, group);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const size_t kept = csvRows(dir / "sweep.csv").size() - 1;
@@ -125,4 +129,62 @@ TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][
   CHECK(val.code == 2);
   CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, got \"x\""));
   CHECK(run("sweep assets/scenarios/example1.json --vary convergence:A1=0,1").code == 2);
+}
+
+TEST_CASE("sweep: a resume refuses rows of another set-up and says what changed", "[cli][sweep]") {
+  const auto dir = freshDir("findpath_cli_sweep_identity");
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(scenarioPath("example2"), dir / "e2.json");
+  const std::string sweep = "sweep '" + (dir / "e2.json").string() +
+                            "' --vary beta=4,6 --no-plots --out '" + (dir / "out").string() + "'";
+  REQUIRE(run(sweep + " -q").code == 0);
+  const std::string rows = readText(dir / "out" / "sweep.csv");
+  // Another engine.
+  const Result engine = run(sweep + " --engine bullet");
+  CHECK(engine.code == 2);
+  CHECK_THAT(engine.err, Catch::Contains("--engine was rk4 and is bullet now"));
+  CHECK_THAT(engine.err, Catch::Contains("run with --restart to start afresh"));
+  // Another controller.
+  const Result controller = run(sweep + " --controller paper");
+  CHECK(controller.code == 2);
+  CHECK_THAT(controller.err, Catch::Contains("the controller was gradient and is paper now"));
+  // The scenario edited: its alpha changed.
+  std::string text = readText(dir / "e2.json");
+  text.replace(text.find("\"alpha\": 6"), 10, "\"alpha\": 5");
+  writeText(dir / "e2.json", text);
+  const Result edited = run(sweep);
+  CHECK(edited.code == 2);
+  CHECK_THAT(edited.err, Catch::Contains("the scenario's content changed"));
+  CHECK(readText(dir / "out" / "sweep.csv") == rows);  // nothing was overwritten
+  // --restart starts afresh, with the new content.
+  const Result again = run(sweep + " --restart");
+  CHECK(again.code == 0);
+  CHECK_THAT(again.out, Catch::Contains("2 runs in"));
+  CHECK(readText(dir / "out" / "sweep.csv") != rows);
+  // The same parameter twice is refused.
+  const Result twice = run("sweep assets/scenarios/example1.json --vary beta=1,2 --vary beta=3");
+  CHECK(twice.code == 2);
+  CHECK_THAT(twice.err, Catch::Contains("--vary beta: the parameter is varied twice"));
+}
+
+TEST_CASE("sweep: rows say whether everyone arrived and how many stalled", "[cli][sweep]") {
+  const auto dir = freshDir("findpath_cli_sweep_arrival");
+  REQUIRE(
+      run("sweep assets/scenarios/head-on.json --vary beta=0,6 -q --out " + dir.string()).code ==
+      0);
+  const auto rows = csvRows(dir / "sweep.csv");
+  REQUIRE(rows.size() == 3);
+  const auto head = fields(rows[0]);
+  const auto at = [&](const std::string& column) {
+    return std::find(head.begin(), head.end(), column) - head.begin();
+  };
+  REQUIRE(at("stalled") < static_cast<long>(head.size()));
+  // beta = 0: they pass through each other (a contact) and arrive; beta = 6: both stall.
+  CHECK(fields(rows[1])[at("all_arrived")] == "true");
+  CHECK(fields(rows[1])[at("collision_free")] == "false");
+  CHECK(fields(rows[2])[at("all_arrived")] == "false");
+  CHECK(fields(rows[2])[at("stalled")] == "2");
+  CHECK(std::filesystem::file_size(dir / "plots" / "stalled_vs_beta.png") > 5000);
+  CHECK_THAT(readText(dir / "index.html"), Catch::Contains("2 runs: 1 collision-free (Bullet), 1 "
+                                                           "with every object home"));
 }

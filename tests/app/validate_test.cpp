@@ -61,3 +61,20 @@ TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
   CHECK(run("validate").code == 2);
   CHECK(run("validate assets/scenarios/example1.json --physics-step -1").code == 2);
 }
+
+TEST_CASE("validate: two scenarios of one name do not overwrite each other", "[cli][validate]") {
+  const auto dir = freshDir("findpath_cli_same_name");
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(scenarioPath("example1"), dir / "copy.json");
+  const Result r = run("validate assets/scenarios/example1.json '" + (dir / "copy.json").string() +
+                       "' --no-plots --out " + (dir / "out").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("copy.json: name: \"example1\" is also the name of "
+                                    "assets/scenarios/example1.json, whose outputs it would "
+                                    "overwrite; expected distinct names"));
+  // The first one's outputs stand, and only they.
+  const auto report = nlohmann::json::parse(readText(dir / "out" / "example1" / "report.json"));
+  CHECK(report["engine"] == "bullet");
+  CHECK(std::distance(std::filesystem::directory_iterator(dir / "out"),
+                      std::filesystem::directory_iterator()) == 1);
+}

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace findpath {
@@ -130,16 +131,48 @@ std::string reportJson(const Model& m, const Trajectory& tr, const Report& rep, 
 std::string sweepReportJson(const SweepSummary& s) {
   json vary = json::array();
   for (const auto& [name, values] : s.vary) vary.push_back({{"name", name}, {"values", values}});
-  const json doc = {{"scenario", s.scenario},
-                    {"engine", s.engine},
-                    {"vary", vary},
-                    {"runs", s.runs},
-                    {"rows", s.rows},
-                    {"run_now", s.runNow},
-                    {"kept_from_before", s.keptFromBefore},
-                    {"interrupted", s.interrupted},
-                    {"seconds", s.seconds}};
+  json doc = {{"scenario", s.scenario},
+              {"fingerprint", s.fingerprint},
+              {"identity",
+               {{"scenario_content", s.contentHash},
+                {"engine", s.engine},
+                {"controller", s.controller},
+                {"avoidance", s.avoidance},
+                {"findpath", s.version}}},
+              {"engine", s.engine},
+              {"vary", vary},
+              {"runs", s.runs},
+              {"rows", s.rows},
+              {"interrupted", s.interrupted}};
+  if (!s.shard.empty()) doc["shard"] = s.shard;
   return doc.dump(2) + "\n";
+}
+
+std::optional<SweepSummary> readSweepReport(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  try {
+    const json doc = json::parse(in);
+    SweepSummary s;
+    s.scenario = doc.at("scenario").get<std::string>();
+    s.fingerprint = doc.at("fingerprint").get<std::string>();
+    const json& id = doc.at("identity");
+    s.contentHash = id.at("scenario_content").get<std::string>();
+    s.engine = id.at("engine").get<std::string>();
+    s.controller = id.at("controller").get<std::string>();
+    s.avoidance = id.at("avoidance").get<std::string>();
+    s.version = id.at("findpath").get<std::string>();
+    for (const json& v : doc.at("vary"))
+      s.vary.emplace_back(v.at("name").get<std::string>(),
+                          v.at("values").get<std::vector<double>>());
+    s.runs = doc.at("runs").get<long long>();
+    s.rows = doc.at("rows").get<long long>();
+    s.interrupted = doc.at("interrupted").get<bool>();
+    if (doc.contains("shard")) s.shard = doc.at("shard").get<std::string>();
+    return s;
+  } catch (const json::exception& e) {
+    throw OutputError(file.string() + ": is not the report of a findpath sweep (" + e.what() + ")");
+  }
 }
 
 std::string viewerStateJson(const ViewerState& s) {

@@ -3,9 +3,11 @@
 #include "findpath/io/mesh_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -158,6 +160,129 @@ class Node {
   const std::string& file_;
 };
 
+// What nlohmann's parser lets through or cannot place, found in the text itself: a key given
+// twice in one object (the parser keeps the last), and a number too large for a double. Walks
+// text that is otherwise valid JSON, keeping the JSON path and the line of every value.
+class JsonScan {
+ public:
+  JsonScan(const std::string& text, const std::string& label) : t_(text), label_(label) {}
+
+  void run() {
+    value("");
+    skip();
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw ScenarioError(label_, path, what);
+  }
+  void skip() {
+    while (p_ < t_.size() && std::isspace(static_cast<unsigned char>(t_[p_]))) {
+      if (t_[p_] == '\n') ++line_;
+      ++p_;
+    }
+  }
+  // A string token from its opening quote, with its escapes decoded (\uXXXX as UTF-8).
+  std::string string() {
+    std::string out;
+    ++p_;
+    while (p_ < t_.size() && t_[p_] != '"') {
+      char c = t_[p_++];
+      if (c != '\\' || p_ >= t_.size()) {
+        out += c;
+        continue;
+      }
+      c = t_[p_++];
+      if (c == 'u' && p_ + 4 <= t_.size()) {
+        const unsigned cp = static_cast<unsigned>(std::stoul(t_.substr(p_, 4), nullptr, 16));
+        p_ += 4;
+        if (cp < 0x80) {
+          out += static_cast<char>(cp);
+        } else if (cp < 0x800) {
+          out += static_cast<char>(0xC0 | (cp >> 6));
+          out += static_cast<char>(0x80 | (cp & 0x3F));
+        } else {
+          out += static_cast<char>(0xE0 | (cp >> 12));
+          out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+          out += static_cast<char>(0x80 | (cp & 0x3F));
+        }
+      } else {
+        const std::string from = "bfnrt", to = "\b\f\n\r\t";
+        const size_t k = from.find(c);
+        out += k == std::string::npos ? c : to[k];
+      }
+    }
+    ++p_;
+    return out;
+  }
+  void value(const std::string& path) {
+    skip();
+    if (p_ >= t_.size()) return;
+    const char c = t_[p_];
+    if (c == '{') {
+      ++p_;
+      std::map<std::string, int> seen;  // key -> line
+      for (;;) {
+        skip();
+        if (p_ >= t_.size() || t_[p_] == '}') break;
+        if (t_[p_] == ',') {
+          ++p_;
+          continue;
+        }
+        const int line = line_;
+        const std::string key = string();
+        const std::string at = path.empty() ? key : path + "." + key;
+        const auto [it, fresh] = seen.emplace(key, line);
+        if (!fresh) {
+          fail(at, "the key \"" + key + "\" is given twice in one object (line " +
+                       std::to_string(it->second) + " and line " + std::to_string(line) +
+                       "); expected it once");
+        }
+        skip();
+        ++p_;  // ':'
+        value(at);
+      }
+      ++p_;
+    } else if (c == '[') {
+      ++p_;
+      int index = 0;
+      for (;;) {
+        skip();
+        if (p_ >= t_.size() || t_[p_] == ']') break;
+        if (t_[p_] == ',') {
+          ++p_;
+          ++index;
+          continue;
+        }
+        value(path + "[" + std::to_string(index) + "]");
+      }
+      ++p_;
+    } else if (c == '"') {
+      string();
+    } else {
+      const size_t start = p_;
+      while (p_ < t_.size() && (std::isalnum(static_cast<unsigned char>(t_[p_])) || t_[p_] == '-' ||
+                                t_[p_] == '+' || t_[p_] == '.')) {
+        ++p_;
+      }
+      const std::string token = t_.substr(start, p_ - start);
+      if (!token.empty() &&
+          (std::isdigit(static_cast<unsigned char>(token[0])) || token[0] == '-')) {
+        const double v = std::strtod(token.c_str(), nullptr);
+        if (!std::isfinite(v)) {
+          fail(path, "the number " + token + " at line " + std::to_string(line_) +
+                         " is too large for a double; expected a finite number");
+        }
+      }
+    }
+  }
+
+  const std::string& t_;
+  const std::string& label_;
+  size_t p_ = 0;
+  int line_ = 1;
+};
+
 // "line L, column C" of a byte offset, for a parse error a person can find.
 std::string lineColumn(const std::string& text, size_t offset) {
   offset = std::min(offset, text.size());
@@ -231,10 +356,13 @@ Scenario parseScenario(const std::string& text, const std::string& label,
         label, "",
         "malformed JSON at " + lineColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + reason);
   } catch (const json::exception& e) {
-    // Numbers too large for a double, and the like, have no position in nlohmann's report.
+    // A number too large for a double has no position in nlohmann's report: find it.
+    JsonScan(text, label).run();
     const std::string what = e.what();
     throw ScenarioError(label, "", "malformed JSON: " + what.substr(what.find(']') + 2));
   }
+  // Duplicate keys: nlohmann keeps the last one silently.
+  JsonScan(text, label).run();
   const Node root(doc, "", label);
   root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
                      "objects", "obstacles", "pairs", "controller", "avoidance", "views"});
@@ -244,7 +372,18 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     }
   }
   Scenario sc;
-  sc.name = root.at("name").string();
+  const Node name = root.at("name");
+  sc.name = name.string();
+  // The name becomes a folder and file names (renders/<name>/<name>.mp4): a word, never a path.
+  const bool word = std::all_of(sc.name.begin(), sc.name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
+  if (!word || sc.name.find_first_not_of('.') == std::string::npos || sc.name.size() > 100) {
+    name.fail(
+        "expected a word of at most 100 ASCII letters, digits, '-', '_' and '.' (not only "
+        "dots): it names the output folder and files; got " +
+        shown(name.raw()));
+  }
   if (auto d = root.member("description", false)) sc.description = d->string(false);
   sc.duration = root.at("duration").positive();
   const Node step = root.at("step");

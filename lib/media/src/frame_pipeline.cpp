@@ -46,8 +46,8 @@ FramePipeline::FramePipeline(const PipelineOptions& options) : opt_(options) {
         << opt_.height << " -r " << opt_.fps
         << " -i - -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart"
         << " -f mp4 " << quoted(video_->temp());
-    ffmpeg_ = popen(cmd.str().c_str(), "w");
-    if (ffmpeg_ == nullptr) throw MediaError("video: cannot start ffmpeg");
+    ffmpeg_ = std::make_unique<PipedChild>(cmd.str());
+    if (ffmpeg_->stream() == nullptr) throw MediaError("video: cannot start ffmpeg");
     workers_.emplace_back(&FramePipeline::videoWorker, this);
   }
   if (!opt_.framesDir.empty()) {
@@ -79,7 +79,7 @@ void FramePipeline::push(const Image& image, int index) {
   });
   if (!error_.empty()) throw MediaError(error_);
   if (!opt_.framesDir.empty()) pngQueue_.emplace_back(index, shared);
-  if (ffmpeg_ != nullptr) videoQueue_.emplace_back(index, shared);
+  if (ffmpeg_) videoQueue_.emplace_back(index, shared);
   changed_.notify_all();
 }
 
@@ -114,7 +114,7 @@ void FramePipeline::videoWorker() {
       videoQueue_.pop_front();
       changed_.notify_all();
     }
-    if (std::fwrite(img->rgb.data(), 1, img->rgb.size(), ffmpeg_) != img->rgb.size()) {
+    if (std::fwrite(img->rgb.data(), 1, img->rgb.size(), ffmpeg_->stream()) != img->rgb.size()) {
       fail("video: ffmpeg stopped taking frames (see its message above)");
       return;
     }
@@ -131,9 +131,9 @@ void FramePipeline::finish() {
   }
   for (std::thread& t : workers_) t.join();
   workers_.clear();
-  if (ffmpeg_ != nullptr) {
-    const int status = pclose(ffmpeg_);
-    ffmpeg_ = nullptr;
+  if (ffmpeg_) {
+    const int status = ffmpeg_->close();
+    ffmpeg_.reset();
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       video_->discard();
       if (error_.empty())

@@ -1,4 +1,6 @@
-// Runs a shell command and keeps what it prints: media's helpers (gnuplot, ffprobe) are programs.
+// The programs media runs (ffmpeg, gnuplot, ffprobe), each through /bin/sh in a process group of
+// its own: Ctrl-C at a terminal signals the whole foreground group, and a child that got it would
+// die mid-file. findpath alone gets it, finishes what is under way, and closes the child cleanly.
 #pragma once
 
 #include <cstdio>
@@ -6,20 +8,25 @@
 
 namespace findpath {
 
-// Standard output (and whatever the command redirects into it); status as pclose gives it, -1 if
-// the command could not start.
-inline std::string captureCommand(const std::string& cmd, int& status) {
-  std::string out;
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    status = -1;
-    return out;
-  }
-  char buf[512];
-  size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, got);
-  status = pclose(p);
-  return out;
-}
+// A child whose standard input is a pipe from here.
+class PipedChild {
+ public:
+  // Starts `command`; null stream() if it could not start.
+  explicit PipedChild(const std::string& command);
+  ~PipedChild();
+  PipedChild(const PipedChild&) = delete;
+  PipedChild& operator=(const PipedChild&) = delete;
+  std::FILE* stream() const { return in_; }
+  // Closes its input and waits: the exit status as waitpid gives it, -1 if it never started.
+  int close();
+
+ private:
+  std::FILE* in_ = nullptr;
+  int pid_ = -1;
+};
+
+// Runs `command` and returns its standard output (and whatever it redirects there); status as
+// waitpid gives it, -1 if it could not start.
+std::string captureCommand(const std::string& command, int& status);
 
 }  // namespace findpath

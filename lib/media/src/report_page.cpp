@@ -112,7 +112,7 @@ void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
   h << "<dl>\n";
   for (const auto& [k, v] : c.facts)
     h << "<dt>" << escape(k) << "</dt><dd>" << escape(v) << "</dd>\n";
-  h << "</dl>\n<h2>Objects</h2>\n<table><tr>";
+  h << "</dl>\n<h2>" << escape(c.tableTitle) << "</h2>\n<table><tr>";
   for (const std::string& col : c.header) h << "<th>" << escape(col) << "</th>";
   h << "</tr>\n";
   for (const auto& row : c.rows) {

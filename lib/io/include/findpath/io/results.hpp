@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,15 +31,20 @@ struct RunInfo {
 std::string reportJson(const Model& model, const Trajectory& trajectory, const Report& report,
                        const RunInfo& info, const Validation* validation = nullptr);
 
-// What a sweep holds and whether it is whole (DIR/report.json of `findpath sweep`).
+// What a sweep holds and whether it is whole (DIR/report.json of `findpath sweep`): its
+// identity (what its rows depend on), how many runs it has and how many rows are in. Holds no
+// timings, so that the same rows give the same bytes however they were computed.
 struct SweepSummary {
-  std::string scenario, engine;
+  std::string scenario, fingerprint, contentHash, engine, controller, avoidance, version;
   std::vector<std::pair<std::string, std::vector<double>>> vary;  // name, values
-  long long runs = 0, rows = 0, runNow = 0, keptFromBefore = 0;
+  long long runs = 0, rows = 0;
   bool interrupted = false;
-  double seconds = 0.0;
+  std::string shard;  // "I/N" for one shard of a sweep, empty for a whole one
 };
 std::string sweepReportJson(const SweepSummary& summary);
+// The report.json a sweep wrote, or nothing if the file is absent. Throws OutputError if it
+// cannot be read as one.
+std::optional<SweepSummary> readSweepReport(const std::filesystem::path& file);
 
 // The viewer's end state (`findpath view --report`), for scripts and tests.
 struct ViewerState {

@@ -17,6 +17,7 @@
 namespace findpath {
 
 class AtomicFile;
+class PipedChild;
 
 struct PipelineOptions {
   std::filesystem::path framesDir;  // empty: no PNG frames; else frame_00000.png, ...
@@ -46,7 +47,7 @@ class FramePipeline {
   void fail(const std::string& why);
 
   PipelineOptions opt_;
-  std::FILE* ffmpeg_ = nullptr;
+  std::unique_ptr<PipedChild> ffmpeg_;
   std::unique_ptr<AtomicFile> video_;
   std::mutex m_;
   std::condition_variable changed_;

@@ -18,6 +18,7 @@ struct PageContent {
   std::string verdict;  // the one-line verdict
   PageTone tone = PageTone::Good;
   std::vector<std::pair<std::string, std::string>> facts;  // label, value
+  std::string tableTitle = "Objects";                      // the results table's heading
   std::vector<std::string> header;                         // the results table
   std::vector<std::vector<std::string>> rows;
   std::filesystem::path poster;              // PNG to embed, or empty

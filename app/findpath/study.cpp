@@ -1,0 +1,512 @@
+#include "study.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "findpath/core/format.hpp"
+#include "findpath/core/palette.hpp"
+#include "findpath/io/results.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "findpath/media/plot.hpp"
+#include "findpath/media/report_page.hpp"
+
+namespace findpath {
+
+namespace {
+
+std::string number(double v) {
+  return shortestNumber(v);
+}
+
+int objectIndex(const Scenario& sc, const std::string& name) {
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    if (sc.objects[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool perObject(const Scenario& sc) {
+  return static_cast<int>(sc.objects.size()) <= kObjectsShownOneByOne;
+}
+
+// The study's rows, columns after the parameters and the per-object times.
+const char* kOutcomes[] = {"max_time_to_target",
+                           "min_clearance_point",
+                           "min_clearance_solid",
+                           "collision_free",
+                           "path_length",
+                           "max_control",
+                           "liapunov_monotone",
+                           "completed",
+                           "all_arrived",
+                           "arrived",
+                           "stalled"};
+constexpr size_t kOutcomeCount = sizeof(kOutcomes) / sizeof(kOutcomes[0]);
+
+std::uint64_t fnv1a(const void* data, size_t size, std::uint64_t h = 0xcbf29ce484222325ULL) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t k = 0; k < size; ++k) h = (h ^ p[k]) * 0x100000001b3ULL;
+  return h;
+}
+
+std::string hex(std::uint64_t h) {
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::vector<std::string> splitCells(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line.back() == '\n' ? line.substr(0, line.size() - 1) : line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) f.push_back(cell);
+  if (!line.empty() && line[line.size() - (line.back() == '\n' ? 2 : 1)] == ',') f.push_back("");
+  return f;
+}
+
+}  // namespace
+
+std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
+                                        const std::string& option) {
+  if (name == "alpha" || name == "beta") return {0.0, false};
+  if (name.rfind("convergence:", 0) == 0) {
+    if (objectIndex(sc, name.substr(12)) < 0) {
+      throw UsageError(option, "\"" + name.substr(12) + "\" names no object of the scenario");
+    }
+    return {0.0, true};
+  }
+  if (name.rfind("alpha:", 0) == 0 || name.rfind("beta:", 0) == 0) {
+    const std::string pair = name.substr(name.find(':') + 1);
+    const size_t slash = pair.find('/');
+    if (slash == std::string::npos)
+      throw UsageError(option, "expected " + name.substr(0, name.find(':')) + ":OBJECT/AVOID");
+    if (objectIndex(sc, pair.substr(0, slash)) < 0)
+      throw UsageError(option, "\"" + pair.substr(0, slash) + "\" names no object");
+    return {0.0, false};
+  }
+  throw UsageError(option,
+                   "expected alpha, beta, convergence:OBJECT, alpha:OBJECT/AVOID or "
+                   "beta:OBJECT/OBJECT");
+}
+
+void applyParameter(Scenario& sc, const std::string& name, double x) {
+  if (name == "alpha") {
+    sc.alpha = x;
+  } else if (name == "beta") {
+    sc.beta = x;
+  } else if (name.rfind("convergence:", 0) == 0) {
+    sc.objects[objectIndex(sc, name.substr(12))].convergence = Eigen::Vector3d::Constant(x);
+  } else {
+    const bool alpha = name.rfind("alpha:", 0) == 0;
+    const std::string pair = name.substr(name.find(':') + 1);
+    const size_t slash = pair.find('/');
+    sc.pairs.push_back({alpha ? PairOverride::Parameter::Alpha : PairOverride::Parameter::Beta,
+                        pair.substr(0, slash), pair.substr(slash + 1), x});
+  }
+}
+
+SweepVariable parseVary(const std::string& text, const Scenario& sc) {
+  const size_t eq = text.find('=');
+  const std::string option = "--vary " + text;
+  if (eq == std::string::npos || eq == 0) throw UsageError(option, "expected NAME=V1,V2,...");
+  SweepVariable v{text.substr(0, eq), {}};
+  const auto [lo, strict] = parameterDomain(v.name, sc, option);
+  std::stringstream list(text.substr(eq + 1));
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    double x = 0;
+    const auto res = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (res.ec != std::errc() || res.ptr != item.data() + item.size() || !std::isfinite(x)) {
+      throw UsageError(option, "expected numbers separated by commas, got \"" + item + "\"");
+    }
+    if (strict ? !(x > lo) : !(x >= lo)) {
+      throw UsageError(option, std::string("expected values ") + (strict ? "> " : ">= ") +
+                                   number(lo) + ", got " + item);
+    }
+    v.values.push_back(x);
+  }
+  if (v.values.empty()) throw UsageError(option, "expected at least one value");
+  return v;
+}
+
+StudyGrid::StudyGrid(Scenario base, std::vector<SweepVariable> vars)
+    : base_(std::move(base)), vars_(std::move(vars)) {
+  std::set<std::string> seen;
+  for (const SweepVariable& v : vars_) {
+    if (!seen.insert(v.name).second) {
+      throw UsageError("--vary " + v.name,
+                       "the parameter is varied twice; expected it once, "
+                       "with all its values");
+    }
+    runs_ *= static_cast<long long>(v.values.size());
+  }
+}
+
+std::vector<double> StudyGrid::values(long long run) const {
+  std::vector<double> out(vars_.size());
+  for (size_t q = vars_.size(); q-- > 0;) {
+    const long long size = static_cast<long long>(vars_[q].values.size());
+    out[q] = vars_[q].values[run % size];
+    run /= size;
+  }
+  return out;
+}
+
+Scenario StudyGrid::scenario(long long run) const {
+  Scenario sc = base_;
+  const std::vector<double> v = values(run);
+  for (size_t q = 0; q < vars_.size(); ++q) applyParameter(sc, vars_[q].name, v[q]);
+  return sc;
+}
+
+std::string StudyIdentity::fingerprint() const {
+  const std::string all =
+      contentHash + "|" + engine + "|" + controller + "|" + avoidance + "|" + vary + "|" + version;
+  return hex(fnv1a(all.data(), all.size()));
+}
+
+std::string StudyIdentity::differences(const StudyIdentity& e) const {
+  std::vector<std::string> d;
+  if (scenario != e.scenario)
+    d.push_back("the scenario was " + e.scenario + " and is " + scenario + " now");
+  if (contentHash != e.contentHash) d.push_back("the scenario's content changed");
+  if (engine != e.engine) d.push_back("--engine was " + e.engine + " and is " + engine + " now");
+  if (controller != e.controller)
+    d.push_back("the controller was " + e.controller + " and is " + controller + " now");
+  if (avoidance != e.avoidance)
+    d.push_back("the avoidance was " + e.avoidance + " and is " + avoidance + " now");
+  if (vary != e.vary) d.push_back("--vary was " + e.vary + " and is " + vary + " now");
+  if (version != e.version)
+    d.push_back("findpath was " + e.version + " and is " + version + " now");
+  std::string out;
+  for (size_t k = 0; k < d.size(); ++k) out += (k ? "; " : "") + d[k];
+  return out;
+}
+
+StudyIdentity identify(const StudyGrid& grid, Engine engine) {
+  const Scenario& sc = grid.base();
+  StudyIdentity id;
+  id.scenario = sc.name;
+  // The file as findpath reads it (overrides applied), and the meshes' geometry, which the file
+  // only names.
+  const std::string text = scenarioToJson(sc);
+  std::uint64_t h = fnv1a(text.data(), text.size());
+  for (const ObstacleSpec& ob : sc.obstacles) {
+    h = fnv1a(ob.mesh.vertices.data(), sizeof(double) * ob.mesh.vertices.size(), h);
+    h = fnv1a(ob.mesh.triangles.data(), sizeof(int) * ob.mesh.triangles.size(), h);
+  }
+  id.contentHash = hex(h);
+  id.engine = toString(engine);
+  id.controller = toString(sc.controller);
+  id.avoidance = toString(sc.avoidance);
+  for (const SweepVariable& v : grid.vars()) {
+    id.vary += (id.vary.empty() ? "" : " ") + v.name + "=";
+    for (size_t k = 0; k < v.values.size(); ++k) id.vary += (k ? "," : "") + number(v.values[k]);
+  }
+  id.version = FINDPATH_VERSION;
+  return id;
+}
+
+StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, Engine engine) {
+  const Model model = compileModel(grid.scenario(k), file);
+  EngineOptions eo;
+  eo.engine = engine;
+  eo.judge = true;  // collision_free is always Bullet's
+  eo.clearanceQueries = false;
+  const RunResult run = runEngines(model, eo, nullptr);
+  const Report& rep = run.report;
+  StudyRow r;
+  r.values = grid.values(k);
+  r.maxTimeToTarget = 0.0;
+  const bool each = perObject(grid.base());
+  for (const ObjectResult& o : rep.objects) {
+    if (each) r.timeToTarget.push_back(o.timeToTarget);
+    if (!o.timeToTarget) r.maxTimeToTarget.reset();
+    if (r.maxTimeToTarget) r.maxTimeToTarget = std::max(*r.maxTimeToTarget, *o.timeToTarget);
+    r.pathLength += o.pathLength;
+    r.maxControl = std::max(r.maxControl, o.maxControl);
+    r.arrived += o.arrived;
+    r.stalled += o.stalled.has_value();
+  }
+  r.clearancePoint = rep.pointClearance.value;
+  r.clearanceSolid = rep.solidClearance.value;
+  r.collisionFree = run.validation->collisionFree();
+  r.monotone = rep.liapunov.monotone;
+  r.completed = run.trajectory.failure.empty() && run.validation->failure.empty();
+  r.allArrived = rep.allArrived;
+  return r;
+}
+
+std::string studyHeader(const StudyGrid& grid) {
+  std::string h = "run";
+  for (const SweepVariable& v : grid.vars()) h += "," + v.name;
+  if (perObject(grid.base())) {
+    for (const ObjectSpec& o : grid.base().objects) h += ",time_to_target:" + o.name;
+  }
+  for (const char* c : kOutcomes) h += std::string(",") + c;
+  return h + "\n";
+}
+
+std::string studyLine(long long run, const StudyRow& r) {
+  auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
+  auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+  std::string line = std::to_string(run);
+  for (double v : r.values) line += "," + number(v);
+  for (const auto& t : r.timeToTarget) line += "," + opt(t);
+  line += "," + opt(r.maxTimeToTarget) + "," + number(r.clearancePoint) + "," +
+          number(r.clearanceSolid) + "," + flag(r.collisionFree) + "," + number(r.pathLength) +
+          "," + number(r.maxControl) + "," + flag(r.monotone) + "," + flag(r.completed) + "," +
+          flag(r.allArrived) + "," + std::to_string(r.arrived) + "," + std::to_string(r.stalled);
+  return line + "\n";
+}
+
+long long runOfLine(const std::string& line) {
+  return std::stoll(line.substr(0, line.find(',')));
+}
+
+StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid) {
+  std::vector<std::string> f = splitCells(line);
+  const size_t objects = perObject(grid.base()) ? grid.base().objects.size() : 0;
+  const size_t vars = grid.vars().size();
+  if (f.size() != 1 + vars + objects + kOutcomeCount) {
+    throw std::invalid_argument("expected " + std::to_string(1 + vars + objects + kOutcomeCount) +
+                                " cells, got " + std::to_string(f.size()));
+  }
+  auto opt = [](const std::string& s) {
+    return s.empty() ? std::nullopt : std::optional(std::stod(s));
+  };
+  StudyRow r;
+  size_t k = 1;
+  for (size_t q = 0; q < vars; ++q) r.values.push_back(std::stod(f[k++]));
+  for (size_t i = 0; i < objects; ++i) r.timeToTarget.push_back(opt(f[k++]));
+  r.maxTimeToTarget = opt(f[k++]);
+  r.clearancePoint = std::stod(f[k++]);
+  r.clearanceSolid = std::stod(f[k++]);
+  r.collisionFree = f[k++] == "true";
+  r.pathLength = std::stod(f[k++]);
+  r.maxControl = std::stod(f[k++]);
+  r.monotone = f[k++] == "true";
+  r.completed = f[k++] == "true";
+  r.allArrived = f[k++] == "true";
+  r.arrived = std::stoi(f[k++]);
+  r.stalled = std::stoi(f[k++]);
+  return r;
+}
+
+StudyFolder::StudyFolder(std::filesystem::path dir, const StudyGrid& grid, StudyIdentity identity)
+    : dir_(std::move(dir)), grid_(grid), identity_(std::move(identity)) {}
+
+std::map<long long, std::string> StudyFolder::resume(bool restart) const {
+  std::map<long long, std::string> rows;
+  const std::filesystem::path csv = dir_ / "sweep.csv";
+  if (!std::filesystem::exists(csv)) return rows;
+  const std::optional<SweepSummary> before = readSweepReport(dir_ / "report.json");
+  auto refuse = [&](const std::string& why) {
+    return OutputError(dir_.string() + ": holds " + why +
+                       "; run with --restart to start afresh, or choose another --out");
+  };
+  if (!before) {
+    if (restart) return rows;
+    throw refuse("a sweep.csv without the report.json that says which sweep it belongs to");
+  }
+  StudyIdentity was;
+  was.scenario = before->scenario;
+  was.contentHash = before->contentHash;
+  was.engine = before->engine;
+  was.controller = before->controller;
+  was.avoidance = before->avoidance;
+  was.version = before->version;
+  for (const auto& [name, values] : before->vary) {
+    was.vary += (was.vary.empty() ? "" : " ") + name + "=";
+    for (size_t k = 0; k < values.size(); ++k) was.vary += (k ? "," : "") + number(values[k]);
+  }
+  const std::string changed = identity_.differences(was);
+  if (!changed.empty()) {
+    if (restart) return rows;
+    throw refuse("a sweep of another set-up (" + changed + ")");
+  }
+  if (restart) return rows;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  if (line + "\n" != studyHeader(grid_)) throw refuse("a sweep.csv of other columns");
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    try {
+      const long long run = runOfLine(line);
+      const StudyRow r = parseStudyLine(line, grid_);
+      if (run < 0 || run >= grid_.runs() || r.values != grid_.values(run)) {
+        throw std::invalid_argument("run " + std::to_string(run) + " is not of this grid");
+      }
+      rows[run] = line + "\n";
+    } catch (const std::exception& e) {
+      throw refuse("a sweep.csv with a line findpath did not write (" + std::string(e.what()) +
+                   ")");
+    }
+  }
+  return rows;
+}
+
+void StudyFolder::write(const std::map<long long, std::string>& lines, long long expectedRows,
+                        const std::string& shard) const {
+  std::string text = studyHeader(grid_);
+  for (const auto& [run, line] : lines) text += line;
+  writeFileAtomic(dir_ / "sweep.csv", text);
+  SweepSummary s;
+  s.scenario = identity_.scenario;
+  s.fingerprint = identity_.fingerprint();
+  s.contentHash = identity_.contentHash;
+  s.engine = identity_.engine;
+  s.controller = identity_.controller;
+  s.avoidance = identity_.avoidance;
+  s.version = identity_.version;
+  for (const SweepVariable& v : grid_.vars()) s.vary.emplace_back(v.name, v.values);
+  s.runs = grid_.runs();
+  s.rows = static_cast<long long>(lines.size());
+  s.interrupted = s.rows < expectedRows;
+  s.shard = shard;
+  writeFileAtomic(dir_ / "report.json", sweepReportJson(s));
+}
+
+namespace {
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return out;
+}
+
+std::vector<std::filesystem::path> writePlots(const std::filesystem::path& dir,
+                                              const StudyGrid& grid,
+                                              const std::map<long long, StudyRow>& rows) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::filesystem::path> files;
+  const Scenario& base = grid.base();
+  const std::vector<SweepVariable>& vars = grid.vars();
+  for (size_t p = 0; p < vars.size(); ++p) {
+    // One line per combination of the other parameters (points where there are many).
+    auto others = [&](const StudyRow& r) {
+      std::string key;
+      for (size_t q = 0; q < vars.size(); ++q) {
+        if (q != p) key += (key.empty() ? "" : ", ") + vars[q].name + " = " + number(r.values[q]);
+      }
+      return key;
+    };
+    struct Outcome {
+      std::string name, label;
+      std::function<std::optional<double>(const StudyRow&)> get;
+    };
+    const std::vector<Outcome> outcomes = {
+        {"max_time_to_target", "largest time to target (s)",
+         [](const StudyRow& r) { return r.maxTimeToTarget; }},
+        {"min_clearance_solid", "smallest clearance, surface to surface",
+         [](const StudyRow& r) { return std::optional(r.clearanceSolid); }},
+        {"path_length", "total path length",
+         [](const StudyRow& r) { return std::optional(r.pathLength); }},
+        {"max_control", "largest |u|",
+         [](const StudyRow& r) { return std::optional(r.maxControl); }},
+        {"stalled", "objects stalled",
+         [](const StudyRow& r) { return std::optional<double>(r.stalled); }}};
+    for (const Outcome& o : outcomes) {
+      PlotSpec spec{o.name + "_vs_" + slug(vars[p].name),
+                    base.name + ": " + o.label + " against " + vars[p].name,
+                    vars[p].name,
+                    {},
+                    900,
+                    540};
+      PlotPanel panel(o.label, false);
+      bool contact = false;
+      for (const auto& [run, r] : rows) contact = contact || !r.collisionFree;
+      if (o.name == "min_clearance_solid") panel.hlines.emplace_back(0.0, contact ? "contact" : "");
+      std::map<std::string, PlotSeries> series;
+      for (const auto& [run, r] : rows) {
+        const auto v = o.get(r);
+        if (!v || !std::isfinite(*v)) continue;
+        PlotSeries& s = series[others(r)];
+        s.x.push_back(r.values[p]);
+        s.y.push_back(*v);
+      }
+      int k = 0;
+      for (auto& [key, s] : series) {
+        s.title = key.empty() ? o.label : key;
+        s.colour = objectHex(k++);
+        s.points = true;
+        panel.series.push_back(std::move(s));
+      }
+      if (panel.series.empty() || panel.series.size() > 8) continue;
+      spec.panels.push_back(std::move(panel));
+      writePlot(dir, spec);
+      files.push_back(dir / (spec.name + ".png"));
+    }
+    // Each object's time to target: the paper's point about the convergence parameters.
+    if (vars.size() == 1 && perObject(base)) {
+      PlotSpec spec{"time_to_target_vs_" + slug(vars[p].name),
+                    base.name + ": time to target against " + vars[p].name,
+                    vars[p].name,
+                    {},
+                    900,
+                    540};
+      PlotPanel panel("time to target (s)", false);
+      for (size_t i = 0; i < base.objects.size(); ++i) {
+        PlotSeries s{base.objects[i].name, objectHex(static_cast<int>(i)), {}, {}, false, true};
+        for (const auto& [run, r] : rows) {
+          if (r.timeToTarget[i]) s.x.push_back(r.values[p]), s.y.push_back(*r.timeToTarget[i]);
+        }
+        panel.series.push_back(std::move(s));
+      }
+      spec.panels.push_back(std::move(panel));
+      writePlot(dir, spec);
+      files.push_back(dir / (spec.name + ".png"));
+    }
+  }
+  return files;
+}
+
+// Rows shown on the page: the first ones, the rest are in sweep.csv.
+constexpr size_t kPageRows = 200;
+
+}  // namespace
+
+void StudyFolder::writeFigures(const std::map<long long, std::string>& lines) const {
+  std::map<long long, StudyRow> rows;
+  for (const auto& [run, line] : lines) rows[run] = parseStudyLine(line, grid_);
+  PageContent page;
+  page.title = grid_.base().name + " sweep";
+  try {
+    page.plots = writePlots(dir_ / "plots", grid_, rows);
+  } catch (const MediaError& e) {
+    page.notes.push_back(std::string("The plots were skipped: ") + e.what());
+  }
+  long long free = 0, home = 0, done = 0;
+  for (const auto& [run, r] : rows)
+    free += r.collisionFree, home += r.allArrived, done += r.completed;
+  const long long n = static_cast<long long>(rows.size());
+  page.verdict = std::to_string(n) + " runs: " + std::to_string(free) +
+                 " collision-free (Bullet), " + std::to_string(home) + " with every object home, " +
+                 std::to_string(done) + " completed";
+  page.tone = free == n && home == n && done == n ? PageTone::Good : PageTone::Bad;
+  page.facts = {{"engine (metrics)", identity_.engine},
+                {"controller", identity_.controller},
+                {"avoidance", identity_.avoidance},
+                {"varied", identity_.vary},
+                {"fingerprint", identity_.fingerprint()}};
+  const std::string header = studyHeader(grid_);
+  page.header = splitCells(header);
+  for (const auto& [run, line] : lines) {
+    if (page.rows.size() >= kPageRows) {
+      page.notes.push_back("The table shows the first " + std::to_string(kPageRows) + " of " +
+                           std::to_string(n) + " runs; sweep.csv holds them all.");
+      break;
+    }
+    page.rows.push_back(splitCells(line));
+  }
+  page.tableTitle = "Runs";
+  writeReportPage(dir_ / "index.html", page);
+}
+
+}  // namespace findpath

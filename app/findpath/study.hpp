@@ -1,0 +1,107 @@
+// A parameter study (the paper's section VII): the grid of runs that `sweep` walks, shards and
+// merges, what identifies it, the row each run gives, and the files a finished study writes.
+// Every run goes through the same pipeline as a single validate.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "findpath/core/scenario.hpp"
+#include "pipeline.hpp"
+
+namespace findpath {
+
+// One --vary NAME=V1,V2,...: alpha, beta, convergence:OBJECT, alpha:OBJECT/AVOID or
+// beta:OBJECT/OBJECT.
+struct SweepVariable {
+  std::string name;
+  std::vector<double> values;
+};
+
+// Checks that NAME is a parameter of the scenario; returns the smallest value it allows and
+// whether that value itself is excluded (convergence: > 0; the rest: >= 0). Throws UsageError
+// naming `option`.
+std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& scenario,
+                                        const std::string& option);
+// Sets parameter NAME of the scenario to `value`.
+void applyParameter(Scenario& scenario, const std::string& name, double value);
+
+// Parses "NAME=V1,V2,..."; throws UsageError (option "--vary ...") naming what was expected.
+SweepVariable parseVary(const std::string& text, const Scenario& scenario);
+
+// Every combination of the variables' values; run k's values: the first variable changes
+// slowest. Throws UsageError if a parameter is varied twice.
+class StudyGrid {
+ public:
+  StudyGrid(Scenario base, std::vector<SweepVariable> vars);
+  long long runs() const { return runs_; }
+  const Scenario& base() const { return base_; }
+  const std::vector<SweepVariable>& vars() const { return vars_; }
+  std::vector<double> values(long long run) const;
+  Scenario scenario(long long run) const;
+
+ private:
+  Scenario base_;
+  std::vector<SweepVariable> vars_;
+  long long runs_ = 1;
+};
+
+// Everything the rows depend on, so that a resumed or merged study never mixes rows of another
+// set-up: the scenario's content (the file after the overrides, meshes included), the engine,
+// the varied parameters and findpath's version.
+struct StudyIdentity {
+  std::string scenario;     // the scenario's name
+  std::string contentHash;  // FNV-1a of the scenario as findpath reads it
+  std::string engine, controller, avoidance, vary, version;
+  std::string fingerprint() const;
+  // In words, what differs from `earlier` ("--engine was rk4 and is bullet now"); empty if
+  // nothing does.
+  std::string differences(const StudyIdentity& earlier) const;
+};
+StudyIdentity identify(const StudyGrid& grid, Engine engine);
+
+// The outcomes of one run, in the order of sweep.csv's columns after the parameters.
+struct StudyRow {
+  std::vector<double> values;                       // the varied parameters
+  std::vector<std::optional<double>> timeToTarget;  // per object (few objects only)
+  std::optional<double> maxTimeToTarget;            // none if some object never arrived
+  double clearancePoint = 0, clearanceSolid = 0, pathLength = 0, maxControl = 0;
+  bool collisionFree = false, monotone = false, completed = false, allArrived = false;
+  int arrived = 0, stalled = 0;
+};
+
+// Runs run k of the grid through the pipeline (RK4, Bullet as the judge) on this thread.
+StudyRow runStudy(const StudyGrid& grid, long long run, const std::string& file, Engine engine);
+
+std::string studyHeader(const StudyGrid& grid);
+std::string studyLine(long long run, const StudyRow& row);
+StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid);
+// The run number of a line of sweep.csv.
+long long runOfLine(const std::string& line);
+
+// A study's folder: sweep.csv (the header, then one line per run in run order), report.json
+// (its identity and how far it got), and once whole plots/ and index.html. Byte for byte the
+// same for the same rows, however they were computed (one machine, shards, MPI ranks).
+class StudyFolder {
+ public:
+  StudyFolder(std::filesystem::path dir, const StudyGrid& grid, StudyIdentity identity);
+  const std::filesystem::path& dir() const { return dir_; }
+  // The rows an earlier run of this same study left here; throws OutputError saying what
+  // differs if the folder holds another study (unless restart: then it starts afresh).
+  std::map<long long, std::string> resume(bool restart) const;
+  // sweep.csv with these lines, and report.json (interrupted while rows are missing).
+  void write(const std::map<long long, std::string>& lines, long long expectedRows,
+             const std::string& shard = "") const;
+  // plots/ and index.html, from every row.
+  void writeFigures(const std::map<long long, std::string>& lines) const;
+
+ private:
+  std::filesystem::path dir_;
+  const StudyGrid& grid_;
+  StudyIdentity identity_;
+};
+
+}  // namespace findpath
