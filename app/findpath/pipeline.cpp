@@ -16,6 +16,7 @@
 #include "findpath/media/run_plots.hpp"
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/platform/memory.hpp"
+#include "findpath/render/renderer.hpp"
 #include "verdict.hpp"
 
 namespace findpath {
@@ -41,6 +42,24 @@ Model compileModel(const Scenario& scenario, const std::string& file) {
   } catch (const MemoryError& e) {
     throw e.inFile(file);
   }
+}
+
+void requireDrawableNames(const Scenario& sc, const std::string& file) {
+  auto check = [&](const std::string& name, const std::string& field) {
+    const std::string missing = lettersMissing(name);
+    if (missing.empty()) return;
+    throw ScenarioError(file, field,
+                        "\"" + name + "\" has letters the font (" + defaultFontFile() +
+                            ") cannot draw: " + missing +
+                            "; expected letters it has (Latin, Greek, Cyrillic and more), so that "
+                            "labels and alerts show the whole name");
+  };
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    check(sc.objects[i].name, "objects[" + std::to_string(i) + "].name");
+    check(sc.objects[i].target.name, "objects[" + std::to_string(i) + "].target.name");
+  }
+  for (size_t k = 0; k < sc.obstacles.size(); ++k)
+    check(sc.obstacles[k].name, "obstacles[" + std::to_string(k) + "].name");
 }
 
 const char* toString(Engine engine) {

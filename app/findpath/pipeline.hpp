@@ -26,6 +26,10 @@ void applyOverrides(Scenario& scenario, const std::string& controller,
 // the core's refusals (ScenarioError, MemoryError) get the name of the file they concern.
 Model compileModel(const Scenario& scenario, const std::string& file);
 
+// The names a picture draws (objects, targets, obstacles) must be letters the font has: a name
+// with others is refused (ScenarioError naming `file` and the field), never drawn with holes.
+void requireDrawableNames(const Scenario& scenario, const std::string& file);
+
 enum class Engine { Rk4, Bullet };
 const char* toString(Engine engine);
 

@@ -4,9 +4,11 @@
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
+#include "findpath/core/memory.hpp"
 #include "findpath/io/output.hpp"
 #include "findpath/media/frame_pipeline.hpp"
 #include "findpath/platform/context.hpp"
+#include "findpath/platform/memory.hpp"
 #include "findpath/render/renderer.hpp"
 #include "findpath/render/scene_builder.hpp"
 #include "pipeline.hpp"
@@ -19,11 +21,19 @@ namespace {
 
 struct RenderArgs {
   RunOptions run;
-  std::string engine = "bullet", camera = "iso", gl = "osmesa";
+  std::string engine = "bullet", camera = "iso", gl = "osmesa", labels = "auto";
   int width = 1280, height = 720;
   double fps = 30.0, physicsStep = 0.0;
   bool noFrames = false, noVideo = false, ghost = false;
 };
+
+// Bytes the pictures take while a render runs: the 4x multisampled colour and depth buffers,
+// the resolved image, its read-back copy, the frames queued for PNG and video, a PNG being
+// encoded.
+double imageBytes(int width, int height) {
+  const double pixels = static_cast<double>(width) * height;
+  return pixels * (4 * (4 + 4) + 4 + 3 + 3 * 2 * queuedFrames(width, height) + 3);
+}
 
 int render(const RenderArgs& a) {
   const auto start = std::chrono::steady_clock::now();
@@ -33,22 +43,42 @@ int render(const RenderArgs& a) {
   EngineOptions eo;
   eo.engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
   eo.physicsStep = a.physicsStep;
+  // Everything that can be refused is refused before any work: the run, the camera, the names
+  // the font must draw, the image size, and the GL context and renderer themselves.
   checkRun(model, eo, file);
   try {
     SceneBuilder::requireCamera(a.camera, sc.views);
   } catch (const std::invalid_argument& e) {
     throw UsageError("--camera", e.what());
   }
+  requireDrawableNames(sc, file);
   if (a.width % 2 || a.height % 2) {
     throw UsageError(a.width % 2 ? "--width" : "--height",
                      "expected an even number of pixels (H.264 video in yuv420p needs it)");
   }
+  const double available = availableMemory();
+  const double need = imageBytes(a.width, a.height);
+  if (available > 0.0 && need > kMemoryShare * available) {
+    throw UsageError("--width " + std::to_string(a.width) + " --height " + std::to_string(a.height),
+                     "the frames need about " + formatBytes(need) +
+                         " while they are drawn and encoded, and findpath uses at most 80% of "
+                         "the " +
+                         formatBytes(available) +
+                         " this machine has available; expected a "
+                         "smaller image");
+  }
+  const auto context = makeHeadlessContext(a.gl);
+  Renderer renderer([&](const char* name) { return context->proc(name); }, a.width, a.height);
   const std::filesystem::path dir = outputDir(a.run.out, sc.name);
   ThreadPool pool(a.run.threads);
   const RunResult run = runEngines(model, eo, &pool);
   const bool bullet = eo.engine == Engine::Bullet;
   SceneStyle style;
   style.ghost = a.ghost;
+  style.names = a.labels == "all"       ? Labels::All
+                : a.labels == "objects" ? Labels::Objects
+                : a.labels == "none"    ? Labels::None
+                                        : Labels::Auto;
   style.engine = bullet ? "Bullet" : "RK4";
   SceneBuilder scene(model, run.trajectory, run.report,
                      bullet ? &run.validation->contacts : nullptr, sc.views, style);
@@ -66,8 +96,6 @@ int render(const RenderArgs& a) {
   }
   writeRunFiles(dir, model, run);
 
-  const auto context = makeHeadlessContext(a.gl);
-  Renderer renderer([&](const char* name) { return context->proc(name); }, a.width, a.height);
   const SceneMeshes meshes(renderer, model);
   scene.useMeshes(meshes);
   const int count = std::max(1, static_cast<int>(std::lround(run.trajectory.time.back() * a.fps)));
@@ -157,6 +185,11 @@ Command addRender(CLI::App& app) {
   cmd->add_flag("--no-frames", a.noFrames, "Skip the PNG frames");
   cmd->add_flag("--no-video", a.noVideo, "Skip the video");
   cmd->add_flag("--ghost", a.ghost, "Draw each whole path faintly from the start");
+  cmd->add_option("--labels", a.labels,
+                  "Names beside what is drawn: all (objects, targets, obstacles), objects, none, "
+                  "or auto (default: all up to 40 things, the objects' up to 40 objects, else "
+                  "none)")
+      ->check(oneOf({"auto", "all", "objects", "none"}));
   return {cmd, [args] { return render(*args); }};
 }
 

@@ -5,12 +5,14 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -41,12 +43,20 @@ struct ViewOptions {
   int frames = 0;          // > 0: run this many frames (each 1/60 s of wall time), then exit
   std::string screenshot;  // PNG of the last frame
   std::string keys;        // KEY@FRAME,... pressed at those frames
-  std::string report;      // JSON of the end state (for tests)
+  std::vector<std::pair<int, int>> script;  // the keys parsed: (frame, GLFW key)
+  std::string report;                       // JSON of the end state (for tests)
   bool quiet = false;
 };
 
 constexpr double kFrameSeconds = 1.0 / 60.0;  // a scripted frame's wall time
-constexpr int kHistory = 2000;                // points in the panel's live plots
+constexpr int kPanelWidth = 340;              // the side panel and its margins, pixels
+
+// The part of a window of this width the scene is drawn in: beside the panel, where there is
+// room for both.
+int sceneWidth(int window) {
+  return window > 2 * kPanelWidth ? window - kPanelWidth : window;
+}
+constexpr int kHistory = 2000;  // points in the panel's live plots
 
 std::string fmt(double v, int digits = 3) {
   return formatNumber(v, digits);
@@ -71,7 +81,8 @@ struct Live {
   Report referenceReport;
   std::unique_ptr<SceneBuilder> scene;
   Trajectory trail;
-  std::vector<float> liapunov, clearance;
+  std::unique_ptr<RunMonitor> monitor;         // the live run's metrics, sample by sample
+  std::vector<float> liapunov, clearance, at;  // the panel's histories, and their times
   double closest = std::numeric_limits<double>::infinity();
 };
 
@@ -95,6 +106,7 @@ std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file
   live->scene = std::make_unique<SceneBuilder>(live->model, live->reference, live->referenceReport,
                                                nullptr, live->scenario.views, style);
   live->trail.reserve(stepCount(live->model) + 2, live->model.objectCount());
+  live->monitor = std::make_unique<RunMonitor>(live->model, stepCount(live->model));
   return live;
 }
 
@@ -216,26 +228,14 @@ void Viewer::sample() {
   live_->session->state(x, v);
   live_->session->controller().accelerations(x, v, u);
   live_->trail.append(live_->session->time(), x, v, u);
-  const Model& m = live_->model;
-  // The smallest surface-to-surface clearance now; large scenes are checked every 10th sample.
-  if (m.objectCount() <= 200 || live_->trail.samples() % 10 == 1) {
-    double c = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < m.objectCount(); ++i) {
-      for (int j = i + 1; j < m.objectCount(); ++j) {
-        c = std::min(c, (x.row(i) - x.row(j)).norm() - m.objectRadius()(i) - m.objectRadius()(j));
-      }
-      for (int k = 0; k < m.fixedCount(); ++k) {
-        if (k != i)
-          c = std::min(c, (x.row(i) - m.fixedCenter().row(k)).norm() - m.fixedRadius()(k) -
-                              m.objectRadius()(i));
-      }
-    }
-    live_->closest = std::min(live_->closest, c);
-    live_->clearance.push_back(static_cast<float>(c));
-  }
-  live_->liapunov.push_back(
-      static_cast<float>(std::log10(std::max(1e-12, live_->session->controller().liapunov(v)))));
-  for (auto* h : {&live_->liapunov, &live_->clearance}) {
+  const double l = live_->session->controller().liapunov(v);
+  live_->monitor->observe(live_->session->time(), x, v, u, l);
+  const double c = live_->monitor->lastClearance();
+  live_->closest = std::min(live_->closest, c);
+  live_->clearance.push_back(static_cast<float>(c));
+  live_->at.push_back(static_cast<float>(live_->session->time()));
+  live_->liapunov.push_back(static_cast<float>(std::log10(std::max(1e-12, l))));
+  for (auto* h : {&live_->liapunov, &live_->clearance, &live_->at}) {
     if (h->size() > kHistory) h->erase(h->begin(), h->begin() + (h->size() - kHistory));
   }
 }
@@ -265,7 +265,7 @@ void Viewer::setView(const std::string& name) {
     int w, h;
     window_.framebufferSize(w, h);
     c = live_->scene->camera(name, live_ ? live_->session->time() : 0.0,
-                             static_cast<double>(std::max(w, 1)) / std::max(h, 1));
+                             static_cast<double>(std::max(sceneWidth(w), 1)) / std::max(h, 1));
   } catch (const std::invalid_argument& e) {
     error_ = e.what();
     return;
@@ -347,8 +347,8 @@ void Viewer::key(int key) {
 void Viewer::panel() {
   int w, h;
   window_.framebufferSize(w, h);
-  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w) - 330, 10), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(320, static_cast<float>(h) - 20), ImGuiCond_Always);
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w - kPanelWidth + 10), 10), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(kPanelWidth - 20, static_cast<float>(h) - 20), ImGuiCond_Always);
   ImGui::Begin("findpath", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
   if (!error_.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.85f, 0.1f, 0.1f, 1));
@@ -380,12 +380,19 @@ void Viewer::panel() {
     ImGui::Text("t = %.2f s, speed %gx%s", live_->session->time(), speed_,
                 paused_ ? ", paused" : "");
     ImGui::Text("%s controller, %s avoidance", toString(sc.controller), toString(sc.avoidance));
-    ImGui::Text("log10 L(t)");
-    ImGui::PlotLines("##L", live_->liapunov.data(), static_cast<int>(live_->liapunov.size()), 0,
-                     nullptr, FLT_MAX, FLT_MAX, ImVec2(300, 80));
-    ImGui::Text("smallest clearance (surface to surface)");
-    ImGui::PlotLines("##c", live_->clearance.data(), static_cast<int>(live_->clearance.size()), 0,
-                     nullptr, FLT_MAX, FLT_MAX, ImVec2(300, 80));
+    // The mini-plots say their range and their time span: a line without values reads nothing.
+    auto plot = [&](const char* id, const char* what, const std::vector<float>& y) {
+      if (y.empty()) return;
+      const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+      ImGui::Text("%s", what);
+      const std::string top = "max " + fmt(*hi);
+      ImGui::PlotLines(id, y.data(), static_cast<int>(y.size()), 0, top.c_str(), *lo, *hi,
+                       ImVec2(kPanelWidth - 40, 80));
+      ImGui::Text("min %s, now %s; t = %s to %s s", fmt(*lo).c_str(), fmt(y.back()).c_str(),
+                  fmt(live_->at.front()).c_str(), fmt(live_->at.back()).c_str());
+    };
+    plot("##L", "log10 L(t)", live_->liapunov);
+    plot("##c", "smallest clearance (surface to surface)", live_->clearance);
     const auto contacts = live_->session->contacts();
     ImGui::Text("Bullet contacts: %zu", contacts.size());
     for (const ContactEvent& c : contacts) {
@@ -409,27 +416,7 @@ int Viewer::run() {
   sample();
   setView(opt_.camera);
 
-  // --keys: KEY@FRAME, so that tests drive the viewer through the same handler as a person.
-  std::vector<std::pair<int, int>> script;
-  std::stringstream keys(opt_.keys);
-  std::string item;
-  const std::map<std::string, int> names = {
-      {"space", GLFW_KEY_SPACE}, {"right", GLFW_KEY_RIGHT}, {"R", GLFW_KEY_R},
-      {"+", GLFW_KEY_EQUAL},     {"-", GLFW_KEY_MINUS},     {"T", GLFW_KEY_T},
-      {"L", GLFW_KEY_L},         {"C", GLFW_KEY_C},         {"A", GLFW_KEY_A},
-      {"V", GLFW_KEY_V},         {"P", GLFW_KEY_P},         {"F1", GLFW_KEY_F1},
-      {"Esc", GLFW_KEY_ESCAPE}};
-  while (std::getline(keys, item, ',')) {
-    const size_t at = item.find('@');
-    auto it = names.find(item.substr(0, at));
-    if (at == std::string::npos || it == names.end()) {
-      throw UsageError(
-          "--keys",
-          "expected KEY@FRAME with KEY one of space right R + - T L C A V P F1 Esc, got \"" + item +
-              "\"");
-    }
-    script.emplace_back(std::stoi(item.substr(at + 1)), it->second);
-  }
+  const std::vector<std::pair<int, int>>& script = opt_.script;
 
   const bool scripted = opt_.frames > 0;
   int frame = 0, rw = 0, rh = 0;
@@ -490,9 +477,9 @@ int Viewer::run() {
     int fw, fh;
     window_.framebufferSize(fw, fh);
     fw = std::max(fw, 16), fh = std::max(fh, 16);
-    if (!renderer_ || fw != rw || fh != rh) {
-      makeRenderer(fw, fh);
-      rw = fw, rh = fh;
+    if (!renderer_ || sceneWidth(fw) != rw || fh != rh) {
+      makeRenderer(sceneWidth(fw), fh);
+      rw = sceneWidth(fw), rh = fh;
     }
     SceneView view;
     if (live_) {
@@ -518,7 +505,7 @@ int Viewer::run() {
     }
     const double drawStart = window_.seconds();
     renderer_->draw(view);
-    renderer_->present(fw, fh);
+    renderer_->present(fw, fh, rw);
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -527,8 +514,9 @@ int Viewer::run() {
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     drawSeconds += window_.seconds() - drawStart;
     ++frame;
-    // The window as it shows, panel included: the last frame, before it is swapped away.
-    if (frame == opt_.frames && !opt_.screenshot.empty())
+    // The window as it shows, panel included: the last frame (the last asked for, or the one
+    // Esc ended on), before it is swapped away.
+    if ((frame == opt_.frames || window_.shouldClose()) && !opt_.screenshot.empty())
       writePng(opt_.screenshot, renderer_->readWindow(fw, fh));
     window_.swapBuffers();
   }
@@ -544,8 +532,11 @@ int Viewer::run() {
     state.speed = speed_;
     state.simTime = live_ ? live_->session->time() : 0.0;
     state.error = error_;
-    state.width = rw;
-    state.height = rh;
+    int fw = 0, fh = 0;
+    window_.framebufferSize(fw, fh);
+    state.width = fw;
+    state.height = fh;
+    state.sceneWidth = rw;
     if (live_) {
       state.running = true;
       const CameraView c = camera();
@@ -571,7 +562,47 @@ int Viewer::run() {
   return 0;
 }
 
-int runViewer(const ViewOptions& options) {
+// --keys: KEY@FRAME,..., so that tests drive the viewer through the same handler as a person.
+std::vector<std::pair<int, int>> parseKeys(const std::string& text) {
+  std::vector<std::pair<int, int>> script;
+  std::stringstream keys(text);
+  std::string item;
+  const std::map<std::string, int> names = {
+      {"space", GLFW_KEY_SPACE}, {"right", GLFW_KEY_RIGHT}, {"R", GLFW_KEY_R},
+      {"+", GLFW_KEY_EQUAL},     {"-", GLFW_KEY_MINUS},     {"T", GLFW_KEY_T},
+      {"L", GLFW_KEY_L},         {"C", GLFW_KEY_C},         {"A", GLFW_KEY_A},
+      {"V", GLFW_KEY_V},         {"P", GLFW_KEY_P},         {"F1", GLFW_KEY_F1},
+      {"Esc", GLFW_KEY_ESCAPE}};
+  while (std::getline(keys, item, ',')) {
+    const size_t at = item.find('@');
+    auto it = names.find(item.substr(0, at));
+    const std::string frame = at == std::string::npos ? "" : item.substr(at + 1);
+    if (it == names.end() || frame.empty() ||
+        frame.find_first_not_of("0123456789") != std::string::npos || frame.size() > 9) {
+      throw UsageError("--keys",
+                       "expected KEY@FRAME with KEY one of space right R + - T L C A V P F1 Esc "
+                       "and FRAME a frame number, got \"" +
+                           item + "\"");
+    }
+    script.emplace_back(std::stoi(frame), it->second);
+  }
+  return script;
+}
+
+// A file the viewer will write must have a folder to go to, found before a window opens.
+void requireFolderFor(const std::string& file, const char* option) {
+  if (file.empty()) return;
+  const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+  const std::filesystem::path dir = parent.empty() ? "." : parent;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec) || access(dir.c_str(), W_OK) != 0) {
+    throw UsageError(option, "the folder " + dir.string() +
+                                 " does not exist or cannot be written; expected a file in a "
+                                 "folder that can");
+  }
+}
+
+int runViewer(ViewOptions options) {
   // The scenario must load and compile before a window opens: a bad file is an error, not an
   // empty window; and so is every option that `render` refuses.
   Scenario sc = loadScenario(options.scenario);
@@ -580,6 +611,23 @@ int runViewer(const ViewOptions& options) {
     SceneBuilder::requireCamera(options.camera, sc.views);
   } catch (const std::invalid_argument& e) {
     throw UsageError("--camera", e.what());
+  }
+  requireDrawableNames(sc, options.scenario);
+  requireFolderFor(options.screenshot, "--screenshot");
+  requireFolderFor(options.report, "--report");
+  options.script = parseKeys(options.keys);
+  if (options.frames > 0) {
+    // Scripts that would not do what they say.
+    for (const auto& [at, key] : options.script) {
+      if (at >= options.frames) {
+        std::cerr << "findpath: warning: --keys: a key at frame " << at
+                  << " lies past the last frame (" << options.frames - 1
+                  << "): it is never pressed\n";
+      } else if (key == GLFW_KEY_ESCAPE && !options.screenshot.empty()) {
+        std::cerr << "findpath: warning: --keys: Esc at frame " << at << " ends the run before "
+                  << "frame " << options.frames << "; the screenshot shows the frame Esc ends on\n";
+      }
+    }
   }
   auto pool = std::make_unique<ThreadPool>(0);
   auto first = makeLive(sc, options.scenario, *pool, liveStyle(true, true));

@@ -89,3 +89,44 @@ TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames a
   CHECK(inVideo == frames());
   CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4.part"));
 }
+
+TEST_CASE("render: every size the help allows works, tall, wide and large", "[cli][render]") {
+  const auto dir = freshDir("findpath_cli_render_sizes");
+  const auto file = shortScenario("example1", "0.5", dir);
+  // 4096 x 4096 failed after the run with "font atlas too small"; the glyphs now grow their
+  // atlas as they come. One frame each, and the poster.
+  for (const char* size : {"--width 4096 --height 4096", "--width 7680 --height 4320",
+                           "--width 100 --height 4000", "--width 16 --height 16"}) {
+    INFO(size);
+    const Result r = run("render " + file.string() + " " + size + " --fps 2 --no-plots -q --out " +
+                         (dir / "out").string());
+    CHECK(r.code == 0);
+    CHECK(r.err.empty());
+  }
+  CHECK(std::filesystem::exists(dir / "out" / "example1.mp4"));
+}
+
+TEST_CASE("render: names the font cannot draw are refused before any work, others are drawn",
+          "[cli][render][text]") {
+  const auto dir = freshDir("findpath_cli_render_names");
+  std::filesystem::create_directories(dir);
+  std::string text = readText(scenarioPath("example1"));
+  text.replace(text.find("\"duration\": 40"), 14, "\"duration\": 0.5");
+  std::string greek = text;
+  greek.replace(greek.find("\"name\": \"A1\""), 12, "\"name\": \"\u03a91-\u00e9t\u00e9\"");
+  writeText(dir / "greek.json", greek);
+  const Result ok =
+      run("render " + (dir / "greek.json").string() +
+          " --width 320 --height 180 --fps 10 --no-plots -q --out " + (dir / "g").string());
+  CHECK(ok.code == 0);
+  std::string cjk = text;
+  cjk.replace(cjk.find("\"name\": \"A1\""), 12, "\"name\": \"\u63a2\u6d4b1\"");
+  writeText(dir / "cjk.json", cjk);
+  const Result refused =
+      run("render " + (dir / "cjk.json").string() + " --out " + (dir / "c").string());
+  CHECK(refused.code == 2);
+  CHECK_THAT(refused.err, Catch::Contains("objects[0].name: \"\u63a2\u6d4b1\" has letters the "
+                                          "font"));
+  CHECK_THAT(refused.err, Catch::Contains("cannot draw: \u63a2\u6d4b;"));
+  CHECK_FALSE(std::filesystem::exists(dir / "c"));
+}

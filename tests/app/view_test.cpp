@@ -118,3 +118,19 @@ TEST_CASE("view: a file changed on disk is reloaded, and a bad one shows its err
   CHECK(state["frames"] == 600);
   CHECK(state["sim_time"].get<double>() > 1.0);
 }
+
+TEST_CASE("view: a script that would not do what it says is warned about", "[cli][view]") {
+  const auto dir = freshDir("findpath_cli_view_warn");
+  std::filesystem::create_directories(dir);
+  const Result r = runUnderX(
+      "assets/scenarios/example1.json --frames 20 --keys R@30,Esc@10 "
+      "--screenshot '" +
+      (dir / "shot.png").string() + "' --report '" + (dir / "state.json").string() + "'");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Contains("--keys: a key at frame 30 lies past the last frame (19)"));
+  CHECK_THAT(r.err, Catch::Contains("--keys: Esc at frame 10 ends the run before frame 20"));
+  // The shot is the frame Esc ended on.
+  CHECK(std::filesystem::file_size(dir / "shot.png") > 10000);
+  const auto state = nlohmann::json::parse(readText(dir / "state.json"));
+  CHECK(state["frames"] == 11);
+}

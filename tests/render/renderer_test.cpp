@@ -230,3 +230,26 @@ TEST_CASE("A mesh is drawn by its handle: a new mesh of the same size is never t
   CHECK(blueAt(right));
   CHECK_FALSE(blueAt(left));
 }
+
+TEST_CASE("Text beyond ASCII is drawn, a letter the font lacks as a mark, never dropped",
+          "[render][text]") {
+  Renderer r(loader(context()), 320, 180);
+  auto ink = [&](const std::string& text) {
+    SceneView v;
+    v.overlay = {text};
+    r.draw(v);
+    const Image& img = r.readBack();
+    int dark = 0;
+    for (int y = 0; y < 60; ++y) {
+      for (int x = 0; x < 320; ++x) dark += img.pixel(x, y)[0] < 128;
+    }
+    return dark;
+  };
+  const int empty = ink(""), latin = ink("A"), greek = ink("\u03a9"), cjk = ink("\u63a2");
+  INFO("ink: empty " << empty << ", A " << latin << ", Omega " << greek << ", CJK " << cjk);
+  CHECK(latin > empty);
+  CHECK(greek > empty);
+  CHECK(cjk > empty);  // the replacement mark
+  CHECK(lettersMissing("A1 \u03a9 \u00e9") == "");
+  CHECK(lettersMissing("x\u63a2y\u6d4b\u63a2") == "\u63a2\u6d4b");
+}

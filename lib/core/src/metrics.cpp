@@ -96,6 +96,7 @@ struct RunMonitor::Impl {
   std::vector<int> pairOf;                   // object pair (i, j > i) -> index, row-major over i
   std::vector<double> pairPoint, pairSolid;  // this step's values
   std::vector<double> scratch;
+  double lastSolid = kInf;
 
   Impl(const Model& model, long long expectedSteps)
       : m(model), n(model.objectCount()), steps(expectedSteps + 1) {
@@ -216,6 +217,7 @@ struct RunMonitor::Impl {
     }
     rep.series.clearancePoint.add(step, t, stepPoint);
     rep.series.clearanceSolid.add(step, t, stepSolid);
+    lastSolid = stepSolid;
     if (byPair) {
       for (size_t p = 0; p < pairPoint.size(); ++p) {
         RunSeries::Pair& pair = rep.series.pairs[p];
@@ -379,6 +381,10 @@ void RunMonitor::observe(double t, const Points& x, const Points& v, const Point
 
 Report RunMonitor::finish() {
   return impl_->finish();
+}
+
+double RunMonitor::lastClearance() const {
+  return impl_->lastSolid;
 }
 
 Report analyse(const Model& m, const Trajectory& tr) {

@@ -179,7 +179,7 @@ std::string viewerStateJson(const ViewerState& s) {
   json doc = {{"frames", s.frames},    {"seconds", s.seconds},  {"fps", s.fps},
               {"draw_fps", s.drawFps}, {"paused", s.paused},    {"restarts", s.restarts},
               {"speed", s.speed},      {"sim_time", s.simTime}, {"error", s.error},
-              {"width", s.width},      {"height", s.height}};
+              {"width", s.width},      {"height", s.height},    {"scene_width", s.sceneWidth}};
   if (s.running) {
     for (const ViewerState::Object& o : s.objects) {
       doc["objects"].push_back(

@@ -5,16 +5,13 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
 namespace findpath {
 
 namespace {
-
-// Frames waiting per queue: enough to ride out a slow PNG, little enough to bound memory
-// (8 frames of 1280x720 RGB are 22 MB).
-constexpr size_t kQueueDepth = 8;
 
 std::string quoted(const std::filesystem::path& p) {
   std::string out = "'";
@@ -30,7 +27,13 @@ std::string frameName(int index) {
 
 }  // namespace
 
-FramePipeline::FramePipeline(const PipelineOptions& options) : opt_(options) {
+size_t queuedFrames(int width, int height) {
+  const double frame = 3.0 * width * height;
+  return static_cast<size_t>(std::clamp(kQueueBytes / frame, 1.0, 8.0));
+}
+
+FramePipeline::FramePipeline(const PipelineOptions& options)
+    : opt_(options), depth_(queuedFrames(options.width, options.height)) {
   if (!opt_.video.empty()) {
     if (opt_.width % 2 != 0 || opt_.height % 2 != 0) {
       throw MediaError("video: H.264 in yuv420p needs even dimensions, got " +
@@ -75,7 +78,7 @@ void FramePipeline::push(const Image& image, int index) {
   auto shared = std::make_shared<const Image>(image);
   std::unique_lock lock(m_);
   changed_.wait(lock, [&] {
-    return !error_.empty() || (pngQueue_.size() < kQueueDepth && videoQueue_.size() < kQueueDepth);
+    return !error_.empty() || (pngQueue_.size() < depth_ && videoQueue_.size() < depth_);
   });
   if (!error_.empty()) throw MediaError(error_);
   if (!opt_.framesDir.empty()) pngQueue_.emplace_back(index, shared);

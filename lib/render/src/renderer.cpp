@@ -1,8 +1,5 @@
 #include "findpath/render/renderer.hpp"
 
-#include <ft2build.h>
-#include FT_FREETYPE_H
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -12,6 +9,7 @@
 
 #include "findpath/render/camera.hpp"
 #include "gl.hpp"
+#include "text.hpp"
 
 namespace findpath {
 
@@ -147,11 +145,12 @@ layout(location = 0) in vec2 aPixel;
 layout(location = 1) in vec2 aUv;
 layout(location = 2) in vec4 aColour;
 uniform vec2 uViewport;
+uniform vec2 uAtlasSize;
 out vec2 vUv;
 out vec4 vColour;
 void main() {
   gl_Position = vec4(aPixel.x / uViewport.x * 2.0 - 1.0, 1.0 - aPixel.y / uViewport.y * 2.0, 0.0, 1.0);
-  vUv = aUv;
+  vUv = aUv / uAtlasSize;
   vColour = aColour;
 })";
 
@@ -166,16 +165,9 @@ void main() {
   fragColour = vec4(vColour.rgb, vColour.a * a);
 })";
 
-struct Glyph {
-  float u0, v0, u1, v1;  // in the atlas
-  int w, h, left, top;   // bitmap size and bearing, pixels
-  float advance;         // pixels
-};
-
-// ASCII glyphs of one font at one pixel size, rasterised by FreeType into one R8 texture.
+// A font on the GPU: its glyph atlas (CPU side, growing) and the texture it is uploaded to.
 struct Font {
-  std::map<char, Glyph> glyphs;
-  int pixelSize = 0, ascent = 0, lineHeight = 0;
+  std::unique_ptr<FontFace> face;
   GLuint texture = 0;
 };
 
@@ -183,6 +175,26 @@ struct Font {
 
 std::string defaultFontFile() {
   return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+}
+
+std::string lettersMissing(const std::string& text, const std::string& fontFile) {
+  FT_Library ft;
+  if (FT_Init_FreeType(&ft)) throw RenderError("FreeType cannot start");
+  std::string missing;
+  try {
+    FontFace face(ft, fontFile.empty() ? defaultFontFile() : fontFile, 12);
+    for (char32_t c : decodeUtf8(text)) {
+      const std::string letter = encodeUtf8(c);
+      if ((!face.has(c) || c == U'\uFFFD') && missing.find(letter) == std::string::npos) {
+        missing += letter;
+      }
+    }
+  } catch (...) {
+    FT_Done_FreeType(ft);
+    throw;
+  }
+  FT_Done_FreeType(ft);
+  return missing;
 }
 
 struct Renderer::Impl {
@@ -200,8 +212,14 @@ struct Renderer::Impl {
   GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, instanceVbo = 0;
   std::array<GLsizei, 4> lodStart{};
   GLuint lineVao = 0, lineVbo = 0, textVao = 0, textVbo = 0;
+  FT_Library freetype = nullptr;
   Font small, large;
   Image image;
+  ~Impl() {
+    small.face.reset();
+    large.face.reset();
+    if (freetype) FT_Done_FreeType(freetype);
+  }
   std::string rendererName;
 
   GLuint shader(GLenum type, const char* src) {
@@ -270,74 +288,43 @@ struct Renderer::Impl {
     }
   }
 
-  void makeFont(Font& font, FT_Face face, int pixelSize) {
-    FT_Set_Pixel_Sizes(face, 0, pixelSize);
-    font.pixelSize = pixelSize;
-    font.ascent = static_cast<int>(face->size->metrics.ascender >> 6);
-    font.lineHeight = static_cast<int>(face->size->metrics.height >> 6);
-    const int atlasW = 1024;
-    int x = 1, y = 1, rowH = 0;
-    std::vector<unsigned char> atlas(atlasW * 512, 0);
-    int atlasH = 1;
-    for (char c = 32; c < 127; ++c) {
-      if (FT_Load_Char(face, c, FT_LOAD_RENDER)) continue;
-      const FT_Bitmap& bm = face->glyph->bitmap;
-      const int w = static_cast<int>(bm.width), h = static_cast<int>(bm.rows);
-      if (x + w + 1 > atlasW) x = 1, y += rowH + 1, rowH = 0;
-      if (y + h + 1 > 512) throw RenderError("font atlas too small");
-      for (int r = 0; r < h; ++r)
-        std::memcpy(&atlas[(y + r) * atlasW + x], bm.buffer + r * bm.pitch, w);
-      font.glyphs[c] = {static_cast<float>(x),
-                        static_cast<float>(y),
-                        static_cast<float>(x + w),
-                        static_cast<float>(y + h),
-                        w,
-                        h,
-                        face->glyph->bitmap_left,
-                        face->glyph->bitmap_top,
-                        static_cast<float>(face->glyph->advance.x) / 64.0f};
-      x += w + 1;
-      rowH = std::max(rowH, h);
-      atlasH = std::max(atlasH, y + h + 1);
-    }
-    for (auto& [c, g] : font.glyphs) {
-      g.u0 /= atlasW, g.u1 /= atlasW, g.v0 /= atlasH, g.v1 /= atlasH;
-    }
-    gl.GenTextures(1, &font.texture);
+  // Uploads the glyphs that came since the last frame.
+  void upload(Font& font) {
+    FontFace& f = *font.face;
+    if (!f.takeChanges()) return;
+    if (font.texture == 0) gl.GenTextures(1, &font.texture);
     gl.BindTexture(GL_TEXTURE_2D, font.texture);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, atlasW, atlasH, 0, GL_RED, GL_UNSIGNED_BYTE,
-                  atlas.data());
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, f.atlasWidth(), f.atlasHeight(), 0, GL_RED,
+                  GL_UNSIGNED_BYTE, f.atlas().data());
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
 
-  // Text quads in pixels; (x, y) is the top-left of the first line.
-  void addText(std::vector<float>& out, const Font& font, const std::string& text, float x, float y,
+  // Text quads in pixels; (x, y) is the top-left of the first line. Texture coordinates are
+  // in atlas pixels, normalised when drawn (the atlas may grow meanwhile).
+  void addText(std::vector<float>& out, Font& font, const std::string& text, float x, float y,
                const Rgba& c) {
-    const float baseline = y + font.ascent;
+    FontFace& f = *font.face;
+    const float baseline = y + f.ascent();
     float pen = x;
-    for (char ch : text) {
-      auto it = font.glyphs.find(ch);
-      if (it == font.glyphs.end()) continue;
-      const Glyph& g = it->second;
+    for (char32_t ch : decodeUtf8(text)) {
+      const FontFace::Glyph& g = f.glyph(ch);
       const float x0 = pen + g.left, y0 = baseline - g.top, x1 = x0 + g.w, y1 = y0 + g.h;
-      const float quad[6][4] = {{x0, y0, g.u0, g.v0}, {x1, y0, g.u1, g.v0}, {x1, y1, g.u1, g.v1},
-                                {x0, y0, g.u0, g.v0}, {x1, y1, g.u1, g.v1}, {x0, y1, g.u0, g.v1}};
+      const float u0 = g.x, v0 = g.y, u1 = g.x + g.w, v1 = g.y + g.h;
+      const float quad[6][4] = {{x0, y0, u0, v0}, {x1, y0, u1, v0}, {x1, y1, u1, v1},
+                                {x0, y0, u0, v0}, {x1, y1, u1, v1}, {x0, y1, u0, v1}};
       for (const auto& q : quad)
         out.insert(out.end(), {q[0], q[1], q[2], q[3], c(0), c(1), c(2), c(3)});
       pen += g.advance;
     }
   }
 
-  float textWidth(const Font& font, const std::string& text) const {
+  float textWidth(Font& font, const std::string& text) {
     float w = 0;
-    for (char ch : text) {
-      auto it = font.glyphs.find(ch);
-      if (it != font.glyphs.end()) w += it->second.advance;
-    }
+    for (char32_t ch : decodeUtf8(text)) w += font.face->glyph(ch).advance;
     return w;
   }
 
@@ -404,14 +391,18 @@ struct Renderer::Impl {
     gl.Enable(GL_CULL_FACE);
   }
 
-  void drawText(const std::vector<float>& quads, const Font* font) {
+  void drawText(const std::vector<float>& quads, Font* font) {
     if (quads.empty()) return;
+    Font& f = font ? *font : small;
+    upload(f);
     gl.UseProgram(textProg);
     gl.Uniform2f(gl.GetUniformLocation(textProg, "uViewport"), width, height);
+    gl.Uniform2f(gl.GetUniformLocation(textProg, "uAtlasSize"), f.face->atlasWidth(),
+                 f.face->atlasHeight());
     gl.Uniform1i(gl.GetUniformLocation(textProg, "uSolid"), font == nullptr ? 1 : 0);
     gl.Uniform1i(gl.GetUniformLocation(textProg, "uAtlas"), 0);
     gl.ActiveTexture(GL_TEXTURE0);
-    gl.BindTexture(GL_TEXTURE_2D, font ? font->texture : small.texture);
+    gl.BindTexture(GL_TEXTURE_2D, f.texture);
     gl.BindVertexArray(textVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, textVbo);
     gl.BufferData(GL_ARRAY_BUFFER, quads.size() * sizeof(float), quads.data(), GL_STREAM_DRAW);
@@ -466,6 +457,19 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
 #undef FINDPATH_GL_LOAD
   const auto* name = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
   r.rendererName = name ? name : "unknown";
+  // What this GL can hold, asked before anything is allocated.
+  GLint maxRenderbuffer = 0, maxSamples = 0;
+  gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxRenderbuffer);
+  gl.GetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+  if (width > maxRenderbuffer || height > maxRenderbuffer) {
+    throw RenderError("this OpenGL (" + r.rendererName + ") draws at most " +
+                      std::to_string(maxRenderbuffer) + " pixels a side, asked for " +
+                      std::to_string(width) + "x" + std::to_string(height));
+  }
+  if (maxSamples < kSamples) {
+    throw RenderError("this OpenGL (" + r.rendererName + ") has no " + std::to_string(kSamples) +
+                      "x multisampling");
+  }
   r.makeFramebuffers();
   r.sphereProg = r.program(kSphereVs, kSphereFs);
   r.lineProg = r.program(kLineVs, kFlatFs);
@@ -507,19 +511,13 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.attrib(1, 2, 8, 2);
   r.attrib(2, 4, 8, 4);
 
-  FT_Library ft;
-  if (FT_Init_FreeType(&ft)) throw RenderError("FreeType cannot start");
-  FT_Face face;
+  if (FT_Init_FreeType(&r.freetype)) throw RenderError("FreeType cannot start");
   const std::string file = fontFile.empty() ? defaultFontFile() : fontFile;
-  if (FT_New_Face(ft, file.c_str(), 0, &face)) {
-    FT_Done_FreeType(ft);
-    throw RenderError(file + ": cannot be read as a font (install fonts-dejavu-core)");
-  }
   const double scale = height / 720.0;
-  r.makeFont(r.small, face, std::max(9, static_cast<int>(std::lround(17 * scale))));
-  r.makeFont(r.large, face, std::max(12, static_cast<int>(std::lround(30 * scale))));
-  FT_Done_Face(face);
-  FT_Done_FreeType(ft);
+  r.small.face = std::make_unique<FontFace>(r.freetype, file,
+                                            std::max(9, static_cast<int>(std::lround(17 * scale))));
+  r.large.face = std::make_unique<FontFace>(
+      r.freetype, file, std::max(12, static_cast<int>(std::lround(30 * scale))));
   r.image = {width, height, std::vector<std::uint8_t>(static_cast<size_t>(width) * height * 3)};
 }
 
@@ -648,27 +646,47 @@ void Renderer::draw(const SceneView& view) {
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   std::vector<float> boxes, text, big;
-  for (const LabelItem& l : view.labels) {
-    double x, y;
-    if (!project(view.camera, r.width, r.height, l.anchor, x, y)) continue;
-    r.addText(text, r.small, l.text, static_cast<float>(x) + l.dx * scale,
-              static_cast<float>(y) + l.dy * scale - r.small.ascent * 0.5f, l.colour);
+  // Labels by priority, each kept inside the image, and left out where it would overlap one
+  // already placed: tick values never pile up, a name is never cut at the edge.
+  std::vector<const LabelItem*> order;
+  for (const LabelItem& l : view.labels) order.push_back(&l);
+  std::stable_sort(order.begin(), order.end(), [](const LabelItem* a, const LabelItem* b) {
+    return a->priority > b->priority;
+  });
+  std::vector<Eigen::Vector4f> placed;  // x0, y0, x1, y1
+  const float line = static_cast<float>(r.small.face->lineHeight());
+  for (const LabelItem* l : order) {
+    double ax, ay;
+    if (!project(view.camera, r.width, r.height, l->anchor, ax, ay)) continue;
+    const float w = r.textWidth(r.small, l->text);
+    float x = static_cast<float>(ax) + l->dx * scale;
+    float y = static_cast<float>(ay) + l->dy * scale - r.small.face->ascent() * 0.5f;
+    if (x + w < 0 || y + line < 0 || x > r.width || y > r.height) continue;  // far off: none
+    x = std::clamp(x, 0.0f, std::max(0.0f, r.width - w));
+    y = std::clamp(y, 0.0f, std::max(0.0f, r.height - line));
+    const Eigen::Vector4f box(x - 2, y, x + w + 2, y + line);
+    const bool overlaps = std::any_of(placed.begin(), placed.end(), [&](const Eigen::Vector4f& p) {
+      return box(0) < p(2) && p(0) < box(2) && box(1) < p(3) && p(1) < box(3);
+    });
+    if (overlaps) continue;
+    placed.push_back(box);
+    r.addText(text, r.small, l->text, x, y, l->colour);
   }
   if (!view.overlay.empty()) {
     const float pad = 8 * scale;
     float w = 0;
     for (const std::string& line : view.overlay) w = std::max(w, r.textWidth(r.small, line));
-    r.addRect(boxes, pad, pad, 3 * pad + w, 3 * pad + view.overlay.size() * r.small.lineHeight,
-              Rgba(1, 1, 1, 0.75f));
+    r.addRect(boxes, pad, pad, 3 * pad + w,
+              3 * pad + view.overlay.size() * r.small.face->lineHeight(), Rgba(1, 1, 1, 0.75f));
     for (size_t k = 0; k < view.overlay.size(); ++k) {
-      r.addText(text, r.small, view.overlay[k], 2 * pad, 2 * pad + k * r.small.lineHeight,
+      r.addText(text, r.small, view.overlay[k], 2 * pad, 2 * pad + k * r.small.face->lineHeight(),
                 view.overlayColour);
     }
   }
   if (!view.alert.empty()) {
     const float pad = 8 * scale, w = r.textWidth(r.large, view.alert);
-    r.addRect(boxes, r.width - w - 3 * pad, pad, r.width - pad, 3 * pad + r.large.lineHeight,
-              Rgba(1, 0.92f, 0.92f, 0.9f));
+    r.addRect(boxes, r.width - w - 3 * pad, pad, r.width - pad,
+              3 * pad + r.large.face->lineHeight(), Rgba(1, 0.92f, 0.92f, 0.9f));
     r.addText(big, r.large, view.alert, r.width - w - 2 * pad, 2 * pad,
               Rgba(0.8f, 0.05f, 0.05f, 1));
   }
@@ -682,12 +700,17 @@ void Renderer::draw(const SceneView& view) {
                      GL_NEAREST);
 }
 
-void Renderer::present(int fbWidth, int fbHeight) {
+void Renderer::present(int fbWidth, int fbHeight, int sceneWidth) {
   Impl& r = *impl_;
-  r.gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+  const int w = sceneWidth > 0 ? std::min(sceneWidth, fbWidth) : fbWidth;
   r.gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  r.gl.BlitFramebuffer(0, 0, r.width, r.height, 0, 0, fbWidth, fbHeight, GL_COLOR_BUFFER_BIT,
-                       GL_LINEAR);
+  if (w < fbWidth) {
+    r.gl.Viewport(0, 0, fbWidth, fbHeight);
+    r.gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    r.gl.Clear(GL_COLOR_BUFFER_BIT);
+  }
+  r.gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+  r.gl.BlitFramebuffer(0, 0, r.width, r.height, 0, 0, w, fbHeight, GL_COLOR_BUFFER_BIT, GL_LINEAR);
   r.gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   r.gl.Viewport(0, 0, fbWidth, fbHeight);
 }

@@ -18,8 +18,12 @@ constexpr int kTrailPoints = 1500;
 constexpr int kAllTrailPoints = 20000;
 // Contacts named in the alert and marked; the rest are counted.
 constexpr int kShownContacts = 3;
-// Beyond this many objects, labels would hide the scene: none are drawn.
+// Beyond this many labels of a kind, they would hide the scene (Labels::Auto).
 constexpr int kMostLabels = 40;
+
+// Label priorities (see LabelItem).
+constexpr int kTickPriority = 0, kObstaclePriority = 1, kTargetPriority = 2, kObjectPriority = 3,
+              kContactPriority = 4;
 
 std::string fixed(double v, int digits) {
   char buf[64];
@@ -121,6 +125,25 @@ void SceneBuilder::useMeshes(const SceneMeshes& meshes) {
   modelMeshes_ = meshes.models;
 }
 
+bool SceneBuilder::showObjectLabels() const {
+  if (!style_.labels || style_.names == Labels::None) return false;
+  return style_.names != Labels::Auto || model_.objectCount() <= kMostLabels;
+}
+
+bool SceneBuilder::showTargetLabels() const {
+  if (!style_.labels) return false;
+  if (style_.names == Labels::Auto) return model_.objectCount() <= kMostLabels;
+  return style_.names == Labels::All;
+}
+
+bool SceneBuilder::showObstacleLabels() const {
+  if (!style_.labels) return false;
+  if (style_.names == Labels::Auto) {
+    return model_.objectCount() + model_.obstacleCount() <= kMostLabels;
+  }
+  return style_.names == Labels::All;
+}
+
 int SceneBuilder::sampleBefore(double t) const {
   const auto it = std::upper_bound(tr_.time.begin(), tr_.time.end(), t);
   return std::max(0, static_cast<int>(it - tr_.time.begin()) - 1);
@@ -144,21 +167,21 @@ void SceneBuilder::addGrid(SceneView& v) const {
   };
   for (double x = x0; x <= x1 + 1e-9 * sp; x += sp) {
     line({x, y0, z0}, {x, y1, z0}, gridColour, 1.0f);
-    v.labels.push_back({{x, y0, z0}, tick(x, sp), tickColour, -8.0f, 14.0f});
+    v.labels.push_back({{x, y0, z0}, tick(x, sp), tickColour, -8.0f, 14.0f, kTickPriority});
   }
   for (double y = y0; y <= y1 + 1e-9 * sp; y += sp) {
     line({x0, y, z0}, {x1, y, z0}, gridColour, 1.0f);
-    v.labels.push_back({{x1, y, z0}, tick(y, sp), tickColour, 8.0f, 0.0f});
+    v.labels.push_back({{x1, y, z0}, tick(y, sp), tickColour, 8.0f, 0.0f, kTickPriority});
   }
   line({x0, y0, z0}, {x1, y0, z0}, axisColour, 2.0f);
   line({x1, y0, z0}, {x1, y1, z0}, axisColour, 2.0f);
   line({x0, y0, z0}, {x0, y0, z1}, axisColour, 2.0f);
   for (double z = z0; z <= z1 + 1e-9 * zr; z += zr) {
-    v.labels.push_back({{x0, y0, z}, tick(z, zr), tickColour, -36.0f, 0.0f});
+    v.labels.push_back({{x0, y0, z}, tick(z, zr), tickColour, -36.0f, 0.0f, kTickPriority});
   }
-  v.labels.push_back({{0.5 * (x0 + x1), y0, z0}, "x", axisColour, 0.0f, 34.0f});
-  v.labels.push_back({{x1, 0.5 * (y0 + y1), z0}, "y", axisColour, 44.0f, 0.0f});
-  v.labels.push_back({{x0, y0, z1}, "z", axisColour, -6.0f, -22.0f});
+  v.labels.push_back({{0.5 * (x0 + x1), y0, z0}, "x", axisColour, 0.0f, 34.0f, kTickPriority});
+  v.labels.push_back({{x1, 0.5 * (y0 + y1), z0}, "y", axisColour, 44.0f, 0.0f, kTickPriority});
+  v.labels.push_back({{x0, y0, z1}, "z", axisColour, -6.0f, -22.0f, kTickPriority});
 }
 
 void SceneBuilder::addStatic(SceneView& v) const {
@@ -171,11 +194,11 @@ void SceneBuilder::addStatic(SceneView& v) const {
       v.meshes.push_back({obstacleMeshes_[q], Eigen::Matrix4d::Identity(),
                           Rgba(ob.mesh.colour(0), ob.mesh.colour(1), ob.mesh.colour(2), 1.0f)});
     }
-    if (style_.labels) {
+    if (showObstacleLabels()) {
       const Eigen::Vector3d top = ob.mesh.vertices.colwise().maxCoeff().transpose();
       const Eigen::Vector3d mid = 0.5 * (ob.mesh.vertices.colwise().minCoeff().transpose() + top);
       v.labels.push_back({Eigen::Vector3d(mid(0), mid(1), top(2)), ob.name,
-                          Rgba(0.3f, 0.3f, 0.33f, 1.0f), 0.0f, -12.0f});
+                          Rgba(0.3f, 0.3f, 0.33f, 1.0f), 0.0f, -12.0f, kObstaclePriority});
     }
   }
   for (int k = 0; k < model_.fixedCount(); ++k) {
@@ -185,9 +208,10 @@ void SceneBuilder::addStatic(SceneView& v) const {
     c(3) = k < n ? 0.28f : 0.9f;
     const Eigen::Vector3d center = model_.fixedCenter().row(k).transpose();
     v.spheres.push_back({center, model_.fixedRadius()(k), c});
-    if (style_.labels && n <= kMostLabels) {
+    if (k < n ? showTargetLabels() : showObstacleLabels()) {
       Rgba lc = k < n ? objectColour(k) : Rgba(0.3f, 0.3f, 0.33f, 1.0f);
-      v.labels.push_back({center, model_.fixedName(k), lc, 12.0f, 12.0f});
+      v.labels.push_back({center, model_.fixedName(k), lc, 12.0f, 12.0f,
+                          k < n ? kTargetPriority : kObstaclePriority});
     }
   }
   if (style_.ghost) {
@@ -241,8 +265,9 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
     } else {
       v.spheres.push_back({p, model_.objectRadius()(i), objectColour(i)});
     }
-    if (style_.labels && n <= kMostLabels)
-      v.labels.push_back({p, model_.objectName(i), objectColour(i), 14.0f, -14.0f});
+    if (showObjectLabels())
+      v.labels.push_back(
+          {p, model_.objectName(i), objectColour(i), 14.0f, -14.0f, kObjectPriority});
     if (style_.trails) {
       LineItem l{{}, objectColour(i), 2.5f};
       for (int s = 0; s <= last; s += stride)
@@ -267,7 +292,8 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
         if (now++ >= kShownContacts) continue;
         touching += (touching.empty() ? "" : ", ") + c.a + "-" + c.b;
         // The point lies inside both spheres: a label on top shows where.
-        v.labels.push_back({c.where, "x contact", Rgba(0.85f, 0.0f, 0.0f, 1.0f), -5.0f, 18.0f});
+        v.labels.push_back(
+            {c.where, "x contact", Rgba(0.85f, 0.0f, 0.0f, 1.0f), -5.0f, 18.0f, kContactPriority});
       }
     }
     if (now > kShownContacts) touching += " and " + std::to_string(now - kShownContacts) + " more";
@@ -322,7 +348,10 @@ CameraView SceneBuilder::camera(const std::string& name, double t, double aspect
     if (v.name == name) return {v.eye, v.lookAt, Eigen::Vector3d::UnitZ(), v.fov};
   }
   CameraView c;
-  c.fovY = 35.0;
+  // Views along an axis look through a narrow field, from far: nearly orthographic, so that the
+  // near side of the box does not dwarf the far one and the scene fills the picture.
+  const bool along = name == "top" || name == "front" || name == "side";
+  c.fovY = along ? 8.0 : 35.0;
   const Eigen::Vector3d center = 0.5 * (boxLo_ + boxHi_);
   const double radius = 0.5 * (boxHi_ - boxLo_).norm();
   // Far enough that the bounding sphere fits the vertical field of view, with room for labels.
@@ -359,10 +388,17 @@ CameraView SceneBuilder::fit(CameraView c, double aspect) const {
                               (corner & 2) ? boxHi_(1) : boxLo_(1),
                               (corner & 4) ? boxHi_(2) : boxLo_(2));
       double x, y;
-      if (!project(c, w, h, p, x, y)) return c;
+      if (!project(c, w, h, p, x, y)) {
+        x0 = -1e300;  // behind the camera: back off and measure again
+        break;
+      }
       x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
     const Eigen::Vector3d fwd = (c.target - c.eye).normalized();
+    if (x0 == -1e300) {
+      c.eye = c.target - 2.0 * (c.target - c.eye);
+      continue;
+    }
     const Eigen::Vector3d right = fwd.cross(c.up).normalized(), up = right.cross(fwd);
     const double d = (c.target - c.eye).norm();
     const double perPixel = 2.0 * d * std::tan(0.5 * c.fovY * M_PI / 180.0) / h;

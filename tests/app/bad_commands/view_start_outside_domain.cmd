@@ -1,1 +1,1 @@
-view tests/io/bad_scenarios/starts_in_obstacle.json --frames 1 --report {out}/state.json
+view tests/io/bad_scenarios/starts_in_obstacle.json --frames 1 --report {out}

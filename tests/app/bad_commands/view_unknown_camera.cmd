@@ -1,1 +1,1 @@
-view assets/scenarios/example1.json --camera nope --frames 1 --report {out}/state.json
+view assets/scenarios/example1.json --camera nope --frames 1 --report {out}

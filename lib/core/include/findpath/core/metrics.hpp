@@ -129,6 +129,8 @@ class RunMonitor : public StepObserver {
   void observe(double t, const Points& x, const Points& v, const Points& u,
                double liapunov) override;
   Report finish();
+  // The smallest clearance, surface to surface, over the pairs at the last step observed.
+  double lastClearance() const;
 
  private:
   struct Impl;

@@ -53,7 +53,9 @@ struct ViewerState {
     double pixelX = 0, pixelY = 0;  // where the camera shows its centre
     bool visible = false;
   };
-  int frames = 0, restarts = 0, width = 0, height = 0;
+  int frames = 0, restarts = 0;
+  int width = 0, height = 0;  // the window's, pixels
+  int sceneWidth = 0;         // of which the scene beside the panel
   double seconds = 0, fps = 0, drawFps = 0, speed = 1, simTime = 0;
   bool paused = false;
   std::string error;

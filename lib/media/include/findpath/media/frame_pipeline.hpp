@@ -28,6 +28,12 @@ struct PipelineOptions {
   int pngLevel = 1;
 };
 
+// Frames waiting per queue: enough to ride out a slow PNG (8 at most), few enough that the
+// queues hold at most this many bytes (8 frames of 1280x720 RGB are 22 MB; one of 8192x8192 is
+// 201 MB, and then one waits).
+constexpr double kQueueBytes = 64.0 * 1024 * 1024;
+size_t queuedFrames(int width, int height);
+
 class FramePipeline {
  public:
   // Starts ffmpeg when a video is asked for. Throws MediaError (no ffmpeg, odd size, ...).
@@ -47,6 +53,7 @@ class FramePipeline {
   void fail(const std::string& why);
 
   PipelineOptions opt_;
+  size_t depth_;
   std::unique_ptr<PipedChild> ffmpeg_;
   std::unique_ptr<AtomicFile> video_;
   std::mutex m_;

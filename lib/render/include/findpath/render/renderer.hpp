@@ -39,8 +39,9 @@ class Renderer : public MeshStore {
   // What the context's own framebuffer (a window) shows now, e.g. with a GUI drawn over the
   // frame; valid until the next draw or read.
   const Image& readWindow(int framebufferWidth, int framebufferHeight);
-  // Copies the last drawn frame to the context's own framebuffer (a window), scaled to fit.
-  void present(int framebufferWidth, int framebufferHeight);
+  // Copies the last drawn frame to the context's own framebuffer (a window) of this size, into
+  // its left `sceneWidth` pixels (all of it if 0), the rest cleared to the background.
+  void present(int framebufferWidth, int framebufferHeight, int sceneWidth = 0);
 
   int width() const;
   int height() const;
@@ -55,5 +56,9 @@ class Renderer : public MeshStore {
 
 // The font findpath uses when none is given.
 std::string defaultFontFile();
+
+// The letters of UTF-8 `text` that the font has no glyph for, as UTF-8 (empty: it has them
+// all). They would be drawn as a replacement mark: a command refuses such names up front.
+std::string lettersMissing(const std::string& text, const std::string& fontFile = "");
 
 }  // namespace findpath

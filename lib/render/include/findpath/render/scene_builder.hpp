@@ -14,10 +14,19 @@
 
 namespace findpath {
 
+// Which names a frame shows beside what it draws.
+enum class Labels {
+  Auto,     // all for a few dozen things, the objects' for a few dozen objects, else none
+  All,      // objects, targets and obstacles
+  Objects,  // objects only
+  None,
+};
+
 struct SceneStyle {
   bool trails = true;  // the path travelled so far
   bool ghost = false;  // the whole path, faint
-  bool labels = true;  // A1, T1, ... beside objects and targets
+  bool labels = true;  // names beside what is drawn, as `names` says (L in the viewer)
+  Labels names = Labels::Auto;
   bool grid = true;    // ground grid and axes with tick labels
   std::string engine;  // shown in the overlay
 };
@@ -79,6 +88,9 @@ class SceneBuilder {
                     const CameraView& camera) const;
   CameraView fit(CameraView c, double aspect) const;
   void addGrid(SceneView& v) const;
+  bool showObjectLabels() const;
+  bool showTargetLabels() const;
+  bool showObstacleLabels() const;
   Points positionsAt(double t) const;
   int sampleBefore(double t) const;
 

@@ -56,11 +56,14 @@ struct LineItem {
 };
 
 // Text anchored at a point of the scene, offset in pixels.
+// Text anchored at a point of the scene, offset in pixels. Where labels would overlap, the one
+// of higher priority is drawn and the other left out, so that text never piles up unreadably.
 struct LabelItem {
   Eigen::Vector3d anchor;
   std::string text;
   Rgba colour;
   float dx = 0.0f, dy = 0.0f;
+  int priority = 0;  // contacts 4, objects 3, targets 2, obstacles 1, axes and ticks 0
 };
 
 struct SceneView {

@@ -1,0 +1,1 @@
+view assets/scenarios/example1.json --frames 5 --keys R@x --report {out}
