@@ -80,9 +80,7 @@ void bulletSubsteps(benchmark::State& state) {
                            : fp::latticeScenario(n, 0, 7);
   if (n != 3) sc.duration = 0.1;
   const fp::Model model(sc);
-  const fp::Trajectory reference = fp::runRk4(model);
   fp::BulletOptions opt;
-  opt.reference = &reference;
   opt.clearanceQueries = false;
   long long substeps = 0;
   for (auto _ : state) {

@@ -1,6 +1,6 @@
 # The command-line tool: one file per command, the run pipeline they share, and main.
 add_executable(findpath main.cpp cli.cpp pipeline.cpp progress.cpp verdict.cpp
-  simulate.cpp validate.cpp render.cpp study.cpp sweep.cpp)
+  simulate.cpp validate.cpp render.cpp study.cpp sweep.cpp generate.cpp)
 target_link_libraries(findpath PRIVATE findpath::core findpath::io findpath::physics findpath::render
   findpath::platform findpath::media CLI11::CLI11 findpath_flags)
 target_compile_definitions(findpath PRIVATE FINDPATH_VERSION="${PROJECT_VERSION}")

@@ -93,6 +93,14 @@ const std::atomic<bool>& stopFlag() {
   return gStop;
 }
 
+void addTrajectoryOption(CLI::App* cmd, std::string& format) {
+  cmd->add_option("--trajectory", format,
+                  "How the samples are written as the run goes: csv (trajectory.csv), npy "
+                  "(trajectory.npy and time.npy, for NumPy and pandas), none, or auto (default: "
+                  "csv up to a million rows, else npy)")
+      ->check(oneOf({"auto", "csv", "npy", "none"}));
+}
+
 int reportError(const std::exception_ptr& error) {
   auto say = [](const std::string& message, int code) {
     std::cerr << "findpath: " << message << "\n";

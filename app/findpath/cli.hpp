@@ -43,6 +43,8 @@ struct RunOptions {
 
 // The scenario positional, --controller, --avoidance, --out, --threads, -q and --no-plots.
 void addRunOptions(CLI::App* command, RunOptions& options);
+// --trajectory csv|npy|none|auto, where a command writes the run's samples.
+void addTrajectoryOption(CLI::App* command, std::string& format);
 
 // Number options as findpath says everything else: what was expected and what came. NaN and
 // infinity are outside every bound (CLI11's Range lets NaN through).

@@ -9,6 +9,7 @@ Command addSimulate(CLI::App& app);
 Command addValidate(CLI::App& app);
 Command addRender(CLI::App& app);
 Command addSweep(CLI::App& app);
+Command addGenerate(CLI::App& app);
 #ifdef FINDPATH_WITH_VIEWER
 Command addView(CLI::App& app);
 #endif

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "findpath/core/format.hpp"
+#include "findpath/core/integrator.hpp"
 #include "findpath/core/memory.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/validation.hpp"
@@ -72,23 +73,14 @@ void checkRun(const Model& model, const EngineOptions& options, const std::strin
     const std::string problem = physicsStepProblem(model, options.physicsStep);
     if (!problem.empty()) throw UsageError("--physics-step", problem);
   }
-  // A Bullet run keeps its RK4 reference beside its own trajectory.
-  const int copies = (options.bullet() ? 2 : 1) * parallelRuns;
+  // Only what is kept in memory counts: the files are streamed.
+  if (options.keepEvery <= 0) return;
   const double available = availableMemory();
   try {
-    requireTrajectoryMemory(model, options.sampleEvery, copies, available);
+    requireTrajectoryMemory(model, options.keepEvery, parallelRuns, available);
   } catch (const MemoryError& e) {
     std::string expected = e.expected();
-    const double perSample = (1.0 + 9.0 * model.objectCount()) * 8.0;
-    if (remedy == MemoryRemedy::SampleEvery) {
-      // The smallest K for which the samples fit.
-      const double fit = kMemoryShare * available / (copies * perSample) - 2.0;
-      const double steps = std::ceil(model.duration() / model.step());
-      if (fit >= 2.0 && steps / fit < 2e9) {
-        expected += ", or keep every K-th step with --sample-every " +
-                    formatNumber(std::ceil(steps / fit), 12);
-      }
-    } else if (remedy == MemoryRemedy::Jobs) {
+    if (remedy == MemoryRemedy::Jobs) {
       const double runs = std::floor(kMemoryShare * available / (e.need() / parallelRuns));
       if (runs >= 1.0) expected += ", or fewer runs at once with --jobs " + formatNumber(runs, 12);
     }
@@ -96,42 +88,77 @@ void checkRun(const Model& model, const EngineOptions& options, const std::strin
   }
 }
 
-RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPool* pool) {
+RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPool* pool,
+                     std::vector<StepObserver*> sinks) {
   RunResult run;
   run.engine = options.engine;
   const auto start = std::chrono::steady_clock::now();
   // Metrics on every step of the reported engine; the samples only thin what is stored.
   RunMonitor monitor(model, stepCount(model));
-  Recorder samples(run.trajectory, options.sampleEvery);
-  Observers reported{&samples, &monitor};
-  const Rk4Options rk4{1, pool};
-  if (!options.bullet()) {
-    run.trajectory.failure = runRk4(model, rk4, reported);
-  } else {
-    // The RK4 reference in full: Bullet's automatic substep and its deviation are measured
-    // against it.
-    Trajectory reference;
-    Recorder whole(reference, 1);
-    Observers referenceAndReported{&whole, &samples, &monitor};
-    const bool reportRk4 = options.engine == Engine::Rk4;
-    const std::string referenceFailure =
-        runRk4(model, rk4, reportRk4 ? static_cast<StepObserver&>(referenceAndReported) : whole);
-    whole.finish();
+  Recorder kept(run.trajectory, options.keepEvery);
+  if (options.keepEvery > 0) {
+    run.trajectory.reserve(stepCount(model) / options.keepEvery + 2, model.objectCount());
+    sinks.push_back(&kept);
+  }
+  sinks.push_back(&monitor);
+  auto report = [&](double t, const Points& x, const Points& v, const Points& u, double l) {
+    for (StepObserver* s : sinks) s->observe(t, x, v, u, l);
+    run.end = t;
+  };
+  Integrator integrator(model, pool);
+  std::unique_ptr<BulletSession> session;
+  if (options.bullet()) {
     BulletOptions bo;
     bo.physicsStep = options.physicsStep;
-    bo.reference = &reference;
     bo.contactResponse = options.contactResponse;
     bo.clearanceQueries = options.clearanceQueries;
     bo.pool = pool;
-    DeviationMeter deviation(reference);
-    Observers judged{&deviation, &samples, &monitor};
-    Validation val =
-        runBullet(model, bo, reportRk4 ? static_cast<StepObserver&>(deviation) : judged);
-    val.deviationFromRk4 = deviation.largest();
-    run.trajectory.failure = reportRk4 ? referenceFailure : val.failure;
+    session = std::make_unique<BulletSession>(model, bo);
+  }
+  const bool reportBullet = options.engine == Engine::Bullet;
+  std::string rk4Failure, bulletFailure;
+  double deviation = 0.0;
+  Points x, v, u;
+  const int steps = stepCount(model);
+  for (int s = 0; s <= steps; ++s) {
+    const double t = s == 0 ? 0.0 : gridTime(model, s);
+    if (s > 0 && rk4Failure.empty()) rk4Failure = integrator.advanceTo(t);
+    const bool rk4Here = rk4Failure.empty();
+    bool bulletHere = false;
+    if (session && bulletFailure.empty()) {
+      session->advanceTo(t);
+      session->state(x, v);
+      Controller& c = session->controller();
+      c.accelerations(x, v, u);
+      if (!x.allFinite() || !v.allFinite() || !c.inDomain()) {
+        bulletFailure = describeFailure(model, x, v, t);
+      } else {
+        bulletHere = true;
+        session->measureClearance(t);
+        // The deviation between the two runs while both go on.
+        if (rk4Here) {
+          deviation = std::max(deviation, (x - integrator.position()).rowwise().norm().maxCoeff());
+        }
+        if (reportBullet) report(t, x, v, u, c.liapunov(v));
+      }
+    }
+    if (!reportBullet && rk4Here) {
+      report(t, integrator.position(), integrator.velocity(), integrator.control(),
+             integrator.liapunov());
+    }
+    // The reported engine stopped: so does the run; the judge stops with it, or alone.
+    if (reportBullet ? !bulletHere : !rk4Here) break;
+  }
+  kept.finish();
+  run.failure = reportBullet ? bulletFailure : rk4Failure;
+  run.trajectory.failure = run.failure;
+  run.integration = integrator.stats();
+  if (session) {
+    Validation val = session->validation();
+    val.deviationFromRk4 = deviation;
+    val.failure = bulletFailure;
     run.validation = std::move(val);
   }
-  samples.finish();
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.report = monitor.finish();
   return run;
@@ -143,14 +170,54 @@ std::filesystem::path outputDir(const std::string& out, const std::string& scena
                      : std::filesystem::path(out);
 }
 
+TrajectoryFormat trajectoryFormat(const std::string& choice, const Model& model, int sampleEvery,
+                                  const std::filesystem::path& dir) {
+  const double samples = trajectorySamples(model, sampleEvery);
+  TrajectoryFormat f = choice == "csv"                        ? TrajectoryFormat::Csv
+                       : choice == "npy"                      ? TrajectoryFormat::Npy
+                       : choice == "none"                     ? TrajectoryFormat::None
+                       : samples * model.objectCount() <= 1e6 ? TrajectoryFormat::Csv
+                                                              : TrajectoryFormat::Npy;
+  const double need = trajectoryFileBytes(f, model, samples);
+  const double free = availableDisk(dir);
+  if (free > 0.0 && need > 0.9 * free) {
+    char count[32];
+    std::snprintf(count, sizeof count, "%.0f", samples);
+    throw OutputError(
+        dir.string() + ": writing " + count + " samples of " + std::to_string(model.objectCount()) +
+        " objects to " + trajectoryFiles(f) + " needs about " + formatBytes(need) +
+        ", and the disk there has " + formatBytes(free) +
+        " free; expected a larger --sample-every" +
+        (f == TrajectoryFormat::Csv ? ", --trajectory npy (less than half the size)" : "") +
+        " or --trajectory none");
+  }
+  return f;
+}
+
 void writeRunFiles(const std::filesystem::path& dir, const Model& model, const RunResult& run,
-                   bool interrupted) {
-  writeFileAtomic(dir / "trajectory.csv", trajectoryCsv(model, run.trajectory));
+                   TrajectoryFormat format, bool interrupted) {
+  RunInfo info;
+  info.scenario = model.name();
+  info.engine = toString(run.engine);
+  info.interrupted = interrupted;
+  info.trajectory = trajectoryFiles(format);
+  info.samples = run.samples;
+  info.integration = run.integration;
+  info.failure = run.failure;
+  info.end = run.end;
   writeFileAtomic(
       dir / "report.json",
-      reportJson(model, run.trajectory, run.report,
-                 {model.name(), toString(run.engine), interrupted},
+      reportJson(model, run.report, info,
                  run.engine == Engine::Bullet && run.validation ? &*run.validation : nullptr));
+}
+
+RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,
+                      const std::filesystem::path& dir, TrajectoryFormat format) {
+  TrajectoryFile file(dir, format, model, options.sampleEvery);
+  RunResult run = runEngines(model, options, pool, {&file});
+  file.finish();
+  run.samples = file.samples();
+  return run;
 }
 
 bool writeRunPage(const std::filesystem::path& dir, const Model& m, const RunResult& run,

@@ -9,11 +9,13 @@
 #include <string>
 
 #include "cli.hpp"
+#include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/model.hpp"
 #include "findpath/core/thread_pool.hpp"
 #include "findpath/core/trajectory.hpp"
 #include "findpath/core/validation.hpp"
+#include "findpath/io/trajectory_file.hpp"
 
 namespace findpath {
 
@@ -40,7 +42,9 @@ struct EngineOptions {
   double physicsStep = 0.0;     // Bullet's substep, s; 0 = automatic
   bool contactResponse = false;
   bool clearanceQueries = true;  // Bullet's closest distances at every sample
-  int sampleEvery = 1;
+  int sampleEvery = 1;           // of what is written or kept: every K-th step and the last
+  // Samples kept in memory, every keepEvery-th step (0: none; a render keeps about one a frame).
+  int keepEvery = 0;
   bool bullet() const { return engine == Engine::Bullet || judge; }
 };
 
@@ -54,28 +58,45 @@ enum class MemoryRemedy { None, SampleEvery, Jobs };
 void checkRun(const Model& model, const EngineOptions& options, const std::string& file,
               MemoryRemedy remedy = MemoryRemedy::None, int parallelRuns = 1);
 
-// 4, 5. The engines' runs and what they achieved.
+// 4, 5. The engines' runs and what they achieved. Where Bullet judges, it steps beside findpath's
+// own integration (RK4 or adaptive) in lockstep, one scenario step at a time, so that nothing
+// of either run has to be held to compare them.
 struct RunResult {
   Engine engine = Engine::Rk4;
-  Trajectory trajectory;                 // the reported engine's samples
-  Report report;                         // the analysis of `trajectory`
+  Trajectory trajectory;                 // the kept samples (EngineOptions::keepEvery)
+  std::string failure;                   // the reported engine's, empty if it reached its end
+  double end = 0.0;                      // the time the reported run reached, seconds
+  Report report;                         // what the reported engine's run achieved, every step
   std::optional<Validation> validation;  // Bullet's verdict, where Bullet ran
+  IntegrationStats integration;          // what the integrator did
+  long long samples = 0;                 // samples written (sampleEvery)
   double seconds = 0.0;                  // wall time of the engines
 };
-RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPool* pool);
+// `sinks` see every step of the reported engine (a trajectory file, say).
+RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPool* pool,
+                     std::vector<StepObserver*> sinks = {});
 
-// 6. The run's files: DIR/trajectory.csv and DIR/report.json; and DIR/plots/ with
-// DIR/index.html, which shows the poster and the video only where this run made them.
+// 6. The run's files: its trajectory, streamed as it ran (writeRunFiles' caller opens it with
+// openTrajectory), and DIR/report.json; DIR/plots/ with DIR/index.html, which shows the poster
+// and the video only where this run made them.
 std::filesystem::path outputDir(const std::string& out, const std::string& scenarioName,
                                 const std::string& suffix = "");
+// "csv", "npy", "none" or "auto" (CSV up to a million rows, else npy) to a format; checks that
+// the disk has room for it (OutputError).
+TrajectoryFormat trajectoryFormat(const std::string& choice, const Model& model, int sampleEvery,
+                                  const std::filesystem::path& dir);
 void writeRunFiles(const std::filesystem::path& dir, const Model& model, const RunResult& run,
-                   bool interrupted = false);
+                   TrajectoryFormat format, bool interrupted = false);
 struct PageMedia {
   std::filesystem::path poster, video;  // empty: none made by this run
 };
 struct Verdict;
 // Returns false (after a warning on standard error) if the plots could not be drawn: the page is
 // written all the same and says why. The run's outcome, not the plots, sets the exit code.
+// The engines with the samples streamed to DIR's trajectory file(s) as they come.
+RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,
+                      const std::filesystem::path& dir, TrajectoryFormat format);
+
 bool writeRunPage(const std::filesystem::path& dir, const Model& model, const RunResult& run,
                   const Verdict& verdict, const PageMedia& media = {});
 

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
+#include "findpath/core/rk4.hpp"
 #include "findpath/io/output.hpp"
 #include "findpath/media/frame_pipeline.hpp"
 #include "findpath/platform/context.hpp"
@@ -22,6 +23,7 @@ namespace {
 struct RenderArgs {
   RunOptions run;
   std::string engine = "bullet", camera = "iso", gl = "osmesa", labels = "auto";
+  std::string trajectory = "auto";
   int width = 1280, height = 720;
   double fps = 30.0, physicsStep = 0.0;
   bool noFrames = false, noVideo = false, ghost = false;
@@ -43,6 +45,10 @@ int render(const RenderArgs& a) {
   EngineOptions eo;
   eo.engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
   eo.physicsStep = a.physicsStep;
+  // The frames are drawn from kept samples: every step for a small run, else about one a frame.
+  eo.keepEvery = static_cast<double>(model.objectCount()) * stepCount(model) <= 5e6
+                     ? 1
+                     : std::max(1, static_cast<int>(1.0 / (a.fps * model.step())));
   // Everything that can be refused is refused before any work: the run, the camera, the names
   // the font must draw, the image size, and the GL context and renderer themselves.
   checkRun(model, eo, file);
@@ -70,8 +76,10 @@ int render(const RenderArgs& a) {
   const auto context = makeHeadlessContext(a.gl);
   Renderer renderer([&](const char* name) { return context->proc(name); }, a.width, a.height);
   const std::filesystem::path dir = outputDir(a.run.out, sc.name);
+  const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
+  prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
-  const RunResult run = runEngines(model, eo, &pool);
+  const RunResult run = runRecorded(model, eo, &pool, dir, format);
   const bool bullet = eo.engine == Engine::Bullet;
   SceneStyle style;
   style.ghost = a.ghost;
@@ -83,7 +91,6 @@ int render(const RenderArgs& a) {
   SceneBuilder scene(model, run.trajectory, run.report,
                      bullet ? &run.validation->contacts : nullptr, sc.views, style);
 
-  prepareOutputDir(dir);
   const std::filesystem::path frames = dir / "frames";
   if (!a.noFrames) {
     prepareOutputDir(frames);
@@ -94,7 +101,7 @@ int render(const RenderArgs& a) {
       }
     }
   }
-  writeRunFiles(dir, model, run);
+  writeRunFiles(dir, model, run, format);
 
   const SceneMeshes meshes(renderer, model);
   scene.useMeshes(meshes);
@@ -127,7 +134,7 @@ int render(const RenderArgs& a) {
   }
   progress.finish();
   if (stopFlag()) {
-    writeRunFiles(dir, model, run, true);
+    writeRunFiles(dir, model, run, format, true);
     std::cerr << "findpath: render interrupted after " << drawn << " of " << count
               << " frames; the video and the frames hold those\n";
     return kExitInterrupted;
@@ -185,6 +192,7 @@ Command addRender(CLI::App& app) {
   cmd->add_flag("--no-frames", a.noFrames, "Skip the PNG frames");
   cmd->add_flag("--no-video", a.noVideo, "Skip the video");
   cmd->add_flag("--ghost", a.ghost, "Draw each whole path faintly from the start");
+  addTrajectoryOption(cmd, a.trajectory);
   cmd->add_option("--labels", a.labels,
                   "Names beside what is drawn: all (objects, targets, obstacles), objects, none, "
                   "or auto (default: all up to 40 things, the objects' up to 40 objects, else "

@@ -17,6 +17,7 @@ namespace {
 struct SimulateArgs {
   RunOptions run;
   int sampleEvery = 1;
+  std::string trajectory = "auto";
 };
 
 // One line per object, or for many objects a count and the worst few.
@@ -53,10 +54,18 @@ void printObjects(const Model& m, const Report& rep) {
 
 void printSummary(const Model& m, const RunResult& run) {
   const Report& rep = run.report;
-  std::cout << m.name() << ": rk4, " << toString(m.controller()) << " controller, "
-            << toString(m.avoidance()) << " avoidance, " << stepCount(m) << " steps of "
-            << formatNumber(m.step()) << " s over " << formatNumber(m.duration()) << " s ("
-            << formatNumber(run.seconds * 1e3, 3) << " ms)\n";
+  std::cout << m.name() << ": " << toString(m.integrator()) << ", " << toString(m.controller())
+            << " controller, " << toString(m.avoidance()) << " avoidance"
+            << (m.local() ? ", local L (range " + formatNumber(m.interactionRange()) + ")" : "")
+            << ", " << stepCount(m) << " steps of " << formatNumber(m.step()) << " s over "
+            << formatNumber(m.duration()) << " s";
+  if (m.integrator() == IntegratorKind::Adaptive) {
+    const IntegrationStats& s = run.integration;
+    std::cout << " (" << s.steps << " adaptive steps, "
+              << s.rejectedForError + s.rejectedForCertificate
+              << " rejected: " << s.rejectedForCertificate << " by the certificate)";
+  }
+  std::cout << " in " << formatNumber(run.seconds, 3) << " s\n";
   printObjects(m, rep);
   auto clearance = [](const char* sense, const Clearance& c) {
     if (!c.known()) {
@@ -83,25 +92,28 @@ int simulate(const SimulateArgs& a) {
   // Refused before anything is allocated or written: a run whose samples would not fit.
   checkRun(model, eo, a.run.scenario, MemoryRemedy::SampleEvery);
   const std::filesystem::path dir = outputDir(a.run.out, sc.name);
+  const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, a.sampleEvery, dir);
   prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
-  const RunResult run = runEngines(model, eo, &pool);
-  writeRunFiles(dir, model, run);
+  const RunResult run = runRecorded(model, eo, &pool, dir, format);
+  writeRunFiles(dir, model, run, format);
   const Verdict verdict = verdictOf(model, run);
   const bool plotted = a.run.noPlots || writeRunPage(dir, model, run, verdict);
   if (!a.run.quiet) {
     printSummary(model, run);
     std::cout << "  " << verdict.line << "\n";
-    std::cout << "wrote " << (dir / "trajectory.csv").string() << ", "
+    std::cout << "wrote "
+              << (format == TrajectoryFormat::None
+                      ? ""
+                      : (dir / trajectoryFiles(format)).string() + ", ")
               << (dir / "report.json").string()
               << (a.run.noPlots ? ""
                   : plotted     ? ", plots/ and index.html"
                                 : " and index.html (without plots)")
               << "\n";
   }
-  if (!run.trajectory.failure.empty()) {
-    std::cerr << "findpath: " << a.run.scenario << ": the run failed: " << run.trajectory.failure
-              << "\n";
+  if (!run.failure.empty()) {
+    std::cerr << "findpath: " << a.run.scenario << ": the run failed: " << run.failure << "\n";
   }
   return verdict.code;
 }
@@ -114,6 +126,7 @@ Command addSimulate(CLI::App& app) {
       "simulate",
       "Integrate a scenario with RK4 (the paper's method); write trajectory.csv and report.json");
   addRunOptions(cmd, args->run);
+  addTrajectoryOption(cmd, args->trajectory);
   cmd->add_option("--sample-every", args->sampleEvery,
                   "Keep every K-th step in the trajectory (default 1: every step)")
       ->check(atLeast(1.0));

@@ -237,7 +237,7 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   r.clearanceSolid = rep.solidClearance.value;
   r.collisionFree = run.validation->collisionFree();
   r.monotone = rep.liapunov.monotone;
-  r.completed = run.trajectory.failure.empty() && run.validation->failure.empty();
+  r.completed = run.failure.empty() && run.validation->failure.empty();
   r.allArrived = rep.allArrived;
   return r;
 }

@@ -19,6 +19,7 @@ struct ValidateArgs {
   RunOptions run;  // its scenario is each of `scenarios` in turn
   double physicsStep = 0.0;
   bool contactResponse = false;
+  std::string trajectory = "auto";
 };
 
 // One validated scenario, for the summary table.
@@ -49,10 +50,11 @@ Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
   checkRun(model, eo, file);
   std::filesystem::path dir = outputDir(a.run.out, sc.name);
   if (many && !a.run.out.empty()) dir /= sc.name;
+  const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
   prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
-  const RunResult run = runEngines(model, eo, &pool);
-  writeRunFiles(dir, model, run);
+  const RunResult run = runRecorded(model, eo, &pool, dir, format);
+  writeRunFiles(dir, model, run, format);
   const Verdict verdict = verdictOf(model, run);
   if (!a.run.noPlots) writeRunPage(dir, model, run, verdict);
   return {sc.name, verdict.line, verdict.code, *run.validation};
@@ -130,6 +132,7 @@ Command addValidate(CLI::App& app) {
       ->check(atLeast(0.0));
   cmd->add_flag("-q,--quiet", args->run.quiet, "Print nothing but errors");
   cmd->add_flag("--no-plots", args->run.noPlots, "Skip plots/ and index.html (they need gnuplot)");
+  addTrajectoryOption(cmd, args->trajectory);
   return {cmd, [args] { return validate(*args); }};
 }
 

@@ -11,8 +11,12 @@ namespace {
 // Objects named one by one in a verdict; the rest are counted.
 constexpr int kNamed = 3;
 
-std::string closest(const Clearance& c, const char* apart) {
-  if (!c.known()) return "closest: no pairs";
+std::string closest(const Clearance& c, const char* apart, double reach) {
+  if (!c.known()) {
+    return reach > 0.0 ? "closest: no pair came within " + formatNumber(reach) +
+                             " (the reach of the search)"
+                       : "closest: no pairs";
+  }
   return std::string("closest: ") + c.a + "\u2013" + c.b + ", " + formatNumber(c.value, 3) + " " +
          apart + " at t = " + formatNumber(c.t) + " s";
 }
@@ -71,8 +75,7 @@ std::string arrivalLine(const Model& m, const Report& rep, double end) {
 
 Verdict verdictOf(const Model& m, const RunResult& run) {
   const Report& rep = run.report;
-  const Trajectory& tr = run.trajectory;
-  const double end = tr.time.empty() ? 0.0 : tr.time.back();
+  const double end = run.end;
   const bool judged = run.engine == Engine::Bullet;
   Verdict v;
   std::string contact;
@@ -91,8 +94,8 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
               " at t = " + formatNumber(c.t) + " s (surface to surface)";
   }
   const std::string arrival = arrivalLine(m, rep, end);
-  if (!tr.failure.empty()) {
-    v.line = "RUN FAILED: " + tr.failure;
+  if (!run.failure.empty()) {
+    v.line = "RUN FAILED: " + run.failure;
     if (!contact.empty()) v.line += "; " + contact;
     v.code = kExitFailed;
     v.tone = Tone::Bad;
@@ -116,7 +119,7 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
       v.tone = Tone::Bad;
     }
     v.line += "; " + closest(judged ? run.validation->bulletMinClearance : rep.solidClearance,
-                             judged ? "apart" : "apart, surface to surface,");
+                             judged ? "apart" : "apart, surface to surface,", rep.clearanceReach);
   }
   const LiapunovSummary& l = rep.liapunov;
   if (!judged && l.suggestedStep > 0.0) {

@@ -99,7 +99,6 @@ std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file
       terms > 4e9 ? std::max(live->model.step(), live->model.duration() * 4e9 / terms) : 0.0;
   live->reference = runRk4(live->model, {1, &pool, until});
   BulletOptions bo;
-  bo.reference = &live->reference;
   bo.clearanceQueries = false;
   bo.pool = &pool;
   live->session = std::make_unique<BulletSession>(live->model, bo);

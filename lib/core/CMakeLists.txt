@@ -2,12 +2,14 @@
 add_library(findpath_core
   src/controller.cpp
   src/format.cpp
+  src/integrator.cpp
   src/metrics.cpp
   src/memory.cpp
   src/mesh.cpp
   src/model.cpp
   src/rk4.cpp
   src/scenario.cpp
+  src/spatial.cpp
   src/synthetic.cpp
   src/thread_pool.cpp
   src/validation.cpp)

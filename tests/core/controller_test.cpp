@@ -6,21 +6,31 @@
 
 using namespace findpath;
 
+namespace {
+
+// The controller's accelerations at the start on 1, 2 and 3 threads are the same bits; returns
+// the single-thread controller's pair terms per call.
+long long sameBitsOnAnyThreads(const Model& m) {
+  ThreadPool pool2(2), pool3(3);
+  Controller one(m), two(m, &pool2), three(m, &pool3);
+  Points a, b, c;
+  one.accelerations(m.initialState().position, m.initialState().velocity, a);
+  two.accelerations(m.initialState().position, m.initialState().velocity, b);
+  three.accelerations(m.initialState().position, m.initialState().velocity, c);
+  CHECK((a.array() == b.array()).all());
+  CHECK((a.array() == c.array()).all());
+  CHECK(one.pairTermsPerCall() == two.pairTermsPerCall());
+  return one.pairTermsPerCall();
+}
+
+}  // namespace
+
 TEST_CASE("Any number of threads gives the same bits", "[controller][determinism]") {
   for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
     Scenario sc = latticeScenario(400, 50, 1);
     sc.avoidance = av;
     sc.pairs = {{PairOverride::Parameter::Beta, "A7", "A300", 9.0}};
-    const Model m(sc);
-    ThreadPool pool2(2), pool3(3);
-    Controller one(m), two(m, &pool2), three(m, &pool3);
-    REQUIRE(one.pairTermsPerCall() == 400LL * 399 + 400LL * 449);
-    Points a, b, c;
-    one.accelerations(m.initialState().position, m.initialState().velocity, a);
-    two.accelerations(m.initialState().position, m.initialState().velocity, b);
-    three.accelerations(m.initialState().position, m.initialState().velocity, c);
-    CHECK((a.array() == b.array()).all());
-    CHECK((a.array() == c.array()).all());
+    CHECK(sameBitsOnAnyThreads(Model(sc)) == 400LL * 399 + 400LL * 449);
   }
 }
 
@@ -57,4 +67,17 @@ TEST_CASE("Without avoidance the controller is a damped spring to the target", "
   const Points expected =
       -(s.position - m.targetCenter()) - Points(m.convergence().array() * s.velocity.array());
   CHECK((u - expected).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("The local controller gives the same bits for any number of threads",
+          "[controller][local][determinism]") {
+  // Enough rows (2500) for the local controller to split them across threads.
+  Scenario sc = latticeScenario(2500, 100, 2);
+  sc.interactionRange = 8.0;
+  sc.avoidance = AvoidanceKind::Solid;
+  sc.pairs = {{PairOverride::Parameter::Beta, "A7", "A300", 9.0}};
+  const long long terms = sameBitsOnAnyThreads(Model(sc));
+  // Far fewer terms than all pairs: only neighbours within reach.
+  CHECK(terms > 2500);
+  CHECK(terms < 2500LL * 2600 / 20);
 }

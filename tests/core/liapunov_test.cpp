@@ -7,6 +7,7 @@
 
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
+#include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/mesh_file.hpp"
 #include "findpath/io/scenario_json.hpp"
@@ -109,6 +110,32 @@ State perturbed(const Model& m, std::mt19937_64& rng) {
   }
 }
 
+// For each scenario, at `perScenario` perturbed states: the controller's -dL/dx equals minus
+// autodiff's gradient of L, dL/dr is r, and the value of L the controller reports is autodiff's.
+// Returns how many states were checked.
+int checkAgainstAutodiff(const std::vector<Scenario>& scenarios, unsigned seed, int perScenario) {
+  std::mt19937_64 rng(seed);
+  int states = 0;
+  for (const Scenario& sc : scenarios) {
+    const Model m(sc);
+    Controller ctl(m);
+    for (int k = 0; k < perScenario; ++k, ++states) {
+      const State s = perturbed(m, rng);
+      const AutoGradient ad = autodiff(m, s.position, s.velocity);
+      Points g, u;
+      ctl.minusGradient(s.position, g);
+      INFO(sc.name << " " << toString(sc.avoidance) << " range " << sc.interactionRange << " pairs "
+                   << sc.pairs.size() << " targets avoided " << sc.targetsAvoided);
+      CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);
+      // The velocity part of L is |r|^2 / 2: its gradient is r itself.
+      CHECK(relativeError(ad.dr, s.velocity) < 1e-15);
+      ctl.accelerations(s.position, s.velocity, u);
+      CHECK(ctl.liapunov(s.velocity) == Approx(ad.value).epsilon(1e-10));
+    }
+  }
+  return states;
+}
+
 }  // namespace
 
 TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
@@ -146,23 +173,7 @@ TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors",
 
 TEST_CASE("The gradient controller equals minus the autodiff gradient of L",
           "[liapunov][autodiff]") {
-  std::mt19937_64 rng(42);
-  int states = 0;
-  for (const Scenario& sc : variedScenarios()) {
-    const Model m(sc);
-    Controller ctl(m);
-    for (int k = 0; k < 8; ++k, ++states) {
-      const State s = perturbed(m, rng);
-      const AutoGradient ad = autodiff(m, s.position, s.velocity);
-      Points g;
-      ctl.minusGradient(s.position, g);
-      INFO(sc.name << " " << toString(sc.avoidance) << " pairs " << sc.pairs.size());
-      CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);
-      // The velocity part of L is |r|^2 / 2: its gradient is r itself.
-      CHECK(relativeError(ad.dr, s.velocity) < 1e-15);
-    }
-  }
-  CHECK(states == 80);
+  CHECK(checkAgainstAutodiff(variedScenarios(), 42, 8) == 80);
 }
 
 TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along the paper's",
@@ -241,4 +252,98 @@ TEST_CASE("L vanishes at the equilibrium x_e and is positive elsewhere in D(L)",
     v(0, 2) = 1e-3;
     CHECK(liapunov(m, atTargets, v) > 0.0);
   }
+}
+
+namespace {
+
+// Scenarios of the local L: ranges that leave some pairs in reach and others out (the lattice
+// spacing is 10), both avoidance modes, overrides, targets not avoided, a mesh's weights.
+std::vector<Scenario> localScenarios() {
+  std::vector<Scenario> out;
+  for (const Scenario& base : variedScenarios()) {
+    for (double range : {3.0, 9.0}) {
+      Scenario sc = base;
+      sc.interactionRange = range;
+      out.push_back(sc);
+    }
+  }
+  Scenario free = latticeScenario(27, 11, 3);
+  free.targetsAvoided = false;
+  free.interactionRange = 6.0;
+  out.push_back(free);
+  free.pairs = {{PairOverride::Parameter::Alpha, "A3", "T9", 7.5}};
+  out.push_back(free);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("The local controller equals minus the autodiff gradient of the local L",
+          "[liapunov][local][autodiff]") {
+  const std::vector<Scenario> scenarios = localScenarios();
+  CHECK(checkAgainstAutodiff(scenarios, 11, 4) == 4 * 22);
+  for (const Scenario& sc : scenarios) {
+    // Some pairs in reach, not all (except where nothing is avoided).
+    if (sc.beta > 0.0 && sc.objects.size() > 3 && sc.interactionRange > 5.0) {
+      const Model m(sc);
+      Controller ctl(m);
+      Points u;
+      ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
+      const long long terms = ctl.pairTermsPerCall();  // counted by the call: who is in reach
+      CHECK(terms > 0);
+      const long long all = static_cast<long long>(sc.objects.size()) *
+                            (static_cast<long long>(sc.objects.size()) - 1 + m.fixedCount() - 1);
+      CHECK(terms < all);
+    }
+  }
+}
+
+TEST_CASE("Along the local gradient controller dL/dt = -sum r^T K r exactly",
+          "[liapunov][local][certificate]") {
+  std::mt19937_64 rng(5);
+  for (const Scenario& sc : localScenarios()) {
+    const Model m(sc);
+    Controller ctl(m);
+    const State s = perturbed(m, rng);
+    const AutoGradient ad = autodiff(m, s.position, s.velocity);
+    Points u;
+    ctl.accelerations(s.position, s.velocity, u);
+    const double dldt =
+        (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
+    CHECK(dldt ==
+          Approx(-(m.convergence().array() * s.velocity.array().square()).sum()).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("The global controller with targets not avoided is the gradient of that L",
+          "[liapunov][autodiff]") {
+  std::mt19937_64 rng(3);
+  Scenario sc = latticeScenario(27, 11, 3);
+  sc.targetsAvoided = false;
+  const Model m(sc);
+  CHECK(m.alpha(0, 5) == 0.0);   // another object's target
+  CHECK(m.alpha(0, 30) == 2.0);  // an obstacle
+  Controller ctl(m);
+  CHECK(ctl.pairTermsPerCall() == 27LL * 26 + 27LL * 11);
+  const State s = perturbed(m, rng);
+  const AutoGradient ad = autodiff(m, s.position, s.velocity);
+  Points g;
+  ctl.minusGradient(s.position, g);
+  CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);
+}
+
+TEST_CASE("As its range grows the local L tends to eq. (3): Example 1 ends where it ends",
+          "[liapunov][local]") {
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  const Trajectory global = runRk4(Model(sc));
+  sc.interactionRange = 1e7;
+  const Trajectory local = runRk4(Model(sc));
+  REQUIRE(global.failure.empty());
+  REQUIRE(local.failure.empty());
+  const double gap = (global.position(global.samples() - 1) - local.position(local.samples() - 1))
+                         .cwiseAbs()
+                         .maxCoeff();
+  INFO("largest difference of the final positions " << gap);
+  CHECK(gap < 1e-6);
+  CHECK(gap > 0.0);  // a different function, not the same code path
 }

@@ -37,7 +37,11 @@ TEST_CASE("report.json holds the keys of simulate", "[io][results]") {
   const Model m(loadScenario(test::scenarioPath("example2")));
   const Trajectory tr = runRk4(m, {10});
   const Report rep = analyse(m, tr);
-  const auto doc = nlohmann::json::parse(reportJson(m, tr, rep, {"example2", "rk4"}));
+  RunInfo info;
+  info.scenario = "example2";
+  info.engine = "rk4";
+  info.end = 40.0;
+  const auto doc = nlohmann::json::parse(reportJson(m, rep, info));
   CHECK(doc["scenario"] == "example2");
   CHECK(doc["engine"] == "rk4");
   CHECK(doc["controller"] == "gradient");

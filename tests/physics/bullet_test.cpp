@@ -72,7 +72,6 @@ BulletRun validate(const Scenario& sc, double physicsStep = 0.0) {
   const Trajectory ref = runRk4(m, {1});
   BulletOptions opt;
   opt.physicsStep = physicsStep;
-  opt.reference = &ref;
   BulletRun run = runBullet(m, opt);
   run.validation.deviationFromRk4 = largestDeviation(run.trajectory, ref);
   return run;
@@ -214,9 +213,7 @@ TEST_CASE("With contact response Bullet resolves the contact instead of only obs
           "[physics][contact]") {
   const Scenario sc = crossing(0.5, 0.0);
   const Model m(sc);
-  const Trajectory ref = runRk4(m, {1});
   BulletOptions observe;
-  observe.reference = &ref;
   BulletOptions respond = observe;
   respond.contactResponse = true;
   const BulletRun a = runBullet(m, observe), b = runBullet(m, respond);
@@ -304,12 +301,10 @@ TEST_CASE("A Bullet run gives the same bits for any thread count, and Example 1'
   Scenario sc = latticeScenario(400, 50, 1);
   sc.duration = 0.1;
   const Model m(sc);
-  const Trajectory ref = runRk4(m);
   std::string first;
   for (int threads : {1, 2, 3}) {
     ThreadPool pool(threads);
     BulletOptions opt;
-    opt.reference = &ref;
     opt.pool = &pool;
     opt.clearanceQueries = false;
     const std::string csv = trajectoryCsv(m, runBullet(m, opt).trajectory);

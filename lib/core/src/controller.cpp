@@ -12,6 +12,8 @@ namespace {
 constexpr int kWide = 8;
 // Below this many pair terms per call a second thread costs more than it saves.
 constexpr long long kThreadedTerms = 150000;
+// The same for the local L, in rows (each some tens of neighbour terms).
+constexpr int kThreadedLocalRows = 2000;
 
 template <int L>
 using Lane = Eigen::Array<double, L, 1>;
@@ -154,13 +156,15 @@ inline void fixedTerm(int k, const Row& r, const A& alpha, Sums<L>& s) {
   s.z += c * dz;
 }
 
-// Sums over [0, skip) and (skip, end): every antitarget but the object itself or its own target.
+// Sums over [begin, skip) and (skip, end): every antitarget but the object itself or its own
+// target (skip outside the range: all of it).
 template <class Term>
-RowSums sumExcept(int skip, int end, Term term) {
+RowSums sumExcept(int begin, int skip, int end, Term term) {
   Sums<kWide> wide;
   Sums<1> narrow;
   bool usedWide = false;
-  for (auto [b, e] : {std::pair{0, skip}, std::pair{skip + 1, end}}) {
+  const int cut = std::clamp(skip, begin, end);
+  for (auto [b, e] : {std::pair{begin, cut}, std::pair{std::max(begin, skip + 1), end}}) {
     int j = b;
     for (; j + kWide <= e; j += kWide, usedWide = true) term(j, wide);
     for (; j < e; ++j) term(j, narrow);
@@ -178,14 +182,15 @@ RowSums sumExcept(int skip, int end, Term term) {
 
 template <bool Solid, class Bij, class Bji>
 RowSums movingSums(int i, int n, const Row& r, const Bij& bij, const Bji& bji) {
-  return sumExcept(i, n, [&](int j, auto& s) {
+  return sumExcept(0, i, n, [&](int j, auto& s) {
     movingTerm<std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime, Solid>(j, r, bij, bji, s);
   });
 }
 
+// Fixed antitargets [begin, end) but object i's own target.
 template <bool Solid, class A>
-RowSums fixedSums(int i, int k, const Row& r, const A& alpha) {
-  return sumExcept(i, k, [&](int j, auto& s) {
+RowSums fixedSums(int i, int begin, int end, const Row& r, const A& alpha) {
+  return sumExcept(begin, i, end, [&](int j, auto& s) {
     fixedTerm<std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime, Solid>(j, r, alpha, s);
   });
 }
@@ -197,31 +202,160 @@ RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
   if (const Model::RowParams* p = m.rowParams(i)) {
     total.add(
         movingSums<Solid>(i, n, moving, PerPair{p->betaRow.data()}, PerPair{p->betaCol.data()}));
-    total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, PerPair{p->alphaRow.data()}));
+    total.add(fixedSums<Solid>(i, 0, m.fixedCount(), fixed, PerPair{p->alphaRow.data()}));
     return total;
   }
   if (m.defaultBeta() > 0.0) {
     total.add(movingSums<Solid>(i, n, moving, Uniform{m.defaultBeta()}, Uniform{m.defaultBeta()}));
   }
   if (m.defaultAlpha() > 0.0) {
+    // Where the other targets are not avoided, only the obstacles are.
+    const int from = m.targetsAvoided() ? 0 : n;
     if (m.unitWeights()) {
-      total.add(fixedSums<Solid>(i, m.fixedCount(), fixed, Uniform{m.defaultAlpha()}));
+      total.add(fixedSums<Solid>(i, from, m.fixedCount(), fixed, Uniform{m.defaultAlpha()}));
     } else {
-      total.add(fixedSums<Solid>(i, m.fixedCount(), fixed,
+      total.add(fixedSums<Solid>(i, from, m.fixedCount(), fixed,
                                  Weighted{m.defaultAlpha(), m.fixedWeight().data()}));
     }
   }
   return total;
 }
 
+// The local L (liapunov.hpp): a term alpha psi(W) G_i with psi(W) = (1 - W/W_R)^3 / W below
+// W_R = R (2 rho + R) / 2, the W at which the two surfaces are R apart, and 0 beyond. Its
+// share of F_i is alpha psi(W), and of -dL/dx_i the coefficient alpha G_i (-psi'(W)) of
+// (x_i - c), with -psi'(W) = (1 - W/W_R)^2 (1 + 2 W/W_R) / W^2.
+template <int L>
+inline void barrier(const Lane<L>& w, const Lane<L>& wr, Lane<L>& psi, Lane<L>& dpsi) {
+  const Lane<L> inv = w.inverse();
+  const Lane<L> ratio = w / wr;
+  const Lane<L> t = (1.0 - ratio).max(0.0);
+  const Lane<L> t2 = t * t;
+  psi = t2 * t * inv;
+  dpsi = t2 * (1.0 + 2.0 * ratio) * inv * inv;
+}
+
+// What row i reads of its neighbours, gathered into contiguous arrays (within reach only).
+struct Neighbours {
+  std::vector<double> x, y, z, r, g, p, q;  // p: beta_ij or alpha_ik; q: beta_ji
+  int count = 0;
+  void clear() { count = 0; }
+  void add(double xj, double yj, double zj, double rj, double gj, double pj, double qj) {
+    if (count + kWide > static_cast<int>(x.size())) {
+      for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (count + kWide));
+    }
+    x[count] = xj, y[count] = yj, z[count] = zj, r[count] = rj, g[count] = gj, p[count] = pj;
+    q[count] = qj;
+    ++count;
+  }
+};
+
+struct LocalRow {
+  double xi, yi, zi, gi, ri, sign, range;
+};
+
+template <int L, bool Solid>
+inline void localMovingTerm(int j, const LocalRow& r, const Neighbours& nb, Sums<L>& s) {
+  const Lane<L> dx = r.xi - load<L>(nb.x.data() + j);
+  const Lane<L> dy = r.yi - load<L>(nb.y.data() + j);
+  const Lane<L> dz = r.zi - load<L>(nb.z.data() + j);
+  const Lane<L> q = dx * dx + dy * dy + dz * dz;
+  const Lane<L> rj = load<L>(nb.r.data() + j);
+  const Lane<L> bij = load<L>(nb.p.data() + j), bji = load<L>(nb.q.data() + j);
+  // Avoided radii: V_ij keeps A_i's centre out of rho_ij, V_ji A_j's out of rho_ji.
+  const Lane<L> rhoIj = Solid ? (rj + r.ri).eval() : rj;
+  const Lane<L> rhoJi = Solid ? (rj + r.ri).eval() : Lane<L>::Constant(r.ri);
+  const Lane<L> vij = 0.5 * (q - rhoIj * rhoIj), vji = 0.5 * (q - rhoJi * rhoJi);
+  Lane<L> psiIj, dIj, psiJi, dJi;
+  barrier<L>(vij, 0.5 * r.range * (2.0 * rhoIj + r.range), psiIj, dIj);
+  barrier<L>(vji, 0.5 * r.range * (2.0 * rhoJi + r.range), psiJi, dJi);
+  const auto onIj = bij > 0.0, onJi = bji > 0.0;
+  s.low = s.low.min(onIj.select(vij, std::numeric_limits<double>::infinity()));
+  const Lane<L> a = onIj.select(bij * psiIj, 0.0);
+  s.f += a;
+  const Lane<L> c = onIj.select(bij * r.gi * dIj, 0.0) +
+                    r.sign * onJi.select(bji * load<L>(nb.g.data() + j) * dJi, 0.0);
+  s.x += c * dx;
+  s.y += c * dy;
+  s.z += c * dz;
+}
+
+template <int L, bool Solid>
+inline void localFixedTerm(int k, const LocalRow& r, const Neighbours& nb, Sums<L>& s) {
+  const Lane<L> dx = r.xi - load<L>(nb.x.data() + k);
+  const Lane<L> dy = r.yi - load<L>(nb.y.data() + k);
+  const Lane<L> dz = r.zi - load<L>(nb.z.data() + k);
+  const Lane<L> q = dx * dx + dy * dy + dz * dz;
+  Lane<L> rho = load<L>(nb.r.data() + k);
+  if constexpr (Solid) rho += r.ri;
+  const Lane<L> w = 0.5 * (q - rho * rho);
+  Lane<L> psi, d;
+  barrier<L>(w, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
+  const Lane<L> alpha = load<L>(nb.p.data() + k);
+  const auto on = alpha > 0.0;
+  s.low = s.low.min(on.select(w, std::numeric_limits<double>::infinity()));
+  const Lane<L> a = on.select(alpha * psi, 0.0);
+  s.f += a;
+  const Lane<L> c = on.select(alpha * r.gi * d, 0.0);
+  s.x += c * dx;
+  s.y += c * dy;
+  s.z += c * dz;
+}
+
+template <bool Moving, bool Solid>
+RowSums localSums(const LocalRow& r, const Neighbours& nb) {
+  return sumExcept(0, -1, nb.count, [&](int j, auto& s) {
+    constexpr int L = std::remove_reference_t<decltype(s.f)>::SizeAtCompileTime;
+    if constexpr (Moving) {
+      localMovingTerm<L, Solid>(j, r, nb, s);
+    } else {
+      localFixedTerm<L, Solid>(j, r, nb, s);
+    }
+  });
+}
+
 }  // namespace
+
+struct Controller::Scratch {
+  Neighbours moving, fixed;
+  std::vector<std::pair<int, int>> runs;
+  long long terms = 0;
+};
 
 Controller::Controller(const Model& model, ThreadPool* pool)
     : model_(model),
       pool_(pool),
       g_(model.objectCount()),
       low_(model.objectCount()),
-      f_(model.objectCount()) {}
+      f_(model.objectCount()) {
+  if (!model.local()) return;
+  scratch_.resize(pool ? pool->size() : 1);
+  // The fixed antitargets anyone avoids, each in the cells its reach covers: an object's own
+  // target is among them for the others, and skipped in its own row.
+  const int n = model.objectCount(), f = model.fixedCount();
+  std::vector<bool> avoided(f, false);
+  for (int k = 0; k < f; ++k)
+    avoided[k] =
+        k >= n ? model.defaultAlpha() > 0.0 : model.targetsAvoided() && model.defaultAlpha() > 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (const Model::RowParams* p = model.rowParams(i)) {
+      for (int k = 0; k < f; ++k) avoided[k] = avoided[k] || p->alphaRow(k) > 0.0;
+    }
+  }
+  for (int k = 0; k < f; ++k) {
+    if (avoided[k]) fixedIndex_.push_back(k);
+  }
+  Points centre(fixedIndex_.size(), 3);
+  Eigen::VectorXd radius(fixedIndex_.size());
+  for (size_t q = 0; q < fixedIndex_.size(); ++q) {
+    centre.row(q) = model.fixedCenter().row(fixedIndex_[q]);
+    radius(q) = model.fixedRadius()(fixedIndex_[q]);
+  }
+  const double objects = model.objectRadius().maxCoeff();
+  fixedGrid_.build(centre, radius, model.interactionRange() + (model.solid() ? objects : 0.0));
+}
+
+Controller::~Controller() = default;
 
 double Controller::liapunov(const Points& velocity) const {
   return (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
@@ -232,10 +366,70 @@ bool Controller::inDomain() const {
 }
 
 long long Controller::pairTermsPerCall() const {
+  if (model_.local()) return lastTerms_;
   const long long n = model_.objectCount();
   const long long moving = model_.defaultBeta() > 0.0 ? n * (n - 1) : 0;
-  const long long fixed = model_.defaultAlpha() > 0.0 ? n * (model_.fixedCount() - 1) : 0;
+  const long long others =
+      model_.targetsAvoided() ? model_.fixedCount() - 1 : model_.fixedCount() - n;
+  const long long fixed = model_.defaultAlpha() > 0.0 ? n * others : 0;
   return moving + fixed;
+}
+
+void Controller::localRows(const Points& x, Points& out, int begin, int end, double sign,
+                           Scratch& sc) {
+  const Model& m = model_;
+  const int n = m.objectCount();
+  const double range = m.interactionRange();
+  const Eigen::VectorXd& rad = m.objectRadius();
+  const std::vector<int>& order = grid_.order();
+  const Points& p = m.targetCenter();
+  for (int i = begin; i < end; ++i) {
+    const LocalRow row{x(i, 0), x(i, 1), x(i, 2), g_(i), rad(i), sign, range};
+    const Model::RowParams* params = m.rowParams(i);
+    // Objects within reach: those of the cells around it whose surfaces may be within range.
+    sc.moving.clear();
+    if (m.defaultBeta() > 0.0 || params) {
+      grid_.neighbourRuns(i, sc.runs);
+      for (const auto& [b, e] : sc.runs) {
+        for (int s = b; s < e; ++s) {
+          const int j = order[s];
+          if (j == i) continue;
+          const double dx = row.xi - x(j, 0), dy = row.yi - x(j, 1), dz = row.zi - x(j, 2);
+          const double reach = range + rad(i) + rad(j);
+          if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+          const double bij = params ? params->betaRow(j) : m.defaultBeta();
+          const double bji = params ? params->betaCol(j) : m.defaultBeta();
+          sc.moving.add(x(j, 0), x(j, 1), x(j, 2), rad(j), g_(j), bij, bji);
+        }
+      }
+    }
+    // Fixed antitargets within reach.
+    sc.fixed.clear();
+    int count = 0;
+    const int* cand = fixedGrid_.candidates(x.row(i).transpose(), count);
+    for (int c = 0; c < count; ++c) {
+      const int k = fixedIndex_[cand[c]];
+      if (k == i) continue;
+      const double alpha = m.alpha(i, k);
+      if (!(alpha > 0.0)) continue;
+      const double dx = row.xi - m.fixedCenter()(k, 0), dy = row.yi - m.fixedCenter()(k, 1),
+                   dz = row.zi - m.fixedCenter()(k, 2);
+      const double reach = range + m.fixedRadius()(k) + (m.solid() ? rad(i) : 0.0);
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+      sc.fixed.add(m.fixedCenter()(k, 0), m.fixedCenter()(k, 1), m.fixedCenter()(k, 2),
+                   m.fixedRadius()(k), 0.0, alpha, 0.0);
+    }
+    sc.terms += sc.moving.count + sc.fixed.count;
+    RowSums r =
+        m.solid() ? localSums<true, true>(row, sc.moving) : localSums<true, false>(row, sc.moving);
+    r.add(m.solid() ? localSums<false, true>(row, sc.fixed)
+                    : localSums<false, false>(row, sc.fixed));
+    for (int a = 0; a < 3; ++a)
+      out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
+    low_(i) = r.low;
+    f_(i) = r.sums(0);
+  }
+  (void)n;
 }
 
 void Controller::rows(const Points& x, Points& out, int begin, int end, double sign) {
@@ -269,6 +463,22 @@ void Controller::compute(const Points& x, Points& out, double sign) {
   out.resize(n, 3);
   // G_i of section V.C.4, needed by every row's moving terms.
   g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
+  if (model_.local()) {
+    // Neighbours from a grid rebuilt each call: within one cell lies all a local term reaches.
+    grid_.build(x, model_.interactionRange() + 2.0 * model_.objectRadius().maxCoeff());
+    const int parts = pool_ != nullptr && n >= kThreadedLocalRows ? std::min(pool_->size(), n) : 1;
+    for (Scratch& sc : scratch_) sc.terms = 0;
+    if (parts <= 1) {
+      localRows(x, out, 0, n, sign, scratch_[0]);
+    } else {
+      pool_->run(parts, [&](int t) {
+        localRows(x, out, n * t / parts, n * (t + 1) / parts, sign, scratch_[t]);
+      });
+    }
+    lastTerms_ = 0;
+    for (const Scratch& sc : scratch_) lastTerms_ += sc.terms;
+    return;
+  }
   const int parts =
       pool_ != nullptr && pairTermsPerCall() >= kThreadedTerms ? std::min(pool_->size(), n) : 1;
   if (parts <= 1) {
@@ -285,7 +495,12 @@ void Controller::minusGradient(const Points& position, Points& out) {
 Eigen::Vector3d Controller::minusGradientRow(const Points& x, int i) {
   g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
   row_.resize(model_.objectCount(), 3);
-  rows(x, row_, i, i + 1, 1.0);
+  if (model_.local()) {
+    grid_.build(x, model_.interactionRange() + 2.0 * model_.objectRadius().maxCoeff());
+    localRows(x, row_, i, i + 1, 1.0, scratch_[0]);
+  } else {
+    rows(x, row_, i, i + 1, 1.0);
+  }
   return row_.row(i).transpose();
 }
 

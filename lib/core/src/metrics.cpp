@@ -7,6 +7,7 @@
 
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
+#include "findpath/core/spatial.hpp"
 
 namespace findpath {
 
@@ -19,6 +20,8 @@ constexpr double kRoundingRise = 1e-12;
 constexpr int kBuckets = 2000;
 // Pairs whose clearance is followed one by one (few objects and obstacles only).
 constexpr int kMostPairObstacles = 64;
+// Up to this many pair distances a step, every pair is measured.
+constexpr double kAllPairsPerStep = 2e5;
 
 void consider(Clearance& best, double value, const std::string& a, const std::string& b, double t) {
   if (value < best.value || !best.known()) best = {value, a, b, t};
@@ -97,6 +100,11 @@ struct RunMonitor::Impl {
   std::vector<double> pairPoint, pairSolid;  // this step's values
   std::vector<double> scratch;
   double lastSolid = kInf;
+  // Many objects: grids of the objects (each step) and of the fixed spheres of interest (once).
+  CellGrid grid;
+  SphereGrid fixedGrid;
+  std::vector<int> fixedOfGrid;
+  std::vector<std::pair<int, int>> runs;
 
   Impl(const Model& model, long long expectedSteps)
       : m(model), n(model.objectCount()), steps(expectedSteps + 1) {
@@ -110,6 +118,24 @@ struct RunMonitor::Impl {
       rep.objects[i].minClearance = kInf;
     }
     rep.pointClearance.value = rep.solidClearance.value = kInf;
+    // Every pair where they are few; beyond, the pairs within a reach (the interaction range, and
+    // at least eight radii), found through grids.
+    rep.clearanceReach = clearanceReach(m);
+    if (rep.clearanceReach > 0.0) {
+      const double rmax = m.objectRadius().maxCoeff();
+      for (int k = 0; k < m.fixedCount(); ++k) {
+        bool any = k >= n;
+        for (int i = 0; i < n && !any; ++i) any = m.fixedOfInterest(i, k);
+        if (any) fixedOfGrid.push_back(k);
+      }
+      Points centre(fixedOfGrid.size(), 3);
+      Eigen::VectorXd radius(fixedOfGrid.size());
+      for (size_t q = 0; q < fixedOfGrid.size(); ++q) {
+        centre.row(q) = m.fixedCenter().row(fixedOfGrid[q]);
+        radius(q) = m.fixedRadius()(fixedOfGrid[q]);
+      }
+      fixedGrid.build(centre, radius, rep.clearanceReach + rmax);
+    }
     RunSeries& s = rep.series;
     s.liapunov = Series("L", steps, kBuckets);
     s.dLdt = Series("dL/dt", steps, kBuckets);
@@ -155,63 +181,97 @@ struct RunMonitor::Impl {
   }
 
   // Index of the pair (object i, fixed antitarget k) among the followed pairs.
-  int fixedPair(int i, int k) const {
+  int fixedPairIndex(int i, int k) const {
     const int objectPairs = n * (n - 1) / 2;
     const int perObject = n - 1 + m.obstacleCount();
     const int q = k < n ? (k < i ? k : k - 1) : n - 1 + m.fixedOwner(k);
     return objectPairs + i * perObject + q;
   }
 
+  // One object pair's clearances this step.
+  void objectPair(int i, int j, double t, const Points& x, double& stepPoint, double& stepSolid) {
+    const Eigen::VectorXd& r = m.objectRadius();
+    const double d = (x.row(i) - x.row(j)).norm();
+    const double ri = r(i), rj = r(j);
+    const double solid = d - ri - rj;
+    // The point sense is asymmetric: the larger sphere's surface is nearer the other centre.
+    const bool jLarger = rj >= ri;
+    const double point = d - (jLarger ? rj : ri);
+    if (point < rep.pointClearance.value || !rep.pointClearance.known()) {
+      consider(rep.pointClearance, point, jLarger ? m.objectName(i) : m.objectName(j),
+               jLarger ? m.objectName(j) : m.objectName(i), t);
+    }
+    if (solid < rep.solidClearance.value || !rep.solidClearance.known()) {
+      consider(rep.solidClearance, solid, m.objectName(i), m.objectName(j), t);
+    }
+    stepPoint = std::min(stepPoint, point);
+    stepSolid = std::min(stepSolid, solid);
+    rep.objects[i].minClearance = std::min(rep.objects[i].minClearance, solid);
+    rep.objects[j].minClearance = std::min(rep.objects[j].minClearance, solid);
+    if (byPair) {
+      pairPoint[pairOf[i * n + j]] = point;
+      pairSolid[pairOf[i * n + j]] = solid;
+    }
+  }
+
+  // Object i against fixed antitarget k this step.
+  void fixedPair(int i, int k, double t, const Points& x, double& stepPoint, double& stepSolid) {
+    const double point = (x.row(i) - m.fixedCenter().row(k)).norm() - m.fixedRadius()(k);
+    const double solid = point - m.objectRadius()(i);
+    if (point < rep.pointClearance.value || !rep.pointClearance.known()) {
+      consider(rep.pointClearance, point, m.objectName(i), m.fixedName(k), t);
+    }
+    if (solid < rep.solidClearance.value || !rep.solidClearance.known()) {
+      consider(rep.solidClearance, solid, m.objectName(i), m.fixedName(k), t);
+    }
+    stepPoint = std::min(stepPoint, point);
+    stepSolid = std::min(stepSolid, solid);
+    rep.objects[i].minClearance = std::min(rep.objects[i].minClearance, solid);
+    if (byPair) {
+      const int p = fixedPairIndex(i, k);
+      pairPoint[p] = std::min(pairPoint[p], point);
+      pairSolid[p] = std::min(pairSolid[p], solid);
+    }
+  }
+
+  // The clearances of the pairs that matter (object pairs; objects and the obstacles and avoided
+  // targets), every pair where they are few, else the pairs within reach found through grids.
   void clearances(double t, const Points& x) {
     double stepPoint = kInf, stepSolid = kInf;
     if (byPair) {
       std::fill(pairPoint.begin(), pairPoint.end(), kInf);
       std::fill(pairSolid.begin(), pairSolid.end(), kInf);
     }
-    const Eigen::VectorXd& r = m.objectRadius();
-    for (int i = 0; i < n; ++i) {
-      const double ri = r(i);
-      ObjectResult& oi = rep.objects[i];
-      for (int j = i + 1; j < n; ++j) {
-        const double d = (x.row(i) - x.row(j)).norm();
-        const double rj = r(j);
-        const double solid = d - ri - rj;
-        // The point sense is asymmetric: the larger sphere's surface is nearer the other centre.
-        const bool jLarger = rj >= ri;
-        const double point = d - (jLarger ? rj : ri);
-        if (point < rep.pointClearance.value || !rep.pointClearance.known()) {
-          consider(rep.pointClearance, point, jLarger ? m.objectName(i) : m.objectName(j),
-                   jLarger ? m.objectName(j) : m.objectName(i), t);
-        }
-        if (solid < rep.solidClearance.value || !rep.solidClearance.known()) {
-          consider(rep.solidClearance, solid, m.objectName(i), m.objectName(j), t);
-        }
-        stepPoint = std::min(stepPoint, point);
-        stepSolid = std::min(stepSolid, solid);
-        oi.minClearance = std::min(oi.minClearance, solid);
-        rep.objects[j].minClearance = std::min(rep.objects[j].minClearance, solid);
-        if (byPair) {
-          pairPoint[pairOf[i * n + j]] = point;
-          pairSolid[pairOf[i * n + j]] = solid;
+    if (rep.clearanceReach == 0.0) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) objectPair(i, j, t, x, stepPoint, stepSolid);
+        for (int k = 0; k < m.fixedCount(); ++k) {
+          if (m.fixedOfInterest(i, k)) fixedPair(i, k, t, x, stepPoint, stepSolid);
         }
       }
-      for (int k = 0; k < m.fixedCount(); ++k) {
-        if (k == i) continue;
-        const double point = (x.row(i) - m.fixedCenter().row(k)).norm() - m.fixedRadius()(k);
-        const double solid = point - ri;
-        if (point < rep.pointClearance.value || !rep.pointClearance.known()) {
-          consider(rep.pointClearance, point, m.objectName(i), m.fixedName(k), t);
+    } else {
+      const double rmax = m.objectRadius().maxCoeff();
+      grid.build(x, rep.clearanceReach + 2.0 * rmax);
+      const double reach = rep.clearanceReach;
+      for (int i = 0; i < n; ++i) {
+        grid.neighbourRuns(i, runs);
+        for (const auto& [b, e] : runs) {
+          for (int s = b; s < e; ++s) {
+            const int j = grid.order()[s];
+            if (j <= i) continue;
+            const double limit = reach + m.objectRadius()(i) + m.objectRadius()(j);
+            if ((x.row(i) - x.row(j)).squaredNorm() < limit * limit)
+              objectPair(i, j, t, x, stepPoint, stepSolid);
+          }
         }
-        if (solid < rep.solidClearance.value || !rep.solidClearance.known()) {
-          consider(rep.solidClearance, solid, m.objectName(i), m.fixedName(k), t);
-        }
-        stepPoint = std::min(stepPoint, point);
-        stepSolid = std::min(stepSolid, solid);
-        oi.minClearance = std::min(oi.minClearance, solid);
-        if (byPair) {
-          const int p = fixedPair(i, k);
-          pairPoint[p] = std::min(pairPoint[p], point);
-          pairSolid[p] = std::min(pairSolid[p], solid);
+        int count = 0;
+        const int* cand = fixedGrid.candidates(x.row(i).transpose(), count);
+        for (int c = 0; c < count; ++c) {
+          const int k = fixedOfGrid[cand[c]];
+          if (!m.fixedOfInterest(i, k)) continue;
+          const double limit = reach + m.fixedRadius()(k) + m.objectRadius()(i);
+          if ((x.row(i) - m.fixedCenter().row(k)).squaredNorm() < limit * limit)
+            fixedPair(i, k, t, x, stepPoint, stepSolid);
         }
       }
     }
@@ -385,6 +445,13 @@ Report RunMonitor::finish() {
 
 double RunMonitor::lastClearance() const {
   return impl_->lastSolid;
+}
+
+double clearanceReach(const Model& m) {
+  const double n = m.objectCount();
+  const double pairs = 0.5 * n * (n - 1.0) + n * m.fixedCount();
+  if (pairs <= kAllPairsPerStep) return 0.0;
+  return std::max(8.0 * m.objectRadius().maxCoeff(), m.interactionRange());
 }
 
 Report analyse(const Model& m, const Trajectory& tr) {

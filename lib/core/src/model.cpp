@@ -29,7 +29,10 @@ Model::Model(const Scenario& sc, double availableMemory)
       alpha_(sc.alpha),
       beta_(sc.beta),
       controller_(sc.controller),
-      avoidance_(sc.avoidance) {
+      avoidance_(sc.avoidance),
+      targetsAvoided_(sc.targetsAvoided),
+      range_(sc.interactionRange),
+      integrator_(sc.integrator) {
   if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
   // Step counts and sample indices are ints.
   const double steps = std::ceil(duration_ / step_);
@@ -135,6 +138,7 @@ Model::Model(const Scenario& sc, double availableMemory)
     if (rowIndex_[i] < 0) {
       RowParams r;
       r.alphaRow = alpha_ * fixedWeight_;
+      if (!targetsAvoided_) r.alphaRow.head(n_).setZero();
       r.alphaRow(i) = 0.0;
       r.betaRow = Eigen::VectorXd::Constant(n_, beta_);
       r.betaRow(i) = 0.0;
@@ -295,7 +299,7 @@ void Model::requireReachableTargets(const Scenario& sc) const {
 
 double Model::alpha(int i, int k) const {
   if (const RowParams* r = rowParams(i)) return r->alphaRow(k);
-  return k == i ? 0.0 : alpha_ * fixedWeight_(k);
+  return k == i || (k < n_ && !targetsAvoided_) ? 0.0 : alpha_ * fixedWeight_(k);
 }
 
 double Model::beta(int i, int j) const {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "findpath/core/controller.hpp"
+#include "findpath/core/integrator.hpp"
 
 namespace findpath {
 
@@ -12,14 +13,6 @@ int stepCount(const Model& model) {
   const double ratio = model.duration() / model.step();
   return std::max(1, static_cast<int>(std::ceil(ratio - 1e-9 * ratio)));
 }
-
-namespace {
-
-// L may not rise along the gradient controller and rises little along the paper's: a run whose L
-// grows past this multiple of L(0) has diverged, although its numbers may still be finite.
-constexpr double kDivergedGrowth = 100.0;
-
-}  // namespace
 
 std::string describeFailure(const Model& model, const Points& x, const Points& v, double t) {
   std::ostringstream why;
@@ -41,8 +34,8 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
   } else {
     int fastest = 0;
     v.rowwise().squaredNorm().maxCoeff(&fastest);
-    why << "the integration diverged (L grew more than " << kDivergedGrowth
-        << "-fold from its start, or the control stopped being finite); the fastest object, "
+    why << "the integration diverged (L grew more than 100-fold from its start, or the control "
+           "stopped being finite); the fastest object, "
         << model.objectName(fastest) << ", moved at " << v.row(fastest).norm() << " units/s";
   }
   why << "; try a smaller step than " << model.step() << " s";
@@ -59,45 +52,29 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
   return out;
 }
 
-std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer) {
-  Controller controller(model, options.pool);
-  const int allSteps = stepCount(model);
-  int steps = allSteps;
+std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer,
+                   IntegrationStats* stats) {
+  Integrator integrator(model, options.pool);
+  int steps = stepCount(model);
   if (options.until > 0.0 && options.until < model.duration()) {
     steps = std::min(steps, std::max(1, static_cast<int>(std::ceil(options.until / model.step()))));
   }
-  const int n = model.objectCount();
-  Points x = model.initialState().position, v = model.initialState().velocity;
-  Points k1, k2, k3, k4, xs(n, 3), vs(n, 3), v2, v3;
-  controller.accelerations(x, v, k1);
-  const double start = controller.liapunov(v);
-  observer.observe(0.0, x, v, k1, start);
-  const double limit = kDivergedGrowth * start;
-  for (int s = 1; s <= steps; ++s) {
-    const double t0 = (s - 1) * model.step();
-    const double t1 = s == allSteps ? model.duration() : s * model.step();
-    const double h = t1 - t0;
-    // k1 = (v, a(x, v)) is already known: it is the control of the previous step's end state.
-    xs = x + 0.5 * h * v;
-    v2 = v + 0.5 * h * k1;
-    controller.accelerations(xs, v2, k2);
-    xs = x + 0.5 * h * v2;
-    v3 = v + 0.5 * h * k2;
-    controller.accelerations(xs, v3, k3);
-    xs = x + h * v3;
-    vs = v + h * k3;
-    controller.accelerations(xs, vs, k4);
-    x += (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + vs);
-    v += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    controller.accelerations(x, v, k1);
-    const double l = controller.liapunov(v);
-    if (!x.allFinite() || !v.allFinite() || !k1.allFinite() || !controller.inDomain() ||
-        !(l <= limit)) {
-      return describeFailure(model, x, v, t1);
+  observer.observe(0.0, integrator.position(), integrator.velocity(), integrator.control(),
+                   integrator.liapunov());
+  std::string failure;
+  for (int s = 1; s <= steps && failure.empty(); ++s) {
+    failure = integrator.advanceTo(gridTime(model, s));
+    if (failure.empty()) {
+      observer.observe(integrator.time(), integrator.position(), integrator.velocity(),
+                       integrator.control(), integrator.liapunov());
     }
-    observer.observe(t1, x, v, k1, l);
   }
-  return {};
+  if (stats) *stats = integrator.stats();
+  return failure;
+}
+
+double gridTime(const Model& model, int s) {
+  return s >= stepCount(model) ? model.duration() : s * model.step();
 }
 
 }  // namespace findpath

@@ -29,4 +29,8 @@ const char* toString(AvoidanceKind kind) {
   return kind == AvoidanceKind::Point ? "point" : "solid";
 }
 
+const char* toString(IntegratorKind kind) {
+  return kind == IntegratorKind::Rk4 ? "rk4" : "adaptive";
+}
+
 }  // namespace findpath

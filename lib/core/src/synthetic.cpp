@@ -1,7 +1,11 @@
 #include "findpath/core/synthetic.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+
+#include "findpath/core/spatial.hpp"
 
 namespace findpath {
 
@@ -42,6 +46,139 @@ Scenario latticeScenario(int n, int obstacles, std::uint64_t seed) {
     sc.obstacles.push_back(ObstacleSpec::sphere("O" + std::to_string(k + 1), site(k, 0.25), 2.0));
   }
   return sc;
+}
+
+}  // namespace findpath
+
+namespace findpath {
+
+namespace {
+
+// What every generated swarm shares: the paper's parameters (Table I) for the gains and the
+// convergence, solid avoidance (the spheres themselves kept apart), the local L, and targets
+// that are not avoided (a swap sends every object through the others' targets).
+Scenario swarmBase(const std::string& name, const SwarmSpec& spec) {
+  Scenario sc;
+  sc.name = name;
+  sc.duration = 60.0;
+  sc.step = 0.01;
+  sc.alpha = 6.0;
+  sc.beta = 6.0;
+  sc.avoidance = AvoidanceKind::Solid;
+  sc.targetsAvoided = false;
+  sc.interactionRange =
+      spec.interactionRange > 0.0 ? spec.interactionRange : 8.0 * spec.objectRadius;
+  sc.integrator = IntegratorKind::Adaptive;
+  return sc;
+}
+
+ObjectSpec swarmObject(int i, const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r) {
+  ObjectSpec o;
+  o.name = "A" + std::to_string(i + 1);
+  o.position = from;
+  o.velocity = Eigen::Vector3d::Zero();
+  o.radius = r;
+  o.target = {"T" + std::to_string(i + 1), to, 2.0 * r};
+  o.convergence = Eigen::Vector3d::Constant(6.0);
+  return o;
+}
+
+}  // namespace
+
+double swarmSize(const std::string& kind, int count, double r) {
+  const double spacing = 8.0 * r;
+  if (kind == "ring") return std::max(20.0 * r, spacing * count / (2.0 * M_PI));
+  if (kind == "random")
+    return std::max(20.0 * r, 0.5 * spacing * std::cbrt(static_cast<double>(count)) * 2.0);
+  return std::max(100.0, spacing * std::sqrt(count / (4.0 * M_PI)));
+}
+
+Scenario sphereSwap(const SwarmSpec& spec) {
+  const int n = spec.count;
+  const double radius = spec.size > 0.0 ? spec.size : swarmSize("sphere", n, spec.objectRadius);
+  Scenario sc = swarmBase("sphere-swap-" + std::to_string(n), spec);
+  sc.description = "generated: " + std::to_string(n) + " objects on a sphere of radius " +
+                   std::to_string(static_cast<int>(radius)) +
+                   ", each sent to the point opposite (the antipodal swap)";
+  // A Fibonacci lattice: evenly spread, deterministic.
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = n == 1 ? 0.0 : 1.0 - 2.0 * (i + 0.5) / n;
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d p(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+    sc.objects.push_back(swarmObject(i, radius * p, -radius * p, spec.objectRadius));
+  }
+  return sc;
+}
+
+Scenario ringSwap(const SwarmSpec& spec) {
+  const int n = spec.count;
+  const double radius = spec.size > 0.0 ? spec.size : swarmSize("ring", n, spec.objectRadius);
+  Scenario sc = swarmBase("ring-swap-" + std::to_string(n), spec);
+  sc.description = "generated: " + std::to_string(n) + " objects on a circle of radius " +
+                   std::to_string(static_cast<int>(radius)) + ", each sent to the point opposite";
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    const Eigen::Vector3d p(std::cos(a), std::sin(a), 0.0);
+    sc.objects.push_back(swarmObject(i, radius * p, -radius * p, spec.objectRadius));
+  }
+  return sc;
+}
+
+Scenario randomSwarm(const SwarmSpec& spec) {
+  const int n = spec.count;
+  const double half = spec.size > 0.0 ? spec.size : swarmSize("random", n, spec.objectRadius);
+  Scenario sc = swarmBase("random-" + std::to_string(n), spec);
+  sc.description = "generated: " + std::to_string(n) + " objects at random points of a box of " +
+                   "half side " + std::to_string(static_cast<int>(half)) + " (seed " +
+                   std::to_string(spec.seed) + "), each to another random point";
+  std::mt19937_64 rng(spec.seed);
+  auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  // Starts on a jittered lattice, so that none overlap; targets a random permutation of it.
+  const int side = std::max(1, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n)))));
+  const double spacing = 2.0 * half / side;
+  std::vector<Eigen::Vector3d> sites;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p(i % side, (i / side) % side, i / (side * side));
+    for (int a = 0; a < 3; ++a) p(a) = -half + spacing * (p(a) + 0.5 + 0.3 * (unit() - 0.5));
+    sites.push_back(p);
+  }
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(unit() * (i + 1))]);
+  for (int i = 0; i < n; ++i) {
+    sc.objects.push_back(swarmObject(i, sites[i], sites[order[i]], spec.objectRadius));
+  }
+  return sc;
+}
+
+double closestStarts(const Scenario& sc) {
+  const int n = static_cast<int>(sc.objects.size());
+  Points x(n, 3);
+  for (int i = 0; i < n; ++i) x.row(i) = sc.objects[i].position.transpose();
+  double best = std::numeric_limits<double>::infinity();
+  if (n < 2) return best;
+  // Grid cells of the mean spacing, widened until a pair is found no farther than a cell: the
+  // closest pair is then among the neighbours searched.
+  const Eigen::Vector3d extent = x.colwise().maxCoeff() - x.colwise().minCoeff();
+  double cell = std::max(1e-9, extent.maxCoeff() / std::cbrt(static_cast<double>(n)));
+  CellGrid grid;
+  std::vector<std::pair<int, int>> runs;
+  for (int round = 0; round < 64 && !(best <= grid.cell()); ++round) {
+    if (std::isfinite(best)) cell = best;
+    grid.build(x, cell);
+    cell *= 2.0;
+    for (int i = 0; i < n; ++i) {
+      grid.neighbourRuns(i, runs);
+      for (const auto& [b, e] : runs) {
+        for (int s = b; s < e; ++s) {
+          const int j = grid.order()[s];
+          if (j != i) best = std::min(best, (x.row(i) - x.row(j)).norm());
+        }
+      }
+    }
+  }
+  return best;
 }
 
 }  // namespace findpath

@@ -365,7 +365,8 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   JsonScan(text, label).run();
   const Node root(doc, "", label);
   root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
-                     "objects", "obstacles", "pairs", "controller", "avoidance", "views"});
+                     "objects", "obstacles", "pairs", "controller", "avoidance", "views",
+                     "targets_avoided", "interaction_range", "integrator"});
   if (auto s = root.member("schema", false)) {
     if (!s->raw().is_number_integer() || s->raw().get<long long>() != 1) {
       s->fail("expected 1 (the only schema version), got " + shown(s->raw()));
@@ -468,6 +469,18 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     sc.avoidance = a->choice<AvoidanceKind>(
         {{"point", AvoidanceKind::Point}, {"solid", AvoidanceKind::Solid}});
   }
+  if (auto t = root.member("targets_avoided", false)) {
+    if (!t->raw().is_boolean()) {
+      t->fail("expected true (the other objects' targets are avoided, the paper) or false, got " +
+              shown(t->raw()));
+    }
+    sc.targetsAvoided = t->raw().get<bool>();
+  }
+  if (auto r = root.member("interaction_range", false)) sc.interactionRange = r->positive();
+  if (auto i = root.member("integrator", false)) {
+    sc.integrator = i->choice<IntegratorKind>(
+        {{"rk4", IntegratorKind::Rk4}, {"adaptive", IntegratorKind::Adaptive}});
+  }
   return sc;
 }
 
@@ -494,6 +507,9 @@ std::string scenarioToJson(const Scenario& sc) {
               {"beta", sc.beta},
               {"controller", toString(sc.controller)},
               {"avoidance", toString(sc.avoidance)}};
+  if (!sc.targetsAvoided) doc["targets_avoided"] = false;
+  if (sc.interactionRange > 0.0) doc["interaction_range"] = sc.interactionRange;
+  if (sc.integrator != IntegratorKind::Rk4) doc["integrator"] = toString(sc.integrator);
   if (!sc.description.empty()) doc["description"] = sc.description;
   for (const ObjectSpec& o : sc.objects) {
     json object = {

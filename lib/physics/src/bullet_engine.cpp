@@ -22,16 +22,21 @@ enum Kind { kObject = 1, kTarget = 2, kObstacle = 3 };
 
 // Broadphase filter: an object's own target is where it is going, not an obstacle, and two
 // static spheres never matter.
+// Broadphase filter: only pairs a contact is about. Two static things never matter; an object's
+// own target is where it is going, not an obstacle; another's target only where targets are
+// avoided (Model::fixedOfInterest).
 struct JudgeFilter : btOverlapFilterCallback {
-  int n = 0;
+  const Model* model = nullptr;
   bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
     const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
     const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
     const bool aObject = a->getUserIndex2() == kObject, bObject = b->getUserIndex2() == kObject;
     if (!aObject && !bObject) return false;
-    if (aObject && !bObject && b->getUserIndex() == n + a->getUserIndex()) return false;
-    if (bObject && !aObject && a->getUserIndex() == n + b->getUserIndex()) return false;
-    return true;
+    if (aObject && bObject) return true;
+    const btCollisionObject* object = aObject ? a : b;
+    const btCollisionObject* fixed = aObject ? b : a;
+    const int n = model->objectCount();
+    return model->fixedOfInterest(object->getUserIndex(), fixed->getUserIndex() - n);
   }
 };
 
@@ -49,7 +54,7 @@ class World {
  public:
   World(const Model& m, bool response) : model_(m) {
     world_.setGravity(btVector3(0, 0, 0));
-    filter_.n = m.objectCount();
+    filter_.model = &m;
     world_.getPairCache()->setOverlapFilterCallback(&filter_);
     const int n = m.objectCount();
     for (int i = 0; i < n; ++i) {
@@ -145,13 +150,16 @@ class World {
                                      : model_.fixedName(id - model_.objectCount());
   }
 
-  // Bullet's closest distance between two collision objects (negative: penetration).
-  double closest(btCollisionObject& a, btCollisionObject& b) {
+  // Bullet's closest distance between two collision objects (negative: penetration), looked
+  // for within `reach` (0: beyond the whole scene); infinite if farther.
+  double closest(const btCollisionObject& a, const btCollisionObject& b, double reach = 0.0) {
     ClosestDistance cb;
-    cb.m_closestDistanceThreshold = reach_;
-    world_.contactPairTest(&a, &b, cb);
+    cb.m_closestDistanceThreshold = reach > 0.0 ? reach : reach_;
+    world_.contactPairTest(const_cast<btCollisionObject*>(&a), const_cast<btCollisionObject*>(&b),
+                           cb);
     return cb.distance;
   }
+  btCollisionDispatcher& dispatcher() { return dispatcher_; }
 
  private:
   btSphereShape* sphere(double r) {
@@ -173,6 +181,89 @@ class World {
   std::vector<std::unique_ptr<btTriangleMesh>> triangles_;
   std::vector<std::unique_ptr<btBvhTriangleMeshShape>> meshShapes_;
   double reach_ = 1e6;
+};
+
+// Bullet's own closest distances between the pairs that matter. Few pairs: every one at every
+// sample. Many: those a second broadphase reports, of proxies grown by half the reach, so that
+// every pair whose surfaces come within the reach is asked, and no query of all pairs is made.
+class ClearanceQuery {
+ public:
+  ClearanceQuery(World& w, const Model& m) : w_(w), m_(m), reach_(clearanceReach(m)) {
+    filter_.model = &m;
+    broadphase_.getOverlappingPairCache()->setOverlapFilterCallback(&filter_);
+    const int n = m.objectCount();
+    for (int k = 0; k < m.fixedCount(); ++k) {
+      // A mesh is one judge object however many spheres cover it: asked once.
+      const int q = m.fixedOwner(k);
+      if (q >= 0 && m.obstacles()[q].isMesh() && k != m.obstacleFirst(q)) continue;
+      judged_.push_back(n + k);
+    }
+    if (reach_ == 0.0) return;
+    const btVector3 grow(0.5 * reach_, 0.5 * reach_, 0.5 * reach_);
+    for (int id : judged_) {
+      btCollisionObject& o = w.fixed(id - n);
+      btVector3 lo, hi;
+      o.getCollisionShape()->getAabb(o.getWorldTransform(), lo, hi);
+      broadphase_.createProxy(lo - grow, hi + grow, o.getCollisionShape()->getShapeType(), &o,
+                              btBroadphaseProxy::StaticFilter,
+                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter,
+                              &w.dispatcher());
+    }
+    for (int i = 0; i < n; ++i) {
+      btRigidBody& b = w.body(i);
+      btVector3 lo, hi;
+      b.getCollisionShape()->getAabb(b.getWorldTransform(), lo, hi);
+      objects_.push_back(broadphase_.createProxy(
+          lo - grow, hi + grow, b.getCollisionShape()->getShapeType(), &b,
+          btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter, &w.dispatcher()));
+    }
+  }
+
+  ~ClearanceQuery() {
+    btOverlappingPairCache* cache = broadphase_.getOverlappingPairCache();
+    cache->setOverlapFilterCallback(nullptr);
+  }
+
+  void measure(double t, Clearance& best) {
+    const int n = m_.objectCount();
+    auto consider = [&](const btCollisionObject& a, const btCollisionObject& b) {
+      const double d = w_.closest(a, b, reach_);
+      if (d < best.value) best = {d, w_.name(&a), w_.name(&b), t};
+    };
+    if (reach_ == 0.0) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) consider(w_.body(i), w_.body(j));
+        for (int id : judged_) {
+          if (m_.fixedOfInterest(i, id - n)) consider(w_.body(i), w_.fixed(id - n));
+        }
+      }
+      return;
+    }
+    const btVector3 grow(0.5 * reach_, 0.5 * reach_, 0.5 * reach_);
+    for (int i = 0; i < n; ++i) {
+      btRigidBody& b = w_.body(i);
+      btVector3 lo, hi;
+      b.getCollisionShape()->getAabb(b.getWorldTransform(), lo, hi);
+      broadphase_.setAabb(objects_[i], lo - grow, hi + grow, &w_.dispatcher());
+    }
+    broadphase_.calculateOverlappingPairs(&w_.dispatcher());
+    btBroadphasePairArray& pairs = broadphase_.getOverlappingPairCache()->getOverlappingPairArray();
+    for (int k = 0; k < pairs.size(); ++k) {
+      const auto* a = static_cast<const btCollisionObject*>(pairs[k].m_pProxy0->m_clientObject);
+      const auto* b = static_cast<const btCollisionObject*>(pairs[k].m_pProxy1->m_clientObject);
+      if (a->getUserIndex() > b->getUserIndex()) std::swap(a, b);
+      consider(*a, *b);
+    }
+  }
+
+ private:
+  World& w_;
+  const Model& m_;
+  double reach_;
+  btDbvtBroadphase broadphase_;
+  JudgeFilter filter_;
+  std::vector<btBroadphaseProxy*> objects_;
+  std::vector<int> judged_;  // ids of the fixed judge objects
 };
 
 // Reads the narrowphase after every substep: negative distances are contact; consecutive
@@ -218,13 +309,6 @@ class ContactMonitor {
   std::vector<ContactEvent> events_;
 };
 
-double largestSpeed(const Trajectory& tr) {
-  double v = 0.0;
-  for (int s = 0; s < tr.samples(); ++s)
-    v = std::max(v, tr.velocity(s).rowwise().norm().maxCoeff());
-  return v;
-}
-
 StepBound chooseStep(const Model& model, const BulletOptions& opt) {
   StepBound bound;
   bound.limit = opt.maxMoveFraction * model.objectRadius().minCoeff();
@@ -232,15 +316,22 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
     const std::string problem = physicsStepProblem(model, opt.physicsStep);
     if (!problem.empty()) throw std::invalid_argument(problem);
     bound.substepsPerSample = static_cast<int>(std::lround(model.step() / opt.physicsStep));
+    bound.physicsStep = model.step() / bound.substepsPerSample;
     bound.automatic = false;
   } else {
-    const double speed = opt.reference ? largestSpeed(*opt.reference)
-                                       : model.initialState().velocity.rowwise().norm().maxCoeff();
-    bound.substepsPerSample =
-        std::max(1, static_cast<int>(std::ceil(model.step() * speed / bound.limit)));
+    bound.substepsPerSample = 0;  // counted as the run goes
+    bound.physicsStep = model.step();
   }
-  bound.physicsStep = model.step() / bound.substepsPerSample;
   return bound;
+}
+
+// The longest substep in which no body moves more than `limit` at its speed and control now:
+// |v| h + |u| h^2 / 2 <= limit for the fastest and the most pushed.
+double allowedStep(const Points& v, const Points& u, double limit) {
+  const double speed = v.rows() ? v.rowwise().norm().maxCoeff() : 0.0;
+  const double push = u.rows() ? u.rowwise().norm().maxCoeff() : 0.0;
+  if (!(push > 0.0)) return speed > 0.0 ? limit / speed : std::numeric_limits<double>::infinity();
+  return (std::sqrt(speed * speed + 2.0 * push * limit) - speed) / push;
 }
 
 }  // namespace
@@ -266,14 +357,19 @@ struct BulletSession::Impl {
         world(m, opt.contactResponse),
         steering(world.world(), m, world.bodies(), opt.pool),
         monitor(world) {
+    if (opt.clearanceQueries) query = std::make_unique<ClearanceQuery>(world, m);
+    best.value = std::numeric_limits<double>::infinity();
     world.world().performDiscreteCollisionDetection();
     monitor.afterSubstep(0.0);
   }
   const Model& model;
   StepBound bound;
+  double smallest = std::numeric_limits<double>::infinity();  // the shortest substep taken
   World world;
   LiapunovSteering steering;
   ContactMonitor monitor;
+  std::unique_ptr<ClearanceQuery> query;  // after the world: goes before it
+  Clearance best;
   double time = 0.0;
   Points x, v, before;
 };
@@ -318,12 +414,45 @@ void BulletSession::substep(double h, double tEnd) {
 }
 
 void BulletSession::advanceTo(double t) {
-  const double t0 = impl_->time;
+  Impl& s = *impl_;
+  const double t0 = s.time;
   if (t <= t0) return;
-  const int k =
-      std::max(1, static_cast<int>(std::ceil((t - t0) / impl_->bound.physicsStep - 1e-9)));
-  const double h = (t - t0) / k;
-  for (int q = 1; q <= k; ++q) substep(h, q == k ? t : t0 + q * h);
+  if (!s.bound.automatic) {
+    const int k = std::max(1, static_cast<int>(std::ceil((t - t0) / s.bound.physicsStep - 1e-9)));
+    const double h = (t - t0) / k;
+    for (int q = 1; q <= k; ++q) substep(h, q == k ? t : t0 + q * h);
+    return;
+  }
+  // The substep bound holds per substep: the rest of the interval is split again, after each
+  // substep, by the speeds and controls of the state it reached, so that a crowd meeting mid-run
+  // gets shorter substeps than its start did.
+  int taken = 0;
+  while (s.time < t) {
+    const double remaining = t - s.time;
+    s.steering.readState(s.before, s.v);
+    const double allowed = allowedStep(s.v, s.steering.control(), s.bound.limit);
+    const int k = std::max(1, static_cast<int>(std::ceil(remaining / allowed - 1e-9)));
+    const double h = remaining / k;
+    substep(h, k == 1 ? t : s.time + h);
+    ++taken;
+    s.smallest = std::min(s.smallest, h);
+  }
+  s.bound.substepsPerSample = std::max(s.bound.substepsPerSample, taken);
+  s.bound.physicsStep = s.smallest;
+}
+
+void BulletSession::measureClearance(double t) {
+  if (impl_->query) impl_->query->measure(t, impl_->best);
+}
+
+Validation BulletSession::validation() const {
+  Validation val;
+  val.bound = impl_->bound;
+  val.contacts = impl_->monitor.events();
+  val.substeps = impl_->steering.substeps();
+  val.bulletMinClearance = impl_->best;
+  if (!std::isfinite(val.bulletMinClearance.value)) val.bulletMinClearance = {};
+  return val;
 }
 
 double BulletSession::closest(int a, int b) {
@@ -336,46 +465,24 @@ double BulletSession::closest(int a, int b) {
 
 Validation runBullet(const Model& model, const BulletOptions& opt, StepObserver& observer) {
   BulletSession session(model, opt);
-  const int n = model.objectCount();
-  Validation val;
   const int steps = stepCount(model);
   Points x, v, u;
-  Clearance& best = val.bulletMinClearance;
-  best.value = std::numeric_limits<double>::infinity();
-  auto queries = [&](double t) {
-    auto consider = [&](int a, int b) {
-      const double d = session.closest(a, b);
-      if (d < best.value) {
-        best = {d, model.objectName(a), b < n ? model.objectName(b) : model.fixedName(b - n), t};
-      }
-    };
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) consider(i, j);
-      for (int k = 0; k < model.fixedCount(); ++k) {
-        // A mesh is one judge object however many spheres cover it: ask once.
-        const int q = model.fixedOwner(k);
-        if (k == i || (q >= 0 && model.obstacles()[q].isMesh() && k != model.obstacleFirst(q)))
-          continue;
-        consider(i, n + k);
-      }
-    }
-  };
+  std::string failure;
   for (int s = 0; s <= steps; ++s) {
-    const double t = s == 0 ? 0.0 : s == steps ? model.duration() : s * model.step();
+    const double t = s == 0 ? 0.0 : gridTime(model, s);
     session.advanceTo(t);
     session.state(x, v);
     Controller& c = session.controller();
     c.accelerations(x, v, u);
     if (!x.allFinite() || !v.allFinite() || !c.inDomain()) {
-      val.failure = describeFailure(model, x, v, t);
+      failure = describeFailure(model, x, v, t);
       break;
     }
     observer.observe(t, x, v, u, c.liapunov(v));
-    if (opt.clearanceQueries) queries(t);
+    session.measureClearance(t);
   }
-  val.bound = session.bound();
-  val.contacts = session.contacts();
-  val.substeps = session.substeps();
+  Validation val = session.validation();
+  val.failure = failure;
   return val;
 }
 

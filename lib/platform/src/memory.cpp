@@ -1,5 +1,7 @@
 #include "findpath/platform/memory.hpp"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -50,6 +52,17 @@ double limitFromEnvironment() {
 }
 
 }  // namespace
+
+double availableDisk(const std::filesystem::path& path) {
+  std::filesystem::path p = std::filesystem::absolute(path);
+  std::error_code ec;
+  while (!std::filesystem::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) {
+    p = p.parent_path();
+  }
+  struct statvfs st {};
+  if (statvfs(p.c_str(), &st) != 0) return 0.0;
+  return static_cast<double>(st.f_bavail) * st.f_frsize;
+}
 
 double availableMemory() {
   const double env = limitFromEnvironment();

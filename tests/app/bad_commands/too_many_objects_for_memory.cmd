@@ -1,1 +1,1 @@
-FINDPATH_MEMORY_LIMIT=1M simulate assets/scenarios/lattice1000.json --out {out}
+FINDPATH_MEMORY_LIMIT=1M render assets/scenarios/lattice1000.json --out {out}

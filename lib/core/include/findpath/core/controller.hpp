@@ -3,7 +3,11 @@
 
 #include <Eigen/Core>
 
+#include <memory>
+#include <vector>
+
 #include "findpath/core/model.hpp"
+#include "findpath/core/spatial.hpp"
 #include "findpath/core/thread_pool.hpp"
 
 namespace findpath {
@@ -14,6 +18,9 @@ class Controller {
   // for it (null: this thread alone). The result is bit-identical for any pool, since each
   // object's row is computed by one thread in one fixed order. Both must outlive the controller.
   explicit Controller(const Model& model, ThreadPool* pool = nullptr);
+  ~Controller();
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
 
   // u_i = (u_i, v_i, w_i) for every object at state (x, r):
   //   gradient: u_i = -dL/dx_i - K_i r_i, with L of eq. (3), so dL/dt = -sum r_i^T K_i r_i;
@@ -34,13 +41,16 @@ class Controller {
   Eigen::Vector3d minusGradientRow(const Points& position, int i);
 
   // Pair terms evaluated per call: one per (object, other object) and (object, fixed antitarget)
-  // pair whose parameter may be > 0; the unit of the controller benchmark.
+  // pair whose parameter may be > 0 (for the local L: those within reach at the last call); the
+  // unit of the controller benchmark.
   long long pairTermsPerCall() const;
 
   const Model& model() const { return model_; }
 
  private:
+  struct Scratch;
   void rows(const Points& x, Points& out, int begin, int end, double sign);
+  void localRows(const Points& x, Points& out, int begin, int end, double sign, Scratch& scratch);
   void compute(const Points& x, Points& out, double sign);
 
   const Model& model_;
@@ -49,6 +59,13 @@ class Controller {
   Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
   Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
   Points row_;           // minusGradientRow's buffer
+  // The local L: the objects' grid (rebuilt each call), the fixed antitargets' (once), and
+  // each thread's neighbour arrays.
+  CellGrid grid_;
+  SphereGrid fixedGrid_;
+  std::vector<int> fixedIndex_;  // entry of the fixed grid -> fixed antitarget
+  std::vector<Scratch> scratch_;
+  long long lastTerms_ = 0;
 };
 
 }  // namespace findpath

@@ -17,9 +17,29 @@ using PointsOf = Eigen::Matrix<S, Eigen::Dynamic, 3>;
 //   V_ij = (|x_i - x_j|^2 - S_ij^2) / 2 over the other objects j,
 // where R_ik, S_ij are the avoided radii of the model's avoidance mode. Pairs with a zero
 // parameter contribute nothing.
+//
+// The local L (a scenario's interaction_range R > 0) replaces each 1/W of an avoidance term by
+//   psi(W) = (1 - W/W_R)^3 / W  for W < W_R,  0 beyond,  W_R = R (2 rho + R) / 2,
+// where rho is the avoided radius: W_R is the W at which the two surfaces are R apart. Near the
+// avoided sphere psi(W) ~ 1/W, so D(L) and the barrier are those of eq. (3); psi, psi' and psi''
+// vanish at W_R, so the terms and the controller (its gradient) are continuous, with a
+// continuous derivative, where pairs come into range; and as R grows psi(W) -> 1/W, eq. (3).
+// Its derivative, which the controller uses, is
+//   -psi'(W) = (1 - W/W_R)^2 (1 + 2 W/W_R) / W^2.
+template <class S>
+S barrierOf(const S& w, double rho, double range) {
+  if (range <= 0.0) return S(1.0) / w;
+  const double wr = 0.5 * range * (2.0 * rho + range);
+  // Zero, with derivatives of w's size (automatic differentiation needs them coherent).
+  if (!(w < S(wr))) return w * 0.0;
+  const S t = S(1.0) - w / S(wr);
+  return t * t * t / w;
+}
+
 template <class S>
 S liapunov(const Model& m, const PointsOf<S>& x, const PointsOf<S>& r) {
   const int n = m.objectCount();
+  const double range = m.interactionRange();
   S total(0.0);
   for (int i = 0; i < n; ++i) {
     const auto toTarget = (x.row(i) - m.targetCenter().row(i).template cast<S>()).eval();
@@ -31,14 +51,14 @@ S liapunov(const Model& m, const PointsOf<S>& x, const PointsOf<S>& r) {
       const double rad = m.fixedAvoidRadius(i, k);
       const S w = S(0.5) * ((x.row(i) - m.fixedCenter().row(k).template cast<S>()).squaredNorm() -
                             S(rad * rad));
-      f += S(a) / w;
+      f += S(a) * barrierOf(w, rad, range);
     }
     for (int j = 0; j < n; ++j) {
       const double b = m.beta(i, j);
       if (b <= 0.0) continue;
       const double rad = m.movingAvoidRadius(i, j);
       const S v = S(0.5) * ((x.row(i) - x.row(j)).squaredNorm() - S(rad * rad));
-      f += S(b) / v;
+      f += S(b) * barrierOf(v, rad, range);
     }
     total += g + S(0.5) * r.row(i).squaredNorm() + f * g;
   }

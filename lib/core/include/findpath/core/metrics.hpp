@@ -106,7 +106,12 @@ struct RunSeries {
 
 struct Report {
   std::vector<ObjectResult> objects;
-  Clearance pointClearance, solidClearance;  // over the pairs that matter (see metrics.cpp)
+  // Over the pairs that matter: object pairs, and objects with the obstacles and the targets
+  // they avoid (another object's target is not, where targets are not avoided).
+  Clearance pointClearance, solidClearance;
+  // 0: every such pair was measured at every step. Else pairs were measured where their surfaces
+  // came within this reach (scene units): a clearance not known came no closer.
+  double clearanceReach = 0.0;
   LiapunovSummary liapunov;
   StallTolerance stallTolerance;
   bool allArrived = false;
@@ -136,6 +141,11 @@ class RunMonitor : public StepObserver {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// 0 where a run's clearances are measured over every pair that matters at every step (few
+// pairs); otherwise the reach (scene units, surface to surface) within which pairs are measured,
+// found through grids: the interaction range, and at least eight object radii.
+double clearanceReach(const Model& model);
 
 // The report of stored samples, as a monitor would see them if they were every step.
 Report analyse(const Model& model, const Trajectory& trajectory);

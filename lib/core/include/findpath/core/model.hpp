@@ -39,6 +39,11 @@ class Model {
   AvoidanceKind avoidance() const { return avoidance_; }
   bool solid() const { return avoidance_ == AvoidanceKind::Solid; }
   double duration() const { return duration_; }
+  bool targetsAvoided() const { return targetsAvoided_; }
+  // 0: the paper's global L; > 0: the local L (liapunov.hpp) with this range.
+  double interactionRange() const { return range_; }
+  bool local() const { return range_ > 0.0; }
+  IntegratorKind integrator() const { return integrator_; }
   double step() const { return step_; }
   const std::string& name() const { return name_; }
 
@@ -51,7 +56,8 @@ class Model {
   const Eigen::VectorXd& fixedRadius() const { return fixedRadius_; }
   const Points& convergence() const { return convergence_; }  // (rho_i, gamma_i, upsilon_i)
 
-  // alpha_ik: object i avoiding fixed antitarget k (0 for its own target).
+  // alpha_ik: object i avoiding fixed antitarget k (0 for its own target, and for the other
+  // targets where they are not avoided, unless an override names them).
   double alpha(int i, int k) const;
   // beta_ij: object i avoiding object j (0 for i == j).
   double beta(int i, int j) const;
@@ -61,6 +67,13 @@ class Model {
   const Eigen::VectorXd& fixedWeight() const { return fixedWeight_; }
   bool unitWeights() const { return unitWeights_; }
   double defaultBeta() const { return beta_; }
+
+  // Whether the pair (object i, fixed antitarget k) is one a clearance and a contact are about:
+  // every obstacle, and another object's target where targets are avoided (or an override makes
+  // i avoid it); never i's own target.
+  bool fixedOfInterest(int i, int k) const {
+    return k != i && (k >= n_ || targetsAvoided_ || alpha(i, k) > 0.0);
+  }
 
   // Radius of the sphere that W_ik keeps the centre of A_i out of: rp_k, or rp_k + rap_i (solid).
   double fixedAvoidRadius(int i, int k) const;
@@ -104,6 +117,9 @@ class Model {
   double duration_ = 0.0, step_ = 0.0, alpha_ = 0.0, beta_ = 0.0;
   ControllerKind controller_ = ControllerKind::Gradient;
   AvoidanceKind avoidance_ = AvoidanceKind::Point;
+  bool targetsAvoided_ = true;
+  double range_ = 0.0;
+  IntegratorKind integrator_ = IntegratorKind::Rk4;
   State initial_;
   Eigen::VectorXd objectRadius_, mass_, targetRadius_, fixedRadius_;
   Points targetCenter_, fixedCenter_, convergence_;

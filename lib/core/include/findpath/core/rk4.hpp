@@ -1,6 +1,7 @@
 // The paper's method: system (2) under the controller, integrated by classical RK4.
 #pragma once
 
+#include "findpath/core/integrator.hpp"
 #include "findpath/core/thread_pool.hpp"
 #include "findpath/core/trajectory.hpp"
 
@@ -14,16 +15,20 @@ struct Rk4Options {
 
 // Steps of the run: duration / step, rounded up; the last step is shortened to end on duration.
 int stepCount(const Model& model);
+// The time of grid point s (s * step; the last one is the duration).
+double gridTime(const Model& model, int s);
 
 // Why a run stopped at time t in state (x, v): what became non-finite, or which object entered
 // which avoided sphere, and the advice to take a smaller step.
 std::string describeFailure(const Model& model, const Points& x, const Points& v, double t);
 
-// Integrates from the model's initial state over [0, duration] with the fixed step h, handing
-// the start and every step to `observer` (options.sampleEvery is not used). Stops early if the
-// state stops being finite or leaves D(L), or L grows 100-fold, and returns why (empty: the run
-// reached its end); the steps up to the last good one were observed.
-std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer);
+// Integrates from the model's initial state over [0, duration] with the model's integrator (RK4
+// at the fixed step h, the paper's, or adaptive), handing the start and every point of the step
+// grid to `observer` (options.sampleEvery is not used). Stops early if the state stops being
+// finite or leaves D(L), or L grows 100-fold, and returns why (empty: the run reached its end);
+// the steps up to the last good one were observed. stats: what the integrator did.
+std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer,
+                   IntegrationStats* stats = nullptr);
 
 // The same, keeping every options.sampleEvery-th step (and the last) in a Trajectory.
 Trajectory runRk4(const Model& model, const Rk4Options& options = {});

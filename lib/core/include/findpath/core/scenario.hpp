@@ -26,6 +26,16 @@ enum class AvoidanceKind {
   Solid,
 };
 
+// How system (2) is integrated.
+enum class IntegratorKind {
+  // Classical RK4 at the scenario's fixed step (the paper's method; the default).
+  Rk4,
+  // Dormand-Prince 5(4) with error control, landing on the scenario's step grid, and a guard of
+  // the certificate: a step on which L rises (beyond rounding) or the state leaves D(L) is
+  // rejected and taken again, smaller.
+  Adaptive,
+};
+
 // A sphere, or a triangle mesh (then center and radius are left 0 and `mesh` holds it, already
 // moved into place), that every object must not enter.
 struct ObstacleSpec {
@@ -104,6 +114,15 @@ struct Scenario {
   ControllerKind controller = ControllerKind::Gradient;
   AvoidanceKind avoidance = AvoidanceKind::Point;
   std::vector<ViewSpec> views;  // cameras for rendering (optional)
+  // The other objects' targets are fixed antitargets of each object (the paper). false: they are
+  // not (a swap, where objects pass through each other's targets); pair overrides may still
+  // name some.
+  bool targetsAvoided = true;
+  // 0: the paper's global L (every pair interacts). > 0: the local L of liapunov.hpp, whose
+  // avoidance terms vanish, with their derivatives, where two surfaces are more than this far
+  // apart (scene units); neighbours then come from a grid, at O(n).
+  double interactionRange = 0.0;
+  IntegratorKind integrator = IntegratorKind::Rk4;
 };
 
 // A scenario that cannot be run: where (file, field as a JSON path) and what was expected.
@@ -122,5 +141,6 @@ class ScenarioError : public std::runtime_error {
 
 const char* toString(ControllerKind kind);
 const char* toString(AvoidanceKind kind);
+const char* toString(IntegratorKind kind);
 
 }  // namespace findpath

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include <string>
+
 #include "findpath/core/scenario.hpp"
 
 namespace findpath {
@@ -11,5 +13,26 @@ namespace findpath {
 // radius 1.5 on a second lattice offset by half a spacing, plus `obstacles` spheres of radius 2
 // on a third; the start lies in D(L). Same seed, same scene.
 Scenario latticeScenario(int n, int obstacles, std::uint64_t seed);
+
+// The generated scenes of `findpath generate`: objects of one radius each sent across a swarm.
+struct SwarmSpec {
+  int count = 800;                // objects, >= 1
+  double objectRadius = 1.5;      // rap_i, scene units
+  double size = 0.0;              // sphere or ring radius, or the box's half side; 0: by count
+  std::uint64_t seed = 1;         // random kinds only
+  double interactionRange = 0.0;  // 0: 4 object diameters
+};
+
+// The antipodal swap (RVO2-3D's classic example): objects spread evenly over a sphere (a
+// Fibonacci lattice), each sent to the point opposite; every path crosses the centre.
+Scenario sphereSwap(const SwarmSpec& spec);
+// The same on a circle in the plane z = 0.
+Scenario ringSwap(const SwarmSpec& spec);
+// Objects at random points of a box, each to another random point (starts and targets apart).
+Scenario randomSwarm(const SwarmSpec& spec);
+// The default size for `count` objects of this radius: their spacing about 8 radii.
+double swarmSize(const std::string& kind, int count, double objectRadius);
+// The smallest distance between two objects' starts (centre to centre).
+double closestStarts(const Scenario& scenario);
 
 }  // namespace findpath

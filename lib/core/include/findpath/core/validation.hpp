@@ -20,12 +20,12 @@ struct ContactEvent {
 
 // What the physics substep achieved: the largest move of any body in one substep.
 struct StepBound {
-  double physicsStep = 0.0;   // H, seconds
-  int substepsPerSample = 1;  // scenario step / H
+  double physicsStep = 0.0;   // H, seconds (automatic: the shortest substep taken)
+  int substepsPerSample = 1;  // scenario step / H (automatic: the most in one step)
   double maxMove = 0.0;       // largest |x(t + H) - x(t)| of any body, scene units
   double limit = 0.0;         // the allowed fraction of the smallest object radius
   bool held = true;           // maxMove <= limit
-  bool automatic = true;      // H chosen from the reference run's speeds, not given
+  bool automatic = true;      // H chosen from the speeds and controls as the run goes, not given
 };
 
 struct Validation {

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/model.hpp"
 #include "findpath/core/trajectory.hpp"
@@ -24,12 +25,17 @@ struct RunInfo {
   std::string scenario;      // the scenario's name
   std::string engine;        // "rk4" or "bullet"
   bool interrupted = false;  // stopped by SIGINT or SIGTERM before its end
+  std::string trajectory;    // the files the samples went to ("" none)
+  long long samples = 0;     // how many
+  IntegrationStats integration;
+  std::string failure;  // why the run stopped early, empty if it reached its end
+  double end = 0.0;     // the time it reached, seconds
 };
 
 // The report of a run as JSON text (the keys of `findpath simulate`), and with a validation also
 // `contacts`, `collision_free`, `bullet_min_clearance`, `deviation_from_rk4` and `step_bound`.
-std::string reportJson(const Model& model, const Trajectory& trajectory, const Report& report,
-                       const RunInfo& info, const Validation* validation = nullptr);
+std::string reportJson(const Model& model, const Report& report, const RunInfo& info,
+                       const Validation* validation = nullptr);
 
 // What a sweep holds and whether it is whole (DIR/report.json of `findpath sweep`): its
 // identity (what its rows depend on), how many runs it has and how many rows are in. Holds no

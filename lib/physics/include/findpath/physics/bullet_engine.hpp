@@ -14,12 +14,11 @@
 namespace findpath {
 
 struct BulletOptions {
-  // Physics substep, seconds; 0 = the largest divisor of the scenario step for which no body
-  // moves more than maxMoveFraction of the smallest radius per substep along `reference`.
+  // Physics substep, seconds, a divisor of the scenario step; 0 = automatic: each step of the
+  // scenario is split into equal substeps in which no body moves more than maxMoveFraction of
+  // the smallest radius at its speed and control, the rest split again after each substep.
   double physicsStep = 0.0;
   double maxMoveFraction = 0.1;
-  // The RK4 run of the same model, for the automatic step (its largest speed).
-  const Trajectory* reference = nullptr;
   // Let Bullet resolve contacts physically instead of only observing them.
   bool contactResponse = false;
   // Ask Bullet for each pair's closest distance at every sample (O(pairs) per sample).
@@ -57,6 +56,11 @@ class BulletSession {
   Controller& controller();
   // Bullet's closest distance between ids a and b (objects 0..n-1, then fixed antitargets).
   double closest(int a, int b);
+  // Asks Bullet the closest distances at the state now, where options.clearanceQueries asked
+  // for them (see ClearanceQuery): the smallest so far is the validation's.
+  void measureClearance(double t);
+  // The judge's findings so far: contacts, the step bound, substeps, the closest distance.
+  Validation validation() const;
 
  private:
   void substep(double h, double tEnd);

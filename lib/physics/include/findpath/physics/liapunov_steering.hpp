@@ -59,6 +59,8 @@ class LiapunovSteering {
   // Positions and velocities of the registered bodies now, row i = object i.
   void readState(Points& position, Points& velocity) const;
   long long substeps() const { return substeps_; }
+  // The control of the last substep steered, row i = object i (empty before the first).
+  const Points& control() const { return u_; }
 
  private:
   static void preTick(btDynamicsWorld* world, btScalar timeStep);

@@ -2,6 +2,7 @@
 // core can refuse up front what would not fit (the core only compares).
 #pragma once
 
+#include <filesystem>
 #include <stdexcept>
 
 namespace findpath {
@@ -17,5 +18,9 @@ class MemoryLimitError : public std::invalid_argument {
 // K, M, G) if that is smaller. 0 if nothing is known (then nothing is refused). Throws
 // MemoryLimitError if FINDPATH_MEMORY_LIMIT is set but not a positive size.
 double availableMemory();
+
+// Bytes free for this process on the file system that holds `path` (or its nearest existing
+// folder); 0 if unknown.
+double availableDisk(const std::filesystem::path& path);
 
 }  // namespace findpath

@@ -1,0 +1,116 @@
+// findpath generate: scenarios of any size, written as schema-1 JSON: the antipodal swap on a
+// sphere (RVO2-3D's benchmark) or a ring, a lattice, random points.
+#include <iostream>
+
+#include "commands.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/output.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "findpath/platform/memory.hpp"
+
+namespace findpath {
+
+namespace {
+
+struct GenerateArgs {
+  std::string kind;
+  int count = 800;
+  double sphereRadius = 0.0, objectRadius = 1.5, range = 0.0;
+  long long seed = 1;
+  std::string out;
+  bool quiet = false;
+};
+
+// Bytes a scenario of this many objects takes while generated, written and then run (about a
+// kilobyte an object over all of it, measured from the JSON and the model).
+constexpr double kBytesPerObject = 4096.0;
+constexpr int kMostObjects = 10'000'000;
+
+int generate(const GenerateArgs& a) {
+  if (a.count > kMostObjects) {
+    throw UsageError("--count", "expected at most " + std::to_string(kMostObjects) +
+                                    " objects, got " + std::to_string(a.count));
+  }
+  const double available = availableMemory();
+  if (available > 0.0 && a.count * kBytesPerObject > 0.8 * available) {
+    throw UsageError("--count", std::to_string(a.count) + " objects need about " +
+                                    formatBytes(a.count * kBytesPerObject) +
+                                    ", and findpath uses at most 80% of the " +
+                                    formatBytes(available) +
+                                    " this machine has available; expected fewer");
+  }
+  SwarmSpec spec;
+  spec.count = a.count;
+  spec.objectRadius = a.objectRadius;
+  spec.size = a.sphereRadius;
+  spec.seed = static_cast<std::uint64_t>(a.seed);
+  spec.interactionRange = a.range;
+  Scenario sc = a.kind == "sphere-swap" ? sphereSwap(spec)
+                : a.kind == "ring-swap" ? ringSwap(spec)
+                : a.kind == "random"    ? randomSwarm(spec)
+                                        : latticeScenario(a.count, 0, spec.seed);
+  if (a.kind == "lattice") {
+    sc.targetsAvoided = false;
+    sc.avoidance = AvoidanceKind::Solid;
+    sc.interactionRange = a.range > 0.0 ? a.range : 8.0;
+    sc.integrator = IntegratorKind::Adaptive;
+    sc.alpha = sc.beta = 6.0;  // Table I's gains, as the swaps
+    sc.duration = 40.0;        // time for the farthest (about 15 spacings) to arrive
+    for (ObjectSpec& o : sc.objects) {
+      o.radius = a.objectRadius;
+      o.target.radius = 2.0 * a.objectRadius;
+    }
+  }
+  // Objects that start overlapping (as solids) would be refused by every command.
+  const double spacing = closestStarts(sc);
+  double largest = 0.0;
+  for (const ObjectSpec& o : sc.objects) largest = std::max(largest, o.radius);
+  if (sc.objects.size() > 1 && !(spacing > 2.0 * largest)) {
+    throw UsageError(a.kind == "lattice" ? "--object-radius" : "--sphere-radius",
+                     "with " + std::to_string(a.count) + " objects of radius " +
+                         formatNumber(largest) + " the closest starts are " +
+                         formatNumber(spacing) + " apart and the spheres overlap; expected a " +
+                         "larger size or fewer, smaller objects");
+  }
+  const std::string text = scenarioToJson(sc);
+  const std::filesystem::path file = a.out.empty() ? sc.name + ".json" : a.out;
+  if (file.has_parent_path()) prepareOutputDir(file.parent_path());
+  writeFileAtomic(file, text);
+  if (!a.quiet) {
+    std::cout << "wrote " << file.string() << ": " << sc.objects.size() << " objects, "
+              << sc.description.substr(sc.description.find(':') + 2) << "; closest starts "
+              << formatNumber(spacing) << " apart\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addGenerate(CLI::App& app) {
+  auto args = std::make_shared<GenerateArgs>();
+  GenerateArgs& a = *args;
+  CLI::App* cmd = app.add_subcommand(
+      "generate",
+      "Write a generated scenario (schema 1): sphere-swap (objects on a sphere, each to the "
+      "point opposite), ring-swap, lattice or random, with the local L, solid avoidance and the "
+      "adaptive integrator");
+  cmd->add_option("kind", a.kind, "sphere-swap, ring-swap, lattice or random")
+      ->required()
+      ->check(oneOf({"sphere-swap", "ring-swap", "lattice", "random"}));
+  cmd->add_option("--count", a.count, "Objects (default 800)")->check(atLeast(1.0));
+  cmd->add_option("--sphere-radius", a.sphereRadius,
+                  "Radius of the sphere or ring, or half side of the random box (default: about "
+                  "8 object radii between neighbours, at least 100 for a sphere)")
+      ->check(atLeast(0.0, true));
+  cmd->add_option("--object-radius", a.objectRadius, "Radius of each object (default 1.5)")
+      ->check(atLeast(0.0, true));
+  cmd->add_option("--range", a.range, "The local L's interaction range (default: 8 object radii)")
+      ->check(atLeast(0.0, true));
+  cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")->check(atLeast(0.0));
+  cmd->add_option("--out", a.out, "The file to write (default: <name>.json here)");
+  cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
+  return {cmd, [args] { return generate(*args); }};
+}
+
+}  // namespace findpath

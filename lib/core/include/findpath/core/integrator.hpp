@@ -1,0 +1,59 @@
+// System (2) integrated from one point of the scenario's step grid to the next: classical RK4 at
+// the fixed step (the paper), or an adaptive Dormand-Prince 5(4) that keeps the certificate.
+// Every engine of a run that integrates uses one of these; both hand out the state, the control
+// and L at each grid point.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "findpath/core/controller.hpp"
+#include "findpath/core/model.hpp"
+#include "findpath/core/thread_pool.hpp"
+
+namespace findpath {
+
+struct IntegrationStats {
+  long long steps = 0;                   // accepted steps (RK4: one per grid interval)
+  long long rejectedForError = 0;        // adaptive: the error estimate was above tolerance
+  long long rejectedForCertificate = 0;  // adaptive: L rose, or the state left D(L)
+  double smallestStep = 0.0;             // seconds
+};
+
+class Integrator {
+ public:
+  // pool: the run's threads for the controller. The model must outlive the integrator.
+  Integrator(const Model& model, ThreadPool* pool);
+  ~Integrator();
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  // From the current grid point to time t (the next one). Returns why the run cannot go on
+  // (not finite, out of D(L), diverged, the adaptive step vanishing), or empty; the state is
+  // then the last good one.
+  std::string advanceTo(double t);
+
+  double time() const { return t_; }
+  const Points& position() const { return x_; }
+  const Points& velocity() const { return v_; }
+  const Points& control() const { return u_; }  // u at the current state
+  double liapunov() const { return l_; }        // L at the current state
+  const IntegrationStats& stats() const { return stats_; }
+
+ private:
+  std::string rk4Step(double h, double t1);
+  std::string adaptiveTo(double t1);
+
+  const Model& model_;
+  Controller controller_;
+  double t_ = 0.0, l_ = 0.0, limit_ = 0.0;
+  Points x_, v_, u_;
+  // Scratch of the stages, allocated once.
+  Points xs_, vs_, v2_, v3_, k2_, k3_, k4_;
+  Points kx_[7], kv_[7], xn_, vn_;
+  double h_ = 0.0;      // the adaptive step to try next
+  double scale_ = 1.0;  // the scene's size, for the absolute tolerance
+  IntegrationStats stats_;
+};
+
+}  // namespace findpath

@@ -1,0 +1,168 @@
+#include "findpath/core/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "findpath/core/rk4.hpp"
+
+namespace findpath {
+
+namespace {
+
+// L may not rise along the gradient controller and rises little along the paper's: a run whose L
+// grows past this multiple of L(0) has diverged, although its numbers may still be finite.
+constexpr double kDivergedGrowth = 100.0;
+// The adaptive step's tolerances: relative, and absolute in units of the scene's size.
+constexpr double kRelativeTolerance = 1e-6, kAbsoluteTolerance = 1e-6;
+// A rise of L beyond this fraction of L(0) is not rounding (as metrics.cpp counts it).
+constexpr double kCertificateSlack = 1e-12;
+
+// Dormand and Prince's 5(4) pair (J. Comp. Appl. Math. 6, 1980): a, the 5th-order weights (the
+// last row of a, first same as last) and the 4th-order ones for the error.
+constexpr double kA[7][6] = {
+    {0, 0, 0, 0, 0, 0},
+    {1.0 / 5, 0, 0, 0, 0, 0},
+    {3.0 / 40, 9.0 / 40, 0, 0, 0, 0},
+    {44.0 / 45, -56.0 / 15, 32.0 / 9, 0, 0, 0},
+    {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
+    {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0},
+    {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+constexpr double kB4[7] = {5179.0 / 57600, 0,       7571.0 / 16695, 393.0 / 640, -92097.0 / 339200,
+                           187.0 / 2100,   1.0 / 40};
+
+}  // namespace
+
+Integrator::Integrator(const Model& model, ThreadPool* pool)
+    : model_(model), controller_(model, pool) {
+  x_ = model.initialState().position;
+  v_ = model.initialState().velocity;
+  controller_.accelerations(x_, v_, u_);
+  l_ = controller_.liapunov(v_);
+  limit_ = kDivergedGrowth * l_;
+  h_ = model.step();
+  const Eigen::Vector3d lo = x_.colwise().minCoeff().transpose().cwiseMin(
+      model.targetCenter().colwise().minCoeff().transpose());
+  const Eigen::Vector3d hi = x_.colwise().maxCoeff().transpose().cwiseMax(
+      model.targetCenter().colwise().maxCoeff().transpose());
+  scale_ = std::max(1.0, (hi - lo).norm());
+}
+
+Integrator::~Integrator() = default;
+
+std::string Integrator::advanceTo(double t1) {
+  if (!(t1 > t_)) return {};
+  const std::string why =
+      model_.integrator() == IntegratorKind::Rk4 ? rk4Step(t1 - t_, t1) : adaptiveTo(t1);
+  return why;
+}
+
+// One step of classical RK4; k1 = (v, a(x, v)) is already known: the control at the state.
+std::string Integrator::rk4Step(double h, double t1) {
+  Controller& c = controller_;
+  xs_ = x_ + 0.5 * h * v_;
+  v2_ = v_ + 0.5 * h * u_;
+  c.accelerations(xs_, v2_, k2_);
+  xs_ = x_ + 0.5 * h * v2_;
+  v3_ = v_ + 0.5 * h * k2_;
+  c.accelerations(xs_, v3_, k3_);
+  xs_ = x_ + h * v3_;
+  vs_ = v_ + h * k3_;
+  c.accelerations(xs_, vs_, k4_);
+  xn_ = x_ + (h / 6.0) * (v_ + 2.0 * v2_ + 2.0 * v3_ + vs_);
+  vn_ = v_ + (h / 6.0) * (u_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+  Points un;
+  c.accelerations(xn_, vn_, un);
+  const double l = c.liapunov(vn_);
+  ++stats_.steps;
+  stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
+  if (!xn_.allFinite() || !vn_.allFinite() || !un.allFinite() || !c.inDomain() || !(l <= limit_)) {
+    return describeFailure(model_, xn_, vn_, t1);
+  }
+  x_.swap(xn_);
+  v_.swap(vn_);
+  u_ = std::move(un);
+  l_ = l;
+  t_ = t1;
+  return {};
+}
+
+// Dormand-Prince 5(4) to t1, as many steps as the error and the certificate allow, the last
+// one shortened to land on t1. A step is rejected, and taken again shorter, where the error
+// estimate exceeds the tolerance, where the state leaves D(L) or stops being finite, or (under
+// the gradient controller, whose L must never rise) where L rises beyond rounding.
+std::string Integrator::adaptiveTo(double t1) {
+  Controller& c = controller_;
+  const int n = model_.objectCount();
+  const bool gradient = model_.controller() == ControllerKind::Gradient;
+  const double slack = kCertificateSlack * std::abs(limit_ / kDivergedGrowth);
+  const double floor = 1e-12 * std::max(1.0, t1);
+  while (t_ < t1) {
+    const bool last = t_ + h_ >= t1 * (1.0 - 1e-15);
+    const double h = last ? t1 - t_ : h_;
+    kx_[0] = v_;
+    kv_[0] = u_;
+    for (int s = 1; s < 7; ++s) {
+      xn_ = x_;
+      vn_ = v_;
+      for (int j = 0; j < s; ++j) {
+        if (kA[s][j] == 0.0) continue;
+        xn_ += (h * kA[s][j]) * kx_[j];
+        vn_ += (h * kA[s][j]) * kv_[j];
+      }
+      kx_[s] = vn_;
+      c.accelerations(xn_, vn_, kv_[s]);
+    }
+    // xn_, vn_ is the 5th-order solution (the last stage's point), kv_[6] the control there.
+    double err = 0.0;
+    for (int part = 0; part < 2; ++part) {
+      const Points& y0 = part == 0 ? x_ : v_;
+      const Points& y1 = part == 0 ? xn_ : vn_;
+      Points e = Points::Zero(n, 3);
+      for (int s = 0; s < 7; ++s) {
+        const double b5 = s < 6 ? kA[6][s] : 0.0;  // the 5th-order weights: the last row of a
+        if (b5 != kB4[s]) e += (h * (b5 - kB4[s])) * (part == 0 ? kx_[s] : kv_[s]);
+      }
+      const Points tol = (kAbsoluteTolerance * scale_ +
+                          kRelativeTolerance * y0.cwiseAbs().cwiseMax(y1.cwiseAbs()).array())
+                             .matrix();
+      err += (e.array() / tol.array()).square().sum();
+    }
+    err = std::sqrt(err / (6.0 * n));
+    const bool finite =
+        xn_.allFinite() && vn_.allFinite() && kv_[6].allFinite() && std::isfinite(err);
+    const double l = c.liapunov(vn_);
+    const bool certified = finite && c.inDomain() && (!gradient || l <= l_ + slack);
+    if (finite && err <= 1.0 && certified) {
+      x_.swap(xn_);
+      v_.swap(vn_);
+      u_ = kv_[6];
+      l_ = l;
+      t_ = last ? t1 : t_ + h;
+      ++stats_.steps;
+      stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
+      // The next step from the error; a landing step's shortening does not carry over.
+      const double grow = err > 0.0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
+      if (!last || h >= h_) h_ = std::min(h * grow, 10.0 * model_.step());
+      continue;
+    }
+    if (finite && err > 1.0) {
+      ++stats_.rejectedForError;
+      h_ = h * std::clamp(0.9 * std::pow(err, -0.2), 0.2, 0.9);
+    } else {
+      ++stats_.rejectedForCertificate;
+      h_ = 0.5 * h;
+    }
+    if (h_ < floor) {
+      std::ostringstream why;
+      why << "at t = " << t_ << " s the adaptive step fell below " << floor
+          << " s: L or the state could not be kept in D(L) ("
+          << (finite ? describeFailure(model_, xn_, vn_, t_ + h) : "it stopped being finite")
+          << ")";
+      return why.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace findpath

@@ -1,0 +1,55 @@
+// A run's samples streamed to disk as the run goes, so that a trajectory never has to fit in
+// memory: CSV (one row per sample and object) or NumPy's .npy, which NumPy and pandas read
+// without any parser of ours:
+//   x = np.load("trajectory.npy", mmap_mode="r")  # shape (samples, objects, 9):
+//                                                 # x, y, z, vx, vy, vz, ux, uy, uz
+//   t = np.load("time.npy")                       # shape (samples,)
+// Written through temporaries and renamed when finished: whole or absent.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "findpath/core/model.hpp"
+#include "findpath/core/trajectory.hpp"
+#include "findpath/io/output.hpp"
+
+namespace findpath {
+
+enum class TrajectoryFormat { Csv, Npy, None };
+const char* toString(TrajectoryFormat format);
+// The file(s) of a format in a run's folder: "trajectory.csv", "trajectory.npy and time.npy".
+std::string trajectoryFiles(TrajectoryFormat format);
+// Bytes the file(s) of a run of these samples will take (CSV: about 150 a row).
+double trajectoryFileBytes(TrajectoryFormat format, const Model& model, double samples);
+
+// Keeps every sampleEvery-th step, and the last, in files of DIR. finish() renames them into
+// place; destroyed unfinished, the temporaries go. Throws OutputError.
+class TrajectoryFile : public StepObserver {
+ public:
+  TrajectoryFile(const std::filesystem::path& dir, TrajectoryFormat format, const Model& model,
+                 int sampleEvery);
+  ~TrajectoryFile() override;
+  void observe(double t, const Points& x, const Points& v, const Points& u, double) override;
+  void finish();
+  long long samples() const { return samples_; }
+
+ private:
+  void write(double t, const Points& x, const Points& v, const Points& u);
+  void put(const std::string& bytes);
+  TrajectoryFormat format_;
+  const Model& model_;
+  int every_;
+  std::unique_ptr<AtomicFile> main_, time_;
+  std::FILE* out_ = nullptr;
+  std::FILE* times_ = nullptr;
+  long long step_ = 0, samples_ = 0;
+  bool pending_ = false;
+  double lastT_ = 0.0;
+  Points lastX_, lastV_, lastU_;
+  std::string buffer_;
+};
+
+}  // namespace findpath

@@ -1,0 +1,1 @@
+generate sphere-swap --count 0 --out {out}/swap.json
