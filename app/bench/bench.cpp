@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "findpath/core/controller.hpp"
+#include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
@@ -71,17 +72,81 @@ BENCHMARK(controllerThroughput)
     ->Args({2000, 2, 1})
     ->UseRealTime();
 
+// A swarm of n objects at random points of a box (spacing about 8 radii, the default of
+// `findpath generate random`) with the local L of range 8 radii: a crowd such as a swap meets.
+fp::Model swarm(int n) {
+  fp::SwarmSpec spec;
+  spec.count = n;
+  fp::Scenario sc = fp::randomSwarm(spec);
+  sc.integrator = fp::IntegratorKind::Rk4;
+  sc.duration = 1e6;  // never the end, however many iterations
+  return fp::Model(sc);
+}
+
+// One call of the local controller (neighbours from the cell grid rebuilt in the call).
+// Arguments: n, threads. pair_terms: the terms within reach, of about n^2 the global L would take.
+void controllerLocal(benchmark::State& state) {
+  const fp::Model model = swarm(static_cast<int>(state.range(0)));
+  fp::ThreadPool pool(static_cast<int>(state.range(1)));
+  fp::Controller controller(model, &pool);
+  fp::Points u;
+  for (auto _ : state) {
+    controller.accelerations(model.initialState().position, model.initialState().velocity, u);
+    benchmark::DoNotOptimize(u.data());
+  }
+  const double terms = static_cast<double>(controller.pairTermsPerCall());
+  state.counters["terms/call"] = terms;
+  state.counters["calls/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["pair_terms/s"] =
+      benchmark::Counter(terms * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(controllerLocal)
+    ->ArgNames({"n", "threads"})
+    ->ArgsProduct({{1000, 10000}, {1, 2}})
+    ->UseRealTime();
+
+// One RK4 step (four controller calls and the stage arithmetic) of the swarm with the local L,
+// as `simulate` takes it. Arguments: n, threads. Goal at n = 10000 on 2 threads: 2 ms.
+void rk4StepLocal(benchmark::State& state) {
+  const fp::Model model = swarm(static_cast<int>(state.range(0)));
+  fp::ThreadPool pool(static_cast<int>(state.range(1)));
+  fp::Integrator integrator(model, &pool);
+  int s = 0;
+  for (auto _ : state) {
+    const std::string failure = integrator.advanceTo(fp::gridTime(model, ++s));
+    if (!failure.empty()) {
+      state.SkipWithError(failure.c_str());
+      return;
+    }
+  }
+}
+BENCHMARK(rk4StepLocal)
+    ->ArgNames({"n", "threads"})
+    ->ArgsProduct({{1000, 10000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // Bullet substeps per second: the steered world with the contact monitor after every substep,
 // at the automatic substep (no body moves more than 10% of the smallest radius per substep).
-// Argument: n (3 = Example 1, 40 s; else a generated lattice, 0.1 s). World set-up included.
+// Argument: n (3 = Example 1, 40 s; else the random swarm with the local L, 0.1 s, on 2
+// threads). World set-up included.
 void bulletSubsteps(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  fp::Scenario sc = n == 3 ? fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json")
-                           : fp::latticeScenario(n, 0, 7);
-  if (n != 3) sc.duration = 0.1;
+  fp::Scenario sc;
+  if (n == 3) {
+    sc = fp::loadScenario(FINDPATH_SOURCE_DIR "/assets/scenarios/example1.json");
+  } else {
+    fp::SwarmSpec spec;
+    spec.count = n;
+    sc = fp::randomSwarm(spec);
+    sc.duration = 0.1;
+  }
   const fp::Model model(sc);
+  fp::ThreadPool pool(2);
   fp::BulletOptions opt;
   opt.clearanceQueries = false;
+  opt.pool = &pool;
   long long substeps = 0;
   for (auto _ : state) {
     const fp::BulletRun run = fp::runBullet(model, opt);
@@ -95,15 +160,27 @@ BENCHMARK(bulletSubsteps)
     ->ArgName("n")
     ->Arg(3)
     ->Arg(1000)
+    ->Arg(10000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Frames of Example 1 at 1280x720 drawn and read back on OSMesa (llvmpipe), walking through the
-// run at 30 frames per second of simulated time. Argument: 0 OSMesa, 1 EGL surfaceless.
+// Frames at 1280x720 drawn and read back, walking through the run at 30 frames per second of
+// simulated time. Arguments: egl (0 OSMesa, 1 EGL surfaceless), n (3 = Example 1, else the
+// random swarm's first 2 s).
 void renderFrames(benchmark::State& state) {
-  const fp::Trajectory tr = fp::runRk4(example1());
-  const fp::Report rep = fp::analyse(example1(), tr);
-  const fp::SceneBuilder scene(example1(), tr, rep, nullptr, {}, {});
+  const int n = static_cast<int>(state.range(1));
+  fp::Model model = example1();
+  if (n != 3) {
+    fp::SwarmSpec spec;
+    spec.count = n;
+    fp::Scenario sc = fp::randomSwarm(spec);
+    sc.duration = 2.0;
+    model = fp::Model(sc);
+  }
+  fp::ThreadPool pool(2);
+  const fp::Trajectory tr = fp::runRk4(model, {1, &pool});
+  const fp::Report rep = fp::analyse(model, tr);
+  const fp::SceneBuilder scene(model, tr, rep, nullptr, {}, {});
   std::unique_ptr<fp::GlContext> ctx;
   try {
     ctx = fp::makeHeadlessContext(state.range(0) ? "egl" : "osmesa");
@@ -113,18 +190,21 @@ void renderFrames(benchmark::State& state) {
   }
   fp::Renderer renderer([&](const char* name) { return ctx->proc(name); }, 1280, 720);
   const fp::CameraView camera = scene.camera("iso");
+  const int frames = static_cast<int>(model.duration() * 30.0);
   int k = 0;
   for (auto _ : state) {
-    renderer.draw(scene.frame((k++ % 1200) / 30.0, camera));
+    renderer.draw(scene.frame((k++ % frames) / 30.0, camera));
     benchmark::DoNotOptimize(renderer.readBack().rgb.data());
   }
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
 }
 BENCHMARK(renderFrames)
-    ->ArgName("egl")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"egl", "n"})
+    ->Args({0, 3})
+    ->Args({1, 3})
+    ->Args({0, 10000})
+    ->Args({1, 10000})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

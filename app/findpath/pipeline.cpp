@@ -94,7 +94,7 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
   run.engine = options.engine;
   const auto start = std::chrono::steady_clock::now();
   // Metrics on every step of the reported engine; the samples only thin what is stored.
-  RunMonitor monitor(model, stepCount(model));
+  RunMonitor monitor(model, stepCount(model), pool);
   Recorder kept(run.trajectory, options.keepEvery);
   if (options.keepEvery > 0) {
     run.trajectory.reserve(stepCount(model) / options.keepEvery + 2, model.objectCount());

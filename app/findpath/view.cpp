@@ -105,7 +105,7 @@ std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file
   live->scene = std::make_unique<SceneBuilder>(live->model, live->reference, live->referenceReport,
                                                nullptr, live->scenario.views, style);
   live->trail.reserve(stepCount(live->model) + 2, live->model.objectCount());
-  live->monitor = std::make_unique<RunMonitor>(live->model, stepCount(live->model));
+  live->monitor = std::make_unique<RunMonitor>(live->model, stepCount(live->model), &pool);
   return live;
 }
 

@@ -4,6 +4,8 @@
 #include "findpath/core/controller.hpp"
 #include "findpath/core/synthetic.hpp"
 
+#include <random>
+
 using namespace findpath;
 
 namespace {
@@ -80,4 +82,31 @@ TEST_CASE("The local controller gives the same bits for any number of threads",
   // Far fewer terms than all pairs: only neighbours within reach.
   CHECK(terms > 2500);
   CHECK(terms < 2500LL * 2600 / 20);
+}
+
+TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pair",
+          "[controller][local]") {
+  // A dense swarm moved a little at each call, as an integrator does: the controller that keeps
+  // its lists agrees with a fresh one at every state, and rebuilt them some times, not always.
+  SwarmSpec spec;
+  spec.count = 600;
+  const Scenario sc = randomSwarm(spec);
+  const Model m(sc);
+  Controller kept(m);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> step(0.0, 0.15);
+  Points x = m.initialState().position, u, fresh;
+  const Points v = m.initialState().velocity;
+  const int calls = 80;
+  for (int k = 0; k < calls; ++k) {
+    for (int i = 0; i < x.rows(); ++i) {
+      for (int a = 0; a < 3; ++a) x(i, a) += step(rng);
+    }
+    kept.accelerations(x, v, u);
+    Controller(m).accelerations(x, v, fresh);
+    INFO("call " << k);
+    REQUIRE(((u - fresh).cwiseAbs().array() <= 1e-12 * (1.0 + fresh.cwiseAbs().array())).all());
+  }
+  CHECK(kept.neighbourListBuilds() > 2);
+  CHECK(kept.neighbourListBuilds() < calls);
 }

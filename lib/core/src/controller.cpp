@@ -10,6 +10,9 @@ namespace {
 
 // Lanes of the inner loops: W objects at a time through Eigen's packets, then one at a time.
 constexpr int kWide = 8;
+// Where a padding lane of the local L sits: far enough that its terms are exact zeros, near
+// enough that its squares stay finite.
+constexpr double kFar = NeighbourLists::kFar;
 // Below this many pair terms per call a second thread costs more than it saves.
 constexpr long long kThreadedTerms = 150000;
 // The same for the local L, in rows (each some tens of neighbour terms).
@@ -227,8 +230,10 @@ RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
 // (x_i - c), with -psi'(W) = (1 - W/W_R)^2 (1 + 2 W/W_R) / W^2.
 template <int L>
 inline void barrier(const Lane<L>& w, const Lane<L>& wr, Lane<L>& psi, Lane<L>& dpsi) {
-  const Lane<L> inv = w.inverse();
-  const Lane<L> ratio = w / wr;
+  // One division for both 1/W and W/W_R: 1/(W W_R) times W_R or W^2.
+  const Lane<L> both = (w * wr).inverse();
+  const Lane<L> inv = wr * both;
+  const Lane<L> ratio = w * (w * both);  // W / W_R, finite even where W^2 would not be
   const Lane<L> t = (1.0 - ratio).max(0.0);
   const Lane<L> t2 = t * t;
   psi = t2 * t * inv;
@@ -247,6 +252,35 @@ struct Neighbours {
     x[count] = xj, y[count] = yj, z[count] = zj, r[count] = rj, g[count] = gj, p[count] = pj;
     q[count] = qj;
     ++count;
+  }
+  // The entries at `index` (len of them) of arrays x, y, z, r, g (the sorted swarm), the
+  // pair parameters left for the caller.
+  void gather(const int* index, int len, const NeighbourLists& a, const std::vector<double>& gs) {
+    if (len + kWide > static_cast<int>(x.size())) {
+      for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (len + kWide));
+    }
+    double* __restrict ox = x.data();
+    double* __restrict oy = y.data();
+    double* __restrict oz = z.data();
+    double* __restrict orad = r.data();
+    double* __restrict og = g.data();
+    const double *ax = a.x().data(), *ay = a.y().data(), *az = a.z().data(), *ar = a.r().data(),
+                 *ag = gs.data();
+    for (int e = 0; e < len; ++e) {
+      const int s = index[e];
+      ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], orad[e] = ar[s], og[e] = ag[s];
+    }
+    count = len;
+  }
+  // Fill up to a multiple of 4 lanes with entries far away, whose terms are exact zeros.
+  void pad() {
+    for (int k = count; k % 4 != 0; ++k) {
+      if (k + kWide > static_cast<int>(x.size())) {
+        for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (k + kWide));
+      }
+      x[k] = y[k] = z[k] = kFar;
+      r[k] = g[k] = p[k] = q[k] = 0.0;
+    }
   }
 };
 
@@ -314,6 +348,74 @@ RowSums localSums(const LocalRow& r, const Neighbours& nb) {
   });
 }
 
+// Row r's moving terms where every pair has the same beta (no pair override), over its
+// neighbours gathered and padded to whole lanes of 4. A neighbour beyond reach, or a padding
+// lane, adds exact zeros (the barrier and its derivative vanish there): no mask is needed, and
+// Eigen 3.4 would not vectorise one (select() is scalar there).
+template <bool Solid>
+RowSums uniformSums(const LocalRow& r, const Neighbours& nb, double beta) {
+  using V = Lane<4>;
+  Sums<4> s;
+  for (int j = 0; j < nb.count; j += 4) {
+    const V dx = r.xi - load<4>(nb.x.data() + j);
+    const V dy = r.yi - load<4>(nb.y.data() + j);
+    const V dz = r.zi - load<4>(nb.z.data() + j);
+    const V q = dx * dx + dy * dy + dz * dz;
+    const V rj = load<4>(nb.r.data() + j);
+    const V gj = load<4>(nb.g.data() + j);
+    V c;
+    if constexpr (Solid) {
+      // One sphere of radius r_i + r_j for both V_ij and V_ji: one barrier.
+      const V rho = rj + r.ri;
+      const V v = 0.5 * (q - rho * rho);
+      V psi, d;
+      barrier<4>(v, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
+      s.low = s.low.min(v);
+      s.f += beta * psi;
+      c = beta * d * (r.gi + r.sign * gj);
+    } else {
+      const V vij = 0.5 * (q - rj * rj), vji = 0.5 * (q - r.ri * r.ri);
+      V psiIj, dIj, psiJi, dJi;
+      barrier<4>(vij, 0.5 * r.range * (2.0 * rj + r.range), psiIj, dIj);
+      barrier<4>(vji, V::Constant(0.5 * r.range * (2.0 * r.ri + r.range)), psiJi, dJi);
+      s.low = s.low.min(vij);
+      s.f += beta * psiIj;
+      c = beta * (r.gi * dIj + r.sign * gj * dJi);
+    }
+    s.x += c * dx;
+    s.y += c * dy;
+    s.z += c * dz;
+  }
+  RowSums out;
+  out.sums << s.f.sum(), s.x.sum(), s.y.sum(), s.z.sum();
+  out.low = s.low.minCoeff();
+  return out;
+}
+
+// Row i's fixed antitargets within reach, from their static grid (index: grid entry -> fixed
+// antitarget), added to r; returns how many terms.
+int fixedRow(const Model& m, const SphereGrid& grid, const std::vector<int>& index,
+             const LocalRow& row, int i, Neighbours& fixed, RowSums& r) {
+  fixed.clear();
+  int count = 0;
+  const int* cand = grid.candidates(Eigen::Vector3d(row.xi, row.yi, row.zi), count);
+  for (int c = 0; c < count; ++c) {
+    const int k = index[cand[c]];
+    if (k == i) continue;
+    const double alpha = m.alpha(i, k);
+    if (!(alpha > 0.0)) continue;
+    const double dx = row.xi - m.fixedCenter()(k, 0), dy = row.yi - m.fixedCenter()(k, 1),
+                 dz = row.zi - m.fixedCenter()(k, 2);
+    const double reach = row.range + m.fixedRadius()(k) + (m.solid() ? row.ri : 0.0);
+    if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+    fixed.add(m.fixedCenter()(k, 0), m.fixedCenter()(k, 1), m.fixedCenter()(k, 2),
+              m.fixedRadius()(k), 0.0, alpha, 0.0);
+  }
+  if (fixed.count == 0) return 0;
+  r.add(m.solid() ? localSums<false, true>(row, fixed) : localSums<false, false>(row, fixed));
+  return fixed.count;
+}
+
 }  // namespace
 
 struct Controller::Scratch {
@@ -329,6 +431,13 @@ Controller::Controller(const Model& model, ThreadPool* pool)
       low_(model.objectCount()),
       f_(model.objectCount()) {
   if (!model.local()) return;
+  rowScratch_ = std::make_unique<Scratch>();
+  // A skin of 15% of the widest reach: lists about 1.5 times as long as the pairs in reach,
+  // rebuilt after the fastest object has moved about 7% of a reach (measured against 10% and
+  // 25% on a dense 10,000-object swarm: the shortest RK4 step within the noise).
+  lists_ = std::make_unique<NeighbourLists>(
+      model.interactionRange(),
+      0.15 * (model.interactionRange() + 2.0 * model.objectRadius().maxCoeff()));
   scratch_.resize(pool ? pool->size() : 1);
   // The fixed antitargets anyone avoids, each in the cells its reach covers: an object's own
   // target is among them for the others, and skipped in its own row.
@@ -378,58 +487,43 @@ long long Controller::pairTermsPerCall() const {
 void Controller::localRows(const Points& x, Points& out, int begin, int end, double sign,
                            Scratch& sc) {
   const Model& m = model_;
-  const int n = m.objectCount();
   const double range = m.interactionRange();
   const Eigen::VectorXd& rad = m.objectRadius();
-  const std::vector<int>& order = grid_.order();
+  const NeighbourLists& a = *lists_;
+  const std::vector<int>& order = a.order();
   const Points& p = m.targetCenter();
-  for (int i = begin; i < end; ++i) {
+  // Rows in cell order: neighbouring rows read the same part of the sorted arrays.
+  for (int si = begin; si < end; ++si) {
+    const int i = order[si];
     const LocalRow row{x(i, 0), x(i, 1), x(i, 2), g_(i), rad(i), sign, range};
     const Model::RowParams* params = m.rowParams(i);
-    // Objects within reach: those of the cells around it whose surfaces may be within range.
-    sc.moving.clear();
+    RowSums r;
     if (m.defaultBeta() > 0.0 || params) {
-      grid_.neighbourRuns(i, sc.runs);
-      for (const auto& [b, e] : sc.runs) {
-        for (int s = b; s < e; ++s) {
-          const int j = order[s];
-          if (j == i) continue;
-          const double dx = row.xi - x(j, 0), dy = row.yi - x(j, 1), dz = row.zi - x(j, 2);
-          const double reach = range + rad(i) + rad(j);
-          if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
-          const double bij = params ? params->betaRow(j) : m.defaultBeta();
-          const double bji = params ? params->betaCol(j) : m.defaultBeta();
-          sc.moving.add(x(j, 0), x(j, 1), x(j, 2), rad(j), g_(j), bij, bji);
+      int len = 0;
+      const int* list = a.row(si, len);
+      sc.moving.gather(list, len, a, sortedG_);
+      sc.terms += len;
+      if (params) {
+        for (int e = 0; e < len; ++e) {
+          const int j = order[list[e]];
+          sc.moving.p[e] = params->betaRow(j);
+          sc.moving.q[e] = params->betaCol(j);
         }
+        // Pair overrides: each pair's own betas, 0 masked out.
+        r = m.solid() ? localSums<true, true>(row, sc.moving)
+                      : localSums<true, false>(row, sc.moving);
+      } else {
+        sc.moving.pad();
+        r = m.solid() ? uniformSums<true>(row, sc.moving, m.defaultBeta())
+                      : uniformSums<false>(row, sc.moving, m.defaultBeta());
       }
     }
-    // Fixed antitargets within reach.
-    sc.fixed.clear();
-    int count = 0;
-    const int* cand = fixedGrid_.candidates(x.row(i).transpose(), count);
-    for (int c = 0; c < count; ++c) {
-      const int k = fixedIndex_[cand[c]];
-      if (k == i) continue;
-      const double alpha = m.alpha(i, k);
-      if (!(alpha > 0.0)) continue;
-      const double dx = row.xi - m.fixedCenter()(k, 0), dy = row.yi - m.fixedCenter()(k, 1),
-                   dz = row.zi - m.fixedCenter()(k, 2);
-      const double reach = range + m.fixedRadius()(k) + (m.solid() ? rad(i) : 0.0);
-      if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
-      sc.fixed.add(m.fixedCenter()(k, 0), m.fixedCenter()(k, 1), m.fixedCenter()(k, 2),
-                   m.fixedRadius()(k), 0.0, alpha, 0.0);
-    }
-    sc.terms += sc.moving.count + sc.fixed.count;
-    RowSums r =
-        m.solid() ? localSums<true, true>(row, sc.moving) : localSums<true, false>(row, sc.moving);
-    r.add(m.solid() ? localSums<false, true>(row, sc.fixed)
-                    : localSums<false, false>(row, sc.fixed));
-    for (int a = 0; a < 3; ++a)
-      out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
+    sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
+    for (int k = 0; k < 3; ++k)
+      out(i, k) = -(x(i, k) - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
     low_(i) = r.low;
     f_(i) = r.sums(0);
   }
-  (void)n;
 }
 
 void Controller::rows(const Points& x, Points& out, int begin, int end, double sign) {
@@ -464,9 +558,12 @@ void Controller::compute(const Points& x, Points& out, double sign) {
   // G_i of section V.C.4, needed by every row's moving terms.
   g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
   if (model_.local()) {
-    // Neighbours from a grid rebuilt each call: within one cell lies all a local term reaches.
-    grid_.build(x, model_.interactionRange() + 2.0 * model_.objectRadius().maxCoeff());
+    // Neighbours from lists built from a grid, rebuilt when objects have moved far enough.
     const int parts = pool_ != nullptr && n >= kThreadedLocalRows ? std::min(pool_->size(), n) : 1;
+    lists_->update(x, model_.objectRadius(), pool_, parts);
+    const std::vector<int>& order = lists_->order();
+    sortedG_.resize(n + 4, 0.0);
+    for (int s = 0; s < n; ++s) sortedG_[s] = g_(order[s]);
     for (Scratch& sc : scratch_) sc.terms = 0;
     if (parts <= 1) {
       localRows(x, out, 0, n, sign, scratch_[0]);
@@ -496,8 +593,27 @@ Eigen::Vector3d Controller::minusGradientRow(const Points& x, int i) {
   g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
   row_.resize(model_.objectCount(), 3);
   if (model_.local()) {
-    grid_.build(x, model_.interactionRange() + 2.0 * model_.objectRadius().maxCoeff());
-    localRows(x, row_, i, i + 1, 1.0, scratch_[0]);
+    // One row at O(n), without touching the lists a run's calls share.
+    const Model& m = model_;
+    const Eigen::VectorXd& rad = m.objectRadius();
+    const double range = m.interactionRange();
+    const LocalRow row{x(i, 0), x(i, 1), x(i, 2), g_(i), rad(i), 1.0, range};
+    const Model::RowParams* params = m.rowParams(i);
+    Scratch& sc = *rowScratch_;
+    sc.moving.clear();
+    for (int j = 0; j < m.objectCount(); ++j) {
+      const double dx = row.xi - x(j, 0), dy = row.yi - x(j, 1), dz = row.zi - x(j, 2);
+      const double reach = range + rad(i) + rad(j);
+      if (j == i || dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+      sc.moving.add(x(j, 0), x(j, 1), x(j, 2), rad(j), g_(j),
+                    params ? params->betaRow(j) : m.defaultBeta(),
+                    params ? params->betaCol(j) : m.defaultBeta());
+    }
+    RowSums r =
+        m.solid() ? localSums<true, true>(row, sc.moving) : localSums<true, false>(row, sc.moving);
+    fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
+    for (int k = 0; k < 3; ++k)
+      row_(i, k) = -(x(i, k) - m.targetCenter()(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
   } else {
     rows(x, row_, i, i + 1, 1.0);
   }

@@ -8,6 +8,7 @@
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
 #include "findpath/core/spatial.hpp"
+#include "findpath/core/thread_pool.hpp"
 
 namespace findpath {
 
@@ -80,6 +81,17 @@ double Series::minimumUntil(double t) const {
 }
 
 struct RunMonitor::Impl {
+  // What one part of the rows found: this step's smallest clearances, and the closest pair of
+  // each sense (b: an object, or a fixed antitarget when fixed).
+  struct Closest {
+    double value = kInf;
+    int a = -1, b = -1;
+    bool fixed = false;
+  };
+  struct Part {
+    double stepPoint = kInf, stepSolid = kInf;
+    Closest point, solid;
+  };
   const Model& m;
   int n;
   long long steps;
@@ -101,13 +113,14 @@ struct RunMonitor::Impl {
   std::vector<double> scratch;
   double lastSolid = kInf;
   // Many objects: grids of the objects (each step) and of the fixed spheres of interest (once).
-  CellGrid grid;
+  std::unique_ptr<NeighbourLists> near;  // the objects' pairs within reach, kept across steps
   SphereGrid fixedGrid;
   std::vector<int> fixedOfGrid;
-  std::vector<std::pair<int, int>> runs;
+  ThreadPool* pool = nullptr;
+  std::vector<Part> partsOf;
 
-  Impl(const Model& model, long long expectedSteps)
-      : m(model), n(model.objectCount()), steps(expectedSteps + 1) {
+  Impl(const Model& model, long long expectedSteps, ThreadPool* threads)
+      : m(model), n(model.objectCount()), steps(expectedSteps + 1), pool(threads) {
     rep.objects.resize(n);
     restSince.assign(n, std::nan(""));
     restAt.assign(n, Eigen::Vector3d::Zero());
@@ -123,6 +136,8 @@ struct RunMonitor::Impl {
     rep.clearanceReach = clearanceReach(m);
     if (rep.clearanceReach > 0.0) {
       const double rmax = m.objectRadius().maxCoeff();
+      near = std::make_unique<NeighbourLists>(rep.clearanceReach,
+                                              0.15 * (rep.clearanceReach + 2.0 * rmax));
       for (int k = 0; k < m.fixedCount(); ++k) {
         bool any = k >= n;
         for (int i = 0; i < n && !any; ++i) any = m.fixedOfInterest(i, k);
@@ -250,30 +265,7 @@ struct RunMonitor::Impl {
         }
       }
     } else {
-      const double rmax = m.objectRadius().maxCoeff();
-      grid.build(x, rep.clearanceReach + 2.0 * rmax);
-      const double reach = rep.clearanceReach;
-      for (int i = 0; i < n; ++i) {
-        grid.neighbourRuns(i, runs);
-        for (const auto& [b, e] : runs) {
-          for (int s = b; s < e; ++s) {
-            const int j = grid.order()[s];
-            if (j <= i) continue;
-            const double limit = reach + m.objectRadius()(i) + m.objectRadius()(j);
-            if ((x.row(i) - x.row(j)).squaredNorm() < limit * limit)
-              objectPair(i, j, t, x, stepPoint, stepSolid);
-          }
-        }
-        int count = 0;
-        const int* cand = fixedGrid.candidates(x.row(i).transpose(), count);
-        for (int c = 0; c < count; ++c) {
-          const int k = fixedOfGrid[cand[c]];
-          if (!m.fixedOfInterest(i, k)) continue;
-          const double limit = reach + m.fixedRadius()(k) + m.objectRadius()(i);
-          if ((x.row(i) - m.fixedCenter().row(k)).squaredNorm() < limit * limit)
-            fixedPair(i, k, t, x, stepPoint, stepSolid);
-        }
-      }
+      nearPairs(t, x, stepPoint, stepSolid);
     }
     rep.series.clearancePoint.add(step, t, stepPoint);
     rep.series.clearanceSolid.add(step, t, stepSolid);
@@ -285,6 +277,91 @@ struct RunMonitor::Impl {
         pair.solid.add(step, t, pairSolid[p]);
         pair.closest = std::min(pair.closest, pairSolid[p]);
       }
+    }
+  }
+
+  static void keep(Closest& c, double value, int a, int b, bool fixed) {
+    if (value < c.value) c = {value, a, b, fixed};
+  }
+
+  // The pairs within reach, through a grid of the objects (rows in its order, split among the
+  // pool's threads; each row updates only its own object) and the fixed grid. The same result
+  // for any number of threads: the parts are merged in order, the first smallest kept.
+  void nearPairs(double t, const Points& x, double& stepPoint, double& stepSolid) {
+    const double reach = rep.clearanceReach;
+    const int parts = pool != nullptr && n >= 2000 ? pool->size() : 1;
+    near->update(x, m.objectRadius(), pool, parts);
+    const NeighbourLists& a = *near;
+    const std::vector<int>& order = a.order();
+    partsOf.resize(std::max<size_t>(partsOf.size(), parts));
+    auto rows = [&](int part) {
+      Part& p = partsOf[part];
+      p.stepPoint = p.stepSolid = kInf;
+      p.point = p.solid = Closest{};
+      for (int si = n * part / parts; si < n * (part + 1) / parts; ++si) {
+        const int i = order[si];
+        const double ri = a.r()[si];
+        double own = rep.objects[i].minClearance;
+        int count = 0;
+        const int* list = a.row(si, count);
+        for (int e = 0; e < count; ++e) {
+          const int s = list[e];
+          const double dx = a.x()[si] - a.x()[s], dy = a.y()[si] - a.y()[s],
+                       dz = a.z()[si] - a.z()[s];
+          const double rj = a.r()[s];
+          const double limit = reach + ri + rj;
+          const double q = dx * dx + dy * dy + dz * dz;
+          if (q >= limit * limit) continue;
+          const double d = std::sqrt(q);
+          const double solid = d - ri - rj;
+          own = std::min(own, solid);
+          const int j = order[s];
+          if (j < i) continue;  // the pair counted once, from its first object
+          // The point sense is asymmetric: the larger sphere's surface is nearer the other.
+          const bool jLarger = rj >= ri;
+          const double point = d - (jLarger ? rj : ri);
+          keep(p.point, point, jLarger ? i : j, jLarger ? j : i, false);
+          keep(p.solid, solid, i, j, false);
+          p.stepPoint = std::min(p.stepPoint, point);
+          p.stepSolid = std::min(p.stepSolid, solid);
+        }
+        int fixedCount = 0;
+        const int* cand = fixedGrid.candidates(x.row(i).transpose(), fixedCount);
+        for (int c = 0; c < fixedCount; ++c) {
+          const int k = fixedOfGrid[cand[c]];
+          if (!m.fixedOfInterest(i, k)) continue;
+          const double limit = reach + m.fixedRadius()(k) + ri;
+          const double q = (x.row(i) - m.fixedCenter().row(k)).squaredNorm();
+          if (q >= limit * limit) continue;
+          const double point = std::sqrt(q) - m.fixedRadius()(k);
+          const double solid = point - ri;
+          own = std::min(own, solid);
+          keep(p.point, point, i, k, true);
+          keep(p.solid, solid, i, k, true);
+          p.stepPoint = std::min(p.stepPoint, point);
+          p.stepSolid = std::min(p.stepSolid, solid);
+        }
+        rep.objects[i].minClearance = own;
+      }
+    };
+    if (parts <= 1) {
+      rows(0);
+    } else {
+      pool->run(parts, rows);
+    }
+    auto name = [&](int k, bool fixed) { return fixed ? m.fixedName(k) : m.objectName(k); };
+    for (int part = 0; part < parts; ++part) {
+      const Part& p = partsOf[part];
+      stepPoint = std::min(stepPoint, p.stepPoint);
+      stepSolid = std::min(stepSolid, p.stepSolid);
+      if (p.point.a >= 0 &&
+          (p.point.value < rep.pointClearance.value || !rep.pointClearance.known()))
+        consider(rep.pointClearance, p.point.value, m.objectName(p.point.a),
+                 name(p.point.b, p.point.fixed), t);
+      if (p.solid.a >= 0 &&
+          (p.solid.value < rep.solidClearance.value || !rep.solidClearance.known()))
+        consider(rep.solidClearance, p.solid.value, m.objectName(p.solid.a),
+                 name(p.solid.b, p.solid.fixed), t);
     }
   }
 
@@ -431,8 +508,8 @@ struct RunMonitor::Impl {
   }
 };
 
-RunMonitor::RunMonitor(const Model& model, long long expectedSteps)
-    : impl_(std::make_unique<Impl>(model, expectedSteps)) {}
+RunMonitor::RunMonitor(const Model& model, long long expectedSteps, ThreadPool* pool)
+    : impl_(std::make_unique<Impl>(model, expectedSteps, pool)) {}
 RunMonitor::~RunMonitor() = default;
 
 void RunMonitor::observe(double t, const Points& x, const Points& v, const Points& u, double L) {

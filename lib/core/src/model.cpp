@@ -6,6 +6,7 @@
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
+#include "findpath/core/spatial.hpp"
 
 namespace findpath {
 
@@ -17,6 +18,14 @@ std::string fmt(double v) {
 
 std::string objectField(int i) {
   return "objects[" + std::to_string(i) + "]";
+}
+
+// Every fixed antitarget in a grid, grown by what an object's radius adds to it under solid
+// avoidance: the ones whose avoided sphere may hold a point are among the point's candidates.
+SphereGrid fixedAvoidGrid(const Model& m) {
+  SphereGrid grid;
+  grid.build(m.fixedCenter(), m.fixedRadius(), m.solid() ? m.objectRadius().maxCoeff() : 0.0);
+  return grid;
 }
 
 }  // namespace
@@ -265,11 +274,15 @@ void Model::requireCoverMemory(const Scenario& sc, double available) const {
 void Model::requireReachableTargets(const Scenario& sc) const {
   // A target centre inside something its object avoids can never be reached: the controller
   // keeps the object out of there for ever.
+  const SphereGrid fixed = fixedAvoidGrid(*this);
   for (int i = 0; i < n_; ++i) {
     const Eigen::Vector3d p = targetCenter_.row(i).transpose();
     const std::string field = objectField(i) + ".target.center";
     const std::string target = "target " + fixedNames_[i] + " of " + objectNames_[i];
-    for (int k = 0; k < fixedCount(); ++k) {
+    int count = 0;
+    const int* cand = fixed.candidates(p, count);
+    for (int c = 0; c < count; ++c) {
+      const int k = cand[c];
       if (k == i || alpha(i, k) <= 0.0) continue;
       const double r = fixedAvoidRadius(i, k);
       const double d = (p - fixedCenter_.row(k).transpose()).norm();
@@ -317,19 +330,36 @@ double Model::movingAvoidRadius(int i, int j) const {
 
 DomainViolation findDomainViolation(const Model& model, const Points& x) {
   const int n = model.objectCount();
+  // Not finite: no grid can be laid over it, and the caller says so first.
+  if (!x.allFinite()) return {};
+  // Through grids, never all pairs: the first violation in the order of (object, then its fixed
+  // antitargets by index, then the other objects by index), as a scan of all pairs would find.
+  const SphereGrid fixed = fixedAvoidGrid(model);
+  CellGrid moving;
+  moving.build(x, (model.solid() ? 2.0 : 1.0) * model.objectRadius().maxCoeff());
+  std::vector<std::pair<int, int>> runs;
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < model.fixedCount(); ++k) {
+    int count = 0;
+    const int* cand = fixed.candidates(x.row(i).transpose(), count);
+    for (int c = 0; c < count; ++c) {
+      const int k = cand[c];
       if (model.alpha(i, k) <= 0.0) continue;
       const double r = model.fixedAvoidRadius(i, k);
       const double w = 0.5 * ((x.row(i) - model.fixedCenter().row(k)).squaredNorm() - r * r);
       if (!(w > 0.0)) return {i, k, false, w};
     }
-    for (int j = 0; j < n; ++j) {
-      if (model.beta(i, j) <= 0.0) continue;
-      const double r = model.movingAvoidRadius(i, j);
-      const double v = 0.5 * ((x.row(i) - x.row(j)).squaredNorm() - r * r);
-      if (!(v > 0.0)) return {i, j, true, v};
+    DomainViolation first;
+    moving.neighbourRuns(i, runs);
+    for (const auto& [b, e] : runs) {
+      for (int s = b; s < e; ++s) {
+        const int j = moving.order()[s];
+        if ((first.object >= 0 && j > first.other) || model.beta(i, j) <= 0.0) continue;
+        const double r = model.movingAvoidRadius(i, j);
+        const double v = 0.5 * ((x.row(i) - x.row(j)).squaredNorm() - r * r);
+        if (!(v > 0.0)) first = {i, j, true, v};
+      }
     }
+    if (first.object >= 0) return first;
   }
   return {};
 }

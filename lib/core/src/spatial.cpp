@@ -24,7 +24,7 @@ void CellGrid::build(const Points& x, double cell) {
   const int n = static_cast<int>(x.rows());
   lo_ = x.colwise().minCoeff().transpose();
   const Eigen::Vector3d hi = x.colwise().maxCoeff().transpose();
-  cell_ = fitCell(lo_, hi, cell, 4.0 * n + 4096);
+  cell_ = fitCell(lo_, hi, cell, 32.0 * n + 4096);
   nx_ = static_cast<int>((hi(0) - lo_(0)) / cell_) + 1;
   ny_ = static_cast<int>((hi(1) - lo_(1)) / cell_) + 1;
   nz_ = static_cast<int>((hi(2) - lo_(2)) / cell_) + 1;
@@ -44,13 +44,13 @@ void CellGrid::build(const Points& x, double cell) {
   for (int i = 0; i < n; ++i) order_[fill[cellOf_[i]]++] = i;
 }
 
-void CellGrid::neighbourRuns(int i, std::vector<std::pair<int, int>>& runs) const {
+void CellGrid::neighbourRuns(int i, std::vector<std::pair<int, int>>& runs, int span) const {
   runs.clear();
   const int c = cellOf_[i];
   const int ix = c % nx_, iy = (c / nx_) % ny_, iz = c / (nx_ * ny_);
-  const int x0 = std::max(0, ix - 1), x1 = std::min(nx_ - 1, ix + 1);
-  for (int z = std::max(0, iz - 1); z <= std::min(nz_ - 1, iz + 1); ++z) {
-    for (int y = std::max(0, iy - 1); y <= std::min(ny_ - 1, iy + 1); ++y) {
+  const int x0 = std::max(0, ix - span), x1 = std::min(nx_ - 1, ix + span);
+  for (int z = std::max(0, iz - span); z <= std::min(nz_ - 1, iz + span); ++z) {
+    for (int y = std::max(0, iy - span); y <= std::min(ny_ - 1, iy + span); ++y) {
       const int row = nx_ * (y + ny_ * z);
       const int b = start_[row + x0], e = start_[row + x1 + 1];
       if (b < e) runs.emplace_back(b, e);
@@ -118,6 +118,94 @@ const int* SphereGrid::candidates(const Eigen::Vector3d& p, int& count) const {
       static_cast<int>(q(0)) + nx_ * (static_cast<int>(q(1)) + ny_ * static_cast<int>(q(2)));
   count = start_[c + 1] - start_[c];
   return entries_.data() + start_[c];
+}
+
+bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool,
+                            int parts) {
+  const int n = static_cast<int>(x.rows());
+  // Two spheres close in by at most twice the farthest move: rebuilt past 0.45 of the skin.
+  bool rebuild = parts != parts_ || built_.rows() != n;
+  if (!rebuild) {
+    const double moved = n ? (x - built_).rowwise().squaredNorm().maxCoeff() : 0.0;
+    rebuild = !(moved <= 0.2 * skin_ * skin_);
+  }
+  ++updatesSinceBuild_;
+  if (rebuild && built_.rows() == n) {
+    // Fast spheres: a wider skin, so that a build serves several updates; slow ones: narrower.
+    if (updatesSinceBuild_ < kUpdatesPerBuild) skin_ = std::min(1.5 * skin_, 4.0 * leastSkin_);
+    if (updatesSinceBuild_ > 4 * kUpdatesPerBuild) skin_ = std::max(skin_ / 1.5, leastSkin_);
+  }
+  if (rebuild) {
+    updatesSinceBuild_ = 0;
+    // Cells of half the widest reach, looked at two each way: 125 half cells hold 0.58 of the
+    // volume of 27 whole ones, so fewer candidates.
+    grid_.build(x, 0.5 * (reach_ + skin_ + 2.0 * (n ? radius.maxCoeff() : 0.0)));
+    for (auto* v : {&x_, &y_, &z_}) v->assign(n + 4, kFar);
+    r_.assign(n + 4, 0.0);
+  }
+  const std::vector<int>& order = grid_.order();
+  for (int s = 0; s < n; ++s) {
+    const int j = order[s];
+    x_[s] = x(j, 0), y_[s] = x(j, 1), z_[s] = x(j, 2), r_[s] = radius(j);
+  }
+  if (!rebuild) return false;
+  built_ = x;
+  parts_ = parts;
+  ++builds_;
+  partLists_.resize(std::max(1, parts));
+  auto part = [&](int t) {
+    Part& p = partLists_[t];
+    build(n * t / parts, n * (t + 1) / parts, p.entries, p.counts, p.runs);
+  };
+  if (parts <= 1 || pool == nullptr) {
+    parts = 1;
+    partLists_.resize(1);
+    part(0);
+  } else {
+    pool->run(parts, part);
+  }
+  start_.assign(1, 0);
+  entries_.clear();
+  for (int t = 0; t < parts; ++t) {
+    const Part& p = partLists_[t];
+    for (int c : p.counts) start_.push_back(start_.back() + c);
+    entries_.insert(entries_.end(), p.entries.begin(), p.entries.end());
+  }
+  return true;
+}
+
+void NeighbourLists::build(int begin, int end, std::vector<int>& out, std::vector<int>& counts,
+                           std::vector<std::pair<int, int>>& runs) const {
+  const std::vector<int>& order = grid_.order();
+  const double reach = reach_ + skin_;
+  out.clear();
+  counts.clear();
+  int cell = -1, total = 0;
+  for (int si = begin; si < end; ++si) {
+    // Rows come cell by cell: the runs around a cell serve all of its rows.
+    if (grid_.cellOf(order[si]) != cell) {
+      cell = grid_.cellOf(order[si]);
+      grid_.neighbourRuns(order[si], runs, 2);
+      total = 0;
+      for (const auto& [b, e] : runs) total += e - b;
+    }
+    const size_t at = out.size();
+    out.resize(at + total);
+    int* o = out.data() + at;
+    int kept = 0;
+    const double xi = x_[si], yi = y_[si], zi = z_[si], reachI = reach + r_[si];
+    // Without a branch per candidate: each is written, and kept if within reach + skin.
+    for (const auto& [b, e] : runs) {
+      for (int s = b; s < e; ++s) {
+        const double dx = xi - x_[s], dy = yi - y_[s], dz = zi - z_[s];
+        const double limit = reachI + r_[s];
+        o[kept] = s;
+        kept += (dx * dx + dy * dy + dz * dz < limit * limit) & (s != si);
+      }
+    }
+    out.resize(at + kept);
+    counts.push_back(kept);
+  }
 }
 
 }  // namespace findpath

@@ -89,7 +89,7 @@ double swarmSize(const std::string& kind, int count, double r) {
   const double spacing = 8.0 * r;
   if (kind == "ring") return std::max(20.0 * r, spacing * count / (2.0 * M_PI));
   if (kind == "random")
-    return std::max(20.0 * r, 0.5 * spacing * std::cbrt(static_cast<double>(count)) * 2.0);
+    return std::max(20.0 * r, 0.5 * spacing * std::cbrt(static_cast<double>(count)));
   return std::max(100.0, spacing * std::sqrt(count / (4.0 * M_PI)));
 }
 

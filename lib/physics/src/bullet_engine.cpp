@@ -325,13 +325,18 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
   return bound;
 }
 
-// The longest substep in which no body moves more than `limit` at its speed and control now:
-// |v| h + |u| h^2 / 2 <= limit for the fastest and the most pushed.
+// The longest substep in which no body moves more than `limit` at its speed and control now.
+// Bullet's integrator is semi-implicit Euler (v += u h, then x += v h), so a body moves
+// |v h + u h^2| <= |v| h + |u| h^2: that bound, for the fastest and the most pushed, is kept.
+// The control is the one of the substep before (the next is computed inside Bullet's step),
+// so a margin of kAim is left for it to change.
 double allowedStep(const Points& v, const Points& u, double limit) {
+  constexpr double kAim = 0.9;
+  const double reach = kAim * limit;
   const double speed = v.rows() ? v.rowwise().norm().maxCoeff() : 0.0;
   const double push = u.rows() ? u.rowwise().norm().maxCoeff() : 0.0;
-  if (!(push > 0.0)) return speed > 0.0 ? limit / speed : std::numeric_limits<double>::infinity();
-  return (std::sqrt(speed * speed + 2.0 * push * limit) - speed) / push;
+  if (!(push > 0.0)) return speed > 0.0 ? reach / speed : std::numeric_limits<double>::infinity();
+  return (std::sqrt(speed * speed + 4.0 * push * reach) - speed) / (2.0 * push);
 }
 
 }  // namespace

@@ -47,6 +47,10 @@ class Controller {
 
   const Model& model() const { return model_; }
 
+  // The local L keeps, for each object, a list of the objects within reach plus a skin, and
+  // rebuilds them once some object has moved nearly half the skin since: how often it has.
+  long long neighbourListBuilds() const { return lists_ ? lists_->builds() : 0; }
+
  private:
   struct Scratch;
   void rows(const Points& x, Points& out, int begin, int end, double sign);
@@ -59,12 +63,14 @@ class Controller {
   Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
   Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
   Points row_;           // minusGradientRow's buffer
-  // The local L: the objects' grid (rebuilt each call), the fixed antitargets' (once), and
-  // each thread's neighbour arrays.
-  CellGrid grid_;
+  // The local L: the objects' neighbour lists (kept across calls), the fixed antitargets' grid
+  // (built once), G in the lists' order, and each thread's gathered neighbours.
+  std::unique_ptr<NeighbourLists> lists_;
+  std::vector<double> sortedG_;
   SphereGrid fixedGrid_;
   std::vector<int> fixedIndex_;  // entry of the fixed grid -> fixed antitarget
   std::vector<Scratch> scratch_;
+  std::unique_ptr<Scratch> rowScratch_;  // minusGradientRow's
   long long lastTerms_ = 0;
 };
 

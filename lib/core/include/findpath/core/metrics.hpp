@@ -12,6 +12,8 @@
 
 namespace findpath {
 
+class ThreadPool;
+
 // The closest approach of one pair over a run.
 struct Clearance {
   double value = 0.0;  // scene units; negative means overlap
@@ -124,8 +126,9 @@ struct Report {
 // Watches a run: observe() at the start and after every step, finish() at the end.
 class RunMonitor : public StepObserver {
  public:
-  // expectedSteps: how many steps the run will take (for the series' buckets).
-  RunMonitor(const Model& model, long long expectedSteps);
+  // expectedSteps: how many steps the run will take (for the series' buckets). pool: threads
+  // for the clearances of many objects (null: this thread alone); the same report for any.
+  RunMonitor(const Model& model, long long expectedSteps, ThreadPool* pool = nullptr);
   ~RunMonitor() override;
   RunMonitor(const RunMonitor&) = delete;
   RunMonitor& operator=(const RunMonitor&) = delete;

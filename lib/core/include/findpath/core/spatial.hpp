@@ -6,22 +6,25 @@
 #include <vector>
 
 #include "findpath/core/model.hpp"
+#include "findpath/core/thread_pool.hpp"
 
 namespace findpath {
 
 // Points binned into cells, rebuilt from their positions (a counting sort, O(n)). Everything
-// within one cell size of a point lies in the 27 cells around its own.
+// within `span` cell sizes of a point lies in the (2 span + 1)^3 cells around its own.
 class CellGrid {
  public:
   // cell: the cell size; it is enlarged where the points' box would need more than about
-  // 4 n + 4096 cells (a grid that large would cost more than it saves).
+  // 32 n + 4096 cells (a grid that large would cost more than it saves).
   void build(const Points& x, double cell);
   // Sorted position s -> index of the point; points of one cell are contiguous, in index order.
   const std::vector<int>& order() const { return order_; }
-  // Ranges [begin, end) of sorted positions of the cells around point i (up to 9 runs of 3 cells
-  // each, one per neighbouring row of cells).
-  void neighbourRuns(int i, std::vector<std::pair<int, int>>& runs) const;
+  // Ranges [begin, end) of sorted positions of the cells around point i, `span` cells each way
+  // (span 1: up to 9 runs of 3 cells, one per neighbouring row of cells; span 2: up to 25 runs of
+  // 5, for a grid built with half the cell size).
+  void neighbourRuns(int i, std::vector<std::pair<int, int>>& runs, int span = 1) const;
   double cell() const { return cell_; }
+  int cellOf(int i) const { return cellOf_[i]; }
 
  private:
   double cell_ = 1.0;
@@ -47,6 +50,61 @@ class SphereGrid {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<int> start_, entries_;
   int count_ = 0;
+};
+
+// For each of n spheres, the others whose surfaces are within `reach` + `skin` of its own (a
+// Verlet list): every pair within `reach` stays listed until some sphere has moved half the
+// skin, and update() rebuilds them before that. The spheres are kept in the order of the grid
+// the lists came from, with their positions refreshed at every update, so that a row reads its
+// neighbours from nearby memory. Deterministic: the lists depend on the positions of the builds
+// alone, not on the threads that built them.
+class NeighbourLists {
+ public:
+  // skin: the least skin; it grows (up to 4 times) where the spheres move so fast that the
+  // lists would be rebuilt more often than every kUpdatesPerBuild updates, and shrinks back.
+  NeighbourLists(double reach, double skin) : reach_(reach), skin_(skin), leastSkin_(skin) {}
+
+  // The positions now (radius: per sphere). Rebuilds the lists (split among the pool's threads
+  // in `parts` parts) when needed; returns whether it did.
+  bool update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool, int parts);
+
+  const std::vector<int>& order() const { return grid_.order(); }  // position -> sphere
+  // The spheres in that order, padded with 4 far entries (x, y, z) or zeros (r).
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+  const std::vector<double>& z() const { return z_; }
+  const std::vector<double>& r() const { return r_; }
+  // The neighbours of the sphere at sorted position s: sorted positions, ascending.
+  const int* row(int s, int& count) const {
+    count = static_cast<int>(start_[s + 1] - start_[s]);
+    return entries_.data() + start_[s];
+  }
+  long long builds() const { return builds_; }
+  double skin() const { return skin_; }
+  long long entries() const { return static_cast<long long>(entries_.size()); }
+  // Where a padding entry sits: far enough that nothing is near it, near enough that its squares
+  // stay finite.
+  static constexpr double kFar = 1e100;
+
+ private:
+  void build(int begin, int end, std::vector<int>& out, std::vector<int>& counts,
+             std::vector<std::pair<int, int>>& runs) const;
+
+  static constexpr int kUpdatesPerBuild = 12;
+  double reach_, skin_, leastSkin_;
+  long long updatesSinceBuild_ = 0;
+  CellGrid grid_;
+  Points built_;
+  int parts_ = 0;
+  long long builds_ = 0;
+  std::vector<double> x_, y_, z_, r_;
+  std::vector<long long> start_;
+  std::vector<int> entries_;
+  struct Part {
+    std::vector<int> entries, counts;
+    std::vector<std::pair<int, int>> runs;
+  };
+  std::vector<Part> partLists_;
 };
 
 }  // namespace findpath
