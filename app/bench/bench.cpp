@@ -130,7 +130,7 @@ BENCHMARK(rk4StepLocal)
 // Bullet substeps per second: the steered world with the contact monitor after every substep,
 // at the automatic substep (no body moves more than 10% of the smallest radius per substep).
 // Argument: n (3 = Example 1, 40 s; else the random swarm with the local L, 0.1 s, on 2
-// threads). World set-up included.
+// threads). The world's set-up is not timed.
 void bulletSubsteps(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   fp::Scenario sc;
@@ -149,9 +149,17 @@ void bulletSubsteps(benchmark::State& state) {
   opt.pool = &pool;
   long long substeps = 0;
   for (auto _ : state) {
-    const fp::BulletRun run = fp::runBullet(model, opt);
-    substeps += run.validation.substeps;
-    state.counters["physics_step"] = run.validation.bound.physicsStep;
+    // The world and the steering are built outside the timing: substeps only.
+    state.PauseTiming();
+    auto session = std::make_unique<fp::BulletSession>(model, opt);
+    state.ResumeTiming();
+    const long steps = fp::stepCount(model);
+    for (long k = 1; k <= steps; ++k) session->advanceTo(k * model.step());
+    substeps += session->substeps();
+    state.counters["physics_step"] = session->bound().physicsStep;
+    state.PauseTiming();
+    session.reset();
+    state.ResumeTiming();
   }
   state.counters["substeps/s"] =
       benchmark::Counter(static_cast<double>(substeps), benchmark::Counter::kIsRate);

@@ -54,6 +54,8 @@ class World {
  public:
   World(const Model& m, bool response) : model_(m) {
     world_.setGravity(btVector3(0, 0, 0));
+    world_.setForceUpdateAllAabbs(false);  // only the objects' AABBs move
+    broadphase_.m_prediction = 4;
     filter_.model = &m;
     world_.getPairCache()->setOverlapFilterCallback(&filter_);
     const int n = m.objectCount();
@@ -114,6 +116,11 @@ class World {
       int flags = o->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT;
       if (!response) flags |= btCollisionObject::CF_NO_CONTACT_RESPONSE;
       o->setCollisionFlags(flags);
+      // Asleep, as Bullet puts its own static bodies: its AABB is not updated every substep,
+      // and so it stays in the broadphase's tree of fixed proxies (an update would move it
+      // back to the tree of moving ones). Pairs with the objects, which never sleep, are still
+      // detected.
+      o->setActivationState(ISLAND_SLEEPING);
       o->setUserIndex(n + k);
       o->setUserIndex2(k < n ? kTarget : kObstacle);
       world_.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
@@ -366,6 +373,8 @@ struct BulletSession::Impl {
     best.value = std::numeric_limits<double>::infinity();
     world.world().performDiscreteCollisionDetection();
     monitor.afterSubstep(0.0);
+    // The first substep's length is chosen from the control it will steer with, not from none.
+    if (bound.automatic) steering.refreshControl();
   }
   const Model& model;
   StepBound bound;
@@ -376,7 +385,17 @@ struct BulletSession::Impl {
   std::unique_ptr<ClearanceQuery> query;  // after the world: goes before it
   Clearance best;
   double time = 0.0;
+  // Whether the state at `time` has been shown to the contact monitor yet (see substep).
+  bool monitored = true;
   Points x, v, before;
+
+  // Shows the state now to the monitor, if it has not seen it.
+  void monitorNow() {
+    if (monitored) return;
+    world.world().performDiscreteCollisionDetection();
+    monitor.afterSubstep(time);
+    monitored = true;
+  }
 };
 
 BulletSession::BulletSession(const Model& model, const BulletOptions& options)
@@ -393,6 +412,7 @@ const StepBound& BulletSession::bound() const {
   return impl_->bound;
 }
 std::vector<ContactEvent> BulletSession::contacts() const {
+  impl_->monitorNow();
   return impl_->monitor.events();
 }
 long long BulletSession::substeps() const {
@@ -405,17 +425,21 @@ void BulletSession::state(Points& x, Points& v) const {
   impl_->steering.readState(x, v);
 }
 
+// Bullet detects collisions at the start of its step, before it integrates: the narrowphase
+// left behind by a substep is the one of the state the substep started from. So every state is
+// shown to the monitor once, by the detection of the substep that leaves it (or, for the last
+// state, by monitorNow), not by a second detection after every substep.
 void BulletSession::substep(double h, double tEnd) {
   Impl& s = *impl_;
   s.steering.readState(s.before, s.v);
+  const double tStart = s.time;
   s.world.world().stepSimulation(h, 1, h);
+  if (!s.monitored) s.monitor.afterSubstep(tStart);
   s.steering.readState(s.x, s.v);
   s.bound.maxMove = std::max(s.bound.maxMove, (s.x - s.before).rowwise().norm().maxCoeff());
   s.bound.held = s.bound.maxMove <= s.bound.limit;
   s.time = tEnd;
-  // Detection at the substep's end state, so that each contact is stamped with its time.
-  s.world.world().performDiscreteCollisionDetection();
-  s.monitor.afterSubstep(tEnd);
+  s.monitored = false;
 }
 
 void BulletSession::advanceTo(double t) {
@@ -453,6 +477,7 @@ void BulletSession::measureClearance(double t) {
 Validation BulletSession::validation() const {
   Validation val;
   val.bound = impl_->bound;
+  impl_->monitorNow();
   val.contacts = impl_->monitor.events();
   val.substeps = impl_->steering.substeps();
   val.bulletMinClearance = impl_->best;

@@ -144,6 +144,11 @@ void LiapunovSteering::preTick(btDynamicsWorld* world, btScalar) {
 // Runs before the substep integrates: its force is exactly m_i u_i of the substep's start state.
 // Bullet clears forces only after the last substep of stepSimulation, so the force is replaced,
 // not added to.
+void LiapunovSteering::refreshControl() {
+  readState(x_, v_);
+  controller_->accelerations(x_, v_, u_);
+}
+
 void LiapunovSteering::steer() {
   readState(x_, v_);
   controller_->accelerations(x_, v_, u_);

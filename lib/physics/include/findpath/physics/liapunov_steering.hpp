@@ -59,8 +59,12 @@ class LiapunovSteering {
   // Positions and velocities of the registered bodies now, row i = object i.
   void readState(Points& position, Points& velocity) const;
   long long substeps() const { return substeps_; }
-  // The control of the last substep steered, row i = object i (empty before the first).
+  // The control of the last substep steered, row i = object i (empty before the first, unless
+  // refreshControl() computed it).
   const Points& control() const { return u_; }
+  // Computes control() at the bodies' current states without applying it: what the next substep
+  // will steer with, for choosing its length before it is taken.
+  void refreshControl();
 
  private:
   static void preTick(btDynamicsWorld* world, btScalar timeStep);
