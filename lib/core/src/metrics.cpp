@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <limits>
 
@@ -533,9 +534,19 @@ double clearanceReach(const Model& m) {
 
 Report analyse(const Model& m, const Trajectory& tr) {
   RunMonitor monitor(m, std::max(0, tr.samples() - 1));
+  // The local L through the controller's neighbour lists, at O(n); the global one as written.
+  std::unique_ptr<Controller> local = m.local() ? std::make_unique<Controller>(m) : nullptr;
+  Points ignored;
   for (int s = 0; s < tr.samples(); ++s) {
     const Points x = tr.position(s), v = tr.velocity(s), u = tr.control(s);
-    monitor.observe(tr.time[s], x, v, u, liapunov(m, x, v));
+    double L = 0.0;
+    if (local) {
+      local->accelerations(x, v, ignored);
+      L = local->liapunov(v);
+    } else {
+      L = liapunov(m, x, v);
+    }
+    monitor.observe(tr.time[s], x, v, u, L);
   }
   return monitor.finish();
 }

@@ -93,24 +93,84 @@ void main() {
   gl_Position = uViewProj * w;
 })";
 
-const char* kSphereFs = R"(#version 330 core
-in vec3 vNormal;
-in vec3 vWorld;
-in vec4 vColour;
+// The lighting of every sphere and mesh: a key light, a fill from the viewer, a highlight.
+#define FINDPATH_SHADE                                                           \
+  "vec3 shade(vec3 n, vec3 world, vec4 colour) {\n"                              \
+  "  vec3 v = normalize(uEye - world);\n"                                         \
+  "  vec3 h = normalize(uLight + v);\n"                                           \
+  "  float diffuse = max(dot(n, uLight), 0.0);\n"                                 \
+  "  float fill = 0.3 * max(dot(n, v), 0.0);\n"                                   \
+  "  float spec = pow(max(dot(n, h), 0.0), 40.0) * (colour.a < 1.0 ? 0.25 : 0.45);\n" \
+  "  return colour.rgb * (0.22 + 0.62 * diffuse + fill) + vec3(spec);\n"          \
+  "}\n"
+
+const char* kSphereFs = "#version 330 core\n"
+                        "in vec3 vNormal;\n"
+                        "in vec3 vWorld;\n"
+                        "in vec4 vColour;\n"
+                        "uniform vec3 uEye;\n"
+                        "uniform vec3 uLight;\n"
+                        "out vec4 fragColour;\n" FINDPATH_SHADE
+                        "void main() {\n"
+                        "  vec3 n = normalize(vNormal);\n"
+                        "  if (!gl_FrontFacing) n = -n;\n"
+                        "  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);\n"
+                        "}\n";
+
+// Impostor spheres, for spheres a few pixels across (a swarm): one quad each, facing the eye
+// through the sphere's centre and large enough to hold its silhouette (seen from distance d, a
+// sphere of radius r fills a disc of radius r d / sqrt(d^2 - r^2) on that plane); the fragment
+// shader casts the ray to the sphere, discards a miss, and writes the hit's normal and depth
+// (uInner: the far hit, the inner face a translucent sphere shows through its outer one).
+// 2 triangles instead of 80 per sphere. (Point sprites, 1 primitive each, drew slower in
+// llvmpipe.)
+const char* kImpostorVs = R"(#version 330 core
+layout(location = 0) in vec2 aCorner;
+layout(location = 1) in vec4 aCenterRadius;
+layout(location = 2) in vec4 aColour;
+uniform mat4 uViewProj;
 uniform vec3 uEye;
-uniform vec3 uLight;
-out vec4 fragColour;
+out vec3 vWorld;
+flat out vec4 vSphere;
+flat out vec4 vColour;
 void main() {
-  vec3 n = normalize(vNormal);
-  if (!gl_FrontFacing) n = -n;
-  vec3 v = normalize(uEye - vWorld);
-  vec3 h = normalize(uLight + v);
-  float diffuse = max(dot(n, uLight), 0.0);
-  float fill = 0.3 * max(dot(n, v), 0.0);
-  float spec = pow(max(dot(n, h), 0.0), 40.0) * (vColour.a < 1.0 ? 0.25 : 0.45);
-  vec3 c = vColour.rgb * (0.22 + 0.62 * diffuse + fill) + vec3(spec);
-  fragColour = vec4(c, vColour.a);
+  vec3 c = aCenterRadius.xyz;
+  float r = aCenterRadius.w;
+  vec3 toEye = uEye - c;
+  float d = max(length(toEye), 1.001 * r);
+  vec3 f = toEye / max(length(toEye), 1e-30);
+  vec3 pole = abs(f.z) < 0.9 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
+  vec3 right = normalize(cross(pole, f));
+  vec3 up = cross(f, right);
+  float s = 1.02 * r * d / sqrt(d * d - r * r);
+  vWorld = c + s * (aCorner.x * right + aCorner.y * up);
+  vSphere = aCenterRadius;
+  vColour = aColour;
+  gl_Position = uViewProj * vec4(vWorld, 1.0);
 })";
+
+const char* kImpostorFs = "#version 330 core\n"
+                          "in vec3 vWorld;\n"
+                          "flat in vec4 vSphere;\n"
+                          "flat in vec4 vColour;\n"
+                          "uniform vec3 uEye;\n"
+                          "uniform vec3 uLight;\n"
+                          "uniform mat4 uViewProj;\n"
+                          "uniform int uInner;\n"
+                          "out vec4 fragColour;\n" FINDPATH_SHADE
+                          "void main() {\n"
+                          "  vec3 dir = normalize(vWorld - uEye);\n"
+                          "  vec3 oc = uEye - vSphere.xyz;\n"
+                          "  float b = dot(oc, dir);\n"
+                          "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n"
+                          "  if (disc < 0.0) discard;\n"
+                          "  float side = uInner == 1 ? 1.0 : -1.0;\n"
+                          "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"
+                          "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
+                          "  vec4 clip = uViewProj * vec4(hit, 1.0);\n"
+                          "  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;\n"
+                          "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
+                          "}\n";
 
 const char* kLineVs = R"(#version 330 core
 layout(location = 0) in vec3 aA;
@@ -201,7 +261,7 @@ struct Renderer::Impl {
   Gl gl;
   int width = 0, height = 0;
   GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0;
-  GLuint sphereProg = 0, lineProg = 0, textProg = 0, meshProg = 0;
+  GLuint sphereProg = 0, lineProg = 0, textProg = 0, meshProg = 0, impostorProg = 0;
   // GPU copies of meshes, by the handle createMesh gave out.
   struct GpuMesh {
     Eigen::Index triangles;
@@ -210,6 +270,7 @@ struct Renderer::Impl {
   std::map<std::uint64_t, GpuMesh> meshes;
   std::uint64_t lastHandle = 0;
   GLuint sphereVao = 0, sphereVbo = 0, sphereIbo = 0, instanceVbo = 0;
+  GLuint impostorVao = 0, impostorVbo = 0, impostorIbo = 0;
   std::array<GLsizei, 4> lodStart{};
   GLuint lineVao = 0, lineVbo = 0, textVao = 0, textVbo = 0;
   FT_Library freetype = nullptr;
@@ -409,17 +470,19 @@ struct Renderer::Impl {
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 8));
   }
 
-  // Spheres in three levels of detail by their size on screen: a sphere a few pixels across
-  // needs 80 triangles, not 1280 (1000 spheres at full detail are 1.3 million triangles).
+  // Spheres by their size on screen: below 6 pixels across an impostor (a quad, see
+  // kImpostorVs), below 20 an icosphere of 320 triangles, else of 1280 (1000 spheres at full
+  // detail are 1.3 million triangles). pass: 0 opaque; 1 and 2 the inner and outer faces of
+  // translucent spheres.
   void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp,
-                   const CameraView& cam) {
+                   const CameraView& cam, int pass) {
     if (items.empty()) return;
     const double pixelsPerUnitAtOne = 0.5 * height / std::tan(0.5 * cam.fovY * M_PI / 180.0);
     std::array<std::vector<float>, 3> inst;
     for (const SphereItem* s : items) {
       const double dist = std::max(1e-9, (s->center - cam.eye).norm());
       const double px = s->radius * pixelsPerUnitAtOne / dist;
-      auto& out = inst[px < 6.0 ? 0 : (px < 20.0 ? 1 : 2)];
+      auto& out = inst[px < 6.0 && dist > 2.0 * s->radius ? 0 : (px < 20.0 ? 1 : 2)];
       out.insert(out.end(), {static_cast<float>(s->center(0)), static_cast<float>(s->center(1)),
                              static_cast<float>(s->center(2)), static_cast<float>(s->radius),
                              s->colour(0), s->colour(1), s->colour(2), s->colour(3)});
@@ -428,7 +491,7 @@ struct Renderer::Impl {
     gl.UniformMatrix4fv(gl.GetUniformLocation(sphereProg, "uViewProj"), 1, GL_FALSE, vp.data());
     gl.BindVertexArray(sphereVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    for (int lod = 0; lod < 3; ++lod) {
+    for (int lod = 1; lod < 3; ++lod) {
       if (inst[lod].empty()) continue;
       gl.BufferData(GL_ARRAY_BUFFER, inst[lod].size() * sizeof(float), inst[lod].data(),
                     GL_STREAM_DRAW);
@@ -437,6 +500,20 @@ struct Renderer::Impl {
           reinterpret_cast<const void*>(static_cast<size_t>(lodStart[lod]) * sizeof(unsigned)),
           static_cast<GLsizei>(inst[lod].size() / 8));
     }
+    if (inst[0].empty()) return;
+    gl.UseProgram(impostorProg);  // uEye and uLight: set by draw()
+    gl.UniformMatrix4fv(gl.GetUniformLocation(impostorProg, "uViewProj"), 1, GL_FALSE,
+                        vp.data());
+    gl.Uniform1i(gl.GetUniformLocation(impostorProg, "uInner"), pass == 1 ? 1 : 0);
+    gl.BindVertexArray(impostorVao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
+    gl.BufferData(GL_ARRAY_BUFFER, inst[0].size() * sizeof(float), inst[0].data(),
+                  GL_STREAM_DRAW);
+    gl.Disable(GL_CULL_FACE);
+    gl.DrawElementsInstanced(GL_TRIANGLES, 6, GL_UNSIGNED_INT, nullptr,
+                             static_cast<GLsizei>(inst[0].size() / 8));
+    gl.Enable(GL_CULL_FACE);
+    gl.UseProgram(sphereProg);
   }
 };
 
@@ -475,6 +552,7 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.lineProg = r.program(kLineVs, kFlatFs);
   r.textProg = r.program(kTextVs, kTextFs);
   r.meshProg = r.program(kMeshVs, kSphereFs);
+  r.impostorProg = r.program(kImpostorVs, kImpostorFs);
 
   std::vector<float> verts;
   std::vector<unsigned> idx;
@@ -489,6 +567,21 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.sphereIbo);
   gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data(), GL_STATIC_DRAW);
   gl.GenBuffers(1, &r.instanceVbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.instanceVbo);
+  r.attrib(1, 4, 8, 0, 1);
+  r.attrib(2, 4, 8, 4, 1);
+
+  const float corners[] = {-1, -1, 1, -1, 1, 1, -1, 1};
+  const unsigned quad[] = {0, 1, 2, 0, 2, 3};
+  gl.GenVertexArrays(1, &r.impostorVao);
+  gl.BindVertexArray(r.impostorVao);
+  gl.GenBuffers(1, &r.impostorVbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.impostorVbo);
+  gl.BufferData(GL_ARRAY_BUFFER, sizeof(corners), corners, GL_STATIC_DRAW);
+  r.attrib(0, 2, 2, 0);
+  gl.GenBuffers(1, &r.impostorIbo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.impostorIbo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(quad), quad, GL_STATIC_DRAW);
   gl.BindBuffer(GL_ARRAY_BUFFER, r.instanceVbo);
   r.attrib(1, 4, 8, 0, 1);
   r.attrib(2, 4, 8, 4, 1);
@@ -524,14 +617,15 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
 Renderer::~Renderer() {
   Gl& gl = impl_->gl;
   if (gl.DeleteProgram == nullptr) return;
-  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg})
+  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg,
+                   impl_->impostorProg})
     gl.DeleteProgram(p);
   for (const auto& [handle, m] : impl_->meshes) impl_->release(m);
-  GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo, impl_->instanceVbo, impl_->lineVbo,
-                      impl_->textVbo};
-  gl.DeleteBuffers(5, buffers);
-  GLuint vaos[] = {impl_->sphereVao, impl_->lineVao, impl_->textVao};
-  gl.DeleteVertexArrays(3, vaos);
+  GLuint buffers[] = {impl_->sphereVbo,   impl_->sphereIbo,   impl_->instanceVbo, impl_->lineVbo,
+                      impl_->textVbo,     impl_->impostorVbo, impl_->impostorIbo};
+  gl.DeleteBuffers(7, buffers);
+  GLuint vaos[] = {impl_->sphereVao, impl_->lineVao, impl_->textVao, impl_->impostorVao};
+  gl.DeleteVertexArrays(4, vaos);
   GLuint textures[] = {impl_->small.texture, impl_->large.texture};
   gl.DeleteTextures(2, textures);
   GLuint rbs[] = {impl_->msColour, impl_->msDepth, impl_->colour};
@@ -584,14 +678,16 @@ void Renderer::draw(const SceneView& view) {
   const Eigen::Vector3d up = right.cross(fwd);
   const Eigen::Vector3f light = (-fwd + 0.6 * up + 0.5 * right).normalized().cast<float>();
   const Eigen::Vector3f eye = view.camera.eye.cast<float>();
-  gl.UseProgram(r.sphereProg);
-  gl.Uniform3fv(gl.GetUniformLocation(r.sphereProg, "uEye"), 1, eye.data());
-  gl.Uniform3fv(gl.GetUniformLocation(r.sphereProg, "uLight"), 1, light.data());
+  for (GLuint prog : {r.impostorProg, r.sphereProg}) {
+    gl.UseProgram(prog);
+    gl.Uniform3fv(gl.GetUniformLocation(prog, "uEye"), 1, eye.data());
+    gl.Uniform3fv(gl.GetUniformLocation(prog, "uLight"), 1, light.data());
+  }
 
   std::vector<const SphereItem*> opaque, translucent;
   for (const SphereItem& s : view.spheres)
     (s.colour(3) < 1.0f ? translucent : opaque).push_back(&s);
-  r.drawSpheres(opaque, vp, view.camera);
+  r.drawSpheres(opaque, vp, view.camera, 0);
   r.drawMeshes(view.meshes, vp, eye, light);
 
   // Lines: two triangles per segment, widened in screen space by the vertex shader.
@@ -632,9 +728,9 @@ void Renderer::draw(const SceneView& view) {
     gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     gl.DepthMask(GL_FALSE);
     gl.UseProgram(r.sphereProg);
-    for (GLenum face : {GL_FRONT, GL_BACK}) {
-      gl.CullFace(face);
-      r.drawSpheres(translucent, vp, view.camera);
+    for (int pass : {1, 2}) {
+      gl.CullFace(pass == 1 ? GL_FRONT : GL_BACK);
+      r.drawSpheres(translucent, vp, view.camera, pass);
     }
     gl.CullFace(GL_BACK);
     gl.DepthMask(GL_TRUE);
