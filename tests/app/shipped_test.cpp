@@ -1,0 +1,66 @@
+// Every scenario findpath ships runs to the verdict the README documents for it (the table
+// "What the shipped scenarios do"): the exit code of simulate and of validate, arrival and
+// contact in report.json. A scenario added to assets/scenarios/ without a row here fails.
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace findpath::test;
+
+namespace {
+
+struct Verdict {
+  int simulate;   // exit code: 0 no contact and all home, 1 contact or failure, 3 not all home
+  int validate;   // the same under Bullet; -1: not run here (too long for the suite), see why
+  const char* why;
+};
+
+const std::map<std::string, Verdict>& table() {
+  static const std::map<std::string, Verdict> t = {
+      {"cube-swap", {0, 0, ""}},
+      {"example1", {0, 0, ""}},
+      {"example2", {0, 0, ""}},
+      // The paper's admitted failure (section VIII): released head-on, both stall.
+      {"head-on", {3, 3, ""}},
+      {"lattice1000", {0, -1, "validate takes 30 s; simulate covers its verdict"}},
+      {"sphere-swap-800", {0, 0, ""}},
+      {"warehouse", {0, 0, ""}},
+      {"window", {0, 0, ""}},
+  };
+  return t;
+}
+
+void check(const std::string& name, const std::string& command, int expected) {
+  const auto dir = freshDir(("findpath_shipped_" + command + "_" + name).c_str());
+  const Result r = run(command + " assets/scenarios/" + name +
+                       ".json -q --no-plots --trajectory none --out " + dir.string());
+  INFO(command << " " << name << ": " << r.out << r.err);
+  REQUIRE(r.code == expected);
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["all_arrived"] == (expected == 0));
+  if (command == "validate") CHECK(report["collision_free"] == (expected != 1));
+}
+
+}  // namespace
+
+TEST_CASE("Every shipped scenario has a documented verdict", "[cli][shipped]") {
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(sourceDir() / "assets/scenarios")) {
+    if (e.path().extension() != ".json") continue;
+    ++files;
+    INFO(e.path());
+    CHECK(table().contains(e.path().stem().string()));
+  }
+  CHECK(files == static_cast<int>(table().size()));
+}
+
+TEST_CASE("Every shipped scenario simulates to its documented verdict", "[cli][shipped]") {
+  for (const auto& [name, v] : table()) check(name, "simulate", v.simulate);
+}
+
+TEST_CASE("Every shipped scenario validates to its documented verdict", "[cli][shipped]") {
+  for (const auto& [name, v] : table()) {
+    if (v.validate >= 0) check(name, "validate", v.validate);
+  }
+}
