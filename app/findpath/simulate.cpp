@@ -57,6 +57,7 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << m.name() << ": " << toString(m.integrator()) << ", " << toString(m.controller())
             << " controller, " << toString(m.avoidance()) << " avoidance"
             << (m.local() ? ", local L (range " + formatNumber(m.interactionRange()) + ")" : "")
+            << (m.gyroscopic() > 0.0 ? ", gyroscopic " + formatNumber(m.gyroscopic()) : "")
             << ", " << stepCount(m) << " steps of " << formatNumber(m.step()) << " s over "
             << formatNumber(m.duration()) << " s";
   if (m.integrator() == IntegratorKind::Adaptive) {

@@ -73,7 +73,7 @@ std::vector<std::string> splitCells(const std::string& line) {
 
 std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
                                         const std::string& option) {
-  if (name == "alpha" || name == "beta") return {0.0, false};
+  if (name == "alpha" || name == "beta" || name == "gyroscopic") return {0.0, false};
   if (name.rfind("convergence:", 0) == 0) {
     if (objectIndex(sc, name.substr(12)) < 0) {
       throw UsageError(option, "\"" + name.substr(12) + "\" names no object of the scenario");
@@ -90,7 +90,7 @@ std::pair<double, bool> parameterDomain(const std::string& name, const Scenario&
     return {0.0, false};
   }
   throw UsageError(option,
-                   "expected alpha, beta, convergence:OBJECT, alpha:OBJECT/AVOID or "
+                   "expected alpha, beta, gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or "
                    "beta:OBJECT/OBJECT");
 }
 
@@ -99,6 +99,8 @@ void applyParameter(Scenario& sc, const std::string& name, double x) {
     sc.alpha = x;
   } else if (name == "beta") {
     sc.beta = x;
+  } else if (name == "gyroscopic") {
+    sc.gyroscopic = x;
   } else if (name.rfind("convergence:", 0) == 0) {
     sc.objects[objectIndex(sc, name.substr(12))].convergence = Eigen::Vector3d::Constant(x);
   } else {

@@ -14,7 +14,7 @@
 
 namespace findpath {
 
-// One --vary NAME=V1,V2,...: alpha, beta, convergence:OBJECT, alpha:OBJECT/AVOID or
+// One --vary NAME=V1,V2,...: alpha, beta, gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or
 // beta:OBJECT/OBJECT.
 struct SweepVariable {
   std::string name;

@@ -163,7 +163,7 @@ Command addSweep(CLI::App& app) {
   addRunOptions(cmd, a.run);
   cmd->add_option(
          "--vary", a.vary,
-         "NAME=V1,V2,... with NAME alpha, beta, convergence:OBJECT (rho = gamma = upsilon), "
+         "NAME=V1,V2,... with NAME alpha, beta, gyroscopic, convergence:OBJECT (rho = gamma = upsilon), "
          "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for a grid (the first varies slowest)")
       ->required();
   cmd->add_option("--engine", a.engine,

@@ -78,3 +78,22 @@ TEST_CASE("validate: two scenarios of one name do not overwrite each other", "[c
   CHECK(std::distance(std::filesystem::directory_iterator(dir / "out"),
                       std::filesystem::directory_iterator()) == 1);
 }
+
+TEST_CASE("validate: gyroscopic steering steers the Bullet run too: the head-on pair arrives",
+          "[cli][validate][gyroscopic]") {
+  const auto dir = freshDir("findpath_cli_gyroscopic");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
+  const Result stalled = run("validate " + scenarioPath("head-on").string() + " -q --out " +
+                             (dir / "plain").string());
+  CHECK(stalled.code == 3);
+  sc["gyroscopic"] = 1.0;
+  writeText(dir / "turned.json", sc.dump());
+  const Result r = run("validate " + (dir / "turned.json").string() + " --out " +
+                       (dir / "out").string());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("collision-free: no contact in 40 s, and all 2 objects"));
+  const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
+  CHECK(report["gyroscopic"] == 1.0);
+  CHECK(report["all_arrived"] == true);
+}

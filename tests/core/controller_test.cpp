@@ -110,3 +110,24 @@ TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pa
   CHECK(kept.neighbourListBuilds() > 2);
   CHECK(kept.neighbourListBuilds() < calls);
 }
+
+TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
+          "[controller][determinism][gyroscopic]") {
+  SwarmSpec spec;
+  spec.count = 500;
+  Scenario sc = randomSwarm(spec);
+  sc.gyroscopic = 1.5;
+  const Model m(sc);
+  Points v = Points::Random(m.objectCount(), 3);
+  std::vector<Points> out;
+  for (int threads : {1, 2, 3}) {
+    ThreadPool pool(threads);
+    Controller c(m, &pool);
+    Points u;
+    c.accelerations(m.initialState().position, v, u);
+    out.push_back(u);
+    CHECK(c.gyroscopicPart().rowwise().norm().maxCoeff() > 0.0);
+  }
+  CHECK(out[0] == out[1]);
+  CHECK(out[0] == out[2]);
+}

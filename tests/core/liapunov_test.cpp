@@ -7,6 +7,7 @@
 
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
+#include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/mesh_file.hpp"
@@ -346,4 +347,57 @@ TEST_CASE("As its range grows the local L tends to eq. (3): Example 1 ends where
   INFO("largest difference of the final positions " << gap);
   CHECK(gap < 1e-6);
   CHECK(gap > 0.0);  // a different function, not the same code path
+}
+
+// Gyroscopic steering (controller.hpp): its part of u is omega_i x r_i, so it does no work.
+TEST_CASE("Gyroscopic steering does no work: dL/dt and -dL/dx are unchanged, and u is not",
+          "[liapunov][gyroscopic]") {
+  std::mt19937_64 rng(11);
+  int turned = 0;
+  for (Scenario sc : variedScenarios()) {
+    sc.gyroscopic = 2.0;
+    const Model m(sc);
+    Controller ctl(m);
+    const State s = perturbed(m, rng);
+    const AutoGradient ad = autodiff(m, s.position, s.velocity);
+    Points g, u;
+    ctl.minusGradient(s.position, g);
+    INFO(sc.name << " " << toString(sc.avoidance));
+    CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);  // not a gradient: not in L
+    ctl.accelerations(s.position, s.velocity, u);
+    const Points& gyro = ctl.gyroscopicPart();
+    // u = -dL/dx - K r + gyro, and each object's gyro is perpendicular to its velocity.
+    CHECK(relativeError(u - gyro, (g.array() - m.convergence().array() * s.velocity.array())
+                                      .matrix()
+                                      .eval()) < 1e-12);
+    for (int i = 0; i < m.objectCount(); ++i) {
+      const double scale = gyro.row(i).norm() * s.velocity.row(i).norm();
+      CHECK(std::abs(gyro.row(i).dot(s.velocity.row(i))) <= 1e-12 * scale);
+      if (gyro.row(i).norm() > 0.0) ++turned;
+    }
+    const double dldt =
+        (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
+    const double certificate = -(m.convergence().array() * s.velocity.array().square()).sum();
+    CHECK(dldt == Approx(certificate).epsilon(1e-9));
+  }
+  CHECK(turned > 0);  // some object had a neighbour near enough to be turned
+}
+
+TEST_CASE("A head-on pair that stalls without gyroscopic steering arrives with it, "
+          "certificate kept",
+          "[liapunov][gyroscopic]") {
+  Scenario sc = loadScenario(test::scenarioPath("head-on"));
+  const Model plain(sc);
+  const Report without = analyse(plain, runRk4(plain));
+  sc.gyroscopic = 1.0;
+  const Model turned(sc);
+  const Report with = analyse(turned, runRk4(turned));
+  CHECK_FALSE(without.allArrived);
+  for (const ObjectResult& o : without.objects) CHECK(o.stalled.has_value());
+  CHECK(with.allArrived);
+  CHECK_FALSE(with.overlap());
+  CHECK(with.liapunov.monotone);
+  // The residual of dL/dt = -sum r^T K r along the run: the integrator's error, no larger
+  // than without the gyroscopic part.
+  CHECK(with.liapunov.certificateResidual <= without.liapunov.certificateResidual);
 }

@@ -1,5 +1,7 @@
 #include "findpath/core/controller.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <limits>
 #include <vector>
@@ -623,6 +625,68 @@ Eigen::Vector3d Controller::minusGradientRow(const Points& x, int i) {
 void Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
   compute(position, u, model_.controller() == ControllerKind::Gradient ? 1.0 : -1.0);
   u.array() -= model_.convergence().array() * velocity.array();
+  if (model_.gyroscopic() > 0.0) gyroscopic(position, velocity, u);
+}
+
+// See accelerations() in controller.hpp for the rule. Neighbours within rho_i come from grids
+// (the objects' rebuilt per call, the fixed antitargets' once): O(n), in a fixed order.
+void Controller::gyroscopic(const Points& x, const Points& v, Points& u) {
+  const Model& m = model_;
+  const int n = m.objectCount();
+  const Eigen::VectorXd& rad = m.objectRadius();
+  const Eigen::VectorXd rho = 4.0 * (rad + m.targetRadius());
+  const double solid = m.solid() ? 1.0 : 0.0;
+  const double reachMax = rho.maxCoeff() + (1.0 + solid) * rad.maxCoeff();
+  if (gyro_.rows() != n) {
+    // The fixed antitargets any object avoids, within reach of any object's gap.
+    gyroFixed_.build(m.fixedCenter(), m.fixedRadius(), rho.maxCoeff() + solid * rad.maxCoeff());
+  }
+  gyro_.setZero(n, 3);
+  if (n > 1) gyroGrid_.build(x, reachMax);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d xi = x.row(i).transpose();
+    const Eigen::Vector3d e = xi - m.targetCenter().row(i).transpose();
+    const double e2 = e.squaredNorm();
+    if (!(e2 > 0.0)) continue;
+    double best = rho(i);  // the nearest avoided gap below rho_i
+    Eigen::Vector3d toward = Eigen::Vector3d::Zero();
+    auto consider = [&](const Eigen::Vector3d& c, double radius) {
+      const Eigen::Vector3d dc = c - xi;
+      const double dist = dc.norm();
+      const double gap = std::max(0.0, dist - radius - solid * rad(i));
+      if (gap < best && dist > 0.0) best = gap, toward = dc / dist;
+    };
+    if (n > 1) {
+      gyroGrid_.neighbourRuns(i, gyroRuns_);
+      for (const auto& [b, end] : gyroRuns_) {
+        for (int s = b; s < end; ++s) {
+          const int j = gyroGrid_.order()[s];
+          if (j != i && m.beta(i, j) > 0.0) consider(x.row(j).transpose(), rad(j));
+        }
+      }
+    }
+    int count = 0;
+    const int* cand = gyroFixed_.candidates(xi, count);
+    for (int c = 0; c < count; ++c) {
+      const int k = cand[c];
+      if (m.alpha(i, k) > 0.0) consider(m.fixedCenter().row(k).transpose(), m.fixedRadius()(k));
+    }
+    if (best >= rho(i)) continue;
+    const double w = (1.0 - best / rho(i)) * (1.0 - best / rho(i));
+    const double rp = 2.0 * m.targetRadius()(i);
+    const double tau = e2 / (e2 + rp * rp);
+    const Eigen::Vector3d d = -e / std::sqrt(e2);
+    const Eigen::Vector3d up = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ()
+                                                    : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d k = -(up - up.dot(d) * d).normalized();
+    const Eigen::Vector3d away = toward.cross(d);
+    const Eigen::Vector3d axis = away + (1.0 - away.norm()) * k;
+    const double len = axis.norm();
+    if (!(len > 1e-12)) continue;
+    const Eigen::Vector3d omega = (m.gyroscopic() * w * tau / len) * axis;
+    gyro_.row(i) = omega.cross(v.row(i).transpose()).transpose();
+  }
+  u += gyro_;
 }
 
 }  // namespace findpath

@@ -41,7 +41,12 @@ Model::Model(const Scenario& sc, double availableMemory)
       avoidance_(sc.avoidance),
       targetsAvoided_(sc.targetsAvoided),
       range_(sc.interactionRange),
-      integrator_(sc.integrator) {
+      integrator_(sc.integrator),
+      gyroscopic_(sc.gyroscopic) {
+  if (!(std::isfinite(gyroscopic_) && gyroscopic_ >= 0.0)) {
+    throw ScenarioError("", "gyroscopic", "expected a finite number >= 0 (0: off), got " +
+                                              fmt(gyroscopic_));
+  }
   if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
   // Step counts and sample indices are ints.
   const double steps = std::ceil(duration_ / step_);

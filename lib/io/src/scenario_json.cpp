@@ -366,7 +366,7 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   const Node root(doc, "", label);
   root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
                      "objects", "obstacles", "pairs", "controller", "avoidance", "views",
-                     "targets_avoided", "interaction_range", "integrator"});
+                     "targets_avoided", "interaction_range", "integrator", "gyroscopic"});
   if (auto s = root.member("schema", false)) {
     if (!s->raw().is_number_integer() || s->raw().get<long long>() != 1) {
       s->fail("expected 1 (the only schema version), got " + shown(s->raw()));
@@ -477,6 +477,7 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     sc.targetsAvoided = t->raw().get<bool>();
   }
   if (auto r = root.member("interaction_range", false)) sc.interactionRange = r->positive();
+  if (auto g = root.member("gyroscopic", false)) sc.gyroscopic = g->nonNegative();
   if (auto i = root.member("integrator", false)) {
     sc.integrator = i->choice<IntegratorKind>(
         {{"rk4", IntegratorKind::Rk4}, {"adaptive", IntegratorKind::Adaptive}});
@@ -510,6 +511,7 @@ std::string scenarioToJson(const Scenario& sc) {
   if (!sc.targetsAvoided) doc["targets_avoided"] = false;
   if (sc.interactionRange > 0.0) doc["interaction_range"] = sc.interactionRange;
   if (sc.integrator != IntegratorKind::Rk4) doc["integrator"] = toString(sc.integrator);
+  if (sc.gyroscopic > 0.0) doc["gyroscopic"] = sc.gyroscopic;
   if (!sc.description.empty()) doc["description"] = sc.description;
   for (const ObjectSpec& o : sc.objects) {
     json object = {

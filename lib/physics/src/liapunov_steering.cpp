@@ -30,6 +30,7 @@ LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParam
   scenario_.controller = params_.controller;
   scenario_.avoidance = params_.avoidance;
   scenario_.pairs = params_.pairs;
+  scenario_.gyroscopic = params_.gyroscopic;
   // Duration and step belong to whoever steps the world; the model only needs them positive.
   scenario_.duration = 1.0;
   scenario_.step = 1.0;

@@ -25,7 +25,24 @@ class Controller {
   // u_i = (u_i, v_i, w_i) for every object at state (x, r):
   //   gradient: u_i = -dL/dx_i - K_i r_i, with L of eq. (3), so dL/dt = -sum r_i^T K_i r_i;
   //   paper:    eq. (4)-(6) as printed (the last sum, over beta_ji, with the opposite sign).
+  // With the scenario's gyroscopic gain g > 0, each u_i also gets omega_i x r_i (below).
   void accelerations(const Points& position, const Points& velocity, Points& u);
+
+  // Gyroscopic steering (Chang, Shadden, Marsden and Olfati-Saber, 2003): u_i += omega_i x r_i,
+  // that is S_i(x) r_i with S_i = [omega_i]_x skew-symmetric, so r_i . (omega_i x r_i) = 0: the
+  // force does no work, dL/dt = -sum r_i^T K_i r_i still holds exactly, and L is unchanged (the
+  // term is not a gradient and does not enter L). It turns an object aside instead of braking
+  // it head-on into a saddle of L. With d_i the unit vector to i's target, n_i the unit vector
+  // to its nearest avoided neighbour (object or fixed antitarget) at surface gap s_i:
+  //   omega_i = g w_i tau_i a_i,   w_i = (1 - s_i / rho_i)^2 for s_i < rho_i, else 0,
+  //   tau_i = e_i^2 / (e_i^2 + (2 rp_i)^2)   (e_i: distance to the target; 0 at the target),
+  //   a_i = unit(n_i x d_i + (1 - |n_i x d_i|) k_i),  k_i = -unit(z - (z . d_i) d_i),
+  // rho_i = 4 (rap_i + rp_i), z the vertical (x where d_i is nearly vertical). n_i x d_i turns
+  // i away from its neighbour; k_i, which takes over as the two line up head-on (n_i x d_i ->
+  // 0), turns every object to its own right about the vertical, so that a crowd circulates
+  // one way instead of jamming. omega_i depends on positions only.
+  // The accelerations it added at the last call (zero without it).
+  const Points& gyroscopicPart() const { return gyro_; }
 
   // Whether the state of the last call lay in D(L): every W_ik and V_ij whose alpha or beta is
   // > 0 was positive there.
@@ -56,6 +73,7 @@ class Controller {
   void rows(const Points& x, Points& out, int begin, int end, double sign);
   void localRows(const Points& x, Points& out, int begin, int end, double sign, Scratch& scratch);
   void compute(const Points& x, Points& out, double sign);
+  void gyroscopic(const Points& x, const Points& v, Points& u);
 
   const Model& model_;
   ThreadPool* pool_;
@@ -72,6 +90,12 @@ class Controller {
   std::vector<Scratch> scratch_;
   std::unique_ptr<Scratch> rowScratch_;  // minusGradientRow's
   long long lastTerms_ = 0;
+  // Gyroscopic steering: the objects' grid (rebuilt every call), the fixed antitargets' (built
+  // once), and the part it added.
+  CellGrid gyroGrid_;
+  SphereGrid gyroFixed_;
+  std::vector<std::pair<int, int>> gyroRuns_;
+  Points gyro_;
 };
 
 }  // namespace findpath

@@ -44,6 +44,8 @@ class Model {
   double interactionRange() const { return range_; }
   bool local() const { return range_ > 0.0; }
   IntegratorKind integrator() const { return integrator_; }
+  // The gain of gyroscopic steering (0: off, the paper).
+  double gyroscopic() const { return gyroscopic_; }
   double step() const { return step_; }
   const std::string& name() const { return name_; }
 
@@ -120,6 +122,7 @@ class Model {
   bool targetsAvoided_ = true;
   double range_ = 0.0;
   IntegratorKind integrator_ = IntegratorKind::Rk4;
+  double gyroscopic_ = 0.0;
   State initial_;
   Eigen::VectorXd objectRadius_, mass_, targetRadius_, fixedRadius_;
   Points targetCenter_, fixedCenter_, convergence_;

@@ -123,6 +123,9 @@ struct Scenario {
   // apart (scene units); neighbours then come from a grid, at O(n).
   double interactionRange = 0.0;
   IntegratorKind integrator = IntegratorKind::Rk4;
+  // 0: off (the paper). > 0: the gain of gyroscopic steering (controller.hpp), a force
+  // perpendicular to each object's velocity that turns it aside without changing dL/dt (1/s).
+  double gyroscopic = 0.0;
 };
 
 // A scenario that cannot be run: where (file, field as a JSON path) and what was expected.

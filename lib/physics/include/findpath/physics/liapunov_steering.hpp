@@ -21,6 +21,7 @@ struct SteeringParams {
   ControllerKind controller = ControllerKind::Gradient;
   AvoidanceKind avoidance = AvoidanceKind::Point;
   std::vector<PairOverride> pairs;  // per-pair overrides, by the names given below
+  double gyroscopic = 0.0;          // gyroscopic steering's gain (controller.hpp); 0: off
 };
 
 class LiapunovSteering {
