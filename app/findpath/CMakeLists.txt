@@ -1,8 +1,11 @@
 # The command-line tool: one file per command, the run pipeline they share, and main.
+# findpath tune's optimiser: NLopt (Debian: libnlopt-cxx-dev).
+pkg_check_modules(NLopt REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 add_executable(findpath main.cpp cli.cpp pipeline.cpp progress.cpp verdict.cpp
-  simulate.cpp validate.cpp render.cpp study.cpp sweep.cpp generate.cpp)
+  simulate.cpp validate.cpp render.cpp study.cpp sweep.cpp tune.cpp generate.cpp)
 target_link_libraries(findpath PRIVATE findpath::core findpath::io findpath::physics findpath::render
-  findpath::platform findpath::media CLI11::CLI11 findpath_flags)
+  findpath::platform findpath::media CLI11::CLI11 PkgConfig::NLopt nlohmann_json::nlohmann_json
+  findpath_flags)
 target_compile_definitions(findpath PRIVATE FINDPATH_VERSION="${PROJECT_VERSION}")
 if(FINDPATH_WITH_VIEWER)
   pkg_check_modules(ImGui REQUIRED IMPORTED_TARGET imgui)

@@ -10,6 +10,7 @@ Command addValidate(CLI::App& app);
 Command addRender(CLI::App& app);
 Command addSweep(CLI::App& app);
 Command addGenerate(CLI::App& app);
+Command addTune(CLI::App& app);
 #ifdef FINDPATH_WITH_VIEWER
 Command addView(CLI::App& app);
 #endif

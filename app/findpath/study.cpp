@@ -60,6 +60,8 @@ std::string hex(std::uint64_t h) {
   return buf;
 }
 
+}  // namespace
+
 std::vector<std::string> splitCells(const std::string& line) {
   std::vector<std::string> f;
   std::stringstream ss(line.back() == '\n' ? line.substr(0, line.size() - 1) : line);
@@ -68,8 +70,6 @@ std::vector<std::string> splitCells(const std::string& line) {
   if (!line.empty() && line[line.size() - (line.back() == '\n' ? 2 : 1)] == ',') f.push_back("");
   return f;
 }
-
-}  // namespace
 
 std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
                                         const std::string& option) {

@@ -82,6 +82,9 @@ StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid);
 // The run number of a line of sweep.csv.
 long long runOfLine(const std::string& line);
 
+// The cells of one line of a CSV file findpath wrote (no quoting: its cells have no commas).
+std::vector<std::string> splitCells(const std::string& line);
+
 // A study's folder: sweep.csv (the header, then one line per run in run order), report.json
 // (its identity and how far it got), and once whole plots/ and index.html. Byte for byte the
 // same for the same rows, however they were computed (one machine, shards, MPI ranks).

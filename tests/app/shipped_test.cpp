@@ -11,8 +11,8 @@ using namespace findpath::test;
 namespace {
 
 struct Verdict {
-  int simulate;   // exit code: 0 no contact and all home, 1 contact or failure, 3 not all home
-  int validate;   // the same under Bullet; -1: not run here (too long for the suite), see why
+  int simulate;  // exit code: 0 no contact and all home, 1 contact or failure, 3 not all home
+  int validate;  // the same under Bullet; -1: not run here (too long for the suite), see why
   const char* why;
 };
 

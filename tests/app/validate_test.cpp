@@ -83,13 +83,13 @@ TEST_CASE("validate: gyroscopic steering steers the Bullet run too: the head-on 
           "[cli][validate][gyroscopic]") {
   const auto dir = freshDir("findpath_cli_gyroscopic");
   auto sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
-  const Result stalled = run("validate " + scenarioPath("head-on").string() + " -q --out " +
-                             (dir / "plain").string());
+  const Result stalled =
+      run("validate " + scenarioPath("head-on").string() + " -q --out " + (dir / "plain").string());
   CHECK(stalled.code == 3);
   sc["gyroscopic"] = 1.0;
   writeText(dir / "turned.json", sc.dump());
-  const Result r = run("validate " + (dir / "turned.json").string() + " --out " +
-                       (dir / "out").string());
+  const Result r =
+      run("validate " + (dir / "turned.json").string() + " --out " + (dir / "out").string());
   INFO(r.out << r.err);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::StartsWith("collision-free: no contact in 40 s, and all 2 objects"));

@@ -367,9 +367,9 @@ TEST_CASE("Gyroscopic steering does no work: dL/dt and -dL/dx are unchanged, and
     ctl.accelerations(s.position, s.velocity, u);
     const Points& gyro = ctl.gyroscopicPart();
     // u = -dL/dx - K r + gyro, and each object's gyro is perpendicular to its velocity.
-    CHECK(relativeError(u - gyro, (g.array() - m.convergence().array() * s.velocity.array())
-                                      .matrix()
-                                      .eval()) < 1e-12);
+    CHECK(relativeError(
+              u - gyro,
+              (g.array() - m.convergence().array() * s.velocity.array()).matrix().eval()) < 1e-12);
     for (int i = 0; i < m.objectCount(); ++i) {
       const double scale = gyro.row(i).norm() * s.velocity.row(i).norm();
       CHECK(std::abs(gyro.row(i).dot(s.velocity.row(i))) <= 1e-12 * scale);
@@ -383,9 +383,10 @@ TEST_CASE("Gyroscopic steering does no work: dL/dt and -dL/dx are unchanged, and
   CHECK(turned > 0);  // some object had a neighbour near enough to be turned
 }
 
-TEST_CASE("A head-on pair that stalls without gyroscopic steering arrives with it, "
-          "certificate kept",
-          "[liapunov][gyroscopic]") {
+TEST_CASE(
+    "A head-on pair that stalls without gyroscopic steering arrives with it, "
+    "certificate kept",
+    "[liapunov][gyroscopic]") {
   Scenario sc = loadScenario(test::scenarioPath("head-on"));
   const Model plain(sc);
   const Report without = analyse(plain, runRk4(plain));

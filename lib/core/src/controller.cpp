@@ -676,8 +676,8 @@ void Controller::gyroscopic(const Points& x, const Points& v, Points& u) {
     const double rp = 2.0 * m.targetRadius()(i);
     const double tau = e2 / (e2 + rp * rp);
     const Eigen::Vector3d d = -e / std::sqrt(e2);
-    const Eigen::Vector3d up = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ()
-                                                    : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d up =
+        std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
     const Eigen::Vector3d k = -(up - up.dot(d) * d).normalized();
     const Eigen::Vector3d away = toward.cross(d);
     const Eigen::Vector3d axis = away + (1.0 - away.norm()) * k;

@@ -2,9 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <memory>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"

@@ -94,28 +94,29 @@ void main() {
 })";
 
 // The lighting of every sphere and mesh: a key light, a fill from the viewer, a highlight.
-#define FINDPATH_SHADE                                                           \
-  "vec3 shade(vec3 n, vec3 world, vec4 colour) {\n"                              \
-  "  vec3 v = normalize(uEye - world);\n"                                         \
-  "  vec3 h = normalize(uLight + v);\n"                                           \
-  "  float diffuse = max(dot(n, uLight), 0.0);\n"                                 \
-  "  float fill = 0.3 * max(dot(n, v), 0.0);\n"                                   \
+#define FINDPATH_SHADE                                                                \
+  "vec3 shade(vec3 n, vec3 world, vec4 colour) {\n"                                   \
+  "  vec3 v = normalize(uEye - world);\n"                                             \
+  "  vec3 h = normalize(uLight + v);\n"                                               \
+  "  float diffuse = max(dot(n, uLight), 0.0);\n"                                     \
+  "  float fill = 0.3 * max(dot(n, v), 0.0);\n"                                       \
   "  float spec = pow(max(dot(n, h), 0.0), 40.0) * (colour.a < 1.0 ? 0.25 : 0.45);\n" \
-  "  return colour.rgb * (0.22 + 0.62 * diffuse + fill) + vec3(spec);\n"          \
+  "  return colour.rgb * (0.22 + 0.62 * diffuse + fill) + vec3(spec);\n"              \
   "}\n"
 
-const char* kSphereFs = "#version 330 core\n"
-                        "in vec3 vNormal;\n"
-                        "in vec3 vWorld;\n"
-                        "in vec4 vColour;\n"
-                        "uniform vec3 uEye;\n"
-                        "uniform vec3 uLight;\n"
-                        "out vec4 fragColour;\n" FINDPATH_SHADE
-                        "void main() {\n"
-                        "  vec3 n = normalize(vNormal);\n"
-                        "  if (!gl_FrontFacing) n = -n;\n"
-                        "  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);\n"
-                        "}\n";
+const char* kSphereFs =
+    "#version 330 core\n"
+    "in vec3 vNormal;\n"
+    "in vec3 vWorld;\n"
+    "in vec4 vColour;\n"
+    "uniform vec3 uEye;\n"
+    "uniform vec3 uLight;\n"
+    "out vec4 fragColour;\n" FINDPATH_SHADE
+    "void main() {\n"
+    "  vec3 n = normalize(vNormal);\n"
+    "  if (!gl_FrontFacing) n = -n;\n"
+    "  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);\n"
+    "}\n";
 
 // Impostor spheres, for spheres a few pixels across (a swarm): one quad each, facing the eye
 // through the sphere's centre and large enough to hold its silhouette (seen from distance d, a
@@ -149,28 +150,29 @@ void main() {
   gl_Position = uViewProj * vec4(vWorld, 1.0);
 })";
 
-const char* kImpostorFs = "#version 330 core\n"
-                          "in vec3 vWorld;\n"
-                          "flat in vec4 vSphere;\n"
-                          "flat in vec4 vColour;\n"
-                          "uniform vec3 uEye;\n"
-                          "uniform vec3 uLight;\n"
-                          "uniform mat4 uViewProj;\n"
-                          "uniform int uInner;\n"
-                          "out vec4 fragColour;\n" FINDPATH_SHADE
-                          "void main() {\n"
-                          "  vec3 dir = normalize(vWorld - uEye);\n"
-                          "  vec3 oc = uEye - vSphere.xyz;\n"
-                          "  float b = dot(oc, dir);\n"
-                          "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n"
-                          "  if (disc < 0.0) discard;\n"
-                          "  float side = uInner == 1 ? 1.0 : -1.0;\n"
-                          "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"
-                          "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
-                          "  vec4 clip = uViewProj * vec4(hit, 1.0);\n"
-                          "  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;\n"
-                          "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
-                          "}\n";
+const char* kImpostorFs =
+    "#version 330 core\n"
+    "in vec3 vWorld;\n"
+    "flat in vec4 vSphere;\n"
+    "flat in vec4 vColour;\n"
+    "uniform vec3 uEye;\n"
+    "uniform vec3 uLight;\n"
+    "uniform mat4 uViewProj;\n"
+    "uniform int uInner;\n"
+    "out vec4 fragColour;\n" FINDPATH_SHADE
+    "void main() {\n"
+    "  vec3 dir = normalize(vWorld - uEye);\n"
+    "  vec3 oc = uEye - vSphere.xyz;\n"
+    "  float b = dot(oc, dir);\n"
+    "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n"
+    "  if (disc < 0.0) discard;\n"
+    "  float side = uInner == 1 ? 1.0 : -1.0;\n"
+    "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"
+    "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
+    "  vec4 clip = uViewProj * vec4(hit, 1.0);\n"
+    "  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;\n"
+    "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
+    "}\n";
 
 const char* kLineVs = R"(#version 330 core
 layout(location = 0) in vec3 aA;
@@ -502,13 +504,11 @@ struct Renderer::Impl {
     }
     if (inst[0].empty()) return;
     gl.UseProgram(impostorProg);  // uEye and uLight: set by draw()
-    gl.UniformMatrix4fv(gl.GetUniformLocation(impostorProg, "uViewProj"), 1, GL_FALSE,
-                        vp.data());
+    gl.UniformMatrix4fv(gl.GetUniformLocation(impostorProg, "uViewProj"), 1, GL_FALSE, vp.data());
     gl.Uniform1i(gl.GetUniformLocation(impostorProg, "uInner"), pass == 1 ? 1 : 0);
     gl.BindVertexArray(impostorVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    gl.BufferData(GL_ARRAY_BUFFER, inst[0].size() * sizeof(float), inst[0].data(),
-                  GL_STREAM_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, inst[0].size() * sizeof(float), inst[0].data(), GL_STREAM_DRAW);
     gl.Disable(GL_CULL_FACE);
     gl.DrawElementsInstanced(GL_TRIANGLES, 6, GL_UNSIGNED_INT, nullptr,
                              static_cast<GLsizei>(inst[0].size() / 8));
@@ -617,12 +617,12 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
 Renderer::~Renderer() {
   Gl& gl = impl_->gl;
   if (gl.DeleteProgram == nullptr) return;
-  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg,
-                   impl_->impostorProg})
+  for (GLuint p :
+       {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg, impl_->impostorProg})
     gl.DeleteProgram(p);
   for (const auto& [handle, m] : impl_->meshes) impl_->release(m);
-  GLuint buffers[] = {impl_->sphereVbo,   impl_->sphereIbo,   impl_->instanceVbo, impl_->lineVbo,
-                      impl_->textVbo,     impl_->impostorVbo, impl_->impostorIbo};
+  GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo,   impl_->instanceVbo, impl_->lineVbo,
+                      impl_->textVbo,   impl_->impostorVbo, impl_->impostorIbo};
   gl.DeleteBuffers(7, buffers);
   GLuint vaos[] = {impl_->sphereVao, impl_->lineVao, impl_->textVao, impl_->impostorVao};
   gl.DeleteVertexArrays(4, vaos);

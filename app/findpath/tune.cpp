@@ -1,0 +1,668 @@
+// findpath tune: the paper's "trial-and-error" of section VII done by an optimiser. Each
+// candidate is a run through the same pipeline as a sweep's (findpath's integration, Bullet
+// judging collision_free); NLopt's Subplex searches from the best points of a seeded Latin
+// hypercube, several restarts at once. The best is validated again in Bullet, with its page.
+//
+// Method, deterministic for a given --seed and the same for any --jobs:
+//   1. design: half the budget (at least one point): the scenario's own values (clamped into
+//      the box) and a Latin hypercube of the rest, evaluated in parallel;
+//   2. restarts: the other half split among R = min(4, design points) local searches
+//      (NLOPT_LN_SBPLX, derivative-free, robust to the kinks of a run's outcomes) started from the
+//      R best design points, run in parallel with one another. They minimise the merit
+//      objective / |objective of the first point| + 1000 x (the constraints' violation), so a
+//      feasible point always beats an infeasible one.
+// The best: the feasible evaluation with the least objective; if none is feasible, the closest
+// (least violation), named, and exit 1.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <nlopt.hpp>
+#include <random>
+#include <thread>
+
+#include "commands.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/io/output.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "findpath/media/plot.hpp"
+#include "findpath/media/png.hpp"
+#include "findpath/media/report_page.hpp"
+#include "progress.hpp"
+#include "study.hpp"
+#include "verdict.hpp"
+
+namespace findpath {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+struct Interval {
+  std::string name;
+  double lo = 0.0, hi = 0.0;
+};
+
+const std::vector<std::string> kObjectives = {"max_time_to_target", "total_path_length",
+                                              "max_control"};
+const std::vector<std::string> kMetrics = {"max_time_to_target", "total_path_length", "max_control",
+                                           "min_clearance_solid", "min_clearance_point"};
+
+struct Constraint {
+  enum Kind { AtLeast, AtMost, AllArrived, CollisionFree } kind = AtLeast;
+  std::string text, metric;
+  double bound = 0.0;
+};
+
+struct Evaluation {
+  std::string phase;  // "design" or "restart R"
+  std::vector<double> values;
+  StudyRow row;
+  double objective = 0.0;
+  std::vector<double> violation;  // per constraint, >= 0
+  double totalViolation = 0.0;
+  bool feasible() const { return totalViolation == 0.0; }
+};
+
+Interval parseInterval(const std::string& text, const Scenario& sc) {
+  const std::string option = "--vary " + text;
+  const size_t eq = text.find('=');
+  const size_t colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos) {
+    throw UsageError(option, "expected NAME=LOW:HIGH, such as alpha=1:20");
+  }
+  Interval iv;
+  iv.name = text.substr(0, eq);
+  const auto [least, excluded] = parameterDomain(iv.name, sc, option);
+  auto number = [&](const std::string& s, const char* which) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || s.empty() || !std::isfinite(v)) {
+      throw UsageError(
+          option, std::string("expected a finite number for ") + which + ", got \"" + s + "\"");
+    }
+    return v;
+  };
+  iv.lo = number(text.substr(eq + 1, colon - eq - 1), "LOW");
+  iv.hi = number(text.substr(colon + 1), "HIGH");
+  if (!(iv.lo < iv.hi)) {
+    throw UsageError(
+        option, "expected LOW < HIGH, got " + shortestNumber(iv.lo) + ":" + shortestNumber(iv.hi));
+  }
+  if (excluded ? !(iv.lo > least) : !(iv.lo >= least)) {
+    throw UsageError(option, iv.name + " must be " + (excluded ? "> " : ">= ") +
+                                 shortestNumber(least) + "; expected LOW " +
+                                 (excluded ? "> " : ">= ") + shortestNumber(least) + ", got " +
+                                 shortestNumber(iv.lo));
+  }
+  return iv;
+}
+
+Constraint parseConstraint(const std::string& text) {
+  const std::string option = "--require " + text;
+  Constraint c;
+  c.text = text;
+  if (text == "all_arrived") return c.kind = Constraint::AllArrived, c;
+  if (text == "collision_free") return c.kind = Constraint::CollisionFree, c;
+  const size_t ge = text.find(">="), le = text.find("<=");
+  const size_t op = ge != std::string::npos ? ge : le;
+  auto expected = [&] {
+    std::string metrics;
+    for (const std::string& m : kMetrics) metrics += (metrics.empty() ? "" : ", ") + m;
+    return UsageError(option,
+                      "expected all_arrived, collision_free, or METRIC>=VALUE or "
+                      "METRIC<=VALUE with METRIC one of " +
+                          metrics);
+  };
+  if (op == std::string::npos) throw expected();
+  c.kind = ge != std::string::npos ? Constraint::AtLeast : Constraint::AtMost;
+  c.metric = text.substr(0, op);
+  if (std::find(kMetrics.begin(), kMetrics.end(), c.metric) == kMetrics.end()) throw expected();
+  const std::string v = text.substr(op + 2);
+  size_t used = 0;
+  try {
+    c.bound = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || !std::isfinite(c.bound)) {
+    throw UsageError(
+        option, "expected a finite number after " + text.substr(op, 2) + ", got \"" + v + "\"");
+  }
+  return c;
+}
+
+// A metric of a run. A run in which some object never arrived has no time to target: it counts
+// the duration, plus one duration per share of the objects missing, so that arriving pays.
+double metric(const std::string& name, const StudyRow& r, const Scenario& sc) {
+  if (name == "max_time_to_target") {
+    if (r.maxTimeToTarget) return *r.maxTimeToTarget;
+    const double n = static_cast<double>(sc.objects.size());
+    return sc.duration * (1.0 + (n - r.arrived) / n);
+  }
+  if (name == "total_path_length") return r.pathLength;
+  if (name == "max_control") return r.maxControl;
+  if (name == "min_clearance_solid") return r.clearanceSolid;
+  return r.clearancePoint;
+}
+
+double violationOf(const Constraint& c, const StudyRow& r, const Scenario& sc) {
+  switch (c.kind) {
+    case Constraint::AllArrived:
+      return static_cast<double>(sc.objects.size() - r.arrived) / sc.objects.size();
+    case Constraint::CollisionFree:
+      // Bullet's verdict; how deep the analytic overlap went says how far from it.
+      return r.collisionFree ? 0.0 : std::max(1e-3, -r.clearanceSolid);
+    case Constraint::AtLeast:
+      return std::max(0.0, c.bound - metric(c.metric, r, sc));
+    case Constraint::AtMost:
+      return std::max(0.0, metric(c.metric, r, sc) - c.bound);
+  }
+  return 0.0;
+}
+
+// a before b: feasible first, then the least objective (or violation), then the earlier.
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (a.feasible() != b.feasible()) return a.feasible();
+  if (!a.feasible() && a.totalViolation != b.totalViolation)
+    return a.totalViolation < b.totalViolation;
+  return a.objective < b.objective;
+}
+
+struct TuneArgs {
+  RunOptions run;
+  std::vector<std::string> vary, require;
+  std::string minimize = "max_time_to_target";
+  std::string engine = "rk4";
+  long long budget = 40;
+  unsigned long long seed = 1;
+  int jobs = 0;
+};
+
+class Tuner {
+ public:
+  Tuner(const Scenario& base, std::vector<Interval> box, std::vector<Constraint> constraints,
+        std::string objective, Engine engine, std::string file)
+      : base_(base),
+        box_(std::move(box)),
+        constraints_(std::move(constraints)),
+        objective_(std::move(objective)),
+        engine_(engine),
+        file_(std::move(file)) {}
+
+  std::vector<double> toValues(const std::vector<double>& unit) const {
+    std::vector<double> v(box_.size());
+    for (size_t q = 0; q < box_.size(); ++q) {
+      const double u = std::clamp(unit[q], 0.0, 1.0);
+      v[q] = box_[q].lo + u * (box_[q].hi - box_[q].lo);
+    }
+    return v;
+  }
+
+  Scenario scenarioAt(const std::vector<double>& values) const {
+    Scenario sc = base_;
+    for (size_t q = 0; q < box_.size(); ++q) applyParameter(sc, box_[q].name, values[q]);
+    return sc;
+  }
+
+  Evaluation evaluate(const std::vector<double>& values, const std::string& phase) const {
+    std::vector<SweepVariable> vars;
+    for (size_t q = 0; q < box_.size(); ++q) vars.push_back({box_[q].name, {values[q]}});
+    const StudyGrid grid(base_, std::move(vars));
+    Evaluation e;
+    e.phase = phase;
+    e.values = values;
+    e.row = runStudy(grid, 0, file_, engine_);
+    e.objective = metric(objective_, e.row, base_);
+    for (const Constraint& c : constraints_) {
+      e.violation.push_back(violationOf(c, e.row, base_));
+      e.totalViolation += e.violation.back();
+    }
+    // A run that failed (diverged, left D(L)) is never the answer.
+    if (!e.row.completed) e.totalViolation += 1e6;
+    return e;
+  }
+
+  const std::vector<Interval>& box() const { return box_; }
+  const std::vector<Constraint>& constraints() const { return constraints_; }
+  const std::string& objective() const { return objective_; }
+
+ private:
+  Scenario base_;
+  std::vector<Interval> box_;
+  std::vector<Constraint> constraints_;
+  std::string objective_;
+  Engine engine_;
+  std::string file_;
+};
+
+std::string header(const Tuner& t) {
+  std::string h = "evaluation,phase";
+  for (const Interval& iv : t.box()) h += "," + iv.name;
+  h += ",objective:" + t.objective();
+  for (const Constraint& c : t.constraints()) h += ",violation:" + c.text;
+  h += ",feasible,max_time_to_target,min_clearance_point,min_clearance_solid,collision_free,"
+       "total_path_length,max_control,all_arrived,arrived,stalled\n";
+  return h;
+}
+
+std::string line(size_t k, const Evaluation& e) {
+  auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+  std::string s = std::to_string(k) + "," + e.phase;
+  for (double v : e.values) s += "," + shortestNumber(v);
+  s += "," + shortestNumber(e.objective);
+  for (double v : e.violation) s += "," + shortestNumber(v);
+  const StudyRow& r = e.row;
+  s += "," + flag(e.feasible()) + "," +
+       (r.maxTimeToTarget ? shortestNumber(*r.maxTimeToTarget) : std::string()) + "," +
+       shortestNumber(r.clearancePoint) + "," + shortestNumber(r.clearanceSolid) + "," +
+       flag(r.collisionFree) + "," + shortestNumber(r.pathLength) + "," +
+       shortestNumber(r.maxControl) + "," + flag(r.allArrived) + "," + std::to_string(r.arrived) +
+       "," + std::to_string(r.stalled);
+  return s + "\n";
+}
+
+std::string describe(const Tuner& t, const Evaluation& e) {
+  std::string s;
+  for (size_t q = 0; q < t.box().size(); ++q)
+    s += (q ? ", " : "") + t.box()[q].name + " = " + formatNumber(e.values[q], 4);
+  return s;
+}
+
+// Paths in the scenario made absolute, so that DIR/tuned.json loads from where it is.
+void absolutePaths(Scenario& sc, const std::filesystem::path& scenarioDir) {
+  auto fix = [&](std::string& f) {
+    if (!f.empty() && std::filesystem::path(f).is_relative())
+      f = std::filesystem::absolute(scenarioDir / f).lexically_normal().string();
+  };
+  for (ObjectSpec& o : sc.objects) fix(o.modelFile);
+  for (ObstacleSpec& o : sc.obstacles) fix(o.meshFile);
+}
+
+int tune(const TuneArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scenario base = loadScenarioWith(a.run);
+  std::vector<Interval> box;
+  for (const std::string& v : a.vary) {
+    box.push_back(parseInterval(v, base));
+    for (size_t q = 0; q + 1 < box.size(); ++q) {
+      if (box[q].name == box.back().name)
+        throw UsageError("--vary " + v, box.back().name + " is varied twice");
+    }
+  }
+  std::vector<Constraint> constraints;
+  for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
+  if (a.budget < 1) {
+    throw UsageError("--budget", "expected at least 1 evaluation, got " + std::to_string(a.budget));
+  }
+  const Engine engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
+  const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
+  // Every corner of the box must be a run that can start (in D(L)): checked before any run.
+  {
+    const Model model = compileModel(base, a.run.scenario);
+    EngineOptions eo;
+    eo.judge = true;
+    checkRun(model, eo, a.run.scenario, MemoryRemedy::Jobs, resolveThreads(a.jobs));
+    for (int corner = 0; corner < (1 << std::min<size_t>(box.size(), 10)); ++corner) {
+      std::vector<double> unit(box.size());
+      for (size_t q = 0; q < box.size(); ++q) unit[q] = (corner >> q) & 1;
+      try {
+        Model check(tuner.scenarioAt(tuner.toValues(unit)));
+      } catch (const ScenarioError& e) {
+        throw UsageError(
+            "--vary", "the run at " +
+                          describe(tuner, Evaluation{"", tuner.toValues(unit), {}, 0.0, {}, 0.0}) +
+                          " cannot start: " + e.inFile(a.run.scenario).what());
+      }
+    }
+  }
+  const std::filesystem::path dir = outputDir(a.run.out, base.name, "-tune");
+  prepareOutputDir(dir);
+  catchStopSignals();
+  const std::atomic<bool>& stop = stopFlag();
+  const int jobs = std::max(1, resolveThreads(a.jobs));
+
+  // 1. The design.
+  const long long designCount = std::max(1LL, a.budget / 2);
+  std::vector<std::vector<double>> design;
+  {
+    std::vector<double> own(box.size());
+    for (size_t q = 0; q < box.size(); ++q) {
+      // The scenario's own value where the parameter is one number (else the box's middle).
+      const Scenario probe = base;
+      double v = 0.5 * (box[q].lo + box[q].hi);
+      if (box[q].name == "alpha") v = probe.alpha;
+      if (box[q].name == "beta") v = probe.beta;
+      if (box[q].name == "gyroscopic") v = probe.gyroscopic;
+      if (box[q].name.rfind("convergence:", 0) == 0) {
+        for (const ObjectSpec& o : probe.objects) {
+          if (o.name == box[q].name.substr(12) &&
+              o.convergence.minCoeff() == o.convergence.maxCoeff())
+            v = o.convergence(0);
+        }
+      }
+      own[q] = std::clamp((v - box[q].lo) / (box[q].hi - box[q].lo), 0.0, 1.0);
+    }
+    design.push_back(own);
+    std::mt19937_64 rng(a.seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const long long rest = designCount - 1;
+    std::vector<std::vector<double>> strata(box.size());
+    for (size_t q = 0; q < box.size(); ++q) {
+      for (long long k = 0; k < rest; ++k) strata[q].push_back((k + u01(rng)) / rest);
+      std::shuffle(strata[q].begin(), strata[q].end(), rng);
+    }
+    for (long long k = 0; k < rest; ++k) {
+      std::vector<double> p(box.size());
+      for (size_t q = 0; q < box.size(); ++q) p[q] = strata[q][k];
+      design.push_back(p);
+    }
+  }
+  std::mutex m;
+  std::vector<Evaluation> designed(design.size());
+  std::vector<bool> done(design.size(), false);
+  std::exception_ptr failure;
+  Progress progress("tune", a.budget, "evaluations", a.run.quiet);
+  long long evaluated = 0;
+  {
+    size_t next = 0;
+    auto worker = [&] {
+      for (;;) {
+        size_t k;
+        {
+          std::lock_guard lock(m);
+          if (next >= design.size() || failure || stop) return;
+          k = next++;
+        }
+        try {
+          Evaluation e = tuner.evaluate(tuner.toValues(design[k]), "design");
+          std::lock_guard lock(m);
+          designed[k] = std::move(e);
+          done[k] = true;
+          progress.update(++evaluated);
+        } catch (...) {
+          std::lock_guard lock(m);
+          if (!failure) failure = std::current_exception();
+          return;
+        }
+      }
+    };
+    std::vector<std::jthread> pool;
+    for (int j = 1; j < std::min<int>(jobs, static_cast<int>(design.size())); ++j)
+      pool.emplace_back(worker);
+    worker();
+  }
+  if (failure) std::rethrow_exception(failure);
+  std::vector<Evaluation> all;
+  std::vector<size_t> designIndex;
+  for (size_t k = 0; k < design.size(); ++k) {
+    if (done[k]) all.push_back(designed[k]), designIndex.push_back(k);
+  }
+
+  // 2. The restarts, from the best design points.
+  const long long left = a.budget - designCount;
+  const int restarts = static_cast<int>(std::min<long long>({4, left, (long long)all.size()}));
+  std::vector<std::vector<Evaluation>> searched(std::max(0, restarts));
+  if (restarts > 0 && !stop) {
+    std::vector<size_t> order(all.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t x, size_t y) { return better(all[x], all[y]); });
+    const double scale = std::max(1e-12, std::abs(all.front().objective));
+    auto search = [&](int r) {
+      const long long slice = left / restarts + (r < left % restarts ? 1 : 0);
+      nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(box.size()));
+      opt.set_lower_bounds(std::vector<double>(box.size(), 0.0));
+      opt.set_upper_bounds(std::vector<double>(box.size(), 1.0));
+      opt.set_maxeval(static_cast<int>(slice));
+      opt.set_xtol_rel(1e-4);
+      opt.set_initial_step(std::vector<double>(box.size(), 0.1));
+      struct Context {
+        const Tuner* tuner;
+        std::vector<Evaluation>* out;
+        std::string phase;
+        double scale;
+        const std::atomic<bool>* stop;
+        std::function<void()> tick;
+      };
+      Context ctx{&tuner, &searched[r], "restart " + std::to_string(r + 1), scale, &stop, [&] {
+                    std::lock_guard lock(m);
+                    progress.update(++evaluated);
+                  }};
+      opt.set_min_objective(
+          [](const std::vector<double>& x, std::vector<double>&, void* data) {
+            auto& c = *static_cast<Context*>(data);
+            if (*c.stop) throw nlopt::forced_stop();
+            Evaluation e = c.tuner->evaluate(c.tuner->toValues(x), c.phase);
+            const double merit = e.objective / c.scale + 1000.0 * e.totalViolation;
+            c.out->push_back(std::move(e));
+            c.tick();
+            return merit;
+          },
+          &ctx);
+      std::vector<double> x = design[designIndex[order[r]]];
+      double best = 0.0;
+      try {
+        opt.optimize(x, best);
+      } catch (const nlopt::forced_stop&) {
+      } catch (const nlopt::roundoff_limited&) {
+      }
+    };
+    std::vector<std::exception_ptr> errors(restarts);
+    std::vector<int> queue(restarts);
+    for (int r = 0; r < restarts; ++r) queue[r] = r;
+    size_t next = 0;
+    auto worker = [&] {
+      for (;;) {
+        int r;
+        {
+          std::lock_guard lock(m);
+          if (next >= queue.size()) return;
+          r = queue[next++];
+        }
+        try {
+          search(r);
+        } catch (...) {
+          errors[r] = std::current_exception();
+        }
+      }
+    };
+    {
+      std::vector<std::jthread> pool;
+      for (int j = 1; j < std::min(jobs, restarts); ++j) pool.emplace_back(worker);
+      worker();
+    }
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+  progress.finish();
+  for (auto& s : searched) {
+    for (auto& e : s) all.push_back(std::move(e));
+  }
+  const bool interrupted = stop.load();
+
+  // The best, and the files.
+  size_t bestIndex = 0;
+  for (size_t k = 1; k < all.size(); ++k) {
+    if (better(all[k], all[bestIndex])) bestIndex = k;
+  }
+  std::string csv = header(tuner);
+  for (size_t k = 0; k < all.size(); ++k) csv += line(k, all[k]);
+  writeFileAtomic(dir / "tune.csv", csv);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json report = {{"scenario", base.name},
+                 {"objective", a.minimize},
+                 {"constraints", json::array()},
+                 {"vary", json::array()},
+                 {"engine", toString(engine)},
+                 {"method", "a Latin hypercube, then NLopt LN_SBPLX restarts from its best points"},
+                 {"seed", a.seed},
+                 {"budget", a.budget},
+                 {"evaluations", all.size()},
+                 {"interrupted", interrupted},
+                 {"seconds", seconds}};
+  for (const Constraint& c : constraints) report["constraints"].push_back(c.text);
+  for (const Interval& iv : box)
+    report["vary"].push_back({{"name", iv.name}, {"low", iv.lo}, {"high", iv.hi}});
+  if (all.empty()) {
+    report["best"] = nullptr;
+    writeFileAtomic(dir / "report.json", report.dump(2) + "\n");
+    std::cerr << "findpath: tune interrupted before any evaluation finished\n";
+    return kExitInterrupted;
+  }
+  const Evaluation& best = all[bestIndex];
+  json b = {{"evaluation", bestIndex},
+            {"parameters", json::object()},
+            {"objective", best.objective},
+            {"feasible", best.feasible()},
+            {"violations", json::object()}};
+  for (size_t q = 0; q < box.size(); ++q) b["parameters"][box[q].name] = best.values[q];
+  for (size_t c = 0; c < constraints.size(); ++c)
+    b["violations"][constraints[c].text] = best.violation[c];
+  report[best.feasible() ? "best" : "closest"] = b;
+  if (!best.feasible()) report["best"] = nullptr;
+
+  Scenario tuned = tuner.scenarioAt(best.values);
+  absolutePaths(tuned, std::filesystem::path(a.run.scenario).parent_path());
+  writeFileAtomic(dir / "tuned.json", scenarioToJson(tuned));
+
+  // The best, validated again in Bullet with its own page.
+  const Model model = compileModel(tuned, (dir / "tuned.json").string());
+  EngineOptions eo;
+  eo.engine = Engine::Bullet;
+  const std::filesystem::path bestDir = dir / "best";
+  prepareOutputDir(bestDir);
+  ThreadPool pool(a.run.threads);
+  const TrajectoryFormat format = trajectoryFormat("auto", model, 1, bestDir);
+  const RunResult run = runRecorded(model, eo, &pool, bestDir, format);
+  writeRunFiles(bestDir, model, run, format);
+  const Verdict verdict = verdictOf(model, run);
+  report["validate"] = {{"verdict", verdict.line}, {"exit_code", verdict.code}};
+  writeFileAtomic(dir / "report.json", report.dump(2) + "\n");
+
+  PageContent page;
+  page.title = base.name + " tune";
+  if (!a.run.noPlots) {
+    writeRunPage(bestDir, model, run, verdict);
+    try {
+      PlotSpec spec{"objective",  base.name + ": " + a.minimize + " of each evaluation",
+                    "evaluation", {},
+                    900,          540};
+      PlotPanel panel(a.minimize);
+      PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, true};
+      PlotSeries no{"infeasible", "#c0392b", {}, {}, false, true};
+      PlotSeries front{"best feasible so far", "#1f4e9c", {}, {}, false, false};
+      double bestSoFar = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < all.size(); ++k) {
+        (all[k].feasible() ? ok : no).x.push_back(static_cast<double>(k));
+        (all[k].feasible() ? ok : no).y.push_back(all[k].objective);
+        if (all[k].feasible()) bestSoFar = std::min(bestSoFar, all[k].objective);
+        if (std::isfinite(bestSoFar))
+          front.x.push_back(static_cast<double>(k)), front.y.push_back(bestSoFar);
+      }
+      for (PlotSeries* s : {&ok, &no, &front}) {
+        if (!s->x.empty()) panel.series.push_back(*s);
+      }
+      spec.panels.push_back(panel);
+      std::filesystem::create_directories(dir / "plots");
+      writePlot(dir / "plots", spec);
+      page.plots.push_back(dir / "plots" / "objective.png");
+    } catch (const MediaError& e) {
+      page.notes.push_back(std::string("The plots were skipped: ") + e.what());
+    }
+    page.verdict = (best.feasible() ? "best: " : "NO FEASIBLE POINT; closest: ") +
+                   describe(tuner, best) + ", " + a.minimize + " " +
+                   formatNumber(best.objective, 4) + "; validate: " + verdict.line;
+    page.tone = best.feasible() && verdict.code == kExitOk ? PageTone::Good : PageTone::Bad;
+    page.facts = {
+        {"evaluations", std::to_string(all.size()) + " of a budget of " + std::to_string(a.budget)},
+        {"method", report["method"].get<std::string>()},
+        {"seed", std::to_string(a.seed)},
+        {"time", formatNumber(seconds, 3) + " s"},
+        {"best run", "best/index.html"}};
+    page.header = splitCells(header(tuner));
+    for (size_t k = 0; k < all.size() && k < 200; ++k)
+      page.rows.push_back(splitCells(line(k, all[k])));
+    page.tableTitle = "Evaluations";
+    writeReportPage(dir / "index.html", page);
+  }
+
+  if (!a.run.quiet) {
+    std::cout << base.name << ": " << all.size() << " evaluations in " << formatNumber(seconds, 3)
+              << " s; " << (best.feasible() ? "best" : "no evaluation met the constraints; closest")
+              << ": " << describe(tuner, best) << ", " << a.minimize << " "
+              << formatNumber(best.objective, 4);
+    if (!best.feasible()) {
+      std::cout << " (";
+      bool first = true;
+      for (size_t c = 0; c < constraints.size(); ++c) {
+        if (best.violation[c] > 0.0) {
+          std::cout << (first ? "" : ", ") << constraints[c].text << " missed by "
+                    << formatNumber(best.violation[c], 3);
+          first = false;
+        }
+      }
+      if (!best.row.completed) std::cout << (first ? "" : ", ") << "the run failed";
+      std::cout << ")";
+    }
+    std::cout << "\n  validate (Bullet) of tuned.json: " << verdict.line << "\n  wrote "
+              << (dir / "tuned.json").string() << ", tune.csv, report.json"
+              << (a.run.noPlots ? "" : ", plots/, index.html") << " and best/\n";
+  }
+  if (interrupted) {
+    std::cerr << "findpath: tune interrupted after " << all.size()
+              << " evaluations; the best so far is in tuned.json\n";
+    return kExitInterrupted;
+  }
+  return best.feasible() ? kExitOk : kExitFailed;
+}
+
+}  // namespace
+
+Command addTune(CLI::App& app) {
+  auto args = std::make_shared<TuneArgs>();
+  TuneArgs& a = *args;
+  CLI::App* cmd = app.add_subcommand(
+      "tune",
+      "Find the parameters that minimise an objective under constraints (NLopt, derivative-free, "
+      "seeded): each evaluation is a run with Bullet judging collision_free. Writes tuned.json, "
+      "tune.csv, report.json, plots/, index.html and best/ (tuned.json validated again). Exit 0 "
+      "a feasible point found, 1 none met the constraints, 2 bad input, 130 interrupted.");
+  addRunOptions(cmd, a.run);
+  cmd->add_option("--vary", a.vary,
+                  "NAME=LOW:HIGH with NAME alpha, beta, gyroscopic, convergence:OBJECT, "
+                  "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for more parameters")
+      ->required();
+  cmd->add_option("--minimize", a.minimize,
+                  "max_time_to_target (default; a run where some object never arrives counts "
+                  "its duration and more), total_path_length or max_control")
+      ->check(oneOf(kObjectives));
+  cmd->add_option("--require", a.require,
+                  "all_arrived, collision_free (judged by Bullet), or METRIC>=V / METRIC<=V with "
+                  "METRIC min_clearance_solid, min_clearance_point, max_time_to_target, "
+                  "total_path_length or max_control; repeat for several (quote it: a shell reads > "
+                  "and < as redirections)");
+  cmd->add_option("--engine", a.engine,
+                  "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")
+      ->check(oneOf({"rk4", "bullet"}));
+  cmd->add_option("--budget", a.budget, "Evaluations in all (default 40; at least 1)");
+  cmd->add_option("--seed", a.seed,
+                  "Seed of the design (default 1): the same seed, the same result");
+  cmd->add_option("--jobs", a.jobs,
+                  "Evaluations in parallel (default 0: all cores); the result is the same for "
+                  "any value")
+      ->check(atLeast(0.0));
+  return {cmd, [args] { return tune(*args); }};
+}
+
+}  // namespace findpath

@@ -1,0 +1,66 @@
+// findpath tune, black box: it finds what it is asked for, says so honestly when it cannot, and
+// gives the same answer for any --jobs.
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace findpath::test;
+
+namespace {
+
+int lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+}  // namespace
+
+TEST_CASE(
+    "tune: Example 1's convergence parameters for the fastest arrival with a solid "
+    "clearance of 2, the same for any --jobs",
+    "[cli][tune]") {
+  const auto dir = freshDir("findpath_cli_tune");
+  const std::string common =
+      "tune assets/scenarios/example1.json --vary convergence:A1=0.5:4 --vary "
+      "convergence:A2=0.5:4 --vary convergence:A3=0.5:4 --require 'min_clearance_solid>=2' "
+      "--budget 12 --no-plots --out ";
+  const Result one = run(common + (dir / "one").string() + " --jobs 1");
+  INFO(one.out << one.err);
+  REQUIRE(one.code == 0);
+  CHECK_THAT(one.out, Catch::Contains("12 evaluations"));
+  CHECK_THAT(one.out, Catch::Contains("validate (Bullet) of tuned.json: collision-free"));
+  const Result two = run(common + (dir / "two").string() + " --jobs 2");
+  REQUIRE(two.code == 0);
+  const std::string csv = readText(dir / "one" / "tune.csv");
+  CHECK(csv == readText(dir / "two" / "tune.csv"));
+  CHECK(lines(csv) == 13);  // the header and every evaluation
+  const auto report = nlohmann::json::parse(readText(dir / "one" / "report.json"));
+  REQUIRE(report["best"].is_object());
+  CHECK(report["best"]["feasible"] == true);
+  CHECK(report["evaluations"] == 12);
+  // The tuned scenario loads as it is, and keeps what was required of it.
+  const Result check = run("simulate " + (dir / "one" / "tuned.json").string() +
+                           " -q --no-plots --trajectory none --out " + (dir / "check").string());
+  REQUIRE(check.code == 0);
+  const auto rep = nlohmann::json::parse(readText(dir / "check" / "report.json"));
+  CHECK(rep["min_clearance"]["solid"]["value"].get<double>() >= 2.0);
+  double slowest = 0.0;
+  for (const auto& o : rep["objects"])
+    slowest = std::max(slowest, o["time_to_target"].get<double>());
+  CHECK(slowest == Approx(report["best"]["objective"].get<double>()));
+}
+
+TEST_CASE("tune: when no point meets the constraints it names the closest and exits 1",
+          "[cli][tune]") {
+  const auto dir = freshDir("findpath_cli_tune_none");
+  const Result r =
+      run("tune assets/scenarios/example1.json --vary alpha=1:10 --require "
+          "'min_clearance_solid>=1000' --budget 4 --no-plots --out " +
+          dir.string());
+  CHECK(r.code == 1);
+  CHECK_THAT(r.out, Catch::Contains("no evaluation met the constraints; closest: alpha = "));
+  CHECK_THAT(r.out, Catch::Contains("min_clearance_solid>=1000 missed by"));
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["best"].is_null());
+  CHECK(report["closest"]["feasible"] == false);
+}
