@@ -45,6 +45,22 @@ void example1RunAndReport(benchmark::State& state) {
 }
 BENCHMARK(example1RunAndReport)->Unit(benchmark::kMillisecond);
 
+// What one evaluation of `findpath tune` (or one run of a sweep) does for Example 1: the RK4 run
+// with its report, and Bullet judging the same scenario (contacts after every substep).
+void tuneEvaluationExample1(benchmark::State& state) {
+  const fp::Model& model = example1();
+  fp::BulletOptions opt;
+  opt.clearanceQueries = false;
+  for (auto _ : state) {
+    fp::Trajectory tr = fp::runRk4(model, {1});
+    fp::Report rep = fp::analyse(model, tr);
+    const fp::BulletRun judged = fp::runBullet(model, opt);
+    benchmark::DoNotOptimize(rep.liapunov.final);
+    benchmark::DoNotOptimize(judged.validation.contacts.size());
+  }
+}
+BENCHMARK(tuneEvaluationExample1)->Unit(benchmark::kMillisecond);
+
 // One controller call on a generated scene of n objects (no extra obstacles): n(n-1) moving and
 // n(n-1) fixed pair terms. Arguments: n, threads, avoidance (0 point, 1 solid).
 void controllerThroughput(benchmark::State& state) {

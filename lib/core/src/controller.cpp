@@ -634,12 +634,26 @@ void Controller::gyroscopic(const Points& x, const Points& v, Points& u) {
   const Model& m = model_;
   const int n = m.objectCount();
   const Eigen::VectorXd& rad = m.objectRadius();
-  const Eigen::VectorXd rho = 4.0 * (rad + m.targetRadius());
+  const Eigen::VectorXd rho = 2.0 * (rad + m.targetRadius());
   const double solid = m.solid() ? 1.0 : 0.0;
   const double reachMax = rho.maxCoeff() + (1.0 + solid) * rad.maxCoeff();
   if (gyro_.rows() != n) {
-    // The fixed antitargets any object avoids, within reach of any object's gap.
-    gyroFixed_.build(m.fixedCenter(), m.fixedRadius(), rho.maxCoeff() + solid * rad.maxCoeff());
+    // The fixed antitargets some object may avoid (not the targets, where no object avoids
+    // another's and no override names one), within reach of any object's gap.
+    bool overrides = false;
+    for (int i = 0; i < n && !overrides; ++i) overrides = m.rowParams(i) != nullptr;
+    gyroFixedIndex_.clear();
+    for (int k = 0; k < m.fixedCount(); ++k) {
+      if (k >= n || m.targetsAvoided() || overrides) gyroFixedIndex_.push_back(k);
+    }
+    const int f = static_cast<int>(gyroFixedIndex_.size());
+    Points centre(f, 3);
+    Eigen::VectorXd radius(f);
+    for (int q = 0; q < f; ++q) {
+      centre.row(q) = m.fixedCenter().row(gyroFixedIndex_[q]);
+      radius(q) = m.fixedRadius()(gyroFixedIndex_[q]);
+    }
+    gyroFixed_.build(centre, radius, rho.maxCoeff() + solid * rad.maxCoeff());
   }
   gyro_.setZero(n, 3);
   if (n > 1) gyroGrid_.build(x, reachMax);
@@ -650,26 +664,33 @@ void Controller::gyroscopic(const Points& x, const Points& v, Points& u) {
     if (!(e2 > 0.0)) continue;
     double best = rho(i);  // the nearest avoided gap below rho_i
     Eigen::Vector3d toward = Eigen::Vector3d::Zero();
-    auto consider = [&](const Eigen::Vector3d& c, double radius) {
-      const Eigen::Vector3d dc = c - xi;
-      const double dist = dc.norm();
+    auto consider = [&](double cx, double cy, double cz, double radius) {
+      const double dx = cx - xi(0), dy = cy - xi(1), dz = cz - xi(2);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double within = best + radius + solid * rad(i);  // no nearer unless d < within
+      if (!(d2 < within * within) || !(d2 > 0.0)) return;
+      const double dist = std::sqrt(d2);
       const double gap = std::max(0.0, dist - radius - solid * rad(i));
-      if (gap < best && dist > 0.0) best = gap, toward = dc / dist;
+      if (gap < best) best = gap, toward = Eigen::Vector3d(dx, dy, dz) / dist;
     };
-    if (n > 1) {
+    const Model::RowParams* params = m.rowParams(i);
+    if (n > 1 && (params || m.defaultBeta() > 0.0)) {
       gyroGrid_.neighbourRuns(i, gyroRuns_);
       for (const auto& [b, end] : gyroRuns_) {
         for (int s = b; s < end; ++s) {
           const int j = gyroGrid_.order()[s];
-          if (j != i && m.beta(i, j) > 0.0) consider(x.row(j).transpose(), rad(j));
+          if (j == i || !((params ? params->betaRow(j) : m.defaultBeta()) > 0.0)) continue;
+          consider(x(j, 0), x(j, 1), x(j, 2), rad(j));
         }
       }
     }
     int count = 0;
     const int* cand = gyroFixed_.candidates(xi, count);
     for (int c = 0; c < count; ++c) {
-      const int k = cand[c];
-      if (m.alpha(i, k) > 0.0) consider(m.fixedCenter().row(k).transpose(), m.fixedRadius()(k));
+      const int k = gyroFixedIndex_[cand[c]];
+      if (m.alpha(i, k) > 0.0)
+        consider(m.fixedCenter()(k, 0), m.fixedCenter()(k, 1), m.fixedCenter()(k, 2),
+                 m.fixedRadius()(k));
     }
     if (best >= rho(i)) continue;
     const double w = (1.0 - best / rho(i)) * (1.0 - best / rho(i));

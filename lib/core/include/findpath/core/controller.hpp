@@ -37,7 +37,7 @@ class Controller {
   //   omega_i = g w_i tau_i a_i,   w_i = (1 - s_i / rho_i)^2 for s_i < rho_i, else 0,
   //   tau_i = e_i^2 / (e_i^2 + (2 rp_i)^2)   (e_i: distance to the target; 0 at the target),
   //   a_i = unit(n_i x d_i + (1 - |n_i x d_i|) k_i),  k_i = -unit(z - (z . d_i) d_i),
-  // rho_i = 4 (rap_i + rp_i), z the vertical (x where d_i is nearly vertical). n_i x d_i turns
+  // rho_i = 2 (rap_i + rp_i), z the vertical (x where d_i is nearly vertical). n_i x d_i turns
   // i away from its neighbour; k_i, which takes over as the two line up head-on (n_i x d_i ->
   // 0), turns every object to its own right about the vertical, so that a crowd circulates
   // one way instead of jamming. omega_i depends on positions only.
@@ -94,6 +94,7 @@ class Controller {
   // once), and the part it added.
   CellGrid gyroGrid_;
   SphereGrid gyroFixed_;
+  std::vector<int> gyroFixedIndex_;  // entry of gyroFixed_ -> fixed antitarget
   std::vector<std::pair<int, int>> gyroRuns_;
   Points gyro_;
 };
