@@ -2,7 +2,7 @@
 # findpath tune's optimiser: NLopt (Debian: libnlopt-cxx-dev).
 pkg_check_modules(NLopt REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 add_executable(findpath main.cpp cli.cpp pipeline.cpp progress.cpp verdict.cpp
-  simulate.cpp validate.cpp render.cpp study.cpp sweep.cpp tune.cpp generate.cpp)
+  simulate.cpp validate.cpp render.cpp study.cpp sweep.cpp merge.cpp tune.cpp generate.cpp)
 target_link_libraries(findpath PRIVATE findpath::core findpath::io findpath::physics findpath::render
   findpath::platform findpath::media CLI11::CLI11 PkgConfig::NLopt nlohmann_json::nlohmann_json
   findpath_flags)

@@ -11,6 +11,7 @@ Command addRender(CLI::App& app);
 Command addSweep(CLI::App& app);
 Command addGenerate(CLI::App& app);
 Command addTune(CLI::App& app);
+Command addMerge(CLI::App& app);
 #ifdef FINDPATH_WITH_VIEWER
 Command addView(CLI::App& app);
 #endif

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   // A dead ffmpeg must be an error from write(), not a silent death by SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
   std::vector<fp::Command> commands = {fp::addSimulate(app), fp::addValidate(app),
-                                       fp::addRender(app), fp::addSweep(app), fp::addTune(app),
+                                       fp::addRender(app), fp::addSweep(app), fp::addMerge(app), fp::addTune(app),
                                        fp::addGenerate(app)};
 #ifdef FINDPATH_WITH_VIEWER
   commands.push_back(fp::addView(app));

@@ -190,6 +190,21 @@ std::string StudyIdentity::differences(const StudyIdentity& e) const {
   return out;
 }
 
+StudyIdentity identityOf(const SweepSummary& s) {
+  StudyIdentity id;
+  id.scenario = s.scenario;
+  id.contentHash = s.contentHash;
+  id.engine = s.engine;
+  id.controller = s.controller;
+  id.avoidance = s.avoidance;
+  id.version = s.version;
+  for (const auto& [name, values] : s.vary) {
+    id.vary += (id.vary.empty() ? "" : " ") + name + "=";
+    for (size_t k = 0; k < values.size(); ++k) id.vary += (k ? "," : "") + number(values[k]);
+  }
+  return id;
+}
+
 StudyIdentity identify(const StudyGrid& grid, Engine engine) {
   const Scenario& sc = grid.base();
   StudyIdentity id;
@@ -300,8 +315,94 @@ StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid) {
   return r;
 }
 
-StudyFolder::StudyFolder(std::filesystem::path dir, const StudyGrid& grid, StudyIdentity identity)
-    : dir_(std::move(dir)), grid_(grid), identity_(std::move(identity)) {}
+std::string Shard::text() const {
+  return whole() ? std::string() : std::to_string(index) + "/" + std::to_string(count);
+}
+
+std::string Shard::folder() const {
+  return "shard-" + std::to_string(index) + "-of-" + std::to_string(count);
+}
+
+long long shardRuns(const Shard& shard, long long runs) {
+  if (shard.whole()) return runs;
+  return runs / shard.count + (shard.index < runs % shard.count ? 1 : 0);
+}
+
+namespace {
+
+long long wholeNumber(const std::string& s, const std::string& option, const std::string& what) {
+  size_t used = 0;
+  long long v = -1;
+  try {
+    v = std::stoll(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (s.empty() || used != s.size() || v < 0)
+    throw UsageError(option, "expected " + what + " (a whole number >= 0), got \"" + s + "\"");
+  return v;
+}
+
+std::string environment(const char* name, const std::string& option, const std::string& why) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) throw UsageError(option, std::string(name) + " is not set: " + why);
+  return v;
+}
+
+}  // namespace
+
+Shard parseShard(const std::string& text) {
+  const std::string option = "--shard " + text;
+  Shard s;
+  if (text == "slurm") {
+    const std::string why = "not inside a Slurm array job (sbatch --array)";
+    const long long id =
+        wholeNumber(environment("SLURM_ARRAY_TASK_ID", option, why), option, "SLURM_ARRAY_TASK_ID");
+    const long long lo = wholeNumber(environment("SLURM_ARRAY_TASK_MIN", option, why), option,
+                                     "SLURM_ARRAY_TASK_MIN");
+    s.count = wholeNumber(environment("SLURM_ARRAY_TASK_COUNT", option, why), option,
+                          "SLURM_ARRAY_TASK_COUNT");
+    s.index = id - lo;
+    // A stepped or sparse array (--array=0-9:2, 1,5,7) would leave runs to no shard.
+    if (s.count > 0 && getenv("SLURM_ARRAY_TASK_MAX") &&
+        wholeNumber(getenv("SLURM_ARRAY_TASK_MAX"), option, "SLURM_ARRAY_TASK_MAX") - lo + 1 !=
+            s.count)
+      throw UsageError(option,
+                       "the array's task ids are not contiguous; expected "
+                       "--array=A-B without a step or a list");
+  } else if (text.rfind("k8s/", 0) == 0) {
+    s.count = wholeNumber(text.substr(4), option, "the job's completions N in k8s/N");
+    s.index = wholeNumber(
+        environment("JOB_COMPLETION_INDEX", option, "not inside a Kubernetes Indexed Job"), option,
+        "JOB_COMPLETION_INDEX");
+  } else {
+    const size_t slash = text.find('/');
+    if (slash == std::string::npos)
+      throw UsageError(option, "expected I/N (shard I of N, I from 0), slurm or k8s/N");
+    s.index = wholeNumber(text.substr(0, slash), option, "I in I/N");
+    s.count = wholeNumber(text.substr(slash + 1), option, "N in I/N");
+  }
+  if (s.count < 1)
+    throw UsageError(option, "expected at least 1 shard, got " + std::to_string(s.count));
+  if (s.index >= s.count) {
+    throw UsageError(option, "expected a shard from 0 to " + std::to_string(s.count - 1) + " of " +
+                                 std::to_string(s.count) + ", got " + std::to_string(s.index));
+  }
+  return s;
+}
+
+void absolutePaths(Scenario& sc, const std::filesystem::path& scenarioDir) {
+  auto fix = [&](std::string& f) {
+    if (!f.empty() && std::filesystem::path(f).is_relative())
+      f = std::filesystem::absolute(scenarioDir / f).lexically_normal().string();
+  };
+  for (ObjectSpec& o : sc.objects) fix(o.modelFile);
+  for (ObstacleSpec& o : sc.obstacles) fix(o.meshFile);
+}
+
+StudyFolder::StudyFolder(std::filesystem::path dir, const StudyGrid& grid, StudyIdentity identity,
+                         Shard shard)
+    : dir_(std::move(dir)), grid_(grid), identity_(std::move(identity)), shard_(shard) {}
 
 std::map<long long, std::string> StudyFolder::resume(bool restart) const {
   std::map<long long, std::string> rows;
@@ -316,21 +417,20 @@ std::map<long long, std::string> StudyFolder::resume(bool restart) const {
     if (restart) return rows;
     throw refuse("a sweep.csv without the report.json that says which sweep it belongs to");
   }
-  StudyIdentity was;
-  was.scenario = before->scenario;
-  was.contentHash = before->contentHash;
-  was.engine = before->engine;
-  was.controller = before->controller;
-  was.avoidance = before->avoidance;
-  was.version = before->version;
-  for (const auto& [name, values] : before->vary) {
-    was.vary += (was.vary.empty() ? "" : " ") + name + "=";
-    for (size_t k = 0; k < values.size(); ++k) was.vary += (k ? "," : "") + number(values[k]);
-  }
+  const StudyIdentity was = identityOf(*before);
   const std::string changed = identity_.differences(was);
   if (!changed.empty()) {
     if (restart) return rows;
     throw refuse("a sweep of another set-up (" + changed + ")");
+  }
+  if (before->shard != shard_.text()) {
+    // Never two shards' rows in one folder: a shard's folder is its own.
+    throw OutputError(
+        dir_.string() + ": holds " +
+        (before->shard.empty() ? std::string("a whole sweep") : "shard " + before->shard) +
+        " of this sweep, not " +
+        (shard_.whole() ? std::string("the whole sweep") : "shard " + shard_.text()) +
+        "; expected a folder of its own");
   }
   if (restart) return rows;
   std::ifstream in(csv);
@@ -342,7 +442,7 @@ std::map<long long, std::string> StudyFolder::resume(bool restart) const {
     try {
       const long long run = runOfLine(line);
       const StudyRow r = parseStudyLine(line, grid_);
-      if (run < 0 || run >= grid_.runs() || r.values != grid_.values(run)) {
+      if (run < 0 || run >= grid_.runs() || r.values != grid_.values(run) || !shard_.owns(run)) {
         throw std::invalid_argument("run " + std::to_string(run) + " is not of this grid");
       }
       rows[run] = line + "\n";
@@ -354,8 +454,8 @@ std::map<long long, std::string> StudyFolder::resume(bool restart) const {
   return rows;
 }
 
-void StudyFolder::write(const std::map<long long, std::string>& lines, long long expectedRows,
-                        const std::string& shard) const {
+void StudyFolder::write(const std::map<long long, std::string>& lines) const {
+  const long long expectedRows = shardRuns(shard_, grid_.runs());
   std::string text = studyHeader(grid_);
   for (const auto& [run, line] : lines) text += line;
   writeFileAtomic(dir_ / "sweep.csv", text);
@@ -371,8 +471,10 @@ void StudyFolder::write(const std::map<long long, std::string>& lines, long long
   s.runs = grid_.runs();
   s.rows = static_cast<long long>(lines.size());
   s.interrupted = s.rows < expectedRows;
-  s.shard = shard;
+  s.shard = shard_.text();
   writeFileAtomic(dir_ / "report.json", sweepReportJson(s));
+  writeFileAtomic(dir_ / "scenario.json",
+                  scenarioText_.empty() ? scenarioToJson(grid_.base()) : scenarioText_);
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "findpath/core/scenario.hpp"
+#include "findpath/io/results.hpp"
 #include "pipeline.hpp"
 
 namespace findpath {
@@ -62,6 +63,8 @@ struct StudyIdentity {
   std::string differences(const StudyIdentity& earlier) const;
 };
 StudyIdentity identify(const StudyGrid& grid, Engine engine);
+// The identity a study folder's report.json records.
+StudyIdentity identityOf(const SweepSummary& summary);
 
 // The outcomes of one run, in the order of sweep.csv's columns after the parameters.
 struct StudyRow {
@@ -82,6 +85,23 @@ StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid);
 // The run number of a line of sweep.csv.
 long long runOfLine(const std::string& line);
 
+// Shard I of N of a study: runs k with k mod N == I (I from 0). N == 0: the whole study.
+struct Shard {
+  long long index = 0, count = 0;
+  bool whole() const { return count == 0; }
+  bool owns(long long run) const { return whole() || run % count == index; }
+  std::string text() const;    // "I/N", empty for the whole study
+  std::string folder() const;  // "shard-I-of-N"
+};
+// "I/N", "slurm" (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT) or
+// "k8s/N" (JOB_COMPLETION_INDEX of N, a Kubernetes Indexed Job). Throws UsageError (--shard).
+Shard parseShard(const std::string& text);
+// How many runs of a study of `runs` runs a shard holds.
+long long shardRuns(const Shard& shard, long long runs);
+
+// Paths in the scenario made absolute (meshes, models), so that a copy of it elsewhere loads.
+void absolutePaths(Scenario& scenario, const std::filesystem::path& scenarioDir);
+
 // The cells of one line of a CSV file findpath wrote (no quoting: its cells have no commas).
 std::vector<std::string> splitCells(const std::string& line);
 
@@ -90,14 +110,18 @@ std::vector<std::string> splitCells(const std::string& line);
 // same for the same rows, however they were computed (one machine, shards, MPI ranks).
 class StudyFolder {
  public:
-  StudyFolder(std::filesystem::path dir, const StudyGrid& grid, StudyIdentity identity);
+  // shard: the part of the study this folder holds (its runs, its report's "shard").
+  StudyFolder(std::filesystem::path dir, const StudyGrid& grid, StudyIdentity identity,
+              Shard shard = {});
   const std::filesystem::path& dir() const { return dir_; }
   // The rows an earlier run of this same study left here; throws OutputError saying what
   // differs if the folder holds another study (unless restart: then it starts afresh).
   std::map<long long, std::string> resume(bool restart) const;
-  // sweep.csv with these lines, and report.json (interrupted while rows are missing).
-  void write(const std::map<long long, std::string>& lines, long long expectedRows,
-             const std::string& shard = "") const;
+  // sweep.csv with these lines, report.json (interrupted while rows are missing) and
+  // scenario.json (the scenario the study varies, for `findpath merge`).
+  void write(const std::map<long long, std::string>& lines) const;
+  // What scenario.json holds (default: the grid's base scenario as findpath writes it).
+  void setScenarioText(std::string text) { scenarioText_ = std::move(text); }
   // plots/ and index.html, from every row.
   void writeFigures(const std::map<long long, std::string>& lines) const;
 
@@ -105,6 +129,8 @@ class StudyFolder {
   std::filesystem::path dir_;
   const StudyGrid& grid_;
   StudyIdentity identity_;
+  Shard shard_;
+  std::string scenarioText_;
 };
 
 }  // namespace findpath

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
 #include "findpath/io/output.hpp"
+#include "findpath/io/scenario_json.hpp"
 #include "progress.hpp"
 
 namespace findpath {
@@ -49,16 +50,23 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   res.runs = grid.runs();
   checkCombinations(grid, opt.file);
   prepareOutputDir(opt.out);
-  const StudyFolder folder(opt.out, grid, identify(grid, opt.engine));
+  StudyFolder folder(opt.out, grid, identify(grid, opt.engine), opt.shard);
+  {
+    // scenario.json loads from wherever the folder is (merge reads it).
+    Scenario copy = grid.base();
+    absolutePaths(copy, std::filesystem::path(opt.file).parent_path());
+    folder.setScenarioText(scenarioToJson(copy));
+  }
   std::map<long long, std::string> lines = folder.resume(opt.restart);
   res.resumed = static_cast<long long>(lines.size());
+  res.runs = shardRuns(opt.shard, grid.runs());
   std::vector<long long> todo;
-  for (long long k = 0; k < res.runs; ++k) {
-    if (!lines.count(k)) todo.push_back(k);
+  for (long long k = 0; k < grid.runs(); ++k) {
+    if (opt.shard.owns(k) && !lines.count(k)) todo.push_back(k);
   }
   // The folder says from the start which study it holds, so that a sweep killed outright can
   // be resumed, and not mixed with another.
-  folder.write(lines, res.runs);
+  folder.write(lines);
   std::mutex m;
   size_t next = 0;
   std::exception_ptr failure;  // the first error of any run or write: the sweep stops on it
@@ -76,7 +84,7 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
         std::lock_guard lock(m);
         lines[k] = studyLine(k, r);
         ++res.done;
-        folder.write(lines, res.runs);
+        folder.write(lines);
         progress.update(static_cast<long long>(lines.size()));
       } catch (...) {
         std::lock_guard lock(m);
@@ -95,8 +103,9 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   progress.finish();
   if (failure) std::rethrow_exception(failure);
   res.interrupted = static_cast<long long>(lines.size()) < res.runs;
-  folder.write(lines, res.runs);
-  if (opt.plots && !res.interrupted) folder.writeFigures(lines);
+  folder.write(lines);
+  // A shard's figures are drawn by `findpath merge`, from every shard's rows.
+  if (opt.plots && !res.interrupted && opt.shard.whole()) folder.writeFigures(lines);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
@@ -109,12 +118,14 @@ struct SweepArgs {
   std::string engine = "rk4";
   int jobs = 0;
   bool restart = false;
+  std::string shard;
 };
 
 int sweep(const SweepArgs& a) {
   Scenario sc = loadScenarioWith(a.run);
   std::vector<SweepVariable> vars;
   for (const std::string& v : a.vary) vars.push_back(parseVary(v, sc));
+  const Shard shard = a.shard.empty() ? Shard{} : parseShard(a.shard);
   const StudyGrid grid(std::move(sc), std::move(vars));
   const Model model = compileModel(grid.base(), a.run.scenario);
   EngineOptions eo;
@@ -125,6 +136,8 @@ int sweep(const SweepArgs& a) {
   opt.engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
   opt.jobs = a.jobs;
   opt.out = outputDir(a.run.out, grid.base().name, "-sweep");
+  if (!shard.whole()) opt.out /= shard.folder();
+  opt.shard = shard;
   opt.quiet = a.run.quiet;
   opt.plots = !a.run.noPlots;
   opt.restart = a.restart;
@@ -136,11 +149,15 @@ int sweep(const SweepArgs& a) {
               << " s"
               << (r.resumed ? " (" + std::to_string(r.resumed) + " kept from before)"
                             : std::string())
-              << ", " << r.runs << " in all; wrote " << (opt.out / "sweep.csv").string()
-              << (opt.plots && !r.interrupted
+              << ", " << r.runs
+              << (shard.whole() ? " in all"
+                                : " in shard " + shard.text() + " of " +
+                                      std::to_string(grid.runs()) + " runs")
+              << "; wrote " << (opt.out / "sweep.csv").string()
+              << (opt.plots && !r.interrupted && shard.whole()
                       ? ", " + (opt.out / "plots").string() + "/ and index.html"
                       : std::string())
-              << "\n";
+              << (shard.whole() ? "" : " (findpath merge draws the figures of all shards)") << "\n";
   }
   if (r.interrupted) {
     std::cerr << "findpath: sweep interrupted: " << (r.resumed + r.done) << " of " << r.runs
@@ -163,7 +180,8 @@ Command addSweep(CLI::App& app) {
   addRunOptions(cmd, a.run);
   cmd->add_option(
          "--vary", a.vary,
-         "NAME=V1,V2,... with NAME alpha, beta, gyroscopic, convergence:OBJECT (rho = gamma = upsilon), "
+         "NAME=V1,V2,... with NAME alpha, beta, gyroscopic, convergence:OBJECT (rho = gamma = "
+         "upsilon), "
          "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for a grid (the first varies slowest)")
       ->required();
   cmd->add_option("--engine", a.engine,
@@ -172,6 +190,11 @@ Command addSweep(CLI::App& app) {
   cmd->add_option("--jobs", a.jobs,
                   "Runs in parallel (default 0: all cores); the files are the same for any value")
       ->check(atLeast(0.0));
+  cmd->add_option("--shard", a.shard,
+                  "Only shard I of N (I from 0): the runs k with k mod N == I, into "
+                  "OUT/shard-I-of-N/ with their global run numbers; slurm: the array task's "
+                  "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT); "
+                  "k8s/N: JOB_COMPLETION_INDEX of N. Then findpath merge OUT --out DIR");
   cmd->add_flag("--restart", a.restart,
                 "Start afresh where --out holds rows of another set-up (default: resume the "
                 "same study, refuse another)");

@@ -16,10 +16,11 @@ struct SweepOptions {
   std::filesystem::path out;    // sweep.csv, report.json, plots/, index.html
   bool quiet = false, plots = true, restart = false;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: finish the runs under way
+  Shard shard;                              // the runs of one shard only (default: all)
 };
 
 struct SweepResult {
-  long long runs = 0, done = 0, resumed = 0;
+  long long runs = 0, done = 0, resumed = 0;  // runs: of this shard (all, for a whole sweep)
   bool interrupted = false;
   double seconds = 0.0;
 };

@@ -277,16 +277,6 @@ std::string describe(const Tuner& t, const Evaluation& e) {
   return s;
 }
 
-// Paths in the scenario made absolute, so that DIR/tuned.json loads from where it is.
-void absolutePaths(Scenario& sc, const std::filesystem::path& scenarioDir) {
-  auto fix = [&](std::string& f) {
-    if (!f.empty() && std::filesystem::path(f).is_relative())
-      f = std::filesystem::absolute(scenarioDir / f).lexically_normal().string();
-  };
-  for (ObjectSpec& o : sc.objects) fix(o.modelFile);
-  for (ObstacleSpec& o : sc.obstacles) fix(o.meshFile);
-}
-
 int tune(const TuneArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const Scenario base = loadScenarioWith(a.run);

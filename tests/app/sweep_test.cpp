@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <map>
 
 #include "cli_support.hpp"
 
@@ -121,7 +122,7 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
 TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
   const Result name = run("sweep assets/scenarios/example1.json --vary gamma=1,2");
   CHECK(name.code == 2);
-  CHECK_THAT(name.err, Catch::Contains("expected alpha, beta, convergence:OBJECT"));
+  CHECK_THAT(name.err, Catch::Contains("expected alpha, beta, gyroscopic, convergence:OBJECT"));
   const Result obj = run("sweep assets/scenarios/example1.json --vary convergence:A9=1,2");
   CHECK(obj.code == 2);
   CHECK_THAT(obj.err, Catch::Contains("\"A9\" names no object"));
@@ -187,4 +188,98 @@ TEST_CASE("sweep: rows say whether everyone arrived and how many stalled", "[cli
   CHECK(std::filesystem::file_size(dir / "plots" / "stalled_vs_beta.png") > 5000);
   CHECK_THAT(readText(dir / "index.html"), Catch::Contains("2 runs: 1 collision-free (Bullet), 1 "
                                                            "with every object home"));
+}
+
+namespace {
+
+// Every file under `dir`, relative path -> content.
+std::map<std::string, std::string> tree(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file())
+      files[std::filesystem::relative(e.path(), dir).string()] = readText(e.path());
+  }
+  return files;
+}
+
+const char* kGrid = "sweep assets/scenarios/example1.json --vary alpha=2,4,6,8 --vary beta=3,9 ";
+
+}  // namespace
+
+TEST_CASE("sweep --shard and merge give the files of one sweep, byte for byte",
+          "[cli][sweep][shard]") {
+  const auto dir = freshDir("findpath_cli_shards");
+  REQUIRE(run(std::string(kGrid) + "-q --out " + (dir / "whole").string()).code == 0);
+  for (int i = 0; i < 3; ++i) {
+    const Result r = run(std::string(kGrid) + "--shard " + std::to_string(i) + "/3 --out " +
+                         (dir / "parts").string());
+    REQUIRE(r.code == 0);
+    // Run k goes to shard k mod 3, with its global number: 8 runs are 3, 3 and 2.
+    const std::string csv =
+        readText(dir / "parts" / ("shard-" + std::to_string(i) + "-of-3") / "sweep.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + (i < 2 ? 3 : 2));
+    CHECK_THAT(csv, Catch::Contains("\n" + std::to_string(i) + ","));
+  }
+  // A finished shard run again is a no-op.
+  const Result again = run(std::string(kGrid) + "--shard 1/3 --out " + (dir / "parts").string());
+  CHECK_THAT(again.out, Catch::StartsWith("example1: 0 runs in"));
+  const Result m = run("merge " + (dir / "parts").string() + " --out " + (dir / "merged").string());
+  INFO(m.out << m.err);
+  REQUIRE(m.code == 0);
+  const auto whole = tree(dir / "whole"), merged = tree(dir / "merged");
+  CHECK(whole.size() == merged.size());
+  for (const auto& [name, content] : whole) {
+    INFO(name);
+    REQUIRE(merged.count(name));
+    CHECK(merged.at(name) == content);
+  }
+  CHECK(whole.count("plots/max_time_to_target_vs_alpha.png"));
+}
+
+TEST_CASE(
+    "merge names a missing shard, a repeated one and one of another sweep, and writes "
+    "nothing",
+    "[cli][sweep][shard][errors]") {
+  const auto dir = freshDir("findpath_cli_merge_errors");
+  for (int i : {0, 2})
+    REQUIRE(run(std::string(kGrid) + "-q --shard " + std::to_string(i) + "/3 --out " +
+                (dir / "parts").string())
+                .code == 0);
+  const Result missing =
+      run("merge " + (dir / "parts").string() + " --out " + (dir / "m1").string());
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.err, Catch::Contains("shard 1/3 of example1's sweep missing"));
+  const Result twice =
+      run("merge " + (dir / "parts").string() + " " + (dir / "parts" / "shard-0-of-3").string() +
+          " --out " + (dir / "m2").string());
+  CHECK(twice.code == 2);
+  CHECK_THAT(twice.err, Catch::Contains("is shard 0/3, as"));
+  REQUIRE(run("sweep assets/scenarios/example1.json --vary alpha=2,4 -q --shard 1/3 --out " +
+              (dir / "other").string())
+              .code == 0);
+  const Result other = run("merge " + (dir / "parts").string() + " " + (dir / "other").string() +
+                           " --out " + (dir / "m3").string());
+  CHECK(other.code == 2);
+  CHECK_THAT(other.err, Catch::Contains("is a shard of another sweep"));
+  for (const char* m : {"m1", "m2", "m3"}) CHECK_FALSE(std::filesystem::exists(dir / m));
+}
+
+TEST_CASE("sweep --shard slurm reads the array task's variables, and resumes a cut shard",
+          "[cli][sweep][shard]") {
+  const auto dir = freshDir("findpath_cli_shard_slurm");
+  const std::string env =
+      "SLURM_ARRAY_TASK_ID=7 SLURM_ARRAY_TASK_MIN=5 SLURM_ARRAY_TASK_MAX=8 "
+      "SLURM_ARRAY_TASK_COUNT=4 ";
+  const Result r = run(std::string(kGrid) + "--shard slurm --out " + dir.string(), env);
+  REQUIRE(r.code == 0);
+  const auto shard = dir / "shard-2-of-4";
+  const std::string csv = readText(shard / "sweep.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);  // runs 2 and 6
+  // Cut short: one row lost, the report says so; the same command resumes it.
+  const std::string cut = csv.substr(0, csv.rfind('\n', csv.size() - 2) + 1);
+  writeText(shard / "sweep.csv", cut);
+  const Result resumed = run(std::string(kGrid) + "--shard slurm --out " + dir.string(), env);
+  CHECK_THAT(resumed.out, Catch::Contains("1 runs in"));
+  CHECK_THAT(resumed.out, Catch::Contains("(1 kept from before)"));
+  CHECK(readText(shard / "sweep.csv") == csv);
 }
