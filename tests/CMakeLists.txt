@@ -77,3 +77,20 @@ add_test(NAME "fuzz: the seeds and the regression inputs replay clean"
 # The plug-in installed and used from another CMake project (the README's example).
 add_test(NAME "install: a Bullet program of its own finds findpath::physics and steers with it"
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install/run_consumer ${CMAKE_BINARY_DIR})
+
+# Real distributed engines (../shared/CLUSTER.md): OpenMPI's mpirun, where MPI was found.
+if(FINDPATH_MPIEXEC)
+  foreach(mode identical killed)
+    if(mode STREQUAL identical)
+      set(name "mpi: mpirun -np 3 (oversubscribed) sweeps byte for byte as one process does")
+    else()
+      set(name "mpi: a killed rank fails the sweep, keeps its rows, and the sweep resumes")
+    endif()
+    add_test(NAME "${name}"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_sweep.sh $<TARGET_FILE:findpath>
+        ${FINDPATH_MPIEXEC} ${PROJECT_SOURCE_DIR} ${mode})
+    set_tests_properties("${name}" PROPERTIES RESOURCE_LOCK cores TIMEOUT 300)
+  endforeach()
+else()
+  message(STATUS "findpath: no MPI: the mpi: tests are skipped (apt-get install libopenmpi-dev)")
+endif()

@@ -49,6 +49,13 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   SweepResult res;
   res.runs = grid.runs();
   checkCombinations(grid, opt.file);
+  if (opt.ranks && opt.ranks->rank() > 0) {
+    // An MPI worker: runs what rank 0 hands out; rank 0 writes everything.
+    opt.ranks->work(
+        [&](long long k) { return studyLine(k, runStudy(grid, k, opt.file, opt.engine)); });
+    res.worker = true;
+    return res;
+  }
   prepareOutputDir(opt.out);
   StudyFolder folder(opt.out, grid, identify(grid, opt.engine), opt.shard);
   {
@@ -95,7 +102,23 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   };
   const int jobs = std::max(1, std::min<int>(resolveThreads(opt.jobs),
                                              static_cast<int>(std::max<size_t>(1, todo.size()))));
-  {
+  if (opt.ranks && opt.ranks->distributed()) {
+    // Rank 0 of an MPI launch: the runs go one at a time to whichever rank asks, so that slow
+    // runs hold up no static partition; rows are written as they come, as here.
+    try {
+      opt.ranks->serve(
+          todo,
+          [&](long long k, const std::string& line) {
+            lines[k] = line;
+            ++res.done;
+            folder.write(lines);
+            progress.update(static_cast<long long>(lines.size()));
+          },
+          [&] { return opt.stop && opt.stop->load(); });
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  } else {
     std::vector<std::jthread> pool;
     for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
     worker();
@@ -143,7 +166,16 @@ int sweep(const SweepArgs& a) {
   opt.restart = a.restart;
   opt.stop = &stopFlag();
   catchStopSignals();
-  const SweepResult r = runSweep(grid, opt);
+  Ranks ranks;
+  opt.ranks = &ranks;
+  SweepResult r;
+  try {
+    r = runSweep(grid, opt);
+  } catch (...) {
+    if (!ranks.distributed()) throw;
+    ranks.abort(reportError(std::current_exception()));
+  }
+  if (r.worker) return kExitOk;
   if (!a.run.quiet) {
     std::cout << grid.base().name << ": " << r.done << " runs in " << formatNumber(r.seconds, 3)
               << " s"

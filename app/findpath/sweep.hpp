@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "ranks.hpp"
 #include "study.hpp"
 
 namespace findpath {
@@ -17,11 +18,13 @@ struct SweepOptions {
   bool quiet = false, plots = true, restart = false;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: finish the runs under way
   Shard shard;                              // the runs of one shard only (default: all)
+  Ranks* ranks = nullptr;                   // an MPI launch's ranks (null: this process alone)
 };
 
 struct SweepResult {
   long long runs = 0, done = 0, resumed = 0;  // runs: of this shard (all, for a whole sweep)
   bool interrupted = false;
+  bool worker = false;  // an MPI rank other than 0: it computed, rank 0 wrote
   double seconds = 0.0;
 };
 
