@@ -94,3 +94,27 @@ if(FINDPATH_MPIEXEC)
 else()
   message(STATUS "findpath: no MPI: the mpi: tests are skipped (apt-get install libopenmpi-dev)")
 endif()
+
+# A real single-host Slurm cluster with munge (two emulated nodes), started and stopped around
+# the test that submits assets/cluster/sweep.sbatch as it ships.
+find_program(FINDPATH_SLURMCTLD slurmctld PATHS /usr/sbin)
+find_program(FINDPATH_MUNGED munged PATHS /usr/sbin)
+if(FINDPATH_SLURMCTLD AND FINDPATH_MUNGED)
+  set(cluster ${CMAKE_BINARY_DIR}/slurm-fixture)
+  add_test(NAME "slurm: start a cluster of two nodes"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh start ${cluster})
+  add_test(NAME "slurm: stop every daemon the cluster started"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh stop ${cluster})
+  add_test(NAME "slurm: sweep.sbatch shards on both nodes, and the merge job writes one sweep's files"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_sweep.sh $<TARGET_FILE:findpath>
+      ${PROJECT_SOURCE_DIR} ${cluster})
+  set_tests_properties("slurm: start a cluster of two nodes" PROPERTIES FIXTURES_SETUP slurm)
+  set_tests_properties("slurm: stop every daemon the cluster started" PROPERTIES
+    FIXTURES_CLEANUP slurm)
+  set_tests_properties(
+    "slurm: sweep.sbatch shards on both nodes, and the merge job writes one sweep's files"
+    PROPERTIES FIXTURES_REQUIRED slurm RESOURCE_LOCK cores TIMEOUT 300)
+else()
+  message(STATUS "findpath: no slurmctld or munged: the slurm: tests are skipped "
+                 "(apt-get install slurm-wlm munge)")
+endif()
