@@ -1,7 +1,9 @@
 #include "ranks.hpp"
 
+#include <chrono>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
 #ifdef FINDPATH_WITH_MPI
 #include <mpi.h>
@@ -75,8 +77,15 @@ void Ranks::serve(const std::vector<long long>& todo,
   std::string failure;
   // Each message from a worker is a request for work; a result or a failure comes with its run.
   while (active > 0) {
+    // Waits without spinning (MPI_Probe polls a core at 100%), so that rank 0 leaves its core
+    // to a worker when there are more ranks than cores.
     MPI_Status status;
-    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    int arrived = 0;
+    for (;;) {
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+      if (arrived) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     const int source = status.MPI_SOURCE;
     if (status.MPI_TAG == kAsk) {
       long long ignored = 0;

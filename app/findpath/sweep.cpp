@@ -74,6 +74,16 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   // The folder says from the start which study it holds, so that a sweep killed outright can
   // be resumed, and not mixed with another.
   folder.write(lines);
+  // Rows are kept on disk as they come, but rewritten at most every quarter second: sweep.csv
+  // is rewritten whole (atomically), so a write per row would cost O(rows^2) for a large sweep.
+  // A sweep killed outright loses at most that much; one stopped by a signal loses nothing.
+  auto lastWrite = std::chrono::steady_clock::now();
+  auto keep = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastWrite < std::chrono::milliseconds(250)) return;
+    folder.write(lines);
+    lastWrite = now;
+  };
   std::mutex m;
   size_t next = 0;
   std::exception_ptr failure;  // the first error of any run or write: the sweep stops on it
@@ -91,7 +101,7 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
         std::lock_guard lock(m);
         lines[k] = studyLine(k, r);
         ++res.done;
-        folder.write(lines);
+        keep();
         progress.update(static_cast<long long>(lines.size()));
       } catch (...) {
         std::lock_guard lock(m);
@@ -111,7 +121,7 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
           [&](long long k, const std::string& line) {
             lines[k] = line;
             ++res.done;
-            folder.write(lines);
+            keep();
             progress.update(static_cast<long long>(lines.size()));
           },
           [&] { return opt.stop && opt.stop->load(); });
