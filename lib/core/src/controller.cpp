@@ -163,8 +163,11 @@ inline void fixedTerm(int k, const Row& r, const A& alpha, Sums<L>& s) {
 
 // Sums over [begin, skip) and (skip, end): every antitarget but the object itself or its own
 // target (skip outside the range: all of it).
+// flatten: every Eigen kernel of the terms inlined into this loop. GCC stopped inlining some
+// of them once this file grew (the global controller at n = 2000 fell from 1.03 billion pair
+// terms per second to 0.29, each lane's sum a call).
 template <class Term>
-RowSums sumExcept(int begin, int skip, int end, Term term) {
+[[gnu::flatten]] RowSums sumExcept(int begin, int skip, int end, Term term) {
   Sums<kWide> wide;
   Sums<1> narrow;
   bool usedWide = false;
