@@ -423,7 +423,8 @@ int fixedRow(const Model& m, const SphereGrid& grid, const std::vector<int>& ind
 
 }  // namespace
 
-struct Controller::Scratch {
+// One per thread, each on cache lines of its own: rows write their counts here all the time.
+struct alignas(128) Controller::Scratch {
   Neighbours moving, fixed;
   std::vector<std::pair<int, int>> runs;
   long long terms = 0;

@@ -89,7 +89,7 @@ struct RunMonitor::Impl {
     int a = -1, b = -1;
     bool fixed = false;
   };
-  struct Part {
+  struct alignas(128) Part {  // one per thread, on cache lines of its own
     double stepPoint = kInf, stepSolid = kInf;
     Closest point, solid;
   };

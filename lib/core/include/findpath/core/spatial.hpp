@@ -100,7 +100,7 @@ class NeighbourLists {
   std::vector<double> x_, y_, z_, r_;
   std::vector<long long> start_;
   std::vector<int> entries_;
-  struct Part {
+  struct alignas(128) Part {  // one per thread, on cache lines of its own
     std::vector<int> entries, counts;
     std::vector<std::pair<int, int>> runs;
   };
