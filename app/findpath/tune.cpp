@@ -545,12 +545,14 @@ int tune(const TuneArgs& a) {
   if (!a.run.noPlots) {
     writeRunPage(bestDir, model, run, verdict);
     try {
-      PlotSpec spec{"objective",  base.name + ": " + a.minimize + " of each evaluation",
-                    "evaluation", {},
-                    900,          540};
-      PlotPanel panel(a.minimize);
-      PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, true};
-      PlotSeries no{"infeasible", "#c0392b", {}, {}, false, true};
+      const std::string label = a.minimize == "max_time_to_target" ? "largest time to target (s)"
+                                : a.minimize == "total_path_length" ? "total path length"
+                                                                    : "largest |u|";
+      PlotSpec spec{"objective", base.name + ": " + label + " of each evaluation", "evaluation",
+                    {}, 900, 540};
+      PlotPanel panel(label);
+      PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, false, false, true};
+      PlotSeries no{"infeasible", "#c0392b", {}, {}, false, false, false, true};
       PlotSeries front{"best feasible so far", "#1f4e9c", {}, {}, false, false};
       double bestSoFar = std::numeric_limits<double>::infinity();
       for (size_t k = 0; k < all.size(); ++k) {

@@ -76,9 +76,10 @@ void writePlot(const std::filesystem::path& dir, const PlotSpec& spec) {
       data += "\n\n";
       std::ostringstream part;
       part << gpString(spec.name + ".dat") << " index " << block++ << " using 1:2 with "
-           << (s.boxes    ? "boxes fs solid 0.6 noborder"
-               : s.points ? "linespoints pt 7 ps 0.8 lw 1.6"
-                          : "lines lw 1.6")
+           << (s.boxes     ? "boxes fs solid 0.6 noborder"
+               : s.scatter ? "points pt 7 ps 0.8"
+               : s.points  ? "linespoints pt 7 ps 0.8 lw 1.6"
+                           : "lines lw 1.6")
            << (s.dashed ? " dt 2" : "");
       if (!s.colour.empty()) part << " lc rgb " << gpString(s.colour);
       part << " title " << gpString(s.title) << " noenhanced";

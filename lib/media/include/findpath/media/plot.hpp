@@ -17,6 +17,7 @@ struct PlotSeries {
   bool dashed = false;
   bool points = false;  // points instead of a line
   bool boxes = false;   // bars (a histogram) instead of a line
+  bool scatter = false;  // points alone, unjoined
 };
 
 struct PlotPanel {
