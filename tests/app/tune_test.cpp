@@ -64,3 +64,25 @@ TEST_CASE("tune: when no point meets the constraints it names the closest and ex
   CHECK(report["best"].is_null());
   CHECK(report["closest"]["feasible"] == false);
 }
+
+TEST_CASE("tune: Ctrl-C keeps what was evaluated, writes the best so far and exits 130",
+          "[cli][tune][interrupt]") {
+  const auto dir = freshDir("findpath_cli_tune_interrupt");
+  int polls = 0;
+  const int status = interruptWhen(
+      "tune assets/scenarios/example1.json --vary alpha=1:20 --vary beta=1:20 --budget 100000 "
+      "--no-plots -q --out " +
+          dir.string(),
+      [&] { return ++polls > 40; });  // about a second in
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const std::string csv = readText(dir / "tune.csv");
+  const int rows = lines(csv) - 1;
+  CHECK(rows > 0);
+  CHECK(rows < 100000);
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["interrupted"] == true);
+  CHECK(report["evaluations"] == rows);
+  CHECK(report["best"].is_object());
+  CHECK(std::filesystem::exists(dir / "tuned.json"));
+}
