@@ -137,6 +137,15 @@ int checkAgainstAutodiff(const std::vector<Scenario>& scenarios, unsigned seed, 
   return states;
 }
 
+// dL/dt along system (2) at state s under the controls u (from autodiff's dL/dx and dL/dr), and
+// the certificate -sum r^T K r it must equal under the gradient controller.
+std::pair<double, double> rateAndCertificate(const Model& m, const AutoGradient& ad,
+                                             const State& s, const Points& u) {
+  const double dldt =
+      (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
+  return {dldt, -(m.convergence().array() * s.velocity.array().square()).sum()};
+}
+
 }  // namespace
 
 TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
@@ -190,10 +199,7 @@ TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along
       const AutoGradient ad = autodiff(m, s.position, s.velocity);
       Points u;
       ctl.accelerations(s.position, s.velocity, u);
-      // dL/dt = dL/dx . xdot + dL/dr . rdot along system (2).
-      const double dldt =
-          (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
-      const double certificate = -(m.convergence().array() * s.velocity.array().square()).sum();
+      const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
       if (kind == ControllerKind::Gradient) {
         CHECK(dldt == Approx(certificate).epsilon(1e-9));
       } else {
@@ -309,10 +315,8 @@ TEST_CASE("Along the local gradient controller dL/dt = -sum r^T K r exactly",
     const AutoGradient ad = autodiff(m, s.position, s.velocity);
     Points u;
     ctl.accelerations(s.position, s.velocity, u);
-    const double dldt =
-        (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
-    CHECK(dldt ==
-          Approx(-(m.convergence().array() * s.velocity.array().square()).sum()).epsilon(1e-9));
+    const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
+    CHECK(dldt == Approx(certificate).epsilon(1e-9));
   }
 }
 
@@ -375,9 +379,7 @@ TEST_CASE("Gyroscopic steering does no work: dL/dt and -dL/dx are unchanged, and
       CHECK(std::abs(gyro.row(i).dot(s.velocity.row(i))) <= 1e-12 * scale);
       if (gyro.row(i).norm() > 0.0) ++turned;
     }
-    const double dldt =
-        (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
-    const double certificate = -(m.convergence().array() * s.velocity.array().square()).sum();
+    const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
     CHECK(dldt == Approx(certificate).epsilon(1e-9));
   }
   CHECK(turned > 0);  // some object had a neighbour near enough to be turned
