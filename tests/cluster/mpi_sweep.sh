@@ -10,6 +10,12 @@ findpath=$1 mpiexec=$2 src=$3 mode=$4
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_pml=ob1 OMPI_MCA_btl=self,vader,tcp
 export OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl_vader_single_copy_mechanism=none
+# Under .ci/sanitize: OpenMPI keeps some 3300 allocations past MPI_Finalize, in components it
+# dlopens, whose frames LeakSanitizer cannot name (so no suppression by library can match
+# them). Ranks started by mpirun check memory errors but not leaks; the same sweep code is
+# leak-checked by the single-process sweep tests.
+mpi_env=()
+if [ -n "${ASAN_OPTIONS:-}" ]; then mpi_env=(-x "ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0"); fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$src"
@@ -18,7 +24,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 if [ "$mode" = identical ]; then
   grid=(assets/scenarios/example1.json --vary alpha=2,4,6,8 --vary beta=3,6,9)
   "$findpath" sweep "${grid[@]}" -q --out "$work/one"
-  "$mpiexec" -np 3 "$findpath" sweep "${grid[@]}" -q --out "$work/mpi"
+  "$mpiexec" "${mpi_env[@]}" -np 3 "$findpath" sweep "${grid[@]}" -q --out "$work/mpi"
   diff -r "$work/one" "$work/mpi" || fail "mpirun -np 3 wrote other files than one process"
   [ "$(wc -l < "$work/mpi/sweep.csv")" -eq 13 ] || fail "expected 12 rows"
   echo "3 ranks: the same $(find "$work/mpi" -type f | wc -l) files, byte for byte"
@@ -27,7 +33,7 @@ fi
 
 # killed: 48 runs of about 0.1 s each, so that a rank can be killed half-way.
 grid=(assets/scenarios/cube-swap.json --vary alpha=2,3,4,5,6,7 --vary beta=2,3,4,5,6,7,8,9)
-"$mpiexec" -np 3 "$findpath" sweep "${grid[@]}" -q --out "$work/mpi" > "$work/mpirun.log" 2>&1 &
+"$mpiexec" "${mpi_env[@]}" -np 3 "$findpath" sweep "${grid[@]}" -q --out "$work/mpi" > "$work/mpirun.log" 2>&1 &
 launcher=$!
 rows() { [ -f "$work/mpi/sweep.csv" ] && echo $(($(wc -l < "$work/mpi/sweep.csv") - 1)) || echo 0; }
 for _ in $(seq 400); do [ "$(rows)" -ge 2 ] && break; sleep 0.05; done

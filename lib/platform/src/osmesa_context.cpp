@@ -7,13 +7,10 @@
 
 #ifdef FINDPATH_LSAN
 // What Mesa's libraries keep until the process ends (LeakSanitizer reads this hook from the
-// executable; libOSMesa allocates lazily, on first draws too, so a scope cannot cover it all),
-// and what OpenMPI's keep past MPI_Finalize (findpath sweep under mpirun).
+// executable; libOSMesa allocates lazily, on first draws too, so a scope cannot cover it all).
 extern "C" const char* __lsan_default_suppressions() {
   return "leak:libOSMesa.so\nleak:libEGL_mesa.so\nleak:libGLX_mesa.so\nleak:libglapi.so\n"
-         "leak:libgallium\nleak:_dri.so\n"
-         "leak:libmpi.so\nleak:libopen-pal.so\nleak:libopen-rte.so\nleak:libpmix.so\n"
-         "leak:libevent\nleak:libhwloc.so\nleak:mca_\n";
+         "leak:libgallium\nleak:_dri.so\n";
 }
 #endif
 
