@@ -119,14 +119,16 @@ SceneStyle liveStyle(bool trails, bool labels) {
 
 class Viewer {
  public:
-  // `first`: the run to show first, made before any window opened.
+  // `first`: the run to show first, made before any window opened, from the file as it was at
+  // `mtime` (taken before it was read, so that a change while the window opens is seen).
   Viewer(const ViewOptions& o, std::unique_ptr<ThreadPool> pool, Scenario params,
-         std::unique_ptr<Live> first)
+         std::unique_ptr<Live> first, long long mtime)
       : opt_(o),
         window_(o.width, o.height, "findpath: " + o.scenario),
         pool_(std::move(pool)),
         params_(std::move(params)),
-        live_(std::move(first)) {}
+        live_(std::move(first)),
+        mtime_(mtime) {}
 
   int run();
   void key(int key);
@@ -411,7 +413,6 @@ int Viewer::run() {
   ImGui::GetIO().IniFilename = nullptr;
   ImGui_ImplGlfw_InitForOpenGL(window_.native(), true);
   ImGui_ImplOpenGL3_Init("#version 330");
-  mtime_ = mtimeOf(opt_.scenario);
   sample();
   setView(opt_.camera);
 
@@ -604,6 +605,7 @@ void requireFolderFor(const std::string& file, const char* option) {
 int runViewer(ViewOptions options) {
   // The scenario must load and compile before a window opens: a bad file is an error, not an
   // empty window; and so is every option that `render` refuses.
+  const long long mtime = mtimeOf(options.scenario);
   Scenario sc = loadScenario(options.scenario);
   applyOverrides(sc, options.controller, options.avoidance);
   try {
@@ -632,7 +634,7 @@ int runViewer(ViewOptions options) {
   auto first = makeLive(sc, options.scenario, *pool, liveStyle(true, true));
   std::unique_ptr<Viewer> viewer;
   try {
-    viewer = std::make_unique<Viewer>(options, std::move(pool), sc, std::move(first));
+    viewer = std::make_unique<Viewer>(options, std::move(pool), sc, std::move(first), mtime);
   } catch (const ContextError& e) {
     std::cerr << "findpath view: " << e.what()
               << ". The viewer needs a desktop; for headless output use: findpath render "

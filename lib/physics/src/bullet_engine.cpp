@@ -211,10 +211,10 @@ class ClearanceQuery {
       btCollisionObject& o = w.fixed(id - n);
       btVector3 lo, hi;
       o.getCollisionShape()->getAabb(o.getWorldTransform(), lo, hi);
-      broadphase_.createProxy(lo - grow, hi + grow, o.getCollisionShape()->getShapeType(), &o,
-                              btBroadphaseProxy::StaticFilter,
-                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter,
-                              &w.dispatcher());
+      fixedProxies_.push_back(broadphase_.createProxy(
+          lo - grow, hi + grow, o.getCollisionShape()->getShapeType(), &o,
+          btBroadphaseProxy::StaticFilter,
+          btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter, &w.dispatcher()));
     }
     for (int i = 0; i < n; ++i) {
       btRigidBody& b = w.body(i);
@@ -229,6 +229,10 @@ class ClearanceQuery {
   ~ClearanceQuery() {
     btOverlappingPairCache* cache = broadphase_.getOverlappingPairCache();
     cache->setOverlapFilterCallback(nullptr);
+    // The broadphase frees its trees, not the proxies it handed out.
+    for (auto* list : {&objects_, &fixedProxies_}) {
+      for (btBroadphaseProxy* p : *list) broadphase_.destroyProxy(p, &w_.dispatcher());
+    }
   }
 
   void measure(double t, Clearance& best) {
@@ -269,7 +273,7 @@ class ClearanceQuery {
   double reach_;
   btDbvtBroadphase broadphase_;
   JudgeFilter filter_;
-  std::vector<btBroadphaseProxy*> objects_;
+  std::vector<btBroadphaseProxy*> objects_, fixedProxies_;
   std::vector<int> judged_;  // ids of the fixed judge objects
 };
 
