@@ -412,7 +412,8 @@ int tune(const TuneArgs& a) {
       nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(box.size()));
       opt.set_lower_bounds(std::vector<double>(box.size(), 0.0));
       opt.set_upper_bounds(std::vector<double>(box.size(), 1.0));
-      opt.set_maxeval(static_cast<int>(slice));
+      // One more for the start, a design point already run: it is not run again (below).
+      opt.set_maxeval(static_cast<int>(slice) + 1);
       opt.set_xtol_rel(1e-4);
       opt.set_initial_step(std::vector<double>(box.size(), 0.1));
       struct Context {
@@ -422,15 +423,27 @@ int tune(const TuneArgs& a) {
         double scale;
         const std::atomic<bool>* stop;
         std::function<void()> tick;
+        std::vector<double> start;  // the design point it starts from, and its evaluation
+        const Evaluation* started;
       };
-      Context ctx{&tuner, &searched[r], "restart " + std::to_string(r + 1), scale, &stop, [&] {
+      Context ctx{&tuner,
+                  &searched[r],
+                  "restart " + std::to_string(r + 1),
+                  scale,
+                  &stop,
+                  [&] {
                     std::lock_guard lock(m);
                     progress.update(++evaluated);
-                  }};
+                  },
+                  design[designIndex[order[r]]],
+                  &all[order[r]]};
       opt.set_min_objective(
           [](const std::vector<double>& x, std::vector<double>&, void* data) {
             auto& c = *static_cast<Context*>(data);
             if (*c.stop) throw nlopt::forced_stop();
+            if (x == c.start) {
+              return c.started->objective / c.scale + 1000.0 * c.started->totalViolation;
+            }
             Evaluation e = c.tuner->evaluate(c.tuner->toValues(x), c.phase);
             const double merit = e.objective / c.scale + 1000.0 * e.totalViolation;
             c.out->push_back(std::move(e));
