@@ -78,7 +78,8 @@ add_test(NAME "fuzz: the seeds and the regression inputs replay clean"
 add_test(NAME "install: a Bullet program of its own finds findpath::physics and steers with it"
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install/run_consumer ${CMAKE_BINARY_DIR})
 
-# Real distributed engines (../shared/CLUSTER.md): OpenMPI's mpirun, where MPI was found.
+# Real distributed engines: OpenMPI's mpirun, where MPI was found (the settings it needs on a
+# 2-core machine, as root, are in tests/cluster/mpi_sweep.sh).
 if(FINDPATH_MPIEXEC)
   foreach(mode identical killed)
     if(mode STREQUAL identical)

@@ -5,7 +5,7 @@
 #                                                        keeps its rows, and resumes to the same
 set -euo pipefail
 findpath=$1 mpiexec=$2 src=$3 mode=$4
-# As ../shared/CLUSTER.md found: root needs leave, 3 ranks on 2 cores need oversubscription, and
+# What we checked on these machines: root needs leave, 3 ranks on 2 cores need oversubscription, and
 # loopback transports avoid probing the machine's network.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_pml=ob1 OMPI_MCA_btl=self,vader,tcp

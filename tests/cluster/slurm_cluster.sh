@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # A real single-host Slurm cluster with munge, from Debian's packages, living in one folder:
-# two emulated nodes (n1, n2) of 2 CPUs each. For CTest's fixture (../shared/CLUSTER.md has the
-# facts this follows).
+# two emulated nodes (n1, n2) of 2 CPUs each, for CTest's fixture. What it takes, as checked on
+# Debian 12 (Slurm 22.05, munge 0.5): munged refuses a socket whose folder (or one above it) is
+# not searchable by all, so DIR is 0755; two slurmd on one host need distinct NodeNames and
+# Ports, a TmpFS each (a config copy per node) and DebugFlags=NO_CONF_HASH;
+# SlurmdParameters=config_overrides lets the nodes advertise more CPUs than the host has; the
+# daemons are detached from CTest's pipes (setsid, no stdio) or CTest waits on them.
 #   slurm_cluster.sh start DIR   starts munged, slurmctld and two slurmd; waits until idle
 #   slurm_cluster.sh stop DIR    stops every daemon it started, by pid, and waits for them
 # Clients then need SLURM_CONF=DIR/slurm.conf.
