@@ -83,7 +83,7 @@ add_test(NAME "install: a Bullet program of its own finds findpath::physics and 
 if(FINDPATH_MPIEXEC)
   foreach(mode identical killed)
     if(mode STREQUAL identical)
-      set(name "mpi: mpirun -np 3 (oversubscribed) sweeps byte for byte as one process does")
+      set(name "mpi: mpirun -np 3 (oversubscribed) sweeps and tunes byte for byte as one process does")
     else()
       set(name "mpi: a killed rank fails the sweep, keeps its rows, and the sweep resumes")
     endif()

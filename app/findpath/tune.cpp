@@ -32,6 +32,7 @@
 #include "findpath/media/png.hpp"
 #include "findpath/media/report_page.hpp"
 #include "progress.hpp"
+#include "ranks.hpp"
 #include "study.hpp"
 #include "verdict.hpp"
 
@@ -213,14 +214,26 @@ class Tuner {
     return sc;
   }
 
-  Evaluation evaluate(const std::vector<double>& values, const std::string& phase) const {
+  // The one-run grid of these values (a sweep's row says what the run achieved).
+  StudyGrid gridAt(const std::vector<double>& values) const {
     std::vector<SweepVariable> vars;
     for (size_t q = 0; q < box_.size(); ++q) vars.push_back({box_[q].name, {values[q]}});
-    const StudyGrid grid(base_, std::move(vars));
+    return StudyGrid(base_, std::move(vars));
+  }
+  // The run, as the line of sweep.csv it gives (what an MPI rank sends back).
+  std::string runLine(const std::vector<double>& values) const {
+    return studyLine(0, runStudy(gridAt(values), 0, file_, engine_));
+  }
+
+  Evaluation evaluate(const std::vector<double>& values, const std::string& phase) const {
+    return score(values, runStudy(gridAt(values), 0, file_, engine_), phase);
+  }
+  Evaluation score(const std::vector<double>& values, const StudyRow& row,
+                   const std::string& phase) const {
     Evaluation e;
     e.phase = phase;
     e.values = values;
-    e.row = runStudy(grid, 0, file_, engine_);
+    e.row = row;
     e.objective = metric(objective_, e.row, base_);
     for (const Constraint& c : constraints_) {
       e.violation.push_back(violationOf(c, e.row, base_));
@@ -315,8 +328,11 @@ int tune(const TuneArgs& a) {
     }
   }
   const std::filesystem::path dir = outputDir(a.run.out, base.name, "-tune");
-  prepareOutputDir(dir);
   catchStopSignals();
+  // Under mpirun or srun: rank 0 hands the design's runs to the other ranks as they ask (the
+  // restarts, each a chain of single runs, stay on rank 0's threads) and writes everything.
+  Ranks ranks;
+  if (ranks.rank() == 0) prepareOutputDir(dir);
   const std::atomic<bool>& stop = stopFlag();
   const int jobs = std::max(1, resolveThreads(a.jobs));
 
@@ -362,7 +378,27 @@ int tune(const TuneArgs& a) {
   std::exception_ptr failure;
   Progress progress("tune", a.budget, "evaluations", a.run.quiet);
   long long evaluated = 0;
-  {
+  if (ranks.rank() > 0) {
+    ranks.work([&](long long k) { return tuner.runLine(tuner.toValues(design[k])); });
+    return kExitOk;
+  }
+  if (ranks.distributed()) {
+    std::vector<long long> todo(design.size());
+    for (size_t k = 0; k < design.size(); ++k) todo[k] = static_cast<long long>(k);
+    try {
+      ranks.serve(
+          todo,
+          [&](long long k, const std::string& line) {
+            const std::vector<double> values = tuner.toValues(design[k]);
+            designed[k] = tuner.score(values, parseStudyLine(line, tuner.gridAt(values)), "design");
+            done[k] = true;
+            progress.update(++evaluated);
+          },
+          [&] { return stop.load(); });
+    } catch (...) {
+      ranks.abort(reportError(std::current_exception()));
+    }
+  } else {
     size_t next = 0;
     auto worker = [&] {
       for (;;) {
@@ -558,11 +594,12 @@ int tune(const TuneArgs& a) {
   if (!a.run.noPlots) {
     writeRunPage(bestDir, model, run, verdict);
     try {
-      const std::string label = a.minimize == "max_time_to_target" ? "largest time to target (s)"
+      const std::string label = a.minimize == "max_time_to_target"  ? "largest time to target (s)"
                                 : a.minimize == "total_path_length" ? "total path length"
                                                                     : "largest |u|";
-      PlotSpec spec{"objective", base.name + ": " + label + " of each evaluation", "evaluation",
-                    {}, 900, 540};
+      PlotSpec spec{"objective",  base.name + ": " + label + " of each evaluation",
+                    "evaluation", {},
+                    900,          540};
       PlotPanel panel(label);
       PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, false, false, true};
       PlotSeries no{"infeasible", "#c0392b", {}, {}, false, false, false, true};

@@ -28,6 +28,15 @@ if [ "$mode" = identical ]; then
   diff -r "$work/one" "$work/mpi" || fail "mpirun -np 3 wrote other files than one process"
   [ "$(wc -l < "$work/mpi/sweep.csv")" -eq 13 ] || fail "expected 12 rows"
   echo "3 ranks: the same $(find "$work/mpi" -type f | wc -l) files, byte for byte"
+  # tune hands its design's runs to the ranks: the same evaluations and the same answer.
+  tune=(assets/scenarios/example1.json --vary convergence:A1=0.5:4 --vary convergence:A2=0.5:4
+    --require 'min_clearance_solid>=2' --budget 20 --no-plots -q)
+  "$findpath" tune "${tune[@]}" --out "$work/tune-one"
+  "$mpiexec" "${mpi_env[@]}" -np 3 "$findpath" tune "${tune[@]}" --out "$work/tune-mpi"
+  for f in tune.csv tuned.json; do
+    cmp "$work/tune-one/$f" "$work/tune-mpi/$f" || fail "mpirun -np 3 tune wrote another $f"
+  done
+  echo "tune on 3 ranks: the same tune.csv and tuned.json"
   exit 0
 fi
 
