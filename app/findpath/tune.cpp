@@ -68,6 +68,20 @@ struct Evaluation {
   bool feasible() const { return totalViolation == 0.0; }
 };
 
+// A whole text read as a finite number, or a UsageError naming `option` and `where`.
+double finiteNumber(const std::string& s, const std::string& option, const std::string& where) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (s.empty() || used != s.size() || !std::isfinite(v))
+    throw UsageError(option, "expected a finite number " + where + ", got \"" + s + "\"");
+  return v;
+}
+
 Interval parseInterval(const std::string& text, const Scenario& sc) {
   const std::string option = "--vary " + text;
   const size_t eq = text.find('=');
@@ -78,22 +92,8 @@ Interval parseInterval(const std::string& text, const Scenario& sc) {
   Interval iv;
   iv.name = text.substr(0, eq);
   const auto [least, excluded] = parameterDomain(iv.name, sc, option);
-  auto number = [&](const std::string& s, const char* which) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || s.empty() || !std::isfinite(v)) {
-      throw UsageError(
-          option, std::string("expected a finite number for ") + which + ", got \"" + s + "\"");
-    }
-    return v;
-  };
-  iv.lo = number(text.substr(eq + 1, colon - eq - 1), "LOW");
-  iv.hi = number(text.substr(colon + 1), "HIGH");
+  iv.lo = finiteNumber(text.substr(eq + 1, colon - eq - 1), option, "for LOW");
+  iv.hi = finiteNumber(text.substr(colon + 1), option, "for HIGH");
   if (!(iv.lo < iv.hi)) {
     throw UsageError(
         option, "expected LOW < HIGH, got " + shortestNumber(iv.lo) + ":" + shortestNumber(iv.hi));
@@ -128,16 +128,7 @@ Constraint parseConstraint(const std::string& text) {
   c.metric = text.substr(0, op);
   if (std::find(kMetrics.begin(), kMetrics.end(), c.metric) == kMetrics.end()) throw expected();
   const std::string v = text.substr(op + 2);
-  size_t used = 0;
-  try {
-    c.bound = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !std::isfinite(c.bound)) {
-    throw UsageError(
-        option, "expected a finite number after " + text.substr(op, 2) + ", got \"" + v + "\"");
-  }
+  c.bound = finiteNumber(v, option, "after " + text.substr(op, 2));
   return c;
 }
 
