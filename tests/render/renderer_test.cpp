@@ -1,5 +1,6 @@
 // The renderer on a real off-screen context: colours where objects project, depth, a golden
 // image, and the same picture through EGL where it exists.
+#include <array>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -87,6 +88,69 @@ TEST_CASE("A nearer sphere hides a farther one, whatever the order they are list
     CHECK(dominantChannel(img.pixel(80, 45)) == 0);
     // Beside the small red sphere the large blue one still shows.
     CHECK(dominantChannel(img.pixel(80 + 22, 45)) == 2);
+  }
+}
+
+TEST_CASE("Spheres a few pixels across: opaque ones keep their colour, a translucent one tints "
+          "what is behind it and nothing in front, with or without multisampling",
+          "[render][impostor]") {
+  // 320x180, 40 degrees: at 200 units a sphere of radius 2 is 2.5 pixels, one of radius 4 is
+  // 4.9, both drawn as impostors. Beyond 2000 spheres a frame is drawn without multisampling:
+  // 2500 more spheres behind the camera take that path and are never seen.
+  const SphereItem red{{-30, 0, 0}, 2.0, Rgba(0.9f, 0.1f, 0.1f, 1)};
+  const SphereItem hiddenTarget{{-30, 20, 0}, 4.0, Rgba(0.1f, 0.1f, 0.9f, 0.28f)};
+  const SphereItem green{{0, 0, 0}, 2.0, Rgba(0.1f, 0.8f, 0.1f, 1)};
+  const SphereItem greenTarget{{0, 0, 0}, 4.0, Rgba(0.1f, 0.1f, 0.9f, 0.28f)};
+  const SphereItem emptyTarget{{30, 0, 0}, 4.0, Rgba(0.1f, 0.1f, 0.9f, 0.28f)};
+  Renderer r(loader(context()), 320, 180);
+  auto centre = [&](const SceneView& v, const SphereItem& s) {
+    double x, y;
+    REQUIRE(project(v.camera, 320, 180, s.center, x, y));
+    const std::uint8_t* p = r.readBack().pixel(static_cast<int>(x), static_cast<int>(y));
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  std::array<std::array<int, 3>, 2> redAlone, greenAlone, redHiding, greenInside, empty;
+  for (int path = 0; path < 2; ++path) {
+    SceneView v;
+    v.camera.eye = Eigen::Vector3d(0, -200, 0);
+    v.camera.target = Eigen::Vector3d::Zero();
+    for (int k = 0; path == 1 && k < 2500; ++k)
+      v.spheres.push_back({{k % 50 - 25.0, -400.0, k / 50 - 25.0}, 1.0, Rgba(0, 0, 0, 1)});
+    v.spheres.push_back(red);
+    v.spheres.push_back(green);
+    r.draw(v);
+    redAlone[path] = centre(v, red);
+    greenAlone[path] = centre(v, green);
+    v.spheres.push_back(hiddenTarget);
+    v.spheres.push_back(greenTarget);
+    v.spheres.push_back(emptyTarget);
+    r.draw(v);
+    redHiding[path] = centre(v, red);
+    greenInside[path] = centre(v, green);
+    empty[path] = centre(v, emptyTarget);
+    INFO("path " << path << ": red " << redAlone[path][0] << " -> " << redHiding[path][0]
+                 << ", green's blue " << greenAlone[path][2] << " -> " << greenInside[path][2]
+                 << ", empty target " << empty[path][0] << " " << empty[path][1] << " "
+                 << empty[path][2]);
+    auto dominant = [](const std::array<int, 3>& p) {
+      return p[0] > p[1] && p[0] > p[2] ? 0 : (p[1] > p[2] ? 1 : 2);
+    };
+    CHECK(dominant(redAlone[path]) == 0);
+    CHECK(dominant(greenAlone[path]) == 1);
+    // A target behind an opaque sphere leaves its centre as it was.
+    for (int c = 0; c < 3; ++c) CHECK(std::abs(redHiding[path][c] - redAlone[path][c]) <= 2);
+    // One around a sphere tints it blue and leaves it green.
+    CHECK(dominant(greenInside[path]) == 1);
+    CHECK(greenInside[path][2] > greenAlone[path][2] + 20);
+    // An empty one tints the white background blue.
+    CHECK(dominant(empty[path]) == 2);
+    CHECK(empty[path][0] < 220);
+  }
+  // Both paths agree inside the spheres (multisampling only changes their edges).
+  for (int c = 0; c < 3; ++c) {
+    CHECK(std::abs(redHiding[0][c] - redHiding[1][c]) <= 3);
+    CHECK(std::abs(greenInside[0][c] - greenInside[1][c]) <= 3);
+    CHECK(std::abs(empty[0][c] - empty[1][c]) <= 3);
   }
 }
 

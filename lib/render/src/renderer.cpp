@@ -16,6 +16,10 @@ namespace findpath {
 namespace {
 
 constexpr int kSamples = 4;
+// Frames of more spheres than this are drawn without multisampling: in llvmpipe the resolve of
+// 4 samples costs 7 to 10 ms a frame at 1280x720, a third of a 30 frames/s budget, while a
+// crowd's spheres are a few pixels across and their impostors are shaded per pixel anyway.
+constexpr size_t kMultisampledSpheres = 2000;
 
 // The unit sphere as an icosahedron subdivided once, twice and three times (80, 320 and 1280
 // triangles): each level's vertices are a prefix of the next's, so one vertex buffer serves all
@@ -118,19 +122,19 @@ const char* kSphereFs =
     "  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);\n"
     "}\n";
 
-// Impostor spheres, for spheres a few pixels across (a swarm): one quad each, facing the eye
-// through the sphere's centre and large enough to hold its silhouette (seen from distance d, a
-// sphere of radius r fills a disc of radius r d / sqrt(d^2 - r^2) on that plane); the fragment
-// shader casts the ray to the sphere, discards a miss, and writes the hit's normal and depth
-// (uInner: the far hit, the inner face a translucent sphere shows through its outer one).
-// 2 triangles instead of 80 per sphere. (Point sprites, 1 primitive each, drew slower in
-// llvmpipe.)
+// Impostor spheres, for spheres a few pixels across (a swarm): one triangle each, facing the
+// eye and circumscribing the sphere's silhouette (seen from distance d, a sphere of radius r fills
+// a disc of radius r t / sqrt(d^2 - r^2) on the plane at distance t from the eye); the fragment
+// shader casts the ray to the sphere, discards a miss, and shades the hit. One triangle instead
+// of 80 per sphere (a quad's two cost llvmpipe more than the triangle's 30% more pixels; point
+// sprites, 1 primitive each, drew slower still).
 const char* kImpostorVs = R"(#version 330 core
 layout(location = 0) in vec2 aCorner;
 layout(location = 1) in vec4 aCenterRadius;
 layout(location = 2) in vec4 aColour;
 uniform mat4 uViewProj;
 uniform vec3 uEye;
+uniform int uFront;
 out vec3 vWorld;
 flat out vec4 vSphere;
 flat out vec4 vColour;
@@ -143,13 +147,27 @@ void main() {
   vec3 pole = abs(f.z) < 0.9 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
   vec3 right = normalize(cross(pole, f));
   vec3 up = cross(f, right);
-  float s = 1.02 * r * d / sqrt(d * d - r * r);
-  vWorld = c + s * (aCorner.x * right + aCorner.y * up);
+  // The silhouette's cone, cut through the centre or (uFront) through the nearest point.
+  float t = uFront == 1 ? d - r : d;
+  float s = 1.02 * r * t / sqrt(d * d - r * r);
+  vWorld = c + (d - t) * f + s * (aCorner.x * right + aCorner.y * up);
   vSphere = aCenterRadius;
   vColour = aColour;
   gl_Position = uViewProj * vec4(vWorld, 1.0);
 })";
 
+// The ray cast of an impostor's fragment: the hit on its sphere (side -1 the near one, +1 the
+// far one) and its normal facing the eye's side, or a discard.
+#define FINDPATH_IMPOSTOR_HIT                                                         \
+  "  vec3 dir = normalize(vWorld - uEye);\n"                                          \
+  "  vec3 oc = uEye - vSphere.xyz;\n"                                                 \
+  "  float b = dot(oc, dir);\n"                                                       \
+  "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n"                   \
+  "  if (disc < 0.0) discard;\n"                                                      \
+  "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"                             \
+  "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
+
+// Opaque impostors write the hit's depth, so that spheres meeting intersect as spheres do.
 const char* kImpostorFs =
     "#version 330 core\n"
     "in vec3 vWorld;\n"
@@ -158,19 +176,27 @@ const char* kImpostorFs =
     "uniform vec3 uEye;\n"
     "uniform vec3 uLight;\n"
     "uniform mat4 uViewProj;\n"
-    "uniform int uInner;\n"
     "out vec4 fragColour;\n" FINDPATH_SHADE
     "void main() {\n"
-    "  vec3 dir = normalize(vWorld - uEye);\n"
-    "  vec3 oc = uEye - vSphere.xyz;\n"
-    "  float b = dot(oc, dir);\n"
-    "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n"
-    "  if (disc < 0.0) discard;\n"
-    "  float side = uInner == 1 ? 1.0 : -1.0;\n"
-    "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"
-    "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
+    "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
     "  vec4 clip = uViewProj * vec4(hit, 1.0);\n"
     "  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;\n"
+    "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
+    "}\n";
+
+// Translucent impostors (drawn with uFront = 1): their outer face only, at the depth of the
+// quad through the sphere's nearest point, so that the depth test runs before the shader and
+// the fragments behind opaque spheres cost nothing (a sphere this small shows no inner face).
+const char* kImpostorTranslucentFs =
+    "#version 330 core\n"
+    "in vec3 vWorld;\n"
+    "flat in vec4 vSphere;\n"
+    "flat in vec4 vColour;\n"
+    "uniform vec3 uEye;\n"
+    "uniform vec3 uLight;\n"
+    "out vec4 fragColour;\n" FINDPATH_SHADE
+    "void main() {\n"
+    "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
     "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
     "}\n";
 
@@ -262,8 +288,9 @@ std::string lettersMissing(const std::string& text, const std::string& fontFile)
 struct Renderer::Impl {
   Gl gl;
   int width = 0, height = 0;
-  GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0;
-  GLuint sphereProg = 0, lineProg = 0, textProg = 0, meshProg = 0, impostorProg = 0;
+  GLuint msFbo = 0, msColour = 0, msDepth = 0, fbo = 0, colour = 0, depth = 0;
+  GLuint sphereProg = 0, lineProg = 0, textProg = 0, meshProg = 0, impostorProg = 0,
+         translucentImpostorProg = 0;
   // GPU copies of meshes, by the handle createMesh gave out.
   struct GpuMesh {
     Eigen::Index triangles;
@@ -343,9 +370,13 @@ struct Renderer::Impl {
     gl.GenRenderbuffers(1, &colour);
     gl.BindRenderbuffer(GL_RENDERBUFFER, colour);
     gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl.GenRenderbuffers(1, &depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, depth);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
     gl.GenFramebuffers(1, &fbo);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw RenderError("the resolve framebuffer is incomplete");
     }
@@ -502,15 +533,17 @@ struct Renderer::Impl {
           reinterpret_cast<const void*>(static_cast<size_t>(lodStart[lod]) * sizeof(unsigned)),
           static_cast<GLsizei>(inst[lod].size() / 8));
     }
-    if (inst[0].empty()) return;
-    gl.UseProgram(impostorProg);  // uEye and uLight: set by draw()
-    gl.UniformMatrix4fv(gl.GetUniformLocation(impostorProg, "uViewProj"), 1, GL_FALSE, vp.data());
-    gl.Uniform1i(gl.GetUniformLocation(impostorProg, "uInner"), pass == 1 ? 1 : 0);
+    // Translucent impostors show their outer face only: none in the inner pass.
+    if (inst[0].empty() || pass == 1) return;
+    const GLuint prog = pass == 0 ? impostorProg : translucentImpostorProg;
+    gl.UseProgram(prog);  // uEye and uLight: set by draw()
+    gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProj"), 1, GL_FALSE, vp.data());
+    gl.Uniform1i(gl.GetUniformLocation(prog, "uFront"), pass == 0 ? 0 : 1);
     gl.BindVertexArray(impostorVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
     gl.BufferData(GL_ARRAY_BUFFER, inst[0].size() * sizeof(float), inst[0].data(), GL_STREAM_DRAW);
     gl.Disable(GL_CULL_FACE);
-    gl.DrawElementsInstanced(GL_TRIANGLES, 6, GL_UNSIGNED_INT, nullptr,
+    gl.DrawElementsInstanced(GL_TRIANGLES, 3, GL_UNSIGNED_INT, nullptr,
                              static_cast<GLsizei>(inst[0].size() / 8));
     gl.Enable(GL_CULL_FACE);
     gl.UseProgram(sphereProg);
@@ -553,6 +586,7 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.textProg = r.program(kTextVs, kTextFs);
   r.meshProg = r.program(kMeshVs, kSphereFs);
   r.impostorProg = r.program(kImpostorVs, kImpostorFs);
+  r.translucentImpostorProg = r.program(kImpostorVs, kImpostorTranslucentFs);
 
   std::vector<float> verts;
   std::vector<unsigned> idx;
@@ -571,8 +605,8 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.attrib(1, 4, 8, 0, 1);
   r.attrib(2, 4, 8, 4, 1);
 
-  const float corners[] = {-1, -1, 1, -1, 1, 1, -1, 1};
-  const unsigned quad[] = {0, 1, 2, 0, 2, 3};
+  const float corners[] = {0.0f, 2.0f, -1.7320508f, -1.0f, 1.7320508f, -1.0f, 0.0f, 0.0f};
+  const unsigned quad[] = {0, 1, 2};
   gl.GenVertexArrays(1, &r.impostorVao);
   gl.BindVertexArray(r.impostorVao);
   gl.GenBuffers(1, &r.impostorVbo);
@@ -618,7 +652,8 @@ Renderer::~Renderer() {
   Gl& gl = impl_->gl;
   if (gl.DeleteProgram == nullptr) return;
   for (GLuint p :
-       {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg, impl_->impostorProg})
+       {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg, impl_->impostorProg,
+        impl_->translucentImpostorProg})
     gl.DeleteProgram(p);
   for (const auto& [handle, m] : impl_->meshes) impl_->release(m);
   GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo,   impl_->instanceVbo, impl_->lineVbo,
@@ -628,8 +663,8 @@ Renderer::~Renderer() {
   gl.DeleteVertexArrays(4, vaos);
   GLuint textures[] = {impl_->small.texture, impl_->large.texture};
   gl.DeleteTextures(2, textures);
-  GLuint rbs[] = {impl_->msColour, impl_->msDepth, impl_->colour};
-  gl.DeleteRenderbuffers(3, rbs);
+  GLuint rbs[] = {impl_->msColour, impl_->msDepth, impl_->colour, impl_->depth};
+  gl.DeleteRenderbuffers(4, rbs);
   GLuint fbos[] = {impl_->msFbo, impl_->fbo};
   gl.DeleteFramebuffers(2, fbos);
 }
@@ -661,7 +696,8 @@ void Renderer::draw(const SceneView& view) {
   Gl& gl = r.gl;
   const Eigen::Matrix4f vp = viewProjection(view.camera, r.width, r.height).cast<float>();
   const float scale = r.height / 720.0f;
-  gl.BindFramebuffer(GL_FRAMEBUFFER, r.msFbo);
+  const bool multisampled = view.spheres.size() <= kMultisampledSpheres;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, multisampled ? r.msFbo : r.fbo);
   gl.Viewport(0, 0, r.width, r.height);
   gl.ClearColor(view.background(0), view.background(1), view.background(2), 1.0f);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -678,7 +714,7 @@ void Renderer::draw(const SceneView& view) {
   const Eigen::Vector3d up = right.cross(fwd);
   const Eigen::Vector3f light = (-fwd + 0.6 * up + 0.5 * right).normalized().cast<float>();
   const Eigen::Vector3f eye = view.camera.eye.cast<float>();
-  for (GLuint prog : {r.impostorProg, r.sphereProg}) {
+  for (GLuint prog : {r.impostorProg, r.translucentImpostorProg, r.sphereProg}) {
     gl.UseProgram(prog);
     gl.Uniform3fv(gl.GetUniformLocation(prog, "uEye"), 1, eye.data());
     gl.Uniform3fv(gl.GetUniformLocation(prog, "uLight"), 1, light.data());
@@ -790,10 +826,12 @@ void Renderer::draw(const SceneView& view) {
   r.drawText(text, &r.small);
   r.drawText(big, &r.large);
 
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.msFbo);
-  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r.fbo);
-  gl.BlitFramebuffer(0, 0, r.width, r.height, 0, 0, r.width, r.height, GL_COLOR_BUFFER_BIT,
-                     GL_NEAREST);
+  if (multisampled) {
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.msFbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r.fbo);
+    gl.BlitFramebuffer(0, 0, r.width, r.height, 0, 0, r.width, r.height, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
+  }
 }
 
 void Renderer::present(int fbWidth, int fbHeight, int sceneWidth) {
