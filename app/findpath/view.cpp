@@ -49,7 +49,12 @@ struct ViewOptions {
 };
 
 constexpr double kFrameSeconds = 1.0 / 60.0;  // a scripted frame's wall time
-constexpr int kPanelWidth = 340;              // the side panel and its margins, pixels
+// A frame the window may take (20 frames/s): physics gets what drawing leaves of it, between
+// kLeastPhysics and kMostPhysics, so that a crowd too big for real time runs slower (the
+// overlay says how much) while the camera still turns smoothly.
+constexpr double kFrameBudget = 0.05, kLeastPhysics = 0.002, kMostPhysics = 0.025;
+constexpr int kMostSubsteps = 1 << 16;  // in one chunk, for scenes whose substeps cost nothing
+constexpr int kPanelWidth = 340;        // the side panel and its margins, pixels
 
 // The part of a window of this width the scene is drawn in: beside the panel, where there is
 // room for both.
@@ -137,7 +142,9 @@ class Viewer {
  private:
   void load();
   void restart(const Scenario& scenario);
-  void stepTo(double t);
+  // To time t (at most the scenario's end); then samples the state for the trail, the panel's
+  // histories and the monitor, unless `sampled` is false (the caller samples later).
+  void stepTo(double t, bool sampled = true);
   void sample();
   void panel();
   CameraView camera() const;
@@ -156,7 +163,10 @@ class Viewer {
   long long mtime_ = -1;
   bool paused_ = false, help_ = false, trails_ = true, labels_ = true;
   double speed_ = 1.0;
-  double achieved_ = 1.0;  // simulated seconds per wall second, smoothed
+  double achieved_ = 1.0;     // simulated seconds per wall second, smoothed
+  int chunkSubsteps_ = 10;    // physics substeps stepped between looks at the clock
+  double credit_ = 0.0;       // seconds of physics the frames have left for it
+  double substepCost_ = 0.0;  // wall seconds per substep in the last chunk
   int restarts_ = 0, viewIndex_ = 0, shots_ = 0;
   // Orbit camera: around target at distance, yaw about z and pitch above the ground plane.
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
@@ -241,12 +251,12 @@ void Viewer::sample() {
   }
 }
 
-void Viewer::stepTo(double t) {
+void Viewer::stepTo(double t, bool sampled) {
   if (!live_) return;
   t = std::min(t, live_->model.duration());
   if (t <= live_->session->time()) return;
   live_->session->advanceTo(t);
-  sample();
+  if (sampled) sample();
 }
 
 CameraView Viewer::camera() const {
@@ -423,6 +433,7 @@ int Viewer::run() {
   double last = window_.seconds();
   const double start = last;  // frames per second count from here, after the first load
   double drawSeconds = 0.0;   // of which drawing the scene and the panel
+  double drawing = 0.0;       // the last frame's wall time but its physics
   while (!window_.shouldClose() && (!scripted || frame < opt_.frames)) {
     window_.pollEvents();
     for (const auto& [at, k] : script) {
@@ -441,18 +452,32 @@ int Viewer::run() {
       if (scripted) {
         stepTo(goal);
       } else {
-        // At most 25 ms of physics per frame, so the window stays responsive; a scene too big
-        // for real time then runs slower, and the overlay says how much.
-        const double budgetEnd = window_.seconds() + 0.025;
-        const double chunk = 10 * live_->session->bound().physicsStep;
-        while (live_->session->time() < std::min(goal, live_->model.duration()) - 1e-12 &&
-               window_.seconds() < budgetEnd) {
-          stepTo(std::min(goal, live_->session->time() + chunk));
+        // Physics gets what drawing leaves of a frame's budget, saved up where one substep
+        // costs more than that (10,000 objects: a substep every few frames). It runs in chunks
+        // of about a fifth of a frame's physics (one substep at least); the state is sampled
+        // once a frame.
+        credit_ = std::min(kMostPhysics, credit_ + std::clamp(kFrameBudget - drawing, kLeastPhysics,
+                                                              kMostPhysics));
+        const double end = std::min(goal, live_->model.duration()) - 1e-12;
+        while (live_->session->time() < end &&
+               credit_ >= std::min(chunkSubsteps_ * substepCost_, kMostPhysics)) {
+          const double t0 = window_.seconds();
+          stepTo(std::min(goal, live_->session->time() +
+                                    chunkSubsteps_ * live_->session->bound().physicsStep),
+                 false);
+          const double took = window_.seconds() - t0;
+          credit_ -= took;
+          substepCost_ = took / chunkSubsteps_;
+          chunkSubsteps_ = static_cast<int>(std::clamp(
+              0.2 * kMostPhysics / std::max(substepCost_, 1e-9), 1.0, double(kMostSubsteps)));
         }
+        if (live_->session->time() >= end) credit_ = std::min(credit_, 0.0);  // caught up
+        if (live_->session->time() > before) sample();
       }
       achieved_ = 0.9 * achieved_ + 0.1 * (dt > 0 ? (live_->session->time() - before) / dt : 0.0);
     }
 
+    const double afterPhysics = window_.seconds();
     // Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
     double mx, my;
     glfwGetCursorPos(window_.native(), &mx, &my);
@@ -519,6 +544,7 @@ int Viewer::run() {
     if ((frame == opt_.frames || window_.shouldClose()) && !opt_.screenshot.empty())
       writePng(opt_.screenshot, renderer_->readWindow(fw, fh));
     window_.swapBuffers();
+    drawing = window_.seconds() - afterPhysics;
   }
   const double elapsed = window_.seconds() - start;
   if (!opt_.report.empty()) {

@@ -81,6 +81,22 @@ TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
   CHECK(restarted["sim_time"].get<double>() == Approx(20.0 / 60).epsilon(1e-9));
 }
 
+TEST_CASE("view: unscripted, the run follows the wall clock and never runs ahead of it",
+          "[cli][view]") {
+  // No --frames: physics steps to the wall clock within each frame's budget (Esc ends it).
+  const auto dir = freshDir("findpath_cli_view_clock");
+  std::filesystem::create_directories(dir);
+  REQUIRE(runUnderX("assets/scenarios/example1.json --keys Esc@45 --report '" +
+                    (dir / "state.json").string() + "'")
+              .code == 0);
+  const auto state = nlohmann::json::parse(readText(dir / "state.json"));
+  const double sim = state["sim_time"], wall = state["seconds"];
+  INFO("simulated " << sim << " s in " << wall << " s of wall time");
+  CHECK(sim > 0.0);
+  // Frame by frame the goal is the wall time elapsed (at most 0.1 s a frame) at speed 1.
+  CHECK(sim <= wall + 0.1);
+}
+
 TEST_CASE("view: without a display it says so and points to render, and bad input exits 2",
           "[cli][view][errors]") {
   const Result none = run("view assets/scenarios/example1.json --frames 1 -q");
