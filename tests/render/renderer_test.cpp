@@ -91,9 +91,10 @@ TEST_CASE("A nearer sphere hides a farther one, whatever the order they are list
   }
 }
 
-TEST_CASE("Spheres a few pixels across: opaque ones keep their colour, a translucent one tints "
-          "what is behind it and nothing in front, with or without multisampling",
-          "[render][impostor]") {
+TEST_CASE(
+    "Spheres a few pixels across: opaque ones keep their colour, a translucent one tints "
+    "what is behind it and nothing in front, with or without multisampling",
+    "[render][impostor]") {
   // 320x180, 40 degrees: at 200 units a sphere of radius 2 is 2.5 pixels, one of radius 4 is
   // 4.9, both drawn as impostors. Beyond 2000 spheres a frame is drawn without multisampling:
   // 2500 more spheres behind the camera take that path and are never seen.
@@ -152,6 +153,26 @@ TEST_CASE("Spheres a few pixels across: opaque ones keep their colour, a translu
     CHECK(std::abs(greenInside[0][c] - greenInside[1][c]) <= 3);
     CHECK(std::abs(empty[0][c] - empty[1][c]) <= 3);
   }
+}
+
+TEST_CASE(
+    "A translucent sphere shows its inner face through its outer one; under 6 pixels "
+    "across, its outer face only",
+    "[render][impostor]") {
+  Renderer r(loader(context()), 320, 180);
+  auto centreRed = [&](double distance) {
+    SceneView v;
+    v.camera.eye = Eigen::Vector3d(0, -distance, 0);
+    v.camera.target = Eigen::Vector3d::Zero();
+    v.spheres = {{{0, 0, 0}, 4.0, Rgba(0.1f, 0.1f, 0.9f, 0.28f)}};
+    r.draw(v);
+    return int(r.readBack().pixel(160, 90)[0]);
+  };
+  // On white, one layer of alpha 0.28 leaves red near 255 (1 - 0.28) = 184, two layers near 132.
+  const int near = centreRed(60.0), far = centreRed(400.0);  // 16 and 2.5 pixels of radius
+  INFO("red at the centre: " << near << " near, " << far << " far");
+  CHECK(near < 160);
+  CHECK(far > 165);
 }
 
 TEST_CASE("A fixed scene matches its golden image", "[render][golden]") {

@@ -158,16 +158,17 @@ void main() {
 
 // The ray cast of an impostor's fragment: the hit on its sphere (side -1 the near one, +1 the
 // far one) and its normal facing the eye's side, or a discard.
-#define FINDPATH_IMPOSTOR_HIT                                                         \
-  "  vec3 dir = normalize(vWorld - uEye);\n"                                          \
-  "  vec3 oc = uEye - vSphere.xyz;\n"                                                 \
-  "  float b = dot(oc, dir);\n"                                                       \
-  "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n"                   \
-  "  if (disc < 0.0) discard;\n"                                                      \
-  "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"                             \
+#define FINDPATH_IMPOSTOR_HIT                                       \
+  "  vec3 dir = normalize(vWorld - uEye);\n"                        \
+  "  vec3 oc = uEye - vSphere.xyz;\n"                               \
+  "  float b = dot(oc, dir);\n"                                     \
+  "  float disc = b * b - (dot(oc, oc) - vSphere.w * vSphere.w);\n" \
+  "  if (disc < 0.0) discard;\n"                                    \
+  "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"           \
   "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
 
-// Opaque impostors write the hit's depth, so that spheres meeting intersect as spheres do.
+// Impostors that write the hit's depth, so that spheres meeting intersect as spheres do: opaque
+// ones, and the inner (uInner = 1: the far hit) and outer faces of translucent ones.
 const char* kImpostorFs =
     "#version 330 core\n"
     "in vec3 vWorld;\n"
@@ -176,9 +177,10 @@ const char* kImpostorFs =
     "uniform vec3 uEye;\n"
     "uniform vec3 uLight;\n"
     "uniform mat4 uViewProj;\n"
+    "uniform int uInner;\n"
     "out vec4 fragColour;\n" FINDPATH_SHADE
     "void main() {\n"
-    "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
+    "  float side = uInner == 1 ? 1.0 : -1.0;\n" FINDPATH_IMPOSTOR_HIT
     "  vec4 clip = uViewProj * vec4(hit, 1.0);\n"
     "  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;\n"
     "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
@@ -503,19 +505,23 @@ struct Renderer::Impl {
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 8));
   }
 
-  // Spheres by their size on screen: below 6 pixels across an impostor (a quad, see
-  // kImpostorVs), below 20 an icosphere of 320 triangles, else of 1280 (1000 spheres at full
-  // detail are 1.3 million triangles). pass: 0 opaque; 1 and 2 the inner and outer faces of
-  // translucent spheres.
+  // Spheres as impostors (one triangle each, see kImpostorVs), exact at any size; an icosphere
+  // of 320 or 1280 triangles (below or above 20 pixels across) only where the eye is within two
+  // radii of the centre, too near for an impostor. pass: 0 opaque; 1 and 2 the inner and outer
+  // faces of translucent spheres. A translucent sphere under 6 pixels across shows its outer face
+  // only, without writing its depth, so that llvmpipe tests depth before the shader (a swarm's
+  // 10,000 targets).
   void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp,
                    const CameraView& cam, int pass) {
     if (items.empty()) return;
     const double pixelsPerUnitAtOne = 0.5 * height / std::tan(0.5 * cam.fovY * M_PI / 180.0);
-    std::array<std::vector<float>, 3> inst;
+    enum { kSmall, kMeshLow, kMeshHigh, kLarge };  // kMesh*: lodStart's levels 1 and 2
+    std::array<std::vector<float>, 4> inst;
     for (const SphereItem* s : items) {
       const double dist = std::max(1e-9, (s->center - cam.eye).norm());
       const double px = s->radius * pixelsPerUnitAtOne / dist;
-      auto& out = inst[px < 6.0 && dist > 2.0 * s->radius ? 0 : (px < 20.0 ? 1 : 2)];
+      auto& out = inst[dist > 2.0 * s->radius ? (px < 6.0 && pass != 0 ? kSmall : kLarge)
+                                              : (px < 20.0 ? kMeshLow : kMeshHigh)];
       out.insert(out.end(), {static_cast<float>(s->center(0)), static_cast<float>(s->center(1)),
                              static_cast<float>(s->center(2)), static_cast<float>(s->radius),
                              s->colour(0), s->colour(1), s->colour(2), s->colour(3)});
@@ -524,7 +530,7 @@ struct Renderer::Impl {
     gl.UniformMatrix4fv(gl.GetUniformLocation(sphereProg, "uViewProj"), 1, GL_FALSE, vp.data());
     gl.BindVertexArray(sphereVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    for (int lod = 1; lod < 3; ++lod) {
+    for (int lod : {kMeshLow, kMeshHigh}) {
       if (inst[lod].empty()) continue;
       gl.BufferData(GL_ARRAY_BUFFER, inst[lod].size() * sizeof(float), inst[lod].data(),
                     GL_STREAM_DRAW);
@@ -533,18 +539,21 @@ struct Renderer::Impl {
           reinterpret_cast<const void*>(static_cast<size_t>(lodStart[lod]) * sizeof(unsigned)),
           static_cast<GLsizei>(inst[lod].size() / 8));
     }
-    // Translucent impostors show their outer face only: none in the inner pass.
-    if (inst[0].empty() || pass == 1) return;
-    const GLuint prog = pass == 0 ? impostorProg : translucentImpostorProg;
-    gl.UseProgram(prog);  // uEye and uLight: set by draw()
-    gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProj"), 1, GL_FALSE, vp.data());
-    gl.Uniform1i(gl.GetUniformLocation(prog, "uFront"), pass == 0 ? 0 : 1);
+    gl.Disable(GL_CULL_FACE);
     gl.BindVertexArray(impostorVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    gl.BufferData(GL_ARRAY_BUFFER, inst[0].size() * sizeof(float), inst[0].data(), GL_STREAM_DRAW);
-    gl.Disable(GL_CULL_FACE);
-    gl.DrawElementsInstanced(GL_TRIANGLES, 3, GL_UNSIGNED_INT, nullptr,
-                             static_cast<GLsizei>(inst[0].size() / 8));
+    for (int kind : {kLarge, kSmall}) {
+      if (inst[kind].empty() || (kind == kSmall && pass == 1)) continue;
+      const GLuint prog = kind == kLarge ? impostorProg : translucentImpostorProg;
+      gl.UseProgram(prog);  // uEye and uLight: set by draw()
+      gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProj"), 1, GL_FALSE, vp.data());
+      gl.Uniform1i(gl.GetUniformLocation(prog, "uFront"), kind == kSmall ? 1 : 0);
+      if (kind == kLarge) gl.Uniform1i(gl.GetUniformLocation(prog, "uInner"), pass == 1 ? 1 : 0);
+      gl.BufferData(GL_ARRAY_BUFFER, inst[kind].size() * sizeof(float), inst[kind].data(),
+                    GL_STREAM_DRAW);
+      gl.DrawElementsInstanced(GL_TRIANGLES, 3, GL_UNSIGNED_INT, nullptr,
+                               static_cast<GLsizei>(inst[kind].size() / 8));
+    }
     gl.Enable(GL_CULL_FACE);
     gl.UseProgram(sphereProg);
   }
@@ -651,9 +660,8 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
 Renderer::~Renderer() {
   Gl& gl = impl_->gl;
   if (gl.DeleteProgram == nullptr) return;
-  for (GLuint p :
-       {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg, impl_->impostorProg,
-        impl_->translucentImpostorProg})
+  for (GLuint p : {impl_->sphereProg, impl_->lineProg, impl_->textProg, impl_->meshProg,
+                   impl_->impostorProg, impl_->translucentImpostorProg})
     gl.DeleteProgram(p);
   for (const auto& [handle, m] : impl_->meshes) impl_->release(m);
   GLuint buffers[] = {impl_->sphereVbo, impl_->sphereIbo,   impl_->instanceVbo, impl_->lineVbo,
