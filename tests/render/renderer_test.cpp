@@ -156,8 +156,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "A translucent sphere shows its inner face through its outer one; under 6 pixels "
-    "across, its outer face only",
+    "A translucent sphere shows its inner face through its outer one, and under 6 pixels "
+    "across its outer face only",
     "[render][impostor]") {
   Renderer r(loader(context()), 320, 180);
   auto centreRed = [&](double distance) {
