@@ -222,6 +222,9 @@ void Viewer::restart(const Scenario& scenario) {
   }
   sample();
   ++restarts_;
+  // The new scene's physics costs what it costs: measured again from its first chunk.
+  credit_ = substepCost_ = 0.0;
+  chunkSubsteps_ = 10;
 }
 
 void Viewer::makeRenderer(int width, int height) {
@@ -461,13 +464,14 @@ int Viewer::run() {
         const double end = std::min(goal, live_->model.duration()) - 1e-12;
         while (live_->session->time() < end &&
                credit_ >= std::min(chunkSubsteps_ * substepCost_, kMostPhysics)) {
-          const double t0 = window_.seconds();
-          stepTo(std::min(goal, live_->session->time() +
-                                    chunkSubsteps_ * live_->session->bound().physicsStep),
-                 false);
+          const double t0 = window_.seconds(), from = live_->session->time();
+          const double substep = live_->session->bound().physicsStep;
+          stepTo(std::min(goal, from + chunkSubsteps_ * substep), false);
           const double took = window_.seconds() - t0;
-          credit_ -= took;
-          substepCost_ = took / chunkSubsteps_;
+          // A debt of at most one frame's physics: an overrun never stops it for long.
+          credit_ = std::max(credit_ - took, -kMostPhysics);
+          // Per substep stepped (a chunk cut short by the goal steps fewer than asked).
+          substepCost_ = took / std::max(1.0, (live_->session->time() - from) / substep);
           chunkSubsteps_ = static_cast<int>(std::clamp(
               0.2 * kMostPhysics / std::max(substepCost_, 1e-9), 1.0, double(kMostSubsteps)));
         }
@@ -543,8 +547,9 @@ int Viewer::run() {
     // Esc ended on), before it is swapped away.
     if ((frame == opt_.frames || window_.shouldClose()) && !opt_.screenshot.empty())
       writePng(opt_.screenshot, renderer_->readWindow(fw, fh));
-    window_.swapBuffers();
+    // Up to the swap, which may wait for the display's refresh: that wait is not drawing.
     drawing = window_.seconds() - afterPhysics;
+    window_.swapBuffers();
   }
   const double elapsed = window_.seconds() - start;
   if (!opt_.report.empty()) {

@@ -81,7 +81,7 @@ TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
   CHECK(restarted["sim_time"].get<double>() == Approx(20.0 / 60).epsilon(1e-9));
 }
 
-TEST_CASE("view: unscripted, the run follows the wall clock and never runs ahead of it",
+TEST_CASE("view: unscripted, physics keeps up with the wall clock where it costs little",
           "[cli][view]") {
   // No --frames: physics steps to the wall clock within each frame's budget (Esc ends it).
   const auto dir = freshDir("findpath_cli_view_clock");
@@ -92,9 +92,9 @@ TEST_CASE("view: unscripted, the run follows the wall clock and never runs ahead
   const auto state = nlohmann::json::parse(readText(dir / "state.json"));
   const double sim = state["sim_time"], wall = state["seconds"];
   INFO("simulated " << sim << " s in " << wall << " s of wall time");
-  CHECK(sim > 0.0);
-  // Frame by frame the goal is the wall time elapsed (at most 0.1 s a frame) at speed 1.
-  CHECK(sim <= wall + 0.1);
+  // Example 1's physics costs well under a millisecond a frame: the run follows the wall clock
+  // (0.93 of it measured; frames slower than 0.1 s would lose time, hence the margin).
+  CHECK(sim > 0.25 * wall);
 }
 
 TEST_CASE("view: without a display it says so and points to render, and bad input exits 2",

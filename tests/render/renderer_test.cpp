@@ -157,7 +157,7 @@ TEST_CASE(
 
 TEST_CASE(
     "A translucent sphere shows its inner face through its outer one, and under 6 pixels "
-    "across its outer face only",
+    "of radius its outer face only",
     "[render][impostor]") {
   Renderer r(loader(context()), 320, 180);
   auto centreRed = [&](double distance) {

@@ -18,7 +18,7 @@ namespace {
 constexpr int kSamples = 4;
 // Frames of more spheres than this are drawn without multisampling: in llvmpipe the resolve of
 // 4 samples costs 7 to 10 ms a frame at 1280x720, a third of a 30 frames/s budget, while a
-// crowd's spheres are a few pixels across and their impostors are shaded per pixel anyway.
+// crowd's spheres are a few pixels of radius and their impostors are shaded per pixel anyway.
 constexpr size_t kMultisampledSpheres = 2000;
 
 // The unit sphere as an icosahedron subdivided once, twice and three times (80, 320 and 1280
@@ -122,12 +122,12 @@ const char* kSphereFs =
     "  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);\n"
     "}\n";
 
-// Impostor spheres, for spheres a few pixels across (a swarm): one triangle each, facing the
-// eye and circumscribing the sphere's silhouette (seen from distance d, a sphere of radius r fills
-// a disc of radius r t / sqrt(d^2 - r^2) on the plane at distance t from the eye); the fragment
-// shader casts the ray to the sphere, discards a miss, and shades the hit. One triangle instead
-// of 80 per sphere (a quad's two cost llvmpipe more than the triangle's 30% more pixels; point
-// sprites, 1 primitive each, drew slower still).
+// Impostor spheres: one triangle each, facing the eye and circumscribing the sphere's silhouette
+// (seen from distance d, a sphere of radius r fills a disc of radius r t / sqrt(d^2 - r^2) on the
+// plane at distance t from the eye); the fragment shader casts the ray to the sphere, discards a
+// miss, and shades the hit: a sphere exact at any size for one triangle, where an icosphere
+// takes 1280 (two triangles a quad cost llvmpipe more than the triangle's 30% more pixels;
+// point sprites, 1 primitive each, drew slower still).
 const char* kImpostorVs = R"(#version 330 core
 layout(location = 0) in vec2 aCorner;
 layout(location = 1) in vec4 aCenterRadius;
@@ -186,9 +186,9 @@ const char* kImpostorFs =
     "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
     "}\n";
 
-// Translucent impostors (drawn with uFront = 1): their outer face only, at the depth of the
-// quad through the sphere's nearest point, so that the depth test runs before the shader and
-// the fragments behind opaque spheres cost nothing (a sphere this small shows no inner face).
+// Small translucent impostors (drawn with uFront = 1): their outer face only, at the depth of
+// the triangle through the sphere's nearest point, so that the depth test runs before the shader
+// and the fragments behind opaque spheres cost nothing (a sphere this small shows no inner face).
 const char* kImpostorTranslucentFs =
     "#version 330 core\n"
     "in vec3 vWorld;\n"
@@ -506,22 +506,22 @@ struct Renderer::Impl {
   }
 
   // Spheres as impostors (one triangle each, see kImpostorVs), exact at any size; an icosphere
-  // of 320 or 1280 triangles (below or above 20 pixels across) only where the eye is within two
-  // radii of the centre, too near for an impostor. pass: 0 opaque; 1 and 2 the inner and outer
-  // faces of translucent spheres. A translucent sphere under 6 pixels across shows its outer face
-  // only, without writing its depth, so that llvmpipe tests depth before the shader (a swarm's
-  // 10,000 targets).
+  // of 1280 triangles only where the eye is within two radii of the centre, too near for an
+  // impostor. pass: 0 opaque; 1 and 2 the inner and outer faces of translucent spheres. A
+  // translucent sphere under 6 pixels of radius shows its outer face only, without writing its
+  // depth, so that llvmpipe tests depth before the shader (a swarm's 10,000 targets); these are
+  // drawn before the larger ones, as the far before the near.
   void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp,
                    const CameraView& cam, int pass) {
     if (items.empty()) return;
     const double pixelsPerUnitAtOne = 0.5 * height / std::tan(0.5 * cam.fovY * M_PI / 180.0);
-    enum { kSmall, kMeshLow, kMeshHigh, kLarge };  // kMesh*: lodStart's levels 1 and 2
-    std::array<std::vector<float>, 4> inst;
+    enum { kSmall, kMesh, kLarge };
+    constexpr int kMeshLevel = 2;  // lodStart's: 1280 triangles
+    std::array<std::vector<float>, 3> inst;
     for (const SphereItem* s : items) {
       const double dist = std::max(1e-9, (s->center - cam.eye).norm());
       const double px = s->radius * pixelsPerUnitAtOne / dist;
-      auto& out = inst[dist > 2.0 * s->radius ? (px < 6.0 && pass != 0 ? kSmall : kLarge)
-                                              : (px < 20.0 ? kMeshLow : kMeshHigh)];
+      auto& out = inst[dist > 2.0 * s->radius ? (px < 6.0 && pass != 0 ? kSmall : kLarge) : kMesh];
       out.insert(out.end(), {static_cast<float>(s->center(0)), static_cast<float>(s->center(1)),
                              static_cast<float>(s->center(2)), static_cast<float>(s->radius),
                              s->colour(0), s->colour(1), s->colour(2), s->colour(3)});
@@ -530,19 +530,19 @@ struct Renderer::Impl {
     gl.UniformMatrix4fv(gl.GetUniformLocation(sphereProg, "uViewProj"), 1, GL_FALSE, vp.data());
     gl.BindVertexArray(sphereVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    for (int lod : {kMeshLow, kMeshHigh}) {
-      if (inst[lod].empty()) continue;
-      gl.BufferData(GL_ARRAY_BUFFER, inst[lod].size() * sizeof(float), inst[lod].data(),
+    if (!inst[kMesh].empty()) {
+      gl.BufferData(GL_ARRAY_BUFFER, inst[kMesh].size() * sizeof(float), inst[kMesh].data(),
                     GL_STREAM_DRAW);
-      gl.DrawElementsInstanced(
-          GL_TRIANGLES, lodStart[lod + 1] - lodStart[lod], GL_UNSIGNED_INT,
-          reinterpret_cast<const void*>(static_cast<size_t>(lodStart[lod]) * sizeof(unsigned)),
-          static_cast<GLsizei>(inst[lod].size() / 8));
+      gl.DrawElementsInstanced(GL_TRIANGLES, lodStart[kMeshLevel + 1] - lodStart[kMeshLevel],
+                               GL_UNSIGNED_INT,
+                               reinterpret_cast<const void*>(
+                                   static_cast<size_t>(lodStart[kMeshLevel]) * sizeof(unsigned)),
+                               static_cast<GLsizei>(inst[kMesh].size() / 8));
     }
     gl.Disable(GL_CULL_FACE);
     gl.BindVertexArray(impostorVao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instanceVbo);
-    for (int kind : {kLarge, kSmall}) {
+    for (int kind : {kSmall, kLarge}) {
       if (inst[kind].empty() || (kind == kSmall && pass == 1)) continue;
       const GLuint prog = kind == kLarge ? impostorProg : translucentImpostorProg;
       gl.UseProgram(prog);  // uEye and uLight: set by draw()
@@ -614,8 +614,9 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.attrib(1, 4, 8, 0, 1);
   r.attrib(2, 4, 8, 4, 1);
 
-  const float corners[] = {0.0f, 2.0f, -1.7320508f, -1.0f, 1.7320508f, -1.0f, 0.0f, 0.0f};
-  const unsigned quad[] = {0, 1, 2};
+  // The triangle around the unit circle: its corners 2 from the centre.
+  const float corners[] = {0.0f, 2.0f, -1.7320508f, -1.0f, 1.7320508f, -1.0f};
+  const unsigned triangle[] = {0, 1, 2};
   gl.GenVertexArrays(1, &r.impostorVao);
   gl.BindVertexArray(r.impostorVao);
   gl.GenBuffers(1, &r.impostorVbo);
@@ -624,7 +625,7 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
   r.attrib(0, 2, 2, 0);
   gl.GenBuffers(1, &r.impostorIbo);
   gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.impostorIbo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(quad), quad, GL_STATIC_DRAW);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(triangle), triangle, GL_STATIC_DRAW);
   gl.BindBuffer(GL_ARRAY_BUFFER, r.instanceVbo);
   r.attrib(1, 4, 8, 0, 1);
   r.attrib(2, 4, 8, 4, 1);
