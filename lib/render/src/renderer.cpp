@@ -167,15 +167,18 @@ void main() {
   "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"           \
   "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
 
+// What both impostor fragment shaders read.
+#define FINDPATH_IMPOSTOR_INPUTS \
+  "#version 330 core\n"          \
+  "in vec3 vWorld;\n"            \
+  "flat in vec4 vSphere;\n"      \
+  "flat in vec4 vColour;\n"      \
+  "uniform vec3 uEye;\n"         \
+  "uniform vec3 uLight;\n"
+
 // Impostors that write the hit's depth, so that spheres meeting intersect as spheres do: opaque
 // ones, and the inner (uInner = 1: the far hit) and outer faces of translucent ones.
-const char* kImpostorFs =
-    "#version 330 core\n"
-    "in vec3 vWorld;\n"
-    "flat in vec4 vSphere;\n"
-    "flat in vec4 vColour;\n"
-    "uniform vec3 uEye;\n"
-    "uniform vec3 uLight;\n"
+const char* kImpostorFs = FINDPATH_IMPOSTOR_INPUTS
     "uniform mat4 uViewProj;\n"
     "uniform int uInner;\n"
     "out vec4 fragColour;\n" FINDPATH_SHADE
@@ -190,17 +193,11 @@ const char* kImpostorFs =
 // the triangle through the sphere's nearest point, so that the depth test runs before the shader
 // and the fragments behind opaque spheres cost nothing (a sphere this small shows no inner face).
 const char* kImpostorTranslucentFs =
-    "#version 330 core\n"
-    "in vec3 vWorld;\n"
-    "flat in vec4 vSphere;\n"
-    "flat in vec4 vColour;\n"
-    "uniform vec3 uEye;\n"
-    "uniform vec3 uLight;\n"
-    "out vec4 fragColour;\n" FINDPATH_SHADE
-    "void main() {\n"
-    "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
-    "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
-    "}\n";
+    FINDPATH_IMPOSTOR_INPUTS "out vec4 fragColour;\n" FINDPATH_SHADE
+                             "void main() {\n"
+                             "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
+                             "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
+                             "}\n";
 
 const char* kLineVs = R"(#version 330 core
 layout(location = 0) in vec3 aA;
