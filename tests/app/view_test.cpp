@@ -21,6 +21,14 @@ Result runUnderX(const std::string& args) {
   return run("view " + args + " -q", xvfb());
 }
 
+// The viewer under X with `args` and --report dir/name; the report it wrote.
+nlohmann::json viewerReport(const std::string& args, const std::filesystem::path& dir,
+                            const std::string& name) {
+  const Result r = runUnderX(args + " --report '" + (dir / name).string() + "'");
+  REQUIRE(r.code == 0);
+  return nlohmann::json::parse(readText(dir / name));
+}
+
 }  // namespace
 
 TEST_CASE("view: a scripted window shows the objects where the camera projects them",
@@ -64,17 +72,13 @@ TEST_CASE("view: a scripted window shows the objects where the camera projects t
 TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
   const auto dir = freshDir("findpath_cli_view_keys");
   std::filesystem::create_directories(dir);
-  REQUIRE(runUnderX("assets/scenarios/example1.json --frames 40 --keys space@10 --report '" +
-                    (dir / "pause.json").string() + "'")
-              .code == 0);
-  const auto paused = nlohmann::json::parse(readText(dir / "pause.json"));
+  const auto paused =
+      viewerReport("assets/scenarios/example1.json --frames 40 --keys space@10", dir, "pause.json");
   CHECK(paused["paused"] == true);
   // Ten frames of 1/60 s ran before the pause, none after.
   CHECK(paused["sim_time"].get<double>() == Approx(10.0 / 60).epsilon(1e-9));
-  REQUIRE(runUnderX("assets/scenarios/example1.json --frames 40 --keys R@30,+@30 --report '" +
-                    (dir / "restart.json").string() + "'")
-              .code == 0);
-  const auto restarted = nlohmann::json::parse(readText(dir / "restart.json"));
+  const auto restarted = viewerReport("assets/scenarios/example1.json --frames 40 --keys R@30,+@30",
+                                      dir, "restart.json");
   CHECK(restarted["restarts"] == 1);
   CHECK(restarted["speed"] == 2.0);
   // Ten frames after the restart, at twice the speed.
@@ -86,10 +90,8 @@ TEST_CASE("view: unscripted, physics keeps up with the wall clock where it costs
   // No --frames: physics steps to the wall clock within each frame's budget (Esc ends it).
   const auto dir = freshDir("findpath_cli_view_clock");
   std::filesystem::create_directories(dir);
-  REQUIRE(runUnderX("assets/scenarios/example1.json --keys Esc@45 --report '" +
-                    (dir / "state.json").string() + "'")
-              .code == 0);
-  const auto state = nlohmann::json::parse(readText(dir / "state.json"));
+  const auto state =
+      viewerReport("assets/scenarios/example1.json --keys Esc@45", dir, "state.json");
   const double sim = state["sim_time"], wall = state["seconds"];
   INFO("simulated " << sim << " s in " << wall << " s of wall time");
   // Example 1's physics costs well under a millisecond a frame: the run follows the wall clock
