@@ -1,8 +1,35 @@
 #include "findpath/core/thread_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace findpath {
+
+namespace {
+
+// How long a thread that has finished its part spins for the next job (or a caller for the
+// others' parts) before it sleeps: waking a sleeping thread takes tens to hundreds of
+// microseconds on a virtual machine, as long as a 10,000-object controller call's half.
+constexpr auto kSpin = std::chrono::microseconds(200);
+
+inline void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// Spins until done() or kSpin has passed; returns done().
+template <class Done>
+bool spin(Done done) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (int k = 1;; ++k) {
+    if (done()) return true;
+    relax();
+    if (k % 64 == 0 && std::chrono::steady_clock::now() > until) return done();
+  }
+}
+
+}  // namespace
 
 int resolveThreads(int requested) {
   return requested > 0 ? requested
@@ -25,20 +52,23 @@ ThreadPool::~ThreadPool() {
 void ThreadPool::worker(int index) {
   long long seen = 0;
   for (;;) {
-    const std::function<void(int)>* task;
-    int tasks;
-    {
+    auto ready = [&] {
+      return stop_.load(std::memory_order_acquire) ||
+             generation_.load(std::memory_order_acquire) != seen;
+    };
+    if (!spin(ready)) {
       std::unique_lock lock(m_);
-      start_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      task = task_;
-      tasks = tasks_;
+      start_.wait(lock, ready);
     }
+    if (stop_.load(std::memory_order_acquire)) return;
+    // task_ and tasks_ were written before the generation that published them.
+    seen = generation_.load(std::memory_order_acquire);
+    const std::function<void(int)>* task = task_;
+    const int tasks = tasks_;
     for (int k = index; k < tasks; k += size_) (*task)(k);
-    {
-      std::lock_guard lock(m_);
-      if (--pending_ == 0) done_.notify_one();
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      std::lock_guard lock(m_);  // a caller that sleeps checks pending_ under the lock
+      done_.notify_one();
     }
   }
 }
@@ -52,13 +82,16 @@ void ThreadPool::run(int tasks, const std::function<void(int)>& task) {
     std::lock_guard lock(m_);
     task_ = &task;
     tasks_ = tasks;
-    pending_ = size_ - 1;
-    ++generation_;
+    pending_.store(size_ - 1, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
   }
   start_.notify_all();
   for (int k = 0; k < tasks; k += size_) task(k);
-  std::unique_lock lock(m_);
-  done_.wait(lock, [&] { return pending_ == 0; });
+  auto done = [&] { return pending_.load(std::memory_order_acquire) == 0; };
+  if (!spin(done)) {
+    std::unique_lock lock(m_);
+    done_.wait(lock, done);
+  }
 }
 
 }  // namespace findpath

@@ -2,6 +2,7 @@
 // a thread pool per model in the same spirit), instead of threads started on every call.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -35,9 +36,10 @@ class ThreadPool {
   std::condition_variable start_, done_;
   const std::function<void(int)>* task_ = nullptr;
   int tasks_ = 0;
-  long long generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  // A thread between jobs spins a little on these before it sleeps on start_ (or done_).
+  std::atomic<long long> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
   std::vector<std::thread> threads_;
 };
 
