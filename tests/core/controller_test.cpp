@@ -111,6 +111,34 @@ TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pa
   CHECK(kept.neighbourListBuilds() < calls);
 }
 
+TEST_CASE("The local controller's lists, kept across calls on two threads, give one thread's bits",
+          "[controller][local][determinism]") {
+  // Enough objects (2400) for the rows, the lists and their refresh to be split between threads,
+  // moved at each call so that the lists are kept some calls and rebuilt at others.
+  SwarmSpec spec;
+  spec.count = 2400;
+  const Model m(randomSwarm(spec));
+  ThreadPool pool(2);
+  Controller one(m), two(m, &pool);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> step(0.0, 0.1);
+  Points x = m.initialState().position, a, b;
+  const Points v = m.initialState().velocity;
+  for (int k = 0; k < 30; ++k) {
+    for (int i = 0; i < x.rows(); ++i) {
+      for (int c = 0; c < 3; ++c) x(i, c) += step(rng);
+    }
+    one.accelerations(x, v, a);
+    two.accelerations(x, v, b);
+    INFO("call " << k);
+    REQUIRE((a.array() == b.array()).all());
+    REQUIRE(one.liapunov(v) == two.liapunov(v));
+    REQUIRE(one.inDomain() == two.inDomain());
+  }
+  CHECK(two.neighbourListBuilds() > 1);
+  CHECK(two.neighbourListBuilds() < 30);
+}
+
 TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
           "[controller][determinism][gyroscopic]") {
   SwarmSpec spec;

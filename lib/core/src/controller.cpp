@@ -260,7 +260,7 @@ struct Neighbours {
   }
   // The entries at `index` (len of them) of arrays x, y, z, r, g (the sorted swarm), the
   // pair parameters left for the caller.
-  void gather(const int* index, int len, const NeighbourLists& a, const std::vector<double>& gs) {
+  void gather(const int* index, int len, const NeighbourLists& a) {
     if (len + kWide > static_cast<int>(x.size())) {
       for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (len + kWide));
     }
@@ -270,7 +270,7 @@ struct Neighbours {
     double* __restrict orad = r.data();
     double* __restrict og = g.data();
     const double *ax = a.x().data(), *ay = a.y().data(), *az = a.z().data(), *ar = a.r().data(),
-                 *ag = gs.data();
+                 *ag = a.value().data();
     for (int e = 0; e < len; ++e) {
       const int s = index[e];
       ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], orad[e] = ar[s], og[e] = ag[s];
@@ -490,24 +490,25 @@ long long Controller::pairTermsPerCall() const {
   return moving + fixed;
 }
 
-void Controller::localRows(const Points& x, Points& out, int begin, int end, double sign,
-                           Scratch& sc) {
+void Controller::localRows(int begin, int end, double sign, Scratch& sc) {
   const Model& m = model_;
   const double range = m.interactionRange();
-  const Eigen::VectorXd& rad = m.objectRadius();
   const NeighbourLists& a = *lists_;
   const std::vector<int>& order = a.order();
   const Points& p = m.targetCenter();
   // Rows in cell order: neighbouring rows read the same part of the sorted arrays.
+  // Each row's own numbers from the sorted arrays too: read in order, they stream from the cache
+  // of the thread that wrote them, where x(i, .) of random objects would cost a transfer each.
+  const double *sx = a.x().data(), *sy = a.y().data(), *sz = a.z().data(), *sr = a.r().data();
   for (int si = begin; si < end; ++si) {
     const int i = order[si];
-    const LocalRow row{x(i, 0), x(i, 1), x(i, 2), g_(i), rad(i), sign, range};
+    const LocalRow row{sx[si], sy[si], sz[si], a.value()[si], sr[si], sign, range};
     const Model::RowParams* params = m.rowParams(i);
     RowSums r;
     if (m.defaultBeta() > 0.0 || params) {
       int len = 0;
       const int* list = a.row(si, len);
-      sc.moving.gather(list, len, a, sortedG_);
+      sc.moving.gather(list, len, a);
       sc.terms += len;
       if (params) {
         for (int e = 0; e < len; ++e) {
@@ -525,10 +526,12 @@ void Controller::localRows(const Points& x, Points& out, int begin, int end, dou
       }
     }
     sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
-    for (int k = 0; k < 3; ++k)
-      out(i, k) = -(x(i, k) - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
-    low_(i) = r.low;
-    f_(i) = r.sums(0);
+    // In sorted order: threads writing rows of random objects would share cache lines.
+    SortedRow& o = sortedRows_[si];
+    const double xi[3] = {row.xi, row.yi, row.zi};
+    for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
+    o.low = r.low;
+    o.f = r.sums(0);
   }
 }
 
@@ -566,17 +569,29 @@ void Controller::compute(const Points& x, Points& out, double sign) {
   if (model_.local()) {
     // Neighbours from lists built from a grid, rebuilt when objects have moved far enough.
     const int parts = pool_ != nullptr && n >= kThreadedLocalRows ? std::min(pool_->size(), n) : 1;
-    lists_->update(x, model_.objectRadius(), pool_, parts);
-    const std::vector<int>& order = lists_->order();
-    sortedG_.resize(n + 4, 0.0);
-    for (int s = 0; s < n; ++s) sortedG_[s] = g_(order[s]);
+    lists_->update(x, model_.objectRadius(), pool_, parts, &g_);
     for (Scratch& sc : scratch_) sc.terms = 0;
+    sortedRows_.resize(n);
+    // Then the rows in parts of equal work, written in sorted order, and copied back to the
+    // objects' order in parts of the objects (threads writing rows of random objects would
+    // share cache lines).
+    auto copyBack = [&](int begin, int end) {
+      const std::vector<int>& rank = lists_->rank();
+      for (int i = begin; i < end; ++i) {
+        const SortedRow& o = sortedRows_[rank[i]];
+        out(i, 0) = o.u[0], out(i, 1) = o.u[1], out(i, 2) = o.u[2];
+        low_(i) = o.low;
+        f_(i) = o.f;
+      }
+    };
     if (parts <= 1) {
-      localRows(x, out, 0, n, sign, scratch_[0]);
+      localRows(0, n, sign, scratch_[0]);
+      copyBack(0, n);
     } else {
       pool_->run(parts, [&](int t) {
-        localRows(x, out, n * t / parts, n * (t + 1) / parts, sign, scratch_[t]);
+        localRows(lists_->partBegin(t), lists_->partBegin(t + 1), sign, scratch_[t]);
       });
+      pool_->run(parts, [&](int t) { copyBack(n * t / parts, n * (t + 1) / parts); });
     }
     lastTerms_ = 0;
     for (const Scratch& sc : scratch_) lastTerms_ += sc.terms;

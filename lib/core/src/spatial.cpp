@@ -121,13 +121,24 @@ const int* SphereGrid::candidates(const Eigen::Vector3d& p, int& count) const {
 }
 
 bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool,
-                            int parts) {
+                            int parts, const Eigen::VectorXd* value) {
   const int n = static_cast<int>(x.rows());
-  // Two spheres close in by at most twice the farthest move: rebuilt past 0.45 of the skin.
+  const bool threaded = parts > 1 && pool != nullptr;
+  // Two spheres close in by at most the sum of their moves: rebuilt once the two farthest moves
+  // add up to 0.95 of the skin.
   bool rebuild = parts != parts_ || built_.rows() != n;
   if (!rebuild) {
-    const double moved = n ? (x - built_).rowwise().squaredNorm().maxCoeff() : 0.0;
-    rebuild = !(moved <= 0.2 * skin_ * skin_);
+    moved_ = (x - built_).rowwise().squaredNorm();
+    double first = 0.0, second = 0.0;        // the two largest squared moves
+    const bool finite = moved_.allFinite();  // else rebuilt, and the caller sees the state
+    for (int i = 0; i < n; ++i) {
+      const double d = moved_(i);
+      if (d > second) {
+        second = std::min(d, first);
+        first = std::max(d, first);
+      }
+    }
+    rebuild = !finite || !(std::sqrt(first) + std::sqrt(second) <= 0.95 * skin_);
   }
   ++updatesSinceBuild_;
   if (rebuild && built_.rows() == n) {
@@ -142,11 +153,23 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     grid_.build(x, 0.5 * (reach_ + skin_ + 2.0 * (n ? radius.maxCoeff() : 0.0)));
     for (auto* v : {&x_, &y_, &z_}) v->assign(n + 4, kFar);
     r_.assign(n + 4, 0.0);
+    v_.assign(n + 4, 0.0);
+    rank_.resize(n);
+    for (int s = 0; s < n; ++s) rank_[grid_.order()[s]] = s;
   }
-  const std::vector<int>& order = grid_.order();
-  for (int s = 0; s < n; ++s) {
-    const int j = order[s];
-    x_[s] = x(j, 0), y_[s] = x(j, 1), z_[s] = x(j, 2), r_[s] = radius(j);
+  // The sorted copies, each part of them by the thread whose rows read it most.
+  auto refresh = [&](int begin, int end) {
+    const std::vector<int>& order = grid_.order();
+    for (int s = begin; s < end; ++s) {
+      const int j = order[s];
+      x_[s] = x(j, 0), y_[s] = x(j, 1), z_[s] = x(j, 2), r_[s] = radius(j);
+      if (value) v_[s] = (*value)(j);
+    }
+  };
+  if (threaded && !rebuild) {
+    pool->run(parts, [&](int t) { refresh(bounds_[t], bounds_[t + 1]); });
+  } else {
+    refresh(0, n);
   }
   if (!rebuild) return false;
   built_ = x;
@@ -157,7 +180,7 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     Part& p = partLists_[t];
     build(n * t / parts, n * (t + 1) / parts, p.entries, p.counts, p.runs);
   };
-  if (parts <= 1 || pool == nullptr) {
+  if (!threaded) {
     parts = 1;
     partLists_.resize(1);
     part(0);
@@ -171,7 +194,28 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     for (int c : p.counts) start_.push_back(start_.back() + c);
     entries_.insert(entries_.end(), p.entries.begin(), p.entries.end());
   }
+  bounds_.resize(parts + 1);
+  for (int t = 0; t <= parts; ++t) bounds_[t] = balancedBound(t, parts);
   return true;
+}
+
+int NeighbourLists::balancedBound(int t, int parts) const {
+  constexpr long long rowCost = kRowCost;
+  const int n = static_cast<int>(rank_.size());
+  if (t <= 0) return 0;
+  if (t >= parts) return n;
+  // The first row s whose entries before it, plus rowCost for each row, reach t / parts of all.
+  const double goal = static_cast<double>(start_[n] + rowCost * n) * t / parts;
+  int lo = 0, hi = n;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (static_cast<double>(start_[mid] + rowCost * mid) < goal) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo;
 }
 
 void NeighbourLists::build(int begin, int end, std::vector<int>& out, std::vector<int>& counts,

@@ -71,7 +71,7 @@ class Controller {
  private:
   struct Scratch;
   void rows(const Points& x, Points& out, int begin, int end, double sign);
-  void localRows(const Points& x, Points& out, int begin, int end, double sign, Scratch& scratch);
+  void localRows(int begin, int end, double sign, Scratch& scratch);
   void compute(const Points& x, Points& out, double sign);
   void gyroscopic(const Points& x, const Points& v, Points& u);
 
@@ -82,9 +82,12 @@ class Controller {
   Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
   Points row_;           // minusGradientRow's buffer
   // The local L: the objects' neighbour lists (kept across calls), the fixed antitargets' grid
-  // (built once), G in the lists' order, and each thread's gathered neighbours.
+  // (built once), and each thread's gathered neighbours; G_j travels with the lists.
   std::unique_ptr<NeighbourLists> lists_;
-  std::vector<double> sortedG_;
+  struct SortedRow {  // a row's results, at its sorted position
+    double u[3], low, f;
+  };
+  std::vector<SortedRow> sortedRows_;
   SphereGrid fixedGrid_;
   std::vector<int> fixedIndex_;  // entry of the fixed grid -> fixed antitarget
   std::vector<Scratch> scratch_;

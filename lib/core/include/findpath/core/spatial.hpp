@@ -53,8 +53,8 @@ class SphereGrid {
 };
 
 // For each of n spheres, the others whose surfaces are within `reach` + `skin` of its own (a
-// Verlet list): every pair within `reach` stays listed until some sphere has moved half the
-// skin, and update() rebuilds them before that. The spheres are kept in the order of the grid
+// Verlet list): every pair within `reach` stays listed until the two farthest moves since the
+// build add up to the skin, and update() rebuilds them before that. The spheres are kept in the order of the grid
 // the lists came from, with their positions refreshed at every update, so that a row reads its
 // neighbours from nearby memory. Deterministic: the lists depend on the positions of the builds
 // alone, not on the threads that built them.
@@ -64,16 +64,26 @@ class NeighbourLists {
   // lists would be rebuilt more often than every kUpdatesPerBuild updates, and shrinks back.
   NeighbourLists(double reach, double skin) : reach_(reach), skin_(skin), leastSkin_(skin) {}
 
-  // The positions now (radius: per sphere). Rebuilds the lists (split among the pool's threads
-  // in `parts` parts) when needed; returns whether it did.
-  bool update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool, int parts);
+  // The positions now (radius and value: per sphere, value carried along in sorted order for the
+  // caller, or zeros). Rebuilds the lists when needed and returns whether it did; the work is
+  // split among the pool's threads in `parts` parts.
+  bool update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool, int parts,
+              const Eigen::VectorXd* value = nullptr);
 
   const std::vector<int>& order() const { return grid_.order(); }  // position -> sphere
-  // The spheres in that order, padded with 4 far entries (x, y, z) or zeros (r).
+  const std::vector<int>& rank() const { return rank_; }           // sphere -> position
+  // The spheres in that order, padded with 4 far entries (x, y, z) or zeros (r, value).
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   const std::vector<double>& z() const { return z_; }
   const std::vector<double>& r() const { return r_; }
+  const std::vector<double>& value() const { return v_; }
+  // Where part t of the update's parts begins (t = parts: the end), so that each has about the
+  // same work, counted as list entries plus kRowCost for each row. Part t of the sorted copies
+  // was refreshed by thread t of the pool, whose cache it is then in: its rows are best read
+  // there (a row's result does not depend on the part it is in).
+  int partBegin(int t) const { return bounds_[t]; }
+  static constexpr int kRowCost = 8;
   // The neighbours of the sphere at sorted position s: sorted positions, ascending.
   const int* row(int s, int& count) const {
     count = static_cast<int>(start_[s + 1] - start_[s]);
@@ -89,15 +99,18 @@ class NeighbourLists {
  private:
   void build(int begin, int end, std::vector<int>& out, std::vector<int>& counts,
              std::vector<std::pair<int, int>>& runs) const;
+  int balancedBound(int t, int parts) const;
 
   static constexpr int kUpdatesPerBuild = 12;
   double reach_, skin_, leastSkin_;
   long long updatesSinceBuild_ = 0;
   CellGrid grid_;
   Points built_;
+  Eigen::VectorXd moved_;  // squared moves since the build
   int parts_ = 0;
   long long builds_ = 0;
-  std::vector<double> x_, y_, z_, r_;
+  std::vector<double> x_, y_, z_, r_, v_;
+  std::vector<int> rank_, bounds_;
   std::vector<long long> start_;
   std::vector<int> entries_;
   struct alignas(128) Part {  // one per thread, on cache lines of its own
