@@ -490,7 +490,7 @@ long long Controller::pairTermsPerCall() const {
   return moving + fixed;
 }
 
-void Controller::localRows(int begin, int end, double sign, Scratch& sc) {
+void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points* direct) {
   const Model& m = model_;
   const double range = m.interactionRange();
   const NeighbourLists& a = *lists_;
@@ -526,9 +526,16 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc) {
       }
     }
     sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
+    const double xi[3] = {row.xi, row.yi, row.zi};
+    if (direct) {
+      for (int k = 0; k < 3; ++k)
+        (*direct)(i, k) = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
+      low_(i) = r.low;
+      f_(i) = r.sums(0);
+      continue;
+    }
     // In sorted order: threads writing rows of random objects would share cache lines.
     SortedRow& o = sortedRows_[si];
-    const double xi[3] = {row.xi, row.yi, row.zi};
     for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
     o.low = r.low;
     o.f = r.sums(0);
@@ -571,23 +578,22 @@ void Controller::compute(const Points& x, Points& out, double sign) {
     const int parts = pool_ != nullptr && n >= kThreadedLocalRows ? std::min(pool_->size(), n) : 1;
     lists_->update(x, model_.objectRadius(), pool_, parts, &g_);
     for (Scratch& sc : scratch_) sc.terms = 0;
-    sortedRows_.resize(n);
-    // Then the rows in parts of equal work, written in sorted order, and copied back to the
-    // objects' order in parts of the objects (threads writing rows of random objects would
-    // share cache lines).
-    auto copyBack = [&](int begin, int end) {
-      const std::vector<int>& rank = lists_->rank();
-      for (int i = begin; i < end; ++i) {
-        const SortedRow& o = sortedRows_[rank[i]];
-        out(i, 0) = o.u[0], out(i, 1) = o.u[1], out(i, 2) = o.u[2];
-        low_(i) = o.low;
-        f_(i) = o.f;
-      }
-    };
     if (parts <= 1) {
-      localRows(0, n, sign, scratch_[0]);
-      copyBack(0, n);
+      localRows(0, n, sign, scratch_[0], &out);
     } else {
+      // The rows in parts of equal work, written in sorted order, then copied back to the
+      // objects' order in parts of the objects (threads writing rows of random objects would
+      // share cache lines).
+      sortedRows_.resize(n);
+      auto copyBack = [&](int begin, int end) {
+        const std::vector<int>& rank = lists_->rank();
+        for (int i = begin; i < end; ++i) {
+          const SortedRow& o = sortedRows_[rank[i]];
+          out(i, 0) = o.u[0], out(i, 1) = o.u[1], out(i, 2) = o.u[2];
+          low_(i) = o.low;
+          f_(i) = o.f;
+        }
+      };
       pool_->run(parts, [&](int t) {
         localRows(lists_->partBegin(t), lists_->partBegin(t + 1), sign, scratch_[t]);
       });

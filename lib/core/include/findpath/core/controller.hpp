@@ -71,7 +71,9 @@ class Controller {
  private:
   struct Scratch;
   void rows(const Points& x, Points& out, int begin, int end, double sign);
-  void localRows(int begin, int end, double sign, Scratch& scratch);
+  // The local L's rows of sorted positions [begin, end): into `direct` (and low_, f_) where
+  // given, else into sortedRows_.
+  void localRows(int begin, int end, double sign, Scratch& scratch, Points* direct = nullptr);
   void compute(const Points& x, Points& out, double sign);
   void gyroscopic(const Points& x, const Points& v, Points& u);
 
