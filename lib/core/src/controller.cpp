@@ -260,7 +260,8 @@ struct Neighbours {
   }
   // The entries at `index` (len of them) of arrays x, y, z, r, g (the sorted swarm), the
   // pair parameters left for the caller.
-  void gather(const int* index, int len, const NeighbourLists& a) {
+  // (radius: whether to gather r too).
+  void gather(const int* index, int len, const NeighbourLists& a, bool radius = true) {
     if (len + kWide > static_cast<int>(x.size())) {
       for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (len + kWide));
     }
@@ -271,9 +272,16 @@ struct Neighbours {
     double* __restrict og = g.data();
     const double *ax = a.x().data(), *ay = a.y().data(), *az = a.z().data(), *ar = a.r().data(),
                  *ag = a.value().data();
-    for (int e = 0; e < len; ++e) {
-      const int s = index[e];
-      ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], orad[e] = ar[s], og[e] = ag[s];
+    if (radius) {
+      for (int e = 0; e < len; ++e) {
+        const int s = index[e];
+        ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], orad[e] = ar[s], og[e] = ag[s];
+      }
+    } else {
+      for (int e = 0; e < len; ++e) {
+        const int s = index[e];
+        ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], og[e] = ag[s];
+      }
     }
     count = len;
   }
@@ -357,7 +365,9 @@ RowSums localSums(const LocalRow& r, const Neighbours& nb) {
 // neighbours gathered and padded to whole lanes of 4. A neighbour beyond reach, or a padding
 // lane, adds exact zeros (the barrier and its derivative vanish there): no mask is needed, and
 // Eigen 3.4 would not vectorise one (select() is scalar there).
-template <bool Solid>
+// EqualRadii: every object has row i's radius, so r_j is not gathered (the same bits: r_j + r_i
+// and the rest are computed from the same numbers).
+template <bool Solid, bool EqualRadii>
 RowSums uniformSums(const LocalRow& r, const Neighbours& nb, double beta) {
   using V = Lane<4>;
   Sums<4> s;
@@ -366,7 +376,7 @@ RowSums uniformSums(const LocalRow& r, const Neighbours& nb, double beta) {
     const V dy = r.yi - load<4>(nb.y.data() + j);
     const V dz = r.zi - load<4>(nb.z.data() + j);
     const V q = dx * dx + dy * dy + dz * dz;
-    const V rj = load<4>(nb.r.data() + j);
+    const V rj = EqualRadii ? V::Constant(r.ri) : load<4>(nb.r.data() + j).eval();
     const V gj = load<4>(nb.g.data() + j);
     V c;
     if constexpr (Solid) {
@@ -438,9 +448,11 @@ Controller::Controller(const Model& model, ThreadPool* pool)
       f_(model.objectCount()) {
   if (!model.local()) return;
   rowScratch_ = std::make_unique<Scratch>();
+  const Eigen::VectorXd& rad = model.objectRadius();
+  equalRadii_ = rad.size() > 0 && (rad.array() == rad(0)).all();
   // A skin of 15% of the widest reach: lists about 1.5 times as long as the pairs in reach,
-  // rebuilt after the fastest object has moved about 7% of a reach (measured against 10% and
-  // 25% on a dense 10,000-object swarm: the shortest RK4 step within the noise).
+  // rebuilt once the two fastest objects' moves add up to about 14% of a reach (measured against
+  // 10% and 25% skins on a dense 10,000-object swarm: the same RK4 step within the noise).
   lists_ = std::make_unique<NeighbourLists>(
       model.interactionRange(),
       0.15 * (model.interactionRange() + 2.0 * model.objectRadius().maxCoeff()));
@@ -508,7 +520,7 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
     if (m.defaultBeta() > 0.0 || params) {
       int len = 0;
       const int* list = a.row(si, len);
-      sc.moving.gather(list, len, a);
+      sc.moving.gather(list, len, a, params || !equalRadii_);
       sc.terms += len;
       if (params) {
         for (int e = 0; e < len; ++e) {
@@ -521,8 +533,14 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
                       : localSums<true, false>(row, sc.moving);
       } else {
         sc.moving.pad();
-        r = m.solid() ? uniformSums<true>(row, sc.moving, m.defaultBeta())
-                      : uniformSums<false>(row, sc.moving, m.defaultBeta());
+        const double beta = m.defaultBeta();
+        if (equalRadii_) {
+          r = m.solid() ? uniformSums<true, true>(row, sc.moving, beta)
+                        : uniformSums<false, true>(row, sc.moving, beta);
+        } else {
+          r = m.solid() ? uniformSums<true, false>(row, sc.moving, beta)
+                        : uniformSums<false, false>(row, sc.moving, beta);
+        }
       }
     }
     sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);

@@ -124,6 +124,7 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
                             int parts, const Eigen::VectorXd* value) {
   const int n = static_cast<int>(x.rows());
   const bool threaded = parts > 1 && pool != nullptr;
+  if (!threaded) parts = 1;  // the parts the lists and bounds_ are kept for
   // Two spheres close in by at most the sum of their moves: rebuilt once the two farthest moves
   // add up to 0.95 of the skin.
   bool rebuild = parts != parts_ || built_.rows() != n;
@@ -181,7 +182,6 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     build(n * t / parts, n * (t + 1) / parts, p.entries, p.counts, p.runs);
   };
   if (!threaded) {
-    parts = 1;
     partLists_.resize(1);
     part(0);
   } else {

@@ -18,9 +18,11 @@ inline void relax() {
 #endif
 }
 
-// Spins until done() or kSpin has passed; returns done().
+// Spins until done() or kSpin has passed (not at all where the pool has more threads than the
+// machine has cores: the spinning thread may hold the core the others wait for); returns done().
 template <class Done>
-bool spin(Done done) {
+bool spin(Done done, bool allowed) {
+  if (!allowed) return done();
   const auto until = std::chrono::steady_clock::now() + kSpin;
   for (int k = 1;; ++k) {
     if (done()) return true;
@@ -36,7 +38,9 @@ int resolveThreads(int requested) {
                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-ThreadPool::ThreadPool(int threads) : size_(resolveThreads(threads)) {
+ThreadPool::ThreadPool(int threads)
+    : size_(resolveThreads(threads)),
+      spin_(static_cast<unsigned>(size_) <= std::max(1u, std::thread::hardware_concurrency())) {
   for (int k = 1; k < size_; ++k) threads_.emplace_back(&ThreadPool::worker, this, k);
 }
 
@@ -56,7 +60,7 @@ void ThreadPool::worker(int index) {
       return stop_.load(std::memory_order_acquire) ||
              generation_.load(std::memory_order_acquire) != seen;
     };
-    if (!spin(ready)) {
+    if (!spin(ready, spin_)) {
       std::unique_lock lock(m_);
       start_.wait(lock, ready);
     }
@@ -88,7 +92,7 @@ void ThreadPool::run(int tasks, const std::function<void(int)>& task) {
   start_.notify_all();
   for (int k = 0; k < tasks; k += size_) task(k);
   auto done = [&] { return pending_.load(std::memory_order_acquire) == 0; };
-  if (!spin(done)) {
+  if (!spin(done, spin_)) {
     std::unique_lock lock(m_);
     done_.wait(lock, done);
   }

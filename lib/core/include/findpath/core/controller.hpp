@@ -86,7 +86,8 @@ class Controller {
   // The local L: the objects' neighbour lists (kept across calls), the fixed antitargets' grid
   // (built once), and each thread's gathered neighbours; G_j travels with the lists.
   std::unique_ptr<NeighbourLists> lists_;
-  struct SortedRow {  // a row's results, at its sorted position
+  bool equalRadii_ = false;  // every object has the same radius
+  struct SortedRow {         // a row's results, at its sorted position
     double u[3], low, f;
   };
   std::vector<SortedRow> sortedRows_;

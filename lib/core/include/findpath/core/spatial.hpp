@@ -54,10 +54,10 @@ class SphereGrid {
 
 // For each of n spheres, the others whose surfaces are within `reach` + `skin` of its own (a
 // Verlet list): every pair within `reach` stays listed until the two farthest moves since the
-// build add up to the skin, and update() rebuilds them before that. The spheres are kept in the order of the grid
-// the lists came from, with their positions refreshed at every update, so that a row reads its
-// neighbours from nearby memory. Deterministic: the lists depend on the positions of the builds
-// alone, not on the threads that built them.
+// build add up to the skin, and update() rebuilds them before that. The spheres are kept in the
+// order of the grid the lists came from, with their positions refreshed at every update, so that a
+// row reads its neighbours from nearby memory. Deterministic: the lists depend on the positions of
+// the builds alone, not on the threads that built them.
 class NeighbourLists {
  public:
   // skin: the least skin; it grows (up to 4 times) where the spheres move so fast that the
@@ -65,8 +65,9 @@ class NeighbourLists {
   NeighbourLists(double reach, double skin) : reach_(reach), skin_(skin), leastSkin_(skin) {}
 
   // The positions now (radius and value: per sphere, value carried along in sorted order for the
-  // caller, or zeros). Rebuilds the lists when needed and returns whether it did; the work is
-  // split among the pool's threads in `parts` parts.
+  // caller; without it value() keeps what it held, zeros after a rebuild). Rebuilds the lists
+  // when needed and returns whether it did; the work is split among the pool's threads in
+  // `parts` parts (1 without a pool).
   bool update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool, int parts,
               const Eigen::VectorXd* value = nullptr);
 
@@ -79,9 +80,9 @@ class NeighbourLists {
   const std::vector<double>& r() const { return r_; }
   const std::vector<double>& value() const { return v_; }
   // Where part t of the update's parts begins (t = parts: the end), so that each has about the
-  // same work, counted as list entries plus kRowCost for each row. Part t of the sorted copies
-  // was refreshed by thread t of the pool, whose cache it is then in: its rows are best read
-  // there (a row's result does not depend on the part it is in).
+  // same work, counted as list entries plus kRowCost for each row. Between rebuilds, part t of
+  // the sorted copies is refreshed by thread t of the pool, whose cache it is then in: its rows
+  // are best read there (a row's result does not depend on the part it is in).
   int partBegin(int t) const { return bounds_[t]; }
   static constexpr int kRowCost = 8;
   // The neighbours of the sphere at sorted position s: sorted positions, ascending.

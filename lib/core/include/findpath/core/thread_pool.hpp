@@ -32,6 +32,7 @@ class ThreadPool {
   void worker(int index);
 
   int size_ = 1;
+  bool spin_ = true;  // no more threads than cores: a thread between jobs may spin
   std::mutex m_;
   std::condition_variable start_, done_;
   const std::function<void(int)>* task_ = nullptr;
