@@ -139,6 +139,34 @@ TEST_CASE("The local controller's lists, kept across calls on two threads, give 
   CHECK(two.neighbourListBuilds() < 30);
 }
 
+TEST_CASE("Equal radii take a shortcut that gives the general path's bits", "[controller][local]") {
+  // Every object of a generated swarm has the same radius, and the local controller then leaves
+  // r_j out of its gather. Make one object a little smaller: every row whose neighbours do not
+  // include it must come out the same, to the bit, on the general path.
+  SwarmSpec spec;
+  spec.count = 600;
+  const Scenario same = randomSwarm(spec);
+  Scenario other = same;
+  other.objects[0].radius *= 0.9;
+  const Model a(same), b(other);
+  Controller ca(a), cb(b);
+  Points ua, ub;
+  ca.accelerations(a.initialState().position, a.initialState().velocity, ua);
+  cb.accelerations(b.initialState().position, b.initialState().velocity, ub);
+  const Points& x = a.initialState().position;
+  // Far beyond reach plus any skin of object 0, and near it.
+  const double far = 3.0 * (a.interactionRange() + 2.0 * a.objectRadius().maxCoeff());
+  int compared = 0;
+  for (int i = 1; i < a.objectCount(); ++i) {
+    if ((x.row(i) - x.row(0)).norm() < far) continue;
+    ++compared;
+    INFO("row " << i);
+    CHECK((ua.row(i).array() == ub.row(i).array()).all());
+  }
+  CHECK(compared > a.objectCount() / 2);
+  CHECK(ua.row(0) != ub.row(0));  // the smaller object's own row did change
+}
+
 TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
           "[controller][determinism][gyroscopic]") {
   SwarmSpec spec;
