@@ -272,16 +272,12 @@ struct Neighbours {
     double* __restrict og = g.data();
     const double *ax = a.x().data(), *ay = a.y().data(), *az = a.z().data(), *ar = a.r().data(),
                  *ag = a.value().data();
+    for (int e = 0; e < len; ++e) {
+      const int s = index[e];
+      ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], og[e] = ag[s];
+    }
     if (radius) {
-      for (int e = 0; e < len; ++e) {
-        const int s = index[e];
-        ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], orad[e] = ar[s], og[e] = ag[s];
-      }
-    } else {
-      for (int e = 0; e < len; ++e) {
-        const int s = index[e];
-        ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], og[e] = ag[s];
-      }
+      for (int e = 0; e < len; ++e) orad[e] = ar[index[e]];
     }
     count = len;
   }
@@ -545,18 +541,15 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
     }
     sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
     const double xi[3] = {row.xi, row.yi, row.zi};
-    if (direct) {
-      for (int k = 0; k < 3; ++k)
-        (*direct)(i, k) = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
-      low_(i) = r.low;
-      f_(i) = r.sums(0);
-      continue;
-    }
-    // In sorted order: threads writing rows of random objects would share cache lines.
-    SortedRow& o = sortedRows_[si];
+    SortedRow o{{0.0, 0.0, 0.0}, r.low, r.sums(0)};
     for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
-    o.low = r.low;
-    o.f = r.sums(0);
+    if (direct) {
+      for (int k = 0; k < 3; ++k) (*direct)(i, k) = o.u[k];
+      low_(i) = o.low;
+      f_(i) = o.f;
+    } else {
+      sortedRows_[si] = o;  // in sorted order: threads writing random objects' rows share lines
+    }
   }
 }
 
