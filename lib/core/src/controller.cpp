@@ -3,8 +3,13 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <vector>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 namespace findpath {
 
@@ -14,7 +19,6 @@ namespace {
 constexpr int kWide = 8;
 // Where a padding lane of the local L sits: far enough that its terms are exact zeros, near
 // enough that its squares stay finite.
-constexpr double kFar = NeighbourLists::kFar;
 // Below this many pair terms per call a second thread costs more than it saves.
 constexpr long long kThreadedTerms = 150000;
 // The same for the local L, in rows (each some tens of neighbour terms).
@@ -234,13 +238,95 @@ RowSums rowSums(const Model& m, int i, const Row& moving, const Row& fixed) {
 // share of F_i is alpha psi(W), and of -dL/dx_i the coefficient alpha G_i (-psi'(W)) of
 // (x_i - c), with -psi'(W) = (1 - W/W_R)^2 (1 + 2 W/W_R) / W^2.
 template <int L>
-inline void barrier(const Lane<L>& w, const Lane<L>& wr, Lane<L>& psi, Lane<L>& dpsi) {
+Lane<L> atLeastZero(const Lane<L>& a) {
+  return a.max(0.0);
+}
+
+// Four lanes of doubles for the local L's uniform rows, loaded straight from the lists' records
+// (no gather through memory): AVX registers where the build has them, else plain arrays. Each
+// operation is IEEE's lane by lane, and min and max take their operands in Eigen's order
+// (pmin(a, b) = b < a ? b : a), so every path gives Eigen's bits.
+using Record = NeighbourLists::Record;
+#if defined(__AVX__)
+struct Quad {
+  __m256d v;
+  Quad() = default;
+  Quad(__m256d a) : v(a) {}                 // NOLINT: a register is a Quad
+  Quad(double a) : v(_mm256_set1_pd(a)) {}  // NOLINT: a scalar is broadcast, as Eigen does
+  friend Quad operator+(Quad a, Quad b) { return _mm256_add_pd(a.v, b.v); }
+  friend Quad operator-(Quad a, Quad b) { return _mm256_sub_pd(a.v, b.v); }
+  friend Quad operator*(Quad a, Quad b) { return _mm256_mul_pd(a.v, b.v); }
+  friend Quad operator/(Quad a, Quad b) { return _mm256_div_pd(a.v, b.v); }
+  friend Quad min(Quad a, Quad b) { return _mm256_min_pd(b.v, a.v); }
+  friend Quad atLeastZero(Quad a) { return _mm256_max_pd(_mm256_setzero_pd(), a.v); }
+  // Eigen's predux: (a0 + a2) + (a1 + a3).
+  double sum() const {
+    const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+    return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
+  }
+  double least() const {
+    const __m128d h = _mm_min_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+    return _mm_cvtsd_f64(_mm_min_sd(h, _mm_unpackhi_pd(h, h)));
+  }
+  // Lane k of each from records[index[k]]: four loads and a 4x4 transpose in registers.
+  static void load(const Record* rec, const int* index, Quad& x, Quad& y, Quad& z, Quad& g) {
+    const __m256d r0 = _mm256_load_pd(&rec[index[0]].x), r1 = _mm256_load_pd(&rec[index[1]].x);
+    const __m256d r2 = _mm256_load_pd(&rec[index[2]].x), r3 = _mm256_load_pd(&rec[index[3]].x);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x z, y g
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    x = _mm256_permute2f128_pd(t0, t2, 0x20), z = _mm256_permute2f128_pd(t0, t2, 0x31);
+    y = _mm256_permute2f128_pd(t1, t3, 0x20), g = _mm256_permute2f128_pd(t1, t3, 0x31);
+  }
+  static Quad load(const double* a, const int* index) {
+    return _mm256_set_pd(a[index[3]], a[index[2]], a[index[1]], a[index[0]]);
+  }
+};
+#else
+struct Quad {
+  double v[4];
+  Quad() = default;
+  Quad(double a) : v{a, a, a, a} {}  // NOLINT: a scalar is broadcast, as Eigen does
+  template <class Op>
+  static Quad each(Quad a, Quad b, Op op) {
+    Quad o;
+    for (int k = 0; k < 4; ++k) o.v[k] = op(a.v[k], b.v[k]);
+    return o;
+  }
+  friend Quad operator+(Quad a, Quad b) { return each(a, b, std::plus<>()); }
+  friend Quad operator-(Quad a, Quad b) { return each(a, b, std::minus<>()); }
+  friend Quad operator*(Quad a, Quad b) { return each(a, b, std::multiplies<>()); }
+  friend Quad operator/(Quad a, Quad b) { return each(a, b, std::divides<>()); }
+  friend Quad min(Quad a, Quad b) {
+    return each(a, b, [](double p, double q) { return std::min(p, q); });
+  }
+  friend Quad atLeastZero(Quad a) {
+    return each(a, 0.0, [](double p, double q) { return std::max(p, q); });
+  }
+  double sum() const { return (v[0] + v[2]) + (v[1] + v[3]); }
+  double least() const { return std::min(std::min(v[0], v[2]), std::min(v[1], v[3])); }
+  static void load(const Record* rec, const int* index, Quad& x, Quad& y, Quad& z, Quad& g) {
+    for (int k = 0; k < 4; ++k) {
+      const Record& o = rec[index[k]];
+      x.v[k] = o.x, y.v[k] = o.y, z.v[k] = o.z, g.v[k] = o.value;
+    }
+  }
+  static Quad load(const double* a, const int* index) {
+    Quad o;
+    for (int k = 0; k < 4; ++k) o.v[k] = a[index[k]];
+    return o;
+  }
+};
+#endif
+
+// T: Eigen's lanes or a Quad, with the same operations in the same order.
+template <class T>
+inline void barrier(const T& w, const T& wr, T& psi, T& dpsi) {
   // One division for both 1/W and W/W_R: 1/(W W_R) times W_R or W^2.
-  const Lane<L> both = (w * wr).inverse();
-  const Lane<L> inv = wr * both;
-  const Lane<L> ratio = w * (w * both);  // W / W_R, finite even where W^2 would not be
-  const Lane<L> t = (1.0 - ratio).max(0.0);
-  const Lane<L> t2 = t * t;
+  const T both = 1.0 / (w * wr);
+  const T inv = wr * both;
+  const T ratio = w * (w * both);  // W / W_R, finite even where W^2 would not be
+  const T t = atLeastZero(T(1.0 - ratio));
+  const T t2 = t * t;
   psi = t2 * t * inv;
   dpsi = t2 * (1.0 + 2.0 * ratio) * inv * inv;
 }
@@ -258,38 +344,18 @@ struct Neighbours {
     q[count] = qj;
     ++count;
   }
-  // The entries at `index` (len of them) of arrays x, y, z, r, g (the sorted swarm), the
-  // pair parameters left for the caller.
-  // (radius: whether to gather r too).
-  void gather(const int* index, int len, const NeighbourLists& a, bool radius = true) {
+  // The entries at `index` (len of them) of the sorted swarm's records and radii, the pair
+  // parameters left for the caller.
+  void gather(const int* index, int len, const NeighbourLists& a) {
     if (len + kWide > static_cast<int>(x.size())) {
       for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (len + kWide));
     }
-    double* __restrict ox = x.data();
-    double* __restrict oy = y.data();
-    double* __restrict oz = z.data();
-    double* __restrict orad = r.data();
-    double* __restrict og = g.data();
-    const double *ax = a.x().data(), *ay = a.y().data(), *az = a.z().data(), *ar = a.r().data(),
-                 *ag = a.value().data();
+    const NeighbourLists::Record* rec = a.records().data();
     for (int e = 0; e < len; ++e) {
-      const int s = index[e];
-      ox[e] = ax[s], oy[e] = ay[s], oz[e] = az[s], og[e] = ag[s];
-    }
-    if (radius) {
-      for (int e = 0; e < len; ++e) orad[e] = ar[index[e]];
+      const NeighbourLists::Record& o = rec[index[e]];
+      x[e] = o.x, y[e] = o.y, z[e] = o.z, g[e] = o.value, r[e] = a.r()[index[e]];
     }
     count = len;
-  }
-  // Fill up to a multiple of 4 lanes with entries far away, whose terms are exact zeros.
-  void pad() {
-    for (int k = count; k % 4 != 0; ++k) {
-      if (k + kWide > static_cast<int>(x.size())) {
-        for (auto* v : {&x, &y, &z, &r, &g, &p, &q}) v->resize(2 * (k + kWide));
-      }
-      x[k] = y[k] = z[k] = kFar;
-      r[k] = g[k] = p[k] = q[k] = 0.0;
-    }
   }
 };
 
@@ -310,8 +376,8 @@ inline void localMovingTerm(int j, const LocalRow& r, const Neighbours& nb, Sums
   const Lane<L> rhoJi = Solid ? (rj + r.ri).eval() : Lane<L>::Constant(r.ri);
   const Lane<L> vij = 0.5 * (q - rhoIj * rhoIj), vji = 0.5 * (q - rhoJi * rhoJi);
   Lane<L> psiIj, dIj, psiJi, dJi;
-  barrier<L>(vij, 0.5 * r.range * (2.0 * rhoIj + r.range), psiIj, dIj);
-  barrier<L>(vji, 0.5 * r.range * (2.0 * rhoJi + r.range), psiJi, dJi);
+  barrier<Lane<L>>(vij, 0.5 * r.range * (2.0 * rhoIj + r.range), psiIj, dIj);
+  barrier<Lane<L>>(vji, 0.5 * r.range * (2.0 * rhoJi + r.range), psiJi, dJi);
   const auto onIj = bij > 0.0, onJi = bji > 0.0;
   s.low = s.low.min(onIj.select(vij, std::numeric_limits<double>::infinity()));
   const Lane<L> a = onIj.select(bij * psiIj, 0.0);
@@ -333,7 +399,7 @@ inline void localFixedTerm(int k, const LocalRow& r, const Neighbours& nb, Sums<
   if constexpr (Solid) rho += r.ri;
   const Lane<L> w = 0.5 * (q - rho * rho);
   Lane<L> psi, d;
-  barrier<L>(w, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
+  barrier<Lane<L>>(w, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
   const Lane<L> alpha = load<L>(nb.p.data() + k);
   const auto on = alpha > 0.0;
   s.low = s.low.min(on.select(w, std::numeric_limits<double>::infinity()));
@@ -357,49 +423,58 @@ RowSums localSums(const LocalRow& r, const Neighbours& nb) {
   });
 }
 
-// Row r's moving terms where every pair has the same beta (no pair override), over its
-// neighbours gathered and padded to whole lanes of 4. A neighbour beyond reach, or a padding
-// lane, adds exact zeros (the barrier and its derivative vanish there): no mask is needed, and
-// Eigen 3.4 would not vectorise one (select() is scalar there).
-// EqualRadii: every object has row i's radius, so r_j is not gathered (the same bits: r_j + r_i
+// Row r's moving terms where every pair has the same beta (no pair override), over its list
+// (sorted positions, len of them) four at a time, the last four filled up with `far`, a padding
+// record. A neighbour beyond reach, or a padding lane, adds exact zeros (the barrier and its
+// derivative vanish there): no mask is needed.
+// EqualRadii: every object has row i's radius, so r_j is not loaded (the same bits: r_j + r_i
 // and the rest are computed from the same numbers).
 template <bool Solid, bool EqualRadii>
-RowSums uniformSums(const LocalRow& r, const Neighbours& nb, double beta) {
-  using V = Lane<4>;
-  Sums<4> s;
-  for (int j = 0; j < nb.count; j += 4) {
-    const V dx = r.xi - load<4>(nb.x.data() + j);
-    const V dy = r.yi - load<4>(nb.y.data() + j);
-    const V dz = r.zi - load<4>(nb.z.data() + j);
-    const V q = dx * dx + dy * dy + dz * dz;
-    const V rj = EqualRadii ? V::Constant(r.ri) : load<4>(nb.r.data() + j).eval();
-    const V gj = load<4>(nb.g.data() + j);
-    V c;
+RowSums uniformSums(const LocalRow& r, const NeighbourLists& lists, const int* list, int len,
+                    int far, double beta) {
+  const Record* rec = lists.records().data();
+  const double* radius = lists.r().data();
+  Quad f = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
+  Quad low = std::numeric_limits<double>::infinity();
+  auto four = [&](const int* index) {
+    Quad x, y, z, gj;
+    Quad::load(rec, index, x, y, z, gj);
+    const Quad dx = r.xi - x, dy = r.yi - y, dz = r.zi - z;
+    const Quad q = dx * dx + dy * dy + dz * dz;
+    const Quad rj = EqualRadii ? Quad(r.ri) : Quad::load(radius, index);
+    Quad c;
     if constexpr (Solid) {
       // One sphere of radius r_i + r_j for both V_ij and V_ji: one barrier.
-      const V rho = rj + r.ri;
-      const V v = 0.5 * (q - rho * rho);
-      V psi, d;
-      barrier<4>(v, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
-      s.low = s.low.min(v);
-      s.f += beta * psi;
+      const Quad rho = rj + r.ri;
+      const Quad v = 0.5 * (q - rho * rho);
+      Quad psi, d;
+      barrier<Quad>(v, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
+      low = min(low, v);
+      f = f + beta * psi;
       c = beta * d * (r.gi + r.sign * gj);
     } else {
-      const V vij = 0.5 * (q - rj * rj), vji = 0.5 * (q - r.ri * r.ri);
-      V psiIj, dIj, psiJi, dJi;
-      barrier<4>(vij, 0.5 * r.range * (2.0 * rj + r.range), psiIj, dIj);
-      barrier<4>(vji, V::Constant(0.5 * r.range * (2.0 * r.ri + r.range)), psiJi, dJi);
-      s.low = s.low.min(vij);
-      s.f += beta * psiIj;
+      const Quad vij = 0.5 * (q - rj * rj), vji = 0.5 * (q - r.ri * r.ri);
+      Quad psiIj, dIj, psiJi, dJi;
+      barrier<Quad>(vij, 0.5 * r.range * (2.0 * rj + r.range), psiIj, dIj);
+      barrier<Quad>(vji, 0.5 * r.range * (2.0 * r.ri + r.range), psiJi, dJi);
+      low = min(low, vij);
+      f = f + beta * psiIj;
       c = beta * (r.gi * dIj + r.sign * gj * dJi);
     }
-    s.x += c * dx;
-    s.y += c * dy;
-    s.z += c * dz;
+    sx = sx + c * dx;
+    sy = sy + c * dy;
+    sz = sz + c * dz;
+  };
+  int e = 0;
+  for (; e + 4 <= len; e += 4) four(list + e);
+  if (e < len) {
+    int last[4];
+    for (int k = 0; k < 4; ++k) last[k] = e + k < len ? list[e + k] : far;
+    four(last);
   }
   RowSums out;
-  out.sums << s.f.sum(), s.x.sum(), s.y.sum(), s.z.sum();
-  out.low = s.low.minCoeff();
+  out.sums << f.sum(), sx.sum(), sy.sum(), sz.sum();
+  out.low = low.least();
   return out;
 }
 
@@ -507,18 +582,19 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
   // Rows in cell order: neighbouring rows read the same part of the sorted arrays.
   // Each row's own numbers from the sorted arrays too: read in order, they stream from the cache
   // of the thread that wrote them, where x(i, .) of random objects would cost a transfer each.
-  const double *sx = a.x().data(), *sy = a.y().data(), *sz = a.z().data(), *sr = a.r().data();
+  const NeighbourLists::Record* rec = a.records().data();
+  const int far = m.objectCount();  // a padding record
   for (int si = begin; si < end; ++si) {
     const int i = order[si];
-    const LocalRow row{sx[si], sy[si], sz[si], a.value()[si], sr[si], sign, range};
+    const LocalRow row{rec[si].x, rec[si].y, rec[si].z, rec[si].value, a.r()[si], sign, range};
     const Model::RowParams* params = m.rowParams(i);
     RowSums r;
     if (m.defaultBeta() > 0.0 || params) {
       int len = 0;
       const int* list = a.row(si, len);
-      sc.moving.gather(list, len, a, params || !equalRadii_);
       sc.terms += len;
       if (params) {
+        sc.moving.gather(list, len, a);
         for (int e = 0; e < len; ++e) {
           const int j = order[list[e]];
           sc.moving.p[e] = params->betaRow(j);
@@ -528,14 +604,13 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
         r = m.solid() ? localSums<true, true>(row, sc.moving)
                       : localSums<true, false>(row, sc.moving);
       } else {
-        sc.moving.pad();
         const double beta = m.defaultBeta();
         if (equalRadii_) {
-          r = m.solid() ? uniformSums<true, true>(row, sc.moving, beta)
-                        : uniformSums<false, true>(row, sc.moving, beta);
+          r = m.solid() ? uniformSums<true, true>(row, a, list, len, far, beta)
+                        : uniformSums<false, true>(row, a, list, len, far, beta);
         } else {
-          r = m.solid() ? uniformSums<true, false>(row, sc.moving, beta)
-                        : uniformSums<false, false>(row, sc.moving, beta);
+          r = m.solid() ? uniformSums<true, false>(row, a, list, len, far, beta)
+                        : uniformSums<false, false>(row, a, list, len, far, beta);
         }
       }
     }

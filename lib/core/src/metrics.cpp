@@ -307,8 +307,8 @@ struct RunMonitor::Impl {
         const int* list = a.row(si, count);
         for (int e = 0; e < count; ++e) {
           const int s = list[e];
-          const double dx = a.x()[si] - a.x()[s], dy = a.y()[si] - a.y()[s],
-                       dz = a.z()[si] - a.z()[s];
+          const NeighbourLists::Record &at = a.records()[si], &o = a.records()[s];
+          const double dx = at.x - o.x, dy = at.y - o.y, dz = at.z - o.z;
           const double rj = a.r()[s];
           const double limit = reach + ri + rj;
           const double q = dx * dx + dy * dy + dz * dz;

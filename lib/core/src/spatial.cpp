@@ -152,9 +152,8 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     // Cells of half the widest reach, looked at two each way: 125 half cells hold 0.58 of the
     // volume of 27 whole ones, so fewer candidates.
     grid_.build(x, 0.5 * (reach_ + skin_ + 2.0 * (n ? radius.maxCoeff() : 0.0)));
-    for (auto* v : {&x_, &y_, &z_}) v->assign(n + 4, kFar);
+    records_.assign(n + 4, Record{kFar, kFar, kFar, 0.0});
     r_.assign(n + 4, 0.0);
-    v_.assign(n + 4, 0.0);
     rank_.resize(n);
     for (int s = 0; s < n; ++s) rank_[grid_.order()[s]] = s;
   }
@@ -163,8 +162,9 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     const std::vector<int>& order = grid_.order();
     for (int s = begin; s < end; ++s) {
       const int j = order[s];
-      x_[s] = x(j, 0), y_[s] = x(j, 1), z_[s] = x(j, 2), r_[s] = radius(j);
-      if (value) v_[s] = (*value)(j);
+      Record& o = records_[s];
+      o.x = x(j, 0), o.y = x(j, 1), o.z = x(j, 2), r_[s] = radius(j);
+      if (value) o.value = (*value)(j);
     }
   };
   if (threaded && !rebuild) {
@@ -237,11 +237,13 @@ void NeighbourLists::build(int begin, int end, std::vector<int>& out, std::vecto
     out.resize(at + total);
     int* o = out.data() + at;
     int kept = 0;
-    const double xi = x_[si], yi = y_[si], zi = z_[si], reachI = reach + r_[si];
+    const Record& own = records_[si];
+    const double xi = own.x, yi = own.y, zi = own.z, reachI = reach + r_[si];
     // Without a branch per candidate: each is written, and kept if within reach + skin.
     for (const auto& [b, e] : runs) {
       for (int s = b; s < e; ++s) {
-        const double dx = xi - x_[s], dy = yi - y_[s], dz = zi - z_[s];
+        const Record& c = records_[s];
+        const double dx = xi - c.x, dy = yi - c.y, dz = zi - c.z;
         const double limit = reachI + r_[s];
         o[kept] = s;
         kept += (dx * dx + dy * dy + dz * dz < limit * limit) & (s != si);

@@ -73,12 +73,14 @@ class NeighbourLists {
 
   const std::vector<int>& order() const { return grid_.order(); }  // position -> sphere
   const std::vector<int>& rank() const { return rank_; }           // sphere -> position
-  // The spheres in that order, padded with 4 far entries (x, y, z) or zeros (r, value).
-  const std::vector<double>& x() const { return x_; }
-  const std::vector<double>& y() const { return y_; }
-  const std::vector<double>& z() const { return z_; }
+  // A sphere's centre and value, together: a row reads four neighbours' records as four loads.
+  struct alignas(32) Record {
+    double x, y, z, value;
+  };
+  // The spheres in that order, padded with 4 far records (value 0) and radii 0: position n is
+  // one of them.
+  const std::vector<Record>& records() const { return records_; }
   const std::vector<double>& r() const { return r_; }
-  const std::vector<double>& value() const { return v_; }
   // Where part t of the update's parts begins (t = parts: the end), so that each has about the
   // same work, counted as list entries plus kRowCost for each row. Between rebuilds, part t of
   // the sorted copies is refreshed by thread t of the pool, whose cache it is then in: its rows
@@ -110,7 +112,8 @@ class NeighbourLists {
   Eigen::VectorXd moved_;  // squared moves since the build
   int parts_ = 0;
   long long builds_ = 0;
-  std::vector<double> x_, y_, z_, r_, v_;
+  std::vector<Record> records_;
+  std::vector<double> r_;
   std::vector<int> rank_, bounds_;
   std::vector<long long> start_;
   std::vector<int> entries_;
