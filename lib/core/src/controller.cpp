@@ -318,17 +318,23 @@ struct Quad {
 };
 #endif
 
-// T: Eigen's lanes or a Quad, with the same operations in the same order.
+// T: Eigen's lanes or a Quad, with the same operations in the same order. invWr = 1 / W_R.
 template <class T>
-inline void barrier(const T& w, const T& wr, T& psi, T& dpsi) {
-  // One division for both 1/W and W/W_R: 1/(W W_R) times W_R or W^2.
-  const T both = 1.0 / (w * wr);
-  const T inv = wr * both;
-  const T ratio = w * (w * both);  // W / W_R, finite even where W^2 would not be
+inline void barrier(const T& w, const T& invWr, T& psi, T& dpsi) {
+  const T inv = 1.0 / w;
+  const T ratio = w * invWr;  // W / W_R
   const T t = atLeastZero(T(1.0 - ratio));
   const T t2 = t * t;
   psi = t2 * t * inv;
+  // Left to right: a padding lane's t = 0 makes every product an exact 0, where inv^2 would
+  // underflow (a slow assist on every such lane).
   dpsi = t2 * (1.0 + 2.0 * ratio) * inv * inv;
+}
+
+// 1 / W_R for avoided radius rho: W_R = R (2 rho + R) / 2.
+template <class T>
+inline T inverseReach(const T& rho, double range) {
+  return 1.0 / (0.5 * range * (2.0 * rho + range));
 }
 
 // What row i reads of its neighbours, gathered into contiguous arrays (within reach only).
@@ -376,8 +382,8 @@ inline void localMovingTerm(int j, const LocalRow& r, const Neighbours& nb, Sums
   const Lane<L> rhoJi = Solid ? (rj + r.ri).eval() : Lane<L>::Constant(r.ri);
   const Lane<L> vij = 0.5 * (q - rhoIj * rhoIj), vji = 0.5 * (q - rhoJi * rhoJi);
   Lane<L> psiIj, dIj, psiJi, dJi;
-  barrier<Lane<L>>(vij, 0.5 * r.range * (2.0 * rhoIj + r.range), psiIj, dIj);
-  barrier<Lane<L>>(vji, 0.5 * r.range * (2.0 * rhoJi + r.range), psiJi, dJi);
+  barrier<Lane<L>>(vij, inverseReach<Lane<L>>(rhoIj, r.range), psiIj, dIj);
+  barrier<Lane<L>>(vji, inverseReach<Lane<L>>(rhoJi, r.range), psiJi, dJi);
   const auto onIj = bij > 0.0, onJi = bji > 0.0;
   s.low = s.low.min(onIj.select(vij, std::numeric_limits<double>::infinity()));
   const Lane<L> a = onIj.select(bij * psiIj, 0.0);
@@ -399,7 +405,7 @@ inline void localFixedTerm(int k, const LocalRow& r, const Neighbours& nb, Sums<
   if constexpr (Solid) rho += r.ri;
   const Lane<L> w = 0.5 * (q - rho * rho);
   Lane<L> psi, d;
-  barrier<Lane<L>>(w, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
+  barrier<Lane<L>>(w, inverseReach<Lane<L>>(rho, r.range), psi, d);
   const Lane<L> alpha = load<L>(nb.p.data() + k);
   const auto on = alpha > 0.0;
   s.low = s.low.min(on.select(w, std::numeric_limits<double>::infinity()));
@@ -426,14 +432,18 @@ RowSums localSums(const LocalRow& r, const Neighbours& nb) {
 // Row r's moving terms where every pair has the same beta (no pair override), over its list
 // (sorted positions, len of them) four at a time, the last four filled up with `far`, a padding
 // record. A neighbour beyond reach, or a padding lane, adds exact zeros (the barrier and its
-// derivative vanish there): no mask is needed.
-// EqualRadii: every object has row i's radius, so r_j is not loaded (the same bits: r_j + r_i
-// and the rest are computed from the same numbers).
-template <bool Solid, bool EqualRadii>
-RowSums uniformSums(const LocalRow& r, const NeighbourLists& lists, const int* list, int len,
-                    int far, double beta) {
+// derivative vanish there): no mask is needed. beta multiplies the row's sums once, at the end.
+// EqualRadii: every object has row i's radius, so r_j is not loaded and 1/W_R is the row's (the
+// same bits: r_j + r_i and the rest are computed from the same numbers).
+// Plus: the gradient controller (sign +1, G_i + G_j), else the paper's (G_i - G_j).
+template <bool Solid, bool EqualRadii, bool Plus>
+[[gnu::flatten]] RowSums uniformSums(const LocalRow& r, const NeighbourLists& lists,
+                                     const int* list, int len, int far, double beta) {
   const Record* rec = lists.records().data();
   const double* radius = lists.r().data();
+  // 1/W_R of V_ij (A_i's centre kept out of rho_ij), where it is the same for every lane, and of
+  // V_ji under point avoidance (rho_ji = r_i).
+  const double ownInvWr = inverseReach(Solid ? r.ri + r.ri : r.ri, r.range);
   Quad f = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
   Quad low = std::numeric_limits<double>::infinity();
   auto four = [&](const int* index) {
@@ -448,18 +458,19 @@ RowSums uniformSums(const LocalRow& r, const NeighbourLists& lists, const int* l
       const Quad rho = rj + r.ri;
       const Quad v = 0.5 * (q - rho * rho);
       Quad psi, d;
-      barrier<Quad>(v, 0.5 * r.range * (2.0 * rho + r.range), psi, d);
+      barrier<Quad>(v, EqualRadii ? Quad(ownInvWr) : inverseReach(rho, r.range), psi, d);
       low = min(low, v);
-      f = f + beta * psi;
-      c = beta * d * (r.gi + r.sign * gj);
+      f = f + psi;
+      c = d * (Plus ? r.gi + gj : r.gi - gj);
     } else {
       const Quad vij = 0.5 * (q - rj * rj), vji = 0.5 * (q - r.ri * r.ri);
       Quad psiIj, dIj, psiJi, dJi;
-      barrier<Quad>(vij, 0.5 * r.range * (2.0 * rj + r.range), psiIj, dIj);
-      barrier<Quad>(vji, 0.5 * r.range * (2.0 * r.ri + r.range), psiJi, dJi);
+      const Quad invIj = EqualRadii ? Quad(ownInvWr) : inverseReach(rj, r.range);
+      barrier<Quad>(vij, invIj, psiIj, dIj);
+      barrier<Quad>(vji, ownInvWr, psiJi, dJi);
       low = min(low, vij);
-      f = f + beta * psiIj;
-      c = beta * (r.gi * dIj + r.sign * gj * dJi);
+      f = f + psiIj;
+      c = Plus ? r.gi * dIj + gj * dJi : r.gi * dIj - gj * dJi;
     }
     sx = sx + c * dx;
     sy = sy + c * dy;
@@ -473,9 +484,34 @@ RowSums uniformSums(const LocalRow& r, const NeighbourLists& lists, const int* l
     four(last);
   }
   RowSums out;
-  out.sums << f.sum(), sx.sum(), sy.sum(), sz.sum();
+  out.sums << beta * f.sum(), beta * sx.sum(), beta * sy.sum(), beta * sz.sum();
   out.low = low.least();
   return out;
+}
+
+// uniformSums for the run's kind: solid or point, equal radii or not, gradient or paper.
+RowSums uniformRow(const LocalRow& r, const NeighbourLists& lists, const int* list, int len,
+                   int far, double beta, bool solid, bool equal) {
+  const bool plus = r.sign > 0.0;
+  const int kind = (solid ? 4 : 0) + (equal ? 2 : 0) + (plus ? 1 : 0);
+  switch (kind) {
+    case 7:
+      return uniformSums<true, true, true>(r, lists, list, len, far, beta);
+    case 6:
+      return uniformSums<true, true, false>(r, lists, list, len, far, beta);
+    case 5:
+      return uniformSums<true, false, true>(r, lists, list, len, far, beta);
+    case 4:
+      return uniformSums<true, false, false>(r, lists, list, len, far, beta);
+    case 3:
+      return uniformSums<false, true, true>(r, lists, list, len, far, beta);
+    case 2:
+      return uniformSums<false, true, false>(r, lists, list, len, far, beta);
+    case 1:
+      return uniformSums<false, false, true>(r, lists, list, len, far, beta);
+    default:
+      return uniformSums<false, false, false>(r, lists, list, len, far, beta);
+  }
 }
 
 // Row i's fixed antitargets within reach, from their static grid (index: grid entry -> fixed
@@ -604,17 +640,10 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
         r = m.solid() ? localSums<true, true>(row, sc.moving)
                       : localSums<true, false>(row, sc.moving);
       } else {
-        const double beta = m.defaultBeta();
-        if (equalRadii_) {
-          r = m.solid() ? uniformSums<true, true>(row, a, list, len, far, beta)
-                        : uniformSums<false, true>(row, a, list, len, far, beta);
-        } else {
-          r = m.solid() ? uniformSums<true, false>(row, a, list, len, far, beta)
-                        : uniformSums<false, false>(row, a, list, len, far, beta);
-        }
+        r = uniformRow(row, a, list, len, far, m.defaultBeta(), m.solid(), equalRadii_);
       }
     }
-    sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
+    if (!fixedGrid_.empty()) sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
     const double xi[3] = {row.xi, row.yi, row.zi};
     SortedRow o{{0.0, 0.0, 0.0}, r.low, r.sums(0)};
     for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);

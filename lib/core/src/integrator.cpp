@@ -17,6 +17,8 @@ constexpr double kDivergedGrowth = 100.0;
 constexpr double kRelativeTolerance = 1e-6, kAbsoluteTolerance = 1e-6;
 // A rise of L beyond this fraction of L(0) is not rounding (as metrics.cpp counts it).
 constexpr double kCertificateSlack = 1e-12;
+// Below this many objects a second thread costs the stages' arithmetic more than it saves.
+constexpr int kThreadedRows = 2000;
 
 // Dormand and Prince's 5(4) pair (J. Comp. Appl. Math. 6, 1980): a, the 5th-order weights (the
 // last row of a, first same as last) and the 4th-order ones for the error.
@@ -34,9 +36,12 @@ constexpr double kB4[7] = {5179.0 / 57600, 0,       7571.0 / 16695, 393.0 / 640,
 }  // namespace
 
 Integrator::Integrator(const Model& model, ThreadPool* pool)
-    : model_(model), controller_(model, pool) {
+    : model_(model), pool_(pool), controller_(model, pool) {
   x_ = model.initialState().position;
   v_ = model.initialState().velocity;
+  // The stages are written in parts, each by one thread: sized once.
+  for (Points* p : {&xs_, &vs_, &v2_, &v3_, &k2_, &k3_, &k4_, &xn_, &vn_, &un_})
+    p->resize(x_.rows(), 3);
   controller_.accelerations(x_, v_, u_);
   l_ = controller_.liapunov(v_);
   limit_ = kDivergedGrowth * l_;
@@ -57,31 +62,53 @@ std::string Integrator::advanceTo(double t1) {
   return why;
 }
 
+// f(begin, end) over ranges of the objects that together cover them, split among the pool's
+// threads where the scene is large enough to pay for it. Each object's numbers come from its own
+// rows alone, so the bits are the same for any split.
+void Integrator::inParts(const std::function<void(int, int)>& f) {
+  const int n = model_.objectCount();
+  const int parts = pool_ != nullptr && n >= kThreadedRows ? std::min(pool_->size(), n) : 1;
+  if (parts <= 1) {
+    f(0, n);
+    return;
+  }
+  pool_->run(parts, [&](int t) { f(n * t / parts, n * (t + 1) / parts); });
+}
+
 // One step of classical RK4; k1 = (v, a(x, v)) is already known: the control at the state.
 std::string Integrator::rk4Step(double h, double t1) {
   Controller& c = controller_;
-  xs_ = x_ + 0.5 * h * v_;
-  v2_ = v_ + 0.5 * h * u_;
+  auto stage = [&](double a, const Points& dx, const Points& dv, Points& x, Points& v) {
+    inParts([&](int b, int e) {
+      x.middleRows(b, e - b) = x_.middleRows(b, e - b) + a * h * dx.middleRows(b, e - b);
+      v.middleRows(b, e - b) = v_.middleRows(b, e - b) + a * h * dv.middleRows(b, e - b);
+    });
+  };
+  stage(0.5, v_, u_, xs_, v2_);
   c.accelerations(xs_, v2_, k2_);
-  xs_ = x_ + 0.5 * h * v2_;
-  v3_ = v_ + 0.5 * h * k2_;
+  stage(0.5, v2_, k2_, xs_, v3_);
   c.accelerations(xs_, v3_, k3_);
-  xs_ = x_ + h * v3_;
-  vs_ = v_ + h * k3_;
+  stage(1.0, v3_, k3_, xs_, vs_);
   c.accelerations(xs_, vs_, k4_);
-  xn_ = x_ + (h / 6.0) * (v_ + 2.0 * v2_ + 2.0 * v3_ + vs_);
-  vn_ = v_ + (h / 6.0) * (u_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
-  Points un;
-  c.accelerations(xn_, vn_, un);
+  inParts([&](int b, int e) {
+    const int len = e - b;
+    xn_.middleRows(b, len) =
+        x_.middleRows(b, len) + (h / 6.0) * (v_.middleRows(b, len) + 2.0 * v2_.middleRows(b, len) +
+                                             2.0 * v3_.middleRows(b, len) + vs_.middleRows(b, len));
+    vn_.middleRows(b, len) =
+        v_.middleRows(b, len) + (h / 6.0) * (u_.middleRows(b, len) + 2.0 * k2_.middleRows(b, len) +
+                                             2.0 * k3_.middleRows(b, len) + k4_.middleRows(b, len));
+  });
+  c.accelerations(xn_, vn_, un_);
   const double l = c.liapunov(vn_);
   ++stats_.steps;
   stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
-  if (!xn_.allFinite() || !vn_.allFinite() || !un.allFinite() || !c.inDomain() || !(l <= limit_)) {
+  if (!xn_.allFinite() || !vn_.allFinite() || !un_.allFinite() || !c.inDomain() || !(l <= limit_)) {
     return describeFailure(model_, xn_, vn_, t1);
   }
   x_.swap(xn_);
   v_.swap(vn_);
-  u_ = std::move(un);
+  u_.swap(un_);
   l_ = l;
   t_ = t1;
   return {};

@@ -4,6 +4,7 @@
 // and L at each grid point.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -42,15 +43,17 @@ class Integrator {
 
  private:
   std::string rk4Step(double h, double t1);
+  void inParts(const std::function<void(int, int)>& f);
   std::string adaptiveTo(double t1);
 
   const Model& model_;
+  ThreadPool* pool_;
   Controller controller_;
   double t_ = 0.0, l_ = 0.0, limit_ = 0.0;
   Points x_, v_, u_;
   // Scratch of the stages, allocated once.
   Points xs_, vs_, v2_, v3_, k2_, k3_, k4_;
-  Points kx_[7], kv_[7], xn_, vn_;
+  Points kx_[7], kv_[7], xn_, vn_, un_;
   double h_ = 0.0;      // the adaptive step to try next
   double scale_ = 1.0;  // the scene's size, for the absolute tolerance
   IntegrationStats stats_;
