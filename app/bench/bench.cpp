@@ -5,6 +5,7 @@
 #include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/spatial.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/physics/bullet_engine.hpp"
@@ -120,6 +121,30 @@ void controllerLocal(benchmark::State& state) {
 BENCHMARK(controllerLocal)
     ->ArgNames({"n", "threads"})
     ->ArgsProduct({{1000, 10000}, {1, 2}})
+    ->UseRealTime();
+
+// One build of the local L's neighbour lists (the grid, the sorted records, the lists of pairs
+// within reach plus the least skin), as a run rebuilds them every few calls. Arguments: n,
+// threads. entries: the pairs listed.
+void neighbourListBuild(benchmark::State& state) {
+  const fp::Model model = swarm(static_cast<int>(state.range(0)));
+  const int threads = static_cast<int>(state.range(1));
+  fp::ThreadPool pool(threads);
+  const double reach = model.interactionRange();
+  const double skin = 0.15 * (reach + 2.0 * model.objectRadius().maxCoeff());
+  long long entries = 0;
+  for (auto _ : state) {
+    fp::NeighbourLists lists(reach, skin);
+    lists.update(model.initialState().position, model.objectRadius(), &pool, threads);
+    entries = lists.entries();
+    benchmark::DoNotOptimize(entries);
+  }
+  state.counters["entries"] = static_cast<double>(entries);
+}
+BENCHMARK(neighbourListBuild)
+    ->ArgNames({"n", "threads"})
+    ->ArgsProduct({{10000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // One RK4 step (four controller calls and the stage arithmetic) of the swarm with the local L,

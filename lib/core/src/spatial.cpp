@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 namespace findpath {
 
 namespace {
@@ -149,9 +153,11 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
   }
   if (rebuild) {
     updatesSinceBuild_ = 0;
-    // Cells of half the widest reach, looked at two each way: 125 half cells hold 0.58 of the
-    // volume of 27 whole ones, so fewer candidates.
-    grid_.build(x, 0.5 * (reach_ + skin_ + 2.0 * (n ? radius.maxCoeff() : 0.0)));
+    // Cells of the widest reach, the 27 around a sphere's own looked at (in 9 runs of 3). Half
+    // cells, 125 of them, would hold 0.58 of the candidates, but each has under one sphere in a
+    // swarm spaced 8 radii apart: their runs cost more than the candidates they save (a build of
+    // 10,000: 1.1 against 3.3 ms on one thread).
+    grid_.build(x, reach_ + skin_ + 2.0 * (n ? radius.maxCoeff() : 0.0));
     records_.assign(n + 4, Record{kFar, kFar, kFar, 0.0});
     r_.assign(n + 4, 0.0);
     rank_.resize(n);
@@ -179,7 +185,7 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
   partLists_.resize(std::max(1, parts));
   auto part = [&](int t) {
     Part& p = partLists_[t];
-    build(n * t / parts, n * (t + 1) / parts, p.entries, p.counts, p.runs);
+    build(n * t / parts, n * (t + 1) / parts, p);
   };
   if (!threaded) {
     partLists_.resize(1);
@@ -218,40 +224,112 @@ int NeighbourLists::balancedBound(int t, int parts) const {
   return lo;
 }
 
-void NeighbourLists::build(int begin, int end, std::vector<int>& out, std::vector<int>& counts,
-                           std::vector<std::pair<int, int>>& runs) const {
+namespace {
+
+#if defined(__AVX__)
+// For each 4-bit mask, the lanes whose bits are set, in ascending order (then zeros).
+struct KeptLanes {
+  alignas(16) int lanes[16][4];
+  KeptLanes() {
+    for (int m = 0; m < 16; ++m) {
+      int k = 0;
+      for (int b = 0; b < 4; ++b) {
+        if (m & (1 << b)) lanes[m][k++] = b;
+      }
+      while (k < 4) lanes[m][k++] = 0;
+    }
+  }
+};
+const KeptLanes kKept;
+#endif
+
+}  // namespace
+
+// Writes at o the candidates (sorted positions, len of them, a multiple of 4 filled up with
+// padding positions) whose spheres are within reachI + r_s of (xi, yi, zi), but `self`, in the
+// candidates' order; returns how many.
+int NeighbourLists::within(const int* cand, int len, int self, double xi, double yi, double zi,
+                           double reachI, int* o) const {
+  int kept = 0;
+#if defined(__AVX__)
+  // Four candidates at a time, their records loaded and transposed in registers; the
+  // comparisons are those of the scalar loop below (the same lists), and the kept positions are
+  // packed by a table.
+  const __m256d px = _mm256_set1_pd(xi), py = _mm256_set1_pd(yi), pz = _mm256_set1_pd(zi);
+  const __m256d reach = _mm256_set1_pd(reachI);
+  const __m128i own = _mm_set1_epi32(self);
+  const double* rec = &records_[0].x;
+  for (int k = 0; k < len; k += 4) {
+    const int* c = cand + k;
+    const __m256d r0 = _mm256_load_pd(rec + 4 * c[0]), r1 = _mm256_load_pd(rec + 4 * c[1]);
+    const __m256d r2 = _mm256_load_pd(rec + 4 * c[2]), r3 = _mm256_load_pd(rec + 4 * c[3]);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    const __m256d dx = _mm256_sub_pd(px, _mm256_permute2f128_pd(t0, t2, 0x20));
+    const __m256d dy = _mm256_sub_pd(py, _mm256_permute2f128_pd(t1, t3, 0x20));
+    const __m256d dz = _mm256_sub_pd(pz, _mm256_permute2f128_pd(t0, t2, 0x31));
+    const __m256d q = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                    _mm256_mul_pd(dz, dz));
+    const __m256d limit =
+        _mm256_add_pd(reach, _mm256_set_pd(r_[c[3]], r_[c[2]], r_[c[1]], r_[c[0]]));
+    const __m128i index = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c));
+    const int near = _mm256_movemask_pd(_mm256_cmp_pd(q, _mm256_mul_pd(limit, limit), _CMP_LT_OQ));
+    const int mine = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(index, own)));
+    const int mask = near & ~mine;
+    const __m128i lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(kKept.lanes[mask]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(o + kept),
+                     _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(index), lanes)));
+    kept += __builtin_popcount(static_cast<unsigned>(mask));
+  }
+#else
+  // Without a branch per candidate: each is written, and kept if within reach.
+  for (int k = 0; k < len; ++k) {
+    const int s = cand[k];
+    const Record& c = records_[s];
+    const double dx = xi - c.x, dy = yi - c.y, dz = zi - c.z;
+    const double limit = reachI + r_[s];
+    o[kept] = s;
+    kept += (dx * dx + dy * dy + dz * dz < limit * limit) & (s != self);
+  }
+#endif
+  return kept;
+}
+
+void NeighbourLists::build(int begin, int end, Part& part) const {
   const std::vector<int>& order = grid_.order();
+  const int n = static_cast<int>(order.size());
   const double reach = reach_ + skin_;
-  out.clear();
-  counts.clear();
-  int cell = -1, total = 0;
+  std::vector<int>& out = part.entries;
+  std::vector<int>& cand = part.candidates;
+  part.counts.clear();
+  size_t used = 0;
+  int cell = -1;
   for (int si = begin; si < end; ++si) {
-    // Rows come cell by cell: the runs around a cell serve all of its rows.
+    // Rows come cell by cell: the candidates around a cell serve all of its rows. They are
+    // gathered into one list (filled up to whole groups of 4 with position n, a far padding
+    // record), so that short runs of cells do not leave lanes empty.
     if (grid_.cellOf(order[si]) != cell) {
       cell = grid_.cellOf(order[si]);
-      grid_.neighbourRuns(order[si], runs, 2);
-      total = 0;
-      for (const auto& [b, e] : runs) total += e - b;
-    }
-    const size_t at = out.size();
-    out.resize(at + total);
-    int* o = out.data() + at;
-    int kept = 0;
-    const Record& own = records_[si];
-    const double xi = own.x, yi = own.y, zi = own.z, reachI = reach + r_[si];
-    // Without a branch per candidate: each is written, and kept if within reach + skin.
-    for (const auto& [b, e] : runs) {
-      for (int s = b; s < e; ++s) {
-        const Record& c = records_[s];
-        const double dx = xi - c.x, dy = yi - c.y, dz = zi - c.z;
-        const double limit = reachI + r_[s];
-        o[kept] = s;
-        kept += (dx * dx + dy * dy + dz * dz < limit * limit) & (s != si);
+      grid_.neighbourRuns(order[si], part.runs, 1);
+      size_t total = 0;
+      for (const auto& [b, e] : part.runs) total += e - b;
+      cand.resize(total + 3);
+      int* c = cand.data();
+      for (const auto& [b, e] : part.runs) {
+        for (int s = b; s < e; ++s) *c++ = s;
       }
+      while ((c - cand.data()) % 4 != 0) *c++ = n;
+      cand.resize(c - cand.data());
     }
-    out.resize(at + kept);
-    counts.push_back(kept);
+    // Room for every candidate, grown (rarely) by doubling.
+    if (out.size() < used + cand.size()) out.resize(2 * (used + cand.size()));
+    const Record& own = records_[si];
+    const int kept = within(cand.data(), static_cast<int>(cand.size()), si, own.x, own.y, own.z,
+                            reach + r_[si], out.data() + used);
+    used += kept;
+    part.counts.push_back(kept);
   }
+  out.resize(used);
 }
 
 }  // namespace findpath

@@ -100,9 +100,11 @@ class NeighbourLists {
   static constexpr double kFar = 1e100;
 
  private:
-  void build(int begin, int end, std::vector<int>& out, std::vector<int>& counts,
-             std::vector<std::pair<int, int>>& runs) const;
+  struct Part;
+  void build(int begin, int end, Part& part) const;
   int balancedBound(int t, int parts) const;
+  int within(const int* cand, int len, int self, double xi, double yi, double zi, double reachI,
+             int* o) const;
 
   static constexpr int kUpdatesPerBuild = 12;
   double reach_, skin_, leastSkin_;
@@ -118,7 +120,7 @@ class NeighbourLists {
   std::vector<long long> start_;
   std::vector<int> entries_;
   struct alignas(128) Part {  // one per thread, on cache lines of its own
-    std::vector<int> entries, counts;
+    std::vector<int> entries, counts, candidates;
     std::vector<std::pair<int, int>> runs;
   };
   std::vector<Part> partLists_;
