@@ -648,7 +648,10 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
     SortedRow o{{0.0, 0.0, 0.0}, r.low, r.sums(0)};
     for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
     if (direct) {
-      for (int k = 0; k < 3; ++k) (*direct)(i, k) = o.u[k];
+      const Points& kc = m.convergence();
+      for (int k = 0; k < 3; ++k) {
+        (*direct)(i, k) = damping_ ? o.u[k] - kc(i, k) * (*damping_)(i, k) : o.u[k];
+      }
       low_(i) = o.low;
       f_(i) = o.f;
     } else {
@@ -683,28 +686,39 @@ void Controller::rows(const Points& x, Points& out, int begin, int end, double s
   }
 }
 
-void Controller::compute(const Points& x, Points& out, double sign) {
+void Controller::compute(const Points& x, Points& out, double sign, const Points* velocity) {
   const int n = model_.objectCount();
   out.resize(n, 3);
   // G_i of section V.C.4, needed by every row's moving terms.
-  g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
+  auto gOf = [&](int begin, int end) {
+    g_.segment(begin, end - begin) = 0.5 * (x.middleRows(begin, end - begin) -
+                                            model_.targetCenter().middleRows(begin, end - begin))
+                                               .rowwise()
+                                               .squaredNorm();
+  };
   if (model_.local()) {
-    // Neighbours from lists built from a grid, rebuilt when objects have moved far enough.
+    // Neighbours from lists built from a grid, rebuilt when objects have moved far enough; G in
+    // the lists' first pass over the objects, in the same parts.
     const int parts = pool_ != nullptr && n >= kThreadedLocalRows ? std::min(pool_->size(), n) : 1;
-    lists_->update(x, model_.objectRadius(), pool_, parts, &g_);
+    g_.resize(n);
+    lists_->update(x, model_.objectRadius(), pool_, parts, &g_, gOf);
     for (Scratch& sc : scratch_) sc.terms = 0;
+    damping_ = velocity;
     if (parts <= 1) {
       localRows(0, n, sign, scratch_[0], &out);
     } else {
       // The rows in parts of equal work, written in sorted order, then copied back to the
       // objects' order in parts of the objects (threads writing rows of random objects would
-      // share cache lines).
+      // share cache lines), with the damping where asked.
       sortedRows_.resize(n);
       auto copyBack = [&](int begin, int end) {
         const std::vector<int>& rank = lists_->rank();
+        const Points& k = model_.convergence();
         for (int i = begin; i < end; ++i) {
           const SortedRow& o = sortedRows_[rank[i]];
-          out(i, 0) = o.u[0], out(i, 1) = o.u[1], out(i, 2) = o.u[2];
+          for (int a = 0; a < 3; ++a) {
+            out(i, a) = velocity ? o.u[a] - k(i, a) * (*velocity)(i, a) : o.u[a];
+          }
           low_(i) = o.low;
           f_(i) = o.f;
         }
@@ -714,17 +728,20 @@ void Controller::compute(const Points& x, Points& out, double sign) {
       });
       pool_->run(parts, [&](int t) { copyBack(n * t / parts, n * (t + 1) / parts); });
     }
+    damping_ = nullptr;
     lastTerms_ = 0;
     for (const Scratch& sc : scratch_) lastTerms_ += sc.terms;
     return;
   }
+  gOf(0, n);
   const int parts =
       pool_ != nullptr && pairTermsPerCall() >= kThreadedTerms ? std::min(pool_->size(), n) : 1;
   if (parts <= 1) {
     rows(x, out, 0, n, sign);
-    return;
+  } else {
+    pool_->run(parts, [&](int t) { rows(x, out, n * t / parts, n * (t + 1) / parts, sign); });
   }
-  pool_->run(parts, [&](int t) { rows(x, out, n * t / parts, n * (t + 1) / parts, sign); });
+  if (velocity) out.array() -= model_.convergence().array() * velocity->array();
 }
 
 void Controller::minusGradient(const Points& position, Points& out) {
@@ -763,8 +780,8 @@ Eigen::Vector3d Controller::minusGradientRow(const Points& x, int i) {
 }
 
 void Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
-  compute(position, u, model_.controller() == ControllerKind::Gradient ? 1.0 : -1.0);
-  u.array() -= model_.convergence().array() * velocity.array();
+  // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
+  compute(position, u, model_.controller() == ControllerKind::Gradient ? 1.0 : -1.0, &velocity);
   if (model_.gyroscopic() > 0.0) gyroscopic(position, velocity, u);
 }
 

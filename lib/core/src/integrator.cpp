@@ -40,8 +40,11 @@ Integrator::Integrator(const Model& model, ThreadPool* pool)
   x_ = model.initialState().position;
   v_ = model.initialState().velocity;
   // The stages are written in parts, each by one thread: sized once.
-  for (Points* p : {&xs_, &vs_, &v2_, &v3_, &k2_, &k3_, &k4_, &xn_, &vn_, &un_})
+  for (Points* p : {&xs_, &vs_, &v2_, &v3_, &k2_, &k3_, &k4_, &xn_, &vn_, &un_, &errorShare_[0],
+                    &errorShare_[1]})
     p->resize(x_.rows(), 3);
+  for (Points& p : kx_) p.resize(x_.rows(), 3);
+  for (Points& p : kv_) p.resize(x_.rows(), 3);
   controller_.accelerations(x_, v_, u_);
   l_ = controller_.liapunov(v_);
   limit_ = kDivergedGrowth * l_;
@@ -62,24 +65,25 @@ std::string Integrator::advanceTo(double t1) {
   return why;
 }
 
-// f(begin, end) over ranges of the objects that together cover them, split among the pool's
-// threads where the scene is large enough to pay for it. Each object's numbers come from its own
-// rows alone, so the bits are the same for any split.
-void Integrator::inParts(const std::function<void(int, int)>& f) {
+// f(part, begin, end) over ranges of the objects that together cover them, split among the
+// pool's threads where the scene is large enough to pay for it; returns how many parts. Each
+// object's numbers come from its own rows alone, so the bits are the same for any split.
+int Integrator::inParts(const std::function<void(int, int, int)>& f) {
   const int n = model_.objectCount();
   const int parts = pool_ != nullptr && n >= kThreadedRows ? std::min(pool_->size(), n) : 1;
   if (parts <= 1) {
-    f(0, n);
-    return;
+    f(0, 0, n);
+    return 1;
   }
-  pool_->run(parts, [&](int t) { f(n * t / parts, n * (t + 1) / parts); });
+  pool_->run(parts, [&](int t) { f(t, n * t / parts, n * (t + 1) / parts); });
+  return parts;
 }
 
 // One step of classical RK4; k1 = (v, a(x, v)) is already known: the control at the state.
 std::string Integrator::rk4Step(double h, double t1) {
   Controller& c = controller_;
   auto stage = [&](double a, const Points& dx, const Points& dv, Points& x, Points& v) {
-    inParts([&](int b, int e) {
+    inParts([&](int, int b, int e) {
       x.middleRows(b, e - b) = x_.middleRows(b, e - b) + a * h * dx.middleRows(b, e - b);
       v.middleRows(b, e - b) = v_.middleRows(b, e - b) + a * h * dv.middleRows(b, e - b);
     });
@@ -90,7 +94,7 @@ std::string Integrator::rk4Step(double h, double t1) {
   c.accelerations(xs_, v3_, k3_);
   stage(1.0, v3_, k3_, xs_, vs_);
   c.accelerations(xs_, vs_, k4_);
-  inParts([&](int b, int e) {
+  inParts([&](int, int b, int e) {
     const int len = e - b;
     xn_.middleRows(b, len) =
         x_.middleRows(b, len) + (h / 6.0) * (v_.middleRows(b, len) + 2.0 * v2_.middleRows(b, len) +
@@ -100,10 +104,18 @@ std::string Integrator::rk4Step(double h, double t1) {
                                              2.0 * k3_.middleRows(b, len) + k4_.middleRows(b, len));
   });
   c.accelerations(xn_, vn_, un_);
+  finite_.assign(pool_ ? pool_->size() : 1, 1);
+  const int parts = inParts([&](int t, int b, int e) {
+    const int len = e - b;
+    finite_[t] = xn_.middleRows(b, len).allFinite() && vn_.middleRows(b, len).allFinite() &&
+                 un_.middleRows(b, len).allFinite();
+  });
+  const bool finite =
+      std::all_of(finite_.begin(), finite_.begin() + parts, [](unsigned char f) { return f != 0; });
   const double l = c.liapunov(vn_);
   ++stats_.steps;
   stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
-  if (!xn_.allFinite() || !vn_.allFinite() || !un_.allFinite() || !c.inDomain() || !(l <= limit_)) {
+  if (!finite || !c.inDomain() || !(l <= limit_)) {
     return describeFailure(model_, xn_, vn_, t1);
   }
   x_.swap(xn_);
@@ -127,43 +139,60 @@ std::string Integrator::adaptiveTo(double t1) {
   while (t_ < t1) {
     const bool last = t_ + h_ >= t1 * (1.0 - 1e-15);
     const double h = last ? t1 - t_ : h_;
-    kx_[0] = v_;
-    kv_[0] = u_;
+    // Stage 0 is the state itself: (v, u).
+    auto kx = [&](int s) -> const Points& { return s == 0 ? v_ : kx_[s]; };
+    auto kv = [&](int s) -> const Points& { return s == 0 ? u_ : kv_[s]; };
     for (int s = 1; s < 7; ++s) {
-      xn_ = x_;
-      vn_ = v_;
-      for (int j = 0; j < s; ++j) {
-        if (kA[s][j] == 0.0) continue;
-        xn_ += (h * kA[s][j]) * kx_[j];
-        vn_ += (h * kA[s][j]) * kv_[j];
-      }
-      kx_[s] = vn_;
+      inParts([&](int, int b, int e) {
+        auto xn = xn_.middleRows(b, e - b);
+        auto vn = vn_.middleRows(b, e - b);
+        xn = x_.middleRows(b, e - b);
+        vn = v_.middleRows(b, e - b);
+        for (int j = 0; j < s; ++j) {
+          if (kA[s][j] == 0.0) continue;
+          xn += (h * kA[s][j]) * kx(j).middleRows(b, e - b);
+          vn += (h * kA[s][j]) * kv(j).middleRows(b, e - b);
+        }
+        kx_[s].middleRows(b, e - b) = vn;
+      });
       c.accelerations(xn_, vn_, kv_[s]);
     }
     // xn_, vn_ is the 5th-order solution (the last stage's point), kv_[6] the control there.
-    double err = 0.0;
-    for (int part = 0; part < 2; ++part) {
-      const Points& y0 = part == 0 ? x_ : v_;
-      const Points& y1 = part == 0 ? xn_ : vn_;
-      Points e = Points::Zero(n, 3);
-      for (int s = 0; s < 7; ++s) {
-        const double b5 = s < 6 ? kA[6][s] : 0.0;  // the 5th-order weights: the last row of a
-        if (b5 != kB4[s]) e += (h * (b5 - kB4[s])) * (part == 0 ? kx_[s] : kv_[s]);
+    // Each element's share of the error norm in parts, summed in one fixed order after.
+    finite_.assign(pool_ ? pool_->size() : 1, 1);
+    const int parts = inParts([&](int t, int b, int e) {
+      const int len = e - b;
+      for (int part = 0; part < 2; ++part) {
+        const Points& y0 = part == 0 ? x_ : v_;
+        const Points& y1 = part == 0 ? xn_ : vn_;
+        auto err = errorShare_[part].middleRows(b, len);
+        err.setZero();
+        for (int s = 0; s < 7; ++s) {
+          const double b5 = s < 6 ? kA[6][s] : 0.0;  // the 5th-order weights: the last row of a
+          if (b5 != kB4[s])
+            err += (h * (b5 - kB4[s])) * (part == 0 ? kx(s) : kv(s)).middleRows(b, len);
+        }
+        const auto tol = (kAbsoluteTolerance * scale_ +
+                          kRelativeTolerance * y0.middleRows(b, len)
+                                                   .cwiseAbs()
+                                                   .cwiseMax(y1.middleRows(b, len).cwiseAbs())
+                                                   .array());
+        err = (err.array() / tol).square().matrix();
       }
-      const Points tol = (kAbsoluteTolerance * scale_ +
-                          kRelativeTolerance * y0.cwiseAbs().cwiseMax(y1.cwiseAbs()).array())
-                             .matrix();
-      err += (e.array() / tol.array()).square().sum();
-    }
+      finite_[t] = xn_.middleRows(b, len).allFinite() && vn_.middleRows(b, len).allFinite() &&
+                   kv_[6].middleRows(b, len).allFinite();
+    });
+    double err = errorShare_[0].sum() + errorShare_[1].sum();
     err = std::sqrt(err / (6.0 * n));
-    const bool finite =
-        xn_.allFinite() && vn_.allFinite() && kv_[6].allFinite() && std::isfinite(err);
+    const bool finite = std::all_of(finite_.begin(), finite_.begin() + parts,
+                                    [](unsigned char f) { return f != 0; }) &&
+                        std::isfinite(err);
     const double l = c.liapunov(vn_);
     const bool certified = finite && c.inDomain() && (!gradient || l <= l_ + slack);
     if (finite && err <= 1.0 && certified) {
       x_.swap(xn_);
       v_.swap(vn_);
-      u_ = kv_[6];
+      u_.swap(kv_[6]);
       l_ = l;
       t_ = last ? t1 : t_ + h;
       ++stats_.steps;

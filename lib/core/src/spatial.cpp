@@ -125,22 +125,49 @@ const int* SphereGrid::candidates(const Eigen::Vector3d& p, int& count) const {
 }
 
 bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool,
-                            int parts, const Eigen::VectorXd* value) {
+                            int parts, const Eigen::VectorXd* value,
+                            const std::function<void(int, int)>& before) {
   const int n = static_cast<int>(x.rows());
   const bool threaded = parts > 1 && pool != nullptr;
   if (!threaded) parts = 1;  // the parts the lists and bounds_ are kept for
   // Two spheres close in by at most the sum of their moves: rebuilt once the two farthest moves
-  // add up to 0.95 of the skin.
+  // add up to 0.95 of the skin. The moves (and the caller's `before`) in parts of the spheres.
   bool rebuild = parts != parts_ || built_.rows() != n;
-  if (!rebuild) {
-    moved_ = (x - built_).rowwise().squaredNorm();
-    double first = 0.0, second = 0.0;        // the two largest squared moves
-    const bool finite = moved_.allFinite();  // else rebuilt, and the caller sees the state
-    for (int i = 0; i < n; ++i) {
+  if (!rebuild) moved_.resize(n);
+  farthest_.assign(parts, Farthest{});
+  auto measure = [&](int t) {
+    const int begin = n * t / parts, end = n * (t + 1) / parts;
+    if (before) before(begin, end);
+    if (rebuild) return;
+    Farthest& f = farthest_[t];
+    moved_.segment(begin, end - begin) =
+        (x.middleRows(begin, end - begin) - built_.middleRows(begin, end - begin))
+            .rowwise()
+            .squaredNorm();
+    f.finite = moved_.segment(begin, end - begin).allFinite();  // else rebuilt; the caller sees
+    for (int i = begin; i < end; ++i) {
       const double d = moved_(i);
-      if (d > second) {
-        second = std::min(d, first);
-        first = std::max(d, first);
+      if (d > f.second) {
+        f.second = std::min(d, f.first);
+        f.first = std::max(d, f.first);
+      }
+    }
+  };
+  if (threaded) {
+    pool->run(parts, measure);
+  } else {
+    measure(0);
+  }
+  if (!rebuild) {
+    double first = 0.0, second = 0.0;  // the two largest of all: among the parts' two largest
+    bool finite = true;
+    for (const Farthest& f : farthest_) {
+      finite = finite && f.finite;
+      for (double d : {f.first, f.second}) {
+        if (d > second) {
+          second = std::min(d, first);
+          first = std::max(d, first);
+        }
       }
     }
     rebuild = !finite || !(std::sqrt(first) + std::sqrt(second) <= 0.95 * skin_);

@@ -74,7 +74,8 @@ class Controller {
   // The local L's rows of sorted positions [begin, end): into `direct` (and low_, f_) where
   // given, else into sortedRows_.
   void localRows(int begin, int end, double sign, Scratch& scratch, Points* direct = nullptr);
-  void compute(const Points& x, Points& out, double sign);
+  // -dL/dx (with sign for the last sum), minus K r where velocity is given.
+  void compute(const Points& x, Points& out, double sign, const Points* velocity = nullptr);
   void gyroscopic(const Points& x, const Points& v, Points& u);
 
   const Model& model_;
@@ -83,6 +84,7 @@ class Controller {
   Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
   Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
   Points row_;           // minusGradientRow's buffer
+  const Points* damping_ = nullptr;  // the velocities of the call, for -K r in the rows' pass
   // The local L: the objects' neighbour lists (kept across calls), the fixed antitargets' grid
   // (built once), and each thread's gathered neighbours; G_j travels with the lists.
   std::unique_ptr<NeighbourLists> lists_;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "findpath/core/controller.hpp"
 #include "findpath/core/model.hpp"
@@ -43,7 +44,7 @@ class Integrator {
 
  private:
   std::string rk4Step(double h, double t1);
-  void inParts(const std::function<void(int, int)>& f);
+  int inParts(const std::function<void(int, int, int)>& f);
   std::string adaptiveTo(double t1);
 
   const Model& model_;
@@ -54,8 +55,10 @@ class Integrator {
   // Scratch of the stages, allocated once.
   Points xs_, vs_, v2_, v3_, k2_, k3_, k4_;
   Points kx_[7], kv_[7], xn_, vn_, un_;
-  double h_ = 0.0;      // the adaptive step to try next
-  double scale_ = 1.0;  // the scene's size, for the absolute tolerance
+  Points errorShare_[2];  // adaptive: each element's share of the error norm (x, then v)
+  std::vector<unsigned char> finite_;  // per part of the last check
+  double h_ = 0.0;                     // the adaptive step to try next
+  double scale_ = 1.0;                 // the scene's size, for the absolute tolerance
   IntegrationStats stats_;
 };
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "findpath/core/model.hpp"
@@ -68,8 +69,11 @@ class NeighbourLists {
   // caller; without it value() keeps what it held, zeros after a rebuild). Rebuilds the lists
   // when needed and returns whether it did; the work is split among the pool's threads in
   // `parts` parts (1 without a pool).
+  // before(begin, end), where given, is called first for ranges of the spheres that cover them
+  // all, each on one of the pool's threads (the caller computes value there).
   bool update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool, int parts,
-              const Eigen::VectorXd* value = nullptr);
+              const Eigen::VectorXd* value = nullptr,
+              const std::function<void(int, int)>& before = {});
 
   const std::vector<int>& order() const { return grid_.order(); }  // position -> sphere
   const std::vector<int>& rank() const { return rank_; }           // sphere -> position
@@ -111,7 +115,12 @@ class NeighbourLists {
   long long updatesSinceBuild_ = 0;
   CellGrid grid_;
   Points built_;
-  Eigen::VectorXd moved_;  // squared moves since the build
+  Eigen::VectorXd moved_;         // squared moves since the build
+  struct alignas(128) Farthest {  // a part's two largest squared moves, and whether all finite
+    double first = 0.0, second = 0.0;
+    bool finite = true;
+  };
+  std::vector<Farthest> farthest_;
   int parts_ = 0;
   long long builds_ = 0;
   std::vector<Record> records_;
