@@ -733,7 +733,7 @@ void Controller::compute(const Points& x, Points& out, double sign, const Points
     for (const Scratch& sc : scratch_) lastTerms_ += sc.terms;
     return;
   }
-  gOf(0, n);
+  g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
   const int parts =
       pool_ != nullptr && pairTermsPerCall() >= kThreadedTerms ? std::min(pool_->size(), n) : 1;
   if (parts <= 1) {

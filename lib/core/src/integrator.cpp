@@ -82,7 +82,15 @@ int Integrator::inParts(const std::function<void(int, int, int)>& f) {
 // One step of classical RK4; k1 = (v, a(x, v)) is already known: the control at the state.
 std::string Integrator::rk4Step(double h, double t1) {
   Controller& c = controller_;
+  // Large scenes in parts of the objects; small ones as whole matrices (the same operations on
+  // each element, without the blocks' cost at a few objects).
+  const bool split = pool_ != nullptr && model_.objectCount() >= kThreadedRows;
   auto stage = [&](double a, const Points& dx, const Points& dv, Points& x, Points& v) {
+    if (!split) {
+      x = x_ + a * h * dx;
+      v = v_ + a * h * dv;
+      return;
+    }
     inParts([&](int, int b, int e) {
       x.middleRows(b, e - b) = x_.middleRows(b, e - b) + a * h * dx.middleRows(b, e - b);
       v.middleRows(b, e - b) = v_.middleRows(b, e - b) + a * h * dv.middleRows(b, e - b);
@@ -94,24 +102,34 @@ std::string Integrator::rk4Step(double h, double t1) {
   c.accelerations(xs_, v3_, k3_);
   stage(1.0, v3_, k3_, xs_, vs_);
   c.accelerations(xs_, vs_, k4_);
-  inParts([&](int, int b, int e) {
-    const int len = e - b;
-    xn_.middleRows(b, len) =
-        x_.middleRows(b, len) + (h / 6.0) * (v_.middleRows(b, len) + 2.0 * v2_.middleRows(b, len) +
-                                             2.0 * v3_.middleRows(b, len) + vs_.middleRows(b, len));
-    vn_.middleRows(b, len) =
-        v_.middleRows(b, len) + (h / 6.0) * (u_.middleRows(b, len) + 2.0 * k2_.middleRows(b, len) +
-                                             2.0 * k3_.middleRows(b, len) + k4_.middleRows(b, len));
-  });
+  if (!split) {
+    xn_ = x_ + (h / 6.0) * (v_ + 2.0 * v2_ + 2.0 * v3_ + vs_);
+    vn_ = v_ + (h / 6.0) * (u_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+  } else {
+    inParts([&](int, int b, int e) {
+      const int len = e - b;
+      xn_.middleRows(b, len) = x_.middleRows(b, len) +
+                               (h / 6.0) * (v_.middleRows(b, len) + 2.0 * v2_.middleRows(b, len) +
+                                            2.0 * v3_.middleRows(b, len) + vs_.middleRows(b, len));
+      vn_.middleRows(b, len) = v_.middleRows(b, len) +
+                               (h / 6.0) * (u_.middleRows(b, len) + 2.0 * k2_.middleRows(b, len) +
+                                            2.0 * k3_.middleRows(b, len) + k4_.middleRows(b, len));
+    });
+  }
   c.accelerations(xn_, vn_, un_);
-  finite_.assign(pool_ ? pool_->size() : 1, 1);
-  const int parts = inParts([&](int t, int b, int e) {
-    const int len = e - b;
-    finite_[t] = xn_.middleRows(b, len).allFinite() && vn_.middleRows(b, len).allFinite() &&
-                 un_.middleRows(b, len).allFinite();
-  });
-  const bool finite =
-      std::all_of(finite_.begin(), finite_.begin() + parts, [](unsigned char f) { return f != 0; });
+  bool finite = true;
+  if (!split) {
+    finite = xn_.allFinite() && vn_.allFinite() && un_.allFinite();
+  } else {
+    finite_.assign(pool_->size(), 1);
+    const int parts = inParts([&](int t, int b, int e) {
+      const int len = e - b;
+      finite_[t] = xn_.middleRows(b, len).allFinite() && vn_.middleRows(b, len).allFinite() &&
+                   un_.middleRows(b, len).allFinite();
+    });
+    finite = std::all_of(finite_.begin(), finite_.begin() + parts,
+                         [](unsigned char f) { return f != 0; });
+  }
   const double l = c.liapunov(vn_);
   ++stats_.steps;
   stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
