@@ -17,8 +17,6 @@ namespace {
 
 // Lanes of the inner loops: W objects at a time through Eigen's packets, then one at a time.
 constexpr int kWide = 8;
-// Where a padding lane of the local L sits: far enough that its terms are exact zeros, near
-// enough that its squares stay finite.
 // Below this many pair terms per call a second thread costs more than it saves.
 constexpr long long kThreadedTerms = 150000;
 // The same for the local L, in rows (each some tens of neighbour terms).
@@ -303,7 +301,10 @@ struct Quad {
     return each(a, 0.0, [](double p, double q) { return std::max(p, q); });
   }
   double sum() const { return (v[0] + v[2]) + (v[1] + v[3]); }
-  double least() const { return std::min(std::min(v[0], v[2]), std::min(v[1], v[3])); }
+  double least() const {  // in the AVX path's order: min_pd(a, b) = a < b ? a : b
+    auto lower = [](double a, double b) { return a < b ? a : b; };
+    return lower(lower(v[0], v[2]), lower(v[1], v[3]));
+  }
   static void load(const Record* rec, const int* index, Quad& x, Quad& y, Quad& z, Quad& g) {
     for (int k = 0; k < 4; ++k) {
       const Record& o = rec[index[k]];

@@ -305,19 +305,31 @@ struct RunMonitor::Impl {
         double own = rep.objects[i].minClearance;
         int count = 0;
         const int* list = a.row(si, count);
-        for (int e = 0; e < count; ++e) {
-          const int s = list[e];
-          const NeighbourLists::Record &at = a.records()[si], &o = a.records()[s];
+        const NeighbourLists::Record& at = a.records()[si];
+        // q: the squared distance to entry e; whether it is within reach and nearer than what it
+        // could lower: i's own least clearance, and (counted from its first object) the part's
+        // least at this sample. The second test is looser than that by far more than rounding.
+        auto squared = [&](int e, double& q, double& rj) {
+          const NeighbourLists::Record& o = a.records()[list[e]];
           const double dx = at.x - o.x, dy = at.y - o.y, dz = at.z - o.z;
-          const double rj = a.r()[s];
-          const double limit = reach + ri + rj;
-          const double q = dx * dx + dy * dy + dz * dz;
-          if (q >= limit * limit) continue;
+          rj = a.r()[list[e]];
+          q = dx * dx + dy * dy + dz * dz;
+        };
+        auto nearer = [&](double q, double rj, bool first) {
+          const double limit = reach + ri + rj, sum = ri + rj;
+          double bound = own + sum;
+          if (first) bound = std::max({bound, p.stepSolid + sum, p.stepPoint + std::max(ri, rj)});
+          return (q < limit * limit) & (bound > 0.0) & (q <= bound * bound * (1.0 + 1e-9) + 1e-300);
+        };
+        auto pair = [&](int e) {
+          double q, rj;
+          squared(e, q, rj);
+          const int j = order[list[e]];
+          if (!nearer(q, rj, j > i)) return;
           const double d = std::sqrt(q);
           const double solid = d - ri - rj;
           own = std::min(own, solid);
-          const int j = order[s];
-          if (j < i) continue;  // the pair counted once, from its first object
+          if (j < i) return;  // the pair counted once, from its first object
           // The point sense is asymmetric: the larger sphere's surface is nearer the other.
           const bool jLarger = rj >= ri;
           const double point = d - (jLarger ? rj : ri);
@@ -325,7 +337,22 @@ struct RunMonitor::Impl {
           keep(p.solid, solid, i, j, false);
           p.stepPoint = std::min(p.stepPoint, point);
           p.stepSolid = std::min(p.stepSolid, solid);
+        };
+        // Four entries at a time without a branch each: most groups hold none that could lower
+        // anything (the bounds only fall along the row, so testing with the group's first is safe).
+        int e = 0;
+        for (; e + 4 <= count; e += 4) {
+          int hit = 0;
+          for (int k = 0; k < 4; ++k) {
+            double q, rj;
+            squared(e + k, q, rj);
+            hit |= static_cast<int>(nearer(q, rj, true)) << k;
+          }
+          for (int k = 0; k < 4; ++k) {
+            if (hit & (1 << k)) pair(e + k);
+          }
         }
+        for (; e < count; ++e) pair(e);
         int fixedCount = 0;
         const int* cand = fixedGrid.candidates(x.row(i).transpose(), fixedCount);
         for (int c = 0; c < fixedCount; ++c) {

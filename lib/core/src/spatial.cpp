@@ -256,8 +256,8 @@ namespace {
 #if defined(__AVX__)
 // For each 4-bit mask, the lanes whose bits are set, in ascending order (then zeros).
 struct KeptLanes {
-  alignas(16) int lanes[16][4];
-  KeptLanes() {
+  alignas(16) int lanes[16][4] = {};
+  constexpr KeptLanes() {
     for (int m = 0; m < 16; ++m) {
       int k = 0;
       for (int b = 0; b < 4; ++b) {
@@ -267,7 +267,7 @@ struct KeptLanes {
     }
   }
 };
-const KeptLanes kKept;
+constexpr KeptLanes kKept;  // built by the compiler: ready before any static initialiser
 #endif
 
 }  // namespace

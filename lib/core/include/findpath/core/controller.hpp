@@ -65,14 +65,15 @@ class Controller {
   const Model& model() const { return model_; }
 
   // The local L keeps, for each object, a list of the objects within reach plus a skin, and
-  // rebuilds them once some object has moved nearly half the skin since: how often it has.
+  // rebuilds them once the two farthest moves since the build add up to 0.95 of the skin: how
+  // often it has.
   long long neighbourListBuilds() const { return lists_ ? lists_->builds() : 0; }
 
  private:
   struct Scratch;
   void rows(const Points& x, Points& out, int begin, int end, double sign);
-  // The local L's rows of sorted positions [begin, end): into `direct` (and low_, f_) where
-  // given, else into sortedRows_.
+  // The local L's rows of sorted positions [begin, end): into `direct` (and low_, f_), minus
+  // K r where damping_ is set, where given; else into sortedRows_.
   void localRows(int begin, int end, double sign, Scratch& scratch, Points* direct = nullptr);
   // -dL/dx (with sign for the last sum), minus K r where velocity is given.
   void compute(const Points& x, Points& out, double sign, const Points* velocity = nullptr);

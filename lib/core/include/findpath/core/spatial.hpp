@@ -66,7 +66,8 @@ class NeighbourLists {
   NeighbourLists(double reach, double skin) : reach_(reach), skin_(skin), leastSkin_(skin) {}
 
   // The positions now (radius and value: per sphere, value carried along in sorted order for the
-  // caller; without it value() keeps what it held, zeros after a rebuild). Rebuilds the lists
+  // caller, in Record::value; without it the records keep what they held, zeros after a
+  // rebuild). Rebuilds the lists
   // when needed and returns whether it did; the work is split among the pool's threads in
   // `parts` parts (1 without a pool).
   // before(begin, end), where given, is called first for ranges of the spheres that cover them
