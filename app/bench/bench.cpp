@@ -101,7 +101,8 @@ fp::Model swarm(int n) {
 }
 
 // One call of the local controller (neighbours from the cell grid rebuilt in the call).
-// Arguments: n, threads. pair_terms: the terms within reach, of about n^2 the global L would take.
+// Arguments: n, threads. pair_terms: the neighbour list entries (within reach plus the skin),
+// where the global L would take about n^2 terms.
 void controllerLocal(benchmark::State& state) {
   const fp::Model model = swarm(static_cast<int>(state.range(0)));
   fp::ThreadPool pool(static_cast<int>(state.range(1)));

@@ -58,8 +58,9 @@ class Controller {
   Eigen::Vector3d minusGradientRow(const Points& position, int i);
 
   // Pair terms evaluated per call: one per (object, other object) and (object, fixed antitarget)
-  // pair whose parameter may be > 0 (for the local L: those within reach at the last call); the
-  // unit of the controller benchmark.
+  // pair whose parameter may be > 0 (for the local L: the neighbour list entries, within reach
+  // plus the skin, and the fixed antitargets within reach, at the last call); the unit of the
+  // controller benchmark.
   long long pairTermsPerCall() const;
 
   const Model& model() const { return model_; }
