@@ -100,7 +100,8 @@ fp::Model swarm(int n) {
   return fp::Model(sc);
 }
 
-// One call of the local controller (neighbours from the cell grid rebuilt in the call).
+// One call of the local controller. The positions do not move, so the neighbour lists built at the
+// first call are kept and each call only refreshes their records (rk4StepLocal pays the builds).
 // Arguments: n, threads. pair_terms: the neighbour list entries (within reach plus the skin),
 // where the global L would take about n^2 terms.
 void controllerLocal(benchmark::State& state) {
