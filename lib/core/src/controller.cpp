@@ -7,9 +7,7 @@
 #include <limits>
 #include <vector>
 
-#if defined(__AVX__)
-#include <immintrin.h>
-#endif
+#include "records_simd.hpp"
 
 namespace findpath {
 
@@ -268,12 +266,7 @@ struct Quad {
   }
   // Lane k of each from records[index[k]]: four loads and a 4x4 transpose in registers.
   static void load(const Record* rec, const int* index, Quad& x, Quad& y, Quad& z, Quad& g) {
-    const __m256d r0 = _mm256_load_pd(&rec[index[0]].x), r1 = _mm256_load_pd(&rec[index[1]].x);
-    const __m256d r2 = _mm256_load_pd(&rec[index[2]].x), r3 = _mm256_load_pd(&rec[index[3]].x);
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x z, y g
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    x = _mm256_permute2f128_pd(t0, t2, 0x20), z = _mm256_permute2f128_pd(t0, t2, 0x31);
-    y = _mm256_permute2f128_pd(t1, t3, 0x20), g = _mm256_permute2f128_pd(t1, t3, 0x31);
+    simd::loadRecords(rec, index, x.v, y.v, z.v, g.v);
   }
   static Quad load(const double* a, const int* index) {
     return _mm256_set_pd(a[index[3]], a[index[2]], a[index[1]], a[index[0]]);

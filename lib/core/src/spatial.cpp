@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__AVX__)
-#include <immintrin.h>
-#endif
+#include "records_simd.hpp"
 
 namespace findpath {
 
@@ -285,16 +283,11 @@ int NeighbourLists::within(const int* cand, int len, int self, double xi, double
   const __m256d px = _mm256_set1_pd(xi), py = _mm256_set1_pd(yi), pz = _mm256_set1_pd(zi);
   const __m256d reach = _mm256_set1_pd(reachI);
   const __m128i own = _mm_set1_epi32(self);
-  const double* rec = &records_[0].x;
   for (int k = 0; k < len; k += 4) {
     const int* c = cand + k;
-    const __m256d r0 = _mm256_load_pd(rec + 4 * c[0]), r1 = _mm256_load_pd(rec + 4 * c[1]);
-    const __m256d r2 = _mm256_load_pd(rec + 4 * c[2]), r3 = _mm256_load_pd(rec + 4 * c[3]);
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    const __m256d dx = _mm256_sub_pd(px, _mm256_permute2f128_pd(t0, t2, 0x20));
-    const __m256d dy = _mm256_sub_pd(py, _mm256_permute2f128_pd(t1, t3, 0x20));
-    const __m256d dz = _mm256_sub_pd(pz, _mm256_permute2f128_pd(t0, t2, 0x31));
+    __m256d x, y, z, value;
+    simd::loadRecords(records_.data(), c, x, y, z, value);
+    const __m256d dx = _mm256_sub_pd(px, x), dy = _mm256_sub_pd(py, y), dz = _mm256_sub_pd(pz, z);
     const __m256d q = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                     _mm256_mul_pd(dz, dz));
     const __m256d limit =
