@@ -65,12 +65,16 @@ std::string Integrator::advanceTo(double t1) {
   return why;
 }
 
+bool Integrator::split() const {
+  return pool_ != nullptr && pool_->size() > 1 && model_.objectCount() >= kThreadedRows;
+}
+
 // f(part, begin, end) over ranges of the objects that together cover them, split among the
 // pool's threads where the scene is large enough to pay for it; returns how many parts. Each
 // object's numbers come from its own rows alone, so the bits are the same for any split.
 int Integrator::inParts(const std::function<void(int, int, int)>& f) {
   const int n = model_.objectCount();
-  const int parts = pool_ != nullptr && n >= kThreadedRows ? std::min(pool_->size(), n) : 1;
+  const int parts = split() ? std::min(pool_->size(), n) : 1;
   if (parts <= 1) {
     f(0, 0, n);
     return 1;
@@ -84,7 +88,7 @@ std::string Integrator::rk4Step(double h, double t1) {
   Controller& c = controller_;
   // Large scenes in parts of the objects; small ones as whole matrices (the same operations on
   // each element, without the blocks' cost at a few objects).
-  const bool split = pool_ != nullptr && model_.objectCount() >= kThreadedRows;
+  const bool split = this->split();
   auto stage = [&](double a, const Points& dx, const Points& dv, Points& x, Points& v) {
     if (!split) {
       x = x_ + a * h * dx;

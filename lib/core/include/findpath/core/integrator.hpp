@@ -44,6 +44,7 @@ class Integrator {
 
  private:
   std::string rk4Step(double h, double t1);
+  bool split() const;  // whether inParts splits the objects among threads
   int inParts(const std::function<void(int, int, int)>& f);
   std::string adaptiveTo(double t1);
 
