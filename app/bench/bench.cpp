@@ -1,10 +1,10 @@
 // Benchmarks: the whole Example 1 run and the controller's throughput in pair terms per second.
 #include <benchmark/benchmark.h>
 
-#include "findpath/core/controller.hpp"
 #include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/run_data.hpp"
 #include "findpath/core/spatial.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/scenario_json.hpp"
@@ -55,9 +55,10 @@ void tuneEvaluationExample1(benchmark::State& state) {
   for (auto _ : state) {
     fp::Trajectory tr = fp::runRk4(model, {1});
     fp::Report rep = fp::analyse(model, tr);
-    const fp::BulletRun judged = fp::runBullet(model, opt);
+    fp::BulletSession judge(model, opt);
+    for (int s = 1; s <= fp::stepCount(model); ++s) judge.advanceTo(fp::gridTime(model, s));
     benchmark::DoNotOptimize(rep.liapunov.final);
-    benchmark::DoNotOptimize(judged.validation.contacts.size());
+    benchmark::DoNotOptimize(judge.contacts().size());
   }
 }
 BENCHMARK(tuneEvaluationExample1)->Unit(benchmark::kMillisecond);
@@ -70,13 +71,15 @@ void controllerThroughput(benchmark::State& state) {
   const fp::Model model(sc);
   const int threads = static_cast<int>(state.range(1));
   fp::ThreadPool pool(threads);
-  fp::Controller controller(model, &pool);
+  fp::RunData data(model, &pool);
   fp::Points u;
+  long long perCall = 0;
   for (auto _ : state) {
-    controller.accelerations(model.initialState().position, model.initialState().velocity, u);
+    perCall =
+        data.evaluate(model.initialState().position, model.initialState().velocity, u).pairTerms;
     benchmark::DoNotOptimize(u.data());
   }
-  const double terms = static_cast<double>(controller.pairTermsPerCall()) * state.iterations();
+  const double terms = static_cast<double>(perCall) * state.iterations();
   state.counters["pair_terms/s"] = benchmark::Counter(terms, benchmark::Counter::kIsRate);
   state.counters["per_core"] = benchmark::Counter(terms / threads, benchmark::Counter::kIsRate);
 }
@@ -107,13 +110,15 @@ fp::Model swarm(int n) {
 void controllerLocal(benchmark::State& state) {
   const fp::Model model = swarm(static_cast<int>(state.range(0)));
   fp::ThreadPool pool(static_cast<int>(state.range(1)));
-  fp::Controller controller(model, &pool);
+  fp::RunData data(model, &pool);
   fp::Points u;
+  long long perCall = 0;
   for (auto _ : state) {
-    controller.accelerations(model.initialState().position, model.initialState().velocity, u);
+    perCall =
+        data.evaluate(model.initialState().position, model.initialState().velocity, u).pairTerms;
     benchmark::DoNotOptimize(u.data());
   }
-  const double terms = static_cast<double>(controller.pairTermsPerCall());
+  const double terms = static_cast<double>(perCall);
   state.counters["terms/call"] = terms;
   state.counters["calls/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

@@ -63,8 +63,8 @@ void requireDrawableNames(const Scenario& sc, const std::string& file) {
     check(sc.obstacles[k].name, "obstacles[" + std::to_string(k) + "].name");
 }
 
-const char* toString(Engine engine) {
-  return engine == Engine::Bullet ? "bullet" : "rk4";
+const char* toString(EngineKind engine) {
+  return engine == EngineKind::Bullet ? "bullet" : "rk4";
 }
 
 void checkRun(const Model& model, const EngineOptions& options, const std::string& file,
@@ -101,10 +101,8 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
     sinks.push_back(&kept);
   }
   sinks.push_back(&monitor);
-  auto report = [&](double t, const Points& x, const Points& v, const Points& u, double l) {
-    for (StepObserver* s : sinks) s->observe(t, x, v, u, l);
-    run.end = t;
-  };
+  Observers observers(std::move(sinks));
+  // findpath's own integration always runs: the reported run, or the judge's reference.
   Integrator integrator(model, pool);
   std::unique_ptr<BulletSession> session;
   if (options.bullet()) {
@@ -115,48 +113,19 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
     bo.pool = pool;
     session = std::make_unique<BulletSession>(model, bo);
   }
-  const bool reportBullet = options.engine == Engine::Bullet;
-  std::string rk4Failure, bulletFailure;
-  double deviation = 0.0;
-  Points x, v, u;
-  const int steps = stepCount(model);
-  for (int s = 0; s <= steps; ++s) {
-    const double t = s == 0 ? 0.0 : gridTime(model, s);
-    if (s > 0 && rk4Failure.empty()) rk4Failure = integrator.advanceTo(t);
-    const bool rk4Here = rk4Failure.empty();
-    bool bulletHere = false;
-    if (session && bulletFailure.empty()) {
-      session->advanceTo(t);
-      session->state(x, v);
-      Controller& c = session->controller();
-      c.accelerations(x, v, u);
-      if (!x.allFinite() || !v.allFinite() || !c.inDomain()) {
-        bulletFailure = describeFailure(model, x, v, t);
-      } else {
-        bulletHere = true;
-        session->measureClearance(t);
-        // The deviation between the two runs while both go on.
-        if (rk4Here) {
-          deviation = std::max(deviation, (x - integrator.position()).rowwise().norm().maxCoeff());
-        }
-        if (reportBullet) report(t, x, v, u, c.liapunov(v));
-      }
-    }
-    if (!reportBullet && rk4Here) {
-      report(t, integrator.position(), integrator.velocity(), integrator.control(),
-             integrator.liapunov());
-    }
-    // The reported engine stopped: so does the run; the judge stops with it, or alone.
-    if (reportBullet ? !bulletHere : !rk4Here) break;
-  }
+  const bool reportBullet = options.engine == EngineKind::Bullet;
+  Engine& reported = reportBullet ? static_cast<Engine&>(*session) : integrator;
+  Engine* judge = reportBullet ? static_cast<Engine*>(&integrator) : session.get();
+  const LoopResult loop = runSamples(model, reported, judge, observers, options.loop);
   kept.finish();
-  run.failure = reportBullet ? bulletFailure : rk4Failure;
+  run.failure = loop.failure;
   run.trajectory.failure = run.failure;
+  run.end = loop.end;
+  run.interrupted = loop.interrupted;
   run.integration = integrator.stats();
   if (session) {
     Validation val = session->validation();
-    val.deviationFromRk4 = deviation;
-    val.failure = bulletFailure;
+    val.deviationFromRk4 = loop.deviation;
     run.validation = std::move(val);
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -208,7 +177,7 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
   writeFileAtomic(
       dir / "report.json",
       reportJson(model, run.report, info,
-                 run.engine == Engine::Bullet && run.validation ? &*run.validation : nullptr));
+                 run.engine == EngineKind::Bullet && run.validation ? &*run.validation : nullptr));
 }
 
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "findpath/core/engine.hpp"
 #include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/model.hpp"
@@ -32,20 +33,22 @@ Model compileModel(const Scenario& scenario, const std::string& file);
 // with others is refused (ScenarioError naming `file` and the field), never drawn with holes.
 void requireDrawableNames(const Scenario& scenario, const std::string& file);
 
-enum class Engine { Rk4, Bullet };
-const char* toString(Engine engine);
+enum class EngineKind { Rk4, Bullet };
+const char* toString(EngineKind engine);
 
 // What the engines are to do.
 struct EngineOptions {
-  Engine engine = Engine::Rk4;  // whose trajectory the run reports
-  bool judge = false;           // run Bullet beside an RK4 run as well (its contacts)
-  double physicsStep = 0.0;     // Bullet's substep, s; 0 = automatic
+  EngineKind engine = EngineKind::Rk4;  // whose trajectory the run reports
+  bool judge = false;                   // run Bullet beside an RK4 run as well (its contacts)
+  double physicsStep = 0.0;             // Bullet's substep, s; 0 = automatic
   bool contactResponse = false;
   bool clearanceQueries = true;  // Bullet's closest distances at every sample
   int sampleEvery = 1;           // of what is written or kept: every K-th step and the last
   // Samples kept in memory, every keepEvery-th step (0: none; a render keeps about one a frame).
   int keepEvery = 0;
-  bool bullet() const { return engine == Engine::Bullet || judge; }
+  // The sample loop's stop flag (a signal: the run ends after the step under way) and progress.
+  LoopOptions loop;
+  bool bullet() const { return engine == EngineKind::Bullet || judge; }
 };
 
 // What would need less memory, in the words of a command's options.
@@ -62,9 +65,10 @@ void checkRun(const Model& model, const EngineOptions& options, const std::strin
 // own integration (RK4 or adaptive) in lockstep, one scenario step at a time, so that nothing
 // of either run has to be held to compare them.
 struct RunResult {
-  Engine engine = Engine::Rk4;
+  EngineKind engine = EngineKind::Rk4;
   Trajectory trajectory;                 // the kept samples (EngineOptions::keepEvery)
   std::string failure;                   // the reported engine's, empty if it reached its end
+  bool interrupted = false;              // a signal ended the run before its end
   double end = 0.0;                      // the time the reported run reached, seconds
   Report report;                         // what the reported engine's run achieved, every step
   std::optional<Validation> validation;  // Bullet's verdict, where Bullet ran

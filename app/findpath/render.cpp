@@ -43,7 +43,7 @@ int render(const RenderArgs& a) {
   const std::string& file = a.run.scenario;
   const Model model = compileModel(sc, file);
   EngineOptions eo;
-  eo.engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
+  eo.engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;
   eo.physicsStep = a.physicsStep;
   // The frames are drawn from kept samples: every step for a small run, else about one a frame.
   eo.keepEvery = static_cast<double>(model.objectCount()) * stepCount(model) <= 5e6
@@ -80,7 +80,7 @@ int render(const RenderArgs& a) {
   prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
   const RunResult run = runRecorded(model, eo, &pool, dir, format);
-  const bool bullet = eo.engine == Engine::Bullet;
+  const bool bullet = eo.engine == EngineKind::Bullet;
   SceneStyle style;
   style.ghost = a.ghost;
   style.names = a.labels == "all"       ? Labels::All

@@ -205,7 +205,7 @@ StudyIdentity identityOf(const SweepSummary& s) {
   return id;
 }
 
-StudyIdentity identify(const StudyGrid& grid, Engine engine) {
+StudyIdentity identify(const StudyGrid& grid, EngineKind engine) {
   const Scenario& sc = grid.base();
   StudyIdentity id;
   id.scenario = sc.name;
@@ -229,7 +229,7 @@ StudyIdentity identify(const StudyGrid& grid, Engine engine) {
   return id;
 }
 
-StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, Engine engine) {
+StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, EngineKind engine) {
   const Model model = compileModel(grid.scenario(k), file);
   EngineOptions eo;
   eo.engine = engine;

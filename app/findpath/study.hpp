@@ -62,7 +62,7 @@ struct StudyIdentity {
   // nothing does.
   std::string differences(const StudyIdentity& earlier) const;
 };
-StudyIdentity identify(const StudyGrid& grid, Engine engine);
+StudyIdentity identify(const StudyGrid& grid, EngineKind engine);
 // The identity a study folder's report.json records.
 StudyIdentity identityOf(const SweepSummary& summary);
 
@@ -77,7 +77,7 @@ struct StudyRow {
 };
 
 // Runs run k of the grid through the pipeline (RK4, Bullet as the judge) on this thread.
-StudyRow runStudy(const StudyGrid& grid, long long run, const std::string& file, Engine engine);
+StudyRow runStudy(const StudyGrid& grid, long long run, const std::string& file, EngineKind engine);
 
 std::string studyHeader(const StudyGrid& grid);
 std::string studyLine(long long run, const StudyRow& row);

@@ -166,7 +166,7 @@ int sweep(const SweepArgs& a) {
   checkRun(model, eo, a.run.scenario, MemoryRemedy::Jobs, resolveThreads(a.jobs));
   SweepOptions opt;
   opt.file = a.run.scenario;
-  opt.engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
+  opt.engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;
   opt.jobs = a.jobs;
   opt.out = outputDir(a.run.out, grid.base().name, "-sweep");
   if (!shard.whole()) opt.out /= shard.folder();

@@ -11,10 +11,10 @@
 namespace findpath {
 
 struct SweepOptions {
-  std::string file;             // the scenario file, for messages
-  Engine engine = Engine::Rk4;  // whose metrics the rows hold (collision_free is Bullet's)
-  int jobs = 0;                 // parallel runs, 0 = the machine's cores
-  std::filesystem::path out;    // sweep.csv, report.json, plots/, index.html
+  std::string file;                     // the scenario file, for messages
+  EngineKind engine = EngineKind::Rk4;  // whose metrics the rows hold (collision_free is Bullet's)
+  int jobs = 0;                         // parallel runs, 0 = the machine's cores
+  std::filesystem::path out;            // sweep.csv, report.json, plots/, index.html
   bool quiet = false, plots = true, restart = false;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: finish the runs under way
   Shard shard;                              // the runs of one shard only (default: all)

@@ -182,7 +182,7 @@ struct TuneArgs {
 class Tuner {
  public:
   Tuner(const Scenario& base, std::vector<Interval> box, std::vector<Constraint> constraints,
-        std::string objective, Engine engine, std::string file)
+        std::string objective, EngineKind engine, std::string file)
       : base_(base),
         box_(std::move(box)),
         constraints_(std::move(constraints)),
@@ -244,7 +244,7 @@ class Tuner {
   std::vector<Interval> box_;
   std::vector<Constraint> constraints_;
   std::string objective_;
-  Engine engine_;
+  EngineKind engine_;
   std::string file_;
 };
 
@@ -297,7 +297,7 @@ int tune(const TuneArgs& a) {
   if (a.budget < 1) {
     throw UsageError("--budget", "expected at least 1 evaluation, got " + std::to_string(a.budget));
   }
-  const Engine engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
+  const EngineKind engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;
   const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
   // Every corner of the box must be a run that can start (in D(L)): checked before any run.
   {
@@ -569,7 +569,7 @@ int tune(const TuneArgs& a) {
   // The best, validated again in Bullet with its own page.
   const Model model = compileModel(tuned, (dir / "tuned.json").string());
   EngineOptions eo;
-  eo.engine = Engine::Bullet;
+  eo.engine = EngineKind::Bullet;
   const std::filesystem::path bestDir = dir / "best";
   prepareOutputDir(bestDir);
   ThreadPool pool(a.run.threads);

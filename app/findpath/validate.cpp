@@ -44,7 +44,7 @@ Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
   }
   const Model model = compileModel(sc, file);
   EngineOptions eo;
-  eo.engine = Engine::Bullet;
+  eo.engine = EngineKind::Bullet;
   eo.physicsStep = a.physicsStep;
   eo.contactResponse = a.contactResponse;
   checkRun(model, eo, file);

@@ -76,7 +76,7 @@ std::string arrivalLine(const Model& m, const Report& rep, double end) {
 Verdict verdictOf(const Model& m, const RunResult& run) {
   const Report& rep = run.report;
   const double end = run.end;
-  const bool judged = run.engine == Engine::Bullet;
+  const bool judged = run.engine == EngineKind::Bullet;
   Verdict v;
   std::string contact;
   if (judged && !run.validation->collisionFree()) {

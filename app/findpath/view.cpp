@@ -19,10 +19,10 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "findpath/core/controller.hpp"
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/run_data.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
@@ -97,9 +97,11 @@ struct Live {
 std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file, ThreadPool& pool,
                                const SceneStyle& style) {
   auto live = std::make_unique<Live>(scenario, file);
-  // The RK4 reference's cost grows as n^2: for a large scene only its start is run (about two
-  // seconds' worth of pair terms at most).
-  const double terms = Controller(live->model).pairTermsPerCall() * 4.0 * stepCount(live->model);
+  // The RK4 reference's cost grows with the pair terms of a call (n^2 for the global L): for a
+  // large scene only its start is run (about two seconds' worth of pair terms at most).
+  RunData start(live->model, &pool);
+  start.evaluateState();
+  const double terms = static_cast<double>(start.now.pairTerms) * 4.0 * stepCount(live->model);
   const double until =
       terms > 4e9 ? std::max(live->model.step(), live->model.duration() * 4e9 / terms) : 0.0;
   live->reference = runRk4(live->model, {1, &pool, until});
@@ -238,12 +240,11 @@ void Viewer::makeRenderer(int width, int height) {
 }
 
 void Viewer::sample() {
-  Points x, v, u;
-  live_->session->state(x, v);
-  live_->session->controller().accelerations(x, v, u);
-  live_->trail.append(live_->session->time(), x, v, u);
-  const double l = live_->session->controller().liapunov(v);
-  live_->monitor->observe(live_->session->time(), x, v, u, l);
+  // The state the session reached, evaluated there once (the next substep steers with it).
+  const RunData& d = live_->session->data();
+  live_->trail.append(d.t, d.x, d.v, d.u);
+  const double l = d.now.liapunov;
+  live_->monitor->observe(d);
   const double c = live_->monitor->lastClearance();
   live_->closest = std::min(live_->closest, c);
   live_->clearance.push_back(static_cast<float>(c));
@@ -571,8 +572,7 @@ int Viewer::run() {
     if (live_) {
       state.running = true;
       const CameraView c = camera();
-      Points x, v;
-      live_->session->state(x, v);
+      const Points& x = live_->session->data().x;
       for (int i = 0; i < live_->model.objectCount(); ++i) {
         ViewerState::Object o{live_->model.objectName(i)};
         o.visible = project(c, rw, rh, x.row(i).transpose(), o.pixelX, o.pixelY);

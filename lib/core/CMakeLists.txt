@@ -8,11 +8,12 @@ add_library(findpath_core
   src/mesh.cpp
   src/model.cpp
   src/rk4.cpp
+  src/run_data.cpp
+  src/sample_loop.cpp
   src/scenario.cpp
   src/spatial.cpp
   src/synthetic.cpp
-  src/thread_pool.cpp
-  src/validation.cpp)
+  src/thread_pool.cpp)
 add_library(findpath::core ALIAS findpath_core)
 target_include_directories(findpath_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

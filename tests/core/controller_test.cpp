@@ -1,6 +1,7 @@
 // Properties of the controller implementation itself: threads, masking, scale.
 #include <catch2/catch.hpp>
 
+#include "control_support.hpp"
 #include "findpath/core/controller.hpp"
 #include "findpath/core/synthetic.hpp"
 
@@ -10,19 +11,22 @@ using namespace findpath;
 
 namespace {
 
-// The controller's accelerations at the start on 1, 2 and 3 threads are the same bits; returns
-// the single-thread controller's pair terms per call.
+// The controller's accelerations at the start on 1, 2 and 3 threads, each pool made to split
+// every job whatever its size, are the same bits; returns the pair terms of a call.
 long long sameBitsOnAnyThreads(const Model& m) {
-  ThreadPool pool2(2), pool3(3);
-  Controller one(m), two(m, &pool2), three(m, &pool3);
+  ThreadPool pool2(2, ThreadPool::Split::Always), pool3(3, ThreadPool::Split::Always);
+  const State& s = m.initialState();
   Points a, b, c;
-  one.accelerations(m.initialState().position, m.initialState().velocity, a);
-  two.accelerations(m.initialState().position, m.initialState().velocity, b);
-  three.accelerations(m.initialState().position, m.initialState().velocity, c);
+  const Evaluation one = test::evaluateOnce(m, s.position, s.velocity, a);
+  const Evaluation two = test::evaluateOnce(m, s.position, s.velocity, b, &pool2);
+  const Evaluation three = test::evaluateOnce(m, s.position, s.velocity, c, &pool3);
   CHECK((a.array() == b.array()).all());
   CHECK((a.array() == c.array()).all());
-  CHECK(one.pairTermsPerCall() == two.pairTermsPerCall());
-  return one.pairTermsPerCall();
+  CHECK(one.liapunov == two.liapunov);
+  CHECK(one.liapunov == three.liapunov);
+  CHECK(one.pairTerms == two.pairTerms);
+  CHECK(one.pairTerms == three.pairTerms);
+  return one.pairTerms;
 }
 
 }  // namespace
@@ -42,9 +46,8 @@ TEST_CASE("A pair switched off contributes nothing, even on its surface", "[cont
   sc.objects[0].position = sc.obstacles[0].center + Eigen::Vector3d(sc.obstacles[0].radius, 0, 0);
   sc.pairs = {{PairOverride::Parameter::Alpha, "A1", "O1", 0.0}};
   const Model m(sc);
-  Controller ctl(m);
   Points u;
-  ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
+  test::evaluateOnce(m, m.initialState().position, m.initialState().velocity, u);
   CHECK(u.allFinite());
   // Removing the obstacle altogether gives the same control for A1.
   Scenario without = sc;
@@ -52,7 +55,7 @@ TEST_CASE("A pair switched off contributes nothing, even on its surface", "[cont
   without.pairs.clear();
   const Model m2(without);
   Points u2;
-  Controller(m2).accelerations(m2.initialState().position, m2.initialState().velocity, u2);
+  test::evaluateOnce(m2, m2.initialState().position, m2.initialState().velocity, u2);
   CHECK((u.row(0) - u2.row(0)).norm() <= 1e-12 * u2.row(0).norm());
 }
 
@@ -61,11 +64,10 @@ TEST_CASE("Without avoidance the controller is a damped spring to the target", "
   sc.alpha = 0.0;
   sc.beta = 0.0;
   const Model m(sc);
-  Controller ctl(m);
-  CHECK(ctl.pairTermsPerCall() == 0);
+  CHECK(m.globalPairTerms() == 0);
   Points u;
   const State& s = m.initialState();
-  ctl.accelerations(s.position, s.velocity, u);
+  CHECK(test::evaluateOnce(m, s.position, s.velocity, u).pairTerms == 0);
   const Points expected =
       -(s.position - m.targetCenter()) - Points(m.convergence().array() * s.velocity.array());
   CHECK((u - expected).cwiseAbs().maxCoeff() == 0.0);
@@ -73,15 +75,15 @@ TEST_CASE("Without avoidance the controller is a damped spring to the target", "
 
 TEST_CASE("The local controller gives the same bits for any number of threads",
           "[controller][local][determinism]") {
-  // Enough rows (2500) for the local controller to split them across threads.
-  Scenario sc = latticeScenario(2500, 100, 2);
+  // Pools that split every job: the rows, the lists' build and refresh, in parts at any size.
+  Scenario sc = latticeScenario(700, 60, 2);
   sc.interactionRange = 8.0;
   sc.avoidance = AvoidanceKind::Solid;
   sc.pairs = {{PairOverride::Parameter::Beta, "A7", "A300", 9.0}};
   const long long terms = sameBitsOnAnyThreads(Model(sc));
   // Far fewer terms than all pairs: only neighbours within reach.
-  CHECK(terms > 2500);
-  CHECK(terms < 2500LL * 2600 / 20);
+  CHECK(terms > 700);
+  CHECK(terms < 700LL * 760 / 20);
 }
 
 TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pair",
@@ -92,7 +94,7 @@ TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pa
   spec.count = 600;
   const Scenario sc = randomSwarm(spec);
   const Model m(sc);
-  Controller kept(m);
+  RunData kept(m, nullptr);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> step(0.0, 0.15);
   Points x = m.initialState().position, u, fresh;
@@ -102,24 +104,24 @@ TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pa
     for (int i = 0; i < x.rows(); ++i) {
       for (int a = 0; a < 3; ++a) x(i, a) += step(rng);
     }
-    kept.accelerations(x, v, u);
-    Controller(m).accelerations(x, v, fresh);
+    kept.evaluate(x, v, u);
+    test::evaluateOnce(m, x, v, fresh);
     INFO("call " << k);
     REQUIRE(((u - fresh).cwiseAbs().array() <= 1e-12 * (1.0 + fresh.cwiseAbs().array())).all());
   }
-  CHECK(kept.neighbourListBuilds() > 2);
-  CHECK(kept.neighbourListBuilds() < calls);
+  CHECK(kept.neighbours()->builds() > 2);
+  CHECK(kept.neighbours()->builds() < calls);
 }
 
 TEST_CASE("The local controller's lists, kept across calls on two threads, give one thread's bits",
           "[controller][local][determinism]") {
-  // Enough objects (2400) for the rows, the lists and their refresh to be split between threads,
-  // moved at each call so that the lists are kept some calls and rebuilt at others.
+  // A pool that splits every job: the rows, the lists and their refresh in parts, moved at each
+  // call so that the lists are kept some calls and rebuilt at others.
   SwarmSpec spec;
-  spec.count = 2400;
+  spec.count = 800;
   const Model m(randomSwarm(spec));
-  ThreadPool pool(2);
-  Controller one(m), two(m, &pool);
+  ThreadPool pool(2, ThreadPool::Split::Always);
+  RunData one(m, nullptr), two(m, &pool);
   std::mt19937_64 rng(9);
   std::normal_distribution<double> step(0.0, 0.1);
   Points x = m.initialState().position, a, b;
@@ -128,15 +130,15 @@ TEST_CASE("The local controller's lists, kept across calls on two threads, give 
     for (int i = 0; i < x.rows(); ++i) {
       for (int c = 0; c < 3; ++c) x(i, c) += step(rng);
     }
-    one.accelerations(x, v, a);
-    two.accelerations(x, v, b);
+    const Evaluation ea = one.evaluate(x, v, a);
+    const Evaluation eb = two.evaluate(x, v, b);
     INFO("call " << k);
     REQUIRE((a.array() == b.array()).all());
-    REQUIRE(one.liapunov(v) == two.liapunov(v));
-    REQUIRE(one.inDomain() == two.inDomain());
+    REQUIRE(ea.liapunov == eb.liapunov);
+    REQUIRE(ea.inDomain == eb.inDomain);
   }
-  CHECK(two.neighbourListBuilds() > 1);
-  CHECK(two.neighbourListBuilds() < 30);
+  CHECK(two.neighbours()->builds() > 1);
+  CHECK(two.neighbours()->builds() < 30);
 }
 
 TEST_CASE("Equal radii take a shortcut that gives the general path's bits", "[controller][local]") {
@@ -149,10 +151,9 @@ TEST_CASE("Equal radii take a shortcut that gives the general path's bits", "[co
   Scenario other = same;
   other.objects[0].radius *= 0.9;
   const Model a(same), b(other);
-  Controller ca(a), cb(b);
   Points ua, ub;
-  ca.accelerations(a.initialState().position, a.initialState().velocity, ua);
-  cb.accelerations(b.initialState().position, b.initialState().velocity, ub);
+  test::evaluateOnce(a, a.initialState().position, a.initialState().velocity, ua);
+  test::evaluateOnce(b, b.initialState().position, b.initialState().velocity, ub);
   const Points& x = a.initialState().position;
   // Far beyond reach plus any skin of object 0, and near it.
   const double far = 3.0 * (a.interactionRange() + 2.0 * a.objectRadius().maxCoeff());
@@ -169,21 +170,27 @@ TEST_CASE("Equal radii take a shortcut that gives the general path's bits", "[co
 
 TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
           "[controller][determinism][gyroscopic]") {
+  // Pools that split every job, so that the gyroscopic rows are computed in parts.
   SwarmSpec spec;
   spec.count = 500;
   Scenario sc = randomSwarm(spec);
   sc.gyroscopic = 1.5;
   const Model m(sc);
   Points v = Points::Random(m.objectCount(), 3);
-  std::vector<Points> out;
+  std::vector<Points> out, parts;
   for (int threads : {1, 2, 3}) {
-    ThreadPool pool(threads);
-    Controller c(m, &pool);
-    Points u;
-    c.accelerations(m.initialState().position, v, u);
+    ThreadPool pool(threads, ThreadPool::Split::Always);
+    RunData d(m, &pool);
+    Points u, gyro;
+    d.evaluate(m.initialState().position, v, u);
+    gyroscopicSteering(m, *d.neighbours(), &pool, m.initialState().position, v, gyro);
     out.push_back(u);
-    CHECK(c.gyroscopicPart().rowwise().norm().maxCoeff() > 0.0);
+    parts.push_back(gyro);
   }
+  // Some objects were turned, and the part the controller added is this one.
+  CHECK(parts[0].rowwise().norm().maxCoeff() > 0.0);
   CHECK(out[0] == out[1]);
   CHECK(out[0] == out[2]);
+  CHECK(parts[0] == parts[1]);
+  CHECK(parts[0] == parts[2]);
 }

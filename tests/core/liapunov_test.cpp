@@ -5,6 +5,7 @@
 #include <random>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "control_support.hpp"
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
 #include "findpath/core/metrics.hpp"
@@ -119,19 +120,18 @@ int checkAgainstAutodiff(const std::vector<Scenario>& scenarios, unsigned seed, 
   int states = 0;
   for (const Scenario& sc : scenarios) {
     const Model m(sc);
-    Controller ctl(m);
     for (int k = 0; k < perScenario; ++k, ++states) {
       const State s = perturbed(m, rng);
       const AutoGradient ad = autodiff(m, s.position, s.velocity);
-      Points g, u;
-      ctl.minusGradient(s.position, g);
+      Points u;
+      const Points g = test::minusGradient(sc, s.position);
       INFO(sc.name << " " << toString(sc.avoidance) << " range " << sc.interactionRange << " pairs "
                    << sc.pairs.size() << " targets avoided " << sc.targetsAvoided);
       CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);
       // The velocity part of L is |r|^2 / 2: its gradient is r itself.
       CHECK(relativeError(ad.dr, s.velocity) < 1e-15);
-      ctl.accelerations(s.position, s.velocity, u);
-      CHECK(ctl.liapunov(s.velocity) == Approx(ad.value).epsilon(1e-10));
+      const Evaluation e = test::evaluateOnce(m, s.position, s.velocity, u);
+      CHECK(e.liapunov == Approx(ad.value).epsilon(1e-10));
     }
   }
   return states;
@@ -139,8 +139,8 @@ int checkAgainstAutodiff(const std::vector<Scenario>& scenarios, unsigned seed, 
 
 // dL/dt along system (2) at state s under the controls u (from autodiff's dL/dx and dL/dr), and
 // the certificate -sum r^T K r it must equal under the gradient controller.
-std::pair<double, double> rateAndCertificate(const Model& m, const AutoGradient& ad,
-                                             const State& s, const Points& u) {
+std::pair<double, double> rateAndCertificate(const Model& m, const AutoGradient& ad, const State& s,
+                                             const Points& u) {
   const double dldt =
       (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
   return {dldt, -(m.convergence().array() * s.velocity.array().square()).sum()};
@@ -154,12 +154,11 @@ TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
   int index = 0;
   for (const nlohmann::json& c : vectors["cases"]) {
     INFO("case " << index++ << ", avoidance " << c["avoidance"].get<std::string>());
-    const Model m(parseScenario(test::vectorCaseScenario(c, "gradient"), "vector"));
+    const Scenario sc = parseScenario(test::vectorCaseScenario(c, "gradient"), "vector");
+    const Model m(sc);
     const State& s = m.initialState();
     CHECK(liapunov(m, s.position, s.velocity) == Approx(c["L"].get<double>()).epsilon(1e-12));
-    Controller ctl(m);
-    Points g;
-    ctl.minusGradient(s.position, g);
+    const Points g = test::minusGradient(sc, s.position);
     CHECK(relativeError(g, fromJson(c["minus_grad_L"])) < 1e-12);
   }
 }
@@ -171,9 +170,8 @@ TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors",
   const nlohmann::json vectors = test::liapunovVectors();
   for (const nlohmann::json& c : vectors["cases"]) {
     const Model m(parseScenario(test::vectorCaseScenario(c, "paper"), "vector"));
-    Controller ctl(m);
     Points u;
-    ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
+    test::evaluateOnce(m, m.initialState().position, m.initialState().velocity, u);
     // The vectors leave out the damping term -K r.
     const Points undamped =
         (u.array() + m.convergence().array() * m.initialState().velocity.array()).matrix();
@@ -194,11 +192,10 @@ TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along
       Scenario sc = base;
       sc.controller = kind;
       const Model m(sc);
-      Controller ctl(m);
       const State s = perturbed(m, rng);
       const AutoGradient ad = autodiff(m, s.position, s.velocity);
       Points u;
-      ctl.accelerations(s.position, s.velocity, u);
+      test::evaluateOnce(m, s.position, s.velocity, u);
       const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
       if (kind == ControllerKind::Gradient) {
         CHECK(dldt == Approx(certificate).epsilon(1e-9));
@@ -218,8 +215,8 @@ TEST_CASE("The paper controller differs from the gradient by twice its last sum"
   const Model gradient(sc);
   const State& s = gradient.initialState();
   Points up, ug;
-  Controller(paper).accelerations(s.position, s.velocity, up);
-  Controller(gradient).accelerations(s.position, s.velocity, ug);
+  test::evaluateOnce(paper, s.position, s.velocity, up);
+  test::evaluateOnce(gradient, s.position, s.velocity, ug);
   // The printed sum is + beta_ji G_j / V_ji^2 (x_j - x_i); the derivative of eq. (3) gives
   // + beta_ji G_j / V_ji^2 (x_i - x_j). So gradient - paper = 2 sum_j beta_ji G_j / V_ji^2 (x_i -
   // x_j).
@@ -293,10 +290,10 @@ TEST_CASE("The local controller equals minus the autodiff gradient of the local 
     // Some pairs in reach, not all (except where nothing is avoided).
     if (sc.beta > 0.0 && sc.objects.size() > 3 && sc.interactionRange > 5.0) {
       const Model m(sc);
-      Controller ctl(m);
       Points u;
-      ctl.accelerations(m.initialState().position, m.initialState().velocity, u);
-      const long long terms = ctl.pairTermsPerCall();  // counted by the call: who is in reach
+      // Counted by the call: who is in reach.
+      const long long terms =
+          test::evaluateOnce(m, m.initialState().position, m.initialState().velocity, u).pairTerms;
       CHECK(terms > 0);
       const long long all = static_cast<long long>(sc.objects.size()) *
                             (static_cast<long long>(sc.objects.size()) - 1 + m.fixedCount() - 1);
@@ -310,11 +307,10 @@ TEST_CASE("Along the local gradient controller dL/dt = -sum r^T K r exactly",
   std::mt19937_64 rng(5);
   for (const Scenario& sc : localScenarios()) {
     const Model m(sc);
-    Controller ctl(m);
     const State s = perturbed(m, rng);
     const AutoGradient ad = autodiff(m, s.position, s.velocity);
     Points u;
-    ctl.accelerations(s.position, s.velocity, u);
+    test::evaluateOnce(m, s.position, s.velocity, u);
     const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
     CHECK(dldt == Approx(certificate).epsilon(1e-9));
   }
@@ -328,12 +324,12 @@ TEST_CASE("The global controller with targets not avoided is the gradient of tha
   const Model m(sc);
   CHECK(m.alpha(0, 5) == 0.0);   // another object's target
   CHECK(m.alpha(0, 30) == 2.0);  // an obstacle
-  Controller ctl(m);
-  CHECK(ctl.pairTermsPerCall() == 27LL * 26 + 27LL * 11);
+  CHECK(m.globalPairTerms() == 27LL * 26 + 27LL * 11);
   const State s = perturbed(m, rng);
   const AutoGradient ad = autodiff(m, s.position, s.velocity);
-  Points g;
-  ctl.minusGradient(s.position, g);
+  Points u;
+  CHECK(test::evaluateOnce(m, s.position, s.velocity, u).pairTerms == m.globalPairTerms());
+  const Points g = test::minusGradient(sc, s.position);
   CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);
 }
 
@@ -361,15 +357,15 @@ TEST_CASE("Gyroscopic steering does no work: dL/dt and -dL/dx are unchanged, and
   for (Scenario sc : variedScenarios()) {
     sc.gyroscopic = 2.0;
     const Model m(sc);
-    Controller ctl(m);
     const State s = perturbed(m, rng);
     const AutoGradient ad = autodiff(m, s.position, s.velocity);
-    Points g, u;
-    ctl.minusGradient(s.position, g);
+    const Points g = test::minusGradient(sc, s.position);
     INFO(sc.name << " " << toString(sc.avoidance));
     CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);  // not a gradient: not in L
-    ctl.accelerations(s.position, s.velocity, u);
-    const Points& gyro = ctl.gyroscopicPart();
+    RunData d(m, nullptr);
+    Points u, gyro;
+    d.evaluate(s.position, s.velocity, u);
+    gyroscopicSteering(m, *d.neighbours(), nullptr, s.position, s.velocity, gyro);
     // u = -dL/dx - K r + gyro, and each object's gyro is perpendicular to its velocity.
     CHECK(relativeError(
               u - gyro,

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "findpath/core/controller.hpp"
 #include "findpath/core/memory.hpp"
+#include "findpath/core/run_data.hpp"
 #include "findpath/io/scenario_json.hpp"
 
 namespace fp = findpath;
@@ -49,11 +49,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // and tripped libFuzzer's timeout. Larger covers are refused with the memory message instead.
     const fp::Model model(sc, 16.0 * 1024 * 1024);
     // One controller call at the start: the model's arrays agree with each other.
-    fp::Controller controller(model);
-    fp::Points u;
-    controller.accelerations(model.initialState().position, model.initialState().velocity, u);
-    if (u.rows() != model.objectCount()) finding("the control has the wrong shape", once);
-    if (!controller.inDomain()) finding("the Model accepted a start outside D(L)", once);
+    fp::RunData data(model, nullptr);
+    data.evaluateState();
+    if (data.u.rows() != model.objectCount()) finding("the control has the wrong shape", once);
+    if (!data.now.inDomain) finding("the Model accepted a start outside D(L)", once);
   } catch (const fp::ScenarioError& e) {
     // The core's errors name the field; the app adds the file.
     if (e.field().empty()) finding("a model error that names no field", e.what());

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "findpath/core/integrator.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/results.hpp"
@@ -67,14 +68,40 @@ struct UserWorld {
   UserWorld() { world.setGravity(btVector3(0, 0, 0)); }
 };
 
+struct BulletRun {
+  Trajectory trajectory;  // every sample of the Bullet run
+  Validation validation;  // the judge's findings, and the deviation from RK4 where it ran beside
+};
+
+// The model in Bullet through the sample loop, as findpath validate runs it: every sample kept,
+// and the RK4 reference stepping beside it where `judged`.
+BulletRun runBullet(const Model& m, const BulletOptions& opt, bool judged = false) {
+  BulletRun run;
+  run.trajectory.reserve(stepCount(m) + 1, m.objectCount());
+  Recorder recorder(run.trajectory, 1);
+  BulletSession session(m, opt);
+  Integrator reference(m, opt.pool);
+  const LoopResult loop = runSamples(m, session, judged ? &reference : nullptr, recorder);
+  recorder.finish();
+  run.trajectory.failure = loop.failure;
+  run.validation = session.validation();
+  run.validation.deviationFromRk4 = loop.deviation;
+  return run;
+}
+
 BulletRun validate(const Scenario& sc, double physicsStep = 0.0) {
   const Model m(sc);
-  const Trajectory ref = runRk4(m, {1});
   BulletOptions opt;
   opt.physicsStep = physicsStep;
-  BulletRun run = runBullet(m, opt);
-  run.validation.deviationFromRk4 = largestDeviation(run.trajectory, ref);
-  return run;
+  return runBullet(m, opt, true);
+}
+
+// Largest distance between two runs' positions of any object at their common samples.
+double largestDeviation(const Trajectory& a, const Trajectory& b) {
+  double worst = 0.0;
+  for (int s = 0; s < std::min(a.samples(), b.samples()); ++s)
+    worst = std::max(worst, (a.position(s) - b.position(s)).rowwise().norm().maxCoeff());
+  return worst;
 }
 
 }  // namespace
@@ -297,13 +324,13 @@ std::uint64_t fnv1a(const std::string& text) {
 
 TEST_CASE("A Bullet run gives the same bits for any thread count, and Example 1's is pinned",
           "[physics][determinism]") {
-  // 400 objects and 50 obstacles: 339 000 pair terms a call, enough to split rows across threads.
+  // 400 objects and 50 obstacles, on pools that split every job whatever its size.
   Scenario sc = latticeScenario(400, 50, 1);
   sc.duration = 0.1;
   const Model m(sc);
   std::string first;
   for (int threads : {1, 2, 3}) {
-    ThreadPool pool(threads);
+    ThreadPool pool(threads, ThreadPool::Split::Always);
     BulletOptions opt;
     opt.pool = &pool;
     opt.clearanceQueries = false;

@@ -15,10 +15,6 @@ namespace {
 
 // Lanes of the inner loops: W objects at a time through Eigen's packets, then one at a time.
 constexpr int kWide = 8;
-// Below this many pair terms per call a second thread costs more than it saves.
-constexpr long long kThreadedTerms = 150000;
-// The same for the local L, in rows (each some tens of neighbour terms).
-constexpr int kThreadedLocalRows = 2000;
 
 template <int L>
 using Lane = Eigen::Array<double, L, 1>;
@@ -508,15 +504,14 @@ RowSums uniformRow(const LocalRow& r, const NeighbourLists& lists, const int* li
   }
 }
 
-// Row i's fixed antitargets within reach, from their static grid (index: grid entry -> fixed
-// antitarget), added to r; returns how many terms.
-int fixedRow(const Model& m, const SphereGrid& grid, const std::vector<int>& index,
-             const LocalRow& row, int i, Neighbours& fixed, RowSums& r) {
+// Row i's fixed antitargets within reach, from the model's grid (candidates: fixed antitargets,
+// ascending), added to r; returns how many terms.
+int fixedRow(const Model& m, const LocalRow& row, int i, Neighbours& fixed, RowSums& r) {
   fixed.clear();
   int count = 0;
-  const int* cand = grid.candidates(Eigen::Vector3d(row.xi, row.yi, row.zi), count);
+  const int* cand = m.fixedGrid().candidates(Eigen::Vector3d(row.xi, row.yi, row.zi), count);
   for (int c = 0; c < count; ++c) {
-    const int k = index[cand[c]];
+    const int k = cand[c];
     if (k == i) continue;
     const double alpha = m.alpha(i, k);
     if (!(alpha > 0.0)) continue;
@@ -532,76 +527,62 @@ int fixedRow(const Model& m, const SphereGrid& grid, const std::vector<int>& ind
   return fixed.count;
 }
 
+// Rows [begin, end) of the global L (eq. 4-6 without damping) at positions x with G: into out,
+// and each row's smallest W or V (low) and F_i (f).
+void globalRows(const Model& m, const Points& x, const Eigen::VectorXd& g, Points& out,
+                Eigen::VectorXd& low, Eigen::VectorXd& f, int begin, int end, double sign) {
+  const Points& p = m.targetCenter();
+  for (int i = begin; i < end; ++i) {
+    const Row base{x(i, 0), x(i, 1), x(i, 2), g(i),    m.objectRadius()(i), sign, nullptr,
+                   nullptr, nullptr, nullptr, g.data()};
+    Row moving = base;
+    moving.cx = x.col(0).data();
+    moving.cy = x.col(1).data();
+    moving.cz = x.col(2).data();
+    moving.radius = m.objectRadius().data();
+    Row fixed = base;
+    fixed.cx = m.fixedCenter().col(0).data();
+    fixed.cy = m.fixedCenter().col(1).data();
+    fixed.cz = m.fixedCenter().col(2).data();
+    fixed.radius = m.fixedRadius().data();
+    const RowSums r =
+        m.solid() ? rowSums<true>(m, i, moving, fixed) : rowSums<false>(m, i, moving, fixed);
+    // Eq. (4)-(6) without damping: -(x_i - p_i)(1 + F_i) + the avoidance sums.
+    for (int a = 0; a < 3; ++a)
+      out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
+    low(i) = r.low;
+    f(i) = r.sums(0);
+  }
+}
+
+// Rows of the local L worth a thread of their own (each some tens of neighbour terms).
+constexpr long long kLocalRowGrain = 1000;
+// Pair terms of the global L worth a thread of their own.
+constexpr long long kGlobalTermGrain = 75000;
+// Objects of gyroscopic steering worth a thread (each a scan of its neighbour list).
+constexpr long long kGyroscopicGrain = 1000;
+
 }  // namespace
 
 // One per thread, each on cache lines of its own: rows write their counts here all the time.
 struct alignas(128) Controller::Scratch {
   Neighbours moving, fixed;
-  std::vector<std::pair<int, int>> runs;
   long long terms = 0;
 };
 
-Controller::Controller(const Model& model, ThreadPool* pool)
+Controller::Controller(const Model& model, NeighbourLists* lists, ThreadPool* pool)
     : model_(model),
+      lists_(lists),
       pool_(pool),
       g_(model.objectCount()),
       low_(model.objectCount()),
-      f_(model.objectCount()) {
-  if (!model.local()) return;
-  rowScratch_ = std::make_unique<Scratch>();
+      f_(model.objectCount()),
+      scratch_(pool ? pool->size() : 1) {
   const Eigen::VectorXd& rad = model.objectRadius();
   equalRadii_ = rad.size() > 0 && (rad.array() == rad(0)).all();
-  // A skin of 15% of the widest reach: lists about 1.5 times as long as the pairs in reach,
-  // rebuilt once the two fastest objects' moves add up to about 14% of a reach (measured against
-  // 10% and 25% skins on a dense 10,000-object swarm: the same RK4 step within the noise).
-  lists_ = std::make_unique<NeighbourLists>(
-      model.interactionRange(),
-      0.15 * (model.interactionRange() + 2.0 * model.objectRadius().maxCoeff()));
-  scratch_.resize(pool ? pool->size() : 1);
-  // The fixed antitargets anyone avoids, each in the cells its reach covers: an object's own
-  // target is among them for the others, and skipped in its own row.
-  const int n = model.objectCount(), f = model.fixedCount();
-  std::vector<bool> avoided(f, false);
-  for (int k = 0; k < f; ++k)
-    avoided[k] =
-        k >= n ? model.defaultAlpha() > 0.0 : model.targetsAvoided() && model.defaultAlpha() > 0.0;
-  for (int i = 0; i < n; ++i) {
-    if (const Model::RowParams* p = model.rowParams(i)) {
-      for (int k = 0; k < f; ++k) avoided[k] = avoided[k] || p->alphaRow(k) > 0.0;
-    }
-  }
-  for (int k = 0; k < f; ++k) {
-    if (avoided[k]) fixedIndex_.push_back(k);
-  }
-  Points centre(fixedIndex_.size(), 3);
-  Eigen::VectorXd radius(fixedIndex_.size());
-  for (size_t q = 0; q < fixedIndex_.size(); ++q) {
-    centre.row(q) = model.fixedCenter().row(fixedIndex_[q]);
-    radius(q) = model.fixedRadius()(fixedIndex_[q]);
-  }
-  const double objects = model.objectRadius().maxCoeff();
-  fixedGrid_.build(centre, radius, model.interactionRange() + (model.solid() ? objects : 0.0));
 }
 
 Controller::~Controller() = default;
-
-double Controller::liapunov(const Points& velocity) const {
-  return (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
-}
-
-bool Controller::inDomain() const {
-  return low_.size() == 0 || low_.minCoeff() > 0.0;
-}
-
-long long Controller::pairTermsPerCall() const {
-  if (model_.local()) return lastTerms_;
-  const long long n = model_.objectCount();
-  const long long moving = model_.defaultBeta() > 0.0 ? n * (n - 1) : 0;
-  const long long others =
-      model_.targetsAvoided() ? model_.fixedCount() - 1 : model_.fixedCount() - n;
-  const long long fixed = model_.defaultAlpha() > 0.0 ? n * others : 0;
-  return moving + fixed;
-}
 
 void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points* direct) {
   const Model& m = model_;
@@ -609,6 +590,7 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
   const NeighbourLists& a = *lists_;
   const std::vector<int>& order = a.order();
   const Points& p = m.targetCenter();
+  const bool fixedAny = !m.fixedGrid().empty();
   // Rows in cell order: neighbouring rows read the same part of the sorted arrays.
   // Each row's own numbers from the sorted arrays too: read in order, they stream from the cache
   // of the thread that wrote them, where x(i, .) of random objects would cost a transfer each.
@@ -637,7 +619,7 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
         r = uniformRow(row, a, list, len, far, m.defaultBeta(), m.solid(), equalRadii_);
       }
     }
-    if (!fixedGrid_.empty()) sc.terms += fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
+    if (fixedAny) sc.terms += fixedRow(m, row, i, sc.fixed, r);
     const double xi[3] = {row.xi, row.yi, row.zi};
     SortedRow o{{0.0, 0.0, 0.0}, r.low, r.sums(0)};
     for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
@@ -655,32 +637,10 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
 }
 
 void Controller::rows(const Points& x, Points& out, int begin, int end, double sign) {
-  const Model& m = model_;
-  const Points& p = m.targetCenter();
-  for (int i = begin; i < end; ++i) {
-    const Row base{x(i, 0), x(i, 1), x(i, 2), g_(i),    m.objectRadius()(i), sign, nullptr,
-                   nullptr, nullptr, nullptr, g_.data()};
-    Row moving = base;
-    moving.cx = x.col(0).data();
-    moving.cy = x.col(1).data();
-    moving.cz = x.col(2).data();
-    moving.radius = m.objectRadius().data();
-    Row fixed = base;
-    fixed.cx = m.fixedCenter().col(0).data();
-    fixed.cy = m.fixedCenter().col(1).data();
-    fixed.cz = m.fixedCenter().col(2).data();
-    fixed.radius = m.fixedRadius().data();
-    const RowSums r =
-        m.solid() ? rowSums<true>(m, i, moving, fixed) : rowSums<false>(m, i, moving, fixed);
-    // Eq. (4)-(6) without damping: -(x_i - p_i)(1 + F_i) + the avoidance sums.
-    for (int a = 0; a < 3; ++a)
-      out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
-    low_(i) = r.low;
-    f_(i) = r.sums(0);
-  }
+  globalRows(model_, x, g_, out, low_, f_, begin, end, sign);
 }
 
-void Controller::compute(const Points& x, Points& out, double sign, const Points* velocity) {
+long long Controller::compute(const Points& x, Points& out, double sign, const Points* velocity) {
   const int n = model_.objectCount();
   out.resize(n, 3);
   // G_i of section V.C.4, needed by every row's moving terms.
@@ -693,7 +653,7 @@ void Controller::compute(const Points& x, Points& out, double sign, const Points
   if (model_.local()) {
     // Neighbours from lists built from a grid, rebuilt when objects have moved far enough; G in
     // the lists' first pass over the objects, in the same parts.
-    const int parts = pool_ != nullptr && n >= kThreadedLocalRows ? std::min(pool_->size(), n) : 1;
+    const int parts = partsFor(pool_, n, kLocalRowGrain);
     g_.resize(n);
     lists_->update(x, model_.objectRadius(), pool_, parts, &g_, gOf);
     for (Scratch& sc : scratch_) sc.terms = 0;
@@ -705,9 +665,14 @@ void Controller::compute(const Points& x, Points& out, double sign, const Points
       // objects' order in parts of the objects (threads writing rows of random objects would
       // share cache lines), with the damping where asked.
       sortedRows_.resize(n);
-      auto copyBack = [&](int begin, int end) {
-        const std::vector<int>& rank = lists_->rank();
-        const Points& k = model_.convergence();
+      Partition work;
+      work.bounds.resize(parts + 1);
+      for (int t = 0; t <= parts; ++t) work.bounds[t] = lists_->partBegin(t);
+      parallelFor(pool_, work,
+                  [&](int begin, int end, int t) { localRows(begin, end, sign, scratch_[t]); });
+      const std::vector<int>& rank = lists_->rank();
+      const Points& k = model_.convergence();
+      parallelFor(pool_, Partition::uniform(n, parts), [&](int begin, int end, int) {
         for (int i = begin; i < end; ++i) {
           const SortedRow& o = sortedRows_[rank[i]];
           for (int a = 0; a < 3; ++a) {
@@ -716,149 +681,135 @@ void Controller::compute(const Points& x, Points& out, double sign, const Points
           low_(i) = o.low;
           f_(i) = o.f;
         }
-      };
-      pool_->run(parts, [&](int t) {
-        localRows(lists_->partBegin(t), lists_->partBegin(t + 1), sign, scratch_[t]);
       });
-      pool_->run(parts, [&](int t) { copyBack(n * t / parts, n * (t + 1) / parts); });
     }
     damping_ = nullptr;
-    lastTerms_ = 0;
-    for (const Scratch& sc : scratch_) lastTerms_ += sc.terms;
-    return;
+    long long terms = 0;
+    for (const Scratch& sc : scratch_) terms += sc.terms;
+    return terms;
   }
   g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
-  const int parts =
-      pool_ != nullptr && pairTermsPerCall() >= kThreadedTerms ? std::min(pool_->size(), n) : 1;
-  if (parts <= 1) {
-    rows(x, out, 0, n, sign);
-  } else {
-    pool_->run(parts, [&](int t) { rows(x, out, n * t / parts, n * (t + 1) / parts, sign); });
-  }
+  const long long perRow = std::max(1LL, model_.globalPairTerms() / std::max(1, n));
+  parallelFor(pool_, n, (kGlobalTermGrain + perRow - 1) / perRow,
+              [&](int begin, int end, int) { rows(x, out, begin, end, sign); });
   if (velocity) out.array() -= model_.convergence().array() * velocity->array();
+  return model_.globalPairTerms();
 }
 
-void Controller::minusGradient(const Points& position, Points& out) {
-  compute(position, out, 1.0);
-}
-
-Eigen::Vector3d Controller::minusGradientRow(const Points& x, int i) {
-  g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
-  row_.resize(model_.objectCount(), 3);
-  if (model_.local()) {
-    // One row at O(n), without touching the lists a run's calls share.
-    const Model& m = model_;
-    const Eigen::VectorXd& rad = m.objectRadius();
-    const double range = m.interactionRange();
-    const LocalRow row{x(i, 0), x(i, 1), x(i, 2), g_(i), rad(i), 1.0, range};
-    const Model::RowParams* params = m.rowParams(i);
-    Scratch& sc = *rowScratch_;
-    sc.moving.clear();
-    for (int j = 0; j < m.objectCount(); ++j) {
-      const double dx = row.xi - x(j, 0), dy = row.yi - x(j, 1), dz = row.zi - x(j, 2);
-      const double reach = range + rad(i) + rad(j);
-      if (j == i || dx * dx + dy * dy + dz * dz >= reach * reach) continue;
-      sc.moving.add(x(j, 0), x(j, 1), x(j, 2), rad(j), g_(j),
-                    params ? params->betaRow(j) : m.defaultBeta(),
-                    params ? params->betaCol(j) : m.defaultBeta());
-    }
-    RowSums r =
-        m.solid() ? localSums<true, true>(row, sc.moving) : localSums<true, false>(row, sc.moving);
-    fixedRow(m, fixedGrid_, fixedIndex_, row, i, sc.fixed, r);
-    for (int k = 0; k < 3; ++k)
-      row_(i, k) = -(x(i, k) - m.targetCenter()(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
-  } else {
-    rows(x, row_, i, i + 1, 1.0);
-  }
-  return row_.row(i).transpose();
-}
-
-void Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
-  // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
-  compute(position, u, model_.controller() == ControllerKind::Gradient ? 1.0 : -1.0, &velocity);
-  if (model_.gyroscopic() > 0.0) gyroscopic(position, velocity, u);
-}
-
-// See accelerations() in controller.hpp for the rule. Neighbours within rho_i come from grids
-// (the objects' rebuilt per call, the fixed antitargets' once): O(n), in a fixed order.
-void Controller::gyroscopic(const Points& x, const Points& v, Points& u) {
+Evaluation Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
   const Model& m = model_;
+  // The lists follow the positions wherever a stage reads them; the local L's rows update them
+  // themselves, with G.
+  if (lists_ && !m.local()) {
+    lists_->update(position, m.objectRadius(), pool_,
+                   partsFor(pool_, m.objectCount(), kLocalRowGrain));
+  }
+  // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
+  Evaluation e;
+  e.pairTerms =
+      compute(position, u, m.controller() == ControllerKind::Gradient ? 1.0 : -1.0, &velocity);
+  if (m.gyroscopic() > 0.0) {
+    gyroscopicSteering(m, *lists_, pool_, position, velocity, gyro_);
+    u += gyro_;
+  }
+  e.liapunov = (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
+  e.inDomain = low_.size() == 0 || low_.minCoeff() > 0.0;
+  return e;
+}
+
+Eigen::Vector3d minusGradientRow(const Model& m, const Points& x, int i) {
+  const Eigen::VectorXd g = 0.5 * (x - m.targetCenter()).rowwise().squaredNorm();
+  if (!m.local()) {
+    Points out(m.objectCount(), 3);
+    Eigen::VectorXd low(m.objectCount()), f(m.objectCount());
+    globalRows(m, x, g, out, low, f, i, i + 1, 1.0);
+    return out.row(i).transpose();
+  }
+  // One row at O(n), without touching the lists a run's calls share.
+  const Eigen::VectorXd& rad = m.objectRadius();
+  const double range = m.interactionRange();
+  const LocalRow row{x(i, 0), x(i, 1), x(i, 2), g(i), rad(i), 1.0, range};
+  const Model::RowParams* params = m.rowParams(i);
+  Neighbours moving, fixed;
+  for (int j = 0; j < m.objectCount(); ++j) {
+    const double dx = row.xi - x(j, 0), dy = row.yi - x(j, 1), dz = row.zi - x(j, 2);
+    const double reach = range + rad(i) + rad(j);
+    if (j == i || dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+    moving.add(x(j, 0), x(j, 1), x(j, 2), rad(j), g(j),
+               params ? params->betaRow(j) : m.defaultBeta(),
+               params ? params->betaCol(j) : m.defaultBeta());
+  }
+  RowSums r = m.solid() ? localSums<true, true>(row, moving) : localSums<true, false>(row, moving);
+  fixedRow(m, row, i, fixed, r);
+  Eigen::Vector3d out;
+  for (int k = 0; k < 3; ++k)
+    out(k) = -(x(i, k) - m.targetCenter()(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
+  return out;
+}
+
+// See controller.hpp for the rule. Neighbours within rho_i come from the run's lists, fixed
+// antitargets from the model's grid: O(n), each object's row by one thread in the lists' order.
+void gyroscopicSteering(const Model& m, const NeighbourLists& lists, ThreadPool* pool,
+                        const Points& x, const Points& v, Points& out) {
   const int n = m.objectCount();
   const Eigen::VectorXd& rad = m.objectRadius();
-  const Eigen::VectorXd rho = 2.0 * (rad + m.targetRadius());
+  const Eigen::VectorXd& rho = m.gyroscopicReach();
   const double solid = m.solid() ? 1.0 : 0.0;
-  const double reachMax = rho.maxCoeff() + (1.0 + solid) * rad.maxCoeff();
-  if (gyro_.rows() != n) {
-    // The fixed antitargets some object may avoid (not the targets, where no object avoids
-    // another's and no override names one), within reach of any object's gap.
-    bool overrides = false;
-    for (int i = 0; i < n && !overrides; ++i) overrides = m.rowParams(i) != nullptr;
-    gyroFixedIndex_.clear();
-    for (int k = 0; k < m.fixedCount(); ++k) {
-      if (k >= n || m.targetsAvoided() || overrides) gyroFixedIndex_.push_back(k);
-    }
-    const int f = static_cast<int>(gyroFixedIndex_.size());
-    Points centre(f, 3);
-    Eigen::VectorXd radius(f);
-    for (int q = 0; q < f; ++q) {
-      centre.row(q) = m.fixedCenter().row(gyroFixedIndex_[q]);
-      radius(q) = m.fixedRadius()(gyroFixedIndex_[q]);
-    }
-    gyroFixed_.build(centre, radius, rho.maxCoeff() + solid * rad.maxCoeff());
-  }
-  gyro_.setZero(n, 3);
-  if (n > 1) gyroGrid_.build(x, reachMax);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d xi = x.row(i).transpose();
-    const Eigen::Vector3d e = xi - m.targetCenter().row(i).transpose();
-    const double e2 = e.squaredNorm();
-    if (!(e2 > 0.0)) continue;
-    double best = rho(i);  // the nearest avoided gap below rho_i
-    Eigen::Vector3d toward = Eigen::Vector3d::Zero();
-    auto consider = [&](double cx, double cy, double cz, double radius) {
-      const double dx = cx - xi(0), dy = cy - xi(1), dz = cz - xi(2);
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double within = best + radius + solid * rad(i);  // no nearer unless d < within
-      if (!(d2 < within * within) || !(d2 > 0.0)) return;
-      const double dist = std::sqrt(d2);
-      const double gap = std::max(0.0, dist - radius - solid * rad(i));
-      if (gap < best) best = gap, toward = Eigen::Vector3d(dx, dy, dz) / dist;
-    };
-    const Model::RowParams* params = m.rowParams(i);
-    if (n > 1 && (params || m.defaultBeta() > 0.0)) {
-      gyroGrid_.neighbourRuns(i, gyroRuns_);
-      for (const auto& [b, end] : gyroRuns_) {
-        for (int s = b; s < end; ++s) {
-          const int j = gyroGrid_.order()[s];
-          if (j == i || !((params ? params->betaRow(j) : m.defaultBeta()) > 0.0)) continue;
-          consider(x(j, 0), x(j, 1), x(j, 2), rad(j));
+  out.setZero(n, 3);
+  parallelFor(pool, n, kGyroscopicGrain, [&](int begin, int end, int) {
+    for (int si = begin; si < end; ++si) {
+      const int i = lists.order()[si];
+      const Eigen::Vector3d xi = x.row(i).transpose();
+      const Eigen::Vector3d e = xi - m.targetCenter().row(i).transpose();
+      const double e2 = e.squaredNorm();
+      if (!(e2 > 0.0)) continue;
+      double best = rho(i);  // the nearest avoided gap below rho_i
+      Eigen::Vector3d toward = Eigen::Vector3d::Zero();
+      auto consider = [&](double cx, double cy, double cz, double radius) {
+        const double dx = cx - xi(0), dy = cy - xi(1), dz = cz - xi(2);
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double within = best + radius + solid * rad(i);  // no nearer unless d < within
+        if (!(d2 < within * within) || !(d2 > 0.0)) return;
+        const double dist = std::sqrt(d2);
+        const double gap = std::max(0.0, dist - radius - solid * rad(i));
+        if (gap < best) best = gap, toward = Eigen::Vector3d(dx, dy, dz) / dist;
+      };
+      const Model::RowParams* params = m.rowParams(i);
+      if (n > 1 && (params || m.defaultBeta() > 0.0)) {
+        int len = 0;
+        const int* list = lists.row(si, len);
+        for (int k = 0; k < len; ++k) {
+          const int s = list[k];
+          const int j = lists.order()[s];
+          if (!((params ? params->betaRow(j) : m.defaultBeta()) > 0.0)) continue;
+          const NeighbourLists::Record& o = lists.records()[s];
+          consider(o.x, o.y, o.z, lists.r()[s]);
         }
       }
+      int count = 0;
+      const int* cand = m.fixedGrid().candidates(xi, count);
+      for (int c = 0; c < count; ++c) {
+        const int k = cand[c];
+        if (m.alpha(i, k) > 0.0)
+          consider(m.fixedCenter()(k, 0), m.fixedCenter()(k, 1), m.fixedCenter()(k, 2),
+                   m.fixedRadius()(k));
+      }
+      if (best >= rho(i)) continue;
+      const double w = (1.0 - best / rho(i)) * (1.0 - best / rho(i));
+      const double rp = 2.0 * m.targetRadius()(i);
+      const double tau = e2 / (e2 + rp * rp);
+      const Eigen::Vector3d d = -e / std::sqrt(e2);
+      const Eigen::Vector3d up =
+          std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d k = -(up - up.dot(d) * d).normalized();
+      const Eigen::Vector3d away = toward.cross(d);
+      const Eigen::Vector3d axis = away + (1.0 - away.norm()) * k;
+      const double len = axis.norm();
+      if (!(len > 1e-12)) continue;
+      const Eigen::Vector3d omega = (m.gyroscopic() * w * tau / len) * axis;
+      out.row(i) = omega.cross(v.row(i).transpose()).transpose();
     }
-    int count = 0;
-    const int* cand = gyroFixed_.candidates(xi, count);
-    for (int c = 0; c < count; ++c) {
-      const int k = gyroFixedIndex_[cand[c]];
-      if (m.alpha(i, k) > 0.0)
-        consider(m.fixedCenter()(k, 0), m.fixedCenter()(k, 1), m.fixedCenter()(k, 2),
-                 m.fixedRadius()(k));
-    }
-    if (best >= rho(i)) continue;
-    const double w = (1.0 - best / rho(i)) * (1.0 - best / rho(i));
-    const double rp = 2.0 * m.targetRadius()(i);
-    const double tau = e2 / (e2 + rp * rp);
-    const Eigen::Vector3d d = -e / std::sqrt(e2);
-    const Eigen::Vector3d up =
-        std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d k = -(up - up.dot(d) * d).normalized();
-    const Eigen::Vector3d away = toward.cross(d);
-    const Eigen::Vector3d axis = away + (1.0 - away.norm()) * k;
-    const double len = axis.norm();
-    if (!(len > 1e-12)) continue;
-    const Eigen::Vector3d omega = (m.gyroscopic() * w * tau / len) * axis;
-    gyro_.row(i) = omega.cross(v.row(i).transpose()).transpose();
-  }
-  u += gyro_;
+  });
 }
 
 }  // namespace findpath

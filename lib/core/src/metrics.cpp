@@ -18,12 +18,12 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // L is a sum of terms of either sign's rounding; rises below this fraction of L(0) are rounding.
 constexpr double kRoundingRise = 1e-12;
+// Objects of the clearances' pass worth a thread of their own.
+constexpr long long kClearanceGrain = 1000;
 // Buckets of a plotted series: finer than a figure's pixels.
 constexpr int kBuckets = 2000;
 // Pairs whose clearance is followed one by one (few objects and obstacles only).
 constexpr int kMostPairObstacles = 64;
-// Up to this many pair distances a step, every pair is measured.
-constexpr double kAllPairsPerStep = 2e5;
 
 void consider(Clearance& best, double value, const std::string& a, const std::string& b, double t) {
   if (value < best.value || !best.known()) best = {value, a, b, t};
@@ -113,10 +113,8 @@ struct RunMonitor::Impl {
   std::vector<double> pairPoint, pairSolid;  // this step's values
   std::vector<double> scratch;
   double lastSolid = kInf;
-  // Many objects: grids of the objects (each step) and of the fixed spheres of interest (once).
-  std::unique_ptr<NeighbourLists> near;  // the objects' pairs within reach, kept across steps
-  SphereGrid fixedGrid;
-  std::vector<int> fixedOfGrid;
+  // Many objects: the pairs within reach, from the run's neighbour lists and the model's grid of
+  // fixed antitargets, in parts among the run's threads.
   ThreadPool* pool = nullptr;
   std::vector<Part> partsOf;
 
@@ -132,26 +130,9 @@ struct RunMonitor::Impl {
       rep.objects[i].minClearance = kInf;
     }
     rep.pointClearance.value = rep.solidClearance.value = kInf;
-    // Every pair where they are few; beyond, the pairs within a reach (the interaction range, and
-    // at least eight radii), found through grids.
-    rep.clearanceReach = clearanceReach(m);
-    if (rep.clearanceReach > 0.0) {
-      const double rmax = m.objectRadius().maxCoeff();
-      near = std::make_unique<NeighbourLists>(rep.clearanceReach,
-                                              0.15 * (rep.clearanceReach + 2.0 * rmax));
-      for (int k = 0; k < m.fixedCount(); ++k) {
-        bool any = k >= n;
-        for (int i = 0; i < n && !any; ++i) any = m.fixedOfInterest(i, k);
-        if (any) fixedOfGrid.push_back(k);
-      }
-      Points centre(fixedOfGrid.size(), 3);
-      Eigen::VectorXd radius(fixedOfGrid.size());
-      for (size_t q = 0; q < fixedOfGrid.size(); ++q) {
-        centre.row(q) = m.fixedCenter().row(fixedOfGrid[q]);
-        radius(q) = m.fixedRadius()(fixedOfGrid[q]);
-      }
-      fixedGrid.build(centre, radius, rep.clearanceReach + rmax);
-    }
+    // Every pair where they are few; beyond, the pairs within a reach (the model's), found
+    // through the run's neighbour lists and the model's grid.
+    rep.clearanceReach = m.clearanceReach();
     RunSeries& s = rep.series;
     s.liapunov = Series("L", steps, kBuckets);
     s.dLdt = Series("dL/dt", steps, kBuckets);
@@ -252,7 +233,7 @@ struct RunMonitor::Impl {
 
   // The clearances of the pairs that matter (object pairs; objects and the obstacles and avoided
   // targets), every pair where they are few, else the pairs within reach found through grids.
-  void clearances(double t, const Points& x) {
+  void clearances(double t, const Points& x, const NeighbourLists* lists) {
     double stepPoint = kInf, stepSolid = kInf;
     if (byPair) {
       std::fill(pairPoint.begin(), pairPoint.end(), kInf);
@@ -266,7 +247,7 @@ struct RunMonitor::Impl {
         }
       }
     } else {
-      nearPairs(t, x, stepPoint, stepSolid);
+      nearPairs(t, x, *lists, stepPoint, stepSolid);
     }
     rep.series.clearancePoint.add(step, t, stepPoint);
     rep.series.clearanceSolid.add(step, t, stepSolid);
@@ -288,18 +269,17 @@ struct RunMonitor::Impl {
   // The pairs within reach, through a grid of the objects (rows in its order, split among the
   // pool's threads; each row updates only its own object) and the fixed grid. The same result
   // for any number of threads: the parts are merged in order, the first smallest kept.
-  void nearPairs(double t, const Points& x, double& stepPoint, double& stepSolid) {
+  void nearPairs(double t, const Points& x, const NeighbourLists& a, double& stepPoint,
+                 double& stepSolid) {
     const double reach = rep.clearanceReach;
-    const int parts = pool != nullptr && n >= 2000 ? pool->size() : 1;
-    near->update(x, m.objectRadius(), pool, parts);
-    const NeighbourLists& a = *near;
     const std::vector<int>& order = a.order();
-    partsOf.resize(std::max<size_t>(partsOf.size(), parts));
-    auto rows = [&](int part) {
+    const Partition parts = Partition::uniform(n, partsFor(pool, n, kClearanceGrain));
+    partsOf.resize(std::max<size_t>(partsOf.size(), parts.parts()));
+    auto rows = [&](int begin, int end, int part) {
       Part& p = partsOf[part];
       p.stepPoint = p.stepSolid = kInf;
       p.point = p.solid = Closest{};
-      for (int si = n * part / parts; si < n * (part + 1) / parts; ++si) {
+      for (int si = begin; si < end; ++si) {
         const int i = order[si];
         const double ri = a.r()[si];
         double own = rep.objects[i].minClearance;
@@ -354,9 +334,9 @@ struct RunMonitor::Impl {
         }
         for (; e < count; ++e) pair(e);
         int fixedCount = 0;
-        const int* cand = fixedGrid.candidates(x.row(i).transpose(), fixedCount);
+        const int* cand = m.fixedGrid().candidates(x.row(i).transpose(), fixedCount);
         for (int c = 0; c < fixedCount; ++c) {
-          const int k = fixedOfGrid[cand[c]];
+          const int k = cand[c];
           if (!m.fixedOfInterest(i, k)) continue;
           const double limit = reach + m.fixedRadius()(k) + ri;
           const double q = (x.row(i) - m.fixedCenter().row(k)).squaredNorm();
@@ -372,13 +352,9 @@ struct RunMonitor::Impl {
         rep.objects[i].minClearance = own;
       }
     };
-    if (parts <= 1) {
-      rows(0);
-    } else {
-      pool->run(parts, rows);
-    }
+    parallelFor(pool, parts, rows);
     auto name = [&](int k, bool fixed) { return fixed ? m.fixedName(k) : m.objectName(k); };
-    for (int part = 0; part < parts; ++part) {
+    for (int part = 0; part < parts.parts(); ++part) {
       const Part& p = partsOf[part];
       stepPoint = std::min(stepPoint, p.stepPoint);
       stepSolid = std::min(stepSolid, p.stepSolid);
@@ -436,8 +412,10 @@ struct RunMonitor::Impl {
     ls.final = L;
   }
 
-  void observe(double t, const Points& x, const Points& v, const Points& u, double L) {
-    clearances(t, x);
+  void observe(const RunData& d) {
+    const double t = d.t, L = d.now.liapunov;
+    const Points &x = d.x, &v = d.v, &u = d.u;
+    clearances(t, x, d.neighbours());
     const bool few = n <= kObjectsShownOneByOne;
     if (!few) scratch.resize(n);
     for (int i = 0; i < n; ++i) {
@@ -479,15 +457,15 @@ struct RunMonitor::Impl {
 
   // Whether L's Hessian in object i's own position has a negative eigenvalue at x: by central
   // differences of -dL/dx_i, the gradient controller's own rows.
-  bool saddleAt(Controller& c, const Points& x, int i) const {
+  bool saddleAt(const Points& x, int i) const {
     const double h = 1e-3 * m.objectRadius()(i);
     Eigen::Matrix3d hessian;
     Points moved = x;
     for (int b = 0; b < 3; ++b) {
       moved(i, b) = x(i, b) + h;
-      const Eigen::Vector3d plus = c.minusGradientRow(moved, i);
+      const Eigen::Vector3d plus = minusGradientRow(m, moved, i);
       moved(i, b) = x(i, b) - h;
-      const Eigen::Vector3d minus = c.minusGradientRow(moved, i);
+      const Eigen::Vector3d minus = minusGradientRow(m, moved, i);
       moved(i, b) = x(i, b);
       hessian.col(b) = -(plus - minus) / (2.0 * h);
     }
@@ -512,7 +490,6 @@ struct RunMonitor::Impl {
       ls.suggestedStep = m.step() / std::max(2.0, k);
     }
     if (step == 0) return std::move(rep);
-    std::unique_ptr<Controller> controller;
     rep.allArrived = true;
     for (int i = 0; i < n; ++i) {
       ObjectResult& o = rep.objects[i];
@@ -523,12 +500,11 @@ struct RunMonitor::Impl {
       if (o.arrived || std::isnan(restSince[i]) || lastT - restSince[i] < rep.stallTolerance.time) {
         continue;
       }
-      if (!controller) controller = std::make_unique<Controller>(m);
       Stall s;
       s.since = restSince[i];
       s.position = restAt[i];
       s.distanceToTarget = (restAt[i] - m.targetCenter().row(i).transpose()).norm();
-      s.saddle = saddleAt(*controller, lastX, i);
+      s.saddle = saddleAt(lastX, i);
       o.stalled = s;
     }
     rep.steps = step;
@@ -540,8 +516,8 @@ RunMonitor::RunMonitor(const Model& model, long long expectedSteps, ThreadPool* 
     : impl_(std::make_unique<Impl>(model, expectedSteps, pool)) {}
 RunMonitor::~RunMonitor() = default;
 
-void RunMonitor::observe(double t, const Points& x, const Points& v, const Points& u, double L) {
-  impl_->observe(t, x, v, u, L);
+void RunMonitor::observe(const RunData& data) {
+  impl_->observe(data);
 }
 
 Report RunMonitor::finish() {
@@ -552,28 +528,20 @@ double RunMonitor::lastClearance() const {
   return impl_->lastSolid;
 }
 
-double clearanceReach(const Model& m) {
-  const double n = m.objectCount();
-  const double pairs = 0.5 * n * (n - 1.0) + n * m.fixedCount();
-  if (pairs <= kAllPairsPerStep) return 0.0;
-  return std::max(8.0 * m.objectRadius().maxCoeff(), m.interactionRange());
-}
-
 Report analyse(const Model& m, const Trajectory& tr) {
   RunMonitor monitor(m, std::max(0, tr.samples() - 1));
-  // The local L through the controller's neighbour lists, at O(n); the global one as written.
-  std::unique_ptr<Controller> local = m.local() ? std::make_unique<Controller>(m) : nullptr;
+  // L at each sample by the controller (the local L through the run's lists, at O(n)); the
+  // control the stored samples hold.
+  RunData data(m, nullptr);
   Points ignored;
   for (int s = 0; s < tr.samples(); ++s) {
-    const Points x = tr.position(s), v = tr.velocity(s), u = tr.control(s);
-    double L = 0.0;
-    if (local) {
-      local->accelerations(x, v, ignored);
-      L = local->liapunov(v);
-    } else {
-      L = liapunov(m, x, v);
-    }
-    monitor.observe(tr.time[s], x, v, u, L);
+    data.t = tr.time[s];
+    data.x = tr.position(s);
+    data.v = tr.velocity(s);
+    data.u = tr.control(s);
+    data.now = data.evaluate(data.x, data.v, ignored);
+    data.settle();
+    monitor.observe(data);
   }
   return monitor.finish();
 }

@@ -1,12 +1,12 @@
 #include "findpath/core/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
-#include "findpath/core/spatial.hpp"
 
 namespace findpath {
 
@@ -16,16 +16,11 @@ std::string fmt(double v) {
   return formatNumber(v, 6);
 }
 
+// Up to this many pair distances a step, a run's clearances measure every pair.
+constexpr double kAllPairsPerStep = 2e5;
+
 std::string objectField(int i) {
   return "objects[" + std::to_string(i) + "]";
-}
-
-// Every fixed antitarget in a grid, grown by what an object's radius adds to it under solid
-// avoidance: the ones whose avoided sphere may hold a point are among the point's candidates.
-SphereGrid fixedAvoidGrid(const Model& m) {
-  SphereGrid grid;
-  grid.build(m.fixedCenter(), m.fixedRadius(), m.solid() ? m.objectRadius().maxCoeff() : 0.0);
-  return grid;
 }
 
 }  // namespace
@@ -43,9 +38,18 @@ Model::Model(const Scenario& sc, double availableMemory)
       range_(sc.interactionRange),
       integrator_(sc.integrator),
       gyroscopic_(sc.gyroscopic) {
+  validate(sc);
+  requireCoverMemory(sc, availableMemory);
+  compile(sc);
+  requireStartInDomain();
+  requireReachableTargets(sc);
+}
+
+// What the scenario alone must satisfy, before anything is allocated for it.
+void Model::validate(const Scenario& sc) const {
   if (!(std::isfinite(gyroscopic_) && gyroscopic_ >= 0.0)) {
-    throw ScenarioError("", "gyroscopic", "expected a finite number >= 0 (0: off), got " +
-                                              fmt(gyroscopic_));
+    throw ScenarioError("", "gyroscopic",
+                        "expected a finite number >= 0 (0: off), got " + fmt(gyroscopic_));
   }
   if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
   // Step counts and sample indices are ints.
@@ -56,8 +60,64 @@ Model::Model(const Scenario& sc, double availableMemory)
                             std::to_string(std::numeric_limits<int>::max() - 3) +
                             " a run can take; expected a larger step or a shorter duration");
   }
+  // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
+  std::unordered_map<std::string, std::string> fieldOf;
+  auto claim = [&](const std::string& name, const std::string& field) {
+    auto [it, fresh] = fieldOf.emplace(name, field);
+    if (!fresh) {
+      throw ScenarioError("", field,
+                          "duplicate name \"" + name + "\" (already used by " + it->second + ")");
+    }
+  };
+  std::unordered_map<std::string, int> objectIndex, targetOf;
+  for (int i = 0; i < n_; ++i) {
+    claim(sc.objects[i].name, objectField(i) + ".name");
+    objectIndex[sc.objects[i].name] = i;
+  }
+  for (int i = 0; i < n_; ++i) {
+    claim(sc.objects[i].target.name, objectField(i) + ".target.name");
+    targetOf[sc.objects[i].target.name] = i;
+  }
+  for (size_t k = 0; k < sc.obstacles.size(); ++k)
+    claim(sc.obstacles[k].name, "obstacles[" + std::to_string(k) + "].name");
+  for (size_t q = 0; q < sc.pairs.size(); ++q) {
+    const PairOverride& p = sc.pairs[q];
+    const std::string field = "pairs[" + std::to_string(q) + "]";
+    auto it = objectIndex.find(p.object);
+    if (it == objectIndex.end()) {
+      throw ScenarioError("", field + ".object", "\"" + p.object + "\" names no object");
+    }
+    const int i = it->second;
+    if (p.parameter == PairOverride::Parameter::Alpha) {
+      const auto target = targetOf.find(p.avoid);
+      if (target == targetOf.end() && (!fieldOf.count(p.avoid) || objectIndex.count(p.avoid))) {
+        throw ScenarioError("", field + ".avoid",
+                            "\"" + p.avoid +
+                                "\" names no obstacle or target (alpha applies to "
+                                "targets and obstacles, beta to objects)");
+      }
+      if (target != targetOf.end() && target->second == i) {
+        throw ScenarioError("", field + ".avoid",
+                            "\"" + p.avoid + "\" is " + p.object +
+                                "'s own target, which attracts it and cannot repel it");
+      }
+    } else {
+      const auto j = objectIndex.find(p.avoid);
+      if (j == objectIndex.end()) {
+        throw ScenarioError("", field + ".avoid",
+                            "\"" + p.avoid +
+                                "\" names no object (beta applies to objects, "
+                                "alpha to targets and obstacles)");
+      }
+      if (j->second == i)
+        throw ScenarioError("", field + ".avoid", "an object cannot avoid itself");
+    }
+  }
+}
+
+// The arrays of a validated scenario, then what is derived from them once for every stage.
+void Model::compile(const Scenario& sc) {
   const int m = static_cast<int>(sc.obstacles.size());
-  requireCoverMemory(sc, availableMemory);
   // A mesh obstacle becomes the spheres that cover it: the controller avoids those.
   std::vector<std::vector<CoverSphere>> covers(m);
   int fixed = n_;
@@ -77,21 +137,11 @@ Model::Model(const Scenario& sc, double availableMemory)
   fixedCenter_.resize(fixed, 3);
   fixedRadius_.resize(fixed);
 
-  // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
-  std::unordered_map<std::string, std::string> fieldOf;
   std::unordered_map<std::string, int> objectIndex;
   std::unordered_map<std::string, std::vector<int>> fixedIndex;  // a mesh has many spheres
   std::unordered_map<std::string, int> modelIndex;               // by file: shared by objects
-  auto claim = [&](const std::string& name, const std::string& field) {
-    auto [it, fresh] = fieldOf.emplace(name, field);
-    if (!fresh) {
-      throw ScenarioError("", field,
-                          "duplicate name \"" + name + "\" (already used by " + it->second + ")");
-    }
-  };
   for (int i = 0; i < n_; ++i) {
     const ObjectSpec& o = sc.objects[i];
-    claim(o.name, objectField(i) + ".name");
     objectIndex[o.name] = i;
     objectNames_.push_back(o.name);
     objectModel_.push_back(-1);
@@ -114,14 +164,12 @@ Model::Model(const Scenario& sc, double availableMemory)
     fixedRadius_(i) = o.target.radius;
   }
   for (int i = 0; i < n_; ++i) {
-    claim(sc.objects[i].target.name, objectField(i) + ".target.name");
     fixedIndex[sc.objects[i].target.name] = {i};
     fixedNames_.push_back(sc.objects[i].target.name);
   }
   fixedOwner_.assign(n_, -1);
   for (int k = 0, f = n_; k < m; ++k) {
     const ObstacleSpec& ob = sc.obstacles[k];
-    claim(ob.name, "obstacles[" + std::to_string(k) + "].name");
     obstacleFirst_.push_back(f);
     for (const CoverSphere& c : covers[k]) {
       fixedIndex[ob.name].push_back(f);
@@ -162,50 +210,61 @@ Model::Model(const Scenario& sc, double availableMemory)
     }
     return rows_[rowIndex_[i]];
   };
-  auto objectOf = [&](const PairOverride& p, const std::string& field) {
-    auto it = objectIndex.find(p.object);
-    if (it == objectIndex.end()) {
-      throw ScenarioError("", field + ".object", "\"" + p.object + "\" names no object");
-    }
-    return it->second;
-  };
-  for (size_t q = 0; q < sc.pairs.size(); ++q) {
-    const PairOverride& p = sc.pairs[q];
-    const std::string field = "pairs[" + std::to_string(q) + "]";
-    const int i = objectOf(p, field);
+  for (const PairOverride& p : sc.pairs) {
+    const int i = objectIndex.at(p.object);
     if (p.parameter == PairOverride::Parameter::Alpha) {
-      auto it = fixedIndex.find(p.avoid);
-      if (it == fixedIndex.end()) {
-        throw ScenarioError("", field + ".avoid",
-                            "\"" + p.avoid +
-                                "\" names no obstacle or target (alpha applies to "
-                                "targets and obstacles, beta to objects)");
-      }
-      if (it->second.front() == i) {
-        throw ScenarioError("", field + ".avoid",
-                            "\"" + p.avoid + "\" is " + p.object +
-                                "'s own target, which attracts it and cannot repel it");
-      }
-      for (int k : it->second) rowFor(i).alphaRow(k) = p.value * fixedWeight_(k);
+      for (int k : fixedIndex.at(p.avoid)) rowFor(i).alphaRow(k) = p.value * fixedWeight_(k);
     } else {
-      auto it = objectIndex.find(p.avoid);
-      if (it == objectIndex.end()) {
-        throw ScenarioError("", field + ".avoid",
-                            "\"" + p.avoid +
-                                "\" names no object (beta applies to objects, "
-                                "alpha to targets and obstacles)");
-      }
-      const int j = it->second;
-      if (j == i) throw ScenarioError("", field + ".avoid", "an object cannot avoid itself");
+      const int j = objectIndex.at(p.avoid);
       rowFor(i).betaRow(j) = p.value;
       rowFor(j).betaCol(i) = p.value;
     }
   }
+  compileStatic();
+}
 
-  // A sphere cover is a surface: an object wholly inside a mesh, or cutting its triangles, is not
-  // inside any cover sphere, so meshes are checked against the objects themselves.
-  for (int q = 0; q < m; ++q) {
-    const ObstacleSpec& ob = sc.obstacles[q];
+// The structures every stage of a run reads, derived once from the arrays.
+void Model::compileStatic() {
+  const int fixed = fixedCount();
+  const double rmax = objectRadius_.maxCoeff();
+  const double solidRadius = solid() ? rmax : 0.0;
+  const double pairs = 0.5 * n_ * (n_ - 1.0) + static_cast<double>(n_) * fixed;
+  clearanceReach_ = pairs <= kAllPairsPerStep ? 0.0 : local() ? range_ : 8.0 * rmax;
+  gyroscopicReach_ = 2.0 * (objectRadius_ + targetRadius_);
+  const double gyro = gyroscopic_ > 0.0 ? gyroscopicReach_.maxCoeff() : 0.0;
+  neighbourReach_ = std::max({range_, gyro, clearanceReach_});
+  neighbourSkin_ = 0.15 * (neighbourReach_ + 2.0 * rmax);
+  // The global L: every pair whose default parameter is > 0.
+  const long long n = n_;
+  const long long others = targetsAvoided_ ? fixed - 1 : fixed - n;
+  globalPairTerms_ = (beta_ > 0.0 ? n * (n - 1) : 0) + (alpha_ > 0.0 ? n * others : 0);
+
+  // The fixed antitargets some object may meet: an obstacle, another's target where targets are
+  // avoided, or one an override makes someone avoid. Each consumer's reach, the largest kept.
+  std::vector<bool> matters(fixed, false);
+  for (int k = 0; k < fixed; ++k) matters[k] = k >= n_ || (targetsAvoided_ && n_ > 1);
+  for (int i = 0; i < n_; ++i) {
+    if (const RowParams* p = rowParams(i)) {
+      for (int k = 0; k < fixed; ++k) matters[k] = matters[k] || p->alphaRow(k) > 0.0;
+    }
+  }
+  fixedGridReach_ = std::max({solidRadius, local() ? range_ + solidRadius : 0.0,
+                              gyro > 0.0 ? gyro + solidRadius : 0.0,
+                              clearanceReach_ > 0.0 ? clearanceReach_ + rmax : 0.0});
+  std::vector<int> index;
+  for (int k = 0; k < fixed; ++k) {
+    if (matters[k]) index.push_back(k);
+  }
+  auto grid = std::make_shared<SphereGrid>();
+  grid->build(fixedCenter_, fixedRadius_, fixedGridReach_, index);
+  fixedGrid_ = std::move(grid);
+}
+
+// A sphere cover is a surface: an object wholly inside a mesh, or cutting its triangles, is not
+// inside any cover sphere, so meshes are checked against the objects themselves; then every
+// avoided pair at the start.
+void Model::requireStartInDomain() const {
+  for (const ObstacleSpec& ob : obstacles_) {
     if (!ob.isMesh()) continue;
     for (int i = 0; i < n_; ++i) {
       const Eigen::Vector3d x = initial_.position.row(i).transpose();
@@ -221,7 +280,6 @@ Model::Model(const Scenario& sc, double availableMemory)
       }
     }
   }
-
   const DomainViolation bad = findDomainViolation(*this, initial_.position);
   if (bad.object >= 0) {
     const int i = bad.object;
@@ -240,7 +298,6 @@ Model::Model(const Scenario& sc, double availableMemory)
                             " avoidance needs more than " + fmt(radius) +
                             " (the initial state must lie in D(L))");
   }
-  requireReachableTargets(sc);
 }
 
 void Model::requireCoverMemory(const Scenario& sc, double available) const {
@@ -279,7 +336,7 @@ void Model::requireCoverMemory(const Scenario& sc, double available) const {
 void Model::requireReachableTargets(const Scenario& sc) const {
   // A target centre inside something its object avoids can never be reached: the controller
   // keeps the object out of there for ever.
-  const SphereGrid fixed = fixedAvoidGrid(*this);
+  const SphereGrid& fixed = fixedGrid();
   for (int i = 0; i < n_; ++i) {
     const Eigen::Vector3d p = targetCenter_.row(i).transpose();
     const std::string field = objectField(i) + ".target.center";
@@ -339,7 +396,7 @@ DomainViolation findDomainViolation(const Model& model, const Points& x) {
   if (!x.allFinite()) return {};
   // Through grids, never all pairs: the first violation in the order of (object, then its fixed
   // antitargets by index, then the other objects by index), as a scan of all pairs would find.
-  const SphereGrid fixed = fixedAvoidGrid(model);
+  const SphereGrid& fixed = model.fixedGrid();
   CellGrid moving;
   moving.build(x, (model.solid() ? 2.0 : 1.0) * model.objectRadius().maxCoeff());
   std::vector<std::pair<int, int>> runs;

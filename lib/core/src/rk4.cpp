@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "findpath/core/controller.hpp"
 #include "findpath/core/integrator.hpp"
 
 namespace findpath {
@@ -47,30 +46,12 @@ Trajectory runRk4(const Model& model, const Rk4Options& options) {
   const int every = std::max(1, options.sampleEvery);
   out.reserve(stepCount(model) / every + 2, model.objectCount());
   Recorder recorder(out, every);
-  out.failure = runRk4(model, options, recorder);
+  Integrator integrator(model, options.pool);
+  LoopOptions loop;
+  loop.until = options.until;
+  out.failure = runSamples(model, integrator, nullptr, recorder, loop).failure;
   recorder.finish();
   return out;
-}
-
-std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer,
-                   IntegrationStats* stats) {
-  Integrator integrator(model, options.pool);
-  int steps = stepCount(model);
-  if (options.until > 0.0 && options.until < model.duration()) {
-    steps = std::min(steps, std::max(1, static_cast<int>(std::ceil(options.until / model.step()))));
-  }
-  observer.observe(0.0, integrator.position(), integrator.velocity(), integrator.control(),
-                   integrator.liapunov());
-  std::string failure;
-  for (int s = 1; s <= steps && failure.empty(); ++s) {
-    failure = integrator.advanceTo(gridTime(model, s));
-    if (failure.empty()) {
-      observer.observe(integrator.time(), integrator.position(), integrator.velocity(),
-                       integrator.control(), integrator.liapunov());
-    }
-  }
-  if (stats) *stats = integrator.stats();
-  return failure;
 }
 
 double gridTime(const Model& model, int s) {

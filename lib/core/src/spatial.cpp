@@ -61,13 +61,25 @@ void CellGrid::neighbourRuns(int i, std::vector<std::pair<int, int>>& runs, int 
 }
 
 void SphereGrid::build(const Points& centre, const Eigen::VectorXd& radius, double reach) {
-  count_ = static_cast<int>(centre.rows());
+  std::vector<int> all(centre.rows());
+  for (size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  build(centre, radius, reach, all);
+}
+
+void SphereGrid::build(const Points& centre, const Eigen::VectorXd& radius, double reach,
+                       const std::vector<int>& subset) {
+  count_ = static_cast<int>(subset.size());
   start_.clear();
   entries_.clear();
   if (count_ == 0) return;
-  const Eigen::VectorXd grown = radius.array() + reach;
-  lo_ = (centre.colwise() - grown).colwise().minCoeff().transpose();
-  const Eigen::Vector3d hi = (centre.colwise() + grown).colwise().maxCoeff().transpose();
+  Points c(count_, 3);
+  Eigen::VectorXd grown(count_);
+  for (int q = 0; q < count_; ++q) {
+    c.row(q) = centre.row(subset[q]);
+    grown(q) = radius(subset[q]) + reach;
+  }
+  lo_ = (c.colwise() - grown).colwise().minCoeff().transpose();
+  const Eigen::Vector3d hi = (c.colwise() + grown).colwise().maxCoeff().transpose();
   // Cells about the size of a typical grown sphere, and not more than a few million.
   std::vector<double> sizes(grown.data(), grown.data() + grown.size());
   std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
@@ -76,11 +88,10 @@ void SphereGrid::build(const Points& centre, const Eigen::VectorXd& radius, doub
   ny_ = static_cast<int>((hi(1) - lo_(1)) / cell_) + 1;
   nz_ = static_cast<int>((hi(2) - lo_(2)) / cell_) + 1;
   const int cells = nx_ * ny_ * nz_;
-  auto range = [&](int k, int axis, int& a, int& b) {
+  auto range = [&](int q, int axis, int& a, int& b) {
     const int dims[3] = {nx_, ny_, nz_};
-    a = std::max(0, static_cast<int>((centre(k, axis) - grown(k) - lo_(axis)) / cell_));
-    b = std::min(dims[axis] - 1,
-                 static_cast<int>((centre(k, axis) + grown(k) - lo_(axis)) / cell_));
+    a = std::max(0, static_cast<int>((c(q, axis) - grown(q) - lo_(axis)) / cell_));
+    b = std::min(dims[axis] - 1, static_cast<int>((c(q, axis) + grown(q) - lo_(axis)) / cell_));
   };
   // Two passes: count per cell, then fill in sphere order (so each cell's list ascends).
   std::vector<int> counts(cells + 1, 0);
@@ -88,21 +99,21 @@ void SphereGrid::build(const Points& centre, const Eigen::VectorXd& radius, doub
     std::vector<int> fill;
     if (pass == 1) {
       start_.assign(cells + 1, 0);
-      for (int c = 0; c < cells; ++c) start_[c + 1] = start_[c] + counts[c];
+      for (int cl = 0; cl < cells; ++cl) start_[cl + 1] = start_[cl] + counts[cl];
       entries_.resize(start_[cells]);
       fill.assign(start_.begin(), start_.end() - 1);
     }
-    for (int k = 0; k < count_; ++k) {
+    for (int q = 0; q < count_; ++q) {
       int x0, x1, y0, y1, z0, z1;
-      range(k, 0, x0, x1), range(k, 1, y0, y1), range(k, 2, z0, z1);
+      range(q, 0, x0, x1), range(q, 1, y0, y1), range(q, 2, z0, z1);
       for (int z = z0; z <= z1; ++z) {
         for (int y = y0; y <= y1; ++y) {
           for (int x = x0; x <= x1; ++x) {
-            const int c = x + nx_ * (y + ny_ * z);
+            const int cl = x + nx_ * (y + ny_ * z);
             if (pass == 0) {
-              ++counts[c];
+              ++counts[cl];
             } else {
-              entries_[fill[c]++] = k;
+              entries_[fill[cl]++] = subset[q];
             }
           }
         }

@@ -120,14 +120,14 @@ void TrajectoryFile::write(double t, const Points& x, const Points& v, const Poi
   }
 }
 
-void TrajectoryFile::observe(double t, const Points& x, const Points& v, const Points& u, double) {
+void TrajectoryFile::observe(const RunData& d) {
   if (format_ == TrajectoryFormat::None) return;
   if (step_++ % every_ == 0) {
-    write(t, x, v, u);
+    write(d.t, d.x, d.v, d.u);
     pending_ = false;
     return;
   }
-  lastT_ = t, lastX_ = x, lastV_ = v, lastU_ = u;
+  lastT_ = d.t, lastX_ = d.x, lastV_ = d.v, lastU_ = d.u;
   pending_ = true;
 }
 

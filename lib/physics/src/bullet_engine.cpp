@@ -195,7 +195,7 @@ class World {
 // every pair whose surfaces come within the reach is asked, and no query of all pairs is made.
 class ClearanceQuery {
  public:
-  ClearanceQuery(World& w, const Model& m) : w_(w), m_(m), reach_(clearanceReach(m)) {
+  ClearanceQuery(World& w, const Model& m) : w_(w), m_(m), reach_(m.clearanceReach()) {
     filter_.model = &m;
     broadphase_.getOverlappingPairCache()->setOverlapFilterCallback(&filter_);
     const int n = m.objectCount();
@@ -377,8 +377,11 @@ struct BulletSession::Impl {
     best.value = std::numeric_limits<double>::infinity();
     world.world().performDiscreteCollisionDetection();
     monitor.afterSubstep(0.0);
-    // The first substep's length is chosen from the control it will steer with, not from none.
-    if (bound.automatic) steering.refreshControl();
+    // The start, evaluated once: the first substep steers with that control and chooses its
+    // length from it.
+    steering.evaluateNow();
+    steering.data().settle();
+    if (query) query->measure(0.0, best);
   }
   const Model& model;
   StepBound bound;
@@ -391,6 +394,7 @@ struct BulletSession::Impl {
   double time = 0.0;
   // Whether the state at `time` has been shown to the contact monitor yet (see substep).
   bool monitored = true;
+  std::string failure;  // why the run stopped early
   Points x, v, before;
 
   // Shows the state now to the monitor, if it has not seen it.
@@ -422,11 +426,8 @@ std::vector<ContactEvent> BulletSession::contacts() const {
 long long BulletSession::substeps() const {
   return impl_->steering.substeps();
 }
-Controller& BulletSession::controller() {
-  return impl_->steering.controller();
-}
-void BulletSession::state(Points& x, Points& v) const {
-  impl_->steering.readState(x, v);
+const RunData& BulletSession::data() const {
+  return impl_->steering.data();
 }
 
 // Bullet detects collisions at the start of its step, before it integrates: the narrowphase
@@ -446,15 +447,15 @@ void BulletSession::substep(double h, double tEnd) {
   s.monitored = false;
 }
 
-void BulletSession::advanceTo(double t) {
+std::string BulletSession::advanceTo(double t) {
   Impl& s = *impl_;
   const double t0 = s.time;
-  if (t <= t0) return;
+  if (t <= t0) return {};
   if (!s.bound.automatic) {
     const int k = std::max(1, static_cast<int>(std::ceil((t - t0) / s.bound.physicsStep - 1e-9)));
     const double h = (t - t0) / k;
     for (int q = 1; q <= k; ++q) substep(h, q == k ? t : t0 + q * h);
-    return;
+    return evaluate(t);
   }
   // The substep bound holds per substep: the rest of the interval is split again, after each
   // substep, by the speeds and controls of the state it reached, so that a crowd meeting mid-run
@@ -472,6 +473,23 @@ void BulletSession::advanceTo(double t) {
   }
   s.bound.substepsPerSample = std::max(s.bound.substepsPerSample, taken);
   s.bound.physicsStep = s.smallest;
+  return evaluate(t);
+}
+
+// The state reached at t, evaluated once (the next substep steers with it), checked, and measured
+// by Bullet's closest-distance queries.
+std::string BulletSession::evaluate(double t) {
+  Impl& s = *impl_;
+  s.steering.evaluateNow();
+  RunData& d = s.steering.data();
+  d.t = t;
+  if (!d.x.allFinite() || !d.v.allFinite() || !d.now.inDomain) {
+    s.failure = describeFailure(s.model, d.x, d.v, t);
+    return s.failure;
+  }
+  d.settle();
+  measureClearance(t);
+  return {};
 }
 
 void BulletSession::measureClearance(double t) {
@@ -486,6 +504,7 @@ Validation BulletSession::validation() const {
   val.substeps = impl_->steering.substeps();
   val.bulletMinClearance = impl_->best;
   if (!std::isfinite(val.bulletMinClearance.value)) val.bulletMinClearance = {};
+  val.failure = impl_->failure;
   return val;
 }
 
@@ -495,38 +514,6 @@ double BulletSession::closest(int a, int b) {
   btCollisionObject& oa = a < n ? static_cast<btCollisionObject&>(w.body(a)) : w.fixed(a - n);
   btCollisionObject& ob = b < n ? static_cast<btCollisionObject&>(w.body(b)) : w.fixed(b - n);
   return w.closest(oa, ob);
-}
-
-Validation runBullet(const Model& model, const BulletOptions& opt, StepObserver& observer) {
-  BulletSession session(model, opt);
-  const int steps = stepCount(model);
-  Points x, v, u;
-  std::string failure;
-  for (int s = 0; s <= steps; ++s) {
-    const double t = s == 0 ? 0.0 : gridTime(model, s);
-    session.advanceTo(t);
-    session.state(x, v);
-    Controller& c = session.controller();
-    c.accelerations(x, v, u);
-    if (!x.allFinite() || !v.allFinite() || !c.inDomain()) {
-      failure = describeFailure(model, x, v, t);
-      break;
-    }
-    observer.observe(t, x, v, u, c.liapunov(v));
-    session.measureClearance(t);
-  }
-  Validation val = session.validation();
-  val.failure = failure;
-  return val;
-}
-
-BulletRun runBullet(const Model& model, const BulletOptions& opt) {
-  BulletRun run;
-  run.trajectory.reserve(stepCount(model) + 1, model.objectCount());
-  Recorder recorder(run.trajectory, 1);
-  run.validation = runBullet(model, opt, recorder);
-  run.trajectory.failure = run.validation.failure;
-  return run;
 }
 
 }  // namespace findpath

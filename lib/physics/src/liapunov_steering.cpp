@@ -48,13 +48,13 @@ LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, const Model& 
 }
 
 LiapunovSteering::~LiapunovSteering() {
-  if (controller_) world_.setInternalTickCallback(nullptr, nullptr, true);
+  if (data_) world_.setInternalTickCallback(nullptr, nullptr, true);
 }
 
 int LiapunovSteering::addObject(btRigidBody& body, const std::string& name,
                                 const btVector3& targetCenter, double targetRadius,
                                 const btVector3& convergence, const std::string& targetName) {
-  if (controller_) throw std::logic_error("LiapunovSteering: addObject after start()");
+  if (data_) throw std::logic_error("LiapunovSteering: addObject after start()");
   ObjectSpec o;
   o.name = name;
   o.radius = sphereRadius(body, name);
@@ -84,7 +84,7 @@ struct TriangleCollector : btTriangleCallback {
 
 int LiapunovSteering::addObstacle(btCollisionObject& obstacle, const std::string& name,
                                   double coverRadius) {
-  if (controller_) throw std::logic_error("LiapunovSteering: addObstacle after start()");
+  if (data_) throw std::logic_error("LiapunovSteering: addObstacle after start()");
   const btCollisionShape* shape = obstacle.getCollisionShape();
   if (shape != nullptr && shape->getShapeType() == TRIANGLE_MESH_SHAPE_PROXYTYPE) {
     TriangleCollector collect;
@@ -122,11 +122,12 @@ void LiapunovSteering::readState(Points& x, Points& v) const {
 }
 
 void LiapunovSteering::start(ThreadPool* pool) {
-  if (controller_) throw std::logic_error("LiapunovSteering: start() twice");
-  readState(x_, v_);
+  if (data_) throw std::logic_error("LiapunovSteering: start() twice");
+  Points x, v;
+  readState(x, v);
   for (size_t i = 0; i < bodies_.size(); ++i) {
-    scenario_.objects[i].position = x_.row(i).transpose();
-    scenario_.objects[i].velocity = v_.row(i).transpose();
+    scenario_.objects[i].position = x.row(i).transpose();
+    scenario_.objects[i].velocity = v.row(i).transpose();
   }
   owned_ = std::make_unique<Model>(scenario_);
   model_ = owned_.get();
@@ -134,7 +135,7 @@ void LiapunovSteering::start(ThreadPool* pool) {
 }
 
 void LiapunovSteering::attach(ThreadPool* pool) {
-  controller_ = std::make_unique<Controller>(*model_, pool);
+  data_ = std::make_unique<RunData>(*model_, pool);
   world_.setInternalTickCallback(&LiapunovSteering::preTick, this, true);
 }
 
@@ -142,22 +143,31 @@ void LiapunovSteering::preTick(btDynamicsWorld* world, btScalar) {
   static_cast<LiapunovSteering*>(world->getWorldUserInfo())->steer();
 }
 
-// Runs before the substep integrates: its force is exactly m_i u_i of the substep's start state.
-// Bullet clears forces only after the last substep of stepSimulation, so the force is replaced,
-// not added to.
-void LiapunovSteering::refreshControl() {
-  readState(x_, v_);
-  controller_->accelerations(x_, v_, u_);
+void LiapunovSteering::evaluateNow() {
+  RunData& d = *data_;
+  readState(d.x, d.v);
+  d.now = d.evaluate(d.x, d.v, d.u);
+  fresh_ = true;
+  if (substeps_ == 0) steered_ = d.u;
 }
 
+// Runs before the substep integrates: its force is exactly m_i u_i of the substep's start state
+// (evaluated here, unless evaluateNow() already did at this state). Bullet clears forces only
+// after the last substep of stepSimulation, so the force is replaced, not added to.
 void LiapunovSteering::steer() {
-  readState(x_, v_);
-  controller_->accelerations(x_, v_, u_);
+  RunData& d = *data_;
+  if (!fresh_) {
+    readState(d.x, d.v);
+    d.now = d.evaluate(d.x, d.v, d.u);
+  }
   for (size_t i = 0; i < bodies_.size(); ++i) {
     btRigidBody& b = *bodies_[i];
     b.clearForces();
-    b.applyCentralForce(btVector3(u_(i, 0), u_(i, 1), u_(i, 2)) / b.getInvMass());
+    b.applyCentralForce(btVector3(d.u(i, 0), d.u(i, 1), d.u(i, 2)) / b.getInvMass());
   }
+  // The substep moves the bodies: what was evaluated belongs to the state before it.
+  steered_ = d.u;
+  fresh_ = false;
   ++substeps_;
 }
 

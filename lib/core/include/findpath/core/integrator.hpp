@@ -9,8 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "findpath/core/controller.hpp"
+#include "findpath/core/engine.hpp"
 #include "findpath/core/model.hpp"
+#include "findpath/core/run_data.hpp"
 #include "findpath/core/thread_pool.hpp"
 
 namespace findpath {
@@ -22,37 +23,31 @@ struct IntegrationStats {
   double smallestStep = 0.0;             // seconds
 };
 
-class Integrator {
+class Integrator : public Engine {
  public:
-  // pool: the run's threads for the controller. The model must outlive the integrator.
+  // pool: the run's threads for the controller. The model must outlive the integrator. The start
+  // is evaluated at once: data() holds u and L there.
   Integrator(const Model& model, ThreadPool* pool);
-  ~Integrator();
+  ~Integrator() override;
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
 
   // From the current grid point to time t (the next one). Returns why the run cannot go on
   // (not finite, out of D(L), diverged, the adaptive step vanishing), or empty; the state is
   // then the last good one.
-  std::string advanceTo(double t);
-
-  double time() const { return t_; }
-  const Points& position() const { return x_; }
-  const Points& velocity() const { return v_; }
-  const Points& control() const { return u_; }  // u at the current state
-  double liapunov() const { return l_; }        // L at the current state
+  std::string advanceTo(double t) override;
+  const RunData& data() const override { return data_; }
   const IntegrationStats& stats() const { return stats_; }
 
  private:
   std::string rk4Step(double h, double t1);
-  bool split() const;  // whether inParts splits the objects among threads
   int inParts(const std::function<void(int, int, int)>& f);
   std::string adaptiveTo(double t1);
 
   const Model& model_;
   ThreadPool* pool_;
-  Controller controller_;
-  double t_ = 0.0, l_ = 0.0, limit_ = 0.0;
-  Points x_, v_, u_;
+  RunData data_;  // the state now (t, x, v), u and L there, the controller and its lists
+  double limit_ = 0.0;
   // Scratch of the stages, allocated once.
   Points xs_, vs_, v2_, v3_, k2_, k3_, k4_;
   Points kx_[7], kv_[7], xn_, vn_, un_;

@@ -133,9 +133,9 @@ class RunMonitor : public StepObserver {
   RunMonitor(const RunMonitor&) = delete;
   RunMonitor& operator=(const RunMonitor&) = delete;
 
-  // The state at time t: positions, velocities, the control there and L there.
-  void observe(double t, const Points& x, const Points& v, const Points& u,
-               double liapunov) override;
+  // The state at time t: positions, velocities, the control there, L there, and the run's
+  // neighbour lists as of that state (the clearances of many objects read them).
+  void observe(const RunData& data) override;
   Report finish();
   // The smallest clearance, surface to surface, over the pairs at the last step observed.
   double lastClearance() const;
@@ -144,11 +144,6 @@ class RunMonitor : public StepObserver {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// 0 where a run's clearances are measured over every pair that matters at every step (few
-// pairs); otherwise the reach (scene units, surface to surface) within which pairs are measured,
-// found through grids: the interaction range, and at least eight object radii.
-double clearanceReach(const Model& model);
 
 // The report of stored samples, as a monitor would see them if they were every step.
 Report analyse(const Model& model, const Trajectory& trajectory);

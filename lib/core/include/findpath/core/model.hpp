@@ -1,32 +1,29 @@
-// The compiled scenario: per object its target, its fixed antitargets (alpha, radius) and its
-// moving antitargets (beta, radius), laid out for the controller's inner loops.
+// The compiled scenario, which nothing of a run changes (MuJoCo's mjModel): per object its
+// target, its fixed antitargets (alpha, radius) and its moving antitargets (beta, radius), laid
+// out for the controller's inner loops, and every static structure the run's stages share,
+// compiled once (the fixed antitargets' grid, the reaches of the neighbour lists and of the
+// clearances, the pair counts). What a run changes lives beside it, in RunData (run_data.hpp).
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "findpath/core/points.hpp"
 #include "findpath/core/scenario.hpp"
+#include "findpath/core/spatial.hpp"
 
 namespace findpath {
 
-// Positions or velocities of n objects: row i is object i, columns are x, y, z (so each axis is
-// contiguous in memory, which the controller's vector loops rely on).
-using Points = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-
-// The state x of system (2): positions (x_i, y_i, z_i) and velocities (r_i, s_i, t_i).
-struct State {
-  Points position;
-  Points velocity;
-};
-
 class Model {
  public:
-  // Compiles a scenario; throws ScenarioError if a name is duplicated, a pair override names no
-  // object or obstacle, the initial state lies outside D(L), or a target centre lies inside
-  // something its object avoids, and MemoryError if a mesh's sphere cover would need more than
-  // kMemoryShare of availableMemory bytes (0: no limit). Compile once per run: every engine of
-  // the run reads the same Model.
+  // Compiles a scenario in three stages: checks what the scenario alone must satisfy (a name
+  // duplicated, a pair override naming no object or obstacle, a step count out of range:
+  // ScenarioError), the memory its mesh covers need (MemoryError beyond kMemoryShare of
+  // availableMemory bytes; 0: no limit), then compiles it and checks the compiled start (inside
+  // D(L), targets reachable: ScenarioError). Compile once per run: every engine of the run reads
+  // the same Model.
   explicit Model(const Scenario& scenario, double availableMemory = 0.0);
 
   int objectCount() const { return n_; }
@@ -99,6 +96,30 @@ class Model {
   }
   const std::string& fixedName(int k) const { return fixedNames_[k]; }
 
+  // The fixed antitargets that matter to some object (avoided by one, an obstacle, or another's
+  // target where targets are avoided), in one grid compiled once: each is entered in every cell
+  // its sphere grown by fixedGridReach() touches, so that every such fixed antitarget whose
+  // surface is within that reach of a point is among the point's candidates (ascending index).
+  // The local controller, the gyroscopic term, the clearances and the domain's checks all read it,
+  // each with its own, smaller reach.
+  const SphereGrid& fixedGrid() const { return *fixedGrid_; }
+  double fixedGridReach() const { return fixedGridReach_; }
+
+  // Surface-to-surface reach of the run's one set of neighbour lists (0: no stage needs them):
+  // the interaction range of the local L, gyroscopic steering's rho_i, and the clearances' reach.
+  double neighbourReach() const { return neighbourReach_; }
+  // The least skin of those lists: 15% of the widest reach between two objects.
+  double neighbourSkin() const { return neighbourSkin_; }
+  // 0 where a run's clearances are measured over every pair that matters at every step (few
+  // pairs); otherwise the reach (surface to surface) within which they are: the interaction range
+  // of the local L, or eight object radii for the global L.
+  double clearanceReach() const { return clearanceReach_; }
+  // Gyroscopic steering's rho_i = 2 (rap_i + rp_i): how near a neighbour turns object i aside.
+  const Eigen::VectorXd& gyroscopicReach() const { return gyroscopicReach_; }
+  // Pair terms of one call of the global L (the paper's): one per (object, other object) and
+  // (object, fixed antitarget) pair whose default parameter is > 0.
+  long long globalPairTerms() const { return globalPairTerms_; }
+
   // Dense per-pair parameters of the objects whose row or column has an override; the other
   // objects use the defaults, which lets the controller's inner loop broadcast a constant.
   struct RowParams {
@@ -112,7 +133,12 @@ class Model {
   }
 
  private:
+  // The three stages of the constructor, in order, and the checks of the compiled start.
+  void validate(const Scenario& sc) const;
   void requireCoverMemory(const Scenario& sc, double available) const;
+  void compile(const Scenario& sc);
+  void compileStatic();
+  void requireStartInDomain() const;
   void requireReachableTargets(const Scenario& sc) const;
   std::string name_;
   int n_ = 0;
@@ -135,6 +161,12 @@ class Model {
   Eigen::VectorXd fixedWeight_;
   bool unitWeights_ = true;
   std::vector<RowParams> rows_;
+  // Shared, so that a Model stays copyable: nothing changes it once compiled.
+  std::shared_ptr<const SphereGrid> fixedGrid_;
+  double fixedGridReach_ = 0.0, neighbourReach_ = 0.0, neighbourSkin_ = 0.0;
+  double clearanceReach_ = 0.0;
+  Eigen::VectorXd gyroscopicReach_;
+  long long globalPairTerms_ = 0;
 };
 
 // Where a state leaves D(L): object i's centre inside the avoided sphere of fixed antitarget k

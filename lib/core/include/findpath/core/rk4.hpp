@@ -1,6 +1,7 @@
 // The paper's method: system (2) under the controller, integrated by classical RK4.
 #pragma once
 
+#include "findpath/core/engine.hpp"
 #include "findpath/core/integrator.hpp"
 #include "findpath/core/thread_pool.hpp"
 #include "findpath/core/trajectory.hpp"
@@ -22,15 +23,11 @@ double gridTime(const Model& model, int s);
 // which avoided sphere, and the advice to take a smaller step.
 std::string describeFailure(const Model& model, const Points& x, const Points& v, double t);
 
-// Integrates from the model's initial state over [0, duration] with the model's integrator (RK4
-// at the fixed step h, the paper's, or adaptive), handing the start and every point of the step
-// grid to `observer` (options.sampleEvery is not used). Stops early if the state stops being
-// finite or leaves D(L), or L grows 100-fold, and returns why (empty: the run reached its end);
-// the steps up to the last good one were observed. stats: what the integrator did.
-std::string runRk4(const Model& model, const Rk4Options& options, StepObserver& observer,
-                   IntegrationStats* stats = nullptr);
-
-// The same, keeping every options.sampleEvery-th step (and the last) in a Trajectory.
+// Integrates from the model's initial state over [0, duration] (or options.until) with the
+// model's integrator (RK4 at the fixed step h, the paper's, or adaptive) through the sample loop,
+// keeping every options.sampleEvery-th step (and the last) in a Trajectory. Stops early if the
+// state stops being finite or leaves D(L), or L grows 100-fold: the trajectory's failure says
+// why, and holds the steps up to the last good one.
 Trajectory runRk4(const Model& model, const Rk4Options& options = {});
 
 }  // namespace findpath

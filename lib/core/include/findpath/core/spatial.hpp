@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "findpath/core/model.hpp"
+#include "findpath/core/points.hpp"
 #include "findpath/core/thread_pool.hpp"
 
 namespace findpath {
@@ -40,8 +40,11 @@ class CellGrid {
 // the spheres within `reach` of a point (surface to point) are all among its own cell's.
 class SphereGrid {
  public:
+  // The spheres `subset` names (indices into centre and radius, ascending), or all of them.
+  void build(const Points& centre, const Eigen::VectorXd& radius, double reach,
+             const std::vector<int>& subset);
   void build(const Points& centre, const Eigen::VectorXd& radius, double reach);
-  // The spheres (indices, ascending) entered in the cell of p; empty outside the grid.
+  // The spheres (indices into centre, ascending) entered in the cell of p; empty outside the grid.
   const int* candidates(const Eigen::Vector3d& p, int& count) const;
   bool empty() const { return count_ == 0; }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "findpath/core/model.hpp"
+#include "findpath/core/run_data.hpp"
 
 namespace findpath {
 
@@ -46,26 +47,26 @@ class Trajectory {
   std::vector<double> data_;
 };
 
-// What an engine hands on at the start and after every step of a run: the state, the control the
-// controller gives there, and L there. The metrics and the stored samples are observers.
+// What the sample loop hands on at the start and after every step of a run: the engine's data,
+// with the state, the control the controller gives there, what it found there (L) and the
+// neighbour lists as of that state. The metrics and the stored samples are observers.
 class StepObserver {
  public:
   virtual ~StepObserver() = default;
-  virtual void observe(double t, const Points& x, const Points& v, const Points& u,
-                       double liapunov) = 0;
+  virtual void observe(const RunData& data) = 0;
 };
 
 // Keeps every k-th step of a run, and its last, in a Trajectory.
 class Recorder : public StepObserver {
  public:
   Recorder(Trajectory& out, int sampleEvery) : out_(out), every_(std::max(1, sampleEvery)) {}
-  void observe(double t, const Points& x, const Points& v, const Points& u, double) override {
+  void observe(const RunData& d) override {
     if (step_++ % every_ == 0) {
-      out_.append(t, x, v, u);
+      out_.append(d.t, d.x, d.v, d.u);
       pending_ = false;
       return;
     }
-    lastT_ = t, lastX_ = x, lastV_ = v, lastU_ = u;
+    lastT_ = d.t, lastX_ = d.x, lastV_ = d.v, lastU_ = d.u;
     pending_ = true;
   }
   // Keeps the last step if it fell between samples.
@@ -87,8 +88,9 @@ class Recorder : public StepObserver {
 class Observers : public StepObserver {
  public:
   Observers(std::initializer_list<StepObserver*> list) : list_(list) {}
-  void observe(double t, const Points& x, const Points& v, const Points& u, double l) override {
-    for (StepObserver* o : list_) o->observe(t, x, v, u, l);
+  explicit Observers(std::vector<StepObserver*> list) : list_(std::move(list)) {}
+  void observe(const RunData& d) override {
+    for (StepObserver* o : list_) o->observe(d);
   }
 
  private:

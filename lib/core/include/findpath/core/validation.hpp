@@ -38,25 +38,4 @@ struct Validation {
   bool collisionFree() const { return contacts.empty(); }
 };
 
-// Largest distance between the two runs' positions of any object at their common samples.
-double largestDeviation(const Trajectory& a, const Trajectory& b);
-
-// The same, measured as a run goes against a stored run of the same steps.
-class DeviationMeter : public StepObserver {
- public:
-  explicit DeviationMeter(const Trajectory& reference) : reference_(reference) {}
-  void observe(double, const Points& x, const Points&, const Points&, double) override {
-    if (step_ < reference_.samples()) {
-      worst_ = std::max(worst_, (x - reference_.position(step_)).rowwise().norm().maxCoeff());
-    }
-    ++step_;
-  }
-  double largest() const { return worst_; }
-
- private:
-  const Trajectory& reference_;
-  int step_ = 0;
-  double worst_ = 0.0;
-};
-
 }  // namespace findpath

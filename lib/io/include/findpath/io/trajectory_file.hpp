@@ -32,7 +32,7 @@ class TrajectoryFile : public StepObserver {
   TrajectoryFile(const std::filesystem::path& dir, TrajectoryFormat format, const Model& model,
                  int sampleEvery);
   ~TrajectoryFile() override;
-  void observe(double t, const Points& x, const Points& v, const Points& u, double) override;
+  void observe(const RunData& data) override;
   void finish();
   long long samples() const { return samples_; }
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "findpath/core/controller.hpp"
 #include "findpath/core/model.hpp"
+#include "findpath/core/run_data.hpp"
 
 namespace findpath {
 
@@ -54,18 +54,22 @@ class LiapunovSteering {
   // substep on it steers. Throws ScenarioError (for instance, a start outside D(L)).
   void start(ThreadPool* pool = nullptr);
 
-  // Once steering: the model (names, radii, parameters) and the controller.
+  // Once steering: the model (names, radii, parameters).
   const Model& model() const { return *model_; }
-  Controller& controller() { return *controller_; }
   // Positions and velocities of the registered bodies now, row i = object i.
   void readState(Points& position, Points& velocity) const;
   long long substeps() const { return substeps_; }
   // The control of the last substep steered, row i = object i (empty before the first, unless
-  // refreshControl() computed it).
-  const Points& control() const { return u_; }
-  // Computes control() at the bodies' current states without applying it: what the next substep
-  // will steer with, for choosing its length before it is taken.
-  void refreshControl();
+  // evaluateNow() was called before it).
+  const Points& control() const { return steered_; }
+  // Evaluates the controller at the bodies' current states: data() then holds them (x, v), the
+  // control there and what the controller found there; the next substep steers with that control
+  // without evaluating it again. (Before any substep, control() is that control too: what the
+  // first substep will steer with, for choosing its length before it is taken.)
+  void evaluateNow();
+  // The steering's run data: the state and control of the last evaluation, the neighbour lists.
+  RunData& data() { return *data_; }
+  const RunData& data() const { return *data_; }
 
  private:
   static void preTick(btDynamicsWorld* world, btScalar timeStep);
@@ -79,8 +83,9 @@ class LiapunovSteering {
   std::vector<btRigidBody*> bodies_;
   std::unique_ptr<Model> owned_;  // compiled by start() from scenario_
   const Model* model_ = nullptr;
-  std::unique_ptr<Controller> controller_;
-  Points x_, v_, u_;
+  std::unique_ptr<RunData> data_;  // the controller, its lists and the last evaluated state
+  Points steered_;                 // the control of the last substep
+  bool fresh_ = false;             // data_'s control is the one at the bodies' current states
   long long substeps_ = 0;
 };
 
