@@ -116,7 +116,13 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
   const bool reportBullet = options.engine == EngineKind::Bullet;
   Engine& reported = reportBullet ? static_cast<Engine&>(*session) : integrator;
   Engine* judge = reportBullet ? static_cast<Engine*>(&integrator) : session.get();
-  const LoopResult loop = runSamples(model, reported, judge, observers, options.loop);
+  LoopOptions lo = options.loop;
+  if (options.progress) {
+    lo.progress = [&](const RunData& d) { options.progress->sample(d, reported.currentStep()); };
+    lo.tick = [&](double t) { options.progress->tick(t); };
+  }
+  const LoopResult loop = runSamples(model, reported, judge, observers, lo);
+  if (options.progress) options.progress->finish();
   kept.finish();
   run.failure = loop.failure;
   run.trajectory.failure = run.failure;

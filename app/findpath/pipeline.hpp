@@ -17,6 +17,7 @@
 #include "findpath/core/trajectory.hpp"
 #include "findpath/core/validation.hpp"
 #include "findpath/io/trajectory_file.hpp"
+#include "progress.hpp"
 
 namespace findpath {
 
@@ -46,8 +47,10 @@ struct EngineOptions {
   int sampleEvery = 1;           // of what is written or kept: every K-th step and the last
   // Samples kept in memory, every keepEvery-th step (0: none; a render keeps about one a frame).
   int keepEvery = 0;
-  // The sample loop's stop flag (a signal: the run ends after the step under way) and progress.
+  // The sample loop's stop flag (a signal: the run ends after the step under way).
   LoopOptions loop;
+  // Where the run's progress is shown (null: nowhere).
+  RunProgress* progress = nullptr;
   bool bullet() const { return engine == EngineKind::Bullet || judge; }
 };
 

@@ -1,9 +1,14 @@
-// A one-line progress bar on a terminal's standard error ("render [####      ] 120/1200 frames,
-// 51 frames/s, 21 s left"); nothing when quiet or when standard error is not a terminal.
+// Progress on a terminal's standard error, nothing when quiet or when standard error is not a
+// terminal: a one-line bar for counted work ("render [####      ] 120/1200 frames, 51 frames/s,
+// 21 s left"), and a run's own line (simulated time against the duration, objects home, the
+// engine's step, the time left).
 #pragma once
 
 #include <chrono>
 #include <string>
+
+#include "findpath/core/model.hpp"
+#include "findpath/core/run_data.hpp"
 
 namespace findpath {
 
@@ -25,6 +30,33 @@ class Progress {
   std::string label_, unit_;
   long long total_;
   bool on_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
+};
+
+// One run of a model, as the sample loop reports it.
+class RunProgress {
+ public:
+  // label: the command ("validate"); faster: what would make the run faster, in the command's
+  // words (said once if the run would take far beyond a few minutes, even on a pipe).
+  RunProgress(std::string label, const Model& model, bool quiet, std::string faster);
+  ~RunProgress();
+  RunProgress(const RunProgress&) = delete;
+  RunProgress& operator=(const RunProgress&) = delete;
+
+  // After each sample: the state there, and the step the engine takes now (seconds).
+  void sample(const RunData& data, double step);
+  // Within a sample, after each of the engine's own steps: the time reached.
+  void tick(double t);
+  // Clears the line.
+  void finish();
+
+ private:
+  void draw(double t, bool force);
+  std::string label_, faster_;
+  const Model& model_;
+  bool on_, quiet_, warned_ = false;
+  double step_ = 0.0;
+  int home_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
 };
 

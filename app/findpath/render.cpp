@@ -79,7 +79,24 @@ int render(const RenderArgs& a) {
   const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
   prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
+  // Ctrl-C or SIGTERM: during the run, the step under way ends it; during the drawing, the frame
+  // under way; what was made so far is kept whole.
+  catchStopSignals();
+  eo.loop.stop = &stopFlag();
+  RunProgress running("render: the run", model, a.run.quiet,
+                      eo.engine == EngineKind::Bullet
+                          ? "a larger --physics-step, --engine rk4, or max_speed and "
+                            "max_acceleration limits in the scenario"
+                          : "max_speed and max_acceleration limits in the scenario");
+  eo.progress = &running;
   const RunResult run = runRecorded(model, eo, &pool, dir, format);
+  if (run.interrupted) {
+    writeRunFiles(dir, model, run, format, true);
+    std::cerr << "findpath: render interrupted during the run, at t = " << formatNumber(run.end)
+              << " s of " << formatNumber(model.duration())
+              << " s; no frames were drawn; the run's files hold it up to then\n";
+    return kExitInterrupted;
+  }
   const bool bullet = eo.engine == EngineKind::Bullet;
   SceneStyle style;
   style.ghost = a.ghost;
@@ -116,8 +133,6 @@ int render(const RenderArgs& a) {
   po.pngThreads = 1;
   Progress progress("render", count, "frames", a.run.quiet);
   double drawSeconds = 0.0;
-  // Ctrl-C or SIGTERM: finish the frame under way, close the video so that it plays, say so.
-  catchStopSignals();
   int drawn = 0;
   {
     FramePipeline pipeline(po);

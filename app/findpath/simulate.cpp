@@ -8,6 +8,7 @@
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/output.hpp"
 #include "pipeline.hpp"
+#include "progress.hpp"
 #include "verdict.hpp"
 
 namespace findpath {
@@ -41,6 +42,8 @@ void printObjects(const Model& m, const Report& rep) {
     std::cout << "  " << o.name << ": ";
     if (o.timeToTarget) {
       std::cout << "inside its target from t = " << formatNumber(*o.timeToTarget) << " s";
+    } else if (o.leftTarget) {
+      std::cout << "left its target at t = " << formatNumber(*o.leftTarget) << " s";
     } else {
       std::cout << "never inside its target";
     }
@@ -57,8 +60,8 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << m.name() << ": " << toString(m.integrator()) << ", " << toString(m.controller())
             << " controller, " << toString(m.avoidance()) << " avoidance"
             << (m.local() ? ", local L (range " + formatNumber(m.interactionRange()) + ")" : "")
-            << (m.gyroscopic() > 0.0 ? ", gyroscopic " + formatNumber(m.gyroscopic()) : "")
-            << ", " << stepCount(m) << " steps of " << formatNumber(m.step()) << " s over "
+            << (m.gyroscopic() > 0.0 ? ", gyroscopic " + formatNumber(m.gyroscopic()) : "") << ", "
+            << stepCount(m) << " steps of " << formatNumber(m.step()) << " s over "
             << formatNumber(m.duration()) << " s";
   if (m.integrator() == IntegratorKind::Adaptive) {
     const IntegrationStats& s = run.integration;
@@ -96,8 +99,24 @@ int simulate(const SimulateArgs& a) {
   const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, a.sampleEvery, dir);
   prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
+  // Ctrl-C or SIGTERM: the step under way ends the run; its files hold the samples so far.
+  catchStopSignals();
+  eo.loop.stop = &stopFlag();
+  RunProgress progress("simulate", model, a.run.quiet,
+                       "\"integrator\": \"adaptive\" or a larger \"step\", or max_speed and "
+                       "max_acceleration limits in the scenario");
+  eo.progress = &progress;
   const RunResult run = runRecorded(model, eo, &pool, dir, format);
-  writeRunFiles(dir, model, run, format);
+  writeRunFiles(dir, model, run, format, run.interrupted);
+  if (run.interrupted || stopFlag()) {
+    std::cerr << "findpath: simulate interrupted at t = " << formatNumber(run.end) << " s of "
+              << formatNumber(model.duration()) << " s; report.json says so"
+              << (format == TrajectoryFormat::None
+                      ? ""
+                      : ", and " + trajectoryFiles(format) + " hold the samples up to then")
+              << "\n";
+    return kExitInterrupted;
+  }
   const Verdict verdict = verdictOf(model, run);
   const bool plotted = a.run.noPlots || writeRunPage(dir, model, run, verdict);
   if (!a.run.quiet) {

@@ -8,6 +8,7 @@
 #include "findpath/core/format.hpp"
 #include "findpath/io/output.hpp"
 #include "pipeline.hpp"
+#include "progress.hpp"
 #include "verdict.hpp"
 
 namespace findpath {
@@ -53,8 +54,19 @@ Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
   const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
   prepareOutputDir(dir);
   ThreadPool pool(a.run.threads);
+  eo.loop.stop = &stopFlag();
+  RunProgress progress("validate " + sc.name, model, a.run.quiet,
+                       "a larger --physics-step (the automatic one follows the fastest body), or "
+                       "max_speed and max_acceleration limits in the scenario");
+  eo.progress = &progress;
   const RunResult run = runRecorded(model, eo, &pool, dir, format);
-  writeRunFiles(dir, model, run, format);
+  writeRunFiles(dir, model, run, format, run.interrupted);
+  if (run.interrupted || stopFlag()) {
+    std::cerr << "findpath: validate interrupted in " << file << " at t = " << formatNumber(run.end)
+              << " s of " << formatNumber(model.duration()) << " s; " << dir.string()
+              << " holds the run up to then\n";
+    return {sc.name, "interrupted", kExitInterrupted, *run.validation};
+  }
   const Verdict verdict = verdictOf(model, run);
   if (!a.run.noPlots) writeRunPage(dir, model, run, verdict);
   return {sc.name, verdict.line, verdict.code, *run.validation};
@@ -84,9 +96,13 @@ int validate(const ValidateArgs& a) {
   std::vector<Validated> verdicts;
   std::map<std::string, std::string> names;
   int code = kExitOk;
+  // Ctrl-C or SIGTERM: the scenario under way ends at the step under way, and no other starts.
+  catchStopSignals();
   for (const std::string& file : a.scenarios) {
+    if (stopFlag()) break;
     try {
       verdicts.push_back(validateOne(a, file, many, names));
+      if (verdicts.back().code == kExitInterrupted) return kExitInterrupted;
       code = worseExit(code, verdicts.back().code);
       if (!a.run.quiet) {
         std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";

@@ -152,3 +152,55 @@ TEST_CASE("simulate: one object has no pairs, and says so", "[cli]") {
   const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
   CHECK(report["min_clearance"]["solid"].is_null());
 }
+
+namespace {
+
+// The shape an .npy file's header gives, and whether the file holds exactly that much data.
+std::vector<long long> npyShape(const std::filesystem::path& file, bool& whole) {
+  const std::string bytes = readText(file);
+  const size_t open = bytes.find("'shape': (") + 10;
+  std::vector<long long> shape;
+  std::stringstream dims(bytes.substr(open, bytes.find(')', open) - open));
+  std::string d;
+  while (std::getline(dims, d, ',')) {
+    if (d.find_first_not_of(' ') != std::string::npos) shape.push_back(std::stoll(d));
+  }
+  long long count = 8;
+  for (long long s : shape) count *= s;
+  whole = static_cast<long long>(bytes.size()) == 128 + count;
+  return shape;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "simulate and validate: SIGINT or SIGTERM ends the run at the step under way, keeps a "
+    "trajectory that loads, says so in report.json and exits 130",
+    "[cli][signal]") {
+  const auto [command, sig] = GENERATE(table<std::string, int>(
+      {{"simulate", SIGINT}, {"simulate", SIGTERM}, {"validate", SIGTERM}}));
+  INFO(command << ", signal " << sig);
+  const auto dir = freshDir("findpath_cli_run_int");
+  // Sent once the run has started writing its samples.
+  const int status = interruptWhen(
+      command + " assets/scenarios/sphere-swap-800.json --trajectory npy --no-plots -q --out '" +
+          dir.string() + "'",
+      [&] { return std::filesystem::exists(dir / "trajectory.npy.part"); }, sig);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  CHECK(report["interrupted"] == true);
+  CHECK(report["completed"] == false);
+  CHECK(report["reached"].get<double>() < 60.0);
+  bool whole = false, timesWhole = false;
+  const std::vector<long long> shape = npyShape(dir / "trajectory.npy", whole);
+  const std::vector<long long> times = npyShape(dir / "time.npy", timesWhole);
+  CHECK(whole);
+  CHECK(timesWhole);
+  REQUIRE(shape.size() == 3);
+  CHECK(shape[0] == report["samples"].get<long long>());
+  CHECK(shape[1] == 800);
+  CHECK(times == std::vector<long long>{shape[0]});
+  CHECK_FALSE(std::filesystem::exists(dir / "trajectory.npy.part"));
+  CHECK_FALSE(std::filesystem::exists(dir / "time.npy.part"));
+}

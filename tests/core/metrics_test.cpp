@@ -55,6 +55,31 @@ TEST_CASE("Clearances, pairs and times come from the samples", "[metrics]") {
         Approx((Eigen::Vector3d(10, 1.5, 0) - Eigen::Vector3d(10, 50, 0)).norm()));
 }
 
+TEST_CASE("Arrival is the start of the last stay inside the target", "[metrics]") {
+  // A1 starts at its target's centre, leaves it at 0.5 s, and comes back at 2.5 s to stay.
+  const Model m(twoObjects());
+  Trajectory tr;
+  const double away[] = {0.0, 3.0, 6.0, 3.0, 2.0, 0.5, 0.2};
+  for (int s = 0; s < 7; ++s) {
+    Points x(2, 3);
+    x << 10, 50 + away[s], 0, -10, 40, 0;
+    tr.append(0.5 * s, x, Points::Zero(2, 3), Points::Zero(2, 3));
+  }
+  const Report rep = analyse(m, tr);
+  REQUIRE(rep.objects[0].timeToTarget.has_value());
+  CHECK(*rep.objects[0].timeToTarget == 2.5);
+  CHECK(rep.objects[0].leftTarget == 0.5);
+  CHECK(rep.objects[0].arrived);
+  // Leaving again before the end: no arrival, whatever it was inside before.
+  Points x(2, 3);
+  x << 10, 55, 0, -10, 40, 0;
+  tr.append(3.5, x, Points::Zero(2, 3), Points::Zero(2, 3));
+  const Report left = analyse(m, tr);
+  CHECK_FALSE(left.objects[0].timeToTarget.has_value());
+  CHECK(left.objects[0].leftTarget == 3.5);
+  CHECK_FALSE(left.objects[0].arrived);
+}
+
 TEST_CASE("Time to target is the first sample with the centre inside the target", "[metrics]") {
   const Model m(twoObjects());
   Trajectory tr;

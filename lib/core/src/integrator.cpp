@@ -64,6 +64,10 @@ std::string Integrator::advanceTo(double t1) {
   return model_.integrator() == IntegratorKind::Rk4 ? rk4Step(t1 - data_.t, t1) : adaptiveTo(t1);
 }
 
+double Integrator::currentStep() const {
+  return model_.integrator() == IntegratorKind::Rk4 ? model_.step() : h_;
+}
+
 // f(begin, end, part) over the parts of the objects parallelFor gives the stages' arithmetic;
 // returns how many parts (1: the caller takes whole matrices). Each object's numbers come from
 // its own rows alone, so the bits are the same for any split.
@@ -216,6 +220,8 @@ std::string Integrator::adaptiveTo(double t1) {
       // The next step from the error; a landing step's shortening does not carry over.
       const double grow = err > 0.0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
       if (!last || h >= h_) h_ = std::min(h * grow, 10.0 * model_.step());
+      // Between grid points a signal may stop the run (the state is then no sample).
+      if (!last && stepped(d.t)) return {};
       continue;
     }
     if (finite && err > 1.0) {

@@ -422,7 +422,9 @@ struct RunMonitor::Impl {
       ObjectResult& o = rep.objects[i];
       const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
       const bool inside = toTarget <= m.targetRadius()(i);
+      // The stay under way: since when it is inside; leaving ends it.
       if (inside && !o.timeToTarget) o.timeToTarget = t;
+      if (!inside && o.timeToTarget) o.timeToTarget.reset(), o.leftTarget = t;
       const double control = u.row(i).norm();
       o.maxControl = std::max(o.maxControl, control);
       if (step > 0) o.pathLength += (x.row(i) - lastX.row(i)).norm();

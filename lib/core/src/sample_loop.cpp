@@ -10,12 +10,24 @@ LoopResult runSamples(const Model& model, Engine& reported, Engine* judge, StepO
   if (options.until > 0.0 && options.until < model.duration()) {
     steps = std::min(steps, std::max(1, static_cast<int>(std::ceil(options.until / model.step()))));
   }
+  reported.watch(options.stop, options.tick);
+  if (judge) judge->watch(options.stop, nullptr);
   for (int s = 0; s <= steps; ++s) {
     const double t = s == 0 ? 0.0 : gridTime(model, s);
     if (s > 0) out.failure = reported.advanceTo(t);
+    if (reported.interrupted()) {
+      out.failure.clear();
+      out.interrupted = true;
+      break;
+    }
     if (!out.failure.empty()) break;
     if (judge && out.judgeFailure.empty()) {
       if (s > 0) out.judgeFailure = judge->advanceTo(t);
+      if (judge->interrupted()) {
+        out.judgeFailure.clear();
+        out.interrupted = true;
+        break;
+      }
       // The deviation between the two runs while both go on.
       if (out.judgeFailure.empty()) {
         out.deviation = std::max(out.deviation,

@@ -386,6 +386,7 @@ struct BulletSession::Impl {
   const Model& model;
   StepBound bound;
   double smallest = std::numeric_limits<double>::infinity();  // the shortest substep taken
+  double lastSubstep = 0.0;
   World world;
   LiapunovSteering steering;
   ContactMonitor monitor;
@@ -429,6 +430,9 @@ long long BulletSession::substeps() const {
 const RunData& BulletSession::data() const {
   return impl_->steering.data();
 }
+double BulletSession::currentStep() const {
+  return impl_->lastSubstep;
+}
 
 // Bullet detects collisions at the start of its step, before it integrates: the narrowphase
 // left behind by a substep is the one of the state the substep started from. So every state is
@@ -444,6 +448,7 @@ void BulletSession::substep(double h, double tEnd) {
   s.bound.maxMove = std::max(s.bound.maxMove, (s.x - s.before).rowwise().norm().maxCoeff());
   s.bound.held = s.bound.maxMove <= s.bound.limit;
   s.time = tEnd;
+  s.lastSubstep = h;
   s.monitored = false;
 }
 
@@ -454,7 +459,11 @@ std::string BulletSession::advanceTo(double t) {
   if (!s.bound.automatic) {
     const int k = std::max(1, static_cast<int>(std::ceil((t - t0) / s.bound.physicsStep - 1e-9)));
     const double h = (t - t0) / k;
-    for (int q = 1; q <= k; ++q) substep(h, q == k ? t : t0 + q * h);
+    for (int q = 1; q <= k; ++q) {
+      substep(h, q == k ? t : t0 + q * h);
+      // Between grid points a signal may stop the run (the state is then no sample).
+      if (q < k && stepped(s.time)) return {};
+    }
     return evaluate(t);
   }
   // The substep bound holds per substep: the rest of the interval is split again, after each
@@ -470,6 +479,7 @@ std::string BulletSession::advanceTo(double t) {
     substep(h, k == 1 ? t : s.time + h);
     ++taken;
     s.smallest = std::min(s.smallest, h);
+    if (s.time < t && stepped(s.time)) return {};
   }
   s.bound.substepsPerSample = std::max(s.bound.substepsPerSample, taken);
   s.bound.physicsStep = s.smallest;

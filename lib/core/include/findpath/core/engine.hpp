@@ -19,9 +19,35 @@ class Engine {
   // From the state now to time t (> data().t): returns why the run cannot go on (not finite,
   // outside D(L), diverged; the state then is the last good one), or empty. Afterwards data()
   // holds the state at t, the control and the controller's evaluation there, and the neighbour
-  // lists as of that state.
+  // lists as of that state. If the stop flag watch() gave is set, it returns early, between two
+  // of its own steps, with interrupted() true (the state is then between grid points: not a
+  // sample).
   virtual std::string advanceTo(double t) = 0;
   virtual const RunData& data() const = 0;
+  // The step the engine takes now, seconds: RK4's fixed step, the adaptive step to try next,
+  // Bullet's last substep.
+  virtual double currentStep() const = 0;
+
+  // A flag that stops advanceTo between two of the engine's own steps, and a call after each of
+  // them with the time reached (a progress bar for samples that take long); either may be null.
+  void watch(const std::atomic<bool>* stop, std::function<void(double)> tick) {
+    stop_ = stop;
+    tick_ = std::move(tick);
+  }
+  bool interrupted() const { return interrupted_; }
+
+ protected:
+  // After each of the engine's own steps: ticks, and returns whether it is to stop there.
+  bool stepped(double t) {
+    if (tick_) tick_(t);
+    interrupted_ = stop_ != nullptr && stop_->load();
+    return interrupted_;
+  }
+
+ private:
+  const std::atomic<bool>* stop_ = nullptr;
+  std::function<void(double)> tick_;
+  bool interrupted_ = false;
 };
 
 struct LoopOptions {
@@ -30,6 +56,9 @@ struct LoopOptions {
   const std::atomic<bool>* stop = nullptr;
   // Called after each sample of the reported engine (a progress bar), with its data.
   std::function<void(const RunData&)> progress;
+  // Called after each of the reported engine's own steps with the time reached, within samples
+  // (a sample of microsecond substeps may take long).
+  std::function<void(double)> tick;
 };
 
 struct LoopResult {

@@ -37,6 +37,7 @@ class Integrator : public Engine {
   // then the last good one.
   std::string advanceTo(double t) override;
   const RunData& data() const override { return data_; }
+  double currentStep() const override;
   const IntegrationStats& stats() const { return stats_; }
 
  private:

@@ -43,12 +43,16 @@ struct ObjectResult {
   std::string name;
   Eigen::Vector3d finalPosition = Eigen::Vector3d::Zero();
   double finalDistanceToTarget = 0.0;  // |x_i - p_i| at the end
-  std::optional<double> timeToTarget;  // first step with the centre inside T_i
-  bool arrived = false;                // inside T_i at the end
-  std::optional<Stall> stalled;        // at rest outside T_i at the end
-  double pathLength = 0.0;             // length of the path over every step, scene units
-  double maxControl = 0.0;             // largest |u_i| at any step, units per second squared
-  double minClearance = 0.0;           // its own closest approach, surface to surface
+  // Arrival: the first step of the last stay with the centre inside T_i, where it is inside at the
+  // end (none otherwise). An object that passes through, or starts inside and leaves, has not
+  // arrived then.
+  std::optional<double> timeToTarget;
+  std::optional<double> leftTarget;  // the last step at which it left T_i, if it ever did
+  bool arrived = false;              // inside T_i at the end
+  std::optional<Stall> stalled;      // at rest outside T_i at the end
+  double pathLength = 0.0;           // length of the path over every step, scene units
+  double maxControl = 0.0;           // largest |u_i| at any step, units per second squared
+  double minClearance = 0.0;         // its own closest approach, surface to surface
 };
 
 struct LiapunovSummary {

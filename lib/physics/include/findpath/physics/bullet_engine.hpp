@@ -50,6 +50,7 @@ class BulletSession : public Engine {
   // empty.
   std::string advanceTo(double t) override;
   const RunData& data() const override;
+  double currentStep() const override;
   std::vector<ContactEvent> contacts() const;
   long long substeps() const;
   // Bullet's closest distance between ids a and b (objects 0..n-1, then fixed antitargets).
