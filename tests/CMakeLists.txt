@@ -26,7 +26,8 @@ function(findpath_test_suite target prefix)
 endfunction()
 
 findpath_test_suite(core_tests core
-  SOURCES core/controller_test.cpp core/liapunov_test.cpp core/model_test.cpp core/rk4_test.cpp
+  SOURCES core/controller_test.cpp core/liapunov_test.cpp core/limits_test.cpp core/model_test.cpp
+    core/rk4_test.cpp
     core/metrics_test.cpp core/mesh_test.cpp core/memory_test.cpp core/spatial_test.cpp
   LIBS findpath::core findpath::io nlohmann_json::nlohmann_json)
 findpath_test_suite(io_tests io

@@ -17,6 +17,9 @@ struct GenerateArgs {
   std::string kind;
   int count = 800;
   double sphereRadius = 0.0, objectRadius = 1.5, range = 0.0;
+  std::string layout = "fibonacci";
+  bool countGiven = false;
+  double spacing = 3.2, maxSpeed = 0.0, maxAcceleration = 0.0;
   long long seed = 1;
   std::string out;
   bool quiet = false;
@@ -46,10 +49,24 @@ int generate(const GenerateArgs& a) {
   spec.size = a.sphereRadius;
   spec.seed = static_cast<std::uint64_t>(a.seed);
   spec.interactionRange = a.range;
-  Scenario sc = a.kind == "sphere-swap" ? sphereSwap(spec)
-                : a.kind == "ring-swap" ? ringSwap(spec)
-                : a.kind == "random"    ? randomSwarm(spec)
-                                        : latticeScenario(a.count, 0, spec.seed);
+  const bool rings = a.layout == "rings";
+  if (rings && a.kind != "sphere-swap") {
+    throw UsageError("--layout",
+                     "rings is RVO2-3D's layout of the sphere swap; expected it with "
+                     "sphere-swap only, got " +
+                         a.kind);
+  }
+  if (rings && a.countGiven) {
+    throw UsageError("--count",
+                     "the rings place their own objects (637 at spacing 3.2 on a "
+                     "sphere of radius 100); expected --spacing and --sphere-radius "
+                     "instead of --count");
+  }
+  Scenario sc = rings                     ? sphereSwapRings(spec, a.spacing)
+                : a.kind == "sphere-swap" ? sphereSwap(spec)
+                : a.kind == "ring-swap"   ? ringSwap(spec)
+                : a.kind == "random"      ? randomSwarm(spec)
+                                          : latticeScenario(a.count, 0, spec.seed);
   if (a.kind == "lattice") {
     sc.targetsAvoided = false;
     sc.avoidance = AvoidanceKind::Solid;
@@ -62,6 +79,8 @@ int generate(const GenerateArgs& a) {
       o.target.radius = 2.0 * a.objectRadius;
     }
   }
+  if (a.maxSpeed > 0.0) sc.maxSpeed = a.maxSpeed;
+  if (a.maxAcceleration > 0.0) sc.maxAcceleration = a.maxAcceleration;
   // Objects that start overlapping (as solids) would be refused by every command.
   const double spacing = closestStarts(sc);
   double largest = 0.0;
@@ -108,9 +127,30 @@ Command addGenerate(CLI::App& app) {
   cmd->add_option("--range", a.range, "The local L's interaction range (default: 8 object radii)")
       ->check(atLeast(0.0, true));
   cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")->check(atLeast(0.0));
+  cmd->add_option("--layout", a.layout,
+                  "sphere-swap only: fibonacci (default: --count objects spread evenly) or rings "
+                  "(RVO2-3D's examples/Sphere.cc: rings 0.1 rad apart, the objects of a ring of "
+                  "radius r at angles 2 pi S / r apart; one that would overlap an earlier one is "
+                  "left out)")
+      ->check(oneOf({"fibonacci", "rings"}));
+  cmd->add_option("--spacing", a.spacing,
+                  "The rings' S (default 3.2: 637 objects on a sphere of radius 100, the closest "
+                  "3.40 apart; RVO2-3D's example uses 2.5, where its objects start overlapping)")
+      ->check(atLeast(0.0, true));
+  cmd->add_option("--max-speed", a.maxSpeed,
+                  "Every object's top speed, scene units/s (the scenario's max_speed; default: "
+                  "none)")
+      ->check(atLeast(0.0, true));
+  cmd->add_option("--max-acceleration", a.maxAcceleration,
+                  "Every object's largest acceleration, scene units/s^2 (max_acceleration; "
+                  "default: none)")
+      ->check(atLeast(0.0, true));
   cmd->add_option("--out", a.out, "The file to write (default: <name>.json here)");
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
-  return {cmd, [args] { return generate(*args); }};
+  return {cmd, [args, cmd] {
+            args->countGiven = cmd->count("--count") > 0;
+            return generate(*args);
+          }};
 }
 
 }  // namespace findpath

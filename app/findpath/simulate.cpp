@@ -86,6 +86,7 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << "  L: " << formatNumber(l.initial, 6) << " -> " << formatNumber(l.final, 3) << ", "
             << (l.monotone ? "never rose" : "ROSE by up to " + formatNumber(l.maxIncrease, 3))
             << "; certificate residual " << formatNumber(l.certificateResidual, 2) << "\n";
+  std::cout << "  " << vehicleLine(m, rep) << "\n";
 }
 
 int simulate(const SimulateArgs& a) {

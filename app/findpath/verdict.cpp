@@ -1,6 +1,7 @@
 #include "verdict.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "findpath/core/format.hpp"
 
@@ -73,6 +74,50 @@ std::string arrivalLine(const Model& m, const Report& rep, double end) {
   return line;
 }
 
+std::string vehicleLine(const Model& m, const Report& rep) {
+  const ObjectResult* fastest = nullptr;
+  const ObjectResult* hardest = nullptr;
+  double ratio = 0.0;
+  for (const ObjectResult& o : rep.objects) {
+    if (!fastest || o.maxSpeed > fastest->maxSpeed) fastest = &o;
+    if (!hardest || o.maxControl > hardest->maxControl) hardest = &o;
+    ratio += o.pathRatio;
+  }
+  std::string line = "vehicles: top speed " + formatNumber(fastest->maxSpeed, 4) + " (" +
+                     fastest->name + "), largest |u| " + formatNumber(hardest->maxControl, 4) +
+                     " (" + hardest->name + "), paths " +
+                     formatNumber(ratio / static_cast<double>(rep.objects.size()), 3) +
+                     " times the straight line on average";
+  if (rep.makespan) {
+    line += "; makespan " + formatNumber(*rep.makespan) + " s, flowtime " +
+            formatNumber(*rep.flowtime, 6) + " s";
+  }
+  if (!m.limited()) return line;
+  const LimitsSummary& ls = rep.limits;
+  auto limitText = [](const Eigen::VectorXd& v, const char* name) {
+    if (!std::isfinite(v.maxCoeff()) && !std::isfinite(v.minCoeff())) return std::string();
+    return std::string(name) + " " +
+           (v.minCoeff() == v.maxCoeff() ? formatNumber(v(0)) : std::string("per object"));
+  };
+  const std::string speed = limitText(m.maxSpeed(), "max_speed");
+  const std::string push = limitText(m.maxAcceleration(), "max_acceleration");
+  line += "\n  limits: " + speed + (speed.empty() || push.empty() ? "" : ", ") + push + ": " +
+          (ls.held ? "held" : "BROKEN");
+  if (ls.acceleration.limit > 0.0) {
+    line += "; the acceleration limit acted in " + std::to_string(ls.projected) + " object-steps";
+  }
+  if (ls.saturatedSteps > 0) {
+    line += "; saturated (no control within the limit kept the object's share of dL/dt) in " +
+            std::to_string(ls.saturatedSteps) + " steps, " +
+            std::to_string(ls.saturatedObjectCount) +
+            " objects, t = " + formatNumber(ls.firstSaturated) + " to " +
+            formatNumber(ls.lastSaturated) + " s: L " +
+            (ls.roseWhileSaturated ? "ROSE by up to " + formatNumber(ls.maxRiseWhileSaturated, 3)
+                                   : std::string("did not rise"));
+  }
+  return line;
+}
+
 Verdict verdictOf(const Model& m, const RunResult& run) {
   const Report& rep = run.report;
   const double end = run.end;
@@ -121,6 +166,28 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
     v.line += "; " + closest(judged ? run.validation->bulletMinClearance : rep.solidClearance,
                              judged ? "apart" : "apart, surface to surface,", rep.clearanceReach);
   }
+  if (m.limited()) {
+    const LimitsSummary& ls = rep.limits;
+    if (!ls.held) {
+      // Never by construction: a discrete step that carried an object past it.
+      const bool speed = !(ls.speed.object.empty()) && !(ls.speed.value < ls.speed.limit);
+      const LimitsSummary::Worst& w = speed ? ls.speed : ls.acceleration;
+      v.line += "; LIMIT BROKEN: " + w.object + (speed ? "'s speed " : "'s |u| ") +
+                formatNumber(w.value, 4) + " against its " +
+                (speed ? "max_speed " : "max_acceleration ") + formatNumber(w.limit, 4) +
+                " at t = " + formatNumber(w.t) + " s";
+      v.code = kExitFailed;
+      v.tone = Tone::Bad;
+    }
+    if (ls.roseWhileSaturated) {
+      v.line += "; WARNING: L rose by up to " + formatNumber(ls.maxRiseWhileSaturated, 3) +
+                " where no control within the limits could keep it falling (saturated, " +
+                std::to_string(ls.saturatedObjectCount) +
+                " objects from t = " + formatNumber(ls.firstSaturated) +
+                " s): the certificate does not hold there";
+      if (v.tone == Tone::Good) v.tone = Tone::Warning;
+    }
+  }
   const LiapunovSummary& l = rep.liapunov;
   if (!judged && l.suggestedStep > 0.0) {
     v.line += "; WARNING: L ROSE by up to " + formatNumber(l.maxIncrease, 3) +
@@ -128,6 +195,14 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
               " s under the gradient controller: the step " + formatNumber(m.step()) +
               " s is too large for RK4 here; " + formatNumber(l.suggestedStep, 3) +
               " s would likely hold";
+    if (v.tone == Tone::Good) v.tone = Tone::Warning;
+  }
+  if (judged && run.validation->speedGuardedSubsteps > 0) {
+    v.line += "; WARNING: in " + std::to_string(run.validation->speedGuardedSubsteps) +
+              " substeps a control was shortened to keep a top speed (the substep " +
+              formatNumber(run.validation->bound.physicsStep, 3) +
+              " s is too long there, and the certificate does not hold in them): expected the "
+              "automatic --physics-step";
     if (v.tone == Tone::Good) v.tone = Tone::Warning;
   }
   if (judged && !run.validation->bound.held) {

@@ -25,13 +25,16 @@ const std::map<std::string, Verdict>& table() {
       {"head-on", {3, 3, ""}},
       {"lattice1000", {0, -1, "validate takes 30 s; simulate covers its verdict"}},
       {"sphere-swap-800", {0, 0, ""}},
+      // RVO2-3D's rings under its limits (speed and acceleration 2): see the test below.
+      {"sphere-swap-limited", {0, -1, "validate takes 20 s; bullet_test checks limits in Bullet"}},
       {"warehouse", {0, 0, ""}},
       {"window", {0, 0, ""}},
   };
   return t;
 }
 
-void check(const std::string& name, const std::string& command, int expected) {
+// Runs `command` on a shipped scenario, checks its exit code and verdict; returns its report.
+nlohmann::json check(const std::string& name, const std::string& command, int expected) {
   const auto dir = freshDir(("findpath_shipped_" + command + "_" + name).c_str());
   const Result r = run(command + " assets/scenarios/" + name +
                        ".json -q --no-plots --trajectory none --out " + dir.string());
@@ -40,6 +43,7 @@ void check(const std::string& name, const std::string& command, int expected) {
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));
   CHECK(report["all_arrived"] == (expected == 0));
   if (command == "validate") CHECK(report["collision_free"] == (expected != 1));
+  return report;
 }
 
 }  // namespace
@@ -62,5 +66,19 @@ TEST_CASE("Every shipped scenario simulates to its documented verdict", "[cli][s
 TEST_CASE("Every shipped scenario validates to its documented verdict", "[cli][shipped]") {
   for (const auto& [name, v] : table()) {
     if (v.validate >= 0) check(name, "validate", v.validate);
+  }
+}
+
+TEST_CASE("sphere-swap-limited: every vehicle home by 200 s within its limits, L never rising",
+          "[cli][shipped][limits]") {
+  const auto report = check("sphere-swap-limited", "simulate", 0);
+  CHECK(report["makespan"].get<double>() <= 200.0);
+  CHECK(report["limits"]["held"] == true);
+  CHECK(report["liapunov"]["monotone"] == true);
+  CHECK(report["limits"]["worst_speed"]["value"].get<double>() < 2.0);
+  CHECK(report["limits"]["worst_acceleration"]["value"].get<double>() <= 2.0 * (1 + 1e-12));
+  for (const auto& o : report["objects"]) {
+    CHECK(o["max_speed"].get<double>() < 2.0);
+    CHECK(o["max_acceleration"].get<double>() <= 2.0 * (1 + 1e-12));
   }
 }

@@ -5,6 +5,7 @@
 #include <random>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "autodiff_support.hpp"
 #include "control_support.hpp"
 #include "findpath/core/controller.hpp"
 #include "findpath/core/liapunov.hpp"
@@ -16,14 +17,11 @@
 #include "support.hpp"
 
 using namespace findpath;
-using Dual = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+using test::autodiff;
+using test::AutoGradient;
+using test::relativeError;
 
 namespace {
-
-// Largest entry of |a - b|, relative to the largest entry of |b|.
-double relativeError(const Points& a, const Points& b) {
-  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
-}
 
 Points fromJson(const nlohmann::json& rows) {
   Points p(rows.size(), 3);
@@ -31,32 +29,6 @@ Points fromJson(const nlohmann::json& rows) {
     for (int a = 0; a < 3; ++a) p(i, a) = rows[i][a].get<double>();
   }
   return p;
-}
-
-// dL/dx (and dL/dr) by forward-mode automatic differentiation of the definition of L.
-struct AutoGradient {
-  double value;
-  Points dx, dr;
-};
-
-AutoGradient autodiff(const Model& m, const Points& x, const Points& r) {
-  const int n = m.objectCount();
-  PointsOf<Dual> xd(n, 3), rd(n, 3);
-  for (int i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) {
-      xd(i, a) = Dual(x(i, a), 6 * n, 3 * i + a);
-      rd(i, a) = Dual(r(i, a), 6 * n, 3 * n + 3 * i + a);
-    }
-  }
-  const Dual L = liapunov<Dual>(m, xd, rd);
-  AutoGradient g{L.value(), Points(n, 3), Points(n, 3)};
-  for (int i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) {
-      g.dx(i, a) = L.derivatives()(3 * i + a);
-      g.dr(i, a) = L.derivatives()(3 * n + 3 * i + a);
-    }
-  }
-  return g;
 }
 
 // Scenarios that reach every branch of the controller: point and solid, uniform parameters and

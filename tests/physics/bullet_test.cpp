@@ -96,6 +96,20 @@ BulletRun validate(const Scenario& sc, double physicsStep = 0.0) {
   return runBullet(m, opt, true);
 }
 
+// A sphere of a user's own world for object o, at its start and with its velocity, observed by
+// Bullet (no contact response) and never asleep.
+std::unique_ptr<btRigidBody> userBody(btDiscreteDynamicsWorld& world, btSphereShape& shape,
+                                      const ObjectSpec& o) {
+  btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape);
+  info.m_startWorldTransform.setOrigin(btVector3(o.position(0), o.position(1), o.position(2)));
+  auto b = std::make_unique<btRigidBody>(info);
+  b->setLinearVelocity(btVector3(o.velocity(0), o.velocity(1), o.velocity(2)));
+  b->setActivationState(DISABLE_DEACTIVATION);
+  b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+  world.addRigidBody(b.get());
+  return b;
+}
+
 // Largest distance between two runs' positions of any object at their common samples.
 double largestDeviation(const Trajectory& a, const Trajectory& b) {
   double worst = 0.0;
@@ -210,14 +224,7 @@ TEST_CASE("The plug-in steers a user's own world, several substeps per stepSimul
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   LiapunovSteering steering(world, {sc.alpha, sc.beta, sc.controller, sc.avoidance, {}});
   for (const ObjectSpec& o : sc.objects) {
-    btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape);
-    auto b = std::make_unique<btRigidBody>(info);
-    b->setWorldTransform(btTransform(btQuaternion::getIdentity(),
-                                     btVector3(o.position(0), o.position(1), o.position(2))));
-    b->setLinearVelocity(btVector3(o.velocity(0), o.velocity(1), o.velocity(2)));
-    b->setActivationState(DISABLE_DEACTIVATION);
-    b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-    world.addRigidBody(b.get());
+    auto b = userBody(world, shape, o);
     const Eigen::Vector3d& c = o.target.center;
     steering.addObject(*b, o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
                        btVector3(o.convergence(0), o.convergence(1), o.convergence(2)));
@@ -346,4 +353,84 @@ TEST_CASE("A Bullet run gives the same bits for any thread count, and Example 1'
       trajectoryCsv(Model(loadScenario(test::scenarioPath("example1"))), e1.trajectory);
   CHECK(csv.size() == 2276059u);
   CHECK(fnv1a(csv) == 0xed867091b2470901ULL);
+}
+
+namespace {
+
+// Table I's Example 1 with a top speed of 3 and a largest acceleration of 1, for 200 s; its
+// objects start in the same directions as the paper's, at 2.5 (below the top speed).
+Scenario limitedExample1() {
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  for (ObjectSpec& o : sc.objects) o.velocity = 2.5 * o.velocity.normalized();
+  sc.maxSpeed = 3.0;
+  sc.maxAcceleration = 1.0;
+  sc.duration = 200.0;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("Under limits Bullet's run arrives with both limits held at every sample, L never rising",
+          "[physics][limits]") {
+  const Model m(limitedExample1());
+  const BulletRun run = runBullet(m, {});
+  REQUIRE(run.trajectory.failure.empty());
+  for (int s = 0; s < run.trajectory.samples(); ++s) {
+    CHECK(run.trajectory.velocity(s).rowwise().norm().maxCoeff() < 3.0);
+    CHECK(run.trajectory.control(s).rowwise().norm().maxCoeff() <= 1.0 * (1.0 + 1e-12));
+  }
+  const Report rep = analyse(m, run.trajectory);
+  CHECK(rep.allArrived);
+  CHECK(rep.limits.held);
+  CHECK(rep.liapunov.monotone);
+  CHECK(run.validation.collisionFree());
+  CHECK(run.validation.speedGuardedSubsteps == 0);
+}
+
+TEST_CASE("The plug-in takes the limits and holds them in a user's world of fixed substeps",
+          "[physics][plugin][limits]") {
+  const Scenario sc = limitedExample1();
+  UserWorld user;
+  btDiscreteDynamicsWorld& world = user.world;
+  btSphereShape shape(4.0);
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  SteeringParams params{sc.alpha, sc.beta, sc.controller, sc.avoidance, {}};
+  params.maxSpeed = 3.0;
+  params.maxAcceleration = 1.0;
+  LiapunovSteering steering(world, params);
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    auto b = userBody(world, shape, o);
+    const Eigen::Vector3d& c = o.target.center;
+    // A2 brings a top speed of its own, below everyone's.
+    steering.addObject(*b, o.name, btVector3(c(0), c(1), c(2)), o.target.radius,
+                       btVector3(o.convergence(0), o.convergence(1), o.convergence(2)), "",
+                       i == 1 ? 2.8 : 0.0);
+    bodies.push_back(std::move(b));
+  }
+  steering.start();
+  CHECK(steering.model().maxSpeed()(0) == 3.0);
+  CHECK(steering.model().maxSpeed()(1) == 2.8);
+  CHECK(steering.model().maxAcceleration()(2) == 1.0);
+  double fastest = 0.0, fastestA2 = 0.0;
+  for (int frame = 0; frame < 100 * 60; ++frame) {
+    world.stepSimulation(1.0 / 60, 8, 1.0 / 240);
+    for (size_t i = 0; i < bodies.size(); ++i) {
+      const double v = bodies[i]->getLinearVelocity().length();
+      fastest = std::max(fastest, v);
+      if (i == 1) fastestA2 = std::max(fastestA2, v);
+    }
+    CHECK(steering.control().rowwise().norm().maxCoeff() <= 1.0 * (1.0 + 1e-12));
+  }
+  INFO("fastest " << fastest << ", A2 " << fastestA2 << ", guarded substeps "
+                  << steering.guardedSubsteps());
+  CHECK(fastest < 3.0);
+  CHECK(fastestA2 < 2.8);
+  Points x, v;
+  steering.readState(x, v);
+  for (int i = 0; i < steering.model().objectCount(); ++i) {
+    CHECK((x.row(i) - steering.model().targetCenter().row(i)).norm() <=
+          steering.model().targetRadius()(i));
+  }
+  for (auto& b : bodies) world.removeRigidBody(b.get());
 }

@@ -527,10 +527,17 @@ int fixedRow(const Model& m, const LocalRow& row, int i, Neighbours& fixed, RowS
   return fixed.count;
 }
 
+// -dA_i/dx_i (1 + F_i) along one axis, e = x_i - p_i: -e (1 + F_i) for G_i (eq. 4-6), or with the
+// bounded attraction's weight w_i (limits.hpp) where weights are given.
+inline double ownTerm(double e, const double* weight, int i, double f) {
+  return weight ? -(e * weight[i]) * (1.0 + f) : -e * (1.0 + f);
+}
+
 // Rows [begin, end) of the global L (eq. 4-6 without damping) at positions x with G: into out,
 // and each row's smallest W or V (low) and F_i (f).
-void globalRows(const Model& m, const Points& x, const Eigen::VectorXd& g, Points& out,
-                Eigen::VectorXd& low, Eigen::VectorXd& f, int begin, int end, double sign) {
+void globalRows(const Model& m, const Points& x, const Eigen::VectorXd& g, const double* weight,
+                Points& out, Eigen::VectorXd& low, Eigen::VectorXd& f, int begin, int end,
+                double sign) {
   const Points& p = m.targetCenter();
   for (int i = begin; i < end; ++i) {
     const Row base{x(i, 0), x(i, 1), x(i, 2), g(i),    m.objectRadius()(i), sign, nullptr,
@@ -547,9 +554,10 @@ void globalRows(const Model& m, const Points& x, const Eigen::VectorXd& g, Point
     fixed.radius = m.fixedRadius().data();
     const RowSums r =
         m.solid() ? rowSums<true>(m, i, moving, fixed) : rowSums<false>(m, i, moving, fixed);
-    // Eq. (4)-(6) without damping: -(x_i - p_i)(1 + F_i) + the avoidance sums.
+    // Eq. (4)-(6) without damping: -(x_i - p_i)(1 + F_i) + the avoidance sums (the bounded
+    // attraction's gradient is w_i (x_i - p_i)).
     for (int a = 0; a < 3; ++a)
-      out(i, a) = -(x(i, a) - p(i, a)) * (1.0 + r.sums(0)) + r.sums(1 + a);
+      out(i, a) = ownTerm(x(i, a) - p(i, a), weight, i, r.sums(0)) + r.sums(1 + a);
     low(i) = r.low;
     f(i) = r.sums(0);
   }
@@ -591,6 +599,7 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
   const std::vector<int>& order = a.order();
   const Points& p = m.targetCenter();
   const bool fixedAny = !m.fixedGrid().empty();
+  const double* weight = weights();
   // Rows in cell order: neighbouring rows read the same part of the sorted arrays.
   // Each row's own numbers from the sorted arrays too: read in order, they stream from the cache
   // of the thread that wrote them, where x(i, .) of random objects would cost a transfer each.
@@ -622,7 +631,8 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
     if (fixedAny) sc.terms += fixedRow(m, row, i, sc.fixed, r);
     const double xi[3] = {row.xi, row.yi, row.zi};
     SortedRow o{{0.0, 0.0, 0.0}, r.low, r.sums(0)};
-    for (int k = 0; k < 3; ++k) o.u[k] = -(xi[k] - p(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
+    for (int k = 0; k < 3; ++k)
+      o.u[k] = ownTerm(xi[k] - p(i, k), weight, i, r.sums(0)) + r.sums(1 + k);
     if (direct) {
       const Points& kc = m.convergence();
       for (int k = 0; k < 3; ++k) {
@@ -637,18 +647,28 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
 }
 
 void Controller::rows(const Points& x, Points& out, int begin, int end, double sign) {
-  globalRows(model_, x, g_, out, low_, f_, begin, end, sign);
+  globalRows(model_, x, g_, weights(), out, low_, f_, begin, end, sign);
 }
 
 long long Controller::compute(const Points& x, Points& out, double sign, const Points* velocity) {
   const int n = model_.objectCount();
   out.resize(n, 3);
-  // G_i of section V.C.4, needed by every row's moving terms.
+  // G_i of section V.C.4 (or the bounded attraction A_i and its weight w_i, limits.hpp), needed
+  // by every row's moving terms.
+  const bool bounded = model_.accelerationLimited();
+  if (bounded) weight_.resize(n);
   auto gOf = [&](int begin, int end) {
     g_.segment(begin, end - begin) = 0.5 * (x.middleRows(begin, end - begin) -
                                             model_.targetCenter().middleRows(begin, end - begin))
                                                .rowwise()
                                                .squaredNorm();
+    if (!bounded) return;
+    const Eigen::VectorXd& knee = model_.attractionKnee();
+    for (int i = begin; i < end; ++i) {
+      const double e2 = 2.0 * g_(i);
+      weight_(i) = std::isfinite(knee(i)) ? 1.0 / std::sqrt(1.0 + e2 / (knee(i) * knee(i))) : 1.0;
+      g_(i) = attractionTerm(e2, knee(i));
+    }
   };
   if (model_.local()) {
     // Neighbours from lists built from a grid, rebuilt when objects have moved far enough; G in
@@ -688,7 +708,8 @@ long long Controller::compute(const Points& x, Points& out, double sign, const P
     for (const Scratch& sc : scratch_) terms += sc.terms;
     return terms;
   }
-  g_ = 0.5 * (x - model_.targetCenter()).rowwise().squaredNorm();
+  g_.resize(n);
+  gOf(0, n);
   const long long perRow = std::max(1LL, model_.globalPairTerms() / std::max(1, n));
   parallelFor(pool_, n, (kGlobalTermGrain + perRow - 1) / perRow,
               [&](int begin, int end, int) { rows(x, out, begin, end, sign); });
@@ -700,12 +721,13 @@ Evaluation Controller::accelerations(const Points& position, const Points& veloc
   const Model& m = model_;
   // The lists follow the positions wherever a stage reads them; the local L's rows update them
   // themselves, with G.
-  if (lists_ && !m.local()) {
+  if (lists_ && !m.local() && m.gyroscopic() > 0.0) {
     lists_->update(position, m.objectRadius(), pool_,
                    partsFor(pool_, m.objectCount(), kLocalRowGrain));
   }
-  // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
   Evaluation e;
+  if (m.limited()) return limited(position, velocity, u);
+  // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
   e.pairTerms =
       compute(position, u, m.controller() == ControllerKind::Gradient ? 1.0 : -1.0, &velocity);
   if (m.gyroscopic() > 0.0) {
@@ -714,15 +736,92 @@ Evaluation Controller::accelerations(const Points& position, const Points& veloc
   }
   e.liapunov = (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
   e.inDomain = low_.size() == 0 || low_.minCoeff() > 0.0;
+  e.dissipation = (velocity.array().square() * m.convergence().array()).sum();
+  return e;
+}
+
+// The construction of limits.hpp: the rows' -dL/dx_i with A for G, then per object u°_i = rows_i
+// / c_i - K_i r_i (+ gyroscopic steering) and, where it asks for more than a_i, the nearest
+// control that keeps the certificate; in parts of the objects, each object's numbers its own, the
+// parts' sums added in order.
+Evaluation Controller::limited(const Points& x, const Points& r, Points& u) {
+  const Model& m = model_;
+  const int n = m.objectCount();
+  Evaluation e;
+  e.pairTerms = compute(x, rows_, 1.0, nullptr);
+  const bool turned = m.gyroscopic() > 0.0;
+  if (turned) gyroscopicSteering(m, *lists_, pool_, x, r, gyro_);
+  u.resize(n, 3);
+  const double* weight = weights();
+  const Partition parts = Partition::uniform(n, partsFor(pool_, n, kLocalRowGrain));
+  limitParts_.assign(parts.parts(), LimitPart{});
+  parallelFor(pool_, parts, [&](int begin, int end, int part) {
+    LimitPart& acc = limitParts_[part];
+    for (int i = begin; i < end; ++i) {
+      const Eigen::Vector3d ri = r.row(i).transpose();
+      const double s = ri.squaredNorm();
+      const double top = m.maxSpeed()(i), eta = m.speedBarrier()(i);
+      double c = 1.0;
+      if (eta > 0.0) {
+        const double room = top * top - s;
+        acc.speedRoom = std::min(acc.speedRoom, room / (top * top));
+        c = 1.0 + 2.0 * eta / (room * room);
+      }
+      acc.kinetic += kineticTerm(s, top, eta);
+      const Eigen::Vector3d minusQ = rows_.row(i).transpose();
+      // The damping K_i w_i: the bounded attraction's weight lets a vehicle far from its target
+      // cruise at its top speed instead of at |dA/dx| / K (limits.hpp).
+      const Eigen::Vector3d k = m.convergence().row(i).transpose() * (weight ? weight[i] : 1.0);
+      Eigen::Vector3d nominal = minusQ / c - k.cwiseProduct(ri);
+      if (turned) nominal += gyro_.row(i).transpose();
+      const LimitedControl lc = limitControl(nominal, ri, minusQ, k, c, m.maxAcceleration()(i));
+      u.row(i) = lc.u.transpose();
+      acc.dissipation += lc.dissipation;
+      acc.projected += lc.projected;
+      if (lc.saturated) {
+        if (acc.saturated < static_cast<int>(Evaluation::kSaturatedNamed))
+          acc.first[acc.saturated] = i;
+        ++acc.saturated;
+        acc.rise += std::max(0.0, -lc.dissipation);
+      }
+    }
+  });
+  double kinetic = 0.0, room = 1.0;
+  for (const LimitPart& acc : limitParts_) {
+    kinetic += acc.kinetic;
+    room = std::min(room, acc.speedRoom);
+    e.dissipation += acc.dissipation;
+    e.projected += acc.projected;
+    constexpr int named = static_cast<int>(Evaluation::kSaturatedNamed);
+    for (int k = 0; k < std::min(acc.saturated, named) && e.saturated + k < named; ++k)
+      e.saturatedObjects[e.saturated + k] = acc.first[k];
+    e.saturated += acc.saturated;
+    e.saturationRise += acc.rise;
+  }
+  e.liapunov = (g_.array() * (1.0 + f_.array())).sum() + kinetic;
+  // D(L) now also asks every limited object to stay below its top speed.
+  e.inDomain = (low_.size() == 0 || low_.minCoeff() > 0.0) && room > 0.0;
   return e;
 }
 
 Eigen::Vector3d minusGradientRow(const Model& m, const Points& x, int i) {
-  const Eigen::VectorXd g = 0.5 * (x - m.targetCenter()).rowwise().squaredNorm();
+  Eigen::VectorXd g = 0.5 * (x - m.targetCenter()).rowwise().squaredNorm();
+  // The bounded attraction where accelerations are limited (limits.hpp).
+  Eigen::VectorXd w;
+  const double* weight = nullptr;
+  if (m.accelerationLimited()) {
+    w.resize(m.objectCount());
+    for (int j = 0; j < m.objectCount(); ++j) {
+      const double e2 = 2.0 * g(j), knee = m.attractionKnee()(j);
+      w(j) = std::isfinite(knee) ? 1.0 / std::sqrt(1.0 + e2 / (knee * knee)) : 1.0;
+      g(j) = attractionTerm(e2, knee);
+    }
+    weight = w.data();
+  }
   if (!m.local()) {
     Points out(m.objectCount(), 3);
     Eigen::VectorXd low(m.objectCount()), f(m.objectCount());
-    globalRows(m, x, g, out, low, f, i, i + 1, 1.0);
+    globalRows(m, x, g, weight, out, low, f, i, i + 1, 1.0);
     return out.row(i).transpose();
   }
   // One row at O(n), without touching the lists a run's calls share.
@@ -743,7 +842,7 @@ Eigen::Vector3d minusGradientRow(const Model& m, const Points& x, int i) {
   fixedRow(m, row, i, fixed, r);
   Eigen::Vector3d out;
   for (int k = 0; k < 3; ++k)
-    out(k) = -(x(i, k) - m.targetCenter()(i, k)) * (1.0 + r.sums(0)) + r.sums(1 + k);
+    out(k) = ownTerm(x(i, k) - m.targetCenter()(i, k), weight, i, r.sums(0)) + r.sums(1 + k);
   return out;
 }
 

@@ -207,8 +207,11 @@ std::string Integrator::adaptiveTo(double t1) {
                                     [](unsigned char f) { return f != 0; }) &&
                         std::isfinite(err);
     const double l = atStage6.liapunov;
+    // Where the limits saturate (limits.hpp) L may rise, by at most what the saturated shares
+    // say: that rise (with room for its change over the step) is not the step's error.
+    const double saturated = 1.5 * h * std::max(d.now.saturationRise, atStage6.saturationRise);
     const bool certified =
-        finite && atStage6.inDomain && (!gradient || l <= d.now.liapunov + slack);
+        finite && atStage6.inDomain && (!gradient || l <= d.now.liapunov + slack + saturated);
     if (finite && err <= 1.0 && certified) {
       d.x.swap(xn_);
       d.v.swap(vn_);

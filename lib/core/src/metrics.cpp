@@ -98,7 +98,9 @@ struct RunMonitor::Impl {
   long long steps;
   Report rep;
   // Per object, while the run goes.
-  std::vector<double> restSince;  // NaN: moving (or inside its target)
+  std::vector<double> restSince;    // NaN: moving (or inside its target)
+  std::vector<bool> seenSaturated;  // objects named in the limits' saturation so far
+  bool lastSaturated = false;       // the last step observed was saturated
   std::vector<Eigen::Vector3d> restAt;
   Points lastX;
   long long step = 0;
@@ -122,6 +124,7 @@ struct RunMonitor::Impl {
       : m(model), n(model.objectCount()), steps(expectedSteps + 1), pool(threads) {
     rep.objects.resize(n);
     restSince.assign(n, std::nan(""));
+    seenSaturated.assign(n, false);
     restAt.assign(n, Eigen::Vector3d::Zero());
     const double r = m.objectRadius().minCoeff();
     rep.stallTolerance = {1e-3 * r, 1e-3 * r, std::min(1.0, 0.1 * m.duration())};
@@ -384,8 +387,46 @@ struct RunMonitor::Impl {
     out[3].add(step, t, *std::max_element(v.begin(), v.end()));
   }
 
-  void liapunov(double t, const Points& v, double L) {
-    const double dissipation = (v.array().square() * m.convergence().array()).sum();
+  // Object i against its limits at step t.
+  void limitsAt(int i, double t, double speed, double control) {
+    LimitsSummary& ls = rep.limits;
+    const double top = m.maxSpeed()(i), push = m.maxAcceleration()(i);
+    auto worse = [&](LimitsSummary::Worst& w, double value, double limit) {
+      if (!std::isfinite(limit)) return;
+      if (w.object.empty() || value / limit > w.ratio()) w = {m.objectName(i), t, value, limit};
+    };
+    worse(ls.speed, speed, top);
+    worse(ls.acceleration, control, push);
+    // The acceleration limit holds to rounding (the nearest admissible control is computed).
+    if (!(speed < top) || control > push * (1.0 + 1e-12)) ls.held = false;
+  }
+
+  // The evaluation's saturation at step t, and L's rise over the step just taken.
+  void saturationAt(const Evaluation& e, double t, double rise) {
+    LimitsSummary& ls = rep.limits;
+    ls.projected += e.projected;
+    const bool now = e.saturated > 0;
+    if ((now || lastSaturated) && rise > 0.0) {
+      ls.roseWhileSaturated = true;
+      ls.maxRiseWhileSaturated = std::max(ls.maxRiseWhileSaturated, rise);
+    }
+    lastSaturated = now;
+    if (!now) return;
+    if (ls.saturatedSteps == 0) ls.firstSaturated = t;
+    ls.lastSaturated = t;
+    ++ls.saturatedSteps;
+    ls.saturatedObjectSteps += e.saturated;
+    for (int k = 0; k < std::min<int>(e.saturated, Evaluation::kSaturatedNamed); ++k) {
+      const int i = e.saturatedObjects[k];
+      if (i < 0 || seenSaturated[i]) continue;
+      seenSaturated[i] = true;
+      ++ls.saturatedObjectCount;
+      if (ls.saturatedObjects.size() < LimitsSummary::kSaturatedShown)
+        ls.saturatedObjects.push_back(m.objectName(i));
+    }
+  }
+
+  void liapunov(double t, double L, double dissipation) {
     LiapunovSummary& ls = rep.liapunov;
     rep.series.liapunov.add(step, t, L);
     rep.series.dissipation.add(step, t, -dissipation);
@@ -426,8 +467,11 @@ struct RunMonitor::Impl {
       if (inside && !o.timeToTarget) o.timeToTarget = t;
       if (!inside && o.timeToTarget) o.timeToTarget.reset(), o.leftTarget = t;
       const double control = u.row(i).norm();
+      const double speed = v.row(i).norm();
       o.maxControl = std::max(o.maxControl, control);
+      o.maxSpeed = std::max(o.maxSpeed, speed);
       if (step > 0) o.pathLength += (x.row(i) - lastX.row(i)).norm();
+      if (m.limited()) limitsAt(i, t, speed, control);
       // At rest outside the target: since when.
       const bool rest = !inside && v.row(i).norm() < rep.stallTolerance.speed &&
                         control < rep.stallTolerance.acceleration;
@@ -451,7 +495,8 @@ struct RunMonitor::Impl {
       for (int i = 0; i < n; ++i) scratch[i] = u.row(i).norm();
       percentiles(rep.series.controlPercentiles, t);
     }
-    liapunov(t, v, L);
+    if (m.limited()) saturationAt(d.now, t, step > 0 ? L - l1 : 0.0);
+    liapunov(t, L, d.now.dissipation);
     lastX = x;
     lastT = t;
     ++step;
@@ -493,8 +538,15 @@ struct RunMonitor::Impl {
     }
     if (step == 0) return std::move(rep);
     rep.allArrived = true;
+    double makespan = 0.0, flowtime = 0.0;
     for (int i = 0; i < n; ++i) {
       ObjectResult& o = rep.objects[i];
+      const double straight = (m.targetCenter().row(i) - m.initialState().position.row(i)).norm();
+      o.pathRatio = straight > 0.0 ? o.pathLength / straight : 0.0;
+      if (o.timeToTarget) {
+        makespan = std::max(makespan, *o.timeToTarget);
+        flowtime += *o.timeToTarget;
+      }
       o.finalPosition = lastX.row(i).transpose();
       o.finalDistanceToTarget = (o.finalPosition - m.targetCenter().row(i).transpose()).norm();
       o.arrived = o.finalDistanceToTarget <= m.targetRadius()(i);
@@ -509,6 +561,7 @@ struct RunMonitor::Impl {
       s.saddle = saddleAt(lastX, i);
       o.stalled = s;
     }
+    if (rep.allArrived) rep.makespan = makespan, rep.flowtime = flowtime;
     rep.steps = step;
     return std::move(rep);
   }

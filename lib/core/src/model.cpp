@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "findpath/core/format.hpp"
+#include "findpath/core/limits.hpp"
 #include "findpath/core/memory.hpp"
 
 namespace findpath {
@@ -59,6 +60,34 @@ void Model::validate(const Scenario& sc) const {
                         "duration / step is " + fmt(steps) + " steps, more than the " +
                             std::to_string(std::numeric_limits<int>::max() - 3) +
                             " a run can take; expected a larger step or a shorter duration");
+  }
+  // Limits: positive and finite where given, a start below the top speed, and a controller that
+  // is the gradient of L (nothing else keeps a limit by construction).
+  auto limit = [&](double value, const std::string& field) {
+    if (!(value == 0.0 || (std::isfinite(value) && value > 0.0))) {
+      throw ScenarioError("", field, "expected a positive finite number, got " + fmt(value));
+    }
+  };
+  limit(sc.maxSpeed, "max_speed");
+  limit(sc.maxAcceleration, "max_acceleration");
+  bool anyLimit = sc.maxSpeed > 0.0 || sc.maxAcceleration > 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    limit(o.maxSpeed, objectField(i) + ".max_speed");
+    limit(o.maxAcceleration, objectField(i) + ".max_acceleration");
+    anyLimit = anyLimit || o.maxSpeed > 0.0 || o.maxAcceleration > 0.0;
+    const double top = o.maxSpeed > 0.0 ? o.maxSpeed : sc.maxSpeed;
+    if (top > 0.0 && !(o.velocity.norm() < top)) {
+      throw ScenarioError("", objectField(i) + ".velocity",
+                          o.name + " starts at speed " + fmt(o.velocity.norm()) +
+                              ", not below its max_speed " + fmt(top) +
+                              "; expected a start slower than the limit");
+    }
+  }
+  if (anyLimit && controller_ == ControllerKind::Paper) {
+    throw ScenarioError("", "controller",
+                        "the paper's controller as printed is not the gradient of L, so nothing "
+                        "holds max_speed or max_acceleration; expected \"gradient\" with limits");
   }
   // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
   std::unordered_map<std::string, std::string> fieldOf;
@@ -167,6 +196,28 @@ void Model::compile(const Scenario& sc) {
     fixedIndex[sc.objects[i].target.name] = {i};
     fixedNames_.push_back(sc.objects[i].target.name);
   }
+  // Each object's limits, its own or the scenario's; the construction's parameters from them.
+  const double none = std::numeric_limits<double>::infinity();
+  maxSpeed_.setConstant(n_, none);
+  maxAcceleration_.setConstant(n_, none);
+  speedBarrier_.setZero(n_);
+  attractionKnee_.setConstant(n_, none);
+  for (int i = 0; i < n_; ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    const double top = o.maxSpeed > 0.0 ? o.maxSpeed : sc.maxSpeed;
+    const double push = o.maxAcceleration > 0.0 ? o.maxAcceleration : sc.maxAcceleration;
+    if (top > 0.0) {
+      maxSpeed_(i) = top;
+      speedBarrier_(i) = kSpeedBarrier * top * top * top * top;
+      speedLimited_ = true;
+    }
+    if (push > 0.0) {
+      maxAcceleration_(i) = push;
+      attractionKnee_(i) = kAttractionKnee * push;
+      accelerationLimited_ = true;
+    }
+  }
+  limited_ = speedLimited_ || accelerationLimited_;
   fixedOwner_.assign(n_, -1);
   for (int k = 0, f = n_; k < m; ++k) {
     const ObstacleSpec& ob = sc.obstacles[k];

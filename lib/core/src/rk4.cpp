@@ -13,6 +13,18 @@ int stepCount(const Model& model) {
   return std::max(1, static_cast<int>(std::ceil(ratio - 1e-9 * ratio)));
 }
 
+namespace {
+
+// The first object at or above its top speed, or -1.
+int fastestOverLimit(const Model& model, const Points& v) {
+  for (int i = 0; i < v.rows(); ++i) {
+    if (!(v.row(i).norm() < model.maxSpeed()(i))) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
 std::string describeFailure(const Model& model, const Points& x, const Points& v, double t) {
   std::ostringstream why;
   why << "at t = " << t << " s ";
@@ -24,6 +36,9 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
   if (badRow >= 0) {
     why << "the " << (x.row(badRow).allFinite() ? "velocity" : "position") << " of "
         << model.objectName(badRow) << " stopped being finite";
+  } else if (const int fast = fastestOverLimit(model, v); fast >= 0) {
+    why << "the speed of " << model.objectName(fast) << " reached " << v.row(fast).norm()
+        << ", not below its max_speed " << model.maxSpeed()(fast) << " (the state left D(L))";
   } else if (bad.object >= 0) {
     why << model.objectName(bad.object) << " entered the avoided sphere of "
         << (bad.moving ? "object " + model.objectName(bad.other)

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <unordered_map>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/spatial.hpp"
 
 namespace findpath {
@@ -179,6 +181,49 @@ double closestStarts(const Scenario& sc) {
     }
   }
   return best;
+}
+
+Scenario sphereSwapRings(const SwarmSpec& spec, double spacing) {
+  const double radius = spec.size > 0.0 ? spec.size : 100.0;
+  const double r = spec.objectRadius;
+  Scenario sc = swarmBase("sphere-swap-rings", spec);
+  // The example's loop, in doubles; the starts placed so far in cells of a diameter, so that an
+  // overlap is looked for among the 27 cells around a start alone.
+  std::vector<Eigen::Vector3d> starts;
+  std::unordered_map<long long, std::vector<int>> cells;
+  auto cellOf = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
+    const auto c = [&](double v, int d) {
+      return static_cast<long long>(std::floor(v / (2.0 * r))) + d + (1LL << 20);
+    };
+    return (c(p(0), dx) << 42) ^ (c(p(1), dy) << 21) ^ c(p(2), dz);
+  };
+  for (int i = 0; i < 5.0 * 2.0 * M_PI; ++i) {
+    const double z = radius * std::cos(i / 10.0), ring = radius * std::sin(i / 10.0);
+    for (int j = 0; j < ring / spacing; ++j) {
+      const double a = 2.0 * M_PI * j / (ring / spacing);
+      const Eigen::Vector3d p(ring * std::cos(a), ring * std::sin(a), z);
+      bool free = true;
+      for (int d = 0; d < 27 && free; ++d) {
+        const auto it = cells.find(cellOf(p, d % 3 - 1, d / 3 % 3 - 1, d / 9 - 1));
+        if (it == cells.end()) continue;
+        for (int q : it->second) free = free && (p - starts[q]).norm() >= 2.0 * r;
+      }
+      if (!free) continue;
+      cells[cellOf(p, 0, 0, 0)].push_back(static_cast<int>(starts.size()));
+      starts.push_back(p);
+    }
+  }
+  for (size_t i = 0; i < starts.size(); ++i) {
+    sc.objects.push_back(swarmObject(static_cast<int>(i), starts[i], -starts[i], r));
+  }
+  sc.name = "sphere-swap-rings-" + std::to_string(starts.size());
+  sc.description = "generated: " + std::to_string(starts.size()) +
+                   " objects on RVO2-3D's rings (examples/Sphere.cc: rings 0.1 rad apart on a "
+                   "sphere of radius " +
+                   formatNumber(radius) + ", spacing " + formatNumber(spacing) +
+                   "; an object that would overlap an earlier one left out), each sent to the "
+                   "point opposite";
+  return sc;
 }
 
 }  // namespace findpath

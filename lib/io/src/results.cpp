@@ -49,6 +49,51 @@ std::string trajectoryCsv(const Model& m, const Trajectory& tr) {
   return out;
 }
 
+namespace {
+
+// A limit the objects share, its value; where they differ, "per object"; where none, null.
+json sharedLimit(const Eigen::VectorXd& limit) {
+  if (!std::isfinite(limit.minCoeff())) {
+    return std::isfinite(limit.maxCoeff()) ? json("per object") : json(nullptr);
+  }
+  return limit.minCoeff() == limit.maxCoeff() ? json(limit(0)) : json("per object");
+}
+
+json worstJson(const LimitsSummary::Worst& w) {
+  if (w.object.empty()) return nullptr;
+  return {{"object", w.object},
+          {"t", w.t},
+          {"value", w.value},
+          {"limit", w.limit},
+          {"ratio", w.ratio()}};
+}
+
+json limitsJson(const Model& m, const LimitsSummary& ls) {
+  if (!m.limited()) {
+    return {{"max_speed", nullptr}, {"max_acceleration", nullptr}, {"held", true}};
+  }
+  json saturated = nullptr;
+  if (ls.saturatedSteps > 0) {
+    saturated = {{"steps", ls.saturatedSteps},
+                 {"object_steps", ls.saturatedObjectSteps},
+                 {"first", ls.firstSaturated},
+                 {"last", ls.lastSaturated},
+                 {"objects", ls.saturatedObjects},
+                 {"object_count", ls.saturatedObjectCount},
+                 {"liapunov_rose", ls.roseWhileSaturated},
+                 {"max_rise", ls.maxRiseWhileSaturated}};
+  }
+  return {{"max_speed", sharedLimit(m.maxSpeed())},
+          {"max_acceleration", sharedLimit(m.maxAcceleration())},
+          {"held", ls.held},
+          {"worst_speed", worstJson(ls.speed)},
+          {"worst_acceleration", worstJson(ls.acceleration)},
+          {"acceleration_limited_steps", ls.projected},
+          {"saturated", saturated}};
+}
+
+}  // namespace
+
 std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                        const Validation* val) {
   json objects = json::array();
@@ -67,6 +112,9 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                        {"final_distance_to_target", o.finalDistanceToTarget},
                        {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)},
                        {"path_length", o.pathLength},
+                       {"path_ratio", o.pathRatio},
+                       {"max_speed", o.maxSpeed},
+                       {"max_acceleration", o.maxControl},
                        {"max_control", o.maxControl},
                        {"min_clearance_solid",
                         std::isfinite(o.minClearance) ? json(o.minClearance) : json(nullptr)}});
@@ -96,6 +144,9 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
       {"interrupted", info.interrupted},
       {"failure", info.failure.empty() ? json(nullptr) : json(info.failure)},
       {"all_arrived", rep.allArrived},
+      {"makespan", rep.makespan ? json(*rep.makespan) : json(nullptr)},
+      {"flowtime", rep.flowtime ? json(*rep.flowtime) : json(nullptr)},
+      {"limits", limitsJson(m, rep.limits)},
       {"stall_tolerance",
        {{"speed", rep.stallTolerance.speed},
         {"acceleration", rep.stallTolerance.acceleration},
@@ -134,7 +185,8 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                          {"max_move_per_substep", b.maxMove},
                          {"limit", b.limit},
                          {"held", b.held},
-                         {"chosen", b.automatic ? "automatic" : "given"}};
+                         {"chosen", b.automatic ? "automatic" : "given"},
+                         {"speed_guarded_substeps", val->speedGuardedSubsteps}};
     doc["substeps"] = val->substeps;
   }
   return doc.dump(2) + "\n";

@@ -305,8 +305,8 @@ MeshData normalisedModel(MeshData m) {
 }
 
 ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& base) {
-  o.expectObject(
-      {"name", "position", "velocity", "radius", "mass", "target", "convergence", "model"});
+  o.expectObject({"name", "position", "velocity", "radius", "mass", "target", "convergence",
+                  "model", "max_speed", "max_acceleration"});
   ObjectSpec spec;
   spec.name = o.at("name").string();
   spec.position = o.at("position").vector3();
@@ -314,6 +314,8 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
       o.member("velocity", false) ? o.at("velocity").vector3() : Eigen::Vector3d::Zero();
   spec.radius = o.at("radius").positive();
   if (auto m = o.member("mass", false)) spec.mass = m->positive();
+  if (auto v = o.member("max_speed", false)) spec.maxSpeed = v->positive();
+  if (auto a = o.member("max_acceleration", false)) spec.maxAcceleration = a->positive();
   const Node t = o.at("target");
   t.expectObject({"name", "center", "radius"});
   spec.target.name =
@@ -366,7 +368,8 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   const Node root(doc, "", label);
   root.expectObject({"schema", "name", "description", "duration", "step", "alpha", "beta",
                      "objects", "obstacles", "pairs", "controller", "avoidance", "views",
-                     "targets_avoided", "interaction_range", "integrator", "gyroscopic"});
+                     "targets_avoided", "interaction_range", "integrator", "gyroscopic",
+                     "max_speed", "max_acceleration"});
   if (auto s = root.member("schema", false)) {
     if (!s->raw().is_number_integer() || s->raw().get<long long>() != 1) {
       s->fail("expected 1 (the only schema version), got " + shown(s->raw()));
@@ -478,6 +481,8 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   }
   if (auto r = root.member("interaction_range", false)) sc.interactionRange = r->positive();
   if (auto g = root.member("gyroscopic", false)) sc.gyroscopic = g->nonNegative();
+  if (auto v = root.member("max_speed", false)) sc.maxSpeed = v->positive();
+  if (auto a = root.member("max_acceleration", false)) sc.maxAcceleration = a->positive();
   if (auto i = root.member("integrator", false)) {
     sc.integrator = i->choice<IntegratorKind>(
         {{"rk4", IntegratorKind::Rk4}, {"adaptive", IntegratorKind::Adaptive}});
@@ -512,6 +517,8 @@ std::string scenarioToJson(const Scenario& sc) {
   if (sc.interactionRange > 0.0) doc["interaction_range"] = sc.interactionRange;
   if (sc.integrator != IntegratorKind::Rk4) doc["integrator"] = toString(sc.integrator);
   if (sc.gyroscopic > 0.0) doc["gyroscopic"] = sc.gyroscopic;
+  if (sc.maxSpeed > 0.0) doc["max_speed"] = sc.maxSpeed;
+  if (sc.maxAcceleration > 0.0) doc["max_acceleration"] = sc.maxAcceleration;
   if (!sc.description.empty()) doc["description"] = sc.description;
   for (const ObjectSpec& o : sc.objects) {
     json object = {
@@ -524,6 +531,8 @@ std::string scenarioToJson(const Scenario& sc) {
          {{"name", o.target.name}, {"center", vec(o.target.center)}, {"radius", o.target.radius}}},
         {"convergence", vec(o.convergence)}};
     if (!o.modelFile.empty()) object["model"] = o.modelFile;
+    if (o.maxSpeed > 0.0) object["max_speed"] = o.maxSpeed;
+    if (o.maxAcceleration > 0.0) object["max_acceleration"] = o.maxAcceleration;
     doc["objects"].push_back(std::move(object));
   }
   for (const ObstacleSpec& o : sc.obstacles) {

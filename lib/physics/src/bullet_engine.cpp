@@ -336,6 +336,13 @@ StepBound chooseStep(const Model& model, const BulletOptions& opt) {
   return bound;
 }
 
+// A substep the speed limit may not shorten further: where it would, the state the substep
+// reaches is out of D(L) and the run says so.
+constexpr double kLeastSubstep = 1e-6;
+// Under limits the control may change by this share of an object's largest acceleration over a
+// substep (measured, for the next one).
+constexpr double kControlChange = 0.1;
+
 // The longest substep in which no body moves more than `limit` at its speed and control now.
 // Bullet's integrator is semi-implicit Euler (v += u h, then x += v h), so a body moves
 // |v h + u h^2| <= |v| h + |u| h^2: that bound, for the fastest and the most pushed, is kept.
@@ -348,6 +355,29 @@ double allowedStep(const Points& v, const Points& u, double limit) {
   const double push = u.rows() ? u.rowwise().norm().maxCoeff() : 0.0;
   if (!(push > 0.0)) return speed > 0.0 ? reach / speed : std::numeric_limits<double>::infinity();
   return (std::sqrt(speed * speed + 4.0 * push * reach) - speed) / (2.0 * push);
+}
+
+// The longest substep after which every object with a top speed is still below it: Bullet's
+// semi-implicit Euler gives v + u h exactly for the control u of the substep's start, so h is the
+// root of |v + u h| = V (1 - kSpeedRoom) (0 where that cannot hold from here).
+double speedStep(const Points& v, const Points& u, const Eigen::VectorXd& top) {
+  constexpr double kSpeedRoom = 1e-9;
+  double h = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < v.rows(); ++i) {
+    if (!std::isfinite(top(i))) continue;
+    const double limit = top(i) * (1.0 - kSpeedRoom);
+    const double vu = v.row(i).dot(u.row(i)), uu = u.row(i).squaredNorm();
+    const double room = limit * limit - v.row(i).squaredNorm();
+    if (!(uu > 0.0)) continue;
+    if (room >= 0.0) {
+      h = std::min(h, (-vu + std::sqrt(vu * vu + uu * room)) / uu);
+    } else {
+      // In the last sliver below the limit: only a braking control, and no further than the
+      // speed's minimum along it.
+      h = std::min(h, vu < 0.0 ? -vu / uu : 0.0);
+    }
+  }
+  return h;
 }
 
 }  // namespace
@@ -387,6 +417,10 @@ struct BulletSession::Impl {
   StepBound bound;
   double smallest = std::numeric_limits<double>::infinity();  // the shortest substep taken
   double lastSubstep = 0.0;
+  // Limits: the controls of the last substep's start, and the substep that keeps their change
+  // within kControlChange of each object's largest acceleration (infinite: not known yet).
+  Points lastControl;
+  double controlStep = std::numeric_limits<double>::infinity();
   World world;
   LiapunovSteering steering;
   ContactMonitor monitor;
@@ -473,7 +507,30 @@ std::string BulletSession::advanceTo(double t) {
   while (s.time < t) {
     const double remaining = t - s.time;
     s.steering.readState(s.before, s.v);
-    const double allowed = allowedStep(s.v, s.steering.control(), s.bound.limit);
+    double allowed = allowedStep(s.v, s.steering.control(), s.bound.limit);
+    if (s.model.limited()) {
+      // The substep's own control, evaluated now (it steers with it): with it the velocity at
+      // the substep's end is known exactly, and kept below every top speed; and the control's
+      // change since the last substep keeps the substep short where it turns fast (Bullet holds
+      // it constant over the substep, and L's rise is that error).
+      s.steering.evaluateNow();
+      const RunData& d = s.steering.data();
+      const Eigen::VectorXd& push = s.model.maxAcceleration();
+      if (s.lastControl.rows() == d.u.rows() && s.lastSubstep > 0.0) {
+        double change = 0.0;
+        for (int i = 0; i < d.u.rows(); ++i) {
+          const double scale = std::isfinite(push(i)) ? push(i) : d.u.row(i).norm() + 1e-300;
+          change = std::max(change, (d.u.row(i) - s.lastControl.row(i)).norm() / scale);
+        }
+        s.controlStep = change > 0.0
+                            ? std::min(2.0 * s.lastSubstep, s.lastSubstep * kControlChange / change)
+                            : 2.0 * s.lastSubstep;
+      }
+      s.lastControl = d.u;
+      allowed = std::min(
+          {allowed, s.controlStep,
+           std::max(speedStep(d.v, d.u, s.model.maxSpeed()), kLeastSubstep * s.model.step())});
+    }
     const int k = std::max(1, static_cast<int>(std::ceil(remaining / allowed - 1e-9)));
     const double h = remaining / k;
     substep(h, k == 1 ? t : s.time + h);
@@ -512,6 +569,7 @@ Validation BulletSession::validation() const {
   impl_->monitorNow();
   val.contacts = impl_->monitor.events();
   val.substeps = impl_->steering.substeps();
+  val.speedGuardedSubsteps = impl_->steering.guardedSubsteps();
   val.bulletMinClearance = impl_->best;
   if (!std::isfinite(val.bulletMinClearance.value)) val.bulletMinClearance = {};
   val.failure = impl_->failure;

@@ -31,6 +31,8 @@ LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParam
   scenario_.avoidance = params_.avoidance;
   scenario_.pairs = params_.pairs;
   scenario_.gyroscopic = params_.gyroscopic;
+  scenario_.maxSpeed = params_.maxSpeed;
+  scenario_.maxAcceleration = params_.maxAcceleration;
   // Duration and step belong to whoever steps the world; the model only needs them positive.
   scenario_.duration = 1.0;
   scenario_.step = 1.0;
@@ -53,7 +55,8 @@ LiapunovSteering::~LiapunovSteering() {
 
 int LiapunovSteering::addObject(btRigidBody& body, const std::string& name,
                                 const btVector3& targetCenter, double targetRadius,
-                                const btVector3& convergence, const std::string& targetName) {
+                                const btVector3& convergence, const std::string& targetName,
+                                double maxSpeed, double maxAcceleration) {
   if (data_) throw std::logic_error("LiapunovSteering: addObject after start()");
   ObjectSpec o;
   o.name = name;
@@ -64,6 +67,8 @@ int LiapunovSteering::addObject(btRigidBody& body, const std::string& name,
   o.target.center = toEigen(targetCenter);
   o.target.radius = targetRadius;
   o.convergence = toEigen(convergence);
+  o.maxSpeed = maxSpeed;
+  o.maxAcceleration = maxAcceleration;
   scenario_.objects.push_back(o);
   bodies_.push_back(&body);
   return static_cast<int>(bodies_.size()) - 1;
@@ -139,11 +144,12 @@ void LiapunovSteering::attach(ThreadPool* pool) {
   world_.setInternalTickCallback(&LiapunovSteering::preTick, this, true);
 }
 
-void LiapunovSteering::preTick(btDynamicsWorld* world, btScalar) {
-  static_cast<LiapunovSteering*>(world->getWorldUserInfo())->steer();
+void LiapunovSteering::preTick(btDynamicsWorld* world, btScalar timeStep) {
+  static_cast<LiapunovSteering*>(world->getWorldUserInfo())->steer(timeStep);
 }
 
 void LiapunovSteering::evaluateNow() {
+  if (fresh_) return;
   RunData& d = *data_;
   readState(d.x, d.v);
   d.now = d.evaluate(d.x, d.v, d.u);
@@ -154,12 +160,13 @@ void LiapunovSteering::evaluateNow() {
 // Runs before the substep integrates: its force is exactly m_i u_i of the substep's start state
 // (evaluated here, unless evaluateNow() already did at this state). Bullet clears forces only
 // after the last substep of stepSimulation, so the force is replaced, not added to.
-void LiapunovSteering::steer() {
+void LiapunovSteering::steer(double h) {
   RunData& d = *data_;
   if (!fresh_) {
     readState(d.x, d.v);
     d.now = d.evaluate(d.x, d.v, d.u);
   }
+  if (model_->speedLimited()) guardSpeed(h);
   for (size_t i = 0; i < bodies_.size(); ++i) {
     btRigidBody& b = *bodies_[i];
     b.clearForces();
@@ -169,6 +176,27 @@ void LiapunovSteering::steer() {
   steered_ = d.u;
   fresh_ = false;
   ++substeps_;
+}
+
+// The velocity after the substep is v + u h exactly (semi-implicit Euler): where that would reach
+// a top speed (a substep too long for the state, which findpath's own driver never takes), u is
+// shortened along itself until it does not, and the substep counted.
+void LiapunovSteering::guardSpeed(double h) {
+  RunData& d = *data_;
+  const Eigen::VectorXd& top = model_->maxSpeed();
+  bool guarded = false;
+  for (int i = 0; i < d.u.rows(); ++i) {
+    if (!std::isfinite(top(i))) continue;
+    const Eigen::Vector3d v = d.v.row(i).transpose(), step = h * d.u.row(i).transpose();
+    const double limit = top(i) * (1.0 - 1e-9);
+    if ((v + step).squaredNorm() < limit * limit) continue;
+    // The largest s in [0, 1] with |v + s step| <= limit.
+    const double a = step.squaredNorm(), b = v.dot(step), c = v.squaredNorm() - limit * limit;
+    const double s = a > 0.0 && c <= 0.0 ? (-b + std::sqrt(b * b - a * c)) / a : 0.0;
+    d.u.row(i) *= std::clamp(s, 0.0, 1.0);
+    guarded = true;
+  }
+  guardedSubsteps_ += guarded;
 }
 
 }  // namespace findpath

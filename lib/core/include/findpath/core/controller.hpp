@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "findpath/core/limits.hpp"
 #include "findpath/core/model.hpp"
 #include "findpath/core/spatial.hpp"
 #include "findpath/core/thread_pool.hpp"
@@ -22,6 +23,19 @@ struct Evaluation {
   // whose parameter may be > 0; for the local L the neighbour list entries (within reach plus the
   // skin) and the fixed antitargets within reach. The unit of the controller benchmark.
   long long pairTerms = 0;
+  // -dL/dt that the construction gives at (x, r): sum_i r_i^T K_i r_i for the gradient controller
+  // of eq. (3) (and, as the identity it fails, for the paper's), sum_i Delta_i where objects have
+  // limits (limits.hpp). The certificate the report checks along a run.
+  double dissipation = 0.0;
+  // Limits (limits.hpp): objects whose gradient control asked for more than their largest
+  // acceleration (and got the nearest control that keeps the certificate), objects for which no
+  // such control existed (saturated: the hardest braking, their share of dL/dt possibly > 0), the
+  // first of those, and by how much L may rise there (the sum of the positive shares).
+  static constexpr size_t kSaturatedNamed = 4;
+  int projected = 0;
+  int saturated = 0;
+  int saturatedObjects[kSaturatedNamed] = {-1, -1, -1, -1};
+  double saturationRise = 0.0;
 };
 
 // The controller of one run's state: the model it steers by, and the buffers it keeps between
@@ -55,6 +69,10 @@ class Controller {
   void localRows(int begin, int end, double sign, Scratch& scratch, Points* direct = nullptr);
   // -dL/dx (with sign for the last sum), minus K r where velocity is given; returns the terms.
   long long compute(const Points& x, Points& out, double sign, const Points* velocity);
+  // The construction of limits.hpp over the rows.
+  Evaluation limited(const Points& x, const Points& r, Points& u);
+  // The bounded attraction's weights w_i of this call (null where no acceleration is limited).
+  const double* weights() const { return model_.accelerationLimited() ? weight_.data() : nullptr; }
 
   const Model& model_;
   NeighbourLists* lists_;
@@ -69,7 +87,15 @@ class Controller {
   };
   std::vector<SortedRow> sortedRows_;
   std::vector<Scratch> scratch_;
-  Points gyro_;  // the part gyroscopic steering adds
+  Points gyro_;                    // the part gyroscopic steering adds
+  Eigen::VectorXd weight_;         // w_i of the bounded attraction at the current call
+  Points rows_;                    // -dL/dx_i, where objects have limits
+  struct alignas(128) LimitPart {  // one part's sums of the limits' pass, on lines of its own
+    double kinetic = 0.0, dissipation = 0.0, rise = 0.0, speedRoom = 1.0;
+    int projected = 0, saturated = 0;
+    int first[Evaluation::kSaturatedNamed] = {-1, -1, -1, -1};
+  };
+  std::vector<LimitPart> limitParts_;
 };
 
 // Gyroscopic steering's part of u at (x, r), into out, from the neighbour lists as of x (rows

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "findpath/core/limits.hpp"
 #include "findpath/core/model.hpp"
 
 namespace findpath {
@@ -26,6 +27,9 @@ using PointsOf = Eigen::Matrix<S, Eigen::Dynamic, 3>;
 // continuous derivative, where pairs come into range; and as R grows psi(W) -> 1/W, eq. (3).
 // Its derivative, which the controller uses, is
 //   -psi'(W) = (1 - W/W_R)^2 (1 + 2 W/W_R) / W^2.
+//
+// Where objects have limits (limits.hpp), G_i becomes the bounded attraction A_i for an object
+// whose acceleration is limited, and |r_i|^2 / 2 the velocity barrier K_i for one whose speed is.
 template <class S>
 S barrierOf(const S& w, double rho, double range) {
   if (range <= 0.0) return S(1.0) / w;
@@ -43,7 +47,8 @@ S liapunov(const Model& m, const PointsOf<S>& x, const PointsOf<S>& r) {
   S total(0.0);
   for (int i = 0; i < n; ++i) {
     const auto toTarget = (x.row(i) - m.targetCenter().row(i).template cast<S>()).eval();
-    const S g = S(0.5) * toTarget.squaredNorm();
+    // G_i, or the bounded attraction A_i where the object's acceleration is limited.
+    const S g = attractionTerm(toTarget.squaredNorm(), m.attractionKnee()(i));
     S f(0.0);
     for (int k = 0; k < m.fixedCount(); ++k) {
       const double a = m.alpha(i, k);
@@ -60,7 +65,7 @@ S liapunov(const Model& m, const PointsOf<S>& x, const PointsOf<S>& r) {
       const S v = S(0.5) * ((x.row(i) - x.row(j)).squaredNorm() - S(rad * rad));
       f += S(b) * barrierOf(v, rad, range);
     }
-    total += g + S(0.5) * r.row(i).squaredNorm() + f * g;
+    total += g + kineticTerm(r.row(i).squaredNorm(), m.maxSpeed()(i), m.speedBarrier()(i)) + f * g;
   }
   return total;
 }

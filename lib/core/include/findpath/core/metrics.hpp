@@ -51,8 +51,35 @@ struct ObjectResult {
   bool arrived = false;              // inside T_i at the end
   std::optional<Stall> stalled;      // at rest outside T_i at the end
   double pathLength = 0.0;           // length of the path over every step, scene units
+  double pathRatio = 0.0;            // pathLength over the straight distance to the target
+  double maxSpeed = 0.0;             // largest |r_i| at any step, units per second
   double maxControl = 0.0;           // largest |u_i| at any step, units per second squared
   double minClearance = 0.0;         // its own closest approach, surface to surface
+};
+
+// What a run asked of the vehicles' limits (limits.hpp), over every step.
+struct LimitsSummary {
+  // No step of any object reached its top speed or exceeded its largest acceleration.
+  bool held = true;
+  // The step and object nearest its limit (or furthest beyond it): the largest |r_i| / V_i and
+  // |u_i| / a_i; object empty where no object has that limit.
+  struct Worst {
+    std::string object;
+    double t = 0.0, value = 0.0, limit = 0.0;
+    double ratio() const { return limit > 0.0 ? value / limit : 0.0; }
+  };
+  Worst speed, acceleration;
+  long long projected = 0;  // object-steps whose gradient control asked for more than a_i
+  // Where no control kept the certificate within the limit (the hardest braking instead): the
+  // steps, the first and last time, the objects (the first kSaturatedShown named), and whether L
+  // rose over a step that began or ended saturated, by how much at most.
+  long long saturatedSteps = 0, saturatedObjectSteps = 0;
+  double firstSaturated = 0.0, lastSaturated = 0.0;
+  std::vector<std::string> saturatedObjects;
+  long long saturatedObjectCount = 0;
+  bool roseWhileSaturated = false;
+  double maxRiseWhileSaturated = 0.0;
+  static constexpr size_t kSaturatedShown = 12;
 };
 
 struct LiapunovSummary {
@@ -119,8 +146,11 @@ struct Report {
   // came within this reach (scene units): a clearance not known came no closer.
   double clearanceReach = 0.0;
   LiapunovSummary liapunov;
+  LimitsSummary limits;
   StallTolerance stallTolerance;
   bool allArrived = false;
+  // The last arrival and the sum of the arrival times, where every object arrived.
+  std::optional<double> makespan, flowtime;
   long long steps = 0;  // steps observed, the start included
   RunSeries series;
   // Analytic contact: two spheres (or a sphere and an obstacle) overlapped at some step.

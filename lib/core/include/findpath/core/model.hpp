@@ -96,6 +96,18 @@ class Model {
   }
   const std::string& fixedName(int k) const { return fixedNames_[k]; }
 
+  // The limits of each object's vehicle (limits.hpp): its top speed V_i and largest |u_i|
+  // (+inf where none), the speed barrier's eta_i (0 where no top speed) and the attraction's
+  // knee delta_i (+inf where no acceleration limit: the paper's G_i). limited(): some object has
+  // a limit, and the construction of limits.hpp steers them all.
+  const Eigen::VectorXd& maxSpeed() const { return maxSpeed_; }
+  const Eigen::VectorXd& maxAcceleration() const { return maxAcceleration_; }
+  const Eigen::VectorXd& speedBarrier() const { return speedBarrier_; }
+  const Eigen::VectorXd& attractionKnee() const { return attractionKnee_; }
+  bool limited() const { return limited_; }
+  bool speedLimited() const { return speedLimited_; }
+  bool accelerationLimited() const { return accelerationLimited_; }
+
   // The fixed antitargets that matter to some object (avoided by one, an obstacle, or another's
   // target where targets are avoided), in one grid compiled once: each is entered in every cell
   // its sphere grown by fixedGridReach() touches, so that every such fixed antitarget whose
@@ -167,6 +179,8 @@ class Model {
   double clearanceReach_ = 0.0;
   Eigen::VectorXd gyroscopicReach_;
   long long globalPairTerms_ = 0;
+  Eigen::VectorXd maxSpeed_, maxAcceleration_, speedBarrier_, attractionKnee_;
+  bool limited_ = false, speedLimited_ = false, accelerationLimited_ = false;
 };
 
 // Where a state leaves D(L): object i's centre inside the avoided sphere of fixed antitarget k

@@ -63,22 +63,26 @@ struct ObstacleSpec {
 
 // The target T_i of one object: a sphere around the point it is steered to.
 struct TargetSpec {
-  std::string name;        // unique; defaults to "T<k>" for the k-th object (1-based)
-  Eigen::Vector3d center;  // (p_i1, p_i2, p_i3), scene units
-  double radius = 0.0;     // rp_i, scene units, > 0
+  std::string name;                                  // unique; "T<k>" for the k-th object
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // (p_i1, p_i2, p_i3), scene units
+  double radius = 0.0;                               // rp_i, scene units, > 0
 };
 
 // One moving object A_i of system (2).
 struct ObjectSpec {
-  std::string name;             // unique, e.g. "A1"
-  Eigen::Vector3d position;     // (x_i, y_i, z_i) at t = 0, scene units
-  Eigen::Vector3d velocity;     // (r_i, s_i, t_i) at t = 0, scene units per second
-  double radius = 0.0;          // rap_i, scene units, > 0
-  double mass = 1.0;            // mass of the rigid body (physics engine only), > 0
-  TargetSpec target;            // T_i
-  Eigen::Vector3d convergence;  // (rho_i, gamma_i, upsilon_i), 1/s, each > 0
-  std::string modelFile;        // a mesh drawn in place of the sphere (rendering only)
-  MeshData model;               // that mesh, centred, largest half-extent scaled to 1
+  std::string name;                                    // unique, e.g. "A1"
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // (x_i, y_i, z_i) at t = 0, scene units
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // (r_i, s_i, t_i) at t = 0, units/s
+  double radius = 0.0;                                 // rap_i, scene units, > 0
+  double mass = 1.0;  // mass of the rigid body (physics engine only), > 0
+  TargetSpec target;  // T_i
+  Eigen::Vector3d convergence = Eigen::Vector3d::Ones();  // (rho_i, gamma_i, upsilon_i), 1/s, > 0
+  std::string modelFile;  // a mesh drawn in place of the sphere (rendering only)
+  MeshData model;         // that mesh, centred, largest half-extent scaled to 1
+  // Limits of this object's vehicle, overriding the scenario's (0: the scenario's): its top speed
+  // |r_i| (scene units per second) and its largest |u_i| (scene units per second squared).
+  double maxSpeed = 0.0;
+  double maxAcceleration = 0.0;
 };
 
 // A per-pair override of a control parameter: alpha_ij (object avoids a target or obstacle)
@@ -95,9 +99,9 @@ struct PairOverride {
 // A camera a scenario defines for rendering, besides the named ones (iso, top, front, side, orbit).
 struct ViewSpec {
   std::string name;
-  Eigen::Vector3d eye;     // camera position, scene units
-  Eigen::Vector3d lookAt;  // the point at the image centre, scene units
-  double fov = 40.0;       // vertical field of view, degrees, in (0, 180)
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();     // camera position, scene units
+  Eigen::Vector3d lookAt = Eigen::Vector3d::Zero();  // the point at the image centre, scene units
+  double fov = 40.0;                                 // vertical field of view, degrees, in (0, 180)
 };
 
 // A whole scenario, schema version 1.
@@ -126,6 +130,11 @@ struct Scenario {
   // 0: off (the paper). > 0: the gain of gyroscopic steering (controller.hpp), a force
   // perpendicular to each object's velocity that turns it aside without changing dL/dt (1/s).
   double gyroscopic = 0.0;
+  // Limits of every object's vehicle where it sets none of its own (0: none): the top speed
+  // |r_i|, scene units per second, and the largest |u_i|, scene units per second squared. Held by
+  // the construction of limits.hpp, in every engine.
+  double maxSpeed = 0.0;
+  double maxAcceleration = 0.0;
 };
 
 // A scenario that cannot be run: where (file, field as a JSON path) and what was expected.

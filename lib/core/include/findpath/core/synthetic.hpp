@@ -26,6 +26,13 @@ struct SwarmSpec {
 // The antipodal swap (RVO2-3D's classic example): objects spread evenly over a sphere (a
 // Fibonacci lattice), each sent to the point opposite; every path crosses the centre.
 Scenario sphereSwap(const SwarmSpec& spec);
+// RVO2-3D's layout of the swap (examples/Sphere.cc): rings 0.1 rad apart in polar angle on a
+// sphere of radius spec.size (default 100); on the ring of radius r the objects j < r / spacing
+// at angles 2 pi spacing j / r, as the example places them (so about 2 pi spacing apart along
+// the ring, and the last of a ring near its first); one that would overlap an object placed
+// before it is left out (at spacing 3.2: 637 objects, the closest 3.40 apart). spec.count is not
+// used.
+Scenario sphereSwapRings(const SwarmSpec& spec, double spacing);
 // The same on a circle in the plane z = 0.
 Scenario ringSwap(const SwarmSpec& spec);
 // Objects at random points of a box, each to another random point (starts and targets apart).

@@ -34,6 +34,9 @@ struct Validation {
   StepBound bound;
   double deviationFromRk4 = 0.0;  // largest |x_judge - x_rk4| of any object at a common sample
   long long substeps = 0;
+  // Substeps whose control was shortened to keep a top speed within the substep (a fixed substep
+  // too long for the state; the certificate does not hold there): 0 with the automatic substep.
+  long long speedGuardedSubsteps = 0;
   std::string failure;  // empty if the judge's run reached its duration; otherwise why it stopped
   bool collisionFree() const { return contacts.empty(); }
 };

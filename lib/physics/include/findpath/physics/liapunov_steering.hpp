@@ -22,6 +22,10 @@ struct SteeringParams {
   AvoidanceKind avoidance = AvoidanceKind::Point;
   std::vector<PairOverride> pairs;  // per-pair overrides, by the names given below
   double gyroscopic = 0.0;          // gyroscopic steering's gain (controller.hpp); 0: off
+  // Every object's top speed |r_i| and largest |u_i| (limits.hpp), held by construction; 0: none
+  // (an object's own, given to addObject, overrides them).
+  double maxSpeed = 0.0;
+  double maxAcceleration = 0.0;
 };
 
 class LiapunovSteering {
@@ -42,9 +46,11 @@ class LiapunovSteering {
 
   // A dynamic body whose shape is a btSphereShape (its radius is rap_i), steered to the target
   // sphere (center, radius) with convergence (rho, gamma, upsilon). Returns its index.
+  // maxSpeed and maxAcceleration: this object's limits (0: the params').
   int addObject(btRigidBody& body, const std::string& name, const btVector3& targetCenter,
                 double targetRadius, const btVector3& convergence,
-                const std::string& targetName = "");
+                const std::string& targetName = "", double maxSpeed = 0.0,
+                double maxAcceleration = 0.0);
   // A static collision object avoided by every object: a btSphereShape, or a
   // btBvhTriangleMeshShape, whose triangles the controller avoids through a cover of spheres no
   // larger than coverRadius (Bullet still judges contact with the triangles).
@@ -59,6 +65,10 @@ class LiapunovSteering {
   // Positions and velocities of the registered bodies now, row i = object i.
   void readState(Points& position, Points& velocity) const;
   long long substeps() const { return substeps_; }
+  // Substeps in which a control would have carried an object to its top speed within the
+  // substep (a fixed substep too long for the state) and was shortened along itself so that it
+  // did not (the certificate is not held there): 0 under findpath's own automatic substep.
+  long long guardedSubsteps() const { return guardedSubsteps_; }
   // The control of the last substep steered, row i = object i (empty before the first, unless
   // evaluateNow() was called before it).
   const Points& control() const { return steered_; }
@@ -73,7 +83,8 @@ class LiapunovSteering {
 
  private:
   static void preTick(btDynamicsWorld* world, btScalar timeStep);
-  void steer();
+  void steer(double h);
+  void guardSpeed(double h);
 
   void attach(ThreadPool* pool);
 
@@ -87,6 +98,7 @@ class LiapunovSteering {
   Points steered_;                 // the control of the last substep
   bool fresh_ = false;             // data_'s control is the one at the bodies' current states
   long long substeps_ = 0;
+  long long guardedSubsteps_ = 0;
 };
 
 }  // namespace findpath
