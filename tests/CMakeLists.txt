@@ -26,9 +26,11 @@ function(findpath_test_suite target prefix)
 endfunction()
 
 findpath_test_suite(core_tests core
-  SOURCES core/controller_test.cpp core/liapunov_test.cpp core/limits_test.cpp core/model_test.cpp
+  SOURCES core/controller_test.cpp core/integrator_test.cpp core/liapunov_test.cpp
+    core/limits_test.cpp core/model_test.cpp
     core/rk4_test.cpp
     core/metrics_test.cpp core/mesh_test.cpp core/memory_test.cpp core/spatial_test.cpp
+    core/thread_pool_test.cpp
   LIBS findpath::core findpath::io nlohmann_json::nlohmann_json)
 findpath_test_suite(io_tests io
   SOURCES io/scenario_json_test.cpp io/results_test.cpp

@@ -1,0 +1,141 @@
+// The adaptive integrator (Dormand-Prince 5(4) with the certificate's guard), and every
+// integrator's bits on any number of threads, at sizes forced to split.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "findpath/core/integrator.hpp"
+#include "findpath/core/metrics.hpp"
+#include "findpath/core/rk4.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
+
+using namespace findpath;
+
+namespace {
+
+// One object, nothing to avoid: the damped oscillator x'' + k x' + (x - p) = 0 (as rk4_test),
+// integrated adaptively on a grid of `step`.
+Scenario oscillator(double step) {
+  Scenario sc;
+  sc.name = "oscillator";
+  sc.duration = 4.0;
+  sc.step = step;
+  sc.integrator = IntegratorKind::Adaptive;
+  ObjectSpec o;
+  o.name = "A1";
+  o.position = Eigen::Vector3d(3.0, -1.0, 2.0);
+  o.velocity = Eigen::Vector3d(0.5, 1.0, -2.0);
+  o.radius = 1.0;
+  o.target = {"T1", Eigen::Vector3d(1.0, 1.0, 1.0), 0.5};
+  o.convergence = Eigen::Vector3d::Constant(0.5);
+  sc.objects.push_back(o);
+  return sc;
+}
+
+Eigen::Vector3d exact(const Scenario& sc, double t) {
+  const ObjectSpec& o = sc.objects[0];
+  const double k = 0.5, w = std::sqrt(1.0 - k * k / 4.0);
+  const Eigen::Vector3d a = o.position - o.target.center;
+  const Eigen::Vector3d b = (o.velocity + 0.5 * k * a) / w;
+  return o.target.center + std::exp(-0.5 * k * t) * (a * std::cos(w * t) + b * std::sin(w * t));
+}
+
+// The whole run: its end and what the integrator did.
+struct Run {
+  Trajectory trajectory;
+  IntegrationStats stats;
+};
+
+Run integrate(const Model& m, ThreadPool* pool = nullptr) {
+  Run r;
+  Recorder recorder(r.trajectory, 1);
+  Integrator integrator(m, pool);
+  r.trajectory.failure = runSamples(m, integrator, nullptr, recorder).failure;
+  r.stats = integrator.stats();
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("Dormand-Prince's error falls about 32x per halving of the step", "[integrator][order]") {
+  // Grid steps small enough that every step passes the error control at its first try: one
+  // fifth-order step per grid interval, so the error at the end is the method's own.
+  std::vector<double> errors;
+  for (double h : {0.1, 0.05, 0.025}) {
+    const Scenario sc = oscillator(h);
+    const Run r = integrate(Model(sc));
+    REQUIRE(r.trajectory.failure.empty());
+    INFO("h = " << h);
+    CHECK(r.stats.steps == std::lround(sc.duration / h));
+    CHECK(r.stats.rejectedForError + r.stats.rejectedForCertificate == 0);
+    errors.push_back((r.trajectory.position(r.trajectory.samples() - 1).row(0).transpose() -
+                      exact(sc, sc.duration))
+                         .norm());
+  }
+  for (size_t k = 1; k < errors.size(); ++k) {
+    const double ratio = errors[k - 1] / errors[k];
+    INFO("h halved: error " << errors[k - 1] << " -> " << errors[k] << ", ratio " << ratio);
+    CHECK(ratio > 26.0);
+    CHECK(ratio < 38.0);
+  }
+}
+
+TEST_CASE("A grid step too long for the tolerance is split: steps rejected for their error",
+          "[integrator][error]") {
+  const Scenario sc = oscillator(1.0);
+  const Run r = integrate(Model(sc));
+  REQUIRE(r.trajectory.failure.empty());
+  CHECK(r.stats.rejectedForError > 0);
+  CHECK(r.stats.steps > 4);
+  CHECK(r.stats.smallestStep < 1.0);
+  // Within the tolerance of the exact solution all the same.
+  CHECK((r.trajectory.position(4).row(0).transpose() - exact(sc, 4.0)).norm() < 1e-4);
+}
+
+TEST_CASE("Steps on which L would rise are rejected by the certificate's guard, and L never rises",
+          "[integrator][certificate]") {
+  // The head-on pair on a grid of 0.5 s, adaptive: as the two brake into each other's barrier,
+  // steps the error control would pass let L rise.
+  Scenario sc = loadScenario(test::scenarioPath("head-on"));
+  sc.integrator = IntegratorKind::Adaptive;
+  sc.step = 0.5;
+  const Model m(sc);
+  const Run r = integrate(m);
+  REQUIRE(r.trajectory.failure.empty());
+  INFO(r.stats.steps << " steps, " << r.stats.rejectedForError << " rejected for error, "
+                     << r.stats.rejectedForCertificate << " for the certificate");
+  CHECK(r.stats.rejectedForCertificate > 0);
+  const Report rep = analyse(m, r.trajectory);
+  CHECK(rep.liapunov.monotone);
+}
+
+TEST_CASE("RK4 and the adaptive integrator give the same bits on 1, 2 and 3 threads, split",
+          "[integrator][determinism]") {
+  // 300 objects of a random swarm with the local L, on pools that split every job (the stages'
+  // arithmetic, the controller's rows, the lists): sizes no grain would split.
+  SwarmSpec spec;
+  spec.count = 300;
+  for (IntegratorKind kind : {IntegratorKind::Rk4, IntegratorKind::Adaptive}) {
+    Scenario sc = randomSwarm(spec);
+    sc.integrator = kind;
+    sc.duration = 1.0;
+    sc.gyroscopic = 1.0;
+    const Model m(sc);
+    std::vector<Run> runs;
+    for (int threads : {1, 2, 3}) {
+      ThreadPool pool(threads, ThreadPool::Split::Always);
+      runs.push_back(integrate(m, &pool));
+    }
+    INFO(toString(kind));
+    for (const Run& r : runs) {
+      REQUIRE(r.trajectory.failure.empty());
+      REQUIRE(r.trajectory.samples() == runs[0].trajectory.samples());
+      CHECK(r.stats.steps == runs[0].stats.steps);
+      for (int s = 0; s < r.trajectory.samples(); s += 10) {
+        CHECK((r.trajectory.position(s).array() == runs[0].trajectory.position(s).array()).all());
+        CHECK((r.trajectory.control(s).array() == runs[0].trajectory.control(s).array()).all());
+      }
+    }
+  }
+}
