@@ -1,11 +1,19 @@
 cmake_minimum_required(VERSION 3.25)
 project(findpath VERSION 0.1.0 LANGUAGES CXX)
 
+# OFF: only the Bullet plug-in and the core (findpath::physics, findpath::core), with Eigen and
+# Bullet alone: no CLI11, nlohmann-json, assimp, NLopt, GL, FreeType or ffmpeg.
+option(FINDPATH_BUILD_APP "Build the findpath tool and the libraries it alone needs" ON)
 # Tests and benchmarks are findpath's own business: off when it is built inside another project.
-option(FINDPATH_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
+if(FINDPATH_BUILD_APP AND PROJECT_IS_TOP_LEVEL)
+  set(_findpath_own ON)
+else()
+  set(_findpath_own OFF)
+endif()
+option(FINDPATH_BUILD_TESTS "Build the Catch2 tests" ${_findpath_own})
 option(FINDPATH_BUILD_GL_TESTS
   "Also build the tests that need OpenGL (OSMesa, EGL), Xvfb or Chromium" ON)
-option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(FINDPATH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${_findpath_own})
 # x86-64-v3 is AVX2 + FMA: Eigen's 4-wide packets. (-march=native would add AVX-512 here, where
 # GCC 12 warns falsely inside its own intrinsics and Zen 4 gains little.) Empty: the default.
 set(FINDPATH_ARCH "x86-64-v3" CACHE STRING "Value of -march for findpath's own code")
@@ -47,26 +55,30 @@ target_compile_options(findpath_flags INTERFACE -Wall -Wextra -Wpedantic
   -ffp-contract=off)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-# Debian's Bullet 3.24 in double precision (BT_USE_DOUBLE_PRECISION comes with the flags).
-pkg_check_modules(Bullet REQUIRED IMPORTED_TARGET bullet-float64)
+# Bullet in double precision, as findpath::bullet (its CMake package or pkg-config, checked).
+include(cmake/FindBulletDouble.cmake)
 
 add_subdirectory(lib/core)
-add_subdirectory(lib/io)
 add_subdirectory(lib/physics)
-add_subdirectory(lib/render)
-add_subdirectory(lib/platform)
-add_subdirectory(lib/media)
-add_subdirectory(app/findpath)
+if(FINDPATH_BUILD_APP)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(CLI11 2.1 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  add_subdirectory(lib/io)
+  add_subdirectory(lib/render)
+  add_subdirectory(lib/platform)
+  add_subdirectory(lib/media)
+  add_subdirectory(app/findpath)
+endif()
 
 # The Bullet plug-in, installable: `cmake --install build --prefix P`, then in a user's project
 # find_package(findpath CONFIG REQUIRED) and target_link_libraries(app PRIVATE findpath::physics)
 # (findpath::core comes along, with Eigen, double-precision Bullet and the -march it was built
 # for). The findpath executable is installed too.
-install(TARGETS findpath RUNTIME)
+if(FINDPATH_BUILD_APP)
+  install(TARGETS findpath RUNTIME)
+endif()
 install(EXPORT findpathTargets NAMESPACE findpath:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/findpath)
 configure_package_config_file(cmake/findpathConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/findpathConfig.cmake
@@ -74,7 +86,7 @@ configure_package_config_file(cmake/findpathConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/findpathConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/findpathConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/findpathConfigVersion.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/findpathConfigVersion.cmake cmake/FindBulletDouble.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/findpath)
 
 if(FINDPATH_BUILD_BENCH)

@@ -77,9 +77,16 @@ add_test(NAME "fuzz: the seeds and the regression inputs replay clean"
   COMMAND fuzz_replay ${PROJECT_SOURCE_DIR}/assets/scenarios
     ${PROJECT_SOURCE_DIR}/tests/io/bad_scenarios ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions)
 
-# The plug-in installed and used from another CMake project (the README's example).
+# The plug-in installed and used from another CMake project (the README's example), and refused
+# by a program of another build; then the same from a plug-in-only build (Eigen and Bullet alone),
+# which configures and compiles findpath's core again: labelled, so that the sanitizer pass,
+# which adds nothing to it, leaves it out.
 add_test(NAME "install: a Bullet program of its own finds findpath::physics and steers with it"
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install/run_consumer ${CMAKE_BINARY_DIR})
+add_test(NAME "install: -DFINDPATH_BUILD_APP=OFF installs the plug-in with Eigen and Bullet alone"
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/install/run_consumer --plugin ${PROJECT_SOURCE_DIR})
+set_tests_properties("install: -DFINDPATH_BUILD_APP=OFF installs the plug-in with Eigen and Bullet alone"
+  PROPERTIES LABELS configure TIMEOUT 600)
 
 # Real distributed engines: OpenMPI's mpirun, where MPI was found (the settings it needs on a
 # 2-core machine, as root, are in tests/cluster/mpi_sweep.sh).

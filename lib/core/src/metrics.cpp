@@ -530,7 +530,9 @@ struct RunMonitor::Impl {
     // the dissipation D h of that step. With C from the worst step, the largest step for which
     // C h^5 < D h is h (D h / (rise + D h))^(1/4); half of it, made a whole fraction of the
     // scenario's step so that the samples stay on the same grid, would likely hold.
-    if (!ls.monotone && m.controller() == ControllerKind::Gradient && riseStep > 0.0) {
+    // (RK4's only: the adaptive step rejects such rises, but where the limits saturate.)
+    if (!ls.monotone && m.controller() == ControllerKind::Gradient && riseStep > 0.0 &&
+        m.integrator() == IntegratorKind::Rk4 && !rep.limits.roseWhileSaturated) {
       const double dh = riseDissipation * riseStep;
       const double bound = 0.5 * riseStep * std::pow(dh / (ls.maxIncrease + dh), 0.25);
       const double k = std::ceil(m.step() / bound - 1e-9);

@@ -20,10 +20,31 @@ Eigen::Vector3d toEigen(const btVector3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
+std::string describeBuild(unsigned word) {
+  static const char* vectors[] = {"no SSE2", "SSE2 (-march=x86-64)", "AVX (-march=x86-64-v3)",
+                                  "AVX-512 (-march=x86-64-v4 or native)"};
+  return "Eigen aligned to " + std::to_string(word >> 8) + " bytes with " + vectors[word & 3] +
+         ", btScalar of " + std::to_string((word >> 4) & 15) + " bytes";
+}
+
+// The program's build settings against the plug-in's (buildWord in the header).
+void requireSameBuild(unsigned theirs) {
+  if (theirs == buildWord()) return;
+  throw std::logic_error(
+      "findpath: this program was compiled with other settings than findpath's plug-in: the "
+      "plug-in has " +
+      describeBuild(buildWord()) + ", this program " + describeBuild(theirs) +
+      "; Eigen's fixed-size types would not match and memory would be corrupted. Expected the "
+      "code that includes findpath's headers compiled with the plug-in's -march (CMake: link "
+      "findpath::physics or findpath::core, which carry it) and Bullet in double precision");
+}
+
 }  // namespace
 
-LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params)
+LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params,
+                                   unsigned build)
     : world_(world), params_(std::move(params)) {
+  requireSameBuild(build);
   scenario_.name = "bullet";
   scenario_.alpha = params_.alpha;
   scenario_.beta = params_.beta;
@@ -39,8 +60,10 @@ LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParam
 }
 
 LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, const Model& model,
-                                   std::vector<btRigidBody*> bodies, ThreadPool* pool)
+                                   std::vector<btRigidBody*> bodies, ThreadPool* pool,
+                                   unsigned build)
     : world_(world), bodies_(std::move(bodies)), model_(&model) {
+  requireSameBuild(build);
   if (static_cast<int>(bodies_.size()) != model.objectCount()) {
     throw std::invalid_argument("LiapunovSteering: " + std::to_string(bodies_.size()) +
                                 " bodies for a model of " + std::to_string(model.objectCount()) +

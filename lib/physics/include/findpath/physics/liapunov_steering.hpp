@@ -15,6 +15,24 @@
 
 namespace findpath {
 
+// The build settings that fix the layout of the types findpath's headers share with a program
+// (Eigen's fixed-size vectors align to the vector width the processor level allows; btScalar is
+// Bullet's precision), as a word. Evaluated where it is called, so in the program's own build: the
+// plug-in's constructors take it as a defaulted argument and compare it with the plug-in's own,
+// as Jolt's VerifyJoltVersionID does, because a mismatch corrupts memory silently.
+inline constexpr unsigned buildWord() {
+  unsigned vector = 0;
+#if defined(__AVX512F__)
+  vector = 3;
+#elif defined(__AVX__)
+  vector = 2;
+#elif defined(__SSE2__)
+  vector = 1;
+#endif
+  return (static_cast<unsigned>(EIGEN_MAX_STATIC_ALIGN_BYTES) << 8) |
+         (static_cast<unsigned>(sizeof(btScalar)) << 4) | vector;
+}
+
 struct SteeringParams {
   double alpha = 6.0;  // default alpha_ij (targets and obstacles), >= 0
   double beta = 6.0;   // default beta_ij (other objects), >= 0
@@ -32,14 +50,18 @@ class LiapunovSteering {
  public:
   // Takes the world's internal pre-tick callback (and its world user info) until destroyed.
   // Register the objects and obstacles with add*, then start().
-  LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params);
+  // build: leave it (it is the caller's build settings; std::logic_error says what to change if
+  // they are not the plug-in's).
+  LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params,
+                   unsigned build = buildWord());
   // Steers `bodies` (bodies[i] stands for object i of the model, its radius and mass those of
   // the model) by the already compiled model from the next substep on: no start() needed, and
   // nothing is compiled again. pool: the threads of the controller (null: the stepping thread).
   // The model, the bodies and the pool must outlive the steering. Throws std::invalid_argument
   // if there are not as many bodies as objects.
   LiapunovSteering(btDiscreteDynamicsWorld& world, const Model& model,
-                   std::vector<btRigidBody*> bodies, ThreadPool* pool = nullptr);
+                   std::vector<btRigidBody*> bodies, ThreadPool* pool = nullptr,
+                   unsigned build = buildWord());
   ~LiapunovSteering();
   LiapunovSteering(const LiapunovSteering&) = delete;
   LiapunovSteering& operator=(const LiapunovSteering&) = delete;
