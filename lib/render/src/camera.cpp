@@ -40,11 +40,20 @@ Eigen::Matrix4d viewProjection(const CameraView& c, int w, int h) {
 
 bool project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p, double& x,
              double& y) {
-  const Eigen::Vector4d c = viewProjection(camera, width, height) * p.homogeneous();
+  return project(viewProjection(camera, width, height), width, height, p, x, y);
+}
+
+bool project(const Eigen::Matrix4d& viewProjection, int width, int height, const Eigen::Vector3d& p,
+             double& x, double& y) {
+  const Eigen::Vector4d c = viewProjection * p.homogeneous();
   if (c(3) <= 0) return false;
   x = (c(0) / c(3) * 0.5 + 0.5) * width;
   y = (0.5 - c(1) / c(3) * 0.5) * height;
   return true;
+}
+
+double pixelsPerUnit(const CameraView& camera, int height, double distance) {
+  return 0.5 * height / std::tan(0.5 * camera.fovY * M_PI / 180.0) / std::max(distance, 1e-30);
 }
 
 }  // namespace findpath

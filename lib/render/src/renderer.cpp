@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 
+#include "findpath/core/format.hpp"
 #include "findpath/render/camera.hpp"
 #include "gl.hpp"
 #include "text.hpp"
@@ -502,6 +503,40 @@ struct Renderer::Impl {
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 8));
   }
 
+  // The lines that are (onTop) or are not drawn over everything: two triangles per segment,
+  // widened in screen space by the vertex shader.
+  void drawLines(const std::vector<LineItem>& lines, bool onTop, const Eigen::Matrix4f& vp,
+                 float scale) {
+    std::vector<float> lv;
+    for (const LineItem& l : lines) {
+      if (l.onTop != onTop) continue;
+      const float fadeStep = l.fade ? l.colour(3) / std::max<size_t>(1, l.points.size() - 1) : 0.0f;
+      for (size_t k = 1; k < l.points.size(); ++k) {
+        const Eigen::Vector3f& a = l.points[k - 1];
+        const Eigen::Vector3f& b = l.points[k];
+        const float alpha[2] = {l.fade ? fadeStep * (k - 1) : l.colour(3),
+                                l.fade ? fadeStep * k : l.colour(3)};
+        const float corners[6][2] = {{0, -1}, {1, -1}, {1, 1}, {0, -1}, {1, 1}, {0, 1}};
+        for (const auto& c : corners) {
+          lv.insert(lv.end(), {a(0), a(1), a(2), b(0), b(1), b(2), c[0], c[1], l.colour(0),
+                               l.colour(1), l.colour(2), alpha[c[0] > 0.5f], l.width * scale});
+        }
+      }
+    }
+    if (lv.empty()) return;
+    gl.Disable(GL_CULL_FACE);
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.UseProgram(lineProg);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(lineProg, "uViewProj"), 1, GL_FALSE, vp.data());
+    gl.Uniform2f(gl.GetUniformLocation(lineProg, "uViewport"), width, height);
+    gl.BindVertexArray(lineVao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, lineVbo);
+    gl.BufferData(GL_ARRAY_BUFFER, lv.size() * sizeof(float), lv.data(), GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(lv.size() / 13));
+    gl.Enable(GL_CULL_FACE);
+  }
+
   // Spheres as impostors (one triangle each, see kImpostorVs), exact at any size; an icosphere
   // of 1280 triangles only where the eye is within two radii of the centre, too near for an
   // impostor. pass: 0 opaque; 1 and 2 the inner and outer faces of translucent spheres. A
@@ -511,7 +546,7 @@ struct Renderer::Impl {
   void drawSpheres(const std::vector<const SphereItem*>& items, const Eigen::Matrix4f& vp,
                    const CameraView& cam, int pass) {
     if (items.empty()) return;
-    const double pixelsPerUnitAtOne = 0.5 * height / std::tan(0.5 * cam.fovY * M_PI / 180.0);
+    const double pixelsPerUnitAtOne = pixelsPerUnit(cam, height, 1.0);
     enum { kSmall, kMesh, kLarge };
     constexpr int kMeshLevel = 2;  // lodStart's: 1280 triangles
     std::array<std::vector<float>, 3> inst;
@@ -732,32 +767,7 @@ void Renderer::draw(const SceneView& view) {
   r.drawSpheres(opaque, vp, view.camera, 0);
   r.drawMeshes(view.meshes, vp, eye, light);
 
-  // Lines: two triangles per segment, widened in screen space by the vertex shader.
-  std::vector<float> lv;
-  for (const LineItem& l : view.lines) {
-    for (size_t k = 1; k < l.points.size(); ++k) {
-      const Eigen::Vector3f& a = l.points[k - 1];
-      const Eigen::Vector3f& b = l.points[k];
-      const float corners[6][2] = {{0, -1}, {1, -1}, {1, 1}, {0, -1}, {1, 1}, {0, 1}};
-      for (const auto& c : corners) {
-        lv.insert(lv.end(), {a(0), a(1), a(2), b(0), b(1), b(2), c[0], c[1], l.colour(0),
-                             l.colour(1), l.colour(2), l.colour(3), l.width * scale});
-      }
-    }
-  }
-  if (!lv.empty()) {
-    gl.Disable(GL_CULL_FACE);
-    gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    gl.UseProgram(r.lineProg);
-    gl.UniformMatrix4fv(gl.GetUniformLocation(r.lineProg, "uViewProj"), 1, GL_FALSE, vp.data());
-    gl.Uniform2f(gl.GetUniformLocation(r.lineProg, "uViewport"), r.width, r.height);
-    gl.BindVertexArray(r.lineVao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, r.lineVbo);
-    gl.BufferData(GL_ARRAY_BUFFER, lv.size() * sizeof(float), lv.data(), GL_STREAM_DRAW);
-    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(lv.size() / 13));
-    gl.Enable(GL_CULL_FACE);
-  }
+  r.drawLines(view.lines, false, vp, scale);
 
   // Translucent spheres far to near, inner (back) faces before outer ones, not writing depth.
   if (!translucent.empty()) {
@@ -778,55 +788,88 @@ void Renderer::draw(const SceneView& view) {
     gl.DepthMask(GL_TRUE);
   }
 
-  // Text on top of everything: labels beside their anchors, the overlay, the alert.
   gl.Disable(GL_DEPTH_TEST);
+  r.drawLines(view.lines, true, vp, scale);
+  // Text on top of everything: labels beside their anchors, the overlay, the alert.
   gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   std::vector<float> boxes, text, big;
+  const float pad = 8 * scale, lineHeight = r.small.face->lineHeight();
+  // The corners' panels, which labels keep out of.
+  std::vector<Eigen::Vector4f> placed;  // x0, y0, x1, y1
+  auto panel = [&](float x0, float y0, float x1, float y1, const Rgba& colour) {
+    r.addRect(boxes, x0, y0, x1, y1, colour);
+    placed.emplace_back(x0, y0, x1, y1);
+  };
+  if (!view.overlay.empty()) {
+    float w = 0;
+    for (const std::string& line : view.overlay) w = std::max(w, r.textWidth(r.small, line));
+    panel(pad, pad, 3 * pad + w, 3 * pad + view.overlay.size() * lineHeight, Rgba(1, 1, 1, 0.75f));
+    for (size_t k = 0; k < view.overlay.size(); ++k) {
+      r.addText(text, r.small, view.overlay[k], 2 * pad, 2 * pad + k * lineHeight,
+                view.overlayColour);
+    }
+  }
+  // The colour bar bottom left: its title, its steps, its ends' labels beneath.
+  if (!view.colourBar.colours.empty()) {
+    const ColourBar& bar = view.colourBar;
+    const float w = 220 * scale, h = 12 * scale, x = 2 * pad;
+    const float y = r.height - 2 * pad - 2 * lineHeight - h;
+    panel(pad, y - lineHeight - pad, x + w + pad, r.height - pad, Rgba(1, 1, 1, 0.75f));
+    r.addText(text, r.small, bar.title, x, y - lineHeight, view.overlayColour);
+    const float step = w / bar.colours.size();
+    for (size_t k = 0; k < bar.colours.size(); ++k)
+      r.addRect(boxes, x + k * step, y, x + (k + 1) * step, y + h, bar.colours[k]);
+    r.addText(text, r.small, bar.low, x, y + h + 2 * scale, view.overlayColour);
+    r.addText(text, r.small, bar.high, x + w - r.textWidth(r.small, bar.high), y + h + 2 * scale,
+              view.overlayColour);
+  }
+  // The scale bar bottom right, as long as its length shows at the depth of the camera's target.
+  if (view.scaleBar > 0) {
+    const double distance = (view.camera.target - view.camera.eye).norm();
+    const float w =
+        static_cast<float>(view.scaleBar * pixelsPerUnit(view.camera, r.height, distance));
+    const std::string label = formatNumber(view.scaleBar) + " units (at the centre)";
+    const float tw = r.textWidth(r.small, label), x1 = r.width - 2 * pad;
+    const float y = r.height - 2 * pad - lineHeight;
+    panel(x1 - std::max(w, tw) - pad, y - 3 * pad, r.width - pad, r.height - pad,
+          Rgba(1, 1, 1, 0.75f));
+    r.addRect(boxes, x1 - w, y - 2 * pad, x1, y - 2 * pad + 3 * scale, view.overlayColour);
+    r.addText(text, r.small, label, x1 - tw, y, view.overlayColour);
+  }
+  if (!view.alert.empty()) {
+    const float w = r.textWidth(r.large, view.alert);
+    panel(r.width - w - 3 * pad, pad, r.width - pad, 3 * pad + r.large.face->lineHeight(),
+          Rgba(1, 0.92f, 0.92f, 0.9f));
+    r.addText(big, r.large, view.alert, r.width - w - 2 * pad, 2 * pad,
+              Rgba(0.8f, 0.05f, 0.05f, 1));
+  }
   // Labels by priority, each kept inside the image, and left out where it would overlap one
-  // already placed: tick values never pile up, a name is never cut at the edge.
+  // already placed or a corner's panel: tick values never pile up, a name is never cut at the
+  // edge nor written over the overlay.
   std::vector<const LabelItem*> order;
   for (const LabelItem& l : view.labels) order.push_back(&l);
   std::stable_sort(order.begin(), order.end(), [](const LabelItem* a, const LabelItem* b) {
     return a->priority > b->priority;
   });
-  std::vector<Eigen::Vector4f> placed;  // x0, y0, x1, y1
-  const float line = static_cast<float>(r.small.face->lineHeight());
   for (const LabelItem* l : order) {
     double ax, ay;
     if (!project(view.camera, r.width, r.height, l->anchor, ax, ay)) continue;
     const float w = r.textWidth(r.small, l->text);
     float x = static_cast<float>(ax) + l->dx * scale;
     float y = static_cast<float>(ay) + l->dy * scale - r.small.face->ascent() * 0.5f;
-    if (x + w < 0 || y + line < 0 || x > r.width || y > r.height) continue;  // far off: none
+    if (x + w < 0 || y + lineHeight < 0 || x > r.width || y > r.height) continue;  // far off: none
     x = std::clamp(x, 0.0f, std::max(0.0f, r.width - w));
-    y = std::clamp(y, 0.0f, std::max(0.0f, r.height - line));
-    const Eigen::Vector4f box(x - 2, y, x + w + 2, y + line);
+    y = std::clamp(y, 0.0f, std::max(0.0f, r.height - lineHeight));
+    const Eigen::Vector4f box(x - 2, y, x + w + 2, y + lineHeight);
     const bool overlaps = std::any_of(placed.begin(), placed.end(), [&](const Eigen::Vector4f& p) {
       return box(0) < p(2) && p(0) < box(2) && box(1) < p(3) && p(1) < box(3);
     });
     if (overlaps) continue;
     placed.push_back(box);
+    if (l->boxed) r.addRect(boxes, box(0), box(1), box(2), box(3), Rgba(1, 1, 1, 0.8f));
     r.addText(text, r.small, l->text, x, y, l->colour);
-  }
-  if (!view.overlay.empty()) {
-    const float pad = 8 * scale;
-    float w = 0;
-    for (const std::string& line : view.overlay) w = std::max(w, r.textWidth(r.small, line));
-    r.addRect(boxes, pad, pad, 3 * pad + w,
-              3 * pad + view.overlay.size() * r.small.face->lineHeight(), Rgba(1, 1, 1, 0.75f));
-    for (size_t k = 0; k < view.overlay.size(); ++k) {
-      r.addText(text, r.small, view.overlay[k], 2 * pad, 2 * pad + k * r.small.face->lineHeight(),
-                view.overlayColour);
-    }
-  }
-  if (!view.alert.empty()) {
-    const float pad = 8 * scale, w = r.textWidth(r.large, view.alert);
-    r.addRect(boxes, r.width - w - 3 * pad, pad, r.width - pad,
-              3 * pad + r.large.face->lineHeight(), Rgba(1, 0.92f, 0.92f, 0.9f));
-    r.addText(big, r.large, view.alert, r.width - w - 2 * pad, 2 * pad,
-              Rgba(0.8f, 0.05f, 0.05f, 1));
   }
   r.drawText(boxes, nullptr);
   r.drawText(text, &r.small);

@@ -15,5 +15,12 @@ Eigen::Matrix4d viewProjection(const CameraView& camera, int width, int height);
 // is behind the camera.
 bool project(const CameraView& camera, int width, int height, const Eigen::Vector3d& p, double& x,
              double& y);
+// The same through a viewProjection made once, for many points.
+bool project(const Eigen::Matrix4d& viewProjection, int width, int height, const Eigen::Vector3d& p,
+             double& x, double& y);
+
+// Pixels a length of one scene unit spans, seen from `distance` straight ahead, in an image of
+// this height.
+double pixelsPerUnit(const CameraView& camera, int height, double distance);
 
 }  // namespace findpath

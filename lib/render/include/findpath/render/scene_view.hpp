@@ -53,9 +53,14 @@ struct LineItem {
   std::vector<Eigen::Vector3f> points;
   Rgba colour;
   float width = 2.0f;  // pixels at 720 lines of height; scaled with the image
+  // Alpha rises from 0 at the first point to the colour's at the last: a tail that fades out
+  // behind a moving object.
+  bool fade = false;
+  // Drawn over everything else, not hidden by what stands in front of it: a path to be followed
+  // through a crowd.
+  bool onTop = false;
 };
 
-// Text anchored at a point of the scene, offset in pixels.
 // Text anchored at a point of the scene, offset in pixels. Where labels would overlap, the one
 // of higher priority is drawn and the other left out, so that text never piles up unreadably.
 struct LabelItem {
@@ -63,7 +68,15 @@ struct LabelItem {
   std::string text;
   Rgba colour;
   float dx = 0.0f, dy = 0.0f;
-  int priority = 0;  // contacts 4, objects 3, targets 2, obstacles 1, axes and ticks 0
+  int priority = 0;    // contacts 4, objects 3, targets 2, obstacles 1, axes and ticks 0
+  bool boxed = false;  // on a light box, to be read over a crowd
+};
+
+// What the colours of the objects mean, drawn as a bar of steps in the bottom-left corner.
+struct ColourBar {
+  std::string title;
+  std::vector<Rgba> colours;  // from the low end to the high one; empty: no bar
+  std::string low, high;      // the ends' labels
 };
 
 struct SceneView {
@@ -76,6 +89,10 @@ struct SceneView {
   std::vector<std::string> overlay;  // lines of text in the top-left corner
   Rgba overlayColour = Rgba(0.1f, 0.1f, 0.1f, 1.0f);
   std::string alert;  // drawn large in red in the top-right corner when not empty
+  ColourBar colourBar;
+  // A bar this many scene units long, as long as that length shows at the depth of the camera's
+  // target, labelled, in the bottom-right corner (0: none).
+  double scaleBar = 0.0;
 };
 
 }  // namespace findpath
