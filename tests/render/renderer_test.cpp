@@ -4,9 +4,11 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <thread>
 
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/synthetic.hpp"
 #include "findpath/io/mesh_file.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
@@ -337,4 +339,213 @@ TEST_CASE("Text beyond ASCII is drawn, a letter the font lacks as a mark, never 
   CHECK(cjk > empty);  // the replacement mark
   CHECK(lettersMissing("A1 \u03a9 \u00e9") == "");
   CHECK(lettersMissing("x\u63a2y\u6d4b\u63a2") == "\u63a2\u6d4b");
+}
+
+namespace {
+
+// A swap of 100 objects over 30 s: a crowd, some of it home by the end.
+struct Crowd {
+  Crowd() : model(scenario()), tr(runRk4(model, {1})), rep(analyse(model, tr)) {}
+  static Scenario scenario() {
+    SwarmSpec spec;
+    spec.count = 100;
+    Scenario sc = sphereSwap(spec);
+    sc.duration = 30.0;
+    return sc;
+  }
+  Model model;
+  Trajectory tr;
+  Report rep;
+};
+
+const Crowd& crowd() {
+  static const Crowd c;
+  return c;
+}
+
+// The mean squared distance of the objects to their centroid at sample s.
+double spread(const Trajectory& tr, int s) {
+  const auto x = tr.position(s);
+  return (x.rowwise() - x.colwise().mean()).squaredNorm() / x.rows();
+}
+
+}  // namespace
+
+TEST_CASE(
+    "A crowd's frame: spheres coloured by progress, short fading tails, no grid, names or "
+    "targets, a colour bar and a scale",
+    "[render][scene][crowd]") {
+  CHECK(isCrowd(kFewObjects + 1));
+  CHECK_FALSE(isCrowd(kFewObjects));
+  const Crowd& c = crowd();
+  const SceneBuilder scene(c.model, c.tr, c.rep, nullptr, {}, {});
+  const CameraView cam = scene.camera("iso");
+  const SceneView start = scene.frame(0.0, cam);
+  // One sphere per object: no targets, and no grid, tick labels or tails yet.
+  CHECK(start.spheres.size() == 100);
+  CHECK(start.lines.empty());
+  CHECK(start.labels.empty());
+  for (const SphereItem& s : start.spheres)
+    CHECK((s.colour - SceneBuilder::progressColour(0.0)).norm() < 1e-6);
+  CHECK(start.colourBar.colours.size() > 10);
+  CHECK(start.scaleBar > 0);
+  const SceneView later = scene.frame(c.model.duration(), cam);
+  REQUIRE(later.lines.size() == 100);
+  int home = 0;
+  for (int i = 0; i < 100; ++i) {
+    const LineItem& tail = later.lines[i];
+    CHECK(tail.fade);
+    CHECK(tail.points.size() >= 2);
+    CHECK(tail.points.size() <= 9);
+    // A tail ends at its object and covers the last 1/25 of the run at most.
+    CHECK((tail.points.back().cast<double>() - later.spheres[i].center).norm() < 1e-4);
+    const double inTarget =
+        (later.spheres[i].center - c.model.targetCenter().row(i).transpose()).norm() <=
+        c.model.targetRadius()(i);
+    home += inTarget;
+    if (inTarget)
+      CHECK((later.spheres[i].colour - SceneBuilder::progressColour(1.0)).norm() < 1e-6);
+  }
+  INFO(home << " of 100 home at the end");
+  CHECK(home > 0);
+  CHECK(later.overlay.back() == std::to_string(home) + " of 100 objects in their targets");
+}
+
+TEST_CASE("A crowd's cameras frame where its objects go, so that they fill most of the frame",
+          "[render][scene][crowd]") {
+  const Crowd& c = crowd();
+  const SceneBuilder scene(c.model, c.tr, c.rep, nullptr, {}, {});
+  for (const char* name : {"iso", "top", "front", "side"}) {
+    const CameraView cam = scene.camera(name);
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (int s = 0; s < c.tr.samples(); s += 50) {
+      for (int i = 0; i < 100; ++i) {
+        double x, y;
+        REQUIRE(project(cam, 1280, 720, c.tr.position(s).row(i).transpose(), x, y));
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    }
+    INFO(name << ": x " << x0 << " to " << x1 << ", y " << y0 << " to " << y1);
+    CHECK(x0 > 0);
+    CHECK(x1 < 1280);
+    CHECK(y0 > 0);
+    CHECK(y1 < 720);
+    // The grid's box framed before left the sphere of objects about 40% of the frame's height.
+    CHECK(std::max((x1 - x0) / 1280, (y1 - y0) / 720) > 0.7);
+  }
+}
+
+TEST_CASE(
+    "A crowd's poster: the crowd when closest together, and the whole paths of the last to "
+    "arrive and of objects that started far from it",
+    "[render][scene][crowd]") {
+  const Crowd& c = crowd();
+  const SceneBuilder scene(c.model, c.tr, c.rep, nullptr, {}, {});
+  const double t = scene.posterTime();
+  int at = 0;
+  while (c.tr.time[at] < t) ++at;
+  for (int s = 0; s < c.tr.samples(); s += 7) CHECK(spread(c.tr, at) <= spread(c.tr, s));
+  const std::vector<int> paths = scene.posterPaths();
+  REQUIRE(paths.size() == 4);
+  CHECK(std::set<int>(paths.begin(), paths.end()).size() == 4);
+  for (int i = 0; i < 100; ++i) {
+    const ObjectResult& o = c.rep.objects[i];
+    const ObjectResult& first = c.rep.objects[paths[0]];
+    if (o.timeToTarget && first.timeToTarget) CHECK(*o.timeToTarget <= *first.timeToTarget);
+    if (!first.timeToTarget) CHECK(o.finalDistanceToTarget <= first.finalDistanceToTarget);
+  }
+  const SceneView v = scene.poster(scene.camera("iso"));
+  std::vector<const LineItem*> whole;
+  for (const LineItem& l : v.lines) {
+    if (l.onTop) whole.push_back(&l);
+  }
+  REQUIRE(whole.size() == 4);
+  for (size_t k = 0; k < 4; ++k) {
+    const int i = paths[k];
+    CHECK((whole[k]->points.front().cast<double>() - c.tr.position(0).row(i).transpose()).norm() <
+          1e-4);
+    CHECK((whole[k]->points.back().cast<double>() -
+           c.tr.position(c.tr.samples() - 1).row(i).transpose())
+              .norm() < 1e-4);
+    CHECK((whole[k]->colour - SceneBuilder::highlightColour(static_cast<int>(k))).norm() < 1e-6);
+  }
+  REQUIRE(v.labels.size() == 4);
+  for (const LabelItem& l : v.labels) CHECK(l.boxed);
+  // The crowd where posterTime says, the four in their own colours.
+  CHECK((v.spheres[paths[0]].colour - SceneBuilder::highlightColour(0)).norm() < 1e-6);
+  CHECK_THAT(v.overlay[1], Catch::Contains("when closest together"));
+  CHECK_THAT(v.overlay[2], Catch::Contains(c.model.objectName(paths[0])));
+}
+
+TEST_CASE("A highlighted object's path so far is drawn bold and named, in a crowd and not",
+          "[render][scene]") {
+  const Crowd& c = crowd();
+  SceneStyle style;
+  style.highlight = {7};
+  const SceneBuilder scene(c.model, c.tr, c.rep, nullptr, {}, style);
+  const SceneView v = scene.frame(10.0, scene.camera("iso"));
+  const auto path =
+      std::find_if(v.lines.begin(), v.lines.end(), [](const LineItem& l) { return l.onTop; });
+  REQUIRE(path != v.lines.end());
+  CHECK((path->points.front().cast<double>() - c.tr.position(0).row(7).transpose()).norm() < 1e-4);
+  CHECK((path->points.back().cast<double>() - v.spheres[7].center).norm() < 1e-4);
+  CHECK((v.spheres[7].colour - SceneBuilder::highlightColour(0)).norm() < 1e-6);
+  REQUIRE(v.labels.size() == 1);
+  CHECK(v.labels[0].text == "A8");
+  // Example 1 keeps its colours and labels; the pick's trail is drawn wider over its own.
+  const Scenario sc = loadScenario(test::scenarioPath("example1"));
+  const Model m(sc);
+  const Trajectory tr = runRk4(m, {10});
+  const Report rep = analyse(m, tr);
+  SceneStyle one;
+  one.highlight = {1};
+  const SceneView plain = SceneBuilder(m, tr, rep, nullptr, sc.views, {}).frame(5.0, {});
+  const SceneView picked = SceneBuilder(m, tr, rep, nullptr, sc.views, one).frame(5.0, {});
+  CHECK(picked.lines.size() == plain.lines.size() + 1);
+  CHECK(picked.lines.back().width > plain.lines.back().width);
+  CHECK((picked.lines.back().colour - SceneBuilder::objectColour(1)).norm() < 1e-6);
+  CHECK(picked.labels.size() == plain.labels.size());
+}
+
+TEST_CASE(
+    "A fading line fades out toward its start, a line on top shows through a sphere, and the "
+    "colour bar shows its colours",
+    "[render][crowd]") {
+  Renderer r(loader(context()), 320, 180);
+  SceneView v;
+  v.camera.eye = Eigen::Vector3d(0, -40, 0);
+  v.camera.target = Eigen::Vector3d::Zero();
+  v.lines.push_back({{{-10, 0, 5}, {10, 0, 5}}, Rgba(0.9f, 0.1f, 0.1f, 1), 6.0f, true});
+  v.spheres.push_back({{0, -10, -5}, 3.0, Rgba(0.1f, 0.1f, 0.9f, 1)});
+  LineItem behind{{{-10, 0, -5}, {10, 0, -5}}, Rgba(0.1f, 0.8f, 0.1f, 1), 6.0f};
+  v.lines.push_back(behind);
+  v.colourBar.title = "bar";
+  v.colourBar.colours = {Rgba(0.9f, 0.1f, 0.1f, 1), Rgba(0.1f, 0.1f, 0.9f, 1)};
+  auto at = [&](const Eigen::Vector3d& p) {
+    double x, y;
+    REQUIRE(project(v.camera, 320, 180, p, x, y));
+    const std::uint8_t* q = r.readBack().pixel(static_cast<int>(x), static_cast<int>(y));
+    return std::array<std::uint8_t, 3>{q[0], q[1], q[2]};
+  };
+  r.draw(v);
+  const auto tail = at({-9, 0, 5}), head = at({9, 0, 5});
+  INFO("tail " << int(tail[0]) << " " << int(tail[1]) << " " << int(tail[2]) << ", head "
+               << int(head[0]) << " " << int(head[1]) << " " << int(head[2]));
+  CHECK(tail[1] > 200);                                // nearly the white background
+  CHECK(head[1] < 140);                                // red
+  CHECK(dominantChannel(at({0, 0, -5}).data()) == 2);  // the sphere hides the green line
+  v.lines[1].onTop = true;
+  r.draw(v);
+  CHECK(dominantChannel(at({0, 0, -5}).data()) == 1);  // which now shows over it
+  // The bar's two steps, red then blue, in the bottom-left corner (27 x 3 pixels each here).
+  int red = 0, blue = 0;
+  for (int x = 0; x < 160; ++x) {
+    for (int y = 120; y < 180; ++y) {
+      const std::uint8_t* q = r.readBack().pixel(x, y);
+      red += q[0] > 180 && q[1] < 80 && q[2] < 80;
+      blue += q[2] > 180 && q[0] < 80 && q[1] < 80;
+    }
+  }
+  CHECK(red > 40);
+  CHECK(blue > 40);
 }

@@ -16,10 +16,18 @@ namespace {
 // At most this many points per trail: finer than a pixel at 1280x720 for the paper's scenes.
 constexpr int kTrailPoints = 1500;
 constexpr int kAllTrailPoints = 20000;
+// A crowd's tails: the last 1/25 of the run (2.4 s of the 800 swap's 60, some 5 radii of way at
+// its crowd's speed), in at most kTailSegments segments among them all and kTailSegment each:
+// llvmpipe sets up each segment's two triangles at about a microsecond apiece, so that the
+// 800 swap's 12,000 segments of 15 each cost 38 ms a frame.
+constexpr double kTailShare = 1.0 / 25.0;
+constexpr int kTailSegments = 4000, kTailSegment = 8;
+// Positions framed by a crowd's cameras: all its objects at this many times of the run at most.
+constexpr int kFramedPoints = 20000, kFramedSamples = 32;
+// Paths a crowd's poster shows whole.
+constexpr int kPosterPaths = 4;
 // Contacts named in the alert and marked; the rest are counted.
 constexpr int kShownContacts = 3;
-// Beyond this many labels of a kind, they would hide the scene (Labels::Auto).
-constexpr int kMostLabels = 40;
 
 // Label priorities (see LabelItem).
 constexpr int kTickPriority = 0, kObstaclePriority = 1, kTargetPriority = 2, kObjectPriority = 3,
@@ -44,6 +52,36 @@ double niceSpacing(double extent, int lines) {
 std::string tick(double v, double spacing) {
   const int digits = spacing >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(spacing)));
   return fixed(v, digits);
+}
+
+int sampleBefore(const Trajectory& tr, double t) {
+  const auto it = std::upper_bound(tr.time.begin(), tr.time.end(), t);
+  return std::max(0, static_cast<int>(it - tr.time.begin()) - 1);
+}
+
+// Where object i is at t, between the samples around it (the last sample's position after it).
+Eigen::Vector3d positionAt(const Trajectory& tr, int s, double t, int i) {
+  if (s + 1 >= tr.samples()) return tr.position(s).row(i).transpose();
+  const double f = (t - tr.time[s]) / (tr.time[s + 1] - tr.time[s]);
+  return ((1.0 - f) * tr.position(s).row(i) + f * tr.position(s + 1).row(i)).transpose();
+}
+
+Points positionsAt(const Trajectory& tr, double t) {
+  const int s = sampleBefore(tr, t);
+  if (s + 1 >= tr.samples()) return tr.position(s);
+  const double f = (t - tr.time[s]) / (tr.time[s + 1] - tr.time[s]);
+  return (1.0 - f) * tr.position(s) + f * tr.position(s + 1);
+}
+
+// A path of object i through samples first..last, at most `points` of them (and the last).
+LineItem path(const Trajectory& tr, int i, int first, int last, int points, const Rgba& colour,
+              float width) {
+  LineItem l{{}, colour, width};
+  const int stride = std::max(1, (last - first) / std::max(1, points));
+  for (int s = first; s < last; s += stride)
+    l.points.push_back(tr.position(s).row(i).transpose().cast<float>());
+  l.points.push_back(tr.position(last).row(i).transpose().cast<float>());
+  return l;
 }
 
 }  // namespace
@@ -76,6 +114,39 @@ Rgba SceneBuilder::objectColour(int i) {
   return Rgba(c[0], c[1], c[2], 1.0f);
 }
 
+// Viridis from 0.1 to 0.85, purple to green: ordered in lightness, so that it reads in grey and
+// to the colour-blind, and without its pale yellow end, which would vanish on white.
+Rgba SceneBuilder::progressColour(double progress) {
+  static constexpr float stops[][3] = {{0.283f, 0.141f, 0.458f}, {0.254f, 0.265f, 0.530f},
+                                       {0.207f, 0.372f, 0.553f}, {0.164f, 0.471f, 0.558f},
+                                       {0.128f, 0.567f, 0.551f}, {0.135f, 0.659f, 0.518f},
+                                       {0.267f, 0.749f, 0.441f}};
+  constexpr int last = static_cast<int>(std::size(stops)) - 1;
+  const double at = std::clamp(progress, 0.0, 1.0) * last;
+  const int k = std::min(last - 1, static_cast<int>(at));
+  const float f = static_cast<float>(at - k);
+  Rgba c(0, 0, 0, 1);
+  for (int a = 0; a < 3; ++a) c(a) = (1 - f) * stops[k][a] + f * stops[k + 1][a];
+  return c;
+}
+
+Rgba SceneBuilder::highlightColour(int k) {
+  static constexpr float warm[][3] = {
+      {0.84f, 0.15f, 0.16f}, {1.00f, 0.50f, 0.05f}, {0.89f, 0.47f, 0.76f}, {0.55f, 0.34f, 0.29f}};
+  const float* c = warm[k % std::size(warm)];
+  return Rgba(c[0], c[1], c[2], 1.0f);
+}
+
+// 0 at the start, 1 in the target: the share of the start's distance to the target centre
+// covered (an object that moved away counts 0).
+double SceneBuilder::progress(int i, const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d p = model_.targetCenter().row(i).transpose();
+  const double d = (x - p).norm(), r = model_.targetRadius()(i);
+  if (d <= r) return 1.0;
+  const double d0 = (model_.initialState().position.row(i).transpose() - p).norm();
+  return d0 <= r ? 0.0 : std::clamp((d0 - d) / (d0 - r), 0.0, 1.0);
+}
+
 SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, const Report& report,
                            const std::vector<ContactEvent>* contacts, std::vector<ViewSpec> views,
                            SceneStyle style)
@@ -106,6 +177,38 @@ SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, con
       std::floor(lo_(2) / zSpacing_) * zSpacing_;
   boxHi_ << std::ceil(hi_(0) / spacing_) * spacing_, std::ceil(hi_(1) / spacing_) * spacing_,
       std::max(boxLo_(2) + zSpacing_, std::ceil(hi_(2) / zSpacing_) * zSpacing_);
+  if (!crowd()) {
+    for (int corner = 0; corner < 8; ++corner) {
+      framed_.emplace_back((corner & 1) ? boxHi_(0) : boxLo_(0),
+                           (corner & 2) ? boxHi_(1) : boxLo_(1),
+                           (corner & 4) ? boxHi_(2) : boxLo_(2));
+    }
+    return;
+  }
+  // A crowd is framed on where its objects are over the run, not on the box around them: a
+  // sphere of objects fills a frame that its box's corners would leave two thirds empty.
+  const int n = model.objectCount();
+  const int times = std::clamp(kFramedPoints / n, 2, kFramedSamples);
+  for (int k = 0; k < times; ++k) {
+    const int s =
+        static_cast<int>(std::lround(static_cast<double>(k) * (tr_.samples() - 1) / (times - 1)));
+    for (int i = 0; i < n; ++i) framed_.push_back(tr_.position(s).row(i).transpose());
+  }
+  for (int i = 0; i < n; ++i) framed_.push_back(model.targetCenter().row(i).transpose());
+  for (int k = n; k < model.fixedCount(); ++k) {
+    if (model.fixedOwner(k) >= 0 && model.obstacles()[model.fixedOwner(k)].isMesh()) continue;
+    for (int a = 0; a < 3; ++a) {
+      for (double side : {-1.0, 1.0}) {
+        framed_.push_back(model.fixedCenter().row(k).transpose() +
+                          side * model.fixedRadius()(k) * Eigen::Vector3d::Unit(a));
+      }
+    }
+  }
+  for (const ObstacleSpec& ob : model.obstacles()) {
+    if (!ob.isMesh()) continue;
+    framed_.push_back(ob.mesh.vertices.colwise().minCoeff().transpose());
+    framed_.push_back(ob.mesh.vertices.colwise().maxCoeff().transpose());
+  }
 }
 
 SceneMeshes::SceneMeshes(MeshStore& store, const Model& model) : store_(store) {
@@ -127,33 +230,21 @@ void SceneBuilder::useMeshes(const SceneMeshes& meshes) {
 
 bool SceneBuilder::showObjectLabels() const {
   if (!style_.labels || style_.names == Labels::None) return false;
-  return style_.names != Labels::Auto || model_.objectCount() <= kMostLabels;
+  return style_.names != Labels::Auto || !crowd();
 }
 
 bool SceneBuilder::showTargetLabels() const {
   if (!style_.labels) return false;
-  if (style_.names == Labels::Auto) return model_.objectCount() <= kMostLabels;
+  if (style_.names == Labels::Auto) return !crowd();
   return style_.names == Labels::All;
 }
 
 bool SceneBuilder::showObstacleLabels() const {
   if (!style_.labels) return false;
   if (style_.names == Labels::Auto) {
-    return model_.objectCount() + model_.obstacleCount() <= kMostLabels;
+    return model_.objectCount() + model_.obstacleCount() <= kFewObjects;
   }
   return style_.names == Labels::All;
-}
-
-int SceneBuilder::sampleBefore(double t) const {
-  const auto it = std::upper_bound(tr_.time.begin(), tr_.time.end(), t);
-  return std::max(0, static_cast<int>(it - tr_.time.begin()) - 1);
-}
-
-Points SceneBuilder::positionsAt(double t) const {
-  const int s = sampleBefore(t);
-  if (s + 1 >= tr_.samples()) return tr_.position(s);
-  const double f = (t - tr_.time[s]) / (tr_.time[s + 1] - tr_.time[s]);
-  return (1.0 - f) * tr_.position(s) + f * tr_.position(s + 1);
 }
 
 void SceneBuilder::addGrid(SceneView& v) const {
@@ -185,7 +276,7 @@ void SceneBuilder::addGrid(SceneView& v) const {
 }
 
 void SceneBuilder::addStatic(SceneView& v) const {
-  if (style_.grid) addGrid(v);
+  if (style_.grid && !crowd()) addGrid(v);
   const int n = model_.objectCount();
   for (int q = 0; q < model_.obstacleCount(); ++q) {
     const ObstacleSpec& ob = model_.obstacles()[q];
@@ -202,8 +293,11 @@ void SceneBuilder::addStatic(SceneView& v) const {
     }
   }
   for (int k = 0; k < model_.fixedCount(); ++k) {
-    // A mesh's cover spheres are the controller's business: the mesh itself is drawn.
+    // A mesh's cover spheres are the controller's business: the mesh itself is drawn. A crowd's
+    // targets are not drawn (but the highlighted objects'): the colours say how far each object
+    // is from its own, and 800 translucent spheres hid the crowd and doubled a frame's time.
     if (model_.fixedOwner(k) >= 0 && model_.obstacles()[model_.fixedOwner(k)].isMesh()) continue;
+    if (k < n && crowd()) continue;
     Rgba c = k < n ? objectColour(k) : Rgba(0.55f, 0.55f, 0.58f, 1.0f);
     c(3) = k < n ? 0.28f : 0.9f;
     const Eigen::Vector3d center = model_.fixedCenter().row(k).transpose();
@@ -216,41 +310,111 @@ void SceneBuilder::addStatic(SceneView& v) const {
   }
   if (style_.ghost) {
     for (int i = 0; i < n; ++i) {
-      LineItem l{{}, objectColour(i), 1.5f};
-      l.colour(3) = 0.3f;
-      const int stride = std::max(1, tr_.samples() / kTrailPoints);
-      for (int s = 0; s < tr_.samples(); s += stride)
-        l.points.push_back(tr_.position(s).row(i).transpose().cast<float>());
-      l.points.push_back(tr_.position(tr_.samples() - 1).row(i).transpose().cast<float>());
-      v.lines.push_back(std::move(l));
+      Rgba c = crowd() ? Rgba(0.5f, 0.5f, 0.55f, 1.0f) : objectColour(i);
+      c(3) = crowd() ? 0.08f : 0.3f;
+      v.lines.push_back(path(tr_, i, 0, tr_.samples() - 1,
+                             crowd() ? kAllTrailPoints / n : kTrailPoints, c, 1.5f));
     }
   }
 }
 
 SceneView SceneBuilder::frame(double t, const CameraView& camera) const {
-  const int last = sampleBefore(t);
-  return compose(tr_, last, positionsAt(t), t,
+  return compose(tr_, sampleBefore(tr_, t), positionsAt(tr_, t), t,
                  report_.series.clearanceSolid.empty()
                      ? std::nullopt
                      : std::optional(report_.series.clearanceSolid.minimumUntil(t)),
-                 contacts_, camera);
+                 contacts_, camera, style_.highlight, false);
 }
 
 SceneView SceneBuilder::liveFrame(const Trajectory& live, const std::vector<ContactEvent>& contacts,
                                   std::optional<double> closestSoFar,
                                   const CameraView& camera) const {
   const int last = live.samples() - 1;
-  return compose(live, last, live.position(last), live.time[last], closestSoFar, &contacts, camera);
+  return compose(live, last, live.position(last), live.time[last], closestSoFar, &contacts, camera,
+                 style_.highlight, false);
+}
+
+// Each object's way over the last moments, fading out behind it, through positions at equal
+// times (so that a tail slides along with its object instead of jumping from sample to sample).
+void SceneBuilder::addTails(SceneView& v, const Trajectory& trail, const Points& x, double t,
+                            const std::vector<Rgba>& colours) const {
+  const int n = model_.objectCount();
+  const double from = std::max(trail.time.front(), t - kTailShare * model_.duration());
+  if (t - from <= 1e-9) return;
+  // Segments shared out among the tails: a larger crowd gets coarser ones, not a slower frame.
+  const int points = 1 + std::clamp(kTailSegments / n, 1, kTailSegment);
+  std::vector<std::pair<int, double>> at(points - 1);  // the sample before each point, its t
+  for (int k = 0; k + 1 < points; ++k) {
+    const double tk = from + (t - from) * k / (points - 1);
+    at[k] = {sampleBefore(trail, tk), tk};
+  }
+  for (int i = 0; i < n; ++i) {
+    LineItem l{{}, colours[i], 1.5f, true};
+    l.colour(3) = 0.8f;
+    l.points.reserve(points);
+    for (const auto& [s, tk] : at) l.points.push_back(positionAt(trail, s, tk, i).cast<float>());
+    l.points.push_back(x.row(i).transpose().cast<float>());
+    v.lines.push_back(std::move(l));
+  }
+}
+
+// The highlighted objects' paths, bold, and their names: so far, named where they are; or
+// (`wholePaths`) over the whole run, from a faint sphere where they started, named there. In a
+// crowd also their targets, in their colours.
+void SceneBuilder::addHighlights(SceneView& v, const Trajectory& trail, int last, const Points& x,
+                                 const std::vector<int>& highlight, bool wholePaths) const {
+  const int n = model_.objectCount();
+  for (size_t k = 0; k < highlight.size(); ++k) {
+    const int i = highlight[k];
+    if (i < 0 || i >= n) continue;
+    const Rgba c = crowd() ? highlightColour(static_cast<int>(k)) : objectColour(i);
+    LineItem l = path(trail, i, 0, wholePaths ? trail.samples() - 1 : last, kTrailPoints, c,
+                      crowd() ? 3.0f : 5.0f);
+    if (!wholePaths) l.points.push_back(x.row(i).transpose().cast<float>());
+    // Over the crowd, so that the path shows through it.
+    l.onTop = crowd();
+    v.lines.push_back(std::move(l));
+    const Eigen::Vector3d start = trail.position(0).row(i).transpose();
+    if (wholePaths) {
+      Rgba faint = c;
+      faint(3) = 0.45f;
+      v.spheres.push_back({start, model_.objectRadius()(i), faint});
+    }
+    if (!crowd()) continue;
+    Rgba target = c;
+    target(3) = 0.35f;
+    v.spheres.push_back(
+        {model_.targetCenter().row(i).transpose(), model_.targetRadius()(i), target});
+    if (style_.labels) {
+      v.labels.push_back({wholePaths ? start : Eigen::Vector3d(x.row(i).transpose()),
+                          model_.objectName(i), c, 14.0f, -14.0f, kObjectPriority, true});
+    }
+  }
 }
 
 SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points& x, double t,
                                 std::optional<double> closest,
-                                const std::vector<ContactEvent>* contacts,
-                                const CameraView& camera) const {
+                                const std::vector<ContactEvent>* contacts, const CameraView& camera,
+                                const std::vector<int>& highlight, bool wholePaths) const {
   SceneView v;
   v.camera = camera;
   addStatic(v);
   const int n = model_.objectCount();
+  std::vector<Rgba> colours(n);
+  int home = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!crowd()) {
+      colours[i] = objectColour(i);
+      continue;
+    }
+    const double p = progress(i, x.row(i).transpose());
+    home += p >= 1.0;
+    colours[i] = progressColour(p);
+  }
+  for (size_t k = 0; crowd() && k < highlight.size(); ++k) {
+    if (highlight[k] >= 0 && highlight[k] < n)
+      colours[highlight[k]] = highlightColour(static_cast<int>(k));
+  }
   // Trails share a budget of points: a crowd gets coarser trails, not a slower frame.
   const int stride =
       std::max({1, trail.samples() / kTrailPoints, trail.samples() * n / kAllTrailPoints});
@@ -261,27 +425,37 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
       v.meshes.push_back(
           {modelMeshes_[shape],
            modelTransform(p, trail.velocity(last).row(i).transpose(), model_.objectRadius()(i)),
-           objectColour(i)});
+           colours[i]});
     } else {
-      v.spheres.push_back({p, model_.objectRadius()(i), objectColour(i)});
+      v.spheres.push_back({p, model_.objectRadius()(i), colours[i]});
     }
     if (showObjectLabels())
-      v.labels.push_back(
-          {p, model_.objectName(i), objectColour(i), 14.0f, -14.0f, kObjectPriority});
-    if (style_.trails) {
-      LineItem l{{}, objectColour(i), 2.5f};
+      v.labels.push_back({p, model_.objectName(i), colours[i], 14.0f, -14.0f, kObjectPriority});
+    if (style_.trails && !crowd()) {
+      LineItem l{{}, colours[i], 2.5f};
       for (int s = 0; s <= last; s += stride)
         l.points.push_back(trail.position(s).row(i).transpose().cast<float>());
       l.points.push_back(p.cast<float>());
       v.lines.push_back(std::move(l));
     }
   }
+  if (style_.trails && crowd()) addTails(v, trail, x, t, colours);
+  addHighlights(v, trail, last, x, highlight, wholePaths);
   v.overlay.push_back("t = " + fixed(t, 2) + " s");
   v.overlay.push_back(std::string(toString(model_.controller())) + " controller, " +
                       toString(model_.avoidance()) + " avoidance" +
                       (style_.engine.empty() ? "" : ", " + style_.engine));
   if (closest)
     v.overlay.push_back("closest so far: " + fixed(*closest, 2) + " (surface to surface)");
+  if (crowd()) {
+    v.overlay.push_back(std::to_string(home) + " of " + std::to_string(n) +
+                        " objects in their targets");
+    v.colourBar.title = "progress to target";
+    for (int k = 0; k <= 24; ++k) v.colourBar.colours.push_back(progressColour(k / 24.0));
+    v.colourBar.low = "start";
+    v.colourBar.high = "arrived";
+    v.scaleBar = niceSpacing((hi_ - lo_).maxCoeff(), 6);
+  }
   if (contacts != nullptr) {
     std::string touching;
     int now = 0;
@@ -302,16 +476,69 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
   return v;
 }
 
+double SceneBuilder::posterTime() const {
+  int best = 0;
+  double tightest = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < tr_.samples(); ++s) {
+    const Trajectory::View x = tr_.position(s);
+    const double spread = (x.rowwise() - x.colwise().mean()).squaredNorm();
+    if (spread < tightest) tightest = spread, best = s;
+  }
+  return tr_.time[best];
+}
+
+std::vector<int> SceneBuilder::posterPaths() const {
+  const int n = model_.objectCount();
+  // The last to arrive, or, where some never did, the one that ended farthest from its target.
+  int first = 0;
+  double latest = -1.0;
+  for (int i = 0; i < n && static_cast<int>(report_.objects.size()) == n; ++i) {
+    const ObjectResult& o = report_.objects[i];
+    const double when =
+        o.timeToTarget ? *o.timeToTarget : model_.duration() + o.finalDistanceToTarget;
+    if (when > latest) latest = when, first = i;
+  }
+  const Trajectory::View start = tr_.position(0);
+  std::vector<int> chosen = {first};
+  Eigen::VectorXd nearest = (start.rowwise() - start.row(first)).rowwise().norm();
+  while (static_cast<int>(chosen.size()) < std::min(kPosterPaths, n)) {
+    Eigen::Index far;
+    nearest.maxCoeff(&far);
+    chosen.push_back(static_cast<int>(far));
+    nearest = nearest.cwiseMin((start.rowwise() - start.row(far)).rowwise().norm());
+  }
+  return chosen;
+}
+
 SceneView SceneBuilder::poster(const CameraView& camera) const {
-  SceneView v = frame(tr_.time.back(), camera);
-  v.overlay = {model_.name() + ": " + toString(model_.controller()) + " controller, " +
-               toString(model_.avoidance()) + " avoidance, t = 0 to " + fixed(tr_.time.back(), 1) +
-               " s"};
-  // Where each object started, as a small faint sphere.
-  for (int i = 0; i < model_.objectCount(); ++i) {
-    Rgba c = objectColour(i);
-    c(3) = 0.45f;
-    v.spheres.push_back({tr_.position(0).row(i).transpose(), model_.objectRadius()(i), c});
+  SceneView v;
+  if (!crowd()) {
+    v = frame(tr_.time.back(), camera);
+    v.overlay = {model_.name() + ": " + toString(model_.controller()) + " controller, " +
+                 toString(model_.avoidance()) + " avoidance, t = 0 to " +
+                 fixed(tr_.time.back(), 1) + " s"};
+    // Where each object started, as a small faint sphere.
+    for (int i = 0; i < model_.objectCount(); ++i) {
+      Rgba c = objectColour(i);
+      c(3) = 0.45f;
+      v.spheres.push_back({tr_.position(0).row(i).transpose(), model_.objectRadius()(i), c});
+    }
+  } else {
+    // The crowd where it is densest, and the whole paths of a few of its objects through it.
+    const double t = posterTime();
+    const std::vector<int> paths = style_.highlight.empty() ? posterPaths() : style_.highlight;
+    v = compose(tr_, sampleBefore(tr_, t), positionsAt(tr_, t), t, std::nullopt, nullptr, camera,
+                paths, true);
+    std::string names;
+    for (int i : paths) {
+      if (i >= 0 && i < model_.objectCount())
+        names += (names.empty() ? "" : ", ") + model_.objectName(i);
+    }
+    v.overlay = {model_.name() + ": " + toString(model_.controller()) + " controller, " +
+                     toString(model_.avoidance()) + " avoidance",
+                 "the crowd at t = " + fixed(t, 1) + " s, when closest together",
+                 "paths of " + names,
+                 "from start (faint) to target, 0 to " + fixed(tr_.time.back(), 1) + " s"};
   }
   if (contacts_ != nullptr && !contacts_->empty()) {
     v.alert = std::to_string(contacts_->size()) + " CONTACT" + (contacts_->size() > 1 ? "S" : "");
@@ -377,18 +604,16 @@ CameraView SceneBuilder::camera(const std::string& name, double t, double aspect
   return fit(c, aspect);
 }
 
-// Moves the camera along its view direction and sideways until the scene's bounding box fills
+// Moves the camera along its view direction and sideways until what it frames (framed_) fills
 // about 80% of the image and sits in its middle (a few rounds: perspective is not linear).
 CameraView SceneBuilder::fit(CameraView c, double aspect) const {
   const int h = 1000, w = static_cast<int>(std::lround(aspect * h));
   for (int round = 0; round < 6; ++round) {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d p((corner & 1) ? boxHi_(0) : boxLo_(0),
-                              (corner & 2) ? boxHi_(1) : boxLo_(1),
-                              (corner & 4) ? boxHi_(2) : boxLo_(2));
+    const Eigen::Matrix4d vp = viewProjection(c, w, h);
+    for (const Eigen::Vector3d& p : framed_) {
       double x, y;
-      if (!project(c, w, h, p, x, y)) {
+      if (!project(vp, w, h, p, x, y)) {
         x0 = -1e300;  // behind the camera: back off and measure again
         break;
       }

@@ -14,6 +14,15 @@
 
 namespace findpath {
 
+// A few dozen objects: a scene of more is a crowd. A crowd's frames show no names and no
+// targets, short fading tails instead of whole trails, each object coloured by its progress to
+// its target instead of by which it is, and are framed on where the objects go rather than on a
+// grid's box; highlighted objects keep their names, targets and whole paths.
+constexpr int kFewObjects = 40;
+inline bool isCrowd(int objects) {
+  return objects > kFewObjects;
+}
+
 // Which names a frame shows beside what it draws.
 enum class Labels {
   Auto,     // all for a few dozen things, the objects' for a few dozen objects, else none
@@ -23,12 +32,17 @@ enum class Labels {
 };
 
 struct SceneStyle {
-  bool trails = true;  // the path travelled so far
+  bool trails = true;  // the path travelled so far (a crowd: the last moments of it, fading)
   bool ghost = false;  // the whole path, faint
   bool labels = true;  // names beside what is drawn, as `names` says (L in the viewer)
   Labels names = Labels::Auto;
-  bool grid = true;    // ground grid and axes with tick labels
+  // Ground grid and axes with tick labels; a crowd has a scale bar instead, since a grid's box
+  // is larger than the crowd and would shrink it in the frame.
+  bool grid = true;
   std::string engine;  // shown in the overlay
+  // Objects whose path so far is drawn bold and named, in a colour of their own (a pick in the
+  // viewer, the poster's few paths through a crowd). Indices outside the model are ignored.
+  std::vector<int> highlight;
 };
 
 // A model's meshes (mesh obstacles, object models) put into a store, the renderer, and given back
@@ -61,8 +75,15 @@ class SceneBuilder {
   // so far, the smallest clearance so far if known.
   SceneView liveFrame(const Trajectory& live, const std::vector<ContactEvent>& contacts,
                       std::optional<double> closestSoFar, const CameraView& camera) const;
-  // The whole paths and the final state, like the paper's figures.
+  // The whole paths and the final state, like the paper's figures. A crowd's: the crowd at its
+  // most compact (posterTime), with the whole paths of a few of its objects (posterPaths).
   SceneView poster(const CameraView& camera) const;
+  // The sample time at which the objects are closest together (smallest mean squared distance
+  // to their centroid).
+  double posterTime() const;
+  // The objects whose paths a crowd's poster shows, unless the style names some: the last to
+  // arrive, then each the one whose start is farthest from those already chosen.
+  std::vector<int> posterPaths() const;
 
   // A named camera: iso, top, front, side, orbit (turning once per 40 s of t), or a view the
   // scenario defines; framed from the scene's bounds. Throws std::invalid_argument naming the
@@ -77,6 +98,11 @@ class SceneBuilder {
 
   // Colour of object i (its target shares it).
   static Rgba objectColour(int i);
+  // Colour of a crowd's object that has come this fraction of the way to its target (0 to 1).
+  static Rgba progressColour(double progress);
+  // Colour of the k-th highlighted object of a crowd: warm, apart from the progress colours.
+  static Rgba highlightColour(int k);
+  bool crowd() const { return isCrowd(model_.objectCount()); }
 
   // Trails and labels may be switched while showing.
   SceneStyle& style() { return style_; }
@@ -85,14 +111,18 @@ class SceneBuilder {
   void addStatic(SceneView& v) const;
   SceneView compose(const Trajectory& trail, int last, const Points& x, double t,
                     std::optional<double> closest, const std::vector<ContactEvent>* contacts,
-                    const CameraView& camera) const;
+                    const CameraView& camera, const std::vector<int>& highlight,
+                    bool wholePaths) const;
   CameraView fit(CameraView c, double aspect) const;
   void addGrid(SceneView& v) const;
+  void addTails(SceneView& v, const Trajectory& trail, const Points& x, double t,
+                const std::vector<Rgba>& colours) const;
+  void addHighlights(SceneView& v, const Trajectory& trail, int last, const Points& x,
+                     const std::vector<int>& highlight, bool wholePaths) const;
   bool showObjectLabels() const;
   bool showTargetLabels() const;
   bool showObstacleLabels() const;
-  Points positionsAt(double t) const;
-  int sampleBefore(double t) const;
+  double progress(int i, const Eigen::Vector3d& x) const;
 
   const Model& model_;
   std::vector<MeshHandle> obstacleMeshes_, modelMeshes_;  // by obstacle, by model
@@ -104,6 +134,9 @@ class SceneBuilder {
   Eigen::Vector3d lo_, hi_;                // bounds of everything drawn
   double spacing_ = 1.0, zSpacing_ = 1.0;  // grid spacing in x and y, tick spacing in z
   Eigen::Vector3d boxLo_, boxHi_;          // the grid's box: the bounds rounded out to ticks
+  // What the cameras frame: the grid's box's corners; a crowd's positions over the run, its
+  // targets and obstacles.
+  std::vector<Eigen::Vector3d> framed_;
 };
 
 }  // namespace findpath
