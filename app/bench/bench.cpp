@@ -264,6 +264,40 @@ BENCHMARK(renderFrames)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// Frames of the antipodal swap at 1280x720 drawn and read back, as `findpath render` draws
+// them (its iso camera, 30 frames per second of simulated time): the 800 swap's first 20 s with
+// every step kept, or 6 s of a 10,000 swap with every third (as render keeps them). Arguments:
+// n (800 or 10,000).
+void renderSwap(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  fp::SwarmSpec spec;
+  spec.count = n;
+  fp::Scenario sc = fp::sphereSwap(spec);
+  sc.duration = n <= 800 ? 20.0 : 6.0;
+  const fp::Model model(sc);
+  fp::ThreadPool pool(2);
+  const fp::Trajectory tr = fp::runRk4(model, {n <= 800 ? 1 : 3, &pool});
+  const fp::Report rep = fp::analyse(model, tr);
+  const fp::SceneBuilder scene(model, tr, rep, nullptr, {}, {});
+  std::unique_ptr<fp::GlContext> ctx = fp::makeHeadlessContext("osmesa");
+  fp::Renderer renderer([&](const char* name) { return ctx->proc(name); }, 1280, 720);
+  const fp::CameraView camera = scene.camera("iso");
+  const int frames = static_cast<int>(model.duration() * 30.0);
+  int k = 0;
+  for (auto _ : state) {
+    renderer.draw(scene.frame((k++ % frames) / 30.0, camera));
+    benchmark::DoNotOptimize(renderer.readBack().rgb.data());
+  }
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
+}
+BENCHMARK(renderSwap)
+    ->ArgName("n")
+    ->Arg(800)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // The whole Example 1 job as a user runs it: Bullet, 1200 frames at 1280x720 to PNG, the H.264
 // video and the poster (`findpath render assets/scenarios/example1.json`).
 void renderJobExample1(benchmark::State& state) {
