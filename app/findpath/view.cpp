@@ -44,7 +44,13 @@ struct ViewOptions {
   std::string screenshot;  // PNG of the last frame
   std::string keys;        // KEY@FRAME,... pressed at those frames
   std::vector<std::pair<int, int>> script;  // the keys parsed: (frame, GLFW key)
-  std::string report;                       // JSON of the end state (for tests)
+  std::string clicks;                       // X:Y@FRAME,... left clicks at those pixels
+  struct Click {
+    int frame;
+    double x, y;  // framebuffer pixels, x right, y down (as --report gives the objects')
+  };
+  std::vector<Click> clickScript;  // the clicks parsed
+  std::string report;              // JSON of the end state (for tests)
   bool quiet = false;
 };
 
@@ -55,6 +61,9 @@ constexpr double kFrameSeconds = 1.0 / 60.0;  // a scripted frame's wall time
 constexpr double kFrameBudget = 0.05, kLeastPhysics = 0.002, kMostPhysics = 0.025;
 constexpr int kMostSubsteps = 1 << 16;  // in one chunk, for scenes whose substeps cost nothing
 constexpr int kPanelWidth = 340;        // the side panel and its margins, pixels
+// A click picks the object under it, or failing that the nearest within this many pixels of its
+// outline (a crowd's spheres are a few pixels across); a press that moves farther is a drag.
+constexpr double kPickSlack = 6.0, kDragPixels = 5.0;
 
 // The part of a window of this width the scene is drawn in: beside the panel, where there is
 // room for both.
@@ -140,6 +149,12 @@ class Viewer {
   int run();
   void key(int key);
   void zoom(double steps) { distance_ *= std::pow(0.9, steps); }
+  // The left button pressed or let go at (x, y), framebuffer pixels: a click (no drag
+  // between) picks what is under it.
+  void mouse(bool down, double x, double y);
+  // A scripted click: on the scene as mouse() takes it; on the panel given to Dear ImGui as its
+  // mouse over three frames (move, press, release), as a person's click reaches it.
+  void click(int frame, double x, double y);
 
  private:
   void load();
@@ -149,7 +164,15 @@ class Viewer {
   void stepTo(double t, bool sampled = true);
   void sample();
   void panel();
+  // An InputDouble, its frame's pixels kept for --report.
+  bool input(const std::string& label, double* value);
+  void pickedPanel(bool& changed);
+  // The object whose sphere is under pixel (x, y) of the scene, the nearest to the eye; else
+  // the one whose outline is nearest, within kPickSlack; else -1.
+  int objectAt(double x, double y) const;
   CameraView camera() const;
+  // The pixels of the scene beside the panel.
+  void sceneSize(int& width, int& height) const;
   void setView(const std::string& name);
 
   void makeRenderer(int width, int height);
@@ -175,6 +198,12 @@ class Viewer {
   double yaw_ = 0, pitch_ = 0.5, distance_ = 100, fov_ = 35;
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
+  int picked_ = -1;       // the object a click picked, or -1
+  bool pressed_ = false;  // the left button is down since (pressX_, pressY_)
+  double pressX_ = 0, pressY_ = 0;
+  // Dear ImGui's mouse at frames of a scripted click on the panel: position and button.
+  std::map<int, std::pair<ImVec2, bool>> panelMouse_;
+  std::vector<ViewerState::Control> controls_;  // the panel's, as last drawn
 };
 
 Viewer* viewerOf(GLFWwindow* w) {
@@ -187,6 +216,17 @@ void keyCallback(GLFWwindow* w, int key, int, int action, int) {
 
 void scrollCallback(GLFWwindow* w, double, double dy) {
   if (!ImGui::GetIO().WantCaptureMouse) viewerOf(w)->zoom(dy);
+}
+
+void mouseButtonCallback(GLFWwindow* w, int button, int action, int) {
+  if (button != GLFW_MOUSE_BUTTON_LEFT || ImGui::GetIO().WantCaptureMouse) return;
+  double x, y;
+  glfwGetCursorPos(w, &x, &y);
+  // Cursor positions are in screen coordinates; the scene's pixels are the framebuffer's.
+  int ww, wh, fw, fh;
+  glfwGetWindowSize(w, &ww, &wh);
+  glfwGetFramebufferSize(w, &fw, &fh);
+  viewerOf(w)->mouse(action == GLFW_PRESS, x * fw / std::max(ww, 1), y * fh / std::max(wh, 1));
 }
 
 void Viewer::load() {
@@ -227,6 +267,58 @@ void Viewer::restart(const Scenario& scenario) {
   // The new scene's physics costs what it costs: measured again from its first chunk.
   credit_ = substepCost_ = 0.0;
   chunkSubsteps_ = 10;
+}
+
+void Viewer::mouse(bool down, double x, double y) {
+  if (down) {
+    pressed_ = true, pressX_ = x, pressY_ = y;
+    return;
+  }
+  if (pressed_ && std::hypot(x - pressX_, y - pressY_) < kDragPixels) picked_ = objectAt(x, y);
+  pressed_ = false;
+}
+
+void Viewer::sceneSize(int& width, int& height) const {
+  int fw, fh;
+  window_.framebufferSize(fw, fh);
+  width = sceneWidth(std::max(fw, 16));
+  height = std::max(fh, 16);
+}
+
+void Viewer::click(int frame, double x, double y) {
+  int w, h;
+  sceneSize(w, h);
+  if (x < w) {
+    mouse(true, x, y);
+    mouse(false, x, y);
+    return;
+  }
+  const ImVec2 at(static_cast<float>(x), static_cast<float>(y));
+  panelMouse_[frame] = {at, false};
+  panelMouse_[frame + 1] = {at, true};
+  panelMouse_[frame + 2] = {at, false};
+}
+
+int Viewer::objectAt(double px, double py) const {
+  int w, h;
+  sceneSize(w, h);
+  if (!live_ || px < 0 || py < 0 || px >= w || py >= h) return -1;
+  const CameraView c = camera();
+  const Eigen::Matrix4d vp = viewProjection(c, w, h);
+  const Points& x = live_->session->data().x;
+  int hit = -1, near = -1;
+  double hitDepth = std::numeric_limits<double>::infinity(), nearGap = kPickSlack;
+  for (int i = 0; i < live_->model.objectCount(); ++i) {
+    const Eigen::Vector3d p = x.row(i).transpose();
+    double sx, sy;
+    if (!project(vp, w, h, p, sx, sy)) continue;
+    const double depth = (p - c.eye).norm();
+    const double r = live_->model.objectRadius()(i) * pixelsPerUnit(c, h, depth);
+    const double gap = std::hypot(sx - px, sy - py) - r;
+    if (gap <= 0 && depth < hitDepth) hit = i, hitDepth = depth;
+    if (gap > 0 && gap < nearGap) near = i, nearGap = gap;
+  }
+  return hit >= 0 ? hit : near;
 }
 
 void Viewer::makeRenderer(int width, int height) {
@@ -359,7 +451,52 @@ void Viewer::key(int key) {
   }
 }
 
+bool Viewer::input(const std::string& label, double* value) {
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  // Narrow enough that the label beside it is never cut at the panel's edge, and, for labels up
+  // to the length of the longest the panel writes for a name of six letters, as wide as the
+  // others.
+  const float labelWidth = std::max(ImGui::CalcTextSize("convergence of A00000").x,
+                                    ImGui::CalcTextSize(label.c_str()).x);
+  const float width = std::max(
+      60.0f, ImGui::GetContentRegionAvail().x - labelWidth - ImGui::GetStyle().ItemInnerSpacing.x);
+  ImGui::SetNextItemWidth(width);
+  const bool changed = ImGui::InputDouble(label.c_str(), value, 0.5, 2.0, "%.3g");
+  controls_.push_back({label, at.x, at.y, at.x + width, at.y + ImGui::GetFrameHeight()});
+  return changed;
+}
+
+// The picked object: what it is doing and its own parameters (its convergence may be set).
+void Viewer::pickedPanel(bool& changed) {
+  if (!live_ || picked_ < 0 || picked_ >= live_->model.objectCount()) {
+    if (live_ && isCrowd(live_->model.objectCount()))
+      ImGui::TextWrapped("Click an object to see it and its path.");
+    return;
+  }
+  const int i = picked_;
+  const Model& m = live_->model;
+  const RunData& d = live_->session->data();
+  const double distance = (d.x.row(i) - m.targetCenter().row(i)).norm();
+  ImGui::Separator();
+  ImGui::Text("%s (click elsewhere to let go)", m.objectName(i).c_str());
+  ImGui::Text("speed %s, %s from its target%s", fmt(d.v.row(i).norm()).c_str(),
+              fmt(distance).c_str(), distance <= m.targetRadius()(i) ? " (inside)" : "");
+  ImGui::Text("at (%s, %s, %s)", fmt(d.x(i, 0)).c_str(), fmt(d.x(i, 1)).c_str(),
+              fmt(d.x(i, 2)).c_str());
+  ImGui::Text("radius %s, mass %s, target %s of radius %s", fmt(m.objectRadius()(i)).c_str(),
+              fmt(m.mass()(i)).c_str(), m.fixedName(i).c_str(), fmt(m.targetRadius()(i)).c_str());
+  // The panel's parameters may be a reloaded file's that failed to start.
+  if (i >= static_cast<int>(params_.objects.size())) return;
+  ObjectSpec& o = params_.objects[i];
+  double c = o.convergence(0);
+  if (input("convergence of " + o.name, &c) && c > 0) {
+    o.convergence = Eigen::Vector3d::Constant(c);
+    changed = true;
+  }
+}
+
 void Viewer::panel() {
+  controls_.clear();
   int w, h;
   window_.framebufferSize(w, h);
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w - kPanelWidth + 10), 10), ImGuiCond_Always);
@@ -374,19 +511,34 @@ void Viewer::panel() {
   Scenario& sc = params_;
   bool changed = false;
   ImGui::Text("Parameters (a change restarts the run)");
-  changed |= ImGui::InputDouble("alpha", &sc.alpha, 0.5, 2.0, "%.3g");
-  changed |= ImGui::InputDouble("beta", &sc.beta, 0.5, 2.0, "%.3g");
-  for (ObjectSpec& o : sc.objects) {
-    if (&o - sc.objects.data() >= 12) {
-      ImGui::Text("(%zu more objects)", sc.objects.size() - 12);
-      break;
-    }
-    double c = o.convergence(0);
-    if (ImGui::InputDouble(("convergence " + o.name).c_str(), &c, 0.5, 2.0, "%.3g") && c > 0) {
-      o.convergence = Eigen::Vector3d::Constant(c);
+  changed |= input("alpha", &sc.alpha);
+  changed |= input("beta", &sc.beta);
+  if (isCrowd(static_cast<int>(sc.objects.size()))) {
+    // One control for the crowd; each object's own is the pick's.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const ObjectSpec& o : sc.objects)
+      lo = std::min(lo, o.convergence(0)), hi = std::max(hi, o.convergence(0));
+    double c = lo;
+    if (input("convergence, all " + std::to_string(sc.objects.size()), &c) && c > 0) {
+      for (ObjectSpec& o : sc.objects) o.convergence = Eigen::Vector3d::Constant(c);
       changed = true;
     }
+    if (hi > lo)
+      ImGui::TextWrapped("(they differ, up to %s: a change sets them all)", fmt(hi).c_str());
+  } else {
+    for (ObjectSpec& o : sc.objects) {
+      if (&o - sc.objects.data() >= 12) {
+        ImGui::Text("(%zu more objects)", sc.objects.size() - 12);
+        break;
+      }
+      double c = o.convergence(0);
+      if (input("convergence " + o.name, &c) && c > 0) {
+        o.convergence = Eigen::Vector3d::Constant(c);
+        changed = true;
+      }
+    }
   }
+  pickedPanel(changed);
   sc.alpha = std::max(0.0, sc.alpha);
   sc.beta = std::max(0.0, sc.beta);
   if (changed) restart(params_);
@@ -422,6 +574,7 @@ int Viewer::run() {
   glfwSetWindowUserPointer(window_.native(), this);
   glfwSetKeyCallback(window_.native(), keyCallback);
   glfwSetScrollCallback(window_.native(), scrollCallback);
+  glfwSetMouseButtonCallback(window_.native(), mouseButtonCallback);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
@@ -442,6 +595,9 @@ int Viewer::run() {
     window_.pollEvents();
     for (const auto& [at, k] : script) {
       if (at == frame) key(k);
+    }
+    for (const ViewOptions::Click& c : opt_.clickScript) {
+      if (c.frame == frame) click(frame, c.x, c.y);
     }
     if (frame % 10 == 0) {
       const long long m = mtimeOf(opt_.scenario);
@@ -504,15 +660,19 @@ int Viewer::run() {
     dragging_ = left || pan;
     lastX_ = mx, lastY_ = my;
 
-    int fw, fh;
+    int fw, fh, sw, sh;
     window_.framebufferSize(fw, fh);
     fw = std::max(fw, 16), fh = std::max(fh, 16);
-    if (!renderer_ || sceneWidth(fw) != rw || fh != rh) {
-      makeRenderer(sceneWidth(fw), fh);
-      rw = sceneWidth(fw), rh = fh;
+    sceneSize(sw, sh);
+    if (!renderer_ || sw != rw || sh != rh) {
+      makeRenderer(sw, sh);
+      rw = sw, rh = sh;
     }
     SceneView view;
     if (live_) {
+      if (picked_ >= live_->model.objectCount()) picked_ = -1;
+      live_->scene->style().highlight =
+          picked_ >= 0 ? std::vector<int>{picked_} : std::vector<int>{};
       view = live_->scene->liveFrame(live_->trail, live_->session->contacts(), live_->closest,
                                      camera());
       view.overlay.push_back(
@@ -523,7 +683,7 @@ int Viewer::run() {
           "   F1: help");
       if (help_) {
         for (const char* line :
-             {"drag: orbit   right/middle drag: pan   wheel: zoom",
+             {"drag: orbit   right/middle drag: pan   wheel: zoom   click: pick an object",
               "space: pause   right arrow: one step   R: restart   +/-: speed",
               "T: trails   L: labels   C: controller   A: avoidance   V: next view",
               "P: screenshot   Esc: quit"}) {
@@ -538,6 +698,11 @@ int Viewer::run() {
     renderer_->present(fw, fh, rw);
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    // A scripted click on the panel, over the mouse the backend has just read.
+    if (const auto it = panelMouse_.find(frame); it != panelMouse_.end()) {
+      ImGui::GetIO().MousePos = it->second.first;
+      ImGui::GetIO().MouseDown[0] = it->second.second;
+    }
     ImGui::NewFrame();
     panel();
     ImGui::Render();
@@ -576,10 +741,25 @@ int Viewer::run() {
       for (int i = 0; i < live_->model.objectCount(); ++i) {
         ViewerState::Object o{live_->model.objectName(i)};
         o.visible = project(c, rw, rh, x.row(i).transpose(), o.pixelX, o.pixelY);
+        o.depth = (x.row(i).transpose() - c.eye).norm();
+        o.convergence = live_->model.convergence()(i, 0);
         state.objects.push_back(o);
       }
       state.contacts = static_cast<long long>(live_->session->contacts().size());
+      if (picked_ >= 0) {
+        const Model& m = live_->model;
+        const RunData& d = live_->session->data();
+        state.picked =
+            ViewerState::Picked{m.objectName(picked_),
+                                d.v.row(picked_).norm(),
+                                (d.x.row(picked_) - m.targetCenter().row(picked_)).norm(),
+                                m.convergence()(picked_, 0),
+                                m.objectRadius()(picked_),
+                                m.mass()(picked_),
+                                m.targetRadius()(picked_)};
+      }
     }
+    state.controls = controls_;
     writeFileAtomic(opt_.report, viewerStateJson(state));
   }
   if (!opt_.quiet) {
@@ -620,6 +800,29 @@ std::vector<std::pair<int, int>> parseKeys(const std::string& text) {
   return script;
 }
 
+// --clicks: X:Y@FRAME,..., left clicks at framebuffer pixels, so that tests pick objects and
+// press the panel's buttons as a person does.
+std::vector<ViewOptions::Click> parseClicks(const std::string& text) {
+  std::vector<ViewOptions::Click> clicks;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    ViewOptions::Click c{};
+    char colon = 0, at = 0, rest = 0;
+    std::istringstream in(item);
+    if (!(in >> c.x >> colon >> c.y >> at >> c.frame) || colon != ':' || at != '@' ||
+        (in >> rest) || c.x < 0 || c.y < 0 || c.frame < 0 || !std::isfinite(c.x) ||
+        !std::isfinite(c.y)) {
+      throw UsageError("--clicks",
+                       "expected X:Y@FRAME with X and Y pixels of the window and FRAME a frame "
+                       "number, got \"" +
+                           item + "\"");
+    }
+    clicks.push_back(c);
+  }
+  return clicks;
+}
+
 // A file the viewer will write must have a folder to go to, found before a window opens.
 void requireFolderFor(const std::string& file, const char* option) {
   if (file.empty()) return;
@@ -648,8 +851,15 @@ int runViewer(ViewOptions options) {
   requireFolderFor(options.screenshot, "--screenshot");
   requireFolderFor(options.report, "--report");
   options.script = parseKeys(options.keys);
+  options.clickScript = parseClicks(options.clicks);
   if (options.frames > 0) {
     // Scripts that would not do what they say.
+    for (const ViewOptions::Click& c : options.clickScript) {
+      if (c.frame >= options.frames) {
+        std::cerr << "findpath: warning: --clicks: a click at frame " << c.frame
+                  << " lies past the last frame (" << options.frames - 1 << "): it is never made\n";
+      }
+    }
     for (const auto& [at, key] : options.script) {
       if (at >= options.frames) {
         std::cerr << "findpath: warning: --keys: a key at frame " << at
@@ -698,6 +908,9 @@ Command addView(CLI::App& app) {
   vwc->add_option("--screenshot", vw.screenshot, "Write the last frame to this PNG");
   vwc->add_option("--keys", vw.keys,
                   "Press keys at frames: KEY@FRAME,... (space right R + - T L C A V P F1 Esc)");
+  vwc->add_option("--clicks", vw.clicks,
+                  "Click the left button at window pixels at frames: X:Y@FRAME,... (a click on "
+                  "an object picks it)");
   vwc->add_option("--report", vw.report, "Write the end state as JSON");
   vwc->add_flag("-q,--quiet", vw.quiet, "Print nothing but errors");
   return {vwc, [options] { return runViewer(*options); }};

@@ -141,14 +141,138 @@ TEST_CASE("view: a script that would not do what it says is warned about", "[cli
   const auto dir = freshDir("findpath_cli_view_warn");
   std::filesystem::create_directories(dir);
   const Result r = runUnderX(
-      "assets/scenarios/example1.json --frames 20 --keys R@30,Esc@10 "
+      "assets/scenarios/example1.json --frames 20 --keys R@30,Esc@10 --clicks 5:5@25 "
       "--screenshot '" +
       (dir / "shot.png").string() + "' --report '" + (dir / "state.json").string() + "'");
   CHECK(r.code == 0);
   CHECK_THAT(r.err, Catch::Contains("--keys: a key at frame 30 lies past the last frame (19)"));
   CHECK_THAT(r.err, Catch::Contains("--keys: Esc at frame 10 ends the run before frame 20"));
+  CHECK_THAT(r.err, Catch::Contains("--clicks: a click at frame 25 lies past the last frame (19)"));
   // The shot is the frame Esc ended on.
   CHECK(std::filesystem::file_size(dir / "shot.png") > 10000);
   const auto state = nlohmann::json::parse(readText(dir / "state.json"));
   CHECK(state["frames"] == 11);
+}
+
+namespace {
+
+// The window's screenshot as raw RGB (through ffmpeg's PNG reader: no image library here).
+std::string screenshotPixels(const std::filesystem::path& png) {
+  const std::string raw = png.string() + ".rgb";
+  REQUIRE(std::system(("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" +
+                       raw + "'")
+                          .c_str()) == 0);
+  return readText(raw);
+}
+
+// The visible object nearest the eye in a report: nothing stands in front of it.
+const nlohmann::json& frontObject(const nlohmann::json& state) {
+  const nlohmann::json* best = nullptr;
+  for (const auto& o : state["objects"]) {
+    if (o["visible"] == true && (!best || o["depth"] < (*best)["depth"])) best = &o;
+  }
+  REQUIRE(best != nullptr);
+  return *best;
+}
+
+std::string clickAt(double x, double y, int frame) {
+  return std::to_string(static_cast<int>(x)) + ":" + std::to_string(static_cast<int>(y)) + "@" +
+         std::to_string(frame);
+}
+
+// A swap of 100 objects (a crowd) written into dir.
+std::filesystem::path crowdScenario(const std::filesystem::path& dir) {
+  const auto file = dir / "swap100.json";
+  REQUIRE(run("generate sphere-swap --count 100 -q --out '" + file.string() + "'").code == 0);
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "view: in a crowd a click picks the object under the mouse, shows it and draws it in its "
+    "own colour, and a click on nothing lets it go",
+    "[cli][view][crowd]") {
+  const auto dir = freshDir("findpath_cli_view_pick");
+  std::filesystem::create_directories(dir);
+  const auto file = "'" + crowdScenario(dir).string() + "'";
+  // Scripted runs are the same run: where the first shows an object after 30 frames, the
+  // second clicks at frame 30, before it steps.
+  const auto before = viewerReport(file + " --frames 30", dir, "before.json");
+  CHECK(before["picked"].is_null());
+  const auto& front = frontObject(before);
+  const std::string name = front["name"];
+  const auto shot = dir / "picked.png";
+  const auto picked = viewerReport(file + " --frames 31 --clicks " +
+                                       clickAt(front["pixel"][0], front["pixel"][1], 30) +
+                                       " --screenshot '" + shot.string() + "'",
+                                   dir, "picked.json");
+  REQUIRE(picked["picked"].is_object());
+  CHECK(picked["picked"]["name"] == name);
+  CHECK(picked["picked"]["speed"].get<double>() > 0);
+  CHECK(picked["picked"]["distance_to_target"].get<double>() > 3.0);
+  CHECK(picked["picked"]["convergence"] == 6.0);
+  CHECK(picked["picked"]["radius"] == 1.5);
+  CHECK(picked["picked"]["target_radius"] == 3.0);
+  // The pick is drawn in the first highlight colour, red, where the crowd is purple.
+  const std::string pixels = screenshotPixels(shot);
+  const int w = picked["width"];
+  for (const auto& o : picked["objects"]) {
+    if (o["name"] != name) continue;
+    const int x = static_cast<int>(o["pixel"][0].get<double>());
+    const int y = static_cast<int>(o["pixel"][1].get<double>());
+    const auto* p = reinterpret_cast<const unsigned char*>(pixels.data()) + 3 * (y * w + x);
+    INFO(name << " at " << x << "," << y << ": " << int(p[0]) << " " << int(p[1]) << " "
+              << int(p[2]));
+    CHECK(p[0] > p[1] + 40);
+    CHECK(p[0] > p[2] + 40);
+  }
+  // The panel names it and offers its own convergence.
+  bool own = false;
+  for (const auto& c : picked["controls"]) own |= c["label"] == "convergence of " + name;
+  CHECK(own);
+  // A click on the empty corner lets it go.
+  const auto gone = viewerReport(file + " --frames 40 --clicks " +
+                                     clickAt(front["pixel"][0], front["pixel"][1], 30) + "," +
+                                     clickAt(5, 400, 35),
+                                 dir, "gone.json");
+  CHECK(gone["picked"].is_null());
+}
+
+TEST_CASE(
+    "view: a crowd's panel has one convergence control for all its objects, and its + sets "
+    "every one",
+    "[cli][view][crowd]") {
+  const auto dir = freshDir("findpath_cli_view_all");
+  std::filesystem::create_directories(dir);
+  const auto file = "'" + crowdScenario(dir).string() + "'";
+  const auto before = viewerReport(file + " --frames 5", dir, "before.json");
+  std::vector<std::string> labels;
+  for (const auto& c : before["controls"]) labels.push_back(c["label"]);
+  CHECK(labels == std::vector<std::string>{"alpha", "beta", "convergence, all 100"});
+  // InputDouble's + is the square button at the right end of its frame.
+  const auto& rect = before["controls"][2]["rect"];
+  const double x1 = rect[2], y0 = rect[1], y1 = rect[3];
+  const auto after = viewerReport(
+      file + " --frames 20 --clicks " + clickAt(x1 - 0.5 * (y1 - y0), 0.5 * (y0 + y1), 5), dir,
+      "after.json");
+  CHECK(after["restarts"] == 1);
+  for (const auto& o : after["objects"]) CHECK(o["convergence"] == 6.5);
+}
+
+TEST_CASE("view: a small scene keeps a row per object, and a click picks there too",
+          "[cli][view]") {
+  const auto dir = freshDir("findpath_cli_view_small");
+  std::filesystem::create_directories(dir);
+  const auto before = viewerReport("assets/scenarios/example1.json --frames 10", dir, "a.json");
+  std::vector<std::string> labels;
+  for (const auto& c : before["controls"]) labels.push_back(c["label"]);
+  CHECK(labels == std::vector<std::string>{"alpha", "beta", "convergence A1", "convergence A2",
+                                           "convergence A3"});
+  const auto& a2 = before["objects"][1];
+  const auto picked = viewerReport("assets/scenarios/example1.json --frames 11 --clicks " +
+                                       clickAt(a2["pixel"][0], a2["pixel"][1], 10),
+                                   dir, "b.json");
+  REQUIRE(picked["picked"].is_object());
+  CHECK(picked["picked"]["name"] == "A2");
 }

@@ -194,11 +194,29 @@ std::string viewerStateJson(const ViewerState& s) {
               {"width", s.width},      {"height", s.height},    {"scene_width", s.sceneWidth}};
   if (s.running) {
     for (const ViewerState::Object& o : s.objects) {
-      doc["objects"].push_back(
-          {{"name", o.name}, {"pixel", {o.pixelX, o.pixelY}}, {"visible", o.visible}});
+      doc["objects"].push_back({{"name", o.name},
+                                {"pixel", {o.pixelX, o.pixelY}},
+                                {"visible", o.visible},
+                                {"depth", o.depth},
+                                {"convergence", o.convergence}});
     }
     doc["contacts"] = s.contacts;
   }
+  if (s.picked) {
+    const ViewerState::Picked& p = *s.picked;
+    doc["picked"] = {{"name", p.name},
+                     {"speed", p.speed},
+                     {"distance_to_target", p.distanceToTarget},
+                     {"convergence", p.convergence},
+                     {"radius", p.radius},
+                     {"mass", p.mass},
+                     {"target_radius", p.targetRadius}};
+  } else {
+    doc["picked"] = nullptr;
+  }
+  doc["controls"] = json::array();
+  for (const ViewerState::Control& c : s.controls)
+    doc["controls"].push_back({{"label", c.label}, {"rect", {c.x0, c.y0, c.x1, c.y1}}});
   return doc.dump(2) + "\n";
 }
 

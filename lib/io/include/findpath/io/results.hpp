@@ -58,6 +58,20 @@ struct ViewerState {
     std::string name;
     double pixelX = 0, pixelY = 0;  // where the camera shows its centre
     bool visible = false;
+    double depth = 0;        // its centre's distance from the eye, scene units
+    double convergence = 0;  // rho_i as the panel has set it
+  };
+  // The object a click picked, as the panel shows it.
+  struct Picked {
+    std::string name;
+    double speed = 0, distanceToTarget = 0;  // units per second; centre to target centre
+    double convergence = 0, radius = 0, mass = 0, targetRadius = 0;
+  };
+  // A control of the panel: its label and the pixels of its frame (window pixels, x right,
+  // y down), without the label beside it.
+  struct Control {
+    std::string label;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   };
   int frames = 0, restarts = 0;
   int width = 0, height = 0;  // the window's, pixels
@@ -68,6 +82,8 @@ struct ViewerState {
   bool running = false;  // a run is loaded: objects and contacts below are known
   std::vector<Object> objects;
   long long contacts = 0;
+  std::optional<Picked> picked;
+  std::vector<Control> controls;
 };
 std::string viewerStateJson(const ViewerState& state);
 
