@@ -220,26 +220,15 @@ BENCHMARK(bulletSubsteps)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Frames at 1280x720 drawn and read back, walking through the run at 30 frames per second of
-// simulated time. Arguments: egl (0 OSMesa, 1 EGL surfaceless), n (3 = Example 1, else the
-// random swarm's first 2 s).
-void renderFrames(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(1));
-  fp::Model model = example1();
-  if (n != 3) {
-    fp::SwarmSpec spec;
-    spec.count = n;
-    fp::Scenario sc = fp::randomSwarm(spec);
-    sc.duration = 2.0;
-    model = fp::Model(sc);
-  }
-  fp::ThreadPool pool(2);
-  const fp::Trajectory tr = fp::runRk4(model, {1, &pool});
+// Frames of a run at 1280x720 drawn and read back from its iso camera, walking through the run
+// at 30 frames per second of simulated time.
+void drawFrames(benchmark::State& state, const fp::Model& model, const fp::Trajectory& tr,
+                const char* gl) {
   const fp::Report rep = fp::analyse(model, tr);
   const fp::SceneBuilder scene(model, tr, rep, nullptr, {}, {});
   std::unique_ptr<fp::GlContext> ctx;
   try {
-    ctx = fp::makeHeadlessContext(state.range(0) ? "egl" : "osmesa");
+    ctx = fp::makeHeadlessContext(gl);
   } catch (const fp::ContextError& e) {
     state.SkipWithError(e.what());
     return;
@@ -255,6 +244,22 @@ void renderFrames(benchmark::State& state) {
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
 }
+
+// Arguments: egl (0 OSMesa, 1 EGL surfaceless), n (3 = Example 1, else the random swarm's first
+// 2 s).
+void renderFrames(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  fp::Model model = example1();
+  if (n != 3) {
+    fp::SwarmSpec spec;
+    spec.count = n;
+    fp::Scenario sc = fp::randomSwarm(spec);
+    sc.duration = 2.0;
+    model = fp::Model(sc);
+  }
+  fp::ThreadPool pool(2);
+  drawFrames(state, model, fp::runRk4(model, {1, &pool}), state.range(0) ? "egl" : "osmesa");
+}
 BENCHMARK(renderFrames)
     ->ArgNames({"egl", "n"})
     ->Args({0, 3})
@@ -264,10 +269,9 @@ BENCHMARK(renderFrames)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Frames of the antipodal swap at 1280x720 drawn and read back, as `findpath render` draws
-// them (its iso camera, 30 frames per second of simulated time): the 800 swap's first 20 s with
-// every step kept, or 6 s of a 10,000 swap with every third (as render keeps them). Arguments:
-// n (800 or 10,000).
+// The antipodal swap, as `findpath render` draws it: the 800 swap's first 20 s with every step
+// kept, or 6 s of a 10,000 swap with every third (as render keeps them). Arguments: n (800 or
+// 10,000).
 void renderSwap(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   fp::SwarmSpec spec;
@@ -276,20 +280,7 @@ void renderSwap(benchmark::State& state) {
   sc.duration = n <= 800 ? 20.0 : 6.0;
   const fp::Model model(sc);
   fp::ThreadPool pool(2);
-  const fp::Trajectory tr = fp::runRk4(model, {n <= 800 ? 1 : 3, &pool});
-  const fp::Report rep = fp::analyse(model, tr);
-  const fp::SceneBuilder scene(model, tr, rep, nullptr, {}, {});
-  std::unique_ptr<fp::GlContext> ctx = fp::makeHeadlessContext("osmesa");
-  fp::Renderer renderer([&](const char* name) { return ctx->proc(name); }, 1280, 720);
-  const fp::CameraView camera = scene.camera("iso");
-  const int frames = static_cast<int>(model.duration() * 30.0);
-  int k = 0;
-  for (auto _ : state) {
-    renderer.draw(scene.frame((k++ % frames) / 30.0, camera));
-    benchmark::DoNotOptimize(renderer.readBack().rgb.data());
-  }
-  state.counters["frames/s"] =
-      benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
+  drawFrames(state, model, fp::runRk4(model, {n <= 800 ? 1 : 3, &pool}), "osmesa");
 }
 BENCHMARK(renderSwap)
     ->ArgName("n")

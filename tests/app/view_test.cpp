@@ -29,6 +29,15 @@ nlohmann::json viewerReport(const std::string& args, const std::filesystem::path
   return nlohmann::json::parse(readText(dir / name));
 }
 
+// The window's screenshot as raw RGB (through ffmpeg's PNG reader: no image library here).
+std::string screenshotPixels(const std::filesystem::path& png) {
+  const std::string raw = png.string() + ".rgb";
+  REQUIRE(std::system(("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" +
+                       raw + "'")
+                          .c_str()) == 0);
+  return readText(raw);
+}
+
 }  // namespace
 
 TEST_CASE("view: a scripted window shows the objects where the camera projects them",
@@ -49,12 +58,7 @@ TEST_CASE("view: a scripted window shows the objects where the camera projects t
   REQUIRE(png.size() > 10000);
   CHECK(png.substr(1, 3) == "PNG");
   const char* dominant[3] = {"blue", "red", "green"};
-  // Decode through ffmpeg's PNG reader into raw RGB, so this test needs no image library.
-  const std::string raw = (dir / "shot.rgb").string();
-  REQUIRE(std::system(("ffmpeg -v error -y -i '" + (dir / "shot.png").string() +
-                       "' -f rawvideo -pix_fmt rgb24 '" + raw + "'")
-                          .c_str()) == 0);
-  const std::string pixels = readText(raw);
+  const std::string pixels = screenshotPixels(dir / "shot.png");
   const int w = state["width"], h = state["height"];
   REQUIRE(pixels.size() == static_cast<size_t>(w) * h * 3);
   for (int i = 0; i < 3; ++i) {
@@ -155,15 +159,6 @@ TEST_CASE("view: a script that would not do what it says is warned about", "[cli
 }
 
 namespace {
-
-// The window's screenshot as raw RGB (through ffmpeg's PNG reader: no image library here).
-std::string screenshotPixels(const std::filesystem::path& png) {
-  const std::string raw = png.string() + ".rgb";
-  REQUIRE(std::system(("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" +
-                       raw + "'")
-                          .c_str()) == 0);
-  return readText(raw);
-}
 
 // The visible object nearest the eye in a report: nothing stands in front of it.
 const nlohmann::json& frontObject(const nlohmann::json& state) {
