@@ -221,9 +221,9 @@ BENCHMARK(bulletSubsteps)
     ->UseRealTime();
 
 // Frames of a run at 1280x720 drawn and read back from its iso camera, walking through the run
-// at 30 frames per second of simulated time.
+// at 30 frames per second of simulated time, every `stride`-th frame, round and round.
 void drawFrames(benchmark::State& state, const fp::Model& model, const fp::Trajectory& tr,
-                const char* gl) {
+                const char* gl, int stride = 1) {
   const fp::Report rep = fp::analyse(model, tr);
   const fp::SceneBuilder scene(model, tr, rep, nullptr, {}, {});
   std::unique_ptr<fp::GlContext> ctx;
@@ -238,7 +238,7 @@ void drawFrames(benchmark::State& state, const fp::Model& model, const fp::Traje
   const int frames = static_cast<int>(model.duration() * 30.0);
   int k = 0;
   for (auto _ : state) {
-    renderer.draw(scene.frame((k++ % frames) / 30.0, camera));
+    renderer.draw(scene.frame((stride * k++ % frames) / 30.0, camera));
     benchmark::DoNotOptimize(renderer.readBack().rgb.data());
   }
   state.counters["frames/s"] =
@@ -270,8 +270,9 @@ BENCHMARK(renderFrames)
     ->UseRealTime();
 
 // The antipodal swap, as `findpath render` draws it: the 800 swap's first 20 s with every step
-// kept, or 6 s of a 10,000 swap with every third (as render keeps them). Arguments: n (800 or
-// 10,000).
+// kept, or 6 s of a 10,000 swap with every third (as render keeps them), every 7th frame so
+// that a short measurement sees the whole of it (the rush in, the crush, the way out).
+// Arguments: n (800 or 10,000).
 void renderSwap(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   fp::SwarmSpec spec;
@@ -280,7 +281,7 @@ void renderSwap(benchmark::State& state) {
   sc.duration = n <= 800 ? 20.0 : 6.0;
   const fp::Model model(sc);
   fp::ThreadPool pool(2);
-  drawFrames(state, model, fp::runRk4(model, {n <= 800 ? 1 : 3, &pool}), "osmesa");
+  drawFrames(state, model, fp::runRk4(model, {n <= 800 ? 1 : 3, &pool}), "osmesa", 7);
 }
 BENCHMARK(renderSwap)
     ->ArgName("n")
