@@ -107,12 +107,16 @@ std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file
                                const SceneStyle& style) {
   auto live = std::make_unique<Live>(scenario, file);
   // The RK4 reference's cost grows with the pair terms of a call (n^2 for the global L): for a
-  // large scene only its start is run (about two seconds' worth of pair terms at most).
+  // large scene only its start is run, a budget of pair terms (a fraction of a second at a few
+  // hundred million a second; a 10,000-object swap's whole reference took minutes).
+  constexpr double kReferenceTerms = 4e8;
   RunData start(live->model, &pool);
   start.evaluateState();
   const double terms = static_cast<double>(start.now.pairTerms) * 4.0 * stepCount(live->model);
-  const double until =
-      terms > 4e9 ? std::max(live->model.step(), live->model.duration() * 4e9 / terms) : 0.0;
+  const double until = terms > kReferenceTerms
+                           ? std::max(live->model.step(),
+                                      live->model.duration() * kReferenceTerms / terms)
+                           : 0.0;
   live->reference = runRk4(live->model, {1, &pool, until});
   BulletOptions bo;
   bo.clearanceQueries = false;
