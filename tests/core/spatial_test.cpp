@@ -3,6 +3,8 @@
 
 #include "findpath/core/spatial.hpp"
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -65,4 +67,43 @@ TEST_CASE("Neighbour lists hold exactly the pairs within reach plus skin, in asc
   CHECK(missing == 0);
   CHECK(extra == 0);
   CHECK(listed > 20 * n);  // dense: the groups of four were exercised
+}
+
+TEST_CASE("The grids take any cell size and any points: no overflow, no endless loop",
+          "[spatial][errors]") {
+  // Issue 26: a cell of 1e-300 over a planar box (one axis of extent 0) gave a grid of billions
+  // of cells (SIGSEGV), and a point that was not finite made the cell size NaN (an endless loop).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Points planar(3, 3);
+  planar << 200, 90, 200, 150, 50, 200, 100, 90, 200;
+  Points strange = planar;
+  strange(1, 0) = nan;
+  strange(2, 2) = inf;
+  for (const Points* x : {&planar, &strange}) {
+    for (double cell : {1e-300, 1e-200, 1e-9, 4.0, 1e300, inf, nan, 0.0, -1.0}) {
+      INFO("cell " << cell << (x == &strange ? ", points not finite" : ""));
+      CellGrid grid;
+      grid.build(*x, cell);
+      CHECK(grid.cell() > 0.0);
+      CHECK(std::isfinite(grid.cell()));
+      REQUIRE(grid.order().size() == 3u);
+      std::vector<std::pair<int, int>> runs;
+      // Every point lies in the grid, and the finite ones within a cell of each other find
+      // each other (a cell too small is enlarged, never the contract broken).
+      for (int i = 0; i < 3; ++i) {
+        grid.neighbourRuns(i, runs);
+        int found = 0;
+        for (const auto& [b, e] : runs) found += e - b;
+        CHECK(found >= 1);
+      }
+      SphereGrid spheres;
+      spheres.build(*x, Eigen::VectorXd::Constant(3, 5.0), cell);
+      int count = 0;
+      spheres.candidates(Eigen::Vector3d(nan, 0, 0), count);
+      CHECK(count == 0);
+      spheres.candidates(Eigen::Vector3d(inf, -inf, 0), count);
+      CHECK(count == 0);
+    }
+  }
 }

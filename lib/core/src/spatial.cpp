@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "records_simd.hpp"
 
@@ -9,34 +10,76 @@ namespace findpath {
 
 namespace {
 
-// A cell size no smaller than `cell` for which the box [lo, hi] has at most `most` cells.
-double fitCell(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell, double most) {
-  const Eigen::Vector3d extent = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-9));
-  for (;;) {
-    const double cells = std::ceil(extent(0) / cell + 1) * std::ceil(extent(1) / cell + 1) *
-                         std::ceil(extent(2) / cell + 1);
-    if (cells <= most) return cell;
-    cell *= std::cbrt(cells / most) * 1.01;
+// The extent of [lo, hi] along each axis, where it is a finite number >= 0 (else 0: the box of
+// points that are not all finite, on which the run stops, still gets a grid).
+Eigen::Vector3d extentOf(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Eigen::Vector3d e = hi - lo;
+  for (int a = 0; a < 3; ++a) {
+    if (!(e(a) >= 0.0 && e(a) <= std::numeric_limits<double>::max())) e(a) = 0.0;
   }
+  return e;
+}
+
+// The box [lo, hi] made finite: an axis whose bounds are not both finite numbers (points that are
+// not all finite: the run stops on them) shrinks to a point.
+void finiteBox(Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(lo(a))) lo(a) = std::isfinite(hi(a)) ? hi(a) : 0.0;
+  }
+  hi = lo + extentOf(lo, hi);
+}
+
+// The cells along an axis of this extent, as the grids make them.
+int cellsAlong(double extent, double cell) {
+  return static_cast<int>(std::floor(extent / cell)) + 1;
+}
+
+// A cell size no smaller than `cell` for which the box [lo, hi] has at most `most` cells, counted
+// as the grids make them; a cell that is not a positive finite number becomes the widest extent.
+double fitCell(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell, double most) {
+  const Eigen::Vector3d extent = extentOf(lo, hi);
+  const double widest = extent.maxCoeff();
+  if (!(cell > 0.0 && cell <= std::numeric_limits<double>::max()))
+    cell = widest > 0.0 ? widest : 1.0;
+  // Never more than `most` cells along the widest axis, so that their product stays finite.
+  cell = std::max(cell, widest / most);
+  for (;;) {
+    double cells = 1.0;
+    for (int a = 0; a < 3; ++a) cells *= std::floor(extent(a) / cell) + 1.0;
+    if (cells <= most) return cell;
+    cell *= std::max(1.01, std::cbrt(cells / most));
+  }
+}
+
+// The cell of coordinate v along an axis of `count` cells from lo; a value outside the grid (or
+// not a number) goes to the nearest end.
+int cellIndex(double v, double lo, double cell, int count) {
+  const double q = (v - lo) / cell;
+  return q >= 0.0 ? static_cast<int>(std::min(q, count - 1.0)) : 0;
 }
 
 }  // namespace
 
 void CellGrid::build(const Points& x, double cell) {
   const int n = static_cast<int>(x.rows());
-  lo_ = x.colwise().minCoeff().transpose();
-  const Eigen::Vector3d hi = x.colwise().maxCoeff().transpose();
+  lo_.setZero();
+  Eigen::Vector3d hi = Eigen::Vector3d::Zero();
+  if (n > 0) {
+    lo_ = x.colwise().minCoeff().transpose();
+    hi = x.colwise().maxCoeff().transpose();
+  }
+  finiteBox(lo_, hi);
   cell_ = fitCell(lo_, hi, cell, 32.0 * n + 4096);
-  nx_ = static_cast<int>((hi(0) - lo_(0)) / cell_) + 1;
-  ny_ = static_cast<int>((hi(1) - lo_(1)) / cell_) + 1;
-  nz_ = static_cast<int>((hi(2) - lo_(2)) / cell_) + 1;
+  nx_ = cellsAlong(hi(0) - lo_(0), cell_);
+  ny_ = cellsAlong(hi(1) - lo_(1), cell_);
+  nz_ = cellsAlong(hi(2) - lo_(2), cell_);
   const int cells = nx_ * ny_ * nz_;
   cellOf_.resize(n);
   start_.assign(cells + 1, 0);
   for (int i = 0; i < n; ++i) {
-    const int ix = std::min(nx_ - 1, static_cast<int>((x(i, 0) - lo_(0)) / cell_));
-    const int iy = std::min(ny_ - 1, static_cast<int>((x(i, 1) - lo_(1)) / cell_));
-    const int iz = std::min(nz_ - 1, static_cast<int>((x(i, 2) - lo_(2)) / cell_));
+    const int ix = cellIndex(x(i, 0), lo_(0), cell_, nx_);
+    const int iy = cellIndex(x(i, 1), lo_(1), cell_, ny_);
+    const int iz = cellIndex(x(i, 2), lo_(2), cell_, nz_);
     cellOf_[i] = ix + nx_ * (iy + ny_ * iz);
     ++start_[cellOf_[i] + 1];
   }
@@ -67,20 +110,20 @@ void SphereGrid::build(const Points& centre, const Eigen::VectorXd& radius, doub
   if (count_ == 0) return;
   const Eigen::VectorXd grown = radius.array() + reach;
   lo_ = (centre.colwise() - grown).colwise().minCoeff().transpose();
-  const Eigen::Vector3d hi = (centre.colwise() + grown).colwise().maxCoeff().transpose();
+  Eigen::Vector3d hi = (centre.colwise() + grown).colwise().maxCoeff().transpose();
+  finiteBox(lo_, hi);
   // Cells about the size of a typical grown sphere, and not more than a few million.
   std::vector<double> sizes(grown.data(), grown.data() + grown.size());
   std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
-  cell_ = fitCell(lo_, hi, std::max(1e-9, sizes[sizes.size() / 2]), 2e6);
-  nx_ = static_cast<int>((hi(0) - lo_(0)) / cell_) + 1;
-  ny_ = static_cast<int>((hi(1) - lo_(1)) / cell_) + 1;
-  nz_ = static_cast<int>((hi(2) - lo_(2)) / cell_) + 1;
+  cell_ = fitCell(lo_, hi, sizes[sizes.size() / 2], 2e6);
+  nx_ = cellsAlong(hi(0) - lo_(0), cell_);
+  ny_ = cellsAlong(hi(1) - lo_(1), cell_);
+  nz_ = cellsAlong(hi(2) - lo_(2), cell_);
   const int cells = nx_ * ny_ * nz_;
   auto range = [&](int k, int axis, int& a, int& b) {
     const int dims[3] = {nx_, ny_, nz_};
-    a = std::max(0, static_cast<int>((centre(k, axis) - grown(k) - lo_(axis)) / cell_));
-    b = std::min(dims[axis] - 1,
-                 static_cast<int>((centre(k, axis) + grown(k) - lo_(axis)) / cell_));
+    a = cellIndex(centre(k, axis) - grown(k), lo_(axis), cell_, dims[axis]);
+    b = cellIndex(centre(k, axis) + grown(k), lo_(axis), cell_, dims[axis]);
   };
   // Two passes: count per cell, then fill in sphere order (so each cell's list ascends).
   std::vector<int> counts(cells + 1, 0);
@@ -115,7 +158,10 @@ const int* SphereGrid::candidates(const Eigen::Vector3d& p, int& count) const {
   count = 0;
   if (count_ == 0) return nullptr;
   const Eigen::Vector3d q = (p - lo_) / cell_;
-  if (!(q.minCoeff() >= 0.0) || q(0) >= nx_ || q(1) >= ny_ || q(2) >= nz_) return nullptr;
+  const int dims[3] = {nx_, ny_, nz_};
+  for (int a = 0; a < 3; ++a) {
+    if (!(q(a) >= 0.0 && q(a) < dims[a])) return nullptr;  // outside, or not a number
+  }
   const int c =
       static_cast<int>(q(0)) + nx_ * (static_cast<int>(q(1)) + ny_ * static_cast<int>(q(2)));
   count = start_[c + 1] - start_[c];
