@@ -62,6 +62,17 @@ int generate(const GenerateArgs& a) {
       o.target.radius = 2.0 * a.objectRadius;
     }
   }
+  // What every command would refuse to load, refused here with the option that made it.
+  try {
+    checkScenarioRanges(sc, "");
+  } catch (const ScenarioError& e) {
+    const std::string& f = e.field();
+    const bool length = f.find("radius") != std::string::npos;
+    throw UsageError(f == "interaction_range"          ? "--range"
+                     : length || a.sphereRadius == 0.0 ? "--object-radius"
+                                                       : "--sphere-radius",
+                     "the scenario's " + f + " would be out of range: " + e.message());
+  }
   // Objects that start overlapping (as solids) would be refused by every command.
   const double spacing = closestStarts(sc);
   double largest = 0.0;

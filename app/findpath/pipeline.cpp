@@ -36,6 +36,8 @@ Scenario loadScenarioWith(const RunOptions& options) {
 }
 
 Model compileModel(const Scenario& scenario, const std::string& file) {
+  // A scenario made in code (tuned, varied, generated) meets the bounds a file does.
+  checkScenarioRanges(scenario, file);
   try {
     return Model(scenario, availableMemory());
   } catch (const ScenarioError& e) {

@@ -30,7 +30,9 @@ void checkCombinations(const StudyGrid& grid, const std::string& file) {
   }
   for (long long k : runs) {
     try {
-      Model check(grid.scenario(k));
+      const Scenario sc = grid.scenario(k);
+      checkScenarioRanges(sc, "");
+      Model check(sc);
     } catch (const ScenarioError& e) {
       std::string combo;
       const std::vector<double> values = grid.values(k);

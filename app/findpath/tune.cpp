@@ -309,7 +309,9 @@ int tune(const TuneArgs& a) {
       std::vector<double> unit(box.size());
       for (size_t q = 0; q < box.size(); ++q) unit[q] = (corner >> q) & 1;
       try {
-        Model check(tuner.scenarioAt(tuner.toValues(unit)));
+        const Scenario sc = tuner.scenarioAt(tuner.toValues(unit));
+        checkScenarioRanges(sc, "");
+        Model check(sc);
       } catch (const ScenarioError& e) {
         throw UsageError(
             "--vary", "the run at " +

@@ -2,6 +2,8 @@
 
 #include "findpath/io/mesh_file.hpp"
 
+#include "findpath/core/format.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -339,7 +341,135 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
   return spec;
 }
 
+// The bounds of checkScenarioRanges, field by field.
+class RangeCheck {
+ public:
+  RangeCheck(const Scenario& sc, const std::string& file) : file_(file) {
+    // The scene's size: its largest coordinate or radius (what its positions must resolve).
+    auto grow = [&](const Eigen::Vector3d& p) {
+      if (p.allFinite()) size_ = std::max(size_, p.cwiseAbs().maxCoeff());
+    };
+    for (const ObjectSpec& o : sc.objects) {
+      grow(o.position), grow(o.target.center);
+      size_ = std::max({size_, o.radius, o.target.radius});
+    }
+    for (const ObstacleSpec& o : sc.obstacles) {
+      if (!o.isMesh()) {
+        grow(o.center);
+        size_ = std::max(size_, o.radius);
+      } else if (o.mesh.vertices.allFinite() && o.mesh.vertices.size() > 0) {
+        size_ = std::max(size_, o.mesh.vertices.cwiseAbs().maxCoeff());
+      }
+    }
+    if (!std::isfinite(size_)) size_ = 0.0;
+  }
+
+  // A coordinate, a velocity, an angle: any sign, its magnitude bounded.
+  void any(double v, const std::string& field, const std::string& what = "a number") const {
+    if (!(std::abs(v) <= kLargestNumber)) {
+      fail(field, "expected " + what + " within [-1e50, 1e50], got " + shortestNumber(v) + why());
+    }
+  }
+  void any(const Eigen::Vector3d& v, const std::string& field) const {
+    for (int a = 0; a < 3; ++a) any(v(a), field + "[" + std::to_string(a) + "]");
+  }
+  // A gain, a mass, a time: > 0 (or 0 where `zero` allows it), and bounded both ways.
+  void quantity(double v, const std::string& field, bool zero = false) const {
+    if (zero && v == 0.0) return;
+    if (!(v >= kSmallestNumber && v <= kLargestNumber)) {
+      fail(field, std::string("expected ") + (zero ? "0 or " : "") +
+                      "a number within [1e-50, 1e50], got " + shortestNumber(v) + why());
+    }
+  }
+  // A length: a quantity that the scene's coordinates also resolve.
+  void length(double v, const std::string& field) const {
+    quantity(v, field);
+    const double least = kSmallestShare * size_;
+    if (v < least) {
+      fail(field, "expected at least " + formatNumber(least, 3) + " (1e-12 of the scene's size, " +
+                      formatNumber(size_, 3) + "), got " + shortestNumber(v) +
+                      ": a double resolves the scene's coordinates to about " +
+                      formatNumber(2.2e-16 * size_, 2) +
+                      ", and a smaller length is lost in the rounding of every move and distance");
+    }
+  }
+
+ private:
+  static std::string why() {
+    return ": findpath multiplies a few of a scenario's numbers together (squares of lengths, "
+           "gains "
+           "times those, a mass times an acceleration), and the products must stay within a "
+           "double's range (about 1e-308 to 1e308)";
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& msg) const {
+    throw ScenarioError(file_, field, msg);
+  }
+  const std::string& file_;
+  double size_ = 0.0;
+};
+
 }  // namespace
+
+void checkScenarioRanges(const Scenario& sc, const std::string& file) {
+  const RangeCheck check(sc, file);
+  // Coordinates first: the scene's size, against which the lengths are then checked, is theirs.
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    check.any(o.position, f + ".position");
+    check.any(o.velocity, f + ".velocity");
+    check.any(o.target.center, f + ".target.center");
+  }
+  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
+    const ObstacleSpec& o = sc.obstacles[k];
+    const std::string f = "obstacles[" + std::to_string(k) + "]";
+    if (!o.isMesh()) {
+      check.any(o.center, f + ".center");
+      continue;
+    }
+    check.any(o.position, f + ".position");
+    check.any(o.rotation, f + ".rotation");
+    for (int a = 0; a < 3; ++a) check.quantity(o.scale(a), f + ".scale");
+    check.any(o.mesh.vertices.cwiseAbs().maxCoeff(), f + ".scale",
+              "the mesh's coordinates (after its position, rotation and scale)");
+  }
+  for (size_t k = 0; k < sc.views.size(); ++k) {
+    const std::string f = "views[" + std::to_string(k) + "]";
+    check.any(sc.views[k].eye, f + ".eye");
+    check.any(sc.views[k].lookAt, f + ".look_at");
+  }
+  check.quantity(sc.duration, "duration");
+  check.quantity(sc.step, "step");
+  check.quantity(sc.alpha, "alpha", true);
+  check.quantity(sc.beta, "beta", true);
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    check.length(o.radius, f + ".radius");
+    check.quantity(o.mass, f + ".mass");
+    check.length(o.target.radius, f + ".target.radius");
+    const bool one = o.convergence.minCoeff() == o.convergence.maxCoeff();
+    for (int a = 0; a < 3; ++a) {
+      check.quantity(o.convergence(a),
+                     f + ".convergence" + (one ? std::string() : "[" + std::to_string(a) + "]"));
+    }
+  }
+  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
+    const ObstacleSpec& o = sc.obstacles[k];
+    const std::string f = "obstacles[" + std::to_string(k) + "]";
+    check.length(o.isMesh() ? o.coverRadius : o.radius,
+                 f + (o.isMesh() ? ".cover_radius" : ".radius"));
+  }
+  for (size_t k = 0; k < sc.pairs.size(); ++k) {
+    const PairOverride& p = sc.pairs[k];
+    check.quantity(p.value,
+                   "pairs[" + std::to_string(k) + "]." +
+                       (p.parameter == PairOverride::Parameter::Alpha ? "alpha" : "beta"),
+                   true);
+  }
+  if (sc.interactionRange != 0.0) check.length(sc.interactionRange, "interaction_range");
+  check.quantity(sc.gyroscopic, "gyroscopic", true);
+}
 
 Scenario parseScenario(const std::string& text, const std::string& label,
                        const std::filesystem::path& base) {
@@ -482,6 +612,7 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     sc.integrator = i->choice<IntegratorKind>(
         {{"rk4", IntegratorKind::Rk4}, {"adaptive", IntegratorKind::Adaptive}});
   }
+  checkScenarioRanges(sc, label);
   return sc;
 }
 
