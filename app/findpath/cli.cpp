@@ -1,9 +1,12 @@
 #include "cli.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <iostream>
+#include <limits>
 #include <new>
+#include <thread>
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
@@ -50,6 +53,38 @@ CLI::Validator within(double lo, double hi) {
                  [=](double v) { return v >= lo && v <= hi; });
 }
 
+CLI::Validator wholeWithin(unsigned long long lo, unsigned long long hi, const std::string& why) {
+  // A bound as large as an int's is a limit of the type, not of the option: said only if reached.
+  const bool small = hi < static_cast<unsigned long long>(std::numeric_limits<int>::max());
+  const std::string want = small ? "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"
+                                 : ">= " + std::to_string(lo);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        unsigned long long v = 0;
+        const char* end = text.data() + text.size();
+        const auto res = std::from_chars(text.data(), end, v);
+        const bool digits = !text.empty() && text[0] != '+' && res.ptr == end;
+        if (!digits || (res.ec == std::errc() && v < lo) || (small && v > hi)) {
+          return "expected a whole number " + want + ", got " + text + why;
+        }
+        if (res.ec != std::errc() || v > hi) {
+          return "expected a whole number from " + std::to_string(lo) + " to " +
+                 std::to_string(hi) + ", got " + text + why;
+        }
+        return {};
+      },
+      "INTEGER " + want);
+}
+
+int mostThreads() {
+  return static_cast<int>(std::max(1024u, 4 * std::thread::hardware_concurrency()));
+}
+
+CLI::Validator threadCount() {
+  return wholeWithin(0, static_cast<unsigned long long>(mostThreads()),
+                     " (0: every core; more threads than cores only slow a run)");
+}
+
 CLI::Validator oneOf(std::vector<std::string> choices) {
   std::string list;
   for (size_t k = 0; k < choices.size(); ++k) {
@@ -79,7 +114,7 @@ void addRunOptions(CLI::App* cmd, RunOptions& a) {
   cmd->add_option("--threads", a.threads,
                   "Controller threads for large scenes (default 0: all cores); results are "
                   "bit-identical for any value")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   cmd->add_flag("--no-plots", a.noPlots, "Skip plots/ and index.html (they need gnuplot)");
 }

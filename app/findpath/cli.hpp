@@ -50,6 +50,17 @@ void addTrajectoryOption(CLI::App* command, std::string& format);
 // infinity are outside every bound (CLI11's Range lets NaN through).
 CLI::Validator atLeast(double lo, bool strict = false);
 CLI::Validator within(double lo, double hi);
+// Whole-number options: digits only (no sign, point or exponent), within [lo, hi], so that
+// CLI11 never reports "Could not convert" and a negative seed never wraps around.
+// `why`, where given, follows the message.
+CLI::Validator wholeWithin(unsigned long long lo, unsigned long long hi,
+                           const std::string& why = "");
+// The most threads (--threads) or parallel runs (--jobs) a command takes: 1024, or 4 per core on
+// a machine with more; beyond the cores they only slow a run, and each costs a stack.
+int mostThreads();
+// --threads or --jobs N: 0 (every core) to mostThreads().
+CLI::Validator threadCount();
+
 // A word among `choices`: "expected gradient or paper, got \"best\"".
 CLI::Validator oneOf(std::vector<std::string> choices);
 

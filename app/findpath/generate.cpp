@@ -1,6 +1,8 @@
 // findpath generate: scenarios of any size, written as schema-1 JSON: the antipodal swap on a
 // sphere (RVO2-3D's benchmark) or a ring, a lattice, random points.
+#include <cstdint>
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -17,7 +19,7 @@ struct GenerateArgs {
   std::string kind;
   int count = 800;
   double sphereRadius = 0.0, objectRadius = 1.5, range = 0.0;
-  long long seed = 1;
+  std::uint64_t seed = 1;
   std::string out;
   bool quiet = false;
 };
@@ -28,10 +30,6 @@ constexpr double kBytesPerObject = 4096.0;
 constexpr int kMostObjects = 10'000'000;
 
 int generate(const GenerateArgs& a) {
-  if (a.count > kMostObjects) {
-    throw UsageError("--count", "expected at most " + std::to_string(kMostObjects) +
-                                    " objects, got " + std::to_string(a.count));
-  }
   const double available = availableMemory();
   if (available > 0.0 && a.count * kBytesPerObject > 0.8 * available) {
     throw UsageError("--count", std::to_string(a.count) + " objects need about " +
@@ -44,7 +42,7 @@ int generate(const GenerateArgs& a) {
   spec.count = a.count;
   spec.objectRadius = a.objectRadius;
   spec.size = a.sphereRadius;
-  spec.seed = static_cast<std::uint64_t>(a.seed);
+  spec.seed = a.seed;
   spec.interactionRange = a.range;
   Scenario sc = a.kind == "sphere-swap" ? sphereSwap(spec)
                 : a.kind == "ring-swap" ? ringSwap(spec)
@@ -109,7 +107,7 @@ Command addGenerate(CLI::App& app) {
   cmd->add_option("kind", a.kind, "sphere-swap, ring-swap, lattice or random")
       ->required()
       ->check(oneOf({"sphere-swap", "ring-swap", "lattice", "random"}));
-  cmd->add_option("--count", a.count, "Objects (default 800)")->check(atLeast(1.0));
+  cmd->add_option("--count", a.count, "Objects (default 800)")->check(wholeWithin(1, kMostObjects));
   cmd->add_option("--sphere-radius", a.sphereRadius,
                   "Radius of the sphere or ring, or half side of the random box (default: about "
                   "8 object radii between neighbours, at least 100 for a sphere)")
@@ -118,7 +116,8 @@ Command addGenerate(CLI::App& app) {
       ->check(atLeast(0.0, true));
   cmd->add_option("--range", a.range, "The local L's interaction range (default: 8 object radii)")
       ->check(atLeast(0.0, true));
-  cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")->check(atLeast(0.0));
+  cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")
+      ->check(wholeWithin(0, std::numeric_limits<std::uint64_t>::max()));
   cmd->add_option("--out", a.out, "The file to write (default: <name>.json here)");
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   return {cmd, [args] { return generate(*args); }};

@@ -178,9 +178,9 @@ Command addRender(CLI::App& app) {
   cmd->add_option("--engine", a.engine, "bullet (default: contacts drawn as they happen) or rk4")
       ->check(oneOf({"bullet", "rk4"}));
   cmd->add_option("--width", a.width, "Image width in pixels, even (default 1280)")
-      ->check(within(16, 8192));
+      ->check(wholeWithin(16, 8192));
   cmd->add_option("--height", a.height, "Image height in pixels, even (default 720)")
-      ->check(within(16, 8192));
+      ->check(wholeWithin(16, 8192));
   cmd->add_option("--fps", a.fps, "Frames per second of simulated time (default 30)")
       ->check(within(1.0, 240.0));
   cmd->add_option("--camera", a.camera,

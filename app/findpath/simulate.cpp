@@ -2,6 +2,7 @@
 // the page.
 #include <algorithm>
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -57,8 +58,8 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << m.name() << ": " << toString(m.integrator()) << ", " << toString(m.controller())
             << " controller, " << toString(m.avoidance()) << " avoidance"
             << (m.local() ? ", local L (range " + formatNumber(m.interactionRange()) + ")" : "")
-            << (m.gyroscopic() > 0.0 ? ", gyroscopic " + formatNumber(m.gyroscopic()) : "")
-            << ", " << stepCount(m) << " steps of " << formatNumber(m.step()) << " s over "
+            << (m.gyroscopic() > 0.0 ? ", gyroscopic " + formatNumber(m.gyroscopic()) : "") << ", "
+            << stepCount(m) << " steps of " << formatNumber(m.step()) << " s over "
             << formatNumber(m.duration()) << " s";
   if (m.integrator() == IntegratorKind::Adaptive) {
     const IntegrationStats& s = run.integration;
@@ -130,7 +131,7 @@ Command addSimulate(CLI::App& app) {
   addTrajectoryOption(cmd, args->trajectory);
   cmd->add_option("--sample-every", args->sampleEvery,
                   "Keep every K-th step in the trajectory (default 1: every step)")
-      ->check(atLeast(1.0));
+      ->check(wholeWithin(1, std::numeric_limits<int>::max()));
   return {cmd, [args] { return simulate(*args); }};
 }
 

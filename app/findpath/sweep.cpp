@@ -233,7 +233,7 @@ Command addSweep(CLI::App& app) {
       ->check(oneOf({"rk4", "bullet"}));
   cmd->add_option("--jobs", a.jobs,
                   "Runs in parallel (default 0: all cores); the files are the same for any value")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   cmd->add_option("--shard", a.shard,
                   "Only shard I of N (I from 0): the runs k with k mod N == I, into "
                   "OUT/shard-I-of-N/ with their global run numbers; slurm: the array task's "

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
@@ -294,9 +295,6 @@ int tune(const TuneArgs& a) {
   }
   std::vector<Constraint> constraints;
   for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
-  if (a.budget < 1) {
-    throw UsageError("--budget", "expected at least 1 evaluation, got " + std::to_string(a.budget));
-  }
   const Engine engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
   const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
   // Every corner of the box must be a run that can start (in D(L)): checked before any run.
@@ -690,13 +688,15 @@ Command addTune(CLI::App& app) {
   cmd->add_option("--engine", a.engine,
                   "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")
       ->check(oneOf({"rk4", "bullet"}));
-  cmd->add_option("--budget", a.budget, "Evaluations in all (default 40; at least 1)");
+  cmd->add_option("--budget", a.budget, "Evaluations in all (default 40; at least 1)")
+      ->check(wholeWithin(1, std::numeric_limits<long long>::max()));
   cmd->add_option("--seed", a.seed,
-                  "Seed of the design (default 1): the same seed, the same result");
+                  "Seed of the design (default 1): the same seed, the same result")
+      ->check(wholeWithin(0, std::numeric_limits<unsigned long long>::max()));
   cmd->add_option("--jobs", a.jobs,
                   "Evaluations in parallel (default 0: all cores); the result is the same for "
                   "any value")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   return {cmd, [args] { return tune(*args); }};
 }
 

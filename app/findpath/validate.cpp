@@ -129,7 +129,7 @@ Command addValidate(CLI::App& app) {
                   "Output folder (default renders/<scenario name>/; with several scenarios, "
                   "DIR/<scenario name>/)");
   cmd->add_option("--threads", args->run.threads, "Controller threads (default 0: all cores)")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   cmd->add_flag("-q,--quiet", args->run.quiet, "Print nothing but errors");
   cmd->add_flag("--no-plots", args->run.noPlots, "Skip plots/ and index.html (they need gnuplot)");
   addTrajectoryOption(cmd, args->trajectory);

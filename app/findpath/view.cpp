@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -690,11 +691,12 @@ Command addView(CLI::App& app) {
   vwc->add_option("--avoidance", vw.avoidance, "point or solid")->check(oneOf({"point", "solid"}));
   vwc->add_option("--camera", vw.camera,
                   "The first view (iso, top, front, side, orbit or the scenario's)");
-  vwc->add_option("--width", vw.width, "Window width (default 1280)")->check(within(64, 8192));
-  vwc->add_option("--height", vw.height, "Window height (default 720)")->check(within(64, 8192));
+  vwc->add_option("--width", vw.width, "Window width (default 1280)")->check(wholeWithin(64, 8192));
+  vwc->add_option("--height", vw.height, "Window height (default 720)")
+      ->check(wholeWithin(64, 8192));
   vwc->add_option("--frames", vw.frames,
                   "Run N frames (1/60 s each) and exit: for scripts and tests")
-      ->check(atLeast(1.0));
+      ->check(wholeWithin(1, std::numeric_limits<int>::max()));
   vwc->add_option("--screenshot", vw.screenshot, "Write the last frame to this PNG");
   vwc->add_option("--keys", vw.keys,
                   "Press keys at frames: KEY@FRAME,... (space right R + - T L C A V P F1 Esc)");

@@ -1,0 +1,1 @@
+generate random --count 1e3 --out {out}/random.json
