@@ -100,6 +100,24 @@ CLI::Validator oneOf(std::vector<std::string> choices) {
       list);
 }
 
+void requireMemory(const std::string& option, double count, const std::string& unit,
+                   double bytesEach, const std::string& expected) {
+  const double available = availableMemory();
+  const double need = count * bytesEach;
+  if (available <= 0.0 || need <= kMemoryShare * available) return;
+  auto whole = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.0f", v);
+    return std::string(text);
+  };
+  throw UsageError(option, whole(count) + " " + unit + " need about " + formatBytes(need) +
+                               ", and findpath uses at most " + formatNumber(100 * kMemoryShare) +
+                               "% of the " + formatBytes(available) +
+                               " this machine has available; expected " + expected + " (at most " +
+                               whole(std::floor(kMemoryShare * available / bytesEach)) + " " +
+                               unit + " fit)");
+}
+
 void addRunOptions(CLI::App* cmd, RunOptions& a) {
   cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
   cmd->add_option("--controller", a.controller,

@@ -64,6 +64,12 @@ CLI::Validator threadCount();
 // A word among `choices`: "expected gradient or paper, got \"best\"".
 CLI::Validator oneOf(std::vector<std::string> choices);
 
+// Refuses up front (UsageError naming `option`) what would need more than findpath's share of
+// this machine's memory: "N UNIT need about X, and findpath uses at most 80% of the Y this
+// machine has available; expected EXPECTED (at most M UNIT fit)".
+void requireMemory(const std::string& option, double count, const std::string& unit,
+                   double bytesEach, const std::string& expected);
+
 // A registered subcommand and what runs it once parsed.
 struct Command {
   CLI::App* app = nullptr;

@@ -30,14 +30,7 @@ constexpr double kBytesPerObject = 4096.0;
 constexpr int kMostObjects = 10'000'000;
 
 int generate(const GenerateArgs& a) {
-  const double available = availableMemory();
-  if (available > 0.0 && a.count * kBytesPerObject > 0.8 * available) {
-    throw UsageError("--count", std::to_string(a.count) + " objects need about " +
-                                    formatBytes(a.count * kBytesPerObject) +
-                                    ", and findpath uses at most 80% of the " +
-                                    formatBytes(available) +
-                                    " this machine has available; expected fewer");
-  }
+  requireMemory("--count", a.count, "objects", kBytesPerObject, "fewer");
   SwarmSpec spec;
   spec.count = a.count;
   spec.objectRadius = a.objectRadius;

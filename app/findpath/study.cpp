@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -145,7 +146,14 @@ StudyGrid::StudyGrid(Scenario base, std::vector<SweepVariable> vars)
                        "the parameter is varied twice; expected it once, "
                        "with all its values");
     }
-    runs_ *= static_cast<long long>(v.values.size());
+    const auto size = static_cast<long long>(v.values.size());
+    if (runs_ > std::numeric_limits<long long>::max() / size) {
+      throw UsageError("--vary " + v.name,
+                       "the grid would have more than " +
+                           std::to_string(std::numeric_limits<long long>::max()) +
+                           " runs; expected fewer values");
+    }
+    runs_ *= size;
   }
 }
 

@@ -295,6 +295,12 @@ int tune(const TuneArgs& a) {
   }
   std::vector<Constraint> constraints;
   for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
+  // Every evaluation is kept until the files are written: its design point, its Evaluation (its
+  // values, row and violations) twice over, and its line of tune.csv; about 2 KB.
+  requireMemory("--budget", static_cast<double>(a.budget), "evaluations",
+                2048.0 + 64.0 * static_cast<double>(box.size() + constraints.size()) +
+                    32.0 * static_cast<double>(base.objects.size()),
+                "a smaller --budget");
   const Engine engine = a.engine == "bullet" ? Engine::Bullet : Engine::Rk4;
   const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
   // Every corner of the box must be a run that can start (in D(L)): checked before any run.
@@ -440,7 +446,8 @@ int tune(const TuneArgs& a) {
       opt.set_lower_bounds(std::vector<double>(box.size(), 0.0));
       opt.set_upper_bounds(std::vector<double>(box.size(), 1.0));
       // One more for the start, a design point already run: it is not run again (below).
-      opt.set_maxeval(static_cast<int>(slice) + 1);
+      opt.set_maxeval(
+          static_cast<int>(std::min<long long>(slice + 1, std::numeric_limits<int>::max())));
       opt.set_xtol_rel(1e-4);
       opt.set_initial_step(std::vector<double>(box.size(), 0.1));
       struct Context {
