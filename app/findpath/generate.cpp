@@ -31,6 +31,13 @@ constexpr int kMostObjects = 10'000'000;
 
 int generate(const GenerateArgs& a) {
   requireMemory("--count", a.count, "objects", kBytesPerObject, "fewer");
+  if (a.kind == "random" && a.count < 2) {
+    throw UsageError("--count",
+                     "random sends each object to another object's start, so it needs at least 2; "
+                     "got " +
+                         std::to_string(a.count) +
+                         " (sphere-swap and ring-swap send a single object across)");
+  }
   SwarmSpec spec;
   spec.count = a.count;
   spec.objectRadius = a.objectRadius;
@@ -40,19 +47,7 @@ int generate(const GenerateArgs& a) {
   Scenario sc = a.kind == "sphere-swap" ? sphereSwap(spec)
                 : a.kind == "ring-swap" ? ringSwap(spec)
                 : a.kind == "random"    ? randomSwarm(spec)
-                                        : latticeScenario(a.count, 0, spec.seed);
-  if (a.kind == "lattice") {
-    sc.targetsAvoided = false;
-    sc.avoidance = AvoidanceKind::Solid;
-    sc.interactionRange = a.range > 0.0 ? a.range : 8.0;
-    sc.integrator = IntegratorKind::Adaptive;
-    sc.alpha = sc.beta = 6.0;  // Table I's gains, as the swaps
-    sc.duration = 40.0;        // time for the farthest (about 15 spacings) to arrive
-    for (ObjectSpec& o : sc.objects) {
-      o.radius = a.objectRadius;
-      o.target.radius = 2.0 * a.objectRadius;
-    }
-  }
+                                        : latticeSwarm(spec);
   // What every command would refuse to load, refused here with the option that made it.
   try {
     checkScenarioRanges(sc, "");
@@ -69,20 +64,25 @@ int generate(const GenerateArgs& a) {
   double largest = 0.0;
   for (const ObjectSpec& o : sc.objects) largest = std::max(largest, o.radius);
   if (sc.objects.size() > 1 && !(spacing > 2.0 * largest)) {
-    throw UsageError(a.kind == "lattice" ? "--object-radius" : "--sphere-radius",
+    throw UsageError(a.sphereRadius > 0.0 ? "--sphere-radius" : "--object-radius",
                      "with " + std::to_string(a.count) + " objects of radius " +
                          formatNumber(largest) + " the closest starts are " +
                          formatNumber(spacing) + " apart and the spheres overlap; expected a " +
-                         "larger size or fewer, smaller objects");
+                         "larger --sphere-radius, or fewer or smaller objects");
   }
   const std::string text = scenarioToJson(sc);
-  const std::filesystem::path file = a.out.empty() ? sc.name + ".json" : a.out;
+  // --out names the file, or a folder (existing, or written with a trailing '/') to hold it.
+  std::filesystem::path file = a.out.empty() ? sc.name + ".json" : a.out;
+  if (!a.out.empty() && (a.out.back() == '/' || std::filesystem::is_directory(file)))
+    file /= sc.name + ".json";
   if (file.has_parent_path()) prepareOutputDir(file.parent_path());
   writeFileAtomic(file, text);
   if (!a.quiet) {
-    std::cout << "wrote " << file.string() << ": " << sc.objects.size() << " objects, "
-              << sc.description.substr(sc.description.find(':') + 2) << "; closest starts "
-              << formatNumber(spacing) << " apart\n";
+    std::cout << "wrote " << file.string() << ": "
+              << sc.description.substr(sc.description.find(':') + 2)
+              << (sc.objects.size() > 1 ? "; closest starts " + formatNumber(spacing) + " apart"
+                                        : std::string())
+              << "\n";
   }
   return kExitOk;
 }
@@ -102,8 +102,9 @@ Command addGenerate(CLI::App& app) {
       ->check(oneOf({"sphere-swap", "ring-swap", "lattice", "random"}));
   cmd->add_option("--count", a.count, "Objects (default 800)")->check(wholeWithin(1, kMostObjects));
   cmd->add_option("--sphere-radius", a.sphereRadius,
-                  "Radius of the sphere or ring, or half side of the random box (default: about "
-                  "8 object radii between neighbours, at least 100 for a sphere)")
+                  "Radius of the sphere or ring, or half side of the random box or the lattice "
+                  "(default: about 8 object radii between neighbours, at least 100 for a sphere; "
+                  "a lattice spacing of 10 for objects of radius 1.5)")
       ->check(atLeast(0.0, true));
   cmd->add_option("--object-radius", a.objectRadius, "Radius of each object (default 1.5)")
       ->check(atLeast(0.0, true));
@@ -111,7 +112,8 @@ Command addGenerate(CLI::App& app) {
       ->check(atLeast(0.0, true));
   cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")
       ->check(wholeWithin(0, std::numeric_limits<std::uint64_t>::max()));
-  cmd->add_option("--out", a.out, "The file to write (default: <name>.json here)");
+  cmd->add_option("--out", a.out,
+                  "The file to write, or a folder for <name>.json (default: <name>.json here)");
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   return {cmd, [args] { return generate(*args); }};
 }

@@ -5,17 +5,27 @@
 #include <limits>
 #include <random>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/spatial.hpp"
 
 namespace findpath {
 
-Scenario latticeScenario(int n, int obstacles, std::uint64_t seed) {
+namespace {
+
+// "1 object", "800 objects".
+std::string objectCount(int n) {
+  return std::to_string(n) + (n == 1 ? " object" : " objects");
+}
+
+}  // namespace
+
+Scenario latticeScenario(int n, int obstacles, std::uint64_t seed, double spacing) {
   std::mt19937_64 rng(seed);
   // The top 53 bits as a double in [0, 1): the same on every standard library.
   auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   const int count = std::max(n, obstacles);
   const int side = std::max(1, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(count)))));
-  constexpr double spacing = 10.0, jitter = 0.5;
+  const double jitter = spacing / 20.0;
   auto site = [&](int index, double offset) {
     Eigen::Vector3d p(index % side, (index / side) % side, index / (side * side));
     for (int a = 0; a < 3; ++a) p(a) = spacing * (p(a) + offset) + jitter * (unit() - 0.5);
@@ -23,7 +33,13 @@ Scenario latticeScenario(int n, int obstacles, std::uint64_t seed) {
   };
   Scenario sc;
   sc.name = "lattice" + std::to_string(n);
-  sc.description = "generated: objects, targets and obstacles on three interleaved lattices";
+  sc.description =
+      "generated: " + objectCount(n) + " on a cubic lattice of spacing " +
+      formatNumber(spacing, 6) +
+      ", each sent to a target on a second lattice offset by half a spacing" +
+      (obstacles > 0 ? ", and " + std::to_string(obstacles) +
+                           (obstacles == 1 ? " obstacle" : " obstacles") + " on a third"
+                     : "");
   sc.duration = 10.0;
   sc.step = 0.01;
   sc.alpha = 2.0;
@@ -97,8 +113,8 @@ Scenario sphereSwap(const SwarmSpec& spec) {
   const int n = spec.count;
   const double radius = spec.size > 0.0 ? spec.size : swarmSize("sphere", n, spec.objectRadius);
   Scenario sc = swarmBase("sphere-swap-" + std::to_string(n), spec);
-  sc.description = "generated: " + std::to_string(n) + " objects on a sphere of radius " +
-                   std::to_string(static_cast<int>(radius)) +
+  sc.description = "generated: " + objectCount(n) + " on a sphere of radius " +
+                   formatNumber(radius, 6) +
                    ", each sent to the point opposite (the antipodal swap)";
   // A Fibonacci lattice: evenly spread, deterministic.
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
@@ -115,8 +131,8 @@ Scenario ringSwap(const SwarmSpec& spec) {
   const int n = spec.count;
   const double radius = spec.size > 0.0 ? spec.size : swarmSize("ring", n, spec.objectRadius);
   Scenario sc = swarmBase("ring-swap-" + std::to_string(n), spec);
-  sc.description = "generated: " + std::to_string(n) + " objects on a circle of radius " +
-                   std::to_string(static_cast<int>(radius)) + ", each sent to the point opposite";
+  sc.description = "generated: " + objectCount(n) + " on a circle of radius " +
+                   formatNumber(radius, 6) + ", each sent to the point opposite";
   for (int i = 0; i < n; ++i) {
     const double a = 2.0 * M_PI * i / n;
     const Eigen::Vector3d p(std::cos(a), std::sin(a), 0.0);
@@ -129,9 +145,9 @@ Scenario randomSwarm(const SwarmSpec& spec) {
   const int n = spec.count;
   const double half = spec.size > 0.0 ? spec.size : swarmSize("random", n, spec.objectRadius);
   Scenario sc = swarmBase("random-" + std::to_string(n), spec);
-  sc.description = "generated: " + std::to_string(n) + " objects at random points of a box of " +
-                   "half side " + std::to_string(static_cast<int>(half)) + " (seed " +
-                   std::to_string(spec.seed) + "), each to another random point";
+  sc.description = "generated: " + objectCount(n) + " at random points of a box of half side " +
+                   formatNumber(half, 6) + " (seed " + std::to_string(spec.seed) +
+                   "), each to another's start";
   std::mt19937_64 rng(spec.seed);
   auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   // Starts on a jittered lattice, so that none overlap; targets a random permutation of it.
@@ -146,8 +162,30 @@ Scenario randomSwarm(const SwarmSpec& spec) {
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
   for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(unit() * (i + 1))]);
+  // No object to its own start: each one the shuffle left in place trades targets with the next
+  // (neither of the two is then in place; every shuffle without such objects is kept as it is).
+  for (int i = 0; i < n && n > 1; ++i) {
+    if (order[i] == i) std::swap(order[i], order[(i + 1) % n]);
+  }
   for (int i = 0; i < n; ++i) {
     sc.objects.push_back(swarmObject(i, sites[i], sites[order[i]], spec.objectRadius));
+  }
+  return sc;
+}
+
+Scenario latticeSwarm(const SwarmSpec& spec) {
+  const int n = spec.count;
+  const int side = std::max(1, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n)))));
+  // By default lattice1000.json's spacing, 10 for objects of radius 1.5, scaled with the radius.
+  const double spacing = spec.size > 0.0 ? 2.0 * spec.size / side : 10.0 * spec.objectRadius / 1.5;
+  const Scenario lattice = latticeScenario(n, 0, spec.seed, spacing);
+  Scenario sc = swarmBase(lattice.name, spec);
+  sc.description = lattice.description;
+  sc.objects = lattice.objects;
+  sc.duration = 40.0;  // time for the farthest (about 15 spacings) to arrive
+  for (ObjectSpec& o : sc.objects) {
+    o.radius = spec.objectRadius;
+    o.target.radius = 2.0 * spec.objectRadius;
   }
   return sc;
 }

@@ -9,18 +9,18 @@
 
 namespace findpath {
 
-// n objects of radius 1 on a jittered cubic lattice of spacing 10, each sent to a target of
-// radius 1.5 on a second lattice offset by half a spacing, plus `obstacles` spheres of radius 2
-// on a third; the start lies in D(L). Same seed, same scene.
-Scenario latticeScenario(int n, int obstacles, std::uint64_t seed);
+// n objects of radius 1 on a jittered cubic lattice (spacing 10 by default), each sent to a
+// target of radius 1.5 on a second lattice offset by half a spacing, plus `obstacles` spheres of
+// radius 2 on a third; the start lies in D(L). Same seed, same scene.
+Scenario latticeScenario(int n, int obstacles, std::uint64_t seed, double spacing = 10.0);
 
 // The generated scenes of `findpath generate`: objects of one radius each sent across a swarm.
 struct SwarmSpec {
-  int count = 800;                // objects, >= 1
-  double objectRadius = 1.5;      // rap_i, scene units
-  double size = 0.0;              // sphere or ring radius, or the box's half side; 0: by count
+  int count = 800;            // objects, >= 1
+  double objectRadius = 1.5;  // rap_i, scene units
+  double size = 0.0;  // sphere or ring radius, or the half side of the box or lattice; 0: by count
   std::uint64_t seed = 1;         // random kinds only
-  double interactionRange = 0.0;  // 0: 4 object diameters
+  double interactionRange = 0.0;  // 0: 8 object radii
 };
 
 // The antipodal swap (RVO2-3D's classic example): objects spread evenly over a sphere (a
@@ -28,8 +28,11 @@ struct SwarmSpec {
 Scenario sphereSwap(const SwarmSpec& spec);
 // The same on a circle in the plane z = 0.
 Scenario ringSwap(const SwarmSpec& spec);
-// Objects at random points of a box, each to another random point (starts and targets apart).
+// Objects at random points of a box, each to another object's start (never its own; count >= 2).
 Scenario randomSwarm(const SwarmSpec& spec);
+// latticeScenario's objects with the swarms' settings, spacing 2 size / (lattice side), or by
+// default 10 for objects of radius 1.5, scaled with the radius.
+Scenario latticeSwarm(const SwarmSpec& spec);
 // The default size for `count` objects of this radius: their spacing about 8 radii.
 double swarmSize(const std::string& kind, int count, double objectRadius);
 // The smallest distance between two objects' starts (centre to centre).
