@@ -175,11 +175,15 @@ std::filesystem::path outputDir(const std::string& out, const std::string& scena
 TrajectoryFormat trajectoryFormat(const std::string& choice, const Model& model, int sampleEvery,
                                   const std::filesystem::path& dir) {
   const double samples = trajectorySamples(model, sampleEvery);
-  TrajectoryFormat f = choice == "csv"                        ? TrajectoryFormat::Csv
-                       : choice == "npy"                      ? TrajectoryFormat::Npy
-                       : choice == "none"                     ? TrajectoryFormat::None
-                       : samples * model.objectCount() <= 1e6 ? TrajectoryFormat::Csv
-                                                              : TrajectoryFormat::Npy;
+  // The rows a whole run writes: step 0, every K-th step, and the last step.
+  const int steps = stepCount(model), every = std::max(1, sampleEvery);
+  const double rows =
+      (steps / every + 1.0 + (steps % every != 0 ? 1.0 : 0.0)) * model.objectCount();
+  TrajectoryFormat f = choice == "csv"    ? TrajectoryFormat::Csv
+                       : choice == "npy"  ? TrajectoryFormat::Npy
+                       : choice == "none" ? TrajectoryFormat::None
+                       : rows <= 1e6      ? TrajectoryFormat::Csv
+                                          : TrajectoryFormat::Npy;
   const double need = trajectoryFileBytes(f, model, samples);
   const double free = availableDisk(dir);
   if (free > 0.0 && need > 0.9 * free) {

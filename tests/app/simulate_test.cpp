@@ -152,3 +152,38 @@ TEST_CASE("simulate: one object has no pairs, and says so", "[cli]") {
   const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
   CHECK(report["min_clearance"]["solid"].is_null());
 }
+
+TEST_CASE("simulate --trajectory auto: CSV up to a million rows, .npy beyond",
+          "[cli][trajectory]") {
+  // Issue 26: exactly 1,000,000 rows went to .npy (the count was an upper bound, 2 too many).
+  // Ten objects far apart, 99,999 steps: step 0 and every step, 10 rows each.
+  const auto dir = freshDir("findpath_cli_auto_rows");
+  std::filesystem::create_directories(dir);
+  std::string objects;
+  for (int i = 0; i < 10; ++i) {
+    const std::string y = std::to_string(100 * i);
+    objects += std::string(i ? "," : "") + "{\"name\": \"A" + std::to_string(i + 1) +
+               "\", \"position\": [0, " + y + ", 0], \"radius\": 1, \"target\": {\"center\": [5, " +
+               y + ", 0], \"radius\": 2}, \"convergence\": 1}";
+  }
+  auto scenario = [&](const std::string& duration) {
+    const auto file = dir / ("rows-" + duration + ".json");
+    writeText(file, "{\"name\": \"rows\", \"duration\": " + duration +
+                        ", \"step\": 0.01, \"alpha\": 0, \"beta\": 0, \"objects\": [" + objects +
+                        "]}");
+    return file.string();
+  };
+  const Result million =
+      run("simulate " + scenario("999.99") + " -q --no-plots --out " + (dir / "million").string());
+  REQUIRE(million.code == 0);
+  CHECK(std::filesystem::exists(dir / "million" / "trajectory.csv"));
+  CHECK_FALSE(std::filesystem::exists(dir / "million" / "trajectory.npy"));
+  CHECK(csvRows(dir / "million" / "trajectory.csv").size() == 1 + 1'000'000u);
+  std::filesystem::remove_all(dir / "million");
+  const Result more =
+      run("simulate " + scenario("1000") + " -q --no-plots --out " + (dir / "more").string());
+  REQUIRE(more.code == 0);
+  CHECK(std::filesystem::exists(dir / "more" / "trajectory.npy"));
+  CHECK_FALSE(std::filesystem::exists(dir / "more" / "trajectory.csv"));
+  std::filesystem::remove_all(dir);
+}
