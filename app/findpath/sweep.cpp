@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -76,19 +78,50 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   // The folder says from the start which study it holds, so that a sweep killed outright can
   // be resumed, and not mixed with another.
   folder.write(lines);
-  // Rows are kept on disk as they come, but rewritten at most every quarter second: sweep.csv
-  // is rewritten whole (atomically), so a write per row would cost O(rows^2) for a large sweep.
-  // A sweep killed outright loses at most that much; one stopped by a signal loses nothing.
-  auto lastWrite = std::chrono::steady_clock::now();
-  auto keep = [&] {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - lastWrite < std::chrono::milliseconds(250)) return;
-    folder.write(lines);
-    lastWrite = now;
-  };
   std::mutex m;
   size_t next = 0;
   std::exception_ptr failure;  // the first error of any run or write: the sweep stops on it
+  // Rows reach the disk within a quarter second of their run's end, written by a thread of their
+  // own: sweep.csv is rewritten whole (atomically), so at most every quarter second (a write per
+  // row would cost O(rows^2) for a large sweep). A sweep killed outright loses at most the rows
+  // of that quarter second; one stopped by a signal loses nothing.
+  std::condition_variable changed;
+  bool dirty = false, finished = false;
+  auto keep = [&] {  // under m: a row came
+    dirty = true;
+    changed.notify_one();
+  };
+  std::thread writer([&] {
+    std::unique_lock lock(m);
+    auto lastWrite = std::chrono::steady_clock::now();
+    for (;;) {
+      changed.wait(lock, [&] { return dirty || finished; });
+      changed.wait_until(lock, lastWrite + std::chrono::milliseconds(250),
+                         [&] { return finished; });
+      if (finished) return;  // the last write is the sweep's own, below
+      try {
+        folder.write(lines);
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+      dirty = false;
+      lastWrite = std::chrono::steady_clock::now();
+    }
+  });
+  auto stopWriter = [&] {
+    {
+      std::lock_guard lock(m);
+      finished = true;
+    }
+    changed.notify_one();
+    if (writer.joinable()) writer.join();
+  };
+  // The writer ends on every way out of here, an error's included.
+  struct OnExit {
+    std::function<void()> run;
+    ~OnExit() { run(); }
+  } ending{stopWriter};
   Progress progress("sweep", res.runs, "runs", opt.quiet);
   auto worker = [&] {
     for (;;) {
@@ -121,6 +154,8 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
       opt.ranks->serve(
           todo,
           [&](long long k, const std::string& line) {
+            std::lock_guard lock(m);
+            if (failure) std::rethrow_exception(failure);
             lines[k] = line;
             ++res.done;
             keep();
@@ -128,13 +163,15 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
           },
           [&] { return opt.stop && opt.stop->load(); });
     } catch (...) {
-      failure = std::current_exception();
+      std::lock_guard lock(m);
+      if (!failure) failure = std::current_exception();
     }
   } else {
     std::vector<std::jthread> pool;
     for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
     worker();
   }
+  stopWriter();
   progress.finish();
   if (failure) std::rethrow_exception(failure);
   res.interrupted = static_cast<long long>(lines.size()) < res.runs;

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "cli_support.hpp"
@@ -117,6 +118,26 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
   CHECK(report["interrupted"] == true);
   CHECK(report["runs"] == 80);
   CHECK(report["rows"] == kept);
+}
+
+TEST_CASE("sweep: a finished run's row is on disk within a second, even if findpath is killed",
+          "[cli][sweep][signal]") {
+  // Issue 26: rows were written only when a later row came, so SIGKILL after three fast runs,
+  // during a long fourth, kept the header alone. Here the first three runs fail at their first
+  // step (a gyroscopic gain that sends the state to infinity), the fourth takes seconds.
+  const auto dir = freshDir("findpath_cli_sweep_kill");
+  const auto scenario = shortScenario("example1", "8000", dir);
+  const auto start = std::chrono::steady_clock::now();
+  const int status = interruptWhen(
+      "sweep '" + scenario.string() +
+          "' --jobs 1 --no-plots -q --vary gyroscopic=1e40,2e40,3e40,0 --out '" +
+          (dir / "out").string() + "'",
+      [&] { return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(1500); },
+      SIGKILL);
+  REQUIRE(WIFSIGNALED(status));
+  const std::vector<std::string> rows = csvRows(dir / "out" / "sweep.csv");
+  REQUIRE(rows.size() == 4u);  // the header and the three finished runs
+  for (int k = 0; k < 3; ++k) CHECK(rows[k + 1].rfind(std::to_string(k) + ",", 0) == 0);
 }
 
 TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
