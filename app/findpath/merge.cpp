@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "commands.hpp"
@@ -18,7 +19,7 @@ namespace {
 struct MergeArgs {
   std::vector<std::string> dirs;
   std::string out;
-  bool quiet = false, noPlots = false;
+  bool quiet = false, noPlots = false, restart = false;
 };
 
 struct Part {
@@ -36,6 +37,11 @@ std::string readAll(const std::filesystem::path& file) {
 // DIR itself if it holds a sweep's report.json, else its shard-I-of-N folders.
 std::vector<std::filesystem::path> expand(const std::string& dir) {
   const std::filesystem::path d(dir);
+  if (!std::filesystem::is_directory(d)) {
+    throw UsageError(dir, std::filesystem::exists(d)
+                              ? "is a file; expected a shard's folder or a sweep's --out"
+                              : "does not exist; expected a shard's folder or a sweep's --out");
+  }
   if (std::filesystem::exists(d / "report.json")) return {d};
   std::vector<std::filesystem::path> found;
   std::error_code ec;
@@ -60,7 +66,9 @@ int merge(const MergeArgs& a) {
     for (const auto& dir : expand(d)) {
       Part p;
       p.dir = dir;
-      p.summary = *readSweepReport(dir / "report.json");
+      const std::optional<SweepSummary> summary = readSweepReport(dir / "report.json");
+      if (!summary) throw UsageError(dir.string(), "report.json cannot be read");
+      p.summary = *summary;
       if (p.summary.shard.empty()) {
         throw UsageError(dir.string(), "is a whole sweep, not a shard; nothing to merge");
       }
@@ -124,28 +132,52 @@ int merge(const MergeArgs& a) {
   std::vector<SweepVariable> vars;
   for (const auto& [name, values] : first.summary.vary) vars.push_back({name, values});
   const StudyGrid grid(base, vars);
+  // Every row of every shard as findpath wrote it, and every run of the shard there: the
+  // shard's report.json says how many, its sweep.csv must hold them.
   std::map<long long, std::string> lines;
   for (const Part& p : parts) {
-    std::ifstream in(p.dir / "sweep.csv");
-    std::string line;
-    std::getline(in, line);
-    if (line + "\n" != studyHeader(grid)) {
-      throw UsageError(p.dir.string(), "sweep.csv has other columns than the sweep's");
+    std::map<long long, std::string> rows;
+    try {
+      rows = readStudyRows(p.dir / "sweep.csv", grid, p.shard);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(p.dir.string(), "sweep.csv's " + std::string(e.what()));
     }
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      const long long run = runOfLine(line);
-      if (!p.shard.owns(run) || run >= grid.runs()) {
-        throw UsageError(p.dir.string(), "sweep.csv holds run " + std::to_string(run) +
-                                             ", which is not shard " + p.summary.shard + "'s");
+    for (long long run = p.shard.index; run < grid.runs(); run += p.shard.count) {
+      if (!rows.count(run)) {
+        throw UsageError(p.dir.string(),
+                         "sweep.csv has no row for run " + std::to_string(run) + " (" +
+                             std::to_string(rows.size()) + " rows of the shard's " +
+                             std::to_string(shardRuns(p.shard, grid.runs())) +
+                             " runs, though its report.json says " +
+                             std::to_string(p.summary.rows) +
+                             "); resume it with the same sweep command, then merge");
       }
-      lines[run] = line + "\n";
     }
+    lines.merge(rows);
   }
   const std::filesystem::path out(a.out);
   for (const Part& p : parts) {
     if (std::filesystem::weakly_canonical(p.dir) == std::filesystem::weakly_canonical(out))
       throw UsageError("--out", a.out + " is one of the shards; expected a folder of its own");
+  }
+  // A folder that holds another sweep is not overwritten (the same merge again may be).
+  if (!a.restart && (std::filesystem::exists(out / "sweep.csv") ||
+                     std::filesystem::exists(out / "report.json"))) {
+    std::optional<SweepSummary> before;
+    try {
+      before = readSweepReport(out / "report.json");
+    } catch (const OutputError&) {
+    }
+    if (!before || !before->shard.empty() || before->fingerprint != first.summary.fingerprint) {
+      const std::string differs = before ? identity.differences(identityOf(*before)) : "";
+      const std::string what =
+          !before ? "files of no findpath sweep (its report.json is missing or not a sweep's)"
+          : !before->shard.empty()
+              ? "shard " + before->shard + " of a sweep"
+              : "another sweep (" + (differs.empty() ? "another fingerprint" : differs) + ")";
+      throw UsageError("--out", a.out + " holds " + what +
+                                    "; expected a folder of its own, or --restart to replace it");
+    }
   }
   prepareOutputDir(out);
   StudyFolder folder(out, grid, identity);
@@ -174,6 +206,8 @@ Command addMerge(CLI::App& app) {
                   "Shard folders, or folders holding shard-I-of-N folders (a sweep's --out)")
       ->required();
   cmd->add_option("--out", args->out, "The merged sweep's folder")->required();
+  cmd->add_flag("--restart", args->restart,
+                "Replace what --out holds (default: refuse a folder that holds another sweep)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   cmd->add_flag("--no-plots", args->noPlots, "Skip plots/ and index.html (they need gnuplot)");
   return {cmd, [args] { return merge(*args); }};

@@ -399,6 +399,54 @@ Shard parseShard(const std::string& text) {
   return s;
 }
 
+std::map<long long, std::string> readStudyRows(const std::filesystem::path& csv,
+                                               const StudyGrid& grid, const Shard& shard) {
+  std::ifstream in(csv, std::ios::binary);
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  std::map<long long, std::string> rows;
+  size_t at = 0;
+  for (long long number = 1; at < text.size(); ++number) {
+    const size_t end = text.find('\n', at);
+    const std::string line = text.substr(at, end == std::string::npos ? end : end - at);
+    at = end == std::string::npos ? text.size() : end + 1;
+    auto bad = [&](const std::string& what) {
+      return std::invalid_argument("line " + std::to_string(number) + " " + what);
+    };
+    // findpath ends every line it writes: one without an end was cut short.
+    if (end == std::string::npos) throw bad("is cut short (it has no end of line)");
+    if (number == 1) {
+      if (line + "\n" != studyHeader(grid)) throw bad("is not this sweep's header");
+      continue;
+    }
+    long long run = -1;
+    StudyRow r;
+    try {
+      run = runOfLine(line);
+      r = parseStudyLine(line, grid);
+    } catch (const std::invalid_argument& e) {
+      throw bad("is not a row findpath writes (" +
+                std::string(run < 0 ? "its run number is not a number"
+                            : std::string(e.what()).rfind("expected", 0) == 0
+                                ? e.what()
+                                : "a cell is not a number") +
+                ")");
+    } catch (const std::out_of_range&) {
+      throw bad("is not a row findpath writes (a number out of range)");
+    }
+    if (run < 0 || run >= grid.runs() || r.values != grid.values(run)) {
+      throw bad("holds run " + std::to_string(run) + ", which is not of this sweep's grid");
+    }
+    if (!shard.owns(run)) {
+      throw bad("holds run " + std::to_string(run) + ", which is not shard " + shard.text() + "'s");
+    }
+    if (!rows.emplace(run, line + "\n").second) {
+      throw bad("holds run " + std::to_string(run) + " a second time");
+    }
+  }
+  if (text.empty()) throw std::invalid_argument("is empty; expected at least its header");
+  return rows;
+}
+
 void absolutePaths(Scenario& sc, const std::filesystem::path& scenarioDir) {
   auto fix = [&](std::string& f) {
     if (!f.empty() && std::filesystem::path(f).is_relative())
@@ -441,25 +489,11 @@ std::map<long long, std::string> StudyFolder::resume(bool restart) const {
         "; expected a folder of its own");
   }
   if (restart) return rows;
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  if (line + "\n" != studyHeader(grid_)) throw refuse("a sweep.csv of other columns");
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    try {
-      const long long run = runOfLine(line);
-      const StudyRow r = parseStudyLine(line, grid_);
-      if (run < 0 || run >= grid_.runs() || r.values != grid_.values(run) || !shard_.owns(run)) {
-        throw std::invalid_argument("run " + std::to_string(run) + " is not of this grid");
-      }
-      rows[run] = line + "\n";
-    } catch (const std::exception& e) {
-      throw refuse("a sweep.csv with a line findpath did not write (" + std::string(e.what()) +
-                   ")");
-    }
+  try {
+    return readStudyRows(csv, grid_, shard_);
+  } catch (const std::invalid_argument& e) {
+    throw refuse("a sweep.csv findpath did not write as it is: its " + std::string(e.what()));
   }
-  return rows;
 }
 
 void StudyFolder::write(const std::map<long long, std::string>& lines) const {

@@ -99,6 +99,13 @@ Shard parseShard(const std::string& text);
 // How many runs of a study of `runs` runs a shard holds.
 long long shardRuns(const Shard& shard, long long runs);
 
+// The rows of a sweep.csv that findpath wrote for `shard` of `grid`, by run (each line with its
+// newline). Throws std::invalid_argument naming the line and what is wrong: other columns, a
+// line cut short or with cells missing, a cell that is not what findpath writes there, a run of
+// another grid or shard, a run given twice.
+std::map<long long, std::string> readStudyRows(const std::filesystem::path& csv,
+                                               const StudyGrid& grid, const Shard& shard);
+
 // Paths in the scenario made absolute (meshes, models), so that a copy of it elsewhere loads.
 void absolutePaths(Scenario& scenario, const std::filesystem::path& scenarioDir);
 

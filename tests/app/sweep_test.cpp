@@ -285,6 +285,77 @@ TEST_CASE(
   for (const char* m : {"m1", "m2", "m3"}) CHECK_FALSE(std::filesystem::exists(dir / m));
 }
 
+TEST_CASE("merge refuses a shard whose rows were cut or lost, naming the shard and the row",
+          "[cli][sweep][shard][errors]") {
+  // Issue 26: a last row cut to 11 of its 17 cells merged with exit 0, and so did a shard with a
+  // row deleted ("merged 3 shards, 5 runs", the merged report.json then "interrupted").
+  const auto dir = freshDir("findpath_cli_merge_rows");
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(run(std::string(kGrid) + "-q --no-plots --shard " + std::to_string(i) + "/3 --out " +
+                (dir / "parts").string())
+                .code == 0);
+  const auto one = dir / "parts" / "shard-1-of-3" / "sweep.csv";
+  const std::string whole = readText(one);
+  auto merge = [&](const std::string& out) {
+    return run("merge " + (dir / "parts").string() + " --no-plots --out " + (dir / out).string());
+  };
+  // The last row cut short, at a cell and within one.
+  std::vector<std::string> lines = csvRows(one);
+  const std::vector<std::string> cells = fields(lines.back());
+  std::string cut;
+  for (size_t k = 0; k < 11; ++k) cut += (k ? "," : "") + cells[k];
+  writeText(one, whole.substr(0, whole.rfind('\n', whole.size() - 2) + 1) + cut + "\n");
+  Result r = merge("m1");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv's line 4 is not a row findpath "
+                                    "writes (expected 17 cells, got 11)"));
+  writeText(one, whole.substr(0, whole.size() - 2));
+  r = merge("m2");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv's line 4 is cut short"));
+  // A row deleted (run 4, the second): the shard's report.json still says 3 rows.
+  writeText(one,
+            whole.substr(0, whole.find('\n', whole.find('\n') + 1) + 1) +
+                whole.substr(whole.find('\n', whole.find('\n', whole.find('\n') + 1) + 1) + 1));
+  REQUIRE(csvRows(one).size() == 3u);
+  r = merge("m3");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv has no row for run 4 (2 rows of the "
+                                    "shard's 3 runs, though its report.json says 3)"));
+  for (const char* m : {"m1", "m2", "m3"}) CHECK_FALSE(std::filesystem::exists(dir / m));
+  // A folder that does not exist is named as such, not as holding no shard.
+  r = run("merge " + (dir / "nope").string() + " --out " + (dir / "m4").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("nope: does not exist"));
+}
+
+TEST_CASE("merge --out never overwrites another sweep's folder without --restart",
+          "[cli][sweep][shard][errors]") {
+  // Issue 26: merge wrote over another sweep's folder silently (sweep refuses).
+  const auto dir = freshDir("findpath_cli_merge_out");
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(run(std::string(kGrid) + "-q --no-plots --shard " + std::to_string(i) + "/3 --out " +
+                (dir / "parts").string())
+                .code == 0);
+  REQUIRE(run("sweep assets/scenarios/example1.json --vary beta=1,2 -q --no-plots --out " +
+              (dir / "other").string())
+              .code == 0);
+  const std::string before = readText(dir / "other" / "sweep.csv");
+  const std::string merge = "merge " + (dir / "parts").string() + " --no-plots -q --out ";
+  const Result r = run(merge + (dir / "other").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("--out: " + (dir / "other").string() +
+                                    " holds another sweep (--vary was beta=1,2 and is "
+                                    "alpha=2,4,6,8 beta=3,9 now); expected a folder of its own, "
+                                    "or --restart to replace it"));
+  CHECK(readText(dir / "other" / "sweep.csv") == before);
+  // The same merge again may write over its own files; --restart replaces another's.
+  REQUIRE(run(merge + (dir / "merged").string()).code == 0);
+  CHECK(run(merge + (dir / "merged").string()).code == 0);
+  CHECK(run(merge + (dir / "other").string() + " --restart").code == 0);
+  CHECK(readText(dir / "other" / "sweep.csv") == readText(dir / "merged" / "sweep.csv"));
+}
+
 TEST_CASE("sweep --shard slurm reads the array task's variables, and resumes a cut shard",
           "[cli][sweep][shard]") {
   const auto dir = freshDir("findpath_cli_shard_slurm");
