@@ -370,14 +370,28 @@ Shard parseShard(const std::string& text) {
                                      "SLURM_ARRAY_TASK_MIN");
     s.count = wholeNumber(environment("SLURM_ARRAY_TASK_COUNT", option, why), option,
                           "SLURM_ARRAY_TASK_COUNT");
-    s.index = id - lo;
-    // A stepped or sparse array (--array=0-9:2, 1,5,7) would leave runs to no shard.
-    if (s.count > 0 && getenv("SLURM_ARRAY_TASK_MAX") &&
-        wholeNumber(getenv("SLURM_ARRAY_TASK_MAX"), option, "SLURM_ARRAY_TASK_MAX") - lo + 1 !=
-            s.count)
-      throw UsageError(option,
-                       "the array's task ids are not contiguous; expected "
-                       "--array=A-B without a step or a list");
+    // A stepped array (--array=0-8:2) numbers its tasks MIN, MIN + STEP, ...: shard I is the
+    // I-th. Ids not evenly spaced (a list such as 1,5,7) would leave runs to no shard.
+    const char* stepText = std::getenv("SLURM_ARRAY_TASK_STEP");
+    const long long step =
+        stepText && *stepText ? wholeNumber(stepText, option, "SLURM_ARRAY_TASK_STEP") : 1;
+    if (step < 1) throw UsageError(option, "SLURM_ARRAY_TASK_STEP is 0; expected a step >= 1");
+    if (id < lo || (id - lo) % step != 0) {
+      throw UsageError(option, "SLURM_ARRAY_TASK_ID " + std::to_string(id) +
+                                   " is not a task of the array (from SLURM_ARRAY_TASK_MIN " +
+                                   std::to_string(lo) + " in steps of " + std::to_string(step) +
+                                   "); expected the variables Slurm sets for an array task");
+    }
+    s.index = (id - lo) / step;
+    if (const char* maxText = std::getenv("SLURM_ARRAY_TASK_MAX"); maxText && *maxText) {
+      const long long hi = wholeNumber(maxText, option, "SLURM_ARRAY_TASK_MAX");
+      if (s.count > 0 && (hi < lo || (hi - lo) % step != 0 || (hi - lo) / step + 1 != s.count))
+        throw UsageError(option,
+                         "the array's " + std::to_string(s.count) + " task ids from " +
+                             std::to_string(lo) + " to " + std::to_string(hi) +
+                             " are not evenly spaced; expected --array=A-B or A-B:STEP, not a "
+                             "list");
+    }
   } else if (text.rfind("k8s/", 0) == 0) {
     s.count = wholeNumber(text.substr(4), option, "the job's completions N in k8s/N");
     s.index = wholeNumber(
@@ -392,7 +406,7 @@ Shard parseShard(const std::string& text) {
   }
   if (s.count < 1)
     throw UsageError(option, "expected at least 1 shard, got " + std::to_string(s.count));
-  if (s.index >= s.count) {
+  if (s.index < 0 || s.index >= s.count) {
     throw UsageError(option, "expected a shard from 0 to " + std::to_string(s.count - 1) + " of " +
                                  std::to_string(s.count) + ", got " + std::to_string(s.index));
   }

@@ -281,7 +281,8 @@ Command addSweep(CLI::App& app) {
   cmd->add_option("--shard", a.shard,
                   "Only shard I of N (I from 0): the runs k with k mod N == I, into "
                   "OUT/shard-I-of-N/ with their global run numbers; slurm: the array task's "
-                  "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT); "
+                  "((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP of "
+                  "SLURM_ARRAY_TASK_COUNT: --array=A-B or A-B:STEP); "
                   "k8s/N: JOB_COMPLETION_INDEX of N. Then findpath merge OUT --out DIR");
   cmd->add_flag("--restart", a.restart,
                 "Start afresh where --out holds rows of another set-up (default: resume the "

@@ -356,6 +356,27 @@ TEST_CASE("merge --out never overwrites another sweep's folder without --restart
   CHECK(readText(dir / "other" / "sweep.csv") == readText(dir / "merged" / "sweep.csv"));
 }
 
+TEST_CASE("sweep --shard slurm takes a stepped array's tasks in order, and merge makes one sweep",
+          "[cli][sweep][shard]") {
+  // Issue 26: --array=0-4:2 was refused, SLURM_ARRAY_TASK_STEP ignored.
+  const auto dir = freshDir("findpath_cli_shard_slurm_step");
+  REQUIRE(run(std::string(kGrid) + "-q --no-plots --out " + (dir / "whole").string()).code == 0);
+  for (int id : {0, 2, 4}) {
+    const std::string env = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) +
+                            " SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=4 "
+                            "SLURM_ARRAY_TASK_STEP=2 SLURM_ARRAY_TASK_COUNT=3 ";
+    REQUIRE(
+        run(std::string(kGrid) + "-q --no-plots --shard slurm --out " + (dir / "parts").string(),
+            env)
+            .code == 0);
+    CHECK(std::filesystem::exists(dir / "parts" / ("shard-" + std::to_string(id / 2) + "-of-3")));
+  }
+  REQUIRE(
+      run("merge " + (dir / "parts").string() + " -q --no-plots --out " + (dir / "merged").string())
+          .code == 0);
+  CHECK(readText(dir / "merged" / "sweep.csv") == readText(dir / "whole" / "sweep.csv"));
+}
+
 TEST_CASE("sweep --shard slurm reads the array task's variables, and resumes a cut shard",
           "[cli][sweep][shard]") {
   const auto dir = freshDir("findpath_cli_shard_slurm");
