@@ -11,6 +11,7 @@
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/palette.hpp"
+#include "findpath/io/csv.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/plot.hpp"
@@ -64,57 +65,157 @@ std::string hex(std::uint64_t h) {
 }  // namespace
 
 std::vector<std::string> splitCells(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line.back() == '\n' ? line.substr(0, line.size() - 1) : line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) f.push_back(cell);
-  if (!line.empty() && line[line.size() - (line.back() == '\n' ? 2 : 1)] == ',') f.push_back("");
-  return f;
+  return csvCells(!line.empty() && line.back() == '\n' ? line.substr(0, line.size() - 1) : line);
 }
 
-std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
-                                        const std::string& option) {
-  if (name == "alpha" || name == "beta" || name == "gyroscopic") return {0.0, false};
-  if (name.rfind("convergence:", 0) == 0) {
-    if (objectIndex(sc, name.substr(12)) < 0) {
-      throw UsageError(option, "\"" + name.substr(12) + "\" names no object of the scenario");
-    }
-    return {0.0, true};
+namespace {
+
+// A name as --vary writes it: itself, or in double quotes with "" for a quote (for a name that
+// holds a '/' where it would be ambiguous).
+std::string unquoted(const std::string& s) {
+  if (s.size() < 2 || s.front() != '"' || s.back() != '"') return s;
+  std::string out;
+  for (size_t k = 1; k + 1 < s.size(); ++k) {
+    out += s[k];
+    if (s[k] == '"' && s[k + 1] == '"') ++k;
   }
-  if (name.rfind("alpha:", 0) == 0 || name.rfind("beta:", 0) == 0) {
-    const std::string pair = name.substr(name.find(':') + 1);
-    const size_t slash = pair.find('/');
-    if (slash == std::string::npos)
-      throw UsageError(option, "expected " + name.substr(0, name.find(':')) + ":OBJECT/AVOID");
-    if (objectIndex(sc, pair.substr(0, slash)) < 0)
-      throw UsageError(option, "\"" + pair.substr(0, slash) + "\" names no object");
-    return {0.0, false};
+  return out;
+}
+
+// What a pair's AVOID is to OBJECT i: empty if it may be avoided with this parameter, else why
+// not.
+std::string pairProblem(const Scenario& sc, int i, const std::string& avoid, bool alpha) {
+  const int j = objectIndex(sc, avoid);
+  int target = -1;
+  for (size_t k = 0; k < sc.objects.size(); ++k) {
+    if (sc.objects[k].target.name == avoid) target = static_cast<int>(k);
+  }
+  const bool obstacle = std::any_of(sc.obstacles.begin(), sc.obstacles.end(),
+                                    [&](const ObstacleSpec& o) { return o.name == avoid; });
+  const std::string& object = sc.objects[i].name;
+  if (alpha) {
+    if (target == i) {
+      return "\"" + avoid + "\" is " + object +
+             "'s own target, which attracts it and cannot repel it";
+    }
+    if (target >= 0 || obstacle) return {};
+    if (j >= 0) {
+      return "\"" + avoid +
+             "\" is an object: alpha:OBJECT/AVOID takes a target or an obstacle "
+             "(beta:" +
+             object + "/" + avoid + " for an object)";
+    }
+    return "\"" + avoid + "\" names no target or obstacle of the scenario";
+  }
+  if (j == i) return "an object cannot avoid itself";
+  if (j >= 0) return {};
+  if (target >= 0 || obstacle) {
+    return "\"" + avoid + "\" is " + (obstacle ? "an obstacle" : "a target") +
+           ": beta:OBJECT/OBJECT takes two objects (alpha:" + object + "/" + avoid +
+           " for a target or an obstacle)";
+  }
+  return "\"" + avoid + "\" names no object of the scenario";
+}
+
+}  // namespace
+
+ParameterRef resolveParameter(const std::string& name, const Scenario& sc,
+                              const std::string& option) {
+  ParameterRef p;
+  if (name == "alpha" || name == "beta" || name == "gyroscopic") {
+    p.kind = name == "alpha"  ? ParameterRef::Alpha
+             : name == "beta" ? ParameterRef::Beta
+                              : ParameterRef::Gyroscopic;
+    return p;
+  }
+  const size_t colon = name.find(':');
+  const std::string kind = name.substr(0, colon),
+                    rest = colon == std::string::npos ? std::string() : name.substr(colon + 1);
+  if (kind == "convergence" && colon != std::string::npos) {
+    p.kind = ParameterRef::Convergence;
+    p.object = objectIndex(sc, unquoted(rest));
+    if (p.object < 0) {
+      throw UsageError(option, "\"" + unquoted(rest) + "\" names no object of the scenario");
+    }
+    return p;
+  }
+  if ((kind == "alpha" || kind == "beta") && colon != std::string::npos) {
+    const bool alpha = kind == "alpha";
+    p.kind = alpha ? ParameterRef::PairAlpha : ParameterRef::PairBeta;
+    // Names may hold '/' too: the pair is the split at a '/' that leaves an object on the left
+    // and what it may avoid on the right.
+    std::vector<std::pair<int, std::string>> fits;
+    std::string problem;
+    for (size_t slash = rest.find('/'); slash != std::string::npos;
+         slash = rest.find('/', slash + 1)) {
+      const int i = objectIndex(sc, unquoted(rest.substr(0, slash)));
+      if (i < 0) continue;
+      const std::string avoid = unquoted(rest.substr(slash + 1));
+      const std::string why = pairProblem(sc, i, avoid, alpha);
+      if (why.empty()) {
+        fits.emplace_back(i, avoid);
+      } else if (problem.empty()) {
+        problem = why;
+      }
+    }
+    if (fits.size() == 1) {
+      p.object = fits[0].first;
+      p.avoid = fits[0].second;
+      return p;
+    }
+    const std::string form = kind + (alpha ? ":OBJECT/AVOID" : ":OBJECT/OBJECT");
+    if (fits.size() > 1) {
+      std::string pairs;
+      for (const auto& [i, avoid] : fits) {
+        pairs += (pairs.empty() ? "" : " or ") +
+                 ("\"" + sc.objects[i].name + "\" avoiding \"" + avoid + "\"");
+      }
+      throw UsageError(option, "names " + pairs + "; expected " + form +
+                                   " with the names in double quotes where a name holds '/'");
+    }
+    if (!problem.empty()) throw UsageError(option, problem);
+    if (rest.find('/') == std::string::npos) throw UsageError(option, "expected " + form);
+    throw UsageError(option, "\"" + unquoted(rest.substr(0, rest.find('/'))) +
+                                 "\" names no object of the scenario (expected " + form + ")");
   }
   throw UsageError(option,
                    "expected alpha, beta, gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or "
                    "beta:OBJECT/OBJECT");
 }
 
+std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
+                                        const std::string& option) {
+  const ParameterRef p = resolveParameter(name, sc, option);
+  return {0.0, p.kind == ParameterRef::Convergence};
+}
+
 void applyParameter(Scenario& sc, const std::string& name, double x) {
-  if (name == "alpha") {
-    sc.alpha = x;
-  } else if (name == "beta") {
-    sc.beta = x;
-  } else if (name == "gyroscopic") {
-    sc.gyroscopic = x;
-  } else if (name.rfind("convergence:", 0) == 0) {
-    sc.objects[objectIndex(sc, name.substr(12))].convergence = Eigen::Vector3d::Constant(x);
-  } else {
-    const bool alpha = name.rfind("alpha:", 0) == 0;
-    const std::string pair = name.substr(name.find(':') + 1);
-    const size_t slash = pair.find('/');
-    sc.pairs.push_back({alpha ? PairOverride::Parameter::Alpha : PairOverride::Parameter::Beta,
-                        pair.substr(0, slash), pair.substr(slash + 1), x});
+  const ParameterRef p = resolveParameter(name, sc, "--vary " + name);
+  switch (p.kind) {
+    case ParameterRef::Alpha:
+      sc.alpha = x;
+      break;
+    case ParameterRef::Beta:
+      sc.beta = x;
+      break;
+    case ParameterRef::Gyroscopic:
+      sc.gyroscopic = x;
+      break;
+    case ParameterRef::Convergence:
+      sc.objects[p.object].convergence = Eigen::Vector3d::Constant(x);
+      break;
+    case ParameterRef::PairAlpha:
+    case ParameterRef::PairBeta:
+      sc.pairs.push_back({p.kind == ParameterRef::PairAlpha ? PairOverride::Parameter::Alpha
+                                                            : PairOverride::Parameter::Beta,
+                          sc.objects[p.object].name, p.avoid, x});
+      break;
   }
 }
 
 SweepVariable parseVary(const std::string& text, const Scenario& sc) {
-  const size_t eq = text.find('=');
+  // Values never hold '=', names may: NAME ends at the last one.
+  const size_t eq = text.rfind('=');
   const std::string option = "--vary " + text;
   if (eq == std::string::npos || eq == 0) throw UsageError(option, "expected NAME=V1,V2,...");
   SweepVariable v{text.substr(0, eq), {}};
@@ -269,9 +370,9 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
 
 std::string studyHeader(const StudyGrid& grid) {
   std::string h = "run";
-  for (const SweepVariable& v : grid.vars()) h += "," + v.name;
+  for (const SweepVariable& v : grid.vars()) h += "," + csvField(v.name);
   if (perObject(grid.base())) {
-    for (const ObjectSpec& o : grid.base().objects) h += ",time_to_target:" + o.name;
+    for (const ObjectSpec& o : grid.base().objects) h += "," + csvField("time_to_target:" + o.name);
   }
   for (const char* c : kOutcomes) h += std::string(",") + c;
   return h + "\n";

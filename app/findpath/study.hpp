@@ -22,6 +22,19 @@ struct SweepVariable {
   std::vector<double> values;
 };
 
+// What a --vary NAME addresses in a scenario: alpha, beta, gyroscopic, convergence:OBJECT,
+// alpha:OBJECT/AVOID (a target or an obstacle) or beta:OBJECT/OBJECT. Names are the scenario's
+// as they are (any characters: ':', '/', '=' and commas included); a name may be written in
+// double quotes, with "" for a quote, where a '/' in it would leave the pair ambiguous.
+struct ParameterRef {
+  enum Kind { Alpha, Beta, Gyroscopic, Convergence, PairAlpha, PairBeta } kind = Alpha;
+  int object = -1;    // convergence and pairs: the object's index
+  std::string avoid;  // pairs: the name of what it avoids
+};
+// Throws UsageError naming `option` and what was expected.
+ParameterRef resolveParameter(const std::string& name, const Scenario& scenario,
+                              const std::string& option);
+
 // Checks that NAME is a parameter of the scenario; returns the smallest value it allows and
 // whether that value itself is excluded (convergence: > 0; the rest: >= 0). Throws UsageError
 // naming `option`.
@@ -109,7 +122,7 @@ std::map<long long, std::string> readStudyRows(const std::filesystem::path& csv,
 // Paths in the scenario made absolute (meshes, models), so that a copy of it elsewhere loads.
 void absolutePaths(Scenario& scenario, const std::filesystem::path& scenarioDir);
 
-// The cells of one line of a CSV file findpath wrote (no quoting: its cells have no commas).
+// The cells of one line of a CSV file findpath wrote (RFC 4180), its line break dropped.
 std::vector<std::string> splitCells(const std::string& line);
 
 // A study's folder: sweep.csv (the header, then one line per run in run order), report.json

@@ -27,6 +27,7 @@
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
+#include "findpath/io/csv.hpp"
 #include "findpath/io/output.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/plot.hpp"
@@ -85,7 +86,8 @@ double finiteNumber(const std::string& s, const std::string& option, const std::
 
 Interval parseInterval(const std::string& text, const Scenario& sc) {
   const std::string option = "--vary " + text;
-  const size_t eq = text.find('=');
+  // Values never hold '=', names may: NAME ends at the last one.
+  const size_t eq = text.rfind('=');
   const size_t colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos) {
     throw UsageError(option, "expected NAME=LOW:HIGH, such as alpha=1:20");
@@ -251,9 +253,9 @@ class Tuner {
 
 std::string header(const Tuner& t) {
   std::string h = "evaluation,phase";
-  for (const Interval& iv : t.box()) h += "," + iv.name;
+  for (const Interval& iv : t.box()) h += "," + csvField(iv.name);
   h += ",objective:" + t.objective();
-  for (const Constraint& c : t.constraints()) h += ",violation:" + c.text;
+  for (const Constraint& c : t.constraints()) h += "," + csvField("violation:" + c.text);
   h += ",feasible,max_time_to_target,min_clearance_point,min_clearance_solid,collision_free,"
        "total_path_length,max_control,all_arrived,arrived,stalled\n";
   return h;
@@ -340,17 +342,14 @@ int tune(const TuneArgs& a) {
     std::vector<double> own(box.size());
     for (size_t q = 0; q < box.size(); ++q) {
       // The scenario's own value where the parameter is one number (else the box's middle).
-      const Scenario probe = base;
       double v = 0.5 * (box[q].lo + box[q].hi);
-      if (box[q].name == "alpha") v = probe.alpha;
-      if (box[q].name == "beta") v = probe.beta;
-      if (box[q].name == "gyroscopic") v = probe.gyroscopic;
-      if (box[q].name.rfind("convergence:", 0) == 0) {
-        for (const ObjectSpec& o : probe.objects) {
-          if (o.name == box[q].name.substr(12) &&
-              o.convergence.minCoeff() == o.convergence.maxCoeff())
-            v = o.convergence(0);
-        }
+      const ParameterRef p = resolveParameter(box[q].name, base, "--vary " + box[q].name);
+      if (p.kind == ParameterRef::Alpha) v = base.alpha;
+      if (p.kind == ParameterRef::Beta) v = base.beta;
+      if (p.kind == ParameterRef::Gyroscopic) v = base.gyroscopic;
+      if (p.kind == ParameterRef::Convergence) {
+        const Eigen::Vector3d& c = base.objects[p.object].convergence;
+        if (c.minCoeff() == c.maxCoeff()) v = c(0);
       }
       own[q] = std::clamp((v - box[q].lo) / (box[q].hi - box[q].lo), 0.0, 1.0);
     }

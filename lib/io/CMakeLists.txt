@@ -1,6 +1,7 @@
 # findpath::io: scenario files in, results out.
 find_package(assimp REQUIRED)
 add_library(findpath_io
+  src/csv.cpp
   src/mesh_file.cpp
   src/output.cpp
   src/results.cpp

@@ -3,6 +3,7 @@
 
 #include "cli_support.hpp"
 #include "findpath/core/synthetic.hpp"
+#include "findpath/io/csv.hpp"
 #include "findpath/io/scenario_json.hpp"
 
 using namespace findpath::test;
@@ -141,4 +142,97 @@ TEST_CASE("A scenario name is a word: no name lets a run write outside its outpu
   }
   CHECK_FALSE(std::filesystem::exists(sourceDir() / ".." / "escaped"));
   CHECK_FALSE(std::filesystem::exists(sourceDir() / "renders" / "a"));
+}
+
+TEST_CASE(
+    "Any name stays one CSV cell (RFC 4180) and --vary addresses it, ':', '/', '=' and quotes "
+    "included",
+    "[cli][names]") {
+  // Issue 26: "A,1" and "A\"2" broke trajectory.csv (12-cell rows) and sweep.csv's header, and
+  // "A=3:x/y" could not be addressed by --vary.
+  const auto dir = freshDir("findpath_cli_names");
+  std::filesystem::create_directories(dir);
+  nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["duration"] = 2;
+  const std::vector<std::string> names = {"A,1", "A\"2", "A=3:x/y"};
+  for (size_t i = 0; i < names.size(); ++i) sc["objects"][i]["name"] = names[i];
+  sc["objects"][0]["target"]["name"] = "T/1";
+  writeText(dir / "names.json", sc.dump());
+  const std::string file = (dir / "names.json").string();
+  // 2 s is too short to arrive (exit 3): what matters here is the file.
+  REQUIRE(run("simulate " + file + " -q --no-plots --out " + (dir / "sim").string()).code == 3);
+  const std::vector<std::string> rows = csvRows(dir / "sim" / "trajectory.csv");
+  REQUIRE(rows.size() == 1 + 201 * 3u);
+  for (size_t r = 1; r < rows.size(); ++r) {
+    const std::vector<std::string> cells = findpath::csvCells(rows[r]);
+    REQUIRE(cells.size() == 11u);
+    CHECK(cells[1] == names[(r - 1) % 3]);
+  }
+  // A sweep over every kind of name, written, read back on resume, and its header's cells.
+  const std::string sweep = "sweep " + file +
+                            " --vary 'convergence:A=3:x/y=4,6' --vary 'beta:A,1/A\"2=3,6' "
+                            "--vary 'alpha:A\"2/T/1=2,4' -q --no-plots --out " +
+                            (dir / "sweep").string();
+  REQUIRE(run(sweep).code == 0);
+  const std::vector<std::string> lines = csvRows(dir / "sweep" / "sweep.csv");
+  REQUIRE(lines.size() == 1 + 8u);
+  const std::vector<std::string> header = findpath::csvCells(lines[0]);
+  CHECK(header[1] == "convergence:A=3:x/y");
+  CHECK(header[2] == "beta:A,1/A\"2");
+  CHECK(header[3] == "alpha:A\"2/T/1");
+  CHECK(header[4] == "time_to_target:A,1");
+  CHECK(header[5] == "time_to_target:A\"2");
+  for (size_t r = 1; r < lines.size(); ++r)
+    CHECK(findpath::csvCells(lines[r]).size() == header.size());
+  const Result again = run(sweep);
+  CHECK(again.code == 0);  // resumed: the rows read back
+  CHECK(csvRows(dir / "sweep" / "sweep.csv") == lines);
+  // tune.csv too.
+  REQUIRE(run("tune " + file + " --vary 'convergence:A,1=4:6' --budget 2 -q --no-plots --out " +
+              (dir / "tune").string())
+              .code == 0);
+  CHECK(findpath::csvCells(csvRows(dir / "tune" / "tune.csv")[0])[2] == "convergence:A,1");
+}
+
+TEST_CASE("sweep --vary names a pair whose names hold '/' unambiguously, or asks for quotes",
+          "[cli][names]") {
+  const auto dir = freshDir("findpath_cli_names_slash");
+  std::filesystem::create_directories(dir);
+  nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("example2")));
+  sc["duration"] = 1;
+  // "a/b" avoiding "c", or "a" avoiding "b/c": both pairs exist.
+  sc["objects"][0]["name"] = "a";
+  sc["objects"][1]["name"] = "a/b";
+  sc["obstacles"][0]["name"] = "b/c";
+  sc["obstacles"][1]["name"] = "c";
+  writeText(dir / "slash.json", sc.dump());
+  const std::string sweep = "sweep " + (dir / "slash.json").string() + " -q --no-plots --vary ";
+  const Result both = run(sweep + "alpha:a/b/c=1,2 --out " + (dir / "x").string());
+  CHECK(both.code == 2);
+  CHECK_THAT(both.err, Catch::Contains("names \"a\" avoiding \"b/c\" or \"a/b\" avoiding \"c\"; "
+                                       "expected alpha:OBJECT/AVOID with the names in double "
+                                       "quotes where a name holds '/'"));
+  CHECK(run(sweep + "'alpha:\"a/b\"/c=1,2' --out " + (dir / "one").string()).code == 0);
+  CHECK(run(sweep + "'alpha:a/\"b/c\"=1,2' --out " + (dir / "two").string()).code == 0);
+  CHECK(findpath::csvCells(csvRows(dir / "one" / "sweep.csv")[0])[1] == "alpha:\"a/b\"/c");
+}
+
+TEST_CASE("sweep --vary names the kind a pair takes: no pairs[0] of a file that has none",
+          "[cli][names][errors]") {
+  // Issue 26: beta:A1/T1 cited "pairs[0].avoid" in Example 1, which has no pairs.
+  const std::string e1 =
+      "sweep assets/scenarios/example1.json -q --out /tmp/findpath_never --vary ";
+  const Result beta = run(e1 + "beta:A1/T1=1");
+  CHECK(beta.code == 2);
+  CHECK(beta.err ==
+        "findpath: --vary beta:A1/T1=1: \"T1\" is a target: beta:OBJECT/OBJECT takes two objects "
+        "(alpha:A1/T1 for a target or an obstacle)\n");
+  const Result alpha = run(e1 + "alpha:A1/A2=1");
+  CHECK(alpha.code == 2);
+  CHECK_THAT(alpha.err, Catch::Contains("\"A2\" is an object: alpha:OBJECT/AVOID takes a target "
+                                        "or an obstacle (beta:A1/A2 for an object)"));
+  CHECK_THAT(run(e1 + "alpha:A1/T1=1").err, Catch::Contains("\"T1\" is A1's own target"));
+  CHECK_THAT(run(e1 + "beta:A1/A1=1").err, Catch::Contains("an object cannot avoid itself"));
+  CHECK_THAT(run(e1 + "beta:A9/A1=1").err, Catch::Contains("\"A9\" names no object"));
+  CHECK_FALSE(std::filesystem::exists("/tmp/findpath_never"));
 }

@@ -1,5 +1,7 @@
 #include "findpath/io/results.hpp"
 
+#include "findpath/io/csv.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -32,11 +34,13 @@ std::string trajectoryCsv(const Model& m, const Trajectory& tr) {
   std::string out = "t,object,x,y,z,vx,vy,vz,ux,uy,uz\n";
   const int n = m.objectCount();
   out.reserve(out.size() + static_cast<size_t>(tr.samples()) * n * 160);
+  std::vector<std::string> names;
+  for (int i = 0; i < n; ++i) names.push_back(csvField(m.objectName(i)));
   for (int s = 0; s < tr.samples(); ++s) {
     for (int i = 0; i < n; ++i) {
       appendNumber(out, tr.time[s]);
       out += ',';
-      out += m.objectName(i);
+      out += names[i];
       for (const Trajectory::View& p : {tr.position(s), tr.velocity(s), tr.control(s)}) {
         for (int a = 0; a < 3; ++a) {
           out += ',';

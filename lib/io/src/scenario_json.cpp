@@ -118,6 +118,20 @@ class Node {
     return s;
   }
 
+  // A name of an object, a target, an obstacle or a view: any text on one line (it heads CSV
+  // cells, labels and tables), so no control characters such as a line break or a tab.
+  std::string name() const {
+    const std::string s = string();
+    if (std::any_of(s.begin(), s.end(),
+                    [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+      fail(
+          "expected a name on one line, without control characters (a line break, a tab): it "
+          "heads CSV cells, labels and tables; got " +
+          shown(v_));
+    }
+    return s;
+  }
+
   double number() const {
     if (!v_.is_number()) fail("expected a number, got " + typeName(v_) + " " + shown(v_));
     const double d = v_.get<double>();
@@ -310,7 +324,7 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
   o.expectObject(
       {"name", "position", "velocity", "radius", "mass", "target", "convergence", "model"});
   ObjectSpec spec;
-  spec.name = o.at("name").string();
+  spec.name = o.at("name").name();
   spec.position = o.at("position").vector3();
   spec.velocity =
       o.member("velocity", false) ? o.at("velocity").vector3() : Eigen::Vector3d::Zero();
@@ -319,7 +333,7 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
   const Node t = o.at("target");
   t.expectObject({"name", "center", "radius"});
   spec.target.name =
-      t.member("name", false) ? t.at("name").string() : "T" + std::to_string(index + 1);
+      t.member("name", false) ? t.at("name").name() : "T" + std::to_string(index + 1);
   spec.target.center = t.at("center").vector3();
   spec.target.radius = t.at("radius").positive();
   const Node c = o.at("convergence");
@@ -533,13 +547,13 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     for (const Node& o : obs->array(false)) {
       if (!o.raw().is_object() || !o.raw().contains("mesh")) {
         o.expectObject({"name", "center", "radius"});
-        sc.obstacles.push_back(ObstacleSpec::sphere(o.at("name").string(), o.at("center").vector3(),
+        sc.obstacles.push_back(ObstacleSpec::sphere(o.at("name").name(), o.at("center").vector3(),
                                                     o.at("radius").positive()));
         continue;
       }
       o.expectObject({"name", "mesh", "position", "rotation", "scale", "cover_radius"});
       ObstacleSpec ob;
-      ob.name = o.at("name").string();
+      ob.name = o.at("name").name();
       const Node meshNode = o.at("mesh");
       ob.meshFile = meshNode.string();
       if (auto p = o.member("position", false)) ob.position = p->vector3();
@@ -580,7 +594,7 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   if (auto views = root.member("views", false)) {
     for (const Node& v : views->array(false)) {
       v.expectObject({"name", "eye", "look_at", "fov"});
-      ViewSpec spec{v.at("name").string(), v.at("eye").vector3(), v.at("look_at").vector3(), 40.0};
+      ViewSpec spec{v.at("name").name(), v.at("eye").vector3(), v.at("look_at").vector3(), 40.0};
       if (auto fov = v.member("fov", false)) {
         spec.fov = fov->positive();
         if (spec.fov >= 180.0)

@@ -1,5 +1,7 @@
 #include "findpath/io/trajectory_file.hpp"
 
+#include "findpath/io/csv.hpp"
+
 #include <charconv>
 #include <cstring>
 
@@ -59,6 +61,7 @@ TrajectoryFile::TrajectoryFile(const std::filesystem::path& dir, TrajectoryForma
   if (!out_) throw OutputError(main_->path().string() + ": cannot be written");
   if (csv) {
     put("t,object,x,y,z,vx,vy,vz,ux,uy,uz\n");
+    for (int i = 0; i < model.objectCount(); ++i) names_.push_back(csvField(model.objectName(i)));
   } else {
     put(npyHeader("0, " + std::to_string(model.objectCount()) + ", 9"));
     time_ = std::make_unique<AtomicFile>(dir / "time.npy");
@@ -92,7 +95,7 @@ void TrajectoryFile::write(double t, const Points& x, const Points& v, const Poi
     for (int i = 0; i < n; ++i) {
       appendNumber(rows, t);
       rows += ',';
-      rows += model_.objectName(i);
+      rows += names_[i];
       for (const Points* p : {&x, &v, &u}) {
         for (int a = 0; a < 3; ++a) {
           rows += ',';

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "findpath/core/model.hpp"
 #include "findpath/core/trajectory.hpp"
@@ -50,6 +51,7 @@ class TrajectoryFile : public StepObserver {
   double lastT_ = 0.0;
   Points lastX_, lastV_, lastU_;
   std::string buffer_;
+  std::vector<std::string> names_;  // the objects' names as CSV cells
 };
 
 }  // namespace findpath
