@@ -3,6 +3,8 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <vector>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -29,10 +31,18 @@ struct Validated {
   Validation validation;
 };
 
-// names: the scenario name of each file validated so far, whose outputs a second scenario of the
+// A scenario loaded, checked and compiled: everything a run needs but the run.
+struct Prepared {
+  std::string file, name;
+  std::unique_ptr<Model> model;
+  std::filesystem::path dir;
+  TrajectoryFormat format = TrajectoryFormat::Csv;
+};
+
+// names: the scenario name of each file prepared so far, whose outputs a second scenario of the
 // same name would overwrite.
-Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
-                      std::map<std::string, std::string>& names) {
+Prepared prepare(const ValidateArgs& a, const std::string& file, bool many,
+                 std::map<std::string, std::string>& names, const EngineOptions& eo) {
   RunOptions options = a.run;
   options.scenario = file;
   const Scenario sc = loadScenarioWith(options);
@@ -42,22 +52,26 @@ Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
                         "\"" + sc.name + "\" is also the name of " + it->second +
                             ", whose outputs it would overwrite; expected distinct names");
   }
-  const Model model = compileModel(sc, file);
-  EngineOptions eo;
-  eo.engine = Engine::Bullet;
-  eo.physicsStep = a.physicsStep;
-  eo.contactResponse = a.contactResponse;
-  checkRun(model, eo, file);
-  std::filesystem::path dir = outputDir(a.run.out, sc.name);
-  if (many && !a.run.out.empty()) dir /= sc.name;
-  const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
-  prepareOutputDir(dir);
+  Prepared p{file, sc.name, std::make_unique<Model>(compileModel(sc, file)), {}, {}};
+  checkRun(*p.model, eo, file);
+  p.dir = outputDir(a.run.out, sc.name);
+  if (many && !a.run.out.empty()) p.dir /= sc.name;
+  std::error_code ec;
+  if (std::filesystem::exists(p.dir, ec) && !std::filesystem::is_directory(p.dir, ec)) {
+    throw OutputError(p.dir.string() + ": is a file, expected an output folder");
+  }
+  p.format = trajectoryFormat(a.trajectory, *p.model, 1, p.dir);
+  return p;
+}
+
+Validated validateOne(const ValidateArgs& a, const Prepared& p, const EngineOptions& eo) {
+  prepareOutputDir(p.dir);
   ThreadPool pool(a.run.threads);
-  const RunResult run = runRecorded(model, eo, &pool, dir, format);
-  writeRunFiles(dir, model, run, format);
-  const Verdict verdict = verdictOf(model, run);
-  if (!a.run.noPlots) writeRunPage(dir, model, run, verdict);
-  return {sc.name, verdict.line, verdict.code, *run.validation};
+  const RunResult run = runRecorded(*p.model, eo, &pool, p.dir, p.format);
+  writeRunFiles(p.dir, *p.model, run, p.format);
+  const Verdict verdict = verdictOf(*p.model, run);
+  if (!a.run.noPlots) writeRunPage(p.dir, *p.model, run, verdict);
+  return {p.name, verdict.line, verdict.code, *run.validation};
 }
 
 void printTable(const std::vector<Validated>& verdicts) {
@@ -81,18 +95,33 @@ void printTable(const std::vector<Validated>& verdicts) {
 
 int validate(const ValidateArgs& a) {
   const bool many = a.scenarios.size() > 1;
-  std::vector<Validated> verdicts;
+  EngineOptions eo;
+  eo.engine = Engine::Bullet;
+  eo.physicsStep = a.physicsStep;
+  eo.contactResponse = a.contactResponse;
+  // Every file loaded and checked before anything runs or is written: a bad one (each is
+  // named) stops them all, exit 2.
+  std::vector<Prepared> ready;
   std::map<std::string, std::string> names;
   int code = kExitOk;
   for (const std::string& file : a.scenarios) {
     try {
-      verdicts.push_back(validateOne(a, file, many, names));
+      ready.push_back(prepare(a, file, many, names, eo));
+    } catch (...) {
+      code = worseExit(code, reportError(std::current_exception()));
+    }
+  }
+  if (code != kExitOk) return code;
+  std::vector<Validated> verdicts;
+  for (const Prepared& p : ready) {
+    try {
+      verdicts.push_back(validateOne(a, p, eo));
       code = worseExit(code, verdicts.back().code);
       if (!a.run.quiet) {
         std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";
       }
     } catch (...) {
-      // One bad scenario does not stop the others; the worst exit code wins.
+      // A run that cannot write its files does not stop the others; the worst exit code wins.
       code = worseExit(code, reportError(std::current_exception()));
     }
   }

@@ -72,11 +72,25 @@ TEST_CASE("validate: two scenarios of one name do not overwrite each other", "[c
   CHECK_THAT(r.err, Catch::Contains("copy.json: name: \"example1\" is also the name of "
                                     "assets/scenarios/example1.json, whose outputs it would "
                                     "overwrite; expected distinct names"));
-  // The first one's outputs stand, and only they.
-  const auto report = nlohmann::json::parse(readText(dir / "out" / "example1" / "report.json"));
-  CHECK(report["engine"] == "bullet");
-  CHECK(std::distance(std::filesystem::directory_iterator(dir / "out"),
-                      std::filesystem::directory_iterator()) == 1);
+  // Found before anything ran: nothing is written (issue 26: the first ran and wrote first).
+  CHECK(r.out.empty());
+  CHECK_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST_CASE("validate: every file is loaded and checked before any runs", "[cli][validate][errors]") {
+  // Issue 26: good.json ran and wrote D/good/ before the bad second file was reported.
+  const auto dir = freshDir("findpath_cli_validate_first");
+  const Result r =
+      run("validate assets/scenarios/example1.json tests/io/bad_scenarios/"
+          "negative_radius.json tests/io/bad_scenarios/zero_step.json --out " +
+          dir.string());
+  CHECK(r.code == 2);
+  CHECK(r.out.empty());
+  // Each bad file is named, and nothing ran or was written.
+  CHECK_THAT(r.err, Catch::Contains("negative_radius.json: objects[1].radius: expected a positive "
+                                    "number, got -4"));
+  CHECK_THAT(r.err, Catch::Contains("zero_step.json: step: expected a positive number, got 0"));
+  CHECK_FALSE(std::filesystem::exists(dir));
 }
 
 TEST_CASE("validate: gyroscopic steering steers the Bullet run too: the head-on pair arrives",
