@@ -118,6 +118,10 @@ void requireMemory(const std::string& option, double count, const std::string& u
                                unit + " fit)");
 }
 
+void exitCodes(CLI::App* cmd, const std::string& codes) {
+  cmd->footer("Exit codes: " + codes);
+}
+
 void addRunOptions(CLI::App* cmd, RunOptions& a) {
   cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
   cmd->add_option("--controller", a.controller,

@@ -70,6 +70,9 @@ CLI::Validator oneOf(std::vector<std::string> choices);
 void requireMemory(const std::string& option, double count, const std::string& unit,
                    double bytesEach, const std::string& expected);
 
+// "Exit codes: ..." at the end of a command's --help: what each code it gives means.
+void exitCodes(CLI::App* command, const std::string& codes);
+
 // A registered subcommand and what runs it once parsed.
 struct Command {
   CLI::App* app = nullptr;

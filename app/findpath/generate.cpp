@@ -97,6 +97,7 @@ Command addGenerate(CLI::App& app) {
       "Write a generated scenario (schema 1): sphere-swap (objects on a sphere, each to the "
       "point opposite), ring-swap, lattice or random, with the local L, solid avoidance and the "
       "adaptive integrator");
+  exitCodes(cmd, "0 written; 2 bad input or usage, or a file that cannot be written.");
   cmd->add_option("kind", a.kind, "sphere-swap, ring-swap, lattice or random")
       ->required()
       ->check(oneOf({"sphere-swap", "ring-swap", "lattice", "random"}));

@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "findpath: n objects steered to their targets in 3D by Liapunov feedback controllers\n"
       "(Solving the Three-Dimensional Findpath Problem via Liapunov's Method).\n"
-      "Exit codes: 0 success, 1 the run failed, 2 bad input or usage, 130 interrupted."};
+      "Exit codes: 0 success; 1 a contact or overlap, or the run failed; 3 no contact, but some "
+      "object did not arrive; 2 bad input or usage; 130 interrupted (each command's --help says "
+      "which it gives)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("findpath ") + FINDPATH_VERSION);
   // Every message reads "findpath: WHERE: WHAT", CLI11's own included, and says where help is.
@@ -49,9 +51,9 @@ int main(int argc, char** argv) {
   });
   // A dead ffmpeg must be an error from write(), not a silent death by SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
-  std::vector<fp::Command> commands = {fp::addSimulate(app), fp::addValidate(app),
-                                       fp::addRender(app), fp::addSweep(app), fp::addMerge(app), fp::addTune(app),
-                                       fp::addGenerate(app)};
+  std::vector<fp::Command> commands = {
+      fp::addSimulate(app), fp::addValidate(app), fp::addRender(app),  fp::addSweep(app),
+      fp::addMerge(app),    fp::addTune(app),     fp::addGenerate(app)};
 #ifdef FINDPATH_WITH_VIEWER
   commands.push_back(fp::addView(app));
 #endif

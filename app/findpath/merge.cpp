@@ -200,8 +200,10 @@ Command addMerge(CLI::App& app) {
       "merge",
       "Merge the shards of one sweep (sweep --shard I/N, a Slurm array) into the sweep.csv, "
       "report.json, plots and index.html one sweep on one machine writes, byte for byte. "
-      "Refuses shards of different sweeps, and names a missing, repeated or unfinished one "
-      "(exit 2).");
+      "Refuses shards of different sweeps, and names a missing, repeated or unfinished one.");
+  exitCodes(cmd,
+            "0 merged; 2 bad input or usage: a shard missing, repeated, unfinished, cut or of "
+            "another sweep, --out holding another sweep, or a file that cannot be written.");
   cmd->add_option("dirs", args->dirs,
                   "Shard folders, or folders holding shard-I-of-N folders (a sweep's --out)")
       ->required();

@@ -162,7 +162,8 @@ int render(const RenderArgs& a) {
     if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";
     std::cout << "\n";
   }
-  return kExitOk;
+  // The verdict validate (or simulate, under --engine rk4) would give this run.
+  return verdict.code;
 }
 
 }  // namespace
@@ -175,6 +176,11 @@ Command addRender(CLI::App& app) {
       "Render a run off-screen (OSMesa, no display): PNG frames, an H.264 video and a poster of "
       "the whole paths");
   addRunOptions(cmd, a.run);
+  exitCodes(cmd,
+            "0 no contact and every object arrived; 1 a contact (Bullet's; an analytic overlap "
+            "under --engine rk4), or the run failed; 3 no contact, but some object did not "
+            "arrive; 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM: the video and the "
+            "frames hold what was drawn).");
   cmd->add_option("--engine", a.engine, "bullet (default: contacts drawn as they happen) or rk4")
       ->check(oneOf({"bullet", "rk4"}));
   cmd->add_option("--width", a.width, "Image width in pixels, even (default 1280)")

@@ -128,6 +128,10 @@ Command addSimulate(CLI::App& app) {
       "simulate",
       "Integrate a scenario with RK4 (the paper's method); write trajectory.csv and report.json");
   addRunOptions(cmd, args->run);
+  exitCodes(cmd,
+            "0 no overlap and every object arrived; 1 an overlap, or the run failed (it diverged "
+            "or left D(L)); 3 no overlap, but some object did not arrive (stalled, or still on "
+            "its way); 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM).");
   addTrajectoryOption(cmd, args->trajectory);
   cmd->add_option("--sample-every", args->sampleEvery,
                   "Keep every K-th step in the trajectory (default 1: every step)")

@@ -266,6 +266,11 @@ Command addSweep(CLI::App& app) {
       "parallel, and write sweep.csv, report.json, plots of each outcome against each "
       "parameter and index.html");
   addRunOptions(cmd, a.run);
+  exitCodes(cmd,
+            "0 every run done (each run's verdict is in its row); 2 bad input or usage, --out "
+            "holding another sweep, or a file that cannot be written; 1 a failure of findpath "
+            "itself (out of memory); 130 interrupted (Ctrl-C, SIGTERM: the rows so far are kept, "
+            "and the same command resumes).");
   cmd->add_option(
          "--vary", a.vary,
          "NAME=V1,V2,... with NAME alpha, beta, gyroscopic, convergence:OBJECT (rho = gamma = "

@@ -675,8 +675,11 @@ Command addTune(CLI::App& app) {
       "tune",
       "Find the parameters that minimise an objective under constraints (NLopt, derivative-free, "
       "seeded): each evaluation is a run with Bullet judging collision_free. Writes tuned.json, "
-      "tune.csv, report.json, plots/, index.html and best/ (tuned.json validated again). Exit 0 "
-      "a feasible point found, 1 none met the constraints, 2 bad input, 130 interrupted.");
+      "tune.csv, report.json, plots/, index.html and best/ (tuned.json validated again)");
+  exitCodes(cmd,
+            "0 a feasible point found; 1 no evaluation met the constraints (the closest is "
+            "named); 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM: what was evaluated "
+            "is kept, the best so far in tuned.json).");
   addRunOptions(cmd, a.run);
   cmd->add_option("--vary", a.vary,
                   "NAME=LOW:HIGH with NAME alpha, beta, gyroscopic, convergence:OBJECT, "

@@ -136,8 +136,12 @@ Command addValidate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "validate",
       "Run scenarios in Bullet Physics beside the RK4 reference: Bullet's own contact detection "
-      "judges whether any two solids touched. Exit 0 collision-free and every object home, 1 "
-      "contact or a failed run, 3 collision-free but some object not home, 2 bad input.");
+      "judges whether any two solids touched");
+  exitCodes(cmd,
+            "0 collision-free and every object arrived; 1 a contact (Bullet's), or a run failed; "
+            "3 collision-free, but some object did not arrive; 2 bad input or usage (every file "
+            "is checked before any runs); 130 interrupted (Ctrl-C, SIGTERM). Of several "
+            "scenarios, the worst: 2, then 1, then 3.");
   cmd->add_option("scenarios", args->scenarios,
                   "Scenario files (several give one line each and a table)")
       ->required();

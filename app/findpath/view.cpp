@@ -685,6 +685,9 @@ Command addView(CLI::App& app) {
       "view",
       "Watch a scenario live in a window: Bullet steps in real time with the Liapunov plug-in "
       "(F1 in the window lists the keys)");
+  exitCodes(vwc,
+            "0 the window was closed (or --frames ran); 1 no display or OpenGL context (use "
+            "findpath render); 2 bad input or usage.");
   vwc->add_option("scenario", vw.scenario, "Scenario file (reloaded when it changes)")->required();
   vwc->add_option("--controller", vw.controller, "gradient or paper")
       ->check(oneOf({"gradient", "paper"}));

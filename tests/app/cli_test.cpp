@@ -20,6 +20,33 @@ TEST_CASE("--help explains the commands and options and exits 0", "[cli]") {
   }
 }
 
+TEST_CASE("Every command's --help lists the exit codes it gives", "[cli]") {
+  // Issue 26: render's and the top level's omitted 3, simulate's listed none.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"", {"0", "1", "2", "3", "130"}},
+      {"simulate", {"0", "1", "2", "3", "130"}},
+      {"validate", {"0", "1", "2", "3", "130"}},
+      {"render", {"0", "1", "2", "3", "130"}},
+      {"sweep", {"0", "1", "2", "130"}},
+      {"tune", {"0", "1", "2", "130"}},
+      {"merge", {"0", "2"}},
+      {"generate", {"0", "2"}},
+      {"view", {"0", "1", "2"}}};
+  for (const auto& [command, codes] : commands) {
+    const Result help = run(command + " --help");
+    if (command == "view" && help.code == 2) continue;  // built without the viewer
+    INFO("findpath " << command << " --help");
+    REQUIRE(help.code == 0);
+    const size_t at = help.out.find("Exit codes: ");
+    REQUIRE(at != std::string::npos);
+    const std::string text = help.out.substr(at);
+    for (const std::string& c : codes) {
+      INFO("code " << c);
+      CHECK((text.find(" " + c + " ") != std::string::npos));
+    }
+  }
+}
+
 TEST_CASE("Usage errors exit 2", "[cli][errors]") {
   CHECK(run("").code == 2);
   CHECK(run("frobnicate").code == 2);

@@ -38,7 +38,7 @@ TEST_CASE("The report page loads in Chromium with its plots, poster and video", 
   CHECK(pageMedia(dir / "v" / "index.html") == "images 4/4; video none");
   REQUIRE(run("render " + shortScenario("example1", "2", dir).string() +
               " -q --width 320 --height 180 --fps 10 --out " + (dir / "r").string())
-              .code == 0);
+              .code == 3);  // 2 s: nobody arrives
   CHECK(pageMedia(dir / "r" / "index.html") == "images 5/5; video ok");
   // A page whose video went missing says so.
   std::filesystem::remove(dir / "r" / "example1.mp4");

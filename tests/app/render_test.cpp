@@ -7,10 +7,11 @@ using namespace findpath::test;
 
 TEST_CASE("render: frames, a video that ffprobe reads, and the poster", "[cli][render]") {
   const auto dir = freshDir("findpath_cli_render");
-  // Example 1 cut to 2 s, small, so that the test is quick.
+  // Example 1 cut to 2 s, small, so that the test is quick (nobody arrives in 2 s: exit 3, as
+  // validate's).
   const Result r = run("render " + shortScenario("example1", "2", dir).string() +
                        " --width 320 --height 180 --fps 15 --out " + (dir / "out").string());
-  REQUIRE(r.code == 0);
+  REQUIRE(r.code == 3);
   CHECK_THAT(r.out, Catch::Contains("example1: 30 frames at 320x180"));
   CHECK_THAT(r.out, Catch::Contains("collision-free"));
   int frames = 0;
@@ -29,6 +30,27 @@ TEST_CASE("render: frames, a video that ffprobe reads, and the poster", "[cli][r
   REQUIRE(std::fgets(buf, sizeof buf, p) != nullptr);
   pclose(p);
   CHECK(std::string(buf) == "h264,yuv420p,30\n");
+}
+
+TEST_CASE("render exits with validate's verdict: 1 on a contact, 3 on a stall", "[cli][render]") {
+  // Issue 26: render exited 0 on a Bullet contact (Example 1 under the printed controller) and
+  // on a stall (head-on), where validate exits 1 and 3.
+  const auto dir = freshDir("findpath_cli_render_verdict");
+  const std::string small = " --width 64 --height 64 --fps 1 --no-frames --no-video --no-plots ";
+  const Result contact = run("render assets/scenarios/example1.json --controller paper" + small +
+                             "--out " + (dir / "contact").string());
+  CHECK(contact.code == 1);
+  CHECK_THAT(contact.out, Catch::Contains("CONTACT"));
+  const Result stall =
+      run("render assets/scenarios/head-on.json" + small + "--out " + (dir / "stall").string());
+  CHECK(stall.code == 3);
+  CHECK_THAT(stall.out, Catch::Contains("STALLED"));
+  for (const char* scenario : {"example1.json --controller paper", "head-on.json"}) {
+    INFO(scenario);
+    CHECK(run("validate assets/scenarios/" + std::string(scenario) + " -q --no-plots --out " +
+              (dir / "validate").string())
+              .code == (std::string(scenario) == "head-on.json" ? 3 : 1));
+  }
 }
 
 TEST_CASE("render: bad options exit 2 and say what was expected", "[cli][render][errors]") {
@@ -100,7 +122,7 @@ TEST_CASE("render: every size the help allows works, tall, wide and large", "[cl
     INFO(size);
     const Result r = run("render " + file.string() + " " + size + " --fps 2 --no-plots -q --out " +
                          (dir / "out").string());
-    CHECK(r.code == 0);
+    CHECK(r.code == 3);  // half a second: nobody arrives
     CHECK(r.err.empty());
   }
   CHECK(std::filesystem::exists(dir / "out" / "example1.mp4"));
@@ -118,7 +140,7 @@ TEST_CASE("render: names the font cannot draw are refused before any work, other
   const Result ok =
       run("render " + (dir / "greek.json").string() +
           " --width 320 --height 180 --fps 10 --no-plots -q --out " + (dir / "g").string());
-  CHECK(ok.code == 0);
+  CHECK(ok.code == 3);  // drawn; half a second: nobody arrives
   std::string cjk = text;
   cjk.replace(cjk.find("\"name\": \"A1\""), 12, "\"name\": \"\u63a2\u6d4b1\"");
   writeText(dir / "cjk.json", cjk);
