@@ -187,3 +187,27 @@ TEST_CASE("simulate --trajectory auto: CSV up to a million rows, .npy beyond",
   CHECK_FALSE(std::filesystem::exists(dir / "more" / "trajectory.csv"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("simulate: a failed run says what happened and what would help", "[cli][failure]") {
+  // Issue 26: head-on under the printed controller said "try a smaller step than 0.01 s", where
+  // 0.001 s and the adaptive integrator fail at the same t = 0.88 s; and the adaptive message
+  // said "try a smaller step" after saying its step fell below 1e-12 s.
+  const auto dir = freshDir("findpath_cli_failure_advice");
+  std::filesystem::create_directories(dir);
+  nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
+  sc["step"] = 0.001;
+  writeText(dir / "fine.json", sc.dump());
+  sc["integrator"] = "adaptive";
+  writeText(dir / "adaptive.json", sc.dump());
+  for (const char* file : {"fine.json", "adaptive.json"}) {
+    INFO(file);
+    const Result r = run("simulate " + (dir / file).string() +
+                         " --controller paper -q --no-plots --out " + (dir / "out").string());
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("A1 entered the avoided sphere of object A2"));
+    CHECK_THAT(r.err, Catch::Contains("try --controller gradient: the printed controller (eq. "
+                                      "4-6) is not the gradient of L and can leave D(L) whatever "
+                                      "the step"));
+    if (std::string(file) == "adaptive.json") CHECK_THAT(r.err, !Catch::Contains("smaller"));
+  }
+}

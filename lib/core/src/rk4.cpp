@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "findpath/core/controller.hpp"
+#include "findpath/core/format.hpp"
 #include "findpath/core/integrator.hpp"
 
 namespace findpath {
@@ -38,7 +39,22 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
            "stopped being finite); the fastest object, "
         << model.objectName(fastest) << ", moved at " << v.row(fastest).norm() << " units/s";
   }
-  why << "; try a smaller step than " << model.step() << " s";
+  // What would help: the printed controller is not the gradient of L and may leave D(L) at any
+  // step; under the gradient controller the exact trajectory stays in D(L), so only the step can
+  // be at fault, which RK4 resolves with a smaller one and the adaptive integrator has tried.
+  if (model.controller() == ControllerKind::Paper) {
+    why << "; try --controller gradient: the printed controller (eq. 4-6) is not the gradient of "
+           "L and can leave D(L) whatever the step"
+        << (model.integrator() == IntegratorKind::Rk4
+                ? " (or, if the step is the cause, a smaller one than " +
+                      formatNumber(model.step()) + " s)"
+                : "");
+  } else if (model.integrator() == IntegratorKind::Adaptive) {
+    why << "; no smaller step can help (the adaptive integrator tried them): this is rounding at "
+           "the scene's scale; try larger gaps or radii, or smaller gains";
+  } else {
+    why << "; try a smaller step than " << model.step() << " s";
+  }
   return why.str();
 }
 

@@ -49,6 +49,13 @@ std::string typeName(const json& v) {
   return "an object";
 }
 
+// A value as an error shows it: its kind and itself ("a string \"4\"", "an array [1,2]"), or
+// itself alone where that says both ("null", "true").
+std::string described(const json& v) {
+  if (v.is_null() || v.is_boolean()) return v.dump();
+  return typeName(v) + " " + shown(v);
+}
+
 // A JSON value and where it sits in the file, for errors that name the field.
 class Node {
  public:
@@ -112,7 +119,7 @@ class Node {
   }
 
   std::string string(bool nonEmpty = true) const {
-    if (!v_.is_string()) fail("expected a string, got " + typeName(v_) + " " + shown(v_));
+    if (!v_.is_string()) fail("expected a string, got " + described(v_));
     std::string s = v_.get<std::string>();
     if (nonEmpty && s.empty()) fail("expected a non-empty string");
     return s;
@@ -133,7 +140,7 @@ class Node {
   }
 
   double number() const {
-    if (!v_.is_number()) fail("expected a number, got " + typeName(v_) + " " + shown(v_));
+    if (!v_.is_number()) fail("expected a number, got " + described(v_));
     const double d = v_.get<double>();
     if (!std::isfinite(d)) fail("expected a finite number, got " + shown(v_));
     return d;
