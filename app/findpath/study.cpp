@@ -217,22 +217,61 @@ SweepVariable parseVary(const std::string& text, const Scenario& sc) {
   // Values never hold '=', names may: NAME ends at the last one.
   const size_t eq = text.rfind('=');
   const std::string option = "--vary " + text;
-  if (eq == std::string::npos || eq == 0) throw UsageError(option, "expected NAME=V1,V2,...");
+  if (eq == std::string::npos || eq == 0) {
+    throw UsageError(option, "expected NAME=V1,V2,... or NAME=START..STOP[..STEP]");
+  }
   SweepVariable v{text.substr(0, eq), {}};
   const auto [lo, strict] = parameterDomain(v.name, sc, option);
+  auto value = [&](const std::string& item, const std::string& whole) {
+    double x = 0;
+    const auto res = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (item.empty() || res.ec != std::errc() || res.ptr != item.data() + item.size() ||
+        !std::isfinite(x)) {
+      throw UsageError(option,
+                       "expected numbers separated by commas, or a range START..STOP[..STEP], "
+                       "got \"" +
+                           whole + "\"");
+    }
+    return x;
+  };
   std::stringstream list(text.substr(eq + 1));
   std::string item;
   while (std::getline(list, item, ',')) {
-    double x = 0;
-    const auto res = std::from_chars(item.data(), item.data() + item.size(), x);
-    if (res.ec != std::errc() || res.ptr != item.data() + item.size() || !std::isfinite(x)) {
-      throw UsageError(option, "expected numbers separated by commas, got \"" + item + "\"");
+    std::vector<double> got;
+    const size_t dots = item.find("..");
+    if (dots == std::string::npos) {
+      got.push_back(value(item, item));
+    } else {
+      // START..STOP in steps of 1, or of STEP: START, START + STEP, ... up to STOP.
+      const std::string rest = item.substr(dots + 2);
+      const size_t more = rest.find("..");
+      const double start = value(item.substr(0, dots), item);
+      const double stop = value(rest.substr(0, more), item);
+      const double step = more == std::string::npos ? 1.0 : value(rest.substr(more + 2), item);
+      if (!(step > 0.0) || !(stop >= start)) {
+        throw UsageError(option,
+                         "expected a range START..STOP[..STEP] with START <= STOP and "
+                         "STEP > 0, got \"" +
+                             item + "\"");
+      }
+      const double count = std::floor((stop - start) / step * (1.0 + 1e-12) + 1e-9) + 1.0;
+      if (!(count <= kMostValues)) {
+        throw UsageError(option, "\"" + item + "\" has " + formatNumber(count, 3) +
+                                     " values; expected at most " + std::to_string(kMostValues) +
+                                     " a parameter");
+      }
+      for (long long k = 0; k < static_cast<long long>(count); ++k) {
+        // Rounded to 15 digits: 0..1..0.1 gives 0.3, not 0.30000000000000004.
+        got.push_back(std::stod(formatNumber(start + static_cast<double>(k) * step, 15)));
+      }
     }
-    if (strict ? !(x > lo) : !(x >= lo)) {
-      throw UsageError(option, std::string("expected values ") + (strict ? "> " : ">= ") +
-                                   number(lo) + ", got " + item);
+    for (double x : got) {
+      if (strict ? !(x > lo) : !(x >= lo)) {
+        throw UsageError(option, std::string("expected values ") + (strict ? "> " : ">= ") +
+                                     number(lo) + ", got " + number(x));
+      }
+      v.values.push_back(x);
     }
-    v.values.push_back(x);
   }
   if (v.values.empty()) throw UsageError(option, "expected at least one value");
   return v;

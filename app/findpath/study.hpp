@@ -43,8 +43,12 @@ std::pair<double, bool> parameterDomain(const std::string& name, const Scenario&
 // Sets parameter NAME of the scenario to `value`.
 void applyParameter(Scenario& scenario, const std::string& name, double value);
 
-// Parses "NAME=V1,V2,..."; throws UsageError (option "--vary ...") naming what was expected.
+// Parses "NAME=V1,V2,...", where each item may be a range START..STOP (steps of 1) or
+// START..STOP..STEP, STOP included where the steps land on it; throws UsageError (option
+// "--vary ...") naming what was expected.
 SweepVariable parseVary(const std::string& text, const Scenario& scenario);
+// The most values one range may give.
+constexpr long long kMostValues = 10'000'000;
 
 // Every combination of the variables' values; run k's values: the first variable changes
 // slowest. Throws UsageError if a parameter is varied twice.

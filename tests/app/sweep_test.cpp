@@ -140,6 +140,39 @@ TEST_CASE("sweep: a finished run's row is on disk within a second, even if findp
   for (int k = 0; k < 3; ++k) CHECK(rows[k + 1].rfind(std::to_string(k) + ",", 0) == 0);
 }
 
+TEST_CASE("sweep --vary takes ranges, START..STOP and START..STOP..STEP, mixed with values",
+          "[cli][sweep]") {
+  // Issue 26: the README's own --vary alpha=1..25 was refused.
+  const auto dir = freshDir("findpath_cli_sweep_range");
+  const auto file = shortScenario("example1", "1", dir);
+  REQUIRE(run("sweep " + file.string() +
+              " --vary alpha=1..3,10 --vary beta=0..1..0.25 -q --no-plots --out " +
+              (dir / "out").string())
+              .code == 0);
+  std::vector<std::pair<std::string, std::string>> values;
+  for (const std::string& row : csvRows(dir / "out" / "sweep.csv")) {
+    const std::vector<std::string> cells = fields(row);
+    values.emplace_back(cells[1], cells[2]);
+  }
+  REQUIRE(values.size() == 1 + 4 * 5u);
+  CHECK(values[1] == std::pair<std::string, std::string>("1", "0"));
+  CHECK(values[2].second == "0.25");
+  CHECK(values[5] == std::pair<std::string, std::string>("1", "1"));
+  CHECK(values[10].first == "2");
+  CHECK(values[20] == std::pair<std::string, std::string>("10", "1"));
+  // Steps that do not land on a decimal exactly are said as written: 0.3, not 0.30000000000000004.
+  REQUIRE(run("sweep " + file.string() + " --vary alpha=0..0.5..0.1 -q --no-plots --out " +
+              (dir / "tenths").string())
+              .code == 0);
+  std::string column;
+  for (const std::string& row : csvRows(dir / "tenths" / "sweep.csv"))
+    column += fields(row)[1] + " ";
+  CHECK(column == "alpha 0 0.1 0.2 0.3 0.4 0.5 ");
+  const Result huge = run("sweep " + file.string() + " --vary alpha=1..1e12");
+  CHECK(huge.code == 2);
+  CHECK_THAT(huge.err, Catch::Contains("\"1..1e12\" has 1e+12 values; expected at most"));
+}
+
 TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
   const Result name = run("sweep assets/scenarios/example1.json --vary gamma=1,2");
   CHECK(name.code == 2);
@@ -149,7 +182,8 @@ TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][
   CHECK_THAT(obj.err, Catch::Contains("\"A9\" names no object"));
   const Result val = run("sweep assets/scenarios/example1.json --vary alpha=1,x");
   CHECK(val.code == 2);
-  CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, got \"x\""));
+  CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, or a range "
+                                      "START..STOP[..STEP], got \"x\""));
   CHECK(run("sweep assets/scenarios/example1.json --vary convergence:A1=0,1").code == 2);
 }
 

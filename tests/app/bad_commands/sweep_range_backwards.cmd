@@ -1,0 +1,1 @@
+sweep assets/scenarios/example1.json --vary alpha=5..1 --out {out}
