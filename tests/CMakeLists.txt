@@ -35,9 +35,13 @@ findpath_test_suite(io_tests io
 # The CLI, black box: one file per command.
 findpath_test_suite(cli_tests cli
   SOURCES app/cli_test.cpp app/simulate_test.cpp app/validate_test.cpp app/sweep_test.cpp
-    app/shipped_test.cpp app/tune_test.cpp app/generate_test.cpp
+    app/shipped_test.cpp app/tune_test.cpp app/generate_test.cpp app/readme_test.cpp
   LIBS findpath::io nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests findpath)
+# The README's render commands need OSMesa, as the GL tests do.
+if(FINDPATH_BUILD_GL_TESTS)
+  target_compile_definitions(cli_tests PRIVATE FINDPATH_TEST_RENDER)
+endif()
 findpath_test_suite(platform_tests platform
   SOURCES platform/memory_test.cpp
   LIBS findpath::platform)
