@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "findpath/core/controller.hpp"
-#include "findpath/core/format.hpp"
 #include "findpath/core/integrator.hpp"
 
 namespace findpath {
@@ -44,11 +43,9 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
   // be at fault, which RK4 resolves with a smaller one and the adaptive integrator has tried.
   if (model.controller() == ControllerKind::Paper) {
     why << "; try --controller gradient: the printed controller (eq. 4-6) is not the gradient of "
-           "L and can leave D(L) whatever the step"
-        << (model.integrator() == IntegratorKind::Rk4
-                ? " (or, if the step is the cause, a smaller one than " +
-                      formatNumber(model.step()) + " s)"
-                : "");
+           "L and can leave D(L) whatever the step";
+    if (model.integrator() == IntegratorKind::Rk4)
+      why << " (or, if the step is the cause, a smaller one than " << model.step() << " s)";
   } else if (model.integrator() == IntegratorKind::Adaptive) {
     why << "; no smaller step can help (the adaptive integrator tried them): this is rounding at "
            "the scene's scale; try larger gaps or radii, or smaller gains";

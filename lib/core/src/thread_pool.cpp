@@ -41,21 +41,10 @@ int resolveThreads(int requested) {
 ThreadPool::ThreadPool(int threads)
     : size_(resolveThreads(threads)),
       spin_(static_cast<unsigned>(size_) <= std::max(1u, std::thread::hardware_concurrency())) {
-  try {
-    for (int k = 1; k < size_; ++k) threads_.emplace_back(&ThreadPool::worker, this, k);
-  } catch (...) {
-    // The system gave fewer threads than asked: stop those started, and say so (a thread left
-    // joinable would end the process in std::terminate).
-    stopAll();
-    throw;
-  }
+  for (int k = 1; k < size_; ++k) threads_.emplace_back(&ThreadPool::worker, this, k);
 }
 
 ThreadPool::~ThreadPool() {
-  stopAll();
-}
-
-void ThreadPool::stopAll() {
   {
     std::lock_guard lock(m_);
     stop_ = true;

@@ -14,7 +14,7 @@ namespace findpath {
 class ThreadPool {
  public:
   // threads: how many threads run a job, the caller's included (so threads - 1 are started);
-  // 0 = the machine's cores. Throws std::system_error if the system cannot start them.
+  // 0 = the machine's cores.
   explicit ThreadPool(int threads = 0);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
@@ -30,7 +30,6 @@ class ThreadPool {
 
  private:
   void worker(int index);
-  void stopAll();
 
   int size_ = 1;
   bool spin_ = true;  // no more threads than cores: a thread between jobs may spin
