@@ -50,8 +50,28 @@ void addTrajectoryOption(CLI::App* command, std::string& format);
 // infinity are outside every bound (CLI11's Range lets NaN through).
 CLI::Validator atLeast(double lo, bool strict = false);
 CLI::Validator within(double lo, double hi);
+// Whole-number options: digits only (no sign, point or exponent), within [lo, hi], so that
+// CLI11 never reports "Could not convert" and a negative seed never wraps around.
+// `why`, where given, follows the message.
+CLI::Validator wholeWithin(unsigned long long lo, unsigned long long hi,
+                           const std::string& why = "");
+// The most threads (--threads) or parallel runs (--jobs) a command takes: 1024, or 4 per core on
+// a machine with more; beyond the cores they only slow a run, and each costs a stack.
+int mostThreads();
+// --threads or --jobs N: 0 (every core) to mostThreads().
+CLI::Validator threadCount();
+
 // A word among `choices`: "expected gradient or paper, got \"best\"".
 CLI::Validator oneOf(std::vector<std::string> choices);
+
+// Refuses up front (UsageError naming `option`) what would need more than findpath's share of
+// this machine's memory: "N UNIT need about X, and findpath uses at most 80% of the Y this
+// machine has available; expected EXPECTED (at most M UNIT fit)".
+void requireMemory(const std::string& option, double count, const std::string& unit,
+                   double bytesEach, const std::string& expected);
+
+// "Exit codes: ..." at the end of a command's --help: what each code it gives means.
+void exitCodes(CLI::App* command, const std::string& codes);
 
 // A registered subcommand and what runs it once parsed.
 struct Command {

@@ -1,6 +1,8 @@
 // findpath generate: scenarios of any size, written as schema-1 JSON: the antipodal swap on a
 // sphere (RVO2-3D's benchmark) or a ring, a lattice, random points.
+#include <cstdint>
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -20,7 +22,7 @@ struct GenerateArgs {
   std::string layout = "fibonacci";
   bool countGiven = false;
   double spacing = 3.2, maxSpeed = 0.0, maxAcceleration = 0.0;
-  long long seed = 1;
+  std::uint64_t seed = 1;
   std::string out;
   bool quiet = false;
 };
@@ -31,23 +33,19 @@ constexpr double kBytesPerObject = 4096.0;
 constexpr int kMostObjects = 10'000'000;
 
 int generate(const GenerateArgs& a) {
-  if (a.count > kMostObjects) {
-    throw UsageError("--count", "expected at most " + std::to_string(kMostObjects) +
-                                    " objects, got " + std::to_string(a.count));
-  }
-  const double available = availableMemory();
-  if (available > 0.0 && a.count * kBytesPerObject > 0.8 * available) {
-    throw UsageError("--count", std::to_string(a.count) + " objects need about " +
-                                    formatBytes(a.count * kBytesPerObject) +
-                                    ", and findpath uses at most 80% of the " +
-                                    formatBytes(available) +
-                                    " this machine has available; expected fewer");
+  requireMemory("--count", a.count, "objects", kBytesPerObject, "fewer");
+  if (a.kind == "random" && a.count < 2) {
+    throw UsageError("--count",
+                     "random sends each object to another object's start, so it needs at least 2; "
+                     "got " +
+                         std::to_string(a.count) +
+                         " (sphere-swap and ring-swap send a single object across)");
   }
   SwarmSpec spec;
   spec.count = a.count;
   spec.objectRadius = a.objectRadius;
   spec.size = a.sphereRadius;
-  spec.seed = static_cast<std::uint64_t>(a.seed);
+  spec.seed = a.seed;
   spec.interactionRange = a.range;
   const bool rings = a.layout == "rings";
   if (rings && a.kind != "sphere-swap") {
@@ -66,40 +64,47 @@ int generate(const GenerateArgs& a) {
                 : a.kind == "sphere-swap" ? sphereSwap(spec)
                 : a.kind == "ring-swap"   ? ringSwap(spec)
                 : a.kind == "random"      ? randomSwarm(spec)
-                                          : latticeScenario(a.count, 0, spec.seed);
-  if (a.kind == "lattice") {
-    sc.targetsAvoided = false;
-    sc.avoidance = AvoidanceKind::Solid;
-    sc.interactionRange = a.range > 0.0 ? a.range : 8.0;
-    sc.integrator = IntegratorKind::Adaptive;
-    sc.alpha = sc.beta = 6.0;  // Table I's gains, as the swaps
-    sc.duration = 40.0;        // time for the farthest (about 15 spacings) to arrive
-    for (ObjectSpec& o : sc.objects) {
-      o.radius = a.objectRadius;
-      o.target.radius = 2.0 * a.objectRadius;
-    }
-  }
+                                          : latticeSwarm(spec);
   if (a.maxSpeed > 0.0) sc.maxSpeed = a.maxSpeed;
   if (a.maxAcceleration > 0.0) sc.maxAcceleration = a.maxAcceleration;
+  // What every command would refuse to load, refused here with the option that made it.
+  try {
+    checkScenarioRanges(sc, "");
+  } catch (const ScenarioError& e) {
+    const std::string& f = e.field();
+    const bool length = f.find("radius") != std::string::npos;
+    throw UsageError(f == "interaction_range"          ? "--range"
+                     : f == "max_speed"                ? "--max-speed"
+                     : f == "max_acceleration"         ? "--max-acceleration"
+                     : rings && f.find("position") != std::string::npos ? "--spacing"
+                     : length || a.sphereRadius == 0.0 ? "--object-radius"
+                                                       : "--sphere-radius",
+                     "the scenario's " + f + " would be out of range: " + e.message());
+  }
   // Objects that start overlapping (as solids) would be refused by every command.
   const double spacing = closestStarts(sc);
   double largest = 0.0;
   for (const ObjectSpec& o : sc.objects) largest = std::max(largest, o.radius);
   if (sc.objects.size() > 1 && !(spacing > 2.0 * largest)) {
-    throw UsageError(a.kind == "lattice" ? "--object-radius" : "--sphere-radius",
+    throw UsageError(a.sphereRadius > 0.0 ? "--sphere-radius" : "--object-radius",
                      "with " + std::to_string(a.count) + " objects of radius " +
                          formatNumber(largest) + " the closest starts are " +
                          formatNumber(spacing) + " apart and the spheres overlap; expected a " +
-                         "larger size or fewer, smaller objects");
+                         "larger --sphere-radius, or fewer or smaller objects");
   }
   const std::string text = scenarioToJson(sc);
-  const std::filesystem::path file = a.out.empty() ? sc.name + ".json" : a.out;
+  // --out names the file, or a folder (existing, or written with a trailing '/') to hold it.
+  std::filesystem::path file = a.out.empty() ? sc.name + ".json" : a.out;
+  if (!a.out.empty() && (a.out.back() == '/' || std::filesystem::is_directory(file)))
+    file /= sc.name + ".json";
   if (file.has_parent_path()) prepareOutputDir(file.parent_path());
   writeFileAtomic(file, text);
   if (!a.quiet) {
-    std::cout << "wrote " << file.string() << ": " << sc.objects.size() << " objects, "
-              << sc.description.substr(sc.description.find(':') + 2) << "; closest starts "
-              << formatNumber(spacing) << " apart\n";
+    std::cout << "wrote " << file.string() << ": "
+              << sc.description.substr(sc.description.find(':') + 2)
+              << (sc.objects.size() > 1 ? "; closest starts " + formatNumber(spacing) + " apart"
+                                        : std::string())
+              << "\n";
   }
   return kExitOk;
 }
@@ -114,19 +119,22 @@ Command addGenerate(CLI::App& app) {
       "Write a generated scenario (schema 1): sphere-swap (objects on a sphere, each to the "
       "point opposite), ring-swap, lattice or random, with the local L, solid avoidance and the "
       "adaptive integrator");
+  exitCodes(cmd, "0 written; 2 bad input or usage, or a file that cannot be written.");
   cmd->add_option("kind", a.kind, "sphere-swap, ring-swap, lattice or random")
       ->required()
       ->check(oneOf({"sphere-swap", "ring-swap", "lattice", "random"}));
-  cmd->add_option("--count", a.count, "Objects (default 800)")->check(atLeast(1.0));
+  cmd->add_option("--count", a.count, "Objects (default 800)")->check(wholeWithin(1, kMostObjects));
   cmd->add_option("--sphere-radius", a.sphereRadius,
-                  "Radius of the sphere or ring, or half side of the random box (default: about "
-                  "8 object radii between neighbours, at least 100 for a sphere)")
+                  "Radius of the sphere or ring, or half side of the random box or the lattice "
+                  "(default: about 8 object radii between neighbours, at least 100 for a sphere; "
+                  "a lattice spacing of 10 for objects of radius 1.5)")
       ->check(atLeast(0.0, true));
   cmd->add_option("--object-radius", a.objectRadius, "Radius of each object (default 1.5)")
       ->check(atLeast(0.0, true));
   cmd->add_option("--range", a.range, "The local L's interaction range (default: 8 object radii)")
       ->check(atLeast(0.0, true));
-  cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")->check(atLeast(0.0));
+  cmd->add_option("--seed", a.seed, "Seed of random and lattice (default 1)")
+      ->check(wholeWithin(0, std::numeric_limits<std::uint64_t>::max()));
   cmd->add_option("--layout", a.layout,
                   "sphere-swap only: fibonacci (default: --count objects spread evenly) or rings "
                   "(RVO2-3D's examples/Sphere.cc: rings 0.1 rad apart, the objects of a ring of "
@@ -145,7 +153,8 @@ Command addGenerate(CLI::App& app) {
                   "Every object's largest acceleration, scene units/s^2 (max_acceleration; "
                   "default: none)")
       ->check(atLeast(0.0, true));
-  cmd->add_option("--out", a.out, "The file to write (default: <name>.json here)");
+  cmd->add_option("--out", a.out,
+                  "The file to write, or a folder for <name>.json (default: <name>.json here)");
   cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   return {cmd, [args, cmd] {
             args->countGiven = cmd->count("--count") > 0;

@@ -177,7 +177,8 @@ int render(const RenderArgs& a) {
     if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";
     std::cout << "\n";
   }
-  return kExitOk;
+  // The verdict validate (or simulate, under --engine rk4) would give this run.
+  return verdict.code;
 }
 
 }  // namespace
@@ -190,12 +191,17 @@ Command addRender(CLI::App& app) {
       "Render a run off-screen (OSMesa, no display): PNG frames, an H.264 video and a poster of "
       "the whole paths");
   addRunOptions(cmd, a.run);
+  exitCodes(cmd,
+            "0 no contact and every object arrived; 1 a contact (Bullet's; an analytic overlap "
+            "under --engine rk4), or the run failed; 3 no contact, but some object did not "
+            "arrive; 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM: the video and the "
+            "frames hold what was drawn).");
   cmd->add_option("--engine", a.engine, "bullet (default: contacts drawn as they happen) or rk4")
       ->check(oneOf({"bullet", "rk4"}));
   cmd->add_option("--width", a.width, "Image width in pixels, even (default 1280)")
-      ->check(within(16, 8192));
+      ->check(wholeWithin(16, 8192));
   cmd->add_option("--height", a.height, "Image height in pixels, even (default 720)")
-      ->check(within(16, 8192));
+      ->check(wholeWithin(16, 8192));
   cmd->add_option("--fps", a.fps, "Frames per second of simulated time (default 30)")
       ->check(within(1.0, 240.0));
   cmd->add_option("--camera", a.camera,

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/palette.hpp"
+#include "findpath/io/csv.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/plot.hpp"
@@ -63,74 +65,213 @@ std::string hex(std::uint64_t h) {
 }  // namespace
 
 std::vector<std::string> splitCells(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line.back() == '\n' ? line.substr(0, line.size() - 1) : line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) f.push_back(cell);
-  if (!line.empty() && line[line.size() - (line.back() == '\n' ? 2 : 1)] == ',') f.push_back("");
-  return f;
+  return csvCells(!line.empty() && line.back() == '\n' ? line.substr(0, line.size() - 1) : line);
 }
 
-std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
-                                        const std::string& option) {
-  if (name == "alpha" || name == "beta" || name == "gyroscopic") return {0.0, false};
-  if (name.rfind("convergence:", 0) == 0) {
-    if (objectIndex(sc, name.substr(12)) < 0) {
-      throw UsageError(option, "\"" + name.substr(12) + "\" names no object of the scenario");
-    }
-    return {0.0, true};
+namespace {
+
+// A name as --vary writes it: itself, or in double quotes with "" for a quote (for a name that
+// holds a '/' where it would be ambiguous).
+std::string unquoted(const std::string& s) {
+  if (s.size() < 2 || s.front() != '"' || s.back() != '"') return s;
+  std::string out;
+  for (size_t k = 1; k + 1 < s.size(); ++k) {
+    out += s[k];
+    if (s[k] == '"' && s[k + 1] == '"') ++k;
   }
-  if (name.rfind("alpha:", 0) == 0 || name.rfind("beta:", 0) == 0) {
-    const std::string pair = name.substr(name.find(':') + 1);
-    const size_t slash = pair.find('/');
-    if (slash == std::string::npos)
-      throw UsageError(option, "expected " + name.substr(0, name.find(':')) + ":OBJECT/AVOID");
-    if (objectIndex(sc, pair.substr(0, slash)) < 0)
-      throw UsageError(option, "\"" + pair.substr(0, slash) + "\" names no object");
-    return {0.0, false};
+  return out;
+}
+
+// What a pair's AVOID is to OBJECT i: empty if it may be avoided with this parameter, else why
+// not.
+std::string pairProblem(const Scenario& sc, int i, const std::string& avoid, bool alpha) {
+  const int j = objectIndex(sc, avoid);
+  int target = -1;
+  for (size_t k = 0; k < sc.objects.size(); ++k) {
+    if (sc.objects[k].target.name == avoid) target = static_cast<int>(k);
+  }
+  const bool obstacle = std::any_of(sc.obstacles.begin(), sc.obstacles.end(),
+                                    [&](const ObstacleSpec& o) { return o.name == avoid; });
+  const std::string& object = sc.objects[i].name;
+  if (alpha) {
+    if (target == i) {
+      return "\"" + avoid + "\" is " + object +
+             "'s own target, which attracts it and cannot repel it";
+    }
+    if (target >= 0 || obstacle) return {};
+    if (j >= 0) {
+      return "\"" + avoid +
+             "\" is an object: alpha:OBJECT/AVOID takes a target or an obstacle "
+             "(beta:" +
+             object + "/" + avoid + " for an object)";
+    }
+    return "\"" + avoid + "\" names no target or obstacle of the scenario";
+  }
+  if (j == i) return "an object cannot avoid itself";
+  if (j >= 0) return {};
+  if (target >= 0 || obstacle) {
+    return "\"" + avoid + "\" is " + (obstacle ? "an obstacle" : "a target") +
+           ": beta:OBJECT/OBJECT takes two objects (alpha:" + object + "/" + avoid +
+           " for a target or an obstacle)";
+  }
+  return "\"" + avoid + "\" names no object of the scenario";
+}
+
+}  // namespace
+
+ParameterRef resolveParameter(const std::string& name, const Scenario& sc,
+                              const std::string& option) {
+  ParameterRef p;
+  if (name == "alpha" || name == "beta" || name == "gyroscopic") {
+    p.kind = name == "alpha"  ? ParameterRef::Alpha
+             : name == "beta" ? ParameterRef::Beta
+                              : ParameterRef::Gyroscopic;
+    return p;
+  }
+  const size_t colon = name.find(':');
+  const std::string kind = name.substr(0, colon),
+                    rest = colon == std::string::npos ? std::string() : name.substr(colon + 1);
+  if (kind == "convergence" && colon != std::string::npos) {
+    p.kind = ParameterRef::Convergence;
+    p.object = objectIndex(sc, unquoted(rest));
+    if (p.object < 0) {
+      throw UsageError(option, "\"" + unquoted(rest) + "\" names no object of the scenario");
+    }
+    return p;
+  }
+  if ((kind == "alpha" || kind == "beta") && colon != std::string::npos) {
+    const bool alpha = kind == "alpha";
+    p.kind = alpha ? ParameterRef::PairAlpha : ParameterRef::PairBeta;
+    // Names may hold '/' too: the pair is the split at a '/' that leaves an object on the left
+    // and what it may avoid on the right.
+    std::vector<std::pair<int, std::string>> fits;
+    std::string problem;
+    for (size_t slash = rest.find('/'); slash != std::string::npos;
+         slash = rest.find('/', slash + 1)) {
+      const int i = objectIndex(sc, unquoted(rest.substr(0, slash)));
+      if (i < 0) continue;
+      const std::string avoid = unquoted(rest.substr(slash + 1));
+      const std::string why = pairProblem(sc, i, avoid, alpha);
+      if (why.empty()) {
+        fits.emplace_back(i, avoid);
+      } else if (problem.empty()) {
+        problem = why;
+      }
+    }
+    if (fits.size() == 1) {
+      p.object = fits[0].first;
+      p.avoid = fits[0].second;
+      return p;
+    }
+    const std::string form = kind + (alpha ? ":OBJECT/AVOID" : ":OBJECT/OBJECT");
+    if (fits.size() > 1) {
+      std::string pairs;
+      for (const auto& [i, avoid] : fits) {
+        pairs += (pairs.empty() ? "" : " or ") +
+                 ("\"" + sc.objects[i].name + "\" avoiding \"" + avoid + "\"");
+      }
+      throw UsageError(option, "names " + pairs + "; expected " + form +
+                                   " with the names in double quotes where a name holds '/'");
+    }
+    if (!problem.empty()) throw UsageError(option, problem);
+    if (rest.find('/') == std::string::npos) throw UsageError(option, "expected " + form);
+    throw UsageError(option, "\"" + unquoted(rest.substr(0, rest.find('/'))) +
+                                 "\" names no object of the scenario (expected " + form + ")");
   }
   throw UsageError(option,
                    "expected alpha, beta, gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or "
                    "beta:OBJECT/OBJECT");
 }
 
+std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
+                                        const std::string& option) {
+  const ParameterRef p = resolveParameter(name, sc, option);
+  return {0.0, p.kind == ParameterRef::Convergence};
+}
+
 void applyParameter(Scenario& sc, const std::string& name, double x) {
-  if (name == "alpha") {
-    sc.alpha = x;
-  } else if (name == "beta") {
-    sc.beta = x;
-  } else if (name == "gyroscopic") {
-    sc.gyroscopic = x;
-  } else if (name.rfind("convergence:", 0) == 0) {
-    sc.objects[objectIndex(sc, name.substr(12))].convergence = Eigen::Vector3d::Constant(x);
-  } else {
-    const bool alpha = name.rfind("alpha:", 0) == 0;
-    const std::string pair = name.substr(name.find(':') + 1);
-    const size_t slash = pair.find('/');
-    sc.pairs.push_back({alpha ? PairOverride::Parameter::Alpha : PairOverride::Parameter::Beta,
-                        pair.substr(0, slash), pair.substr(slash + 1), x});
+  const ParameterRef p = resolveParameter(name, sc, "--vary " + name);
+  switch (p.kind) {
+    case ParameterRef::Alpha:
+      sc.alpha = x;
+      break;
+    case ParameterRef::Beta:
+      sc.beta = x;
+      break;
+    case ParameterRef::Gyroscopic:
+      sc.gyroscopic = x;
+      break;
+    case ParameterRef::Convergence:
+      sc.objects[p.object].convergence = Eigen::Vector3d::Constant(x);
+      break;
+    case ParameterRef::PairAlpha:
+    case ParameterRef::PairBeta:
+      sc.pairs.push_back({p.kind == ParameterRef::PairAlpha ? PairOverride::Parameter::Alpha
+                                                            : PairOverride::Parameter::Beta,
+                          sc.objects[p.object].name, p.avoid, x});
+      break;
   }
 }
 
 SweepVariable parseVary(const std::string& text, const Scenario& sc) {
-  const size_t eq = text.find('=');
+  // Values never hold '=', names may: NAME ends at the last one.
+  const size_t eq = text.rfind('=');
   const std::string option = "--vary " + text;
-  if (eq == std::string::npos || eq == 0) throw UsageError(option, "expected NAME=V1,V2,...");
+  if (eq == std::string::npos || eq == 0) {
+    throw UsageError(option, "expected NAME=V1,V2,... or NAME=START..STOP[..STEP]");
+  }
   SweepVariable v{text.substr(0, eq), {}};
   const auto [lo, strict] = parameterDomain(v.name, sc, option);
+  auto value = [&](const std::string& item, const std::string& whole) {
+    double x = 0;
+    const auto res = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (item.empty() || res.ec != std::errc() || res.ptr != item.data() + item.size() ||
+        !std::isfinite(x)) {
+      throw UsageError(option,
+                       "expected numbers separated by commas, or a range START..STOP[..STEP], "
+                       "got \"" +
+                           whole + "\"");
+    }
+    return x;
+  };
   std::stringstream list(text.substr(eq + 1));
   std::string item;
   while (std::getline(list, item, ',')) {
-    double x = 0;
-    const auto res = std::from_chars(item.data(), item.data() + item.size(), x);
-    if (res.ec != std::errc() || res.ptr != item.data() + item.size() || !std::isfinite(x)) {
-      throw UsageError(option, "expected numbers separated by commas, got \"" + item + "\"");
+    std::vector<double> got;
+    const size_t dots = item.find("..");
+    if (dots == std::string::npos) {
+      got.push_back(value(item, item));
+    } else {
+      // START..STOP in steps of 1, or of STEP: START, START + STEP, ... up to STOP.
+      const std::string rest = item.substr(dots + 2);
+      const size_t more = rest.find("..");
+      const double start = value(item.substr(0, dots), item);
+      const double stop = value(rest.substr(0, more), item);
+      const double step = more == std::string::npos ? 1.0 : value(rest.substr(more + 2), item);
+      if (!(step > 0.0) || !(stop >= start)) {
+        throw UsageError(option,
+                         "expected a range START..STOP[..STEP] with START <= STOP and "
+                         "STEP > 0, got \"" +
+                             item + "\"");
+      }
+      const double count = std::floor((stop - start) / step * (1.0 + 1e-12) + 1e-9) + 1.0;
+      if (!(count <= kMostValues)) {
+        throw UsageError(option, "\"" + item + "\" has " + formatNumber(count, 3) +
+                                     " values; expected at most " + std::to_string(kMostValues) +
+                                     " a parameter");
+      }
+      for (long long k = 0; k < static_cast<long long>(count); ++k) {
+        // Rounded to 15 digits: 0..1..0.1 gives 0.3, not 0.30000000000000004.
+        got.push_back(std::stod(formatNumber(start + static_cast<double>(k) * step, 15)));
+      }
     }
-    if (strict ? !(x > lo) : !(x >= lo)) {
-      throw UsageError(option, std::string("expected values ") + (strict ? "> " : ">= ") +
-                                   number(lo) + ", got " + item);
+    for (double x : got) {
+      if (strict ? !(x > lo) : !(x >= lo)) {
+        throw UsageError(option, std::string("expected values ") + (strict ? "> " : ">= ") +
+                                     number(lo) + ", got " + number(x));
+      }
+      v.values.push_back(x);
     }
-    v.values.push_back(x);
   }
   if (v.values.empty()) throw UsageError(option, "expected at least one value");
   return v;
@@ -145,7 +286,14 @@ StudyGrid::StudyGrid(Scenario base, std::vector<SweepVariable> vars)
                        "the parameter is varied twice; expected it once, "
                        "with all its values");
     }
-    runs_ *= static_cast<long long>(v.values.size());
+    const auto size = static_cast<long long>(v.values.size());
+    if (runs_ > std::numeric_limits<long long>::max() / size) {
+      throw UsageError("--vary " + v.name,
+                       "the grid would have more than " +
+                           std::to_string(std::numeric_limits<long long>::max()) +
+                           " runs; expected fewer values");
+    }
+    runs_ *= size;
   }
 }
 
@@ -261,9 +409,9 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
 
 std::string studyHeader(const StudyGrid& grid) {
   std::string h = "run";
-  for (const SweepVariable& v : grid.vars()) h += "," + v.name;
+  for (const SweepVariable& v : grid.vars()) h += "," + csvField(v.name);
   if (perObject(grid.base())) {
-    for (const ObjectSpec& o : grid.base().objects) h += ",time_to_target:" + o.name;
+    for (const ObjectSpec& o : grid.base().objects) h += "," + csvField("time_to_target:" + o.name);
   }
   for (const char* c : kOutcomes) h += std::string(",") + c;
   return h + "\n";
@@ -362,14 +510,28 @@ Shard parseShard(const std::string& text) {
                                      "SLURM_ARRAY_TASK_MIN");
     s.count = wholeNumber(environment("SLURM_ARRAY_TASK_COUNT", option, why), option,
                           "SLURM_ARRAY_TASK_COUNT");
-    s.index = id - lo;
-    // A stepped or sparse array (--array=0-9:2, 1,5,7) would leave runs to no shard.
-    if (s.count > 0 && getenv("SLURM_ARRAY_TASK_MAX") &&
-        wholeNumber(getenv("SLURM_ARRAY_TASK_MAX"), option, "SLURM_ARRAY_TASK_MAX") - lo + 1 !=
-            s.count)
-      throw UsageError(option,
-                       "the array's task ids are not contiguous; expected "
-                       "--array=A-B without a step or a list");
+    // A stepped array (--array=0-8:2) numbers its tasks MIN, MIN + STEP, ...: shard I is the
+    // I-th. Ids not evenly spaced (a list such as 1,5,7) would leave runs to no shard.
+    const char* stepText = std::getenv("SLURM_ARRAY_TASK_STEP");
+    const long long step =
+        stepText && *stepText ? wholeNumber(stepText, option, "SLURM_ARRAY_TASK_STEP") : 1;
+    if (step < 1) throw UsageError(option, "SLURM_ARRAY_TASK_STEP is 0; expected a step >= 1");
+    if (id < lo || (id - lo) % step != 0) {
+      throw UsageError(option, "SLURM_ARRAY_TASK_ID " + std::to_string(id) +
+                                   " is not a task of the array (from SLURM_ARRAY_TASK_MIN " +
+                                   std::to_string(lo) + " in steps of " + std::to_string(step) +
+                                   "); expected the variables Slurm sets for an array task");
+    }
+    s.index = (id - lo) / step;
+    if (const char* maxText = std::getenv("SLURM_ARRAY_TASK_MAX"); maxText && *maxText) {
+      const long long hi = wholeNumber(maxText, option, "SLURM_ARRAY_TASK_MAX");
+      if (s.count > 0 && (hi < lo || (hi - lo) % step != 0 || (hi - lo) / step + 1 != s.count))
+        throw UsageError(option,
+                         "the array's " + std::to_string(s.count) + " task ids from " +
+                             std::to_string(lo) + " to " + std::to_string(hi) +
+                             " are not evenly spaced; expected --array=A-B or A-B:STEP, not a "
+                             "list");
+    }
   } else if (text.rfind("k8s/", 0) == 0) {
     s.count = wholeNumber(text.substr(4), option, "the job's completions N in k8s/N");
     s.index = wholeNumber(
@@ -384,11 +546,59 @@ Shard parseShard(const std::string& text) {
   }
   if (s.count < 1)
     throw UsageError(option, "expected at least 1 shard, got " + std::to_string(s.count));
-  if (s.index >= s.count) {
+  if (s.index < 0 || s.index >= s.count) {
     throw UsageError(option, "expected a shard from 0 to " + std::to_string(s.count - 1) + " of " +
                                  std::to_string(s.count) + ", got " + std::to_string(s.index));
   }
   return s;
+}
+
+std::map<long long, std::string> readStudyRows(const std::filesystem::path& csv,
+                                               const StudyGrid& grid, const Shard& shard) {
+  std::ifstream in(csv, std::ios::binary);
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  std::map<long long, std::string> rows;
+  size_t at = 0;
+  for (long long number = 1; at < text.size(); ++number) {
+    const size_t end = text.find('\n', at);
+    const std::string line = text.substr(at, end == std::string::npos ? end : end - at);
+    at = end == std::string::npos ? text.size() : end + 1;
+    auto bad = [&](const std::string& what) {
+      return std::invalid_argument("line " + std::to_string(number) + " " + what);
+    };
+    // findpath ends every line it writes: one without an end was cut short.
+    if (end == std::string::npos) throw bad("is cut short (it has no end of line)");
+    if (number == 1) {
+      if (line + "\n" != studyHeader(grid)) throw bad("is not this sweep's header");
+      continue;
+    }
+    long long run = -1;
+    StudyRow r;
+    try {
+      run = runOfLine(line);
+      r = parseStudyLine(line, grid);
+    } catch (const std::invalid_argument& e) {
+      throw bad("is not a row findpath writes (" +
+                std::string(run < 0 ? "its run number is not a number"
+                            : std::string(e.what()).rfind("expected", 0) == 0
+                                ? e.what()
+                                : "a cell is not a number") +
+                ")");
+    } catch (const std::out_of_range&) {
+      throw bad("is not a row findpath writes (a number out of range)");
+    }
+    if (run < 0 || run >= grid.runs() || r.values != grid.values(run)) {
+      throw bad("holds run " + std::to_string(run) + ", which is not of this sweep's grid");
+    }
+    if (!shard.owns(run)) {
+      throw bad("holds run " + std::to_string(run) + ", which is not shard " + shard.text() + "'s");
+    }
+    if (!rows.emplace(run, line + "\n").second) {
+      throw bad("holds run " + std::to_string(run) + " a second time");
+    }
+  }
+  if (text.empty()) throw std::invalid_argument("is empty; expected at least its header");
+  return rows;
 }
 
 void absolutePaths(Scenario& sc, const std::filesystem::path& scenarioDir) {
@@ -433,25 +643,11 @@ std::map<long long, std::string> StudyFolder::resume(bool restart) const {
         "; expected a folder of its own");
   }
   if (restart) return rows;
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  if (line + "\n" != studyHeader(grid_)) throw refuse("a sweep.csv of other columns");
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    try {
-      const long long run = runOfLine(line);
-      const StudyRow r = parseStudyLine(line, grid_);
-      if (run < 0 || run >= grid_.runs() || r.values != grid_.values(run) || !shard_.owns(run)) {
-        throw std::invalid_argument("run " + std::to_string(run) + " is not of this grid");
-      }
-      rows[run] = line + "\n";
-    } catch (const std::exception& e) {
-      throw refuse("a sweep.csv with a line findpath did not write (" + std::string(e.what()) +
-                   ")");
-    }
+  try {
+    return readStudyRows(csv, grid_, shard_);
+  } catch (const std::invalid_argument& e) {
+    throw refuse("a sweep.csv findpath did not write as it is: its " + std::string(e.what()));
   }
-  return rows;
 }
 
 void StudyFolder::write(const std::map<long long, std::string>& lines) const {

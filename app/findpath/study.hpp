@@ -22,6 +22,19 @@ struct SweepVariable {
   std::vector<double> values;
 };
 
+// What a --vary NAME addresses in a scenario: alpha, beta, gyroscopic, convergence:OBJECT,
+// alpha:OBJECT/AVOID (a target or an obstacle) or beta:OBJECT/OBJECT. Names are the scenario's
+// as they are (any characters: ':', '/', '=' and commas included); a name may be written in
+// double quotes, with "" for a quote, where a '/' in it would leave the pair ambiguous.
+struct ParameterRef {
+  enum Kind { Alpha, Beta, Gyroscopic, Convergence, PairAlpha, PairBeta } kind = Alpha;
+  int object = -1;    // convergence and pairs: the object's index
+  std::string avoid;  // pairs: the name of what it avoids
+};
+// Throws UsageError naming `option` and what was expected.
+ParameterRef resolveParameter(const std::string& name, const Scenario& scenario,
+                              const std::string& option);
+
 // Checks that NAME is a parameter of the scenario; returns the smallest value it allows and
 // whether that value itself is excluded (convergence: > 0; the rest: >= 0). Throws UsageError
 // naming `option`.
@@ -30,8 +43,12 @@ std::pair<double, bool> parameterDomain(const std::string& name, const Scenario&
 // Sets parameter NAME of the scenario to `value`.
 void applyParameter(Scenario& scenario, const std::string& name, double value);
 
-// Parses "NAME=V1,V2,..."; throws UsageError (option "--vary ...") naming what was expected.
+// Parses "NAME=V1,V2,...", where each item may be a range START..STOP (steps of 1) or
+// START..STOP..STEP, STOP included where the steps land on it; throws UsageError (option
+// "--vary ...") naming what was expected.
 SweepVariable parseVary(const std::string& text, const Scenario& scenario);
+// The most values one range may give.
+constexpr long long kMostValues = 10'000'000;
 
 // Every combination of the variables' values; run k's values: the first variable changes
 // slowest. Throws UsageError if a parameter is varied twice.
@@ -99,10 +116,17 @@ Shard parseShard(const std::string& text);
 // How many runs of a study of `runs` runs a shard holds.
 long long shardRuns(const Shard& shard, long long runs);
 
+// The rows of a sweep.csv that findpath wrote for `shard` of `grid`, by run (each line with its
+// newline). Throws std::invalid_argument naming the line and what is wrong: other columns, a
+// line cut short or with cells missing, a cell that is not what findpath writes there, a run of
+// another grid or shard, a run given twice.
+std::map<long long, std::string> readStudyRows(const std::filesystem::path& csv,
+                                               const StudyGrid& grid, const Shard& shard);
+
 // Paths in the scenario made absolute (meshes, models), so that a copy of it elsewhere loads.
 void absolutePaths(Scenario& scenario, const std::filesystem::path& scenarioDir);
 
-// The cells of one line of a CSV file findpath wrote (no quoting: its cells have no commas).
+// The cells of one line of a CSV file findpath wrote (RFC 4180), its line break dropped.
 std::vector<std::string> splitCells(const std::string& line);
 
 // A study's folder: sweep.csv (the header, then one line per run in run order), report.json

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -30,7 +32,9 @@ void checkCombinations(const StudyGrid& grid, const std::string& file) {
   }
   for (long long k : runs) {
     try {
-      Model check(grid.scenario(k));
+      const Scenario sc = grid.scenario(k);
+      checkScenarioRanges(sc, "");
+      Model check(sc);
     } catch (const ScenarioError& e) {
       std::string combo;
       const std::vector<double> values = grid.values(k);
@@ -74,19 +78,50 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   // The folder says from the start which study it holds, so that a sweep killed outright can
   // be resumed, and not mixed with another.
   folder.write(lines);
-  // Rows are kept on disk as they come, but rewritten at most every quarter second: sweep.csv
-  // is rewritten whole (atomically), so a write per row would cost O(rows^2) for a large sweep.
-  // A sweep killed outright loses at most that much; one stopped by a signal loses nothing.
-  auto lastWrite = std::chrono::steady_clock::now();
-  auto keep = [&] {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - lastWrite < std::chrono::milliseconds(250)) return;
-    folder.write(lines);
-    lastWrite = now;
-  };
   std::mutex m;
   size_t next = 0;
   std::exception_ptr failure;  // the first error of any run or write: the sweep stops on it
+  // Rows reach the disk within a quarter second of their run's end, written by a thread of their
+  // own: sweep.csv is rewritten whole (atomically), so at most every quarter second (a write per
+  // row would cost O(rows^2) for a large sweep). A sweep killed outright loses at most the rows
+  // of that quarter second; one stopped by a signal loses nothing.
+  std::condition_variable changed;
+  bool dirty = false, finished = false;
+  auto keep = [&] {  // under m: a row came
+    dirty = true;
+    changed.notify_one();
+  };
+  std::thread writer([&] {
+    std::unique_lock lock(m);
+    auto lastWrite = std::chrono::steady_clock::now();
+    for (;;) {
+      changed.wait(lock, [&] { return dirty || finished; });
+      changed.wait_until(lock, lastWrite + std::chrono::milliseconds(250),
+                         [&] { return finished; });
+      if (finished) return;  // the last write is the sweep's own, below
+      try {
+        folder.write(lines);
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+      dirty = false;
+      lastWrite = std::chrono::steady_clock::now();
+    }
+  });
+  auto stopWriter = [&] {
+    {
+      std::lock_guard lock(m);
+      finished = true;
+    }
+    changed.notify_one();
+    if (writer.joinable()) writer.join();
+  };
+  // The writer ends on every way out of here, an error's included.
+  struct OnExit {
+    std::function<void()> run;
+    ~OnExit() { run(); }
+  } ending{stopWriter};
   Progress progress("sweep", res.runs, "runs", opt.quiet);
   auto worker = [&] {
     for (;;) {
@@ -119,6 +154,8 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
       opt.ranks->serve(
           todo,
           [&](long long k, const std::string& line) {
+            std::lock_guard lock(m);
+            if (failure) std::rethrow_exception(failure);
             lines[k] = line;
             ++res.done;
             keep();
@@ -126,13 +163,15 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
           },
           [&] { return opt.stop && opt.stop->load(); });
     } catch (...) {
-      failure = std::current_exception();
+      std::lock_guard lock(m);
+      if (!failure) failure = std::current_exception();
     }
   } else {
     std::vector<std::jthread> pool;
     for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
     worker();
   }
+  stopWriter();
   progress.finish();
   if (failure) std::rethrow_exception(failure);
   res.interrupted = static_cast<long long>(lines.size()) < res.runs;
@@ -160,6 +199,13 @@ int sweep(const SweepArgs& a) {
   for (const std::string& v : a.vary) vars.push_back(parseVary(v, sc));
   const Shard shard = a.shard.empty() ? Shard{} : parseShard(a.shard);
   const StudyGrid grid(std::move(sc), std::move(vars));
+  // Every row is held, and sweep.csv's text beside the rows when it is written: about 200 bytes
+  // a run, more per parameter and per object (few objects get a time to target each).
+  requireMemory("--vary", static_cast<double>(grid.runs()), "runs",
+                2.0 * (200.0 + 24.0 * static_cast<double>(grid.vars().size()) +
+                       12.0 * static_cast<double>(grid.base().objects.size())) +
+                    64.0,
+                "fewer values");
   const Model model = compileModel(grid.base(), a.run.scenario);
   EngineOptions eo;
   eo.judge = true;  // each run keeps its RK4 reference and its Bullet trajectory
@@ -220,22 +266,29 @@ Command addSweep(CLI::App& app) {
       "parallel, and write sweep.csv, report.json, plots of each outcome against each "
       "parameter and index.html");
   addRunOptions(cmd, a.run);
+  exitCodes(cmd,
+            "0 every run done (each run's verdict is in its row); 2 bad input or usage, --out "
+            "holding another sweep, or a file that cannot be written; 1 a failure of findpath "
+            "itself (out of memory); 130 interrupted (Ctrl-C, SIGTERM: the rows so far are kept, "
+            "and the same command resumes).");
   cmd->add_option(
          "--vary", a.vary,
          "NAME=V1,V2,... with NAME alpha, beta, gyroscopic, convergence:OBJECT (rho = gamma = "
-         "upsilon), "
-         "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for a grid (the first varies slowest)")
+         "upsilon), alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; a value may be a range "
+         "START..STOP (steps of 1: alpha=1..25) or START..STOP..STEP (beta=0..1..0.25), mixed "
+         "with commas; repeat for a grid (the first varies slowest)")
       ->required();
   cmd->add_option("--engine", a.engine,
                   "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")
       ->check(oneOf({"rk4", "bullet"}));
   cmd->add_option("--jobs", a.jobs,
                   "Runs in parallel (default 0: all cores); the files are the same for any value")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   cmd->add_option("--shard", a.shard,
                   "Only shard I of N (I from 0): the runs k with k mod N == I, into "
                   "OUT/shard-I-of-N/ with their global run numbers; slurm: the array task's "
-                  "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT); "
+                  "((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP of "
+                  "SLURM_ARRAY_TASK_COUNT: --array=A-B or A-B:STEP); "
                   "k8s/N: JOB_COMPLETION_INDEX of N. Then findpath merge OUT --out DIR");
   cmd->add_flag("--restart", a.restart,
                 "Start afresh where --out holds rows of another set-up (default: resume the "

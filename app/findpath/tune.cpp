@@ -18,6 +18,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
@@ -26,6 +27,7 @@
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
+#include "findpath/io/csv.hpp"
 #include "findpath/io/output.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/plot.hpp"
@@ -84,7 +86,8 @@ double finiteNumber(const std::string& s, const std::string& option, const std::
 
 Interval parseInterval(const std::string& text, const Scenario& sc) {
   const std::string option = "--vary " + text;
-  const size_t eq = text.find('=');
+  // Values never hold '=', names may: NAME ends at the last one.
+  const size_t eq = text.rfind('=');
   const size_t colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos) {
     throw UsageError(option, "expected NAME=LOW:HIGH, such as alpha=1:20");
@@ -250,9 +253,9 @@ class Tuner {
 
 std::string header(const Tuner& t) {
   std::string h = "evaluation,phase";
-  for (const Interval& iv : t.box()) h += "," + iv.name;
+  for (const Interval& iv : t.box()) h += "," + csvField(iv.name);
   h += ",objective:" + t.objective();
-  for (const Constraint& c : t.constraints()) h += ",violation:" + c.text;
+  for (const Constraint& c : t.constraints()) h += "," + csvField("violation:" + c.text);
   h += ",feasible,max_time_to_target,min_clearance_point,min_clearance_solid,collision_free,"
        "total_path_length,max_control,all_arrived,arrived,stalled\n";
   return h;
@@ -294,9 +297,12 @@ int tune(const TuneArgs& a) {
   }
   std::vector<Constraint> constraints;
   for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
-  if (a.budget < 1) {
-    throw UsageError("--budget", "expected at least 1 evaluation, got " + std::to_string(a.budget));
-  }
+  // Every evaluation is kept until the files are written: its design point, its Evaluation (its
+  // values, row and violations) twice over, and its line of tune.csv; about 2 KB.
+  requireMemory("--budget", static_cast<double>(a.budget), "evaluations",
+                2048.0 + 64.0 * static_cast<double>(box.size() + constraints.size()) +
+                    32.0 * static_cast<double>(base.objects.size()),
+                "a smaller --budget");
   const EngineKind engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;
   const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
   // Every corner of the box must be a run that can start (in D(L)): checked before any run.
@@ -309,7 +315,9 @@ int tune(const TuneArgs& a) {
       std::vector<double> unit(box.size());
       for (size_t q = 0; q < box.size(); ++q) unit[q] = (corner >> q) & 1;
       try {
-        Model check(tuner.scenarioAt(tuner.toValues(unit)));
+        const Scenario sc = tuner.scenarioAt(tuner.toValues(unit));
+        checkScenarioRanges(sc, "");
+        Model check(sc);
       } catch (const ScenarioError& e) {
         throw UsageError(
             "--vary", "the run at " +
@@ -334,17 +342,14 @@ int tune(const TuneArgs& a) {
     std::vector<double> own(box.size());
     for (size_t q = 0; q < box.size(); ++q) {
       // The scenario's own value where the parameter is one number (else the box's middle).
-      const Scenario probe = base;
       double v = 0.5 * (box[q].lo + box[q].hi);
-      if (box[q].name == "alpha") v = probe.alpha;
-      if (box[q].name == "beta") v = probe.beta;
-      if (box[q].name == "gyroscopic") v = probe.gyroscopic;
-      if (box[q].name.rfind("convergence:", 0) == 0) {
-        for (const ObjectSpec& o : probe.objects) {
-          if (o.name == box[q].name.substr(12) &&
-              o.convergence.minCoeff() == o.convergence.maxCoeff())
-            v = o.convergence(0);
-        }
+      const ParameterRef p = resolveParameter(box[q].name, base, "--vary " + box[q].name);
+      if (p.kind == ParameterRef::Alpha) v = base.alpha;
+      if (p.kind == ParameterRef::Beta) v = base.beta;
+      if (p.kind == ParameterRef::Gyroscopic) v = base.gyroscopic;
+      if (p.kind == ParameterRef::Convergence) {
+        const Eigen::Vector3d& c = base.objects[p.object].convergence;
+        if (c.minCoeff() == c.maxCoeff()) v = c(0);
       }
       own[q] = std::clamp((v - box[q].lo) / (box[q].hi - box[q].lo), 0.0, 1.0);
     }
@@ -440,7 +445,8 @@ int tune(const TuneArgs& a) {
       opt.set_lower_bounds(std::vector<double>(box.size(), 0.0));
       opt.set_upper_bounds(std::vector<double>(box.size(), 1.0));
       // One more for the start, a design point already run: it is not run again (below).
-      opt.set_maxeval(static_cast<int>(slice) + 1);
+      opt.set_maxeval(
+          static_cast<int>(std::min<long long>(slice + 1, std::numeric_limits<int>::max())));
       opt.set_xtol_rel(1e-4);
       opt.set_initial_step(std::vector<double>(box.size(), 0.1));
       struct Context {
@@ -669,8 +675,11 @@ Command addTune(CLI::App& app) {
       "tune",
       "Find the parameters that minimise an objective under constraints (NLopt, derivative-free, "
       "seeded): each evaluation is a run with Bullet judging collision_free. Writes tuned.json, "
-      "tune.csv, report.json, plots/, index.html and best/ (tuned.json validated again). Exit 0 "
-      "a feasible point found, 1 none met the constraints, 2 bad input, 130 interrupted.");
+      "tune.csv, report.json, plots/, index.html and best/ (tuned.json validated again)");
+  exitCodes(cmd,
+            "0 a feasible point found; 1 no evaluation met the constraints (the closest is "
+            "named); 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM: what was evaluated "
+            "is kept, the best so far in tuned.json).");
   addRunOptions(cmd, a.run);
   cmd->add_option("--vary", a.vary,
                   "NAME=LOW:HIGH with NAME alpha, beta, gyroscopic, convergence:OBJECT, "
@@ -688,13 +697,15 @@ Command addTune(CLI::App& app) {
   cmd->add_option("--engine", a.engine,
                   "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")
       ->check(oneOf({"rk4", "bullet"}));
-  cmd->add_option("--budget", a.budget, "Evaluations in all (default 40; at least 1)");
+  cmd->add_option("--budget", a.budget, "Evaluations in all (default 40; at least 1)")
+      ->check(wholeWithin(1, std::numeric_limits<long long>::max()));
   cmd->add_option("--seed", a.seed,
-                  "Seed of the design (default 1): the same seed, the same result");
+                  "Seed of the design (default 1): the same seed, the same result")
+      ->check(wholeWithin(0, std::numeric_limits<unsigned long long>::max()));
   cmd->add_option("--jobs", a.jobs,
                   "Evaluations in parallel (default 0: all cores); the result is the same for "
                   "any value")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   return {cmd, [args] { return tune(*args); }};
 }
 

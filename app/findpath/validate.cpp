@@ -3,6 +3,8 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <vector>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -30,10 +32,18 @@ struct Validated {
   Validation validation;
 };
 
-// names: the scenario name of each file validated so far, whose outputs a second scenario of the
+// A scenario loaded, checked and compiled: everything a run needs but the run.
+struct Prepared {
+  std::string file, name;
+  std::unique_ptr<Model> model;
+  std::filesystem::path dir;
+  TrajectoryFormat format = TrajectoryFormat::Csv;
+};
+
+// names: the scenario name of each file prepared so far, whose outputs a second scenario of the
 // same name would overwrite.
-Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
-                      std::map<std::string, std::string>& names) {
+Prepared prepare(const ValidateArgs& a, const std::string& file, bool many,
+                 std::map<std::string, std::string>& names, const EngineOptions& eo) {
   RunOptions options = a.run;
   options.scenario = file;
   const Scenario sc = loadScenarioWith(options);
@@ -43,33 +53,37 @@ Validated validateOne(const ValidateArgs& a, const std::string& file, bool many,
                         "\"" + sc.name + "\" is also the name of " + it->second +
                             ", whose outputs it would overwrite; expected distinct names");
   }
-  const Model model = compileModel(sc, file);
-  EngineOptions eo;
-  eo.engine = EngineKind::Bullet;
-  eo.physicsStep = a.physicsStep;
-  eo.contactResponse = a.contactResponse;
-  checkRun(model, eo, file);
-  std::filesystem::path dir = outputDir(a.run.out, sc.name);
-  if (many && !a.run.out.empty()) dir /= sc.name;
-  const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
-  prepareOutputDir(dir);
+  Prepared p{file, sc.name, std::make_unique<Model>(compileModel(sc, file)), {}, {}};
+  checkRun(*p.model, eo, file);
+  p.dir = outputDir(a.run.out, sc.name);
+  if (many && !a.run.out.empty()) p.dir /= sc.name;
+  std::error_code ec;
+  if (std::filesystem::exists(p.dir, ec) && !std::filesystem::is_directory(p.dir, ec)) {
+    throw OutputError(p.dir.string() + ": is a file, expected an output folder");
+  }
+  p.format = trajectoryFormat(a.trajectory, *p.model, 1, p.dir);
+  return p;
+}
+
+Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo) {
+  prepareOutputDir(p.dir);
   ThreadPool pool(a.run.threads);
   eo.loop.stop = &stopFlag();
-  RunProgress progress("validate " + sc.name, model, a.run.quiet,
+  RunProgress progress("validate " + p.name, *p.model, a.run.quiet,
                        "a larger --physics-step (the automatic one follows the fastest body), or "
                        "max_speed and max_acceleration limits in the scenario");
   eo.progress = &progress;
-  const RunResult run = runRecorded(model, eo, &pool, dir, format);
-  writeRunFiles(dir, model, run, format, run.interrupted);
+  const RunResult run = runRecorded(*p.model, eo, &pool, p.dir, p.format);
+  writeRunFiles(p.dir, *p.model, run, p.format, run.interrupted);
   if (run.interrupted || stopFlag()) {
-    std::cerr << "findpath: validate interrupted in " << file << " at t = " << formatNumber(run.end)
-              << " s of " << formatNumber(model.duration()) << " s; " << dir.string()
-              << " holds the run up to then\n";
-    return {sc.name, "interrupted", kExitInterrupted, *run.validation};
+    std::cerr << "findpath: validate interrupted in " << p.file << " at t = "
+              << formatNumber(run.end) << " s of " << formatNumber(p.model->duration()) << " s; "
+              << p.dir.string() << " holds the run up to then\n";
+    return {p.name, "interrupted", kExitInterrupted, *run.validation};
   }
-  const Verdict verdict = verdictOf(model, run);
-  if (!a.run.noPlots) writeRunPage(dir, model, run, verdict);
-  return {sc.name, verdict.line, verdict.code, *run.validation};
+  const Verdict verdict = verdictOf(*p.model, run);
+  if (!a.run.noPlots) writeRunPage(p.dir, *p.model, run, verdict);
+  return {p.name, verdict.line, verdict.code, *run.validation};
 }
 
 void printTable(const std::vector<Validated>& verdicts) {
@@ -93,22 +107,37 @@ void printTable(const std::vector<Validated>& verdicts) {
 
 int validate(const ValidateArgs& a) {
   const bool many = a.scenarios.size() > 1;
-  std::vector<Validated> verdicts;
+  EngineOptions eo;
+  eo.engine = EngineKind::Bullet;
+  eo.physicsStep = a.physicsStep;
+  eo.contactResponse = a.contactResponse;
+  // Every file loaded and checked before anything runs or is written: a bad one (each is
+  // named) stops them all, exit 2.
+  std::vector<Prepared> ready;
   std::map<std::string, std::string> names;
   int code = kExitOk;
+  for (const std::string& file : a.scenarios) {
+    try {
+      ready.push_back(prepare(a, file, many, names, eo));
+    } catch (...) {
+      code = worseExit(code, reportError(std::current_exception()));
+    }
+  }
+  if (code != kExitOk) return code;
   // Ctrl-C or SIGTERM: the scenario under way ends at the step under way, and no other starts.
   catchStopSignals();
-  for (const std::string& file : a.scenarios) {
-    if (stopFlag()) break;
+  std::vector<Validated> verdicts;
+  for (const Prepared& p : ready) {
+    if (stopFlag()) return kExitInterrupted;
     try {
-      verdicts.push_back(validateOne(a, file, many, names));
+      verdicts.push_back(validateOne(a, p, eo));
       if (verdicts.back().code == kExitInterrupted) return kExitInterrupted;
       code = worseExit(code, verdicts.back().code);
       if (!a.run.quiet) {
         std::cout << (many ? verdicts.back().scenario + ": " : "") << verdicts.back().line << "\n";
       }
     } catch (...) {
-      // One bad scenario does not stop the others; the worst exit code wins.
+      // A run that cannot write its files does not stop the others; the worst exit code wins.
       code = worseExit(code, reportError(std::current_exception()));
     }
   }
@@ -123,8 +152,12 @@ Command addValidate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "validate",
       "Run scenarios in Bullet Physics beside the RK4 reference: Bullet's own contact detection "
-      "judges whether any two solids touched. Exit 0 collision-free and every object home, 1 "
-      "contact or a failed run, 3 collision-free but some object not home, 2 bad input.");
+      "judges whether any two solids touched");
+  exitCodes(cmd,
+            "0 collision-free and every object arrived; 1 a contact (Bullet's), or a run failed; "
+            "3 collision-free, but some object did not arrive; 2 bad input or usage (every file "
+            "is checked before any runs); 130 interrupted (Ctrl-C, SIGTERM). Of several "
+            "scenarios, the worst: 2, then 1, then 3.");
   cmd->add_option("scenarios", args->scenarios,
                   "Scenario files (several give one line each and a table)")
       ->required();
@@ -145,7 +178,7 @@ Command addValidate(CLI::App& app) {
                   "Output folder (default renders/<scenario name>/; with several scenarios, "
                   "DIR/<scenario name>/)");
   cmd->add_option("--threads", args->run.threads, "Controller threads (default 0: all cores)")
-      ->check(atLeast(0.0));
+      ->check(threadCount());
   cmd->add_flag("-q,--quiet", args->run.quiet, "Print nothing but errors");
   cmd->add_flag("--no-plots", args->run.noPlots, "Skip plots/ and index.html (they need gnuplot)");
   addTrajectoryOption(cmd, args->trajectory);

@@ -204,3 +204,62 @@ TEST_CASE(
   CHECK_FALSE(std::filesystem::exists(dir / "trajectory.npy.part"));
   CHECK_FALSE(std::filesystem::exists(dir / "time.npy.part"));
 }
+
+TEST_CASE("simulate --trajectory auto: CSV up to a million rows, .npy beyond",
+          "[cli][trajectory]") {
+  // Issue 26: exactly 1,000,000 rows went to .npy (the count was an upper bound, 2 too many).
+  // Ten objects far apart, 99,999 steps: step 0 and every step, 10 rows each.
+  const auto dir = freshDir("findpath_cli_auto_rows");
+  std::filesystem::create_directories(dir);
+  std::string objects;
+  for (int i = 0; i < 10; ++i) {
+    const std::string y = std::to_string(100 * i);
+    objects += std::string(i ? "," : "") + "{\"name\": \"A" + std::to_string(i + 1) +
+               "\", \"position\": [0, " + y + ", 0], \"radius\": 1, \"target\": {\"center\": [5, " +
+               y + ", 0], \"radius\": 2}, \"convergence\": 1}";
+  }
+  auto scenario = [&](const std::string& duration) {
+    const auto file = dir / ("rows-" + duration + ".json");
+    writeText(file, "{\"name\": \"rows\", \"duration\": " + duration +
+                        ", \"step\": 0.01, \"alpha\": 0, \"beta\": 0, \"objects\": [" + objects +
+                        "]}");
+    return file.string();
+  };
+  const Result million =
+      run("simulate " + scenario("999.99") + " -q --no-plots --out " + (dir / "million").string());
+  REQUIRE(million.code == 0);
+  CHECK(std::filesystem::exists(dir / "million" / "trajectory.csv"));
+  CHECK_FALSE(std::filesystem::exists(dir / "million" / "trajectory.npy"));
+  CHECK(csvRows(dir / "million" / "trajectory.csv").size() == 1 + 1'000'000u);
+  std::filesystem::remove_all(dir / "million");
+  const Result more =
+      run("simulate " + scenario("1000") + " -q --no-plots --out " + (dir / "more").string());
+  REQUIRE(more.code == 0);
+  CHECK(std::filesystem::exists(dir / "more" / "trajectory.npy"));
+  CHECK_FALSE(std::filesystem::exists(dir / "more" / "trajectory.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("simulate: a failed run says what happened and what would help", "[cli][failure]") {
+  // Issue 26: head-on under the printed controller said "try a smaller step than 0.01 s", where
+  // 0.001 s and the adaptive integrator fail at the same t = 0.88 s; and the adaptive message
+  // said "try a smaller step" after saying its step fell below 1e-12 s.
+  const auto dir = freshDir("findpath_cli_failure_advice");
+  std::filesystem::create_directories(dir);
+  nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
+  sc["step"] = 0.001;
+  writeText(dir / "fine.json", sc.dump());
+  sc["integrator"] = "adaptive";
+  writeText(dir / "adaptive.json", sc.dump());
+  for (const char* file : {"fine.json", "adaptive.json"}) {
+    INFO(file);
+    const Result r = run("simulate " + (dir / file).string() +
+                         " --controller paper -q --no-plots --out " + (dir / "out").string());
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("A1 entered the avoided sphere of object A2"));
+    CHECK_THAT(r.err, Catch::Contains("try --controller gradient: the printed controller (eq. "
+                                      "4-6) is not the gradient of L and can leave D(L) whatever "
+                                      "the step"));
+    if (std::string(file) == "adaptive.json") CHECK_THAT(r.err, !Catch::Contains("smaller"));
+  }
+}

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "cli_support.hpp"
@@ -119,6 +120,59 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
   CHECK(report["rows"] == kept);
 }
 
+TEST_CASE("sweep: a finished run's row is on disk within a second, even if findpath is killed",
+          "[cli][sweep][signal]") {
+  // Issue 26: rows were written only when a later row came, so SIGKILL after three fast runs,
+  // during a long fourth, kept the header alone. Here the first three runs fail at their first
+  // step (a gyroscopic gain that sends the state to infinity), the fourth takes seconds.
+  const auto dir = freshDir("findpath_cli_sweep_kill");
+  const auto scenario = shortScenario("example1", "8000", dir);
+  const auto start = std::chrono::steady_clock::now();
+  const int status = interruptWhen(
+      "sweep '" + scenario.string() +
+          "' --jobs 1 --no-plots -q --vary gyroscopic=1e40,2e40,3e40,0 --out '" +
+          (dir / "out").string() + "'",
+      [&] { return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(1500); },
+      SIGKILL);
+  REQUIRE(WIFSIGNALED(status));
+  const std::vector<std::string> rows = csvRows(dir / "out" / "sweep.csv");
+  REQUIRE(rows.size() == 4u);  // the header and the three finished runs
+  for (int k = 0; k < 3; ++k) CHECK(rows[k + 1].rfind(std::to_string(k) + ",", 0) == 0);
+}
+
+TEST_CASE("sweep --vary takes ranges, START..STOP and START..STOP..STEP, mixed with values",
+          "[cli][sweep]") {
+  // Issue 26: the README's own --vary alpha=1..25 was refused.
+  const auto dir = freshDir("findpath_cli_sweep_range");
+  const auto file = shortScenario("example1", "1", dir);
+  REQUIRE(run("sweep " + file.string() +
+              " --vary alpha=1..3,10 --vary beta=0..1..0.25 -q --no-plots --out " +
+              (dir / "out").string())
+              .code == 0);
+  std::vector<std::pair<std::string, std::string>> values;
+  for (const std::string& row : csvRows(dir / "out" / "sweep.csv")) {
+    const std::vector<std::string> cells = fields(row);
+    values.emplace_back(cells[1], cells[2]);
+  }
+  REQUIRE(values.size() == 1 + 4 * 5u);
+  CHECK(values[1] == std::pair<std::string, std::string>("1", "0"));
+  CHECK(values[2].second == "0.25");
+  CHECK(values[5] == std::pair<std::string, std::string>("1", "1"));
+  CHECK(values[10].first == "2");
+  CHECK(values[20] == std::pair<std::string, std::string>("10", "1"));
+  // Steps that do not land on a decimal exactly are said as written: 0.3, not 0.30000000000000004.
+  REQUIRE(run("sweep " + file.string() + " --vary alpha=0..0.5..0.1 -q --no-plots --out " +
+              (dir / "tenths").string())
+              .code == 0);
+  std::string column;
+  for (const std::string& row : csvRows(dir / "tenths" / "sweep.csv"))
+    column += fields(row)[1] + " ";
+  CHECK(column == "alpha 0 0.1 0.2 0.3 0.4 0.5 ");
+  const Result huge = run("sweep " + file.string() + " --vary alpha=1..1e12");
+  CHECK(huge.code == 2);
+  CHECK_THAT(huge.err, Catch::Contains("\"1..1e12\" has 1e+12 values; expected at most"));
+}
+
 TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
   const Result name = run("sweep assets/scenarios/example1.json --vary gamma=1,2");
   CHECK(name.code == 2);
@@ -128,7 +182,8 @@ TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][
   CHECK_THAT(obj.err, Catch::Contains("\"A9\" names no object"));
   const Result val = run("sweep assets/scenarios/example1.json --vary alpha=1,x");
   CHECK(val.code == 2);
-  CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, got \"x\""));
+  CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, or a range "
+                                      "START..STOP[..STEP], got \"x\""));
   CHECK(run("sweep assets/scenarios/example1.json --vary convergence:A1=0,1").code == 2);
 }
 
@@ -262,6 +317,98 @@ TEST_CASE(
   CHECK(other.code == 2);
   CHECK_THAT(other.err, Catch::Contains("is a shard of another sweep"));
   for (const char* m : {"m1", "m2", "m3"}) CHECK_FALSE(std::filesystem::exists(dir / m));
+}
+
+TEST_CASE("merge refuses a shard whose rows were cut or lost, naming the shard and the row",
+          "[cli][sweep][shard][errors]") {
+  // Issue 26: a last row cut to 11 of its 17 cells merged with exit 0, and so did a shard with a
+  // row deleted ("merged 3 shards, 5 runs", the merged report.json then "interrupted").
+  const auto dir = freshDir("findpath_cli_merge_rows");
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(run(std::string(kGrid) + "-q --no-plots --shard " + std::to_string(i) + "/3 --out " +
+                (dir / "parts").string())
+                .code == 0);
+  const auto one = dir / "parts" / "shard-1-of-3" / "sweep.csv";
+  const std::string whole = readText(one);
+  auto merge = [&](const std::string& out) {
+    return run("merge " + (dir / "parts").string() + " --no-plots --out " + (dir / out).string());
+  };
+  // The last row cut short, at a cell and within one.
+  std::vector<std::string> lines = csvRows(one);
+  const std::vector<std::string> cells = fields(lines.back());
+  std::string cut;
+  for (size_t k = 0; k < 11; ++k) cut += (k ? "," : "") + cells[k];
+  writeText(one, whole.substr(0, whole.rfind('\n', whole.size() - 2) + 1) + cut + "\n");
+  Result r = merge("m1");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv's line 4 is not a row findpath "
+                                    "writes (expected 17 cells, got 11)"));
+  writeText(one, whole.substr(0, whole.size() - 2));
+  r = merge("m2");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv's line 4 is cut short"));
+  // A row deleted (run 4, the second): the shard's report.json still says 3 rows.
+  writeText(one,
+            whole.substr(0, whole.find('\n', whole.find('\n') + 1) + 1) +
+                whole.substr(whole.find('\n', whole.find('\n', whole.find('\n') + 1) + 1) + 1));
+  REQUIRE(csvRows(one).size() == 3u);
+  r = merge("m3");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv has no row for run 4 (2 rows of the "
+                                    "shard's 3 runs, though its report.json says 3)"));
+  for (const char* m : {"m1", "m2", "m3"}) CHECK_FALSE(std::filesystem::exists(dir / m));
+  // A folder that does not exist is named as such, not as holding no shard.
+  r = run("merge " + (dir / "nope").string() + " --out " + (dir / "m4").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("nope: does not exist"));
+}
+
+TEST_CASE("merge --out never overwrites another sweep's folder without --restart",
+          "[cli][sweep][shard][errors]") {
+  // Issue 26: merge wrote over another sweep's folder silently (sweep refuses).
+  const auto dir = freshDir("findpath_cli_merge_out");
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(run(std::string(kGrid) + "-q --no-plots --shard " + std::to_string(i) + "/3 --out " +
+                (dir / "parts").string())
+                .code == 0);
+  REQUIRE(run("sweep assets/scenarios/example1.json --vary beta=1,2 -q --no-plots --out " +
+              (dir / "other").string())
+              .code == 0);
+  const std::string before = readText(dir / "other" / "sweep.csv");
+  const std::string merge = "merge " + (dir / "parts").string() + " --no-plots -q --out ";
+  const Result r = run(merge + (dir / "other").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("--out: " + (dir / "other").string() +
+                                    " holds another sweep (--vary was beta=1,2 and is "
+                                    "alpha=2,4,6,8 beta=3,9 now); expected a folder of its own, "
+                                    "or --restart to replace it"));
+  CHECK(readText(dir / "other" / "sweep.csv") == before);
+  // The same merge again may write over its own files; --restart replaces another's.
+  REQUIRE(run(merge + (dir / "merged").string()).code == 0);
+  CHECK(run(merge + (dir / "merged").string()).code == 0);
+  CHECK(run(merge + (dir / "other").string() + " --restart").code == 0);
+  CHECK(readText(dir / "other" / "sweep.csv") == readText(dir / "merged" / "sweep.csv"));
+}
+
+TEST_CASE("sweep --shard slurm takes a stepped array's tasks in order, and merge makes one sweep",
+          "[cli][sweep][shard]") {
+  // Issue 26: --array=0-4:2 was refused, SLURM_ARRAY_TASK_STEP ignored.
+  const auto dir = freshDir("findpath_cli_shard_slurm_step");
+  REQUIRE(run(std::string(kGrid) + "-q --no-plots --out " + (dir / "whole").string()).code == 0);
+  for (int id : {0, 2, 4}) {
+    const std::string env = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) +
+                            " SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=4 "
+                            "SLURM_ARRAY_TASK_STEP=2 SLURM_ARRAY_TASK_COUNT=3 ";
+    REQUIRE(
+        run(std::string(kGrid) + "-q --no-plots --shard slurm --out " + (dir / "parts").string(),
+            env)
+            .code == 0);
+    CHECK(std::filesystem::exists(dir / "parts" / ("shard-" + std::to_string(id / 2) + "-of-3")));
+  }
+  REQUIRE(
+      run("merge " + (dir / "parts").string() + " -q --no-plots --out " + (dir / "merged").string())
+          .code == 0);
+  CHECK(readText(dir / "merged" / "sweep.csv") == readText(dir / "whole" / "sweep.csv"));
 }
 
 TEST_CASE("sweep --shard slurm reads the array task's variables, and resumes a cut shard",

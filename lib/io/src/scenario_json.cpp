@@ -2,6 +2,8 @@
 
 #include "findpath/io/mesh_file.hpp"
 
+#include "findpath/core/format.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -45,6 +47,13 @@ std::string typeName(const json& v) {
   if (v.is_null()) return "null";
   if (v.is_array()) return "an array";
   return "an object";
+}
+
+// A value as an error shows it: its kind and itself ("a string \"4\"", "an array [1,2]"), or
+// itself alone where that says both ("null", "true").
+std::string described(const json& v) {
+  if (v.is_null() || v.is_boolean()) return v.dump();
+  return typeName(v) + " " + shown(v);
 }
 
 // A JSON value and where it sits in the file, for errors that name the field.
@@ -110,14 +119,28 @@ class Node {
   }
 
   std::string string(bool nonEmpty = true) const {
-    if (!v_.is_string()) fail("expected a string, got " + typeName(v_) + " " + shown(v_));
+    if (!v_.is_string()) fail("expected a string, got " + described(v_));
     std::string s = v_.get<std::string>();
     if (nonEmpty && s.empty()) fail("expected a non-empty string");
     return s;
   }
 
+  // A name of an object, a target, an obstacle or a view: any text on one line (it heads CSV
+  // cells, labels and tables), so no control characters such as a line break or a tab.
+  std::string name() const {
+    const std::string s = string();
+    if (std::any_of(s.begin(), s.end(),
+                    [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+      fail(
+          "expected a name on one line, without control characters (a line break, a tab): it "
+          "heads CSV cells, labels and tables; got " +
+          shown(v_));
+    }
+    return s;
+  }
+
   double number() const {
-    if (!v_.is_number()) fail("expected a number, got " + typeName(v_) + " " + shown(v_));
+    if (!v_.is_number()) fail("expected a number, got " + described(v_));
     const double d = v_.get<double>();
     if (!std::isfinite(d)) fail("expected a finite number, got " + shown(v_));
     return d;
@@ -308,7 +331,7 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
   o.expectObject({"name", "position", "velocity", "radius", "mass", "target", "convergence",
                   "model", "max_speed", "max_acceleration"});
   ObjectSpec spec;
-  spec.name = o.at("name").string();
+  spec.name = o.at("name").name();
   spec.position = o.at("position").vector3();
   spec.velocity =
       o.member("velocity", false) ? o.at("velocity").vector3() : Eigen::Vector3d::Zero();
@@ -319,7 +342,7 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
   const Node t = o.at("target");
   t.expectObject({"name", "center", "radius"});
   spec.target.name =
-      t.member("name", false) ? t.at("name").string() : "T" + std::to_string(index + 1);
+      t.member("name", false) ? t.at("name").name() : "T" + std::to_string(index + 1);
   spec.target.center = t.at("center").vector3();
   spec.target.radius = t.at("radius").positive();
   const Node c = o.at("convergence");
@@ -341,7 +364,144 @@ ObjectSpec readObject(const Node& o, int index, const std::filesystem::path& bas
   return spec;
 }
 
+// The bounds of checkScenarioRanges, field by field.
+class RangeCheck {
+ public:
+  RangeCheck(const Scenario& sc, const std::string& file) : file_(file) {
+    // The scene's size: its largest coordinate or radius (what its positions must resolve).
+    auto grow = [&](const Eigen::Vector3d& p) {
+      if (p.allFinite()) size_ = std::max(size_, p.cwiseAbs().maxCoeff());
+    };
+    for (const ObjectSpec& o : sc.objects) {
+      grow(o.position), grow(o.target.center);
+      size_ = std::max({size_, o.radius, o.target.radius});
+    }
+    for (const ObstacleSpec& o : sc.obstacles) {
+      if (!o.isMesh()) {
+        grow(o.center);
+        size_ = std::max(size_, o.radius);
+      } else if (o.mesh.vertices.allFinite() && o.mesh.vertices.size() > 0) {
+        size_ = std::max(size_, o.mesh.vertices.cwiseAbs().maxCoeff());
+      }
+    }
+    if (!std::isfinite(size_)) size_ = 0.0;
+  }
+
+  // A coordinate, a velocity, an angle: any sign, its magnitude bounded.
+  void any(double v, const std::string& field, const std::string& what = "a number") const {
+    if (!(std::abs(v) <= kLargestNumber)) {
+      fail(field, "expected " + what + " within [-1e50, 1e50], got " + shortestNumber(v) + why());
+    }
+  }
+  void any(const Eigen::Vector3d& v, const std::string& field) const {
+    for (int a = 0; a < 3; ++a) any(v(a), field + "[" + std::to_string(a) + "]");
+  }
+  // A gain, a mass, a time: > 0 (or 0 where `zero` allows it), and bounded both ways.
+  void quantity(double v, const std::string& field, bool zero = false) const {
+    if (zero && v == 0.0) return;
+    if (!(v >= kSmallestNumber && v <= kLargestNumber)) {
+      fail(field, std::string("expected ") + (zero ? "0 or " : "") +
+                      "a number within [1e-50, 1e50], got " + shortestNumber(v) + why());
+    }
+  }
+  // A length: a quantity that the scene's coordinates also resolve.
+  void length(double v, const std::string& field) const {
+    quantity(v, field);
+    const double least = kSmallestShare * size_;
+    if (v < least) {
+      fail(field, "expected at least " + formatNumber(least, 3) + " (1e-12 of the scene's size, " +
+                      formatNumber(size_, 3) + "), got " + shortestNumber(v) +
+                      ": a double resolves the scene's coordinates to about " +
+                      formatNumber(2.2e-16 * size_, 2) +
+                      ", and a smaller length is lost in the rounding of every move and distance");
+    }
+  }
+
+ private:
+  static std::string why() {
+    return ": findpath multiplies a few of a scenario's numbers together (squares of lengths, "
+           "gains "
+           "times those, a mass times an acceleration), and the products must stay within a "
+           "double's range (about 1e-308 to 1e308)";
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& msg) const {
+    throw ScenarioError(file_, field, msg);
+  }
+  const std::string& file_;
+  double size_ = 0.0;
+};
+
 }  // namespace
+
+void checkScenarioRanges(const Scenario& sc, const std::string& file) {
+  const RangeCheck check(sc, file);
+  // Coordinates first: the scene's size, against which the lengths are then checked, is theirs.
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    check.any(o.position, f + ".position");
+    check.any(o.velocity, f + ".velocity");
+    check.any(o.target.center, f + ".target.center");
+  }
+  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
+    const ObstacleSpec& o = sc.obstacles[k];
+    const std::string f = "obstacles[" + std::to_string(k) + "]";
+    if (!o.isMesh()) {
+      check.any(o.center, f + ".center");
+      continue;
+    }
+    check.any(o.position, f + ".position");
+    check.any(o.rotation, f + ".rotation");
+    for (int a = 0; a < 3; ++a) check.quantity(o.scale(a), f + ".scale");
+    check.any(o.mesh.vertices.cwiseAbs().maxCoeff(), f + ".scale",
+              "the mesh's coordinates (after its position, rotation and scale)");
+  }
+  for (size_t k = 0; k < sc.views.size(); ++k) {
+    const std::string f = "views[" + std::to_string(k) + "]";
+    check.any(sc.views[k].eye, f + ".eye");
+    check.any(sc.views[k].lookAt, f + ".look_at");
+  }
+  check.quantity(sc.duration, "duration");
+  check.quantity(sc.step, "step");
+  check.quantity(sc.alpha, "alpha", true);
+  check.quantity(sc.beta, "beta", true);
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    check.length(o.radius, f + ".radius");
+    check.quantity(o.mass, f + ".mass");
+    check.length(o.target.radius, f + ".target.radius");
+    const bool one = o.convergence.minCoeff() == o.convergence.maxCoeff();
+    for (int a = 0; a < 3; ++a) {
+      check.quantity(o.convergence(a),
+                     f + ".convergence" + (one ? std::string() : "[" + std::to_string(a) + "]"));
+    }
+  }
+  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
+    const ObstacleSpec& o = sc.obstacles[k];
+    const std::string f = "obstacles[" + std::to_string(k) + "]";
+    check.length(o.isMesh() ? o.coverRadius : o.radius,
+                 f + (o.isMesh() ? ".cover_radius" : ".radius"));
+  }
+  for (size_t k = 0; k < sc.pairs.size(); ++k) {
+    const PairOverride& p = sc.pairs[k];
+    check.quantity(p.value,
+                   "pairs[" + std::to_string(k) + "]." +
+                       (p.parameter == PairOverride::Parameter::Alpha ? "alpha" : "beta"),
+                   true);
+  }
+  if (sc.interactionRange != 0.0) check.length(sc.interactionRange, "interaction_range");
+  check.quantity(sc.gyroscopic, "gyroscopic", true);
+  // Limits: 0 is none; a top speed squared and to the fourth power (the velocity barrier's
+  // eta) stay finite within the quantities' range.
+  check.quantity(sc.maxSpeed, "max_speed", true);
+  check.quantity(sc.maxAcceleration, "max_acceleration", true);
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    check.quantity(sc.objects[i].maxSpeed, f + ".max_speed", true);
+    check.quantity(sc.objects[i].maxAcceleration, f + ".max_acceleration", true);
+  }
+}
 
 Scenario parseScenario(const std::string& text, const std::string& label,
                        const std::filesystem::path& base) {
@@ -406,13 +566,13 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     for (const Node& o : obs->array(false)) {
       if (!o.raw().is_object() || !o.raw().contains("mesh")) {
         o.expectObject({"name", "center", "radius"});
-        sc.obstacles.push_back(ObstacleSpec::sphere(o.at("name").string(), o.at("center").vector3(),
+        sc.obstacles.push_back(ObstacleSpec::sphere(o.at("name").name(), o.at("center").vector3(),
                                                     o.at("radius").positive()));
         continue;
       }
       o.expectObject({"name", "mesh", "position", "rotation", "scale", "cover_radius"});
       ObstacleSpec ob;
-      ob.name = o.at("name").string();
+      ob.name = o.at("name").name();
       const Node meshNode = o.at("mesh");
       ob.meshFile = meshNode.string();
       if (auto p = o.member("position", false)) ob.position = p->vector3();
@@ -453,7 +613,7 @@ Scenario parseScenario(const std::string& text, const std::string& label,
   if (auto views = root.member("views", false)) {
     for (const Node& v : views->array(false)) {
       v.expectObject({"name", "eye", "look_at", "fov"});
-      ViewSpec spec{v.at("name").string(), v.at("eye").vector3(), v.at("look_at").vector3(), 40.0};
+      ViewSpec spec{v.at("name").name(), v.at("eye").vector3(), v.at("look_at").vector3(), 40.0};
       if (auto fov = v.member("fov", false)) {
         spec.fov = fov->positive();
         if (spec.fov >= 180.0)
@@ -487,6 +647,7 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     sc.integrator = i->choice<IntegratorKind>(
         {{"rk4", IntegratorKind::Rk4}, {"adaptive", IntegratorKind::Adaptive}});
   }
+  checkScenarioRanges(sc, label);
   return sc;
 }
 
