@@ -7,7 +7,7 @@
 // only where the OpenGL tests are built. Lines that do not run findpath (cmake, squeue, xdg-open,
 // which needs a display) are the reader's.
 #include <algorithm>
-#include <regex>
+#include <cctype>
 #include <set>
 
 #include "cli_support.hpp"
@@ -79,10 +79,64 @@ std::vector<Command> readmeCommands() {
 
 // What a line says apart from what varies between runs and machines: wall times and rates, and
 // the OpenGL driver's name.
+// (Written out by hand: GCC 12's <regex> trips -Werror=maybe-uninitialized in the sanitizer build.)
+bool isDigitOrDot(char c) { return (c >= '0' && c <= '9') || c == '.'; }
+bool isWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// The length of a run of digits and dots at `at` (0 when there is none).
+std::size_t numberAt(const std::string& s, std::size_t at) {
+  std::size_t n = 0;
+  while (at + n < s.size() && isDigitOrDot(s[at + n])) ++n;
+  return n;
+}
+
+bool hasAt(const std::string& s, std::size_t at, const std::string& what) {
+  return s.compare(at, what.size(), what) == 0;
+}
+
+// The length of one of the varying phrases starting at `at`, or 0.
+std::size_t varyingAt(const std::string& s, std::size_t at) {
+  // "in 1.5 s" (a whole word s), "whole job 3.2 s"
+  for (const std::string lead : {"in ", "whole job "}) {
+    if (!hasAt(s, at, lead)) continue;
+    const std::size_t n = numberAt(s, at + lead.size());
+    const std::size_t end = at + lead.size() + n + 2;
+    if (n > 0 && hasAt(s, at + lead.size() + n, " s") &&
+        (lead != "in " || end == s.size() || !isWordChar(s[end])))
+      return end - at;
+  }
+  // "(12.5 ms)"
+  if (s[at] == '(') {
+    const std::size_t n = numberAt(s, at + 1);
+    if (n > 0 && hasAt(s, at + 1 + n, " ms)")) return 1 + n + 4;
+  }
+  // "42.1 frames/s;"
+  if (isDigitOrDot(s[at]) && (at == 0 || !isDigitOrDot(s[at - 1]))) {
+    const std::size_t n = numberAt(s, at);
+    if (hasAt(s, at + n, " frames/s;")) return n + 10;
+  }
+  // "(OSMesa, the driver's name)" and any closing parentheses that follow
+  if (hasAt(s, at, "(OSMesa, ")) {
+    std::size_t end = s.find(')', at);
+    if (end != std::string::npos) {
+      while (end < s.size() && s[end] == ')') ++end;
+      return end - at;
+    }
+  }
+  return 0;
+}
+
 std::string steady(std::string line) {
-  static const std::regex timing(
-      R"(in [0-9.]+ s\b|\([0-9.]+ ms\)|[0-9.]+ frames/s;|whole job [0-9.]+ s|\(OSMesa, [^)]*\)+)");
-  return std::regex_replace(line, timing, "#");
+  std::string out;
+  for (std::size_t i = 0; i < line.size();) {
+    if (const std::size_t n = varyingAt(line, i)) {
+      out += '#';
+      i += n;
+    } else {
+      out += line[i++];
+    }
+  }
+  return out;
 }
 
 // A folder where the README's relative paths resolve (build/findpath, assets/, tests/) and its
