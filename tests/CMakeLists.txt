@@ -80,6 +80,12 @@ target_compile_definitions(fuzz_replay PRIVATE
 add_test(NAME "fuzz: the seeds and the regression inputs replay clean"
   COMMAND fuzz_replay ${PROJECT_SOURCE_DIR}/assets/scenarios
     ${PROJECT_SOURCE_DIR}/tests/io/bad_scenarios ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions)
+# Likewise the model fuzzer's (scenarios without meshes, a few steps of the controller).
+add_executable(fuzz_replay_model fuzz/model_fuzzer.cpp fuzz/replay_main.cpp)
+target_link_libraries(fuzz_replay_model PRIVATE findpath::io findpath_flags)
+add_test(NAME "fuzz: the model fuzzer's seeds and regression inputs replay clean"
+  COMMAND fuzz_replay_model ${PROJECT_SOURCE_DIR}/assets/scenarios
+    ${PROJECT_SOURCE_DIR}/tests/io/bad_scenarios ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions)
 
 # The plug-in installed and used from another CMake project (the README's example), and refused
 # by a program of another build; then the same from a plug-in-only build (Eigen and Bullet alone),

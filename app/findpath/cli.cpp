@@ -122,8 +122,15 @@ void exitCodes(CLI::App* cmd, const std::string& codes) {
   cmd->footer("Exit codes: " + codes);
 }
 
-void addRunOptions(CLI::App* cmd, RunOptions& a) {
-  cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
+void addRunOptions(CLI::App* cmd, RunOptions& a, std::vector<std::string>* several) {
+  if (several) {
+    cmd->add_option("scenarios", *several,
+                    "Scenario files (JSON, schema 1; several give one line each and a table)")
+        ->required();
+  } else {
+    cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")
+        ->required();
+  }
   cmd->add_option("--controller", a.controller,
                   "gradient: u = -dL/dx - K r, so L falls as proved (default);\n"
                   "paper: eq. (4)-(6) as printed. Overrides the scenario's choice.")
@@ -132,7 +139,10 @@ void addRunOptions(CLI::App* cmd, RunOptions& a) {
                   "point: keep each object's centre out of what it avoids (the paper);\n"
                   "solid: keep the spheres apart. Overrides the scenario's choice.")
       ->check(oneOf({"point", "solid"}));
-  cmd->add_option("--out", a.out, "Output folder (default: renders/<scenario name>/)");
+  cmd->add_option("--out", a.out,
+                  several ? "Output folder (default renders/<scenario name>/; with several "
+                            "scenarios, DIR/<scenario name>/)"
+                          : "Output folder (default: renders/<scenario name>/)");
   cmd->add_option("--threads", a.threads,
                   "Controller threads for large scenes (default 0: all cores); results are "
                   "bit-identical for any value")

@@ -42,7 +42,9 @@ struct RunOptions {
 };
 
 // The scenario positional, --controller, --avoidance, --out, --threads, -q and --no-plots.
-void addRunOptions(CLI::App* command, RunOptions& options);
+// `several`: the command takes one or more scenario files (validate), gathered there.
+void addRunOptions(CLI::App* command, RunOptions& options,
+                   std::vector<std::string>* several = nullptr);
 // --trajectory csv|npy|none|auto, where a command writes the run's samples.
 void addTrajectoryOption(CLI::App* command, std::string& format);
 

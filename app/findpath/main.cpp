@@ -4,30 +4,15 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "findpath/core/format.hpp"
 
 namespace {
 
 // The command nearest to a misspelt one, if any is near (at most two edits).
 std::string nearest(const std::string& word, const std::vector<findpath::Command>& commands) {
-  std::string best;
-  size_t bestDistance = 3;
-  for (const findpath::Command& c : commands) {
-    const std::string& name = c.app->get_name();
-    std::vector<size_t> row(name.size() + 1);
-    for (size_t j = 0; j <= name.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= word.size(); ++i) {
-      size_t diag = row[0];
-      row[0] = i;
-      for (size_t j = 1; j <= name.size(); ++j) {
-        const size_t up = row[j];
-        row[j] =
-            std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == name[j - 1] ? 0 : 1)});
-        diag = up;
-      }
-    }
-    if (row[name.size()] < bestDistance) bestDistance = row[name.size()], best = name;
-  }
-  return best;
+  std::vector<std::string> names;
+  for (const findpath::Command& c : commands) names.push_back(c.app->get_name());
+  return findpath::nearestWord(word, names);
 }
 
 }  // namespace

@@ -47,7 +47,11 @@ const char* kOutcomes[] = {"max_time_to_target",
                            "completed",
                            "all_arrived",
                            "arrived",
-                           "stalled"};
+                           "stalled",
+                           "makespan",
+                           "flowtime",
+                           "max_speed",
+                           "max_acceleration"};
 constexpr size_t kOutcomeCount = sizeof(kOutcomes) / sizeof(kOutcomes[0]);
 
 std::uint64_t fnv1a(const void* data, size_t size, std::uint64_t h = 0xcbf29ce484222325ULL) {
@@ -119,6 +123,49 @@ std::string pairProblem(const Scenario& sc, int i, const std::string& avoid, boo
 
 }  // namespace
 
+const std::vector<TunableParameter>& tunableParameters() {
+  static const std::vector<TunableParameter> table = {
+      {ParameterRef::Alpha, "alpha", "alpha_ij of eq. 3 for every object and obstacle or other target"},
+      {ParameterRef::Beta, "beta", "beta_ij of eq. 3 for every pair of objects"},
+      {ParameterRef::Gyroscopic, "gyroscopic", "the gain of gyroscopic steering"},
+      {ParameterRef::Convergence, "convergence:OBJECT", "rho = gamma = upsilon of one object"},
+      {ParameterRef::PairAlpha, "alpha:OBJECT/AVOID", "alpha_ij of one object for one target or obstacle"},
+      {ParameterRef::PairBeta, "beta:OBJECT/OBJECT", "beta_ij of one pair of objects"},
+  };
+  return table;
+}
+
+std::string parameterForms(bool withMeanings) {
+  const auto& table = tunableParameters();
+  std::string out;
+  for (size_t k = 0; k < table.size(); ++k) {
+    if (k > 0) out += k + 1 == table.size() ? " or " : ", ";
+    out += table[k].form;
+    if (withMeanings) out += std::string(" (") + table[k].meaning + ")";
+  }
+  return out;
+}
+
+std::optional<double> parameterValue(const Scenario& sc, const ParameterRef& p) {
+  switch (p.kind) {
+    case ParameterRef::Alpha:
+      return sc.alpha;
+    case ParameterRef::Beta:
+      return sc.beta;
+    case ParameterRef::Gyroscopic:
+      return sc.gyroscopic;
+    case ParameterRef::Convergence: {
+      const Eigen::Vector3d& c = sc.objects[p.object].convergence;
+      if (c.minCoeff() == c.maxCoeff()) return c(0);
+      return std::nullopt;
+    }
+    case ParameterRef::PairAlpha:
+    case ParameterRef::PairBeta:
+      break;
+  }
+  return std::nullopt;
+}
+
 ParameterRef resolveParameter(const std::string& name, const Scenario& sc,
                               const std::string& option) {
   ParameterRef p;
@@ -178,9 +225,7 @@ ParameterRef resolveParameter(const std::string& name, const Scenario& sc,
     throw UsageError(option, "\"" + unquoted(rest.substr(0, rest.find('/'))) +
                                  "\" names no object of the scenario (expected " + form + ")");
   }
-  throw UsageError(option,
-                   "expected alpha, beta, gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or "
-                   "beta:OBJECT/OBJECT");
+  throw UsageError(option, "expected " + parameterForms());
 }
 
 std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
@@ -395,6 +440,7 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
     if (r.maxTimeToTarget) r.maxTimeToTarget = std::max(*r.maxTimeToTarget, *o.timeToTarget);
     r.pathLength += o.pathLength;
     r.maxControl = std::max(r.maxControl, o.maxControl);
+    r.maxSpeed = std::max(r.maxSpeed, o.maxSpeed);
     r.arrived += o.arrived;
     r.stalled += o.stalled.has_value();
   }
@@ -404,6 +450,9 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   r.monotone = rep.liapunov.monotone;
   r.completed = run.failure.empty() && run.validation->failure.empty();
   r.allArrived = rep.allArrived;
+  r.makespan = rep.makespan;
+  r.flowtime = rep.flowtime;
+  r.maxAcceleration = r.maxControl;
   return r;
 }
 
@@ -426,7 +475,9 @@ std::string studyLine(long long run, const StudyRow& r) {
   line += "," + opt(r.maxTimeToTarget) + "," + number(r.clearancePoint) + "," +
           number(r.clearanceSolid) + "," + flag(r.collisionFree) + "," + number(r.pathLength) +
           "," + number(r.maxControl) + "," + flag(r.monotone) + "," + flag(r.completed) + "," +
-          flag(r.allArrived) + "," + std::to_string(r.arrived) + "," + std::to_string(r.stalled);
+          flag(r.allArrived) + "," + std::to_string(r.arrived) + "," + std::to_string(r.stalled) +
+          "," + opt(r.makespan) + "," + opt(r.flowtime) + "," + number(r.maxSpeed) + "," +
+          number(r.maxAcceleration);
   return line + "\n";
 }
 
@@ -460,6 +511,10 @@ StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid) {
   r.allArrived = f[k++] == "true";
   r.arrived = std::stoi(f[k++]);
   r.stalled = std::stoi(f[k++]);
+  r.makespan = opt(f[k++]);
+  r.flowtime = opt(f[k++]);
+  r.maxSpeed = std::stod(f[k++]);
+  r.maxAcceleration = std::stod(f[k++]);
   return r;
 }
 

@@ -31,6 +31,18 @@ struct ParameterRef {
   int object = -1;    // convergence and pairs: the object's index
   std::string avoid;  // pairs: the name of what it avoids
 };
+// The parameters sweep's and tune's --vary address: one table, read by the parsing, both
+// commands' help and every message about a parameter.
+struct TunableParameter {
+  ParameterRef::Kind kind;
+  const char* form;     // as written after --vary: "convergence:OBJECT"
+  const char* meaning;  // "rho = gamma = upsilon of one object"
+};
+const std::vector<TunableParameter>& tunableParameters();
+// "alpha, beta, gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or beta:OBJECT/OBJECT";
+// with meanings: "alpha (the gain of every ...), ...".
+std::string parameterForms(bool withMeanings = false);
+
 // Throws UsageError naming `option` and what was expected.
 ParameterRef resolveParameter(const std::string& name, const Scenario& scenario,
                               const std::string& option);
@@ -42,6 +54,9 @@ std::pair<double, bool> parameterDomain(const std::string& name, const Scenario&
                                         const std::string& option);
 // Sets parameter NAME of the scenario to `value`.
 void applyParameter(Scenario& scenario, const std::string& name, double value);
+// The scenario's own value of a parameter, where it is one number (a convergence with three
+// different entries, or a pair's gain that is not set alone, has none).
+std::optional<double> parameterValue(const Scenario& scenario, const ParameterRef& parameter);
 
 // Parses "NAME=V1,V2,...", where each item may be a range START..STOP (steps of 1) or
 // START..STOP..STEP, STOP included where the steps land on it; throws UsageError (option
@@ -91,6 +106,11 @@ struct StudyRow {
   double clearancePoint = 0, clearanceSolid = 0, pathLength = 0, maxControl = 0;
   bool collisionFree = false, monotone = false, completed = false, allArrived = false;
   int arrived = 0, stalled = 0;
+  // What the run asked of a vehicle (report.json's makespan, flowtime, and the largest of the
+  // objects' max_speed and max_acceleration, the latter |u| as max_control): none where some
+  // object did not arrive.
+  std::optional<double> makespan, flowtime;
+  double maxSpeed = 0, maxAcceleration = 0;
 };
 
 // Runs run k of the grid through the pipeline (RK4, Bullet as the judge) on this thread.

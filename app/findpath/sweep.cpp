@@ -273,9 +273,9 @@ Command addSweep(CLI::App& app) {
             "and the same command resumes).");
   cmd->add_option(
          "--vary", a.vary,
-         "NAME=V1,V2,... with NAME alpha, beta, gyroscopic, convergence:OBJECT (rho = gamma = "
-         "upsilon), alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; a value may be a range "
-         "START..STOP (steps of 1: alpha=1..25) or START..STOP..STEP (beta=0..1..0.25), mixed "
+         "NAME=V1,V2,... with NAME " + parameterForms(true) +
+             "; a value may be a range "
+             "START..STOP (steps of 1: alpha=1..25) or START..STOP..STEP (beta=0..1..0.25), mixed "
          "with commas; repeat for a grid (the first varies slowest)")
       ->required();
   cmd->add_option("--engine", a.engine,

@@ -49,10 +49,13 @@ struct Interval {
   double lo = 0.0, hi = 0.0;
 };
 
-const std::vector<std::string> kObjectives = {"max_time_to_target", "total_path_length",
-                                              "max_control"};
-const std::vector<std::string> kMetrics = {"max_time_to_target", "total_path_length", "max_control",
-                                           "min_clearance_solid", "min_clearance_point"};
+const std::vector<std::string> kObjectives = {"max_time_to_target", "makespan",  "flowtime",
+                                              "total_path_length",  "max_control", "max_speed",
+                                              "max_acceleration"};
+const std::vector<std::string> kMetrics = {
+    "max_time_to_target", "makespan",         "flowtime",            "total_path_length",
+    "max_control",        "max_speed",        "max_acceleration",    "min_clearance_solid",
+    "min_clearance_point"};
 
 struct Constraint {
   enum Kind { AtLeast, AtMost, AllArrived, CollisionFree } kind = AtLeast;
@@ -137,14 +140,17 @@ Constraint parseConstraint(const std::string& text) {
 
 // A metric of a run. A run in which some object never arrived has no time to target: it counts
 // the duration, plus one duration per share of the objects missing, so that arriving pays.
+// Likewise the flowtime: the duration for every object, plus as much again per share missing.
 double metric(const std::string& name, const StudyRow& r, const Scenario& sc) {
-  if (name == "max_time_to_target") {
-    if (r.maxTimeToTarget) return *r.maxTimeToTarget;
-    const double n = static_cast<double>(sc.objects.size());
-    return sc.duration * (1.0 + (n - r.arrived) / n);
-  }
+  const double n = static_cast<double>(sc.objects.size());
+  const double missing = 1.0 + (n - r.arrived) / n;
+  if (name == "max_time_to_target") return r.maxTimeToTarget.value_or(sc.duration * missing);
+  if (name == "makespan") return r.makespan.value_or(sc.duration * missing);
+  if (name == "flowtime") return r.flowtime.value_or(n * sc.duration * missing);
   if (name == "total_path_length") return r.pathLength;
   if (name == "max_control") return r.maxControl;
+  if (name == "max_speed") return r.maxSpeed;
+  if (name == "max_acceleration") return r.maxAcceleration;
   if (name == "min_clearance_solid") return r.clearanceSolid;
   return r.clearancePoint;
 }
@@ -162,6 +168,16 @@ double violationOf(const Constraint& c, const StudyRow& r, const Scenario& sc) {
       return std::max(0.0, metric(c.metric, r, sc) - c.bound);
   }
   return 0.0;
+}
+
+// How a plot's axis names an objective.
+std::string objectiveLabel(const std::string& objective) {
+  if (objective == "max_time_to_target") return "largest time to target (s)";
+  if (objective == "makespan") return "makespan: the last arrival (s)";
+  if (objective == "flowtime") return "flowtime: the sum of the arrival times (s)";
+  if (objective == "total_path_length") return "total path length";
+  if (objective == "max_speed") return "largest speed";
+  return "largest |u|";
 }
 
 // a before b: feasible first, then the least objective (or violation), then the earlier.
@@ -257,12 +273,16 @@ std::string header(const Tuner& t) {
   h += ",objective:" + t.objective();
   for (const Constraint& c : t.constraints()) h += "," + csvField("violation:" + c.text);
   h += ",feasible,max_time_to_target,min_clearance_point,min_clearance_solid,collision_free,"
-       "total_path_length,max_control,all_arrived,arrived,stalled\n";
+       "total_path_length,max_control,all_arrived,arrived,stalled,makespan,flowtime,max_speed,"
+       "max_acceleration\n";
   return h;
 }
 
 std::string line(size_t k, const Evaluation& e) {
   auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+  auto optional = [](const std::optional<double>& v) {
+    return v ? shortestNumber(*v) : std::string();
+  };
   std::string s = std::to_string(k) + "," + e.phase;
   for (double v : e.values) s += "," + shortestNumber(v);
   s += "," + shortestNumber(e.objective);
@@ -273,7 +293,8 @@ std::string line(size_t k, const Evaluation& e) {
        shortestNumber(r.clearancePoint) + "," + shortestNumber(r.clearanceSolid) + "," +
        flag(r.collisionFree) + "," + shortestNumber(r.pathLength) + "," +
        shortestNumber(r.maxControl) + "," + flag(r.allArrived) + "," + std::to_string(r.arrived) +
-       "," + std::to_string(r.stalled);
+       "," + std::to_string(r.stalled) + "," + optional(r.makespan) + "," + optional(r.flowtime) +
+       "," + shortestNumber(r.maxSpeed) + "," + shortestNumber(r.maxAcceleration);
   return s + "\n";
 }
 
@@ -284,100 +305,112 @@ std::string describe(const Tuner& t, const Evaluation& e) {
   return s;
 }
 
-int tune(const TuneArgs& a) {
-  const auto start = std::chrono::steady_clock::now();
-  const Scenario base = loadScenarioWith(a.run);
-  std::vector<Interval> box;
-  for (const std::string& v : a.vary) {
-    box.push_back(parseInterval(v, base));
-    for (size_t q = 0; q + 1 < box.size(); ++q) {
-      if (box[q].name == box.back().name)
-        throw UsageError("--vary " + v, box.back().name + " is varied twice");
-    }
-  }
-  std::vector<Constraint> constraints;
-  for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
-  // Every evaluation is kept until the files are written: its design point, its Evaluation (its
-  // values, row and violations) twice over, and its line of tune.csv; about 2 KB.
-  requireMemory("--budget", static_cast<double>(a.budget), "evaluations",
-                2048.0 + 64.0 * static_cast<double>(box.size() + constraints.size()) +
-                    32.0 * static_cast<double>(base.objects.size()),
-                "a smaller --budget");
-  const EngineKind engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;
-  const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
-  // Every corner of the box must be a run that can start (in D(L)): checked before any run.
-  {
-    const Model model = compileModel(base, a.run.scenario);
-    EngineOptions eo;
-    eo.judge = true;
-    checkRun(model, eo, a.run.scenario, MemoryRemedy::Jobs, resolveThreads(a.jobs));
-    for (int corner = 0; corner < (1 << std::min<size_t>(box.size(), 10)); ++corner) {
-      std::vector<double> unit(box.size());
-      for (size_t q = 0; q < box.size(); ++q) unit[q] = (corner >> q) & 1;
-      try {
-        const Scenario sc = tuner.scenarioAt(tuner.toValues(unit));
-        checkScenarioRanges(sc, "");
-        Model check(sc);
-      } catch (const ScenarioError& e) {
-        throw UsageError(
-            "--vary", "the run at " +
-                          describe(tuner, Evaluation{"", tuner.toValues(unit), {}, 0.0, {}, 0.0}) +
-                          " cannot start: " + e.inFile(a.run.scenario).what());
-      }
-    }
-  }
-  const std::filesystem::path dir = outputDir(a.run.out, base.name, "-tune");
-  catchStopSignals();
-  // Under mpirun or srun: rank 0 hands the design's runs to the other ranks as they ask (the
-  // restarts, each a chain of single runs, stay on rank 0's threads) and writes everything.
-  Ranks ranks;
-  if (ranks.rank() == 0) prepareOutputDir(dir);
-  const std::atomic<bool>& stop = stopFlag();
-  const int jobs = std::max(1, resolveThreads(a.jobs));
-
-  // 1. The design.
-  const long long designCount = std::max(1LL, a.budget / 2);
-  std::vector<std::vector<double>> design;
-  {
-    std::vector<double> own(box.size());
-    for (size_t q = 0; q < box.size(); ++q) {
-      // The scenario's own value where the parameter is one number (else the box's middle).
-      double v = 0.5 * (box[q].lo + box[q].hi);
-      const ParameterRef p = resolveParameter(box[q].name, base, "--vary " + box[q].name);
-      if (p.kind == ParameterRef::Alpha) v = base.alpha;
-      if (p.kind == ParameterRef::Beta) v = base.beta;
-      if (p.kind == ParameterRef::Gyroscopic) v = base.gyroscopic;
-      if (p.kind == ParameterRef::Convergence) {
-        const Eigen::Vector3d& c = base.objects[p.object].convergence;
-        if (c.minCoeff() == c.maxCoeff()) v = c(0);
-      }
-      own[q] = std::clamp((v - box[q].lo) / (box[q].hi - box[q].lo), 0.0, 1.0);
-    }
-    design.push_back(own);
-    std::mt19937_64 rng(a.seed);
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
-    const long long rest = designCount - 1;
-    std::vector<std::vector<double>> strata(box.size());
-    for (size_t q = 0; q < box.size(); ++q) {
-      for (long long k = 0; k < rest; ++k) strata[q].push_back((k + u01(rng)) / rest);
-      std::shuffle(strata[q].begin(), strata[q].end(), rng);
-    }
-    for (long long k = 0; k < rest; ++k) {
-      std::vector<double> p(box.size());
-      for (size_t q = 0; q < box.size(); ++q) p[q] = strata[q][k];
-      design.push_back(p);
-    }
-  }
+// Every evaluation counted once, whichever thread or phase made it.
+struct Tally {
   std::mutex m;
+  Progress progress;
+  long long evaluated = 0;
+  Tally(long long budget, bool quiet) : progress("tune", budget, "evaluations", quiet) {}
+  void tick() {
+    std::lock_guard lock(m);
+    progress.update(++evaluated);
+  }
+};
+
+// Runs work(k) for k in [0, count) on `jobs` threads, the first exception rethrown; `stop`
+// ends the handing out.
+void runParallel(size_t count, int jobs, const std::atomic<bool>& stop,
+                 const std::function<void(size_t)>& work) {
+  std::mutex m;
+  size_t next = 0;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      size_t k;
+      {
+        std::lock_guard lock(m);
+        if (next >= count || failure || stop) return;
+        k = next++;
+      }
+      try {
+        work(k);
+      } catch (...) {
+        std::lock_guard lock(m);
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int j = 1; j < std::min<int>(jobs, static_cast<int>(count)); ++j) pool.emplace_back(worker);
+    worker();
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+// 0. Every corner of the box must be a run that can start (in D(L)): checked before any run.
+void requireStartableBox(const Tuner& tuner, const Scenario& base, const TuneArgs& a) {
+  const Model model = compileModel(base, a.run.scenario);
+  EngineOptions eo;
+  eo.judge = true;
+  checkRun(model, eo, a.run.scenario, MemoryRemedy::Jobs, resolveThreads(a.jobs));
+  const size_t dims = tuner.box().size();
+  for (int corner = 0; corner < (1 << std::min<size_t>(dims, 10)); ++corner) {
+    std::vector<double> unit(dims);
+    for (size_t q = 0; q < dims; ++q) unit[q] = (corner >> q) & 1;
+    try {
+      const Scenario sc = tuner.scenarioAt(tuner.toValues(unit));
+      checkScenarioRanges(sc, "");
+      Model check(sc);
+    } catch (const ScenarioError& e) {
+      throw UsageError(
+          "--vary", "the run at " +
+                        describe(tuner, Evaluation{"", tuner.toValues(unit), {}, 0.0, {}, 0.0}) +
+                        " cannot start: " + e.inFile(a.run.scenario).what());
+    }
+  }
+}
+
+// 1a. The design, in the unit cube: the scenario's own values (where a parameter is one number,
+// else the box's middle), then a Latin hypercube of the rest.
+std::vector<std::vector<double>> designPoints(const Scenario& base, const std::vector<Interval>& box,
+                                              long long count, unsigned long long seed) {
+  std::vector<std::vector<double>> design;
+  std::vector<double> own(box.size());
+  for (size_t q = 0; q < box.size(); ++q) {
+    const ParameterRef p = resolveParameter(box[q].name, base, "--vary " + box[q].name);
+    const double v = parameterValue(base, p).value_or(0.5 * (box[q].lo + box[q].hi));
+    own[q] = std::clamp((v - box[q].lo) / (box[q].hi - box[q].lo), 0.0, 1.0);
+  }
+  design.push_back(own);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const long long rest = count - 1;
+  std::vector<std::vector<double>> strata(box.size());
+  for (size_t q = 0; q < box.size(); ++q) {
+    for (long long k = 0; k < rest; ++k) strata[q].push_back((k + u01(rng)) / rest);
+    std::shuffle(strata[q].begin(), strata[q].end(), rng);
+  }
+  for (long long k = 0; k < rest; ++k) {
+    std::vector<double> p(box.size());
+    for (size_t q = 0; q < box.size(); ++q) p[q] = strata[q][k];
+    design.push_back(p);
+  }
+  return design;
+}
+
+// The design points evaluated (all of them, unless a signal came), in design order.
+struct Designed {
+  std::vector<Evaluation> evaluations;
+  std::vector<size_t> point;  // of each evaluation, its design point
+};
+
+// 1b. The design's runs: on this machine's threads, or handed to the other ranks as they ask.
+Designed evaluateDesign(const Tuner& tuner, const std::vector<std::vector<double>>& design,
+                        Ranks& ranks, int jobs, Tally& tally, const std::atomic<bool>& stop) {
   std::vector<Evaluation> designed(design.size());
   std::vector<bool> done(design.size(), false);
-  std::exception_ptr failure;
-  Progress progress("tune", a.budget, "evaluations", a.run.quiet);
-  long long evaluated = 0;
-  if (ranks.rank() > 0) {
-    ranks.work([&](long long k) { return tuner.runLine(tuner.toValues(design[k])); });
-    return kExitOk;
-  }
   if (ranks.distributed()) {
     std::vector<long long> todo(design.size());
     for (size_t k = 0; k < design.size(); ++k) todo[k] = static_cast<long long>(k);
@@ -388,52 +421,39 @@ int tune(const TuneArgs& a) {
             const std::vector<double> values = tuner.toValues(design[k]);
             designed[k] = tuner.score(values, parseStudyLine(line, tuner.gridAt(values)), "design");
             done[k] = true;
-            progress.update(++evaluated);
+            tally.tick();
           },
           [&] { return stop.load(); });
     } catch (...) {
       ranks.abort(reportError(std::current_exception()));
     }
   } else {
-    size_t next = 0;
-    auto worker = [&] {
-      for (;;) {
-        size_t k;
-        {
-          std::lock_guard lock(m);
-          if (next >= design.size() || failure || stop) return;
-          k = next++;
-        }
-        try {
-          Evaluation e = tuner.evaluate(tuner.toValues(design[k]), "design");
-          std::lock_guard lock(m);
-          designed[k] = std::move(e);
-          done[k] = true;
-          progress.update(++evaluated);
-        } catch (...) {
-          std::lock_guard lock(m);
-          if (!failure) failure = std::current_exception();
-          return;
-        }
-      }
-    };
-    std::vector<std::jthread> pool;
-    for (int j = 1; j < std::min<int>(jobs, static_cast<int>(design.size())); ++j)
-      pool.emplace_back(worker);
-    worker();
+    runParallel(design.size(), jobs, stop, [&](size_t k) {
+      Evaluation e = tuner.evaluate(tuner.toValues(design[k]), "design");
+      std::lock_guard lock(tally.m);
+      designed[k] = std::move(e);
+      done[k] = true;
+      tally.progress.update(++tally.evaluated);
+    });
   }
-  if (failure) std::rethrow_exception(failure);
-  std::vector<Evaluation> all;
-  std::vector<size_t> designIndex;
+  Designed out;
   for (size_t k = 0; k < design.size(); ++k) {
-    if (done[k]) all.push_back(designed[k]), designIndex.push_back(k);
+    if (done[k]) out.evaluations.push_back(designed[k]), out.point.push_back(k);
   }
+  return out;
+}
 
-  // 2. The restarts, from the best design points.
-  const long long left = a.budget - designCount;
+// 2. The restarts: local searches from the best design points, `left` evaluations among them,
+// run in parallel with one another. Returns their evaluations, restart by restart.
+std::vector<Evaluation> restartSearches(const Tuner& tuner, const Designed& designed,
+                                        const std::vector<std::vector<double>>& design,
+                                        long long left, int jobs, Tally& tally,
+                                        const std::atomic<bool>& stop) {
+  const std::vector<Evaluation>& all = designed.evaluations;
   const int restarts = static_cast<int>(std::min<long long>({4, left, (long long)all.size()}));
   std::vector<std::vector<Evaluation>> searched(std::max(0, restarts));
   if (restarts > 0 && !stop) {
+    const size_t dims = tuner.box().size();
     std::vector<size_t> order(all.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = k;
     std::stable_sort(order.begin(), order.end(),
@@ -441,21 +461,21 @@ int tune(const TuneArgs& a) {
     const double scale = std::max(1e-12, std::abs(all.front().objective));
     auto search = [&](int r) {
       const long long slice = left / restarts + (r < left % restarts ? 1 : 0);
-      nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(box.size()));
-      opt.set_lower_bounds(std::vector<double>(box.size(), 0.0));
-      opt.set_upper_bounds(std::vector<double>(box.size(), 1.0));
+      nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(dims));
+      opt.set_lower_bounds(std::vector<double>(dims, 0.0));
+      opt.set_upper_bounds(std::vector<double>(dims, 1.0));
       // One more for the start, a design point already run: it is not run again (below).
       opt.set_maxeval(
           static_cast<int>(std::min<long long>(slice + 1, std::numeric_limits<int>::max())));
       opt.set_xtol_rel(1e-4);
-      opt.set_initial_step(std::vector<double>(box.size(), 0.1));
+      opt.set_initial_step(std::vector<double>(dims, 0.1));
       struct Context {
         const Tuner* tuner;
         std::vector<Evaluation>* out;
         std::string phase;
         double scale;
         const std::atomic<bool>* stop;
-        std::function<void()> tick;
+        Tally* tally;
         std::vector<double> start;  // the design point it starts from, and its evaluation
         const Evaluation* started;
       };
@@ -464,11 +484,8 @@ int tune(const TuneArgs& a) {
                   "restart " + std::to_string(r + 1),
                   scale,
                   &stop,
-                  [&] {
-                    std::lock_guard lock(m);
-                    progress.update(++evaluated);
-                  },
-                  design[designIndex[order[r]]],
+                  &tally,
+                  design[designed.point[order[r]]],
                   &all[order[r]]};
       opt.set_min_objective(
           [](const std::vector<double>& x, std::vector<double>&, void* data) {
@@ -480,11 +497,11 @@ int tune(const TuneArgs& a) {
             Evaluation e = c.tuner->evaluate(c.tuner->toValues(x), c.phase);
             const double merit = e.objective / c.scale + 1000.0 * e.totalViolation;
             c.out->push_back(std::move(e));
-            c.tick();
+            c.tally->tick();
             return merit;
           },
           &ctx);
-      std::vector<double> x = design[designIndex[order[r]]];
+      std::vector<double> x = design[designed.point[order[r]]];
       double best = 0.0;
       try {
         opt.optimize(x, best);
@@ -492,41 +509,51 @@ int tune(const TuneArgs& a) {
       } catch (const nlopt::roundoff_limited&) {
       }
     };
-    std::vector<std::exception_ptr> errors(restarts);
-    std::vector<int> queue(restarts);
-    for (int r = 0; r < restarts; ++r) queue[r] = r;
-    size_t next = 0;
-    auto worker = [&] {
-      for (;;) {
-        int r;
-        {
-          std::lock_guard lock(m);
-          if (next >= queue.size()) return;
-          r = queue[next++];
-        }
-        try {
-          search(r);
-        } catch (...) {
-          errors[r] = std::current_exception();
-        }
-      }
-    };
-    {
-      std::vector<std::jthread> pool;
-      for (int j = 1; j < std::min(jobs, restarts); ++j) pool.emplace_back(worker);
-      worker();
-    }
-    for (const auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
+    // Every restart runs to its end once started (a signal ends each at its next evaluation).
+    static const std::atomic<bool> never{false};
+    runParallel(static_cast<size_t>(restarts), jobs, never,
+                [&](size_t r) { search(static_cast<int>(r)); });
   }
-  progress.finish();
+  std::vector<Evaluation> out;
   for (auto& s : searched) {
-    for (auto& e : s) all.push_back(std::move(e));
+    for (auto& e : s) out.push_back(std::move(e));
   }
-  const bool interrupted = stop.load();
+  return out;
+}
 
-  // The best, and the files.
+// The tuned scenario's plot of every evaluation's objective, for the page.
+void writeObjectivePlot(const std::filesystem::path& dir, const std::string& scenarioName,
+                        const std::string& objective, const std::vector<Evaluation>& all) {
+  const std::string label = objectiveLabel(objective);
+  PlotSpec spec{"objective", scenarioName + ": " + label + " of each evaluation", "evaluation", {},
+                900, 540};
+  PlotPanel panel(label);
+  PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, false, false, true};
+  PlotSeries no{"infeasible", "#c0392b", {}, {}, false, false, false, true};
+  PlotSeries front{"best feasible so far", "#1f4e9c", {}, {}, false, false};
+  double bestSoFar = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < all.size(); ++k) {
+    (all[k].feasible() ? ok : no).x.push_back(static_cast<double>(k));
+    (all[k].feasible() ? ok : no).y.push_back(all[k].objective);
+    if (all[k].feasible()) bestSoFar = std::min(bestSoFar, all[k].objective);
+    if (std::isfinite(bestSoFar))
+      front.x.push_back(static_cast<double>(k)), front.y.push_back(bestSoFar);
+  }
+  for (PlotSeries* s : {&ok, &no, &front}) {
+    if (!s->x.empty()) panel.series.push_back(*s);
+  }
+  spec.panels.push_back(panel);
+  std::filesystem::create_directories(dir / "plots");
+  writePlot(dir / "plots", spec);
+}
+
+// 3. The files: tune.csv, report.json, tuned.json, the best validated again in Bullet with its
+// own page (best/), the page and the console's summary. Returns the exit code.
+int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base,
+                     const std::vector<Evaluation>& all, const std::filesystem::path& dir,
+                     bool interrupted, double seconds) {
+  const std::vector<Interval>& box = tuner.box();
+  const std::vector<Constraint>& constraints = tuner.constraints();
   size_t bestIndex = 0;
   for (size_t k = 1; k < all.size(); ++k) {
     if (better(all[k], all[bestIndex])) bestIndex = k;
@@ -534,13 +561,11 @@ int tune(const TuneArgs& a) {
   std::string csv = header(tuner);
   for (size_t k = 0; k < all.size(); ++k) csv += line(k, all[k]);
   writeFileAtomic(dir / "tune.csv", csv);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   json report = {{"scenario", base.name},
                  {"objective", a.minimize},
                  {"constraints", json::array()},
                  {"vary", json::array()},
-                 {"engine", toString(engine)},
+                 {"engine", a.engine},
                  {"method", "a Latin hypercube, then NLopt LN_SBPLX restarts from its best points"},
                  {"seed", a.seed},
                  {"budget", a.budget},
@@ -586,35 +611,12 @@ int tune(const TuneArgs& a) {
   report["validate"] = {{"verdict", verdict.line}, {"exit_code", verdict.code}};
   writeFileAtomic(dir / "report.json", report.dump(2) + "\n");
 
-  PageContent page;
-  page.title = base.name + " tune";
   if (!a.run.noPlots) {
+    PageContent page;
+    page.title = base.name + " tune";
     writeRunPage(bestDir, model, run, verdict);
     try {
-      const std::string label = a.minimize == "max_time_to_target"  ? "largest time to target (s)"
-                                : a.minimize == "total_path_length" ? "total path length"
-                                                                    : "largest |u|";
-      PlotSpec spec{"objective",  base.name + ": " + label + " of each evaluation",
-                    "evaluation", {},
-                    900,          540};
-      PlotPanel panel(label);
-      PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, false, false, true};
-      PlotSeries no{"infeasible", "#c0392b", {}, {}, false, false, false, true};
-      PlotSeries front{"best feasible so far", "#1f4e9c", {}, {}, false, false};
-      double bestSoFar = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k < all.size(); ++k) {
-        (all[k].feasible() ? ok : no).x.push_back(static_cast<double>(k));
-        (all[k].feasible() ? ok : no).y.push_back(all[k].objective);
-        if (all[k].feasible()) bestSoFar = std::min(bestSoFar, all[k].objective);
-        if (std::isfinite(bestSoFar))
-          front.x.push_back(static_cast<double>(k)), front.y.push_back(bestSoFar);
-      }
-      for (PlotSeries* s : {&ok, &no, &front}) {
-        if (!s->x.empty()) panel.series.push_back(*s);
-      }
-      spec.panels.push_back(panel);
-      std::filesystem::create_directories(dir / "plots");
-      writePlot(dir / "plots", spec);
+      writeObjectivePlot(dir, base.name, a.minimize, all);
       page.plots.push_back(dir / "plots" / "objective.png");
     } catch (const MediaError& e) {
       page.notes.push_back(std::string("The plots were skipped: ") + e.what());
@@ -666,6 +668,56 @@ int tune(const TuneArgs& a) {
   return best.feasible() ? kExitOk : kExitFailed;
 }
 
+int tune(const TuneArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scenario base = loadScenarioWith(a.run);
+  std::vector<Interval> box;
+  for (const std::string& v : a.vary) {
+    box.push_back(parseInterval(v, base));
+    for (size_t q = 0; q + 1 < box.size(); ++q) {
+      if (box[q].name == box.back().name)
+        throw UsageError("--vary " + v, box.back().name + " is varied twice");
+    }
+  }
+  std::vector<Constraint> constraints;
+  for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
+  // Every evaluation is kept until the files are written: its design point, its Evaluation (its
+  // values, row and violations) twice over, and its line of tune.csv; about 2 KB.
+  requireMemory("--budget", static_cast<double>(a.budget), "evaluations",
+                2048.0 + 64.0 * static_cast<double>(box.size() + constraints.size()) +
+                    32.0 * static_cast<double>(base.objects.size()),
+                "a smaller --budget");
+  const EngineKind engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;
+  const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
+  requireStartableBox(tuner, base, a);
+  const std::filesystem::path dir = outputDir(a.run.out, base.name, "-tune");
+  catchStopSignals();
+  // Under mpirun or srun: rank 0 hands the design's runs to the other ranks as they ask (the
+  // restarts, each a chain of single runs, stay on rank 0's threads) and writes everything.
+  Ranks ranks;
+  if (ranks.rank() == 0) prepareOutputDir(dir);
+  const std::atomic<bool>& stop = stopFlag();
+  const int jobs = std::max(1, resolveThreads(a.jobs));
+
+  const long long designCount = std::max(1LL, a.budget / 2);
+  const std::vector<std::vector<double>> design = designPoints(base, box, designCount, a.seed);
+  if (ranks.rank() > 0) {
+    ranks.work([&](long long k) { return tuner.runLine(tuner.toValues(design[k])); });
+    return kExitOk;
+  }
+  Tally tally(a.budget, a.run.quiet);
+  const Designed designed = evaluateDesign(tuner, design, ranks, jobs, tally, stop);
+  std::vector<Evaluation> all = designed.evaluations;
+  for (Evaluation& e :
+       restartSearches(tuner, designed, design, a.budget - designCount, jobs, tally, stop))
+    all.push_back(std::move(e));
+  tally.progress.finish();
+  const bool interrupted = stop.load();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return writeTuneResults(a, tuner, base, all, dir, interrupted, seconds);
+}
+
 }  // namespace
 
 Command addTune(CLI::App& app) {
@@ -682,17 +734,20 @@ Command addTune(CLI::App& app) {
             "is kept, the best so far in tuned.json).");
   addRunOptions(cmd, a.run);
   cmd->add_option("--vary", a.vary,
-                  "NAME=LOW:HIGH with NAME alpha, beta, gyroscopic, convergence:OBJECT, "
-                  "alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; repeat for more parameters")
+                  "NAME=LOW:HIGH with NAME " + parameterForms(true) +
+                      "; repeat for more parameters")
       ->required();
   cmd->add_option("--minimize", a.minimize,
                   "max_time_to_target (default; a run where some object never arrives counts "
-                  "its duration and more), total_path_length or max_control")
+                  "its duration and more), makespan (the last arrival; likewise), flowtime (the "
+                  "sum of the arrival times; likewise), total_path_length, max_control, "
+                  "max_speed or max_acceleration (|u|, as max_control)")
       ->check(oneOf(kObjectives));
   cmd->add_option("--require", a.require,
                   "all_arrived, collision_free (judged by Bullet), or METRIC>=V / METRIC<=V with "
                   "METRIC min_clearance_solid, min_clearance_point, max_time_to_target, "
-                  "total_path_length or max_control; repeat for several (quote it: a shell reads > "
+                  "makespan, flowtime, total_path_length, max_control, max_speed or "
+                  "max_acceleration; repeat for several (quote it: a shell reads > "
                   "and < as redirections)");
   cmd->add_option("--engine", a.engine,
                   "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")

@@ -158,15 +158,7 @@ Command addValidate(CLI::App& app) {
             "3 collision-free, but some object did not arrive; 2 bad input or usage (every file "
             "is checked before any runs); 130 interrupted (Ctrl-C, SIGTERM). Of several "
             "scenarios, the worst: 2, then 1, then 3.");
-  cmd->add_option("scenarios", args->scenarios,
-                  "Scenario files (several give one line each and a table)")
-      ->required();
-  cmd->add_option("--controller", args->run.controller,
-                  "gradient (default) or paper; overrides the scenario")
-      ->check(oneOf({"gradient", "paper"}));
-  cmd->add_option("--avoidance", args->run.avoidance,
-                  "point (default) or solid; overrides the scenario")
-      ->check(oneOf({"point", "solid"}));
+  addRunOptions(cmd, args->run, &args->scenarios);
   cmd->add_option(
          "--physics-step", args->physicsStep,
          "Bullet substep H in seconds, a divisor of the scenario step (default: the largest "
@@ -174,13 +166,6 @@ Command addValidate(CLI::App& app) {
       ->check(atLeast(0.0, true));
   cmd->add_flag("--contact-response", args->contactResponse,
                 "Let Bullet resolve contacts physically (default: it only observes)");
-  cmd->add_option("--out", args->run.out,
-                  "Output folder (default renders/<scenario name>/; with several scenarios, "
-                  "DIR/<scenario name>/)");
-  cmd->add_option("--threads", args->run.threads, "Controller threads (default 0: all cores)")
-      ->check(threadCount());
-  cmd->add_flag("-q,--quiet", args->run.quiet, "Print nothing but errors");
-  cmd->add_flag("--no-plots", args->run.noPlots, "Skip plots/ and index.html (they need gnuplot)");
   addTrajectoryOption(cmd, args->trajectory);
   return {cmd, [args] { return validate(*args); }};
 }

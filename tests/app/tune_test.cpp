@@ -86,3 +86,29 @@ TEST_CASE("tune: Ctrl-C keeps what was evaluated, writes the best so far and exi
   CHECK(report["best"].is_object());
   CHECK(std::filesystem::exists(dir / "tuned.json"));
 }
+
+TEST_CASE("tune: --minimize makespan under a top-speed constraint gives the run's own makespan",
+          "[cli][tune]") {
+  const auto dir = freshDir("findpath_cli_tune_makespan");
+  const Result r =
+      run("tune assets/scenarios/example1.json --vary alpha=1:20 --minimize makespan --require "
+          "collision_free --require 'max_speed<=28' --budget 8 --no-plots --out " +
+          dir.string());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  const std::string csv = readText(dir / "tune.csv");
+  CHECK_THAT(csv, Catch::StartsWith("evaluation,phase,alpha,objective:makespan,"
+                                    "violation:collision_free,violation:max_speed<=28,"));
+  CHECK_THAT(csv, Catch::Contains(",makespan,flowtime,max_speed,max_acceleration\n"));
+  const auto report = nlohmann::json::parse(readText(dir / "report.json"));
+  REQUIRE(report["best"].is_object());
+  // The tuned scenario's own run: its makespan is the objective, its top speed the bound's.
+  const Result check = run("simulate " + (dir / "tuned.json").string() +
+                           " -q --no-plots --trajectory none --out " + (dir / "check").string());
+  REQUIRE(check.code == 0);
+  const auto rep = nlohmann::json::parse(readText(dir / "check" / "report.json"));
+  CHECK(rep["makespan"].get<double>() == Approx(report["best"]["objective"].get<double>()));
+  double fastest = 0.0;
+  for (const auto& o : rep["objects"]) fastest = std::max(fastest, o["max_speed"].get<double>());
+  CHECK(fastest <= 28.0);
+}

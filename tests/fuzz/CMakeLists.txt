@@ -7,3 +7,7 @@ target_link_libraries(scenario_fuzzer PRIVATE findpath::io findpath_flags)
 target_compile_definitions(scenario_fuzzer PRIVATE
   FINDPATH_FUZZ_BASE="${PROJECT_SOURCE_DIR}/assets/scenarios")
 target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
+# The second target: scenarios without meshes, through the model and a few controller steps.
+add_executable(model_fuzzer model_fuzzer.cpp)
+target_link_libraries(model_fuzzer PRIVATE findpath::io findpath_flags)
+target_link_options(model_fuzzer PRIVATE -fsanitize=fuzzer)

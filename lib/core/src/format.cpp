@@ -1,5 +1,6 @@
 #include "findpath/core/format.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 
@@ -16,10 +17,30 @@ std::string shortestNumber(double v) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
-std::string fixedNumber(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+int editDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diag = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates,
+                        int maxEdits) {
+  std::string best;
+  int bestDistance = maxEdits + 1;
+  for (const std::string& c : candidates) {
+    const int d = editDistance(word, c);
+    if (d < bestDistance) bestDistance = d, best = c;
+  }
+  return best;
 }
 
 std::string formatBytes(double bytes) {

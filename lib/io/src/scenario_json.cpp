@@ -19,21 +19,6 @@ namespace {
 
 using nlohmann::json;
 
-int editDistance(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    int diag = row[0];
-    row[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string shown(const json& v) {
   std::string s = v.dump();
   if (s.size() > 40) s = s.substr(0, 37) + "...";
@@ -90,12 +75,7 @@ class Node {
           keys.end()) {
         continue;
       }
-      std::string best;
-      int bestDistance = 3;
-      for (const char* k : keys) {
-        const int d = editDistance(key, k);
-        if (d < bestDistance) bestDistance = d, best = k;
-      }
+      const std::string best = nearestWord(key, std::vector<std::string>(keys.begin(), keys.end()));
       std::string msg = "unknown key \"" + key + "\"";
       if (!best.empty()) {
         msg += "; did you mean \"" + best + "\"?";

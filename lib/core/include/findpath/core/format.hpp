@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace findpath {
 
@@ -11,10 +12,16 @@ std::string formatNumber(double v, int significant = 4);
 // The shortest text that reads back to the same double ("0.1", "6.0554123"): for files.
 std::string shortestNumber(double v);
 
-// %.<decimals>f: "2.17".
-std::string fixedNumber(double v, int decimals);
 
 // "1.5 GiB", "730 MiB", "4 KiB", "12 bytes".
 std::string formatBytes(double bytes);
+
+// Levenshtein's distance: the fewest insertions, deletions and substitutions from a to b.
+int editDistance(const std::string& a, const std::string& b);
+
+// The candidate nearest to a misspelt word, if one is at most maxEdits away (else empty): the
+// "did you mean" of every message about a name (commands, scenario keys).
+std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates,
+                        int maxEdits = 2);
 
 }  // namespace findpath
