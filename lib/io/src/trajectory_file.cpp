@@ -30,7 +30,11 @@ void appendNumber(std::string& out, double v) {
   out.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
-constexpr size_t kFlushBytes = 1 << 20;
+// Chunks sent and not yet written, at most: a few samples of a large run (720 KB each at 10,000
+// objects), many of a small one.
+constexpr size_t kQueued = 8;
+// CSV rows gathered into one chunk up to about this size.
+constexpr size_t kChunkBytes = 1 << 20;
 
 }  // namespace
 
@@ -59,39 +63,97 @@ TrajectoryFile::TrajectoryFile(const std::filesystem::path& dir, TrajectoryForma
   main_ = std::make_unique<AtomicFile>(dir / (csv ? "trajectory.csv" : "trajectory.npy"));
   out_ = std::fopen(main_->temp().c_str(), "wb");
   if (!out_) throw OutputError(main_->path().string() + ": cannot be written");
+  const std::string head =
+      csv ? std::string("t,object,x,y,z,vx,vy,vz,ux,uy,uz\n")
+          : npyHeader("0, " + std::to_string(model.objectCount()) + ", 9");
+  if (std::fwrite(head.data(), 1, head.size(), out_) != head.size()) {
+    throw OutputError(main_->path().string() + ": writing failed (disk full?)");
+  }
   if (csv) {
-    put("t,object,x,y,z,vx,vy,vz,ux,uy,uz\n");
     for (int i = 0; i < model.objectCount(); ++i) names_.push_back(csvField(model.objectName(i)));
   } else {
-    put(npyHeader("0, " + std::to_string(model.objectCount()) + ", 9"));
     time_ = std::make_unique<AtomicFile>(dir / "time.npy");
     times_ = std::fopen(time_->temp().c_str(), "wb");
     if (!times_) throw OutputError(time_->path().string() + ": cannot be written");
     const std::string h = npyHeader("0,");
-    std::fwrite(h.data(), 1, h.size(), times_);
+    if (std::fwrite(h.data(), 1, h.size(), times_) != h.size()) {
+      throw OutputError(time_->path().string() + ": writing failed (disk full?)");
+    }
   }
+  writer_ = std::thread([this] { writerLoop(); });
 }
 
 TrajectoryFile::~TrajectoryFile() {
+  if (writer_.joinable()) {
+    {
+      std::lock_guard lock(m_);
+      closing_ = true;
+    }
+    ready_.notify_all();
+    writer_.join();
+  }
   if (out_) std::fclose(out_);
   if (times_) std::fclose(times_);
 }
 
-void TrajectoryFile::put(const std::string& bytes) {
-  buffer_ += bytes;
-  if (buffer_.size() < kFlushBytes) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), out_) != buffer_.size()) {
-    throw OutputError(main_->path().string() + ": writing failed (disk full?)");
+void TrajectoryFile::writerLoop() {
+  std::unique_lock lock(m_);
+  for (;;) {
+    ready_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // closing, and everything sent is written
+    Chunk c = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    std::string error;
+    if (std::fwrite(c.bytes.data(), 1, c.bytes.size(), out_) != c.bytes.size()) {
+      error = main_->path().string() + ": writing failed (disk full?)";
+    } else if (c.time && std::fwrite(&c.t, sizeof c.t, 1, times_) != 1) {
+      error = time_->path().string() + ": writing failed (disk full?)";
+    }
+    lock.lock();
+    busy_ = false;
+    if (!error.empty() && failure_.empty()) failure_ = error;
+    if (spare_.size() < kQueued) spare_.push_back(std::move(c));
+    room_.notify_all();
   }
-  buffer_.clear();
+}
+
+void TrajectoryFile::rethrow() {
+  if (!failure_.empty()) throw OutputError(failure_);
+}
+
+TrajectoryFile::Chunk TrajectoryFile::freeChunk() {
+  std::lock_guard lock(m_);
+  if (spare_.empty()) return {};
+  Chunk c = std::move(spare_.back());
+  spare_.pop_back();
+  return c;
+}
+
+void TrajectoryFile::send(Chunk chunk) {
+  {
+    std::unique_lock lock(m_);
+    room_.wait(lock, [&] { return queue_.size() < kQueued || !failure_.empty(); });
+    rethrow();
+    queue_.push_back(std::move(chunk));
+  }
+  ready_.notify_one();
+}
+
+void TrajectoryFile::drain() {
+  std::unique_lock lock(m_);
+  room_.wait(lock, [&] { return (queue_.empty() && !busy_) || !failure_.empty(); });
+  rethrow();
 }
 
 void TrajectoryFile::write(double t, const Points& x, const Points& v, const Points& u) {
   const int n = model_.objectCount();
   ++samples_;
   if (format_ == TrajectoryFormat::Csv) {
-    std::string rows;
-    rows.reserve(static_cast<size_t>(n) * 160);
+    // Rows gather in the chunk under way until it holds about kChunkBytes.
+    if (csvChunk_.bytes.empty()) csvChunk_ = freeChunk(), csvChunk_.bytes.clear();
+    std::string& rows = csvChunk_.bytes;
     for (int i = 0; i < n; ++i) {
       appendNumber(rows, t);
       rows += ',';
@@ -104,12 +166,15 @@ void TrajectoryFile::write(double t, const Points& x, const Points& v, const Poi
       }
       rows += '\n';
     }
-    put(rows);
+    if (rows.size() >= kChunkBytes) send(std::move(csvChunk_)), csvChunk_ = {};
     return;
   }
   // One sample: n rows of x, y, z, vx, vy, vz, ux, uy, uz (C order).
-  std::string bytes(static_cast<size_t>(n) * 9 * sizeof(double), '\0');
-  auto* d = reinterpret_cast<double*>(bytes.data());
+  Chunk c = freeChunk();
+  c.bytes.resize(static_cast<size_t>(n) * 9 * sizeof(double));
+  c.t = t;
+  c.time = true;
+  auto* d = reinterpret_cast<double*>(c.bytes.data());
   for (int i = 0; i < n; ++i) {
     for (int a = 0; a < 3; ++a) {
       d[9 * i + a] = x(i, a);
@@ -117,10 +182,7 @@ void TrajectoryFile::write(double t, const Points& x, const Points& v, const Poi
       d[9 * i + 6 + a] = u(i, a);
     }
   }
-  put(bytes);
-  if (std::fwrite(&t, sizeof t, 1, times_) != 1) {
-    throw OutputError(time_->path().string() + ": writing failed (disk full?)");
-  }
+  send(std::move(c));
 }
 
 void TrajectoryFile::observe(const RunData& d) {
@@ -138,10 +200,8 @@ void TrajectoryFile::finish() {
   if (format_ == TrajectoryFormat::None) return;
   if (pending_) write(lastT_, lastX_, lastV_, lastU_);
   pending_ = false;
-  if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), out_) != buffer_.size()) {
-    throw OutputError(main_->path().string() + ": writing failed (disk full?)");
-  }
-  buffer_.clear();
+  if (!csvChunk_.bytes.empty()) send(std::move(csvChunk_)), csvChunk_ = {};
+  drain();
   if (format_ == TrajectoryFormat::Npy) {
     // The number of samples, now known, into both headers.
     const std::string shape =

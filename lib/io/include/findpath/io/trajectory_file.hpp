@@ -7,10 +7,14 @@
 // Written through temporaries and renamed when finished: whole or absent.
 #pragma once
 
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "findpath/core/model.hpp"
@@ -28,6 +32,10 @@ double trajectoryFileBytes(TrajectoryFormat format, const Model& model, double s
 
 // Keeps every sampleEvery-th step, and the last, in files of DIR. finish() renames them into
 // place; destroyed unfinished, the temporaries go. Throws OutputError.
+// The bytes go to disk on a thread of their own while the run goes on (a 10,000-object run
+// writes 720 KB a sample): the run waits only when a few samples are still unwritten, and a
+// failed write is thrown by the next observe() or by finish(). The files are the same bytes as
+// written in line.
 class TrajectoryFile : public StepObserver {
  public:
   TrajectoryFile(const std::filesystem::path& dir, TrajectoryFormat format, const Model& model,
@@ -39,7 +47,17 @@ class TrajectoryFile : public StepObserver {
 
  private:
   void write(double t, const Points& x, const Points& v, const Points& u);
-  void put(const std::string& bytes);
+  // The writer thread's side: a chunk of the main file (and a sample time for time.npy).
+  struct Chunk {
+    std::string bytes;
+    double t = 0.0;
+    bool time = false;
+  };
+  Chunk freeChunk();         // a chunk to fill (a written one reused)
+  void send(Chunk chunk);    // to the writer thread; rethrows its failure
+  void drain();              // waits until everything sent is written; rethrows
+  void writerLoop();
+  void rethrow();
   TrajectoryFormat format_;
   const Model& model_;
   int every_;
@@ -50,8 +68,16 @@ class TrajectoryFile : public StepObserver {
   bool pending_ = false;
   double lastT_ = 0.0;
   Points lastX_, lastV_, lastU_;
-  std::string buffer_;
   std::vector<std::string> names_;  // the objects' names as CSV cells
+  // The queue to the writer thread, at most kQueued chunks, and the chunks it has written.
+  std::mutex m_;
+  std::condition_variable ready_, room_;
+  std::deque<Chunk> queue_;
+  std::vector<Chunk> spare_;
+  bool busy_ = false, closing_ = false;
+  std::string failure_;
+  Chunk csvChunk_;  // CSV rows not yet sent
+  std::thread writer_;
 };
 
 }  // namespace findpath
