@@ -123,7 +123,8 @@ void exitCodes(CLI::App* cmd, const std::string& codes) {
 }
 
 void addRunOptions(CLI::App* cmd, RunOptions& a) {
-  cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")->required();
+  cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see docs/scenarios.md)")
+      ->required();
   cmd->add_option("--controller", a.controller,
                   "gradient: u = -dL/dx - K r, so L falls as proved (default);\n"
                   "paper: eq. (4)-(6) as printed. Overrides the scenario's choice.")
