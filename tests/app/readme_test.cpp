@@ -1,13 +1,16 @@
-// The README's own commands, run as a reader would type them, so that they cannot rot: every
-// findpath command line of its shell code blocks runs, and where the block shows what it
-// prints (a "$ " transcript), every line shown must come out, in order (wall times, rates and
-// the OpenGL driver's name aside). Not run, and said so as a warning: the Slurm submission
-// (assets/cluster/sweep.sbatch, which tests/cluster/slurm_sweep.sh submits to a real cluster),
-// and the simulation of 10,000 objects (half a minute, a 4.3 GB trajectory); the render commands
-// only where the OpenGL tests are built. Lines that do not run findpath (cmake, squeue, xdg-open,
-// which needs a display) are the reader's.
+// The README's and the docs' own commands, run as a reader would type them, so that they cannot
+// rot: every findpath command line of their shell code blocks runs, and where a block shows what
+// it prints (a "$ " transcript), every line shown must come out, in order (wall times, rates and
+// the OpenGL driver's name aside). A block is not run where its fence says so, and the page says
+// so beside it (the block's next paragraph opens with the note): ```sh illustration (it needs what
+// a test does not have: a cluster, a display, the reader's own project) and ```sh long (it runs as
+// written, but takes minutes or is a timing). Each such command is named in a warning. The render
+// commands run only where the OpenGL tests are built. Lines that do not run findpath (cmake,
+// squeue, xdg-open) are the reader's. And every relative link of the README and of every page
+// resolves: to a file that exists, and a #fragment to a heading of the page it names.
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <set>
 
 #include "cli_support.hpp"
@@ -16,57 +19,139 @@ using namespace findpath::test;
 
 namespace {
 
-struct Command {
-  std::string line;                // as the README writes it, "$ " dropped
-  std::vector<std::string> shown;  // the output the README shows after it (transcripts only)
-  bool transcript = false;
-  int readmeLine = 0;
+// The pages, each a test case below; a page of docs/ not listed here fails a test of its own.
+#define FINDPATH_DOC_PAGES(X) \
+  X("docs/README.md")         \
+  X("docs/scenarios.md")      \
+  X("docs/commands.md")       \
+  X("docs/report.md")         \
+  X("docs/mathematics.md")    \
+  X("docs/plugin.md")         \
+  X("docs/swarms.md")         \
+  X("docs/vehicle-limits.md") \
+  X("docs/tuning.md")         \
+  X("docs/cluster.md")        \
+  X("docs/meshes.md")         \
+  X("docs/benchmarks.md")     \
+  X("docs/hardening.md")      \
+  X("docs/limitations.md")    \
+  X("docs/layout.md")         \
+  X("docs/python.md")
+
+// Written on another branch (issue 25's Python module): until it lands, its absence is a
+// warning, and links to it are allowed. Once the file exists it is checked like every page.
+const std::set<std::string> kWrittenElsewhere = {"docs/python.md"};
+
+// How a fenced block is treated, from its info string.
+enum class BlockKind { Shell, Illustration, Long, Other };
+
+struct Block {
+  BlockKind kind = BlockKind::Other;
+  std::string info;
+  std::vector<std::string> lines;  // without the fence's indent
+  std::vector<int> numbers;        // each line's number in the page
+  std::string after;               // the first non-empty line after the closing fence
 };
 
-// The shell commands of the README's code blocks (plain or ```sh) that run findpath.
-std::vector<Command> readmeCommands() {
-  std::istringstream in(readText(sourceDir() / "README.md"));
-  std::vector<Command> out;
-  std::string line, language;
+// "" and "sh": run; "sh illustration", "sh long": not run; any other language is not shell; a
+// shell block with any other word is a mistake (a misspelt marker must not skip a block silently).
+BlockKind kindOf(const std::string& info, std::string& error) {
+  std::istringstream words(info);
+  std::string language, marker, more;
+  words >> language >> marker >> more;
+  if (language.empty() || (language == "sh" && marker.empty())) return BlockKind::Shell;
+  if (language == "bash" || language == "shell" || language == "console") {
+    error = "the fence \"```" + info + "\" is shell: write ```sh, which the test runs";
+    return BlockKind::Other;
+  }
+  if (language != "sh") return BlockKind::Other;
+  if (more.empty() && marker == "illustration") return BlockKind::Illustration;
+  if (more.empty() && marker == "long") return BlockKind::Long;
+  error = "the fence \"```" + info + "\" is not one of ```sh, ```sh illustration, ```sh long";
+  return BlockKind::Other;
+}
+
+// The note a page must give beside a block that is not run.
+std::string noteFor(BlockKind kind) {
+  return kind == BlockKind::Long ? "(Not run by the docs test" : "(An illustration";
+}
+
+std::vector<Block> codeBlocks(const std::string& text, std::vector<std::string>& errors) {
+  std::istringstream in(text);
+  std::vector<Block> out;
+  std::string line;
   bool inBlock = false;
-  std::vector<std::string> block;
-  std::vector<int> numbers;
-  int number = 0;
-  auto finish = [&] {
-    const bool transcript = std::any_of(block.begin(), block.end(),
-                                        [](const std::string& l) { return l.rfind("$ ", 0) == 0; });
-    for (size_t k = 0; k < block.size(); ++k) {
-      // A blank line after a command's output parts it from the next command.
-      if (transcript && block[k].empty() &&
-          (k + 1 == block.size() || block[k + 1].rfind("$ ", 0) == 0))
-        continue;
-      if (transcript && block[k].rfind("$ ", 0) == 0) {
-        out.push_back({block[k].substr(2), {}, true, numbers[k]});
-      } else if (transcript && !out.empty() && out.back().transcript &&
-                 out.back().readmeLine >= numbers.front()) {
-        out.back().shown.push_back(block[k]);
-      } else if (!transcript && block[k].find("build/findpath") != std::string::npos &&
-                 block[k].rfind("#", 0) != 0) {
-        out.push_back({block[k], {}, false, numbers[k]});
-      }
-    }
-  };
+  bool wantAfter = false;
   size_t fence = 0;  // the indent of the block's fence (a block inside a list item has one)
+  Block block;
+  int number = 0;
   while (std::getline(in, line)) {
     ++number;
     const size_t indent = std::min(line.find_first_not_of(' '), line.size());
+    if (wantAfter && indent < line.size()) {
+      out.back().after = line.substr(indent);
+      wantAfter = false;
+    }
     if (line.compare(indent, 3, "```") == 0) {
-      if (inBlock && (language.empty() || language == "sh")) finish();
+      if (inBlock) {
+        out.push_back(block);
+        wantAfter = true;
+      } else {
+        block = Block();
+        block.info = line.substr(indent + 3);
+        std::string error;
+        block.kind = kindOf(block.info, error);
+        if (!error.empty()) errors.push_back("line " + std::to_string(number) + ": " + error);
+        fence = indent;
+      }
       inBlock = !inBlock;
-      language = inBlock ? line.substr(indent + 3) : "";
-      fence = indent;
-      block.clear();
-      numbers.clear();
       continue;
     }
     if (inBlock) {
-      block.push_back(line.substr(std::min(indent, fence)));
-      numbers.push_back(number);
+      block.lines.push_back(line.substr(std::min(indent, fence)));
+      block.numbers.push_back(number);
+    }
+  }
+  if (inBlock) errors.push_back("a code block is not closed");
+  return out;
+}
+
+struct Command {
+  std::string line;                // as the page writes it, "$ " dropped
+  std::vector<std::string> shown;  // the output the page shows after it (transcripts only)
+  bool transcript = false;
+  int pageLine = 0;
+  BlockKind kind = BlockKind::Shell;
+};
+
+// The shell commands of a page's shell blocks that run findpath; `errors` gets what is wrong
+// with the page's blocks themselves (a misspelt marker, a block not run without its note).
+std::vector<Command> pageCommands(const std::string& text, std::vector<std::string>& errors) {
+  std::vector<Command> out;
+  for (const Block& b : codeBlocks(text, errors)) {
+    if (b.kind == BlockKind::Other) continue;
+    if (b.kind != BlockKind::Shell && b.after.rfind(noteFor(b.kind), 0) != 0) {
+      errors.push_back("line " + std::to_string(b.numbers.empty() ? 0 : b.numbers.front() - 1) +
+                       ": a block marked \"" + b.info + "\" must be followed by a paragraph " +
+                       "that opens \"" + noteFor(b.kind) + "\", saying why");
+    }
+    const bool transcript = std::any_of(b.lines.begin(), b.lines.end(),
+                                        [](const std::string& l) { return l.rfind("$ ", 0) == 0; });
+    const size_t first = out.size();
+    for (size_t k = 0; k < b.lines.size(); ++k) {
+      const std::string& l = b.lines[k];
+      // A blank line after a command's output parts it from the next command.
+      if (transcript && l.empty() &&
+          (k + 1 == b.lines.size() || b.lines[k + 1].rfind("$ ", 0) == 0))
+        continue;
+      if (transcript && l.rfind("$ ", 0) == 0) {
+        out.push_back({l.substr(2), {}, true, b.numbers[k], b.kind});
+      } else if (transcript && out.size() > first) {
+        out.back().shown.push_back(l);
+      } else if (!transcript && l.find("build/findpath") != std::string::npos &&
+                 l.rfind("#", 0) != 0) {
+        out.push_back({l, {}, false, b.numbers[k], b.kind});
+      }
     }
   }
   // Only what runs findpath: squeue, xdg-open and the like are the reader's business.
@@ -80,8 +165,12 @@ std::vector<Command> readmeCommands() {
 // What a line says apart from what varies between runs and machines: wall times and rates, and
 // the OpenGL driver's name.
 // (Written out by hand: GCC 12's <regex> trips -Werror=maybe-uninitialized in the sanitizer build.)
-bool isDigitOrDot(char c) { return (c >= '0' && c <= '9') || c == '.'; }
-bool isWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool isDigitOrDot(char c) {
+  return (c >= '0' && c <= '9') || c == '.';
+}
+bool isWordChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+}
 
 // The length of a run of digits and dots at `at` (0 when there is none).
 std::size_t numberAt(const std::string& s, std::size_t at) {
@@ -139,10 +228,10 @@ std::string steady(std::string line) {
   return out;
 }
 
-// A folder where the README's relative paths resolve (build/findpath, assets/, tests/) and its
+// A folder where the page's relative paths resolve (build/findpath, assets/, tests/) and its
 // outputs (renders/, swap10k.json, /tmp/...) land, away from the source tree.
-std::filesystem::path sandbox() {
-  const auto dir = freshDir("findpath_cli_readme");
+std::filesystem::path sandbox(const std::string& name) {
+  const auto dir = freshDir(("findpath_cli_docs_" + name).c_str());
   std::filesystem::create_directories(dir / "build");
   std::filesystem::create_directories(dir / "tmp");
   std::filesystem::create_symlink(FINDPATH_EXE, dir / "build" / "findpath");
@@ -151,7 +240,7 @@ std::filesystem::path sandbox() {
   return dir;
 }
 
-// The text with the README's /tmp/ made the sandbox's.
+// The text with the page's /tmp/ made the sandbox's.
 std::string inSandbox(std::string text, const std::filesystem::path& dir) {
   const std::string tmp = (dir / "tmp").string() + "/";
   for (size_t at = text.find("/tmp/"); at != std::string::npos;
@@ -161,40 +250,37 @@ std::string inSandbox(std::string text, const std::filesystem::path& dir) {
   return text;
 }
 
-// Commands that are not run, and why.
-std::string skipped(const std::string& line) {
-  if (line.find("sweep.sbatch") != std::string::npos) {
-    return "it submits to a Slurm cluster (tests/cluster/slurm_sweep.sh runs it on one)";
-  }
-  if (line.find("simulate swap10k.json") != std::string::npos) {
-    return "10,000 objects over 60 s take half a minute and write a 4.3 GB trajectory";
-  }
+// Why a command is not run, or "" where it is.
+std::string skipped(const Command& c) {
+  if (c.kind == BlockKind::Illustration) return "an illustration, as the page says";
+  if (c.kind == BlockKind::Long) return "marked long, as the page says";
 #ifndef FINDPATH_TEST_RENDER
-  if (line.find("findpath render") != std::string::npos) {
+  if (c.line.find("findpath render") != std::string::npos) {
     return "built without the OpenGL tests (FINDPATH_BUILD_GL_TESTS)";
   }
 #endif
   return {};
 }
 
-}  // namespace
-
-TEST_CASE("Every findpath command the README shows runs, and prints what the README shows",
-          "[cli][readme]") {
-  const std::vector<Command> commands = readmeCommands();
-  // The README's commands: 14 in transcripts and scripts, the same render twice.
-  REQUIRE(commands.size() >= 14);
-  const auto dir = sandbox();
+// Runs every findpath command of the page at `page` (relative to the source folder).
+void runPageCommands(const std::string& page, size_t atLeast) {
+  std::vector<std::string> errors;
+  const std::vector<Command> commands = pageCommands(readText(sourceDir() / page), errors);
+  for (const std::string& e : errors) FAIL_CHECK(page << ": " << e);
+  CHECK(commands.size() >= atLeast);
+  std::string name = std::filesystem::path(page).stem().string();
+  if (page.find('/') != std::string::npos) name = "docs_" + name;
+  const auto dir = sandbox(name);
   std::set<std::string> done;
   for (const Command& c : commands) {
-    INFO("README.md line " << c.readmeLine << ": " << c.line);
-    const std::string why = skipped(c.line);
+    INFO(page << " line " << c.pageLine << ": " << c.line);
+    const std::string why = skipped(c);
     if (!why.empty()) {
-      WARN("not run (" << why << "): " << c.line);
+      WARN(page << " line " << c.pageLine << ": not run (" << why << "): " << c.line);
       continue;
     }
     // From the findpath part of a script line on (".ci/install && cmake ... && build/findpath"),
-    // without its comment; /tmp/ of the README is the sandbox's.
+    // without its comment; /tmp/ of the page is the sandbox's.
     const size_t and_ = c.line.rfind("&& ", c.line.find("build/findpath"));
     std::string line = inSandbox(c.line.substr(and_ == std::string::npos ? 0 : and_ + 3), dir);
     if (!c.transcript) line = line.substr(0, line.find(" #"));
@@ -216,7 +302,7 @@ TEST_CASE("Every findpath command the README shows runs, and prints what the REA
     for (std::string l; std::getline(got, l);) lines.push_back(steady(l));
     size_t from = 0;
     for (const std::string& shown : c.shown) {
-      INFO("the README shows: " << shown);
+      INFO("the page shows: " << shown);
       const auto it = std::find(lines.begin() + static_cast<long>(from), lines.end(),
                                 steady(inSandbox(shown, dir)));
       CHECK(it != lines.end());
@@ -226,11 +312,194 @@ TEST_CASE("Every findpath command the README shows runs, and prints what the REA
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("The README's sweep of 1000 runs is a grid findpath takes", "[cli][readme]") {
+// The anchor GitHub gives a heading: lower case, spaces to '-', punctuation other than '-' and '_'
+// dropped (bytes of UTF-8 letters kept); a repeated one gets -1, -2, ...
+std::set<std::string> anchorsOf(const std::string& text) {
+  std::set<std::string> anchors;
+  std::map<std::string, int> seen;
+  std::istringstream in(text);
+  bool inBlock = false;
+  for (std::string line; std::getline(in, line);) {
+    const size_t indent = std::min(line.find_first_not_of(' '), line.size());
+    if (line.compare(indent, 3, "```") == 0) inBlock = !inBlock;
+    if (inBlock || line.rfind("#", 0) != 0) continue;
+    const size_t start = line.find_first_not_of('#');
+    if (start == std::string::npos || line[start] != ' ') continue;
+    std::string anchor;
+    for (char c : line.substr(start + 1)) {
+      const auto u = static_cast<unsigned char>(c);
+      if (std::isalnum(u) || c == '-' || c == '_' || u >= 0x80) {
+        anchor += static_cast<char>(std::tolower(u));
+      } else if (c == ' ') {
+        anchor += '-';
+      }
+    }
+    const int n = seen[anchor]++;
+    anchors.insert(n == 0 ? anchor : anchor + "-" + std::to_string(n));
+  }
+  return anchors;
+}
+
+// The targets of the inline links and images of a page, outside code blocks and code spans,
+// with their line numbers.
+std::vector<std::pair<int, std::string>> linkTargets(const std::string& text) {
+  std::vector<std::pair<int, std::string>> out;
+  std::istringstream in(text);
+  bool inBlock = false;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const size_t indent = std::min(line.find_first_not_of(' '), line.size());
+    if (line.compare(indent, 3, "```") == 0) {
+      inBlock = !inBlock;
+      continue;
+    }
+    if (inBlock) continue;
+    // Code spans are not links.
+    std::string plain;
+    bool inSpan = false;
+    for (char c : line) {
+      if (c == '`')
+        inSpan = !inSpan;
+      else if (!inSpan)
+        plain += c;
+    }
+    for (size_t at = plain.find("]("); at != std::string::npos; at = plain.find("](", at + 2)) {
+      const size_t end = plain.find(')', at + 2);
+      if (end == std::string::npos) continue;
+      std::string target = plain.substr(at + 2, end - at - 2);
+      target = target.substr(0, target.find(' '));  // a title after the target
+      out.emplace_back(number, target);
+    }
+  }
+  return out;
+}
+
+// What is wrong with the relative links of the page `page` (its path relative to `root`), one
+// line each.
+std::vector<std::string> brokenLinks(const std::filesystem::path& root, const std::string& page,
+                                     const std::string& text) {
+  std::vector<std::string> broken;
+  for (const auto& [number, target] : linkTargets(text)) {
+    if (target.empty()) {
+      broken.push_back(page + " line " + std::to_string(number) + ": an empty link");
+      continue;
+    }
+    if (target.find("://") != std::string::npos || target.rfind("mailto:", 0) == 0) continue;
+    const size_t hash = target.find('#');
+    const std::string file = target.substr(0, hash);
+    const std::string fragment = hash == std::string::npos ? "" : target.substr(hash + 1);
+    const std::filesystem::path resolved =
+        file.empty() ? std::filesystem::path(page)
+                     : (std::filesystem::path(page).parent_path() / file).lexically_normal();
+    const std::string where = page + " line " + std::to_string(number) + ": " + target;
+    if (kWrittenElsewhere.count(resolved.generic_string()) &&
+        !std::filesystem::exists(root / resolved)) {
+      continue;
+    }
+    if (!std::filesystem::exists(root / resolved)) {
+      broken.push_back(where + ": " + resolved.generic_string() + " does not exist");
+      continue;
+    }
+    if (fragment.empty()) continue;
+    const std::string linked = file.empty() ? text : readText(root / resolved);
+    if (!anchorsOf(linked).count(fragment)) {
+      broken.push_back(where + ": " + resolved.generic_string() + " has no heading #" + fragment);
+    }
+  }
+  return broken;
+}
+
+void checkLinks(const std::string& page) {
+  const std::vector<std::string> broken =
+      brokenLinks(sourceDir(), page, readText(sourceDir() / page));
+  for (const std::string& b : broken) FAIL_CHECK(b);
+  CHECK(broken.empty());
+}
+
+void checkPage(const std::string& page) {
+  if (kWrittenElsewhere.count(page) && !std::filesystem::exists(sourceDir() / page)) {
+    WARN(page << " is written on another branch, and is not here yet");
+    SUCCEED();
+    return;
+  }
+  REQUIRE(std::filesystem::is_regular_file(sourceDir() / page));
+  checkLinks(page);
+  runPageCommands(page, 0);
+}
+
+}  // namespace
+
+TEST_CASE("Every findpath command the README shows runs, and prints what the README shows",
+          "[cli][readme]") {
+  // The README's commands: 8 in transcripts and scripts, the same render twice.
+  runPageCommands("README.md", 8);
+}
+
+TEST_CASE("Every relative link of the README resolves", "[cli][readme]") {
+  checkLinks("README.md");
+}
+
+#define FINDPATH_PAGE_TEST(page)                                                        \
+  TEST_CASE(page                                                                        \
+            ": every findpath command runs and prints what the page shows; every link " \
+            "resolves",                                                                 \
+            "[cli][readme][docs]") {                                                    \
+    checkPage(page);                                                                    \
+  }
+FINDPATH_DOC_PAGES(FINDPATH_PAGE_TEST)
+
+#define FINDPATH_PAGE_NAME(page) page,
+TEST_CASE("Every page of docs/ is one the docs test checks", "[cli][readme][docs]") {
+  const std::set<std::string> known = {FINDPATH_DOC_PAGES(FINDPATH_PAGE_NAME)};
+  size_t pages = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(sourceDir() / "docs")) {
+    if (entry.path().extension() != ".md") continue;
+    ++pages;
+    const std::string page = "docs/" + entry.path().filename().string();
+    INFO(page << " has no test case: add it to FINDPATH_DOC_PAGES in tests/app/readme_test.cpp");
+    CHECK(known.count(page) == 1);
+  }
+  CHECK(pages >= known.size() - kWrittenElsewhere.size());
+}
+
+TEST_CASE("The docs test finds a broken link, a misspelt marker and a block without its note",
+          "[cli][readme][docs]") {
+  const std::string page =
+      "# A page\n"
+      "## Its second heading, with `code`\n"
+      "[fine](README.md) [self](#a-page) [other](docs/layout.md#the-run-pipeline)\n"
+      "[gone](nowhere.md) [no heading](#nothing-here) [web](https://example.org/x.md)\n"
+      "`[in code](nowhere-either.md)` [second](#its-second-heading-with-code)\n"
+      "```sh\n[in a block](nowhere-at-all.md)\nbuild/findpath simulate a.json\n```\n"
+      "```sh lon\nbuild/findpath simulate b.json\n```\n"
+      "```sh long\nbuild/findpath simulate c.json\n```\n"
+      "No note.\n"
+      "```sh illustration\n$ build/findpath simulate d.json\nwhat it prints\n```\n"
+      "(An illustration: it needs a cluster.)\n";
+  const std::vector<std::string> broken = brokenLinks(sourceDir(), "README.md", page);
+  REQUIRE(broken.size() == 2);
+  CHECK_THAT(broken[0], Catch::Contains("nowhere.md does not exist"));
+  CHECK_THAT(broken[1], Catch::Contains("has no heading #nothing-here"));
+
+  std::vector<std::string> errors;
+  const std::vector<Command> commands = pageCommands(page, errors);
+  REQUIRE(errors.size() == 2);
+  CHECK_THAT(errors[0], Catch::Contains("\"```sh lon\" is not one of"));
+  CHECK_THAT(errors[1], Catch::Contains("must be followed by a paragraph that opens \"(Not run"));
+  // The misspelt block is no shell block at all: it is reported, not run.
+  REQUIRE(commands.size() == 3);
+  CHECK(skipped(commands[0]).empty());
+  CHECK(skipped(commands[1]) == "marked long, as the page says");
+  CHECK(skipped(commands[2]) == "an illustration, as the page says");
+  CHECK(commands[2].shown == std::vector<std::string>{"what it prints"});
+}
+
+TEST_CASE("The sweep of 1000 runs in docs/cluster.md is a grid findpath takes", "[cli][readme]") {
   // Issue 26: its "--vary alpha=1..25 --vary beta=1..40" was refused. Run on Example 1 cut to
-  // 0.05 s: the grid is the README's, the runs short.
+  // 0.05 s: the grid is the page's, the runs short.
   const std::string grid = "--vary alpha=1..25 --vary beta=1..40";
-  REQUIRE_THAT(readText(sourceDir() / "README.md"),
+  REQUIRE_THAT(readText(sourceDir() / "docs" / "cluster.md"),
                Catch::Contains("1000 runs of Example 1 (`" + grid + "`)"));
   const auto dir = freshDir("findpath_cli_readme_grid");
   const Result r = run("sweep " + shortScenario("example1", "0.05", dir).string() + " " + grid +

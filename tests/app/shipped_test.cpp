@@ -1,4 +1,4 @@
-// Every scenario findpath ships runs to the verdict the README documents for it (the table
+// Every scenario findpath ships runs to the verdict the README documents for it (its table
 // "What the shipped scenarios do"): the exit code of simulate and of validate, arrival and
 // contact in report.json. A scenario added to assets/scenarios/ without a row here fails.
 #include <map>
