@@ -125,10 +125,11 @@ void exitCodes(CLI::App* cmd, const std::string& codes) {
 void addRunOptions(CLI::App* cmd, RunOptions& a, std::vector<std::string>* several) {
   if (several) {
     cmd->add_option("scenarios", *several,
-                    "Scenario files (JSON, schema 1; several give one line each and a table)")
+                    "Scenario files (JSON, schema 1; see docs/scenarios.md; several give one line "
+                    "each and a table)")
         ->required();
   } else {
-    cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see README)")
+    cmd->add_option("scenario", a.scenario, "Scenario file (JSON, schema 1; see docs/scenarios.md)")
         ->required();
   }
   cmd->add_option("--controller", a.controller,
