@@ -442,7 +442,7 @@ TEST_CASE("Every relative link of the README resolves", "[cli][readme]") {
 
 #define FINDPATH_PAGE_TEST(page)                                                        \
   TEST_CASE(page                                                                        \
-            ": every findpath command runs and prints what the page shows; every link " \
+            ": every findpath command runs and prints what the page shows, and every link " \
             "resolves",                                                                 \
             "[cli][readme][docs]") {                                                    \
     checkPage(page);                                                                    \
