@@ -10,19 +10,14 @@
 #include "findpath/io/output.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/platform/memory.hpp"
+#include "generate.hpp"
 
 namespace findpath {
 
 namespace {
 
 struct GenerateArgs {
-  std::string kind;
-  int count = 800;
-  double sphereRadius = 0.0, objectRadius = 1.5, range = 0.0;
-  std::string layout = "fibonacci";
-  bool countGiven = false;
-  double spacing = 3.2, maxSpeed = 0.0, maxAcceleration = 0.0;
-  std::uint64_t seed = 1;
+  GenerateSpec spec;
   std::string out;
   bool quiet = false;
 };
@@ -30,9 +25,10 @@ struct GenerateArgs {
 // Bytes a scenario of this many objects takes while generated, written and then run (about a
 // kilobyte an object over all of it, measured from the JSON and the model).
 constexpr double kBytesPerObject = 4096.0;
-constexpr int kMostObjects = 10'000'000;
 
-int generate(const GenerateArgs& a) {
+}  // namespace
+
+Generated generateScenario(const GenerateSpec& a) {
   requireMemory("--count", a.count, "objects", kBytesPerObject, "fewer");
   if (a.kind == "random" && a.count < 2) {
     throw UsageError("--count",
@@ -73,12 +69,12 @@ int generate(const GenerateArgs& a) {
   } catch (const ScenarioError& e) {
     const std::string& f = e.field();
     const bool length = f.find("radius") != std::string::npos;
-    throw UsageError(f == "interaction_range"          ? "--range"
-                     : f == "max_speed"                ? "--max-speed"
-                     : f == "max_acceleration"         ? "--max-acceleration"
+    throw UsageError(f == "interaction_range"                           ? "--range"
+                     : f == "max_speed"                                 ? "--max-speed"
+                     : f == "max_acceleration"                          ? "--max-acceleration"
                      : rings && f.find("position") != std::string::npos ? "--spacing"
-                     : length || a.sphereRadius == 0.0 ? "--object-radius"
-                                                       : "--sphere-radius",
+                     : length || a.sphereRadius == 0.0                  ? "--object-radius"
+                                                                        : "--sphere-radius",
                      "the scenario's " + f + " would be out of range: " + e.message());
   }
   // Objects that start overlapping (as solids) would be refused by every command.
@@ -92,14 +88,24 @@ int generate(const GenerateArgs& a) {
                          formatNumber(spacing) + " apart and the spheres overlap; expected a " +
                          "larger --sphere-radius, or fewer or smaller objects");
   }
+  return {std::move(sc), spacing};
+}
+
+namespace {
+
+int generate(const GenerateArgs& args) {
+  const GenerateSpec& a = args.spec;
+  const Generated made = generateScenario(a);
+  const Scenario& sc = made.scenario;
+  const double spacing = made.closestStarts;
   const std::string text = scenarioToJson(sc);
   // --out names the file, or a folder (existing, or written with a trailing '/') to hold it.
-  std::filesystem::path file = a.out.empty() ? sc.name + ".json" : a.out;
-  if (!a.out.empty() && (a.out.back() == '/' || std::filesystem::is_directory(file)))
+  std::filesystem::path file = args.out.empty() ? sc.name + ".json" : args.out;
+  if (!args.out.empty() && (args.out.back() == '/' || std::filesystem::is_directory(file)))
     file /= sc.name + ".json";
   if (file.has_parent_path()) prepareOutputDir(file.parent_path());
   writeFileAtomic(file, text);
-  if (!a.quiet) {
+  if (!args.quiet) {
     std::cout << "wrote " << file.string() << ": "
               << sc.description.substr(sc.description.find(':') + 2)
               << (sc.objects.size() > 1 ? "; closest starts " + formatNumber(spacing) + " apart"
@@ -113,7 +119,7 @@ int generate(const GenerateArgs& a) {
 
 Command addGenerate(CLI::App& app) {
   auto args = std::make_shared<GenerateArgs>();
-  GenerateArgs& a = *args;
+  GenerateSpec& a = args->spec;
   CLI::App* cmd = app.add_subcommand(
       "generate",
       "Write a generated scenario (schema 1): sphere-swap (objects on a sphere, each to the "
@@ -123,7 +129,8 @@ Command addGenerate(CLI::App& app) {
   cmd->add_option("kind", a.kind, "sphere-swap, ring-swap, lattice or random")
       ->required()
       ->check(oneOf({"sphere-swap", "ring-swap", "lattice", "random"}));
-  cmd->add_option("--count", a.count, "Objects (default 800)")->check(wholeWithin(1, kMostObjects));
+  cmd->add_option("--count", a.count, "Objects (default 800)")
+      ->check(wholeWithin(1, kMostGeneratedObjects));
   cmd->add_option("--sphere-radius", a.sphereRadius,
                   "Radius of the sphere or ring, or half side of the random box or the lattice "
                   "(default: about 8 object radii between neighbours, at least 100 for a sphere; "
@@ -153,11 +160,11 @@ Command addGenerate(CLI::App& app) {
                   "Every object's largest acceleration, scene units/s^2 (max_acceleration; "
                   "default: none)")
       ->check(atLeast(0.0, true));
-  cmd->add_option("--out", a.out,
+  cmd->add_option("--out", args->out,
                   "The file to write, or a folder for <name>.json (default: <name>.json here)");
-  cmd->add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
+  cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return {cmd, [args, cmd] {
-            args->countGiven = cmd->count("--count") > 0;
+            args->spec.countGiven = cmd->count("--count") > 0;
             return generate(*args);
           }};
 }

@@ -175,8 +175,8 @@ TrajectoryFormat trajectoryFormat(const std::string& choice, const Model& model,
   return f;
 }
 
-void writeRunFiles(const std::filesystem::path& dir, const Model& model, const RunResult& run,
-                   TrajectoryFormat format, bool interrupted) {
+std::string runReportJson(const Model& model, const RunResult& run, TrajectoryFormat format,
+                          bool interrupted) {
   RunInfo info;
   info.scenario = model.name();
   info.engine = toString(run.engine);
@@ -186,10 +186,14 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
   info.integration = run.integration;
   info.failure = run.failure;
   info.end = run.end;
-  writeFileAtomic(
-      dir / "report.json",
-      reportJson(model, run.report, info,
-                 run.engine == EngineKind::Bullet && run.validation ? &*run.validation : nullptr));
+  return reportJson(
+      model, run.report, info,
+      run.engine == EngineKind::Bullet && run.validation ? &*run.validation : nullptr);
+}
+
+void writeRunFiles(const std::filesystem::path& dir, const Model& model, const RunResult& run,
+                   TrajectoryFormat format, bool interrupted) {
+  writeFileAtomic(dir / "report.json", runReportJson(model, run, format, interrupted));
 }
 
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,

@@ -92,6 +92,9 @@ std::filesystem::path outputDir(const std::string& out, const std::string& scena
 // the disk has room for it (OutputError).
 TrajectoryFormat trajectoryFormat(const std::string& choice, const Model& model, int sampleEvery,
                                   const std::filesystem::path& dir);
+// DIR/report.json's text: the run's report, and where Bullet reported the run its validation.
+std::string runReportJson(const Model& model, const RunResult& run, TrajectoryFormat format,
+                          bool interrupted = false);
 void writeRunFiles(const std::filesystem::path& dir, const Model& model, const RunResult& run,
                    TrajectoryFormat format, bool interrupted = false);
 struct PageMedia {

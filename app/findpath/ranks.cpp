@@ -13,6 +13,7 @@ namespace findpath {
 
 namespace {
 
+#ifdef FINDPATH_WITH_MPI
 // Started by an MPI launcher: OpenMPI's mpirun, or srun with PMIx.
 bool launchedByMpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
@@ -21,7 +22,6 @@ bool launchedByMpi() {
   return false;
 }
 
-#ifdef FINDPATH_WITH_MPI
 enum Tag { kAsk = 1, kResult = 2, kFailed = 3, kAssign = 4 };
 
 std::string receiveText(int source, int tag, MPI_Status& status) {

@@ -182,6 +182,20 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   return res;
 }
 
+void checkSweep(const StudyGrid& grid, const std::string& file, int jobs) {
+  // Every row is held, and sweep.csv's text beside the rows when it is written: about 200 bytes
+  // a run, more per parameter and per object (few objects get a time to target each).
+  requireMemory("--vary", static_cast<double>(grid.runs()), "runs",
+                2.0 * (200.0 + 24.0 * static_cast<double>(grid.vars().size()) +
+                       12.0 * static_cast<double>(grid.base().objects.size())) +
+                    64.0,
+                "fewer values");
+  const Model model = compileModel(grid.base(), file);
+  EngineOptions eo;
+  eo.judge = true;  // each run keeps its RK4 reference and its Bullet trajectory
+  checkRun(model, eo, file, MemoryRemedy::Jobs, resolveThreads(jobs));
+}
+
 namespace {
 
 struct SweepArgs {
@@ -199,17 +213,7 @@ int sweep(const SweepArgs& a) {
   for (const std::string& v : a.vary) vars.push_back(parseVary(v, sc));
   const Shard shard = a.shard.empty() ? Shard{} : parseShard(a.shard);
   const StudyGrid grid(std::move(sc), std::move(vars));
-  // Every row is held, and sweep.csv's text beside the rows when it is written: about 200 bytes
-  // a run, more per parameter and per object (few objects get a time to target each).
-  requireMemory("--vary", static_cast<double>(grid.runs()), "runs",
-                2.0 * (200.0 + 24.0 * static_cast<double>(grid.vars().size()) +
-                       12.0 * static_cast<double>(grid.base().objects.size())) +
-                    64.0,
-                "fewer values");
-  const Model model = compileModel(grid.base(), a.run.scenario);
-  EngineOptions eo;
-  eo.judge = true;  // each run keeps its RK4 reference and its Bullet trajectory
-  checkRun(model, eo, a.run.scenario, MemoryRemedy::Jobs, resolveThreads(a.jobs));
+  checkSweep(grid, a.run.scenario, a.jobs);
   SweepOptions opt;
   opt.file = a.run.scenario;
   opt.engine = a.engine == "bullet" ? EngineKind::Bullet : EngineKind::Rk4;

@@ -28,6 +28,11 @@ struct SweepResult {
   double seconds = 0.0;
 };
 
+// What a sweep refuses before any run: rows that would not fit in memory (UsageError naming
+// --vary), a base scenario the model refuses, runs whose trajectories would not fit `jobs` at
+// once (MemoryError naming `file`).
+void checkSweep(const StudyGrid& grid, const std::string& file, int jobs);
+
 // Runs every combination (skipping those an earlier run of the same study left in `out`),
 // writing sweep.csv after each run. Throws UsageError for a combination outside D(L) (before
 // any run) and OutputError for a folder that holds another study.

@@ -143,11 +143,13 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
     v.line = "RUN FAILED: " + run.failure;
     if (!contact.empty()) v.line += "; " + contact;
     v.code = kExitFailed;
+    v.outcome = "failed";
     v.tone = Tone::Bad;
   } else if (!contact.empty()) {
     v.line = contact;
     if (!arrival.empty()) v.line += "; " + arrival;
     v.code = kExitFailed;
+    v.outcome = "contact";
     v.tone = Tone::Bad;
   } else {
     const std::string none = judged ? "collision-free: no contact in " + formatNumber(end) + " s"
@@ -161,6 +163,7 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
     } else {
       v.line = arrival + "; " + none;
       v.code = kExitNotArrived;
+      v.outcome = "not_arrived";
       v.tone = Tone::Bad;
     }
     v.line += "; " + closest(judged ? run.validation->bulletMinClearance : rep.solidClearance,
@@ -177,6 +180,7 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
                 (speed ? "max_speed " : "max_acceleration ") + formatNumber(w.limit, 4) +
                 " at t = " + formatNumber(w.t) + " s";
       v.code = kExitFailed;
+      if (v.outcome != "contact") v.outcome = "failed";
       v.tone = Tone::Bad;
     }
     if (ls.roseWhileSaturated) {

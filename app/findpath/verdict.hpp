@@ -18,6 +18,9 @@ struct Verdict {
   std::string line;
   int code = kExitOk;
   Tone tone = Tone::Good;
+  // The exit code in a word (the Python module's run.verdict): "ok" (0), "contact" (1: a contact
+  // or an overlap), "failed" (1: the run failed, or broke a limit), "not_arrived" (3).
+  std::string outcome = "ok";
 };
 
 Verdict verdictOf(const Model& model, const RunResult& run);
