@@ -54,6 +54,47 @@ target_compile_options(findpath_flags INTERFACE -Wall -Wextra -Wpedantic
   # Identical bits for identical input: no contraction into FMA behind the source's back.
   -ffp-contract=off)
 
+# The Python module `findpath` (app/python): built by default where CMake finds Python 3 with
+# NumPy and pybind11 (Debian: python3-dev python3-numpy pybind11-dev). Never in a sanitized
+# build: the module would be loaded into an uninstrumented python3, where ASan's runtime is not
+# the first library and aborts the import, so there the module and its tests are left out.
+set(_findpath_python_why "")
+if(NOT FINDPATH_BUILD_APP)
+  set(_findpath_python_why "FINDPATH_BUILD_APP is OFF")
+elseif(FINDPATH_SANITIZE)
+  set(_findpath_python_why "a sanitized build (FINDPATH_SANITIZE=${FINDPATH_SANITIZE}) cannot be loaded into python3")
+else()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  if(NOT Python3_FOUND)
+    set(_findpath_python_why "no Python 3 with its headers and NumPy found (Debian: python3-dev python3-numpy; another interpreter: -DPython3_EXECUTABLE=/usr/bin/python3)")
+  else()
+    find_package(pybind11 2.6 CONFIG QUIET)
+    if(NOT pybind11_FOUND)
+      set(_findpath_python_why "pybind11 not found (Debian: pybind11-dev)")
+    endif()
+  endif()
+endif()
+if(_findpath_python_why STREQUAL "")
+  set(_findpath_python_default ON)
+else()
+  set(_findpath_python_default OFF)
+endif()
+option(FINDPATH_PYTHON "Build the Python module findpath (pybind11, NumPy)" ${_findpath_python_default})
+if(FINDPATH_PYTHON AND NOT _findpath_python_why STREQUAL "")
+  message(FATAL_ERROR "findpath: FINDPATH_PYTHON is ON, but ${_findpath_python_why}")
+endif()
+if(FINDPATH_PYTHON)
+  # The module is a shared object: every static library it links must be position-independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  message(STATUS "findpath: Python module built (Python ${Python3_VERSION} at ${Python3_EXECUTABLE}, "
+    "NumPy ${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION}): import findpath with "
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python; -DFINDPATH_PYTHON=OFF leaves it out")
+elseif(_findpath_python_why STREQUAL "")
+  message(STATUS "findpath: Python module not built: FINDPATH_PYTHON is OFF")
+else()
+  message(STATUS "findpath: Python module not built: ${_findpath_python_why}")
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 # Bullet in double precision, as findpath::bullet (its CMake package or pkg-config, checked).
@@ -70,6 +111,9 @@ if(FINDPATH_BUILD_APP)
   add_subdirectory(lib/platform)
   add_subdirectory(lib/media)
   add_subdirectory(app/findpath)
+  if(FINDPATH_PYTHON)
+    add_subdirectory(app/python)
+  endif()
 endif()
 
 # The Bullet plug-in, installable: `cmake --install build --prefix P`, then in a user's project

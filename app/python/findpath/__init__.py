@@ -1,0 +1,400 @@
+"""findpath: n objects steered to their targets in 3-D by Liapunov feedback controllers.
+
+The Python face of the findpath command line, over the same C++ core and run pipeline (the
+same bits as ``findpath simulate`` and ``findpath validate``)::
+
+    import findpath
+    sc = findpath.load("assets/scenarios/example1.json")
+    run = findpath.simulate(sc)
+    run.verdict            # "ok", "contact", "not_arrived" or "failed"
+    run.x.shape            # (samples, objects, 3): positions, a view of the run's own buffer
+    run.report["liapunov"]["final"]
+
+    swarm = findpath.generate.sphere_swap(200)
+    run = findpath.validate(swarm)       # Bullet Physics judges the contacts
+    run.collision_free, run.contacts
+
+Errors are :class:`ScenarioError` (with ``.file`` and ``.field``), :class:`UsageError` (an
+argument), :class:`ResourceError` (memory) and :class:`OutputError`, each with the CLI's
+message. Ctrl-C stops a run within a fraction of a second and raises KeyboardInterrupt.
+"""
+
+import json as _json
+import math as _math
+import os as _os
+
+from ._errors import Error, OutputError, ResourceError, ScenarioError, UsageError
+from . import _findpath
+
+__version__ = _findpath.version
+
+__all__ = [
+    "Error", "OutputError", "ResourceError", "ScenarioError", "UsageError",
+    "Scenario", "Run", "load", "simulate", "validate", "sweep", "read_table", "generate",
+]
+
+
+def _jsonable(value, field, file):
+    """The value as plain JSON types (NumPy arrays and scalars become lists and numbers).
+
+    Raises ScenarioError naming the field of a number JSON cannot hold (NaN, infinity) or of a
+    value that is no JSON at all.
+    """
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise ScenarioError(
+                    f"{file}: {field or 'the scenario'}: key {k!r} is not a string; expected "
+                    "the keys of a scenario file", file, field,
+                    f"key {k!r} is not a string; expected the keys of a scenario file")
+            out[k] = _jsonable(v, f"{field}.{k}" if field else k, file)
+        return out
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        value = value.tolist()  # NumPy arrays and scalars
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v, f"{field}[{i}]", file) for i, v in enumerate(value)]
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, (int, float)):
+        if isinstance(value, float) and not _math.isfinite(value):
+            reason = f"expected a finite number, got {value!r}"
+            raise ScenarioError(f"{file}: {field}: {reason}", file, field, reason)
+        return value
+    reason = f"expected a JSON value (number, string, list, dict), got {type(value).__name__}"
+    raise ScenarioError(f"{file}: {field}: {reason}", file, field, reason)
+
+
+class Scenario:
+    """A scenario: objects, targets, obstacles and the run's settings (schema 1).
+
+    Made by :func:`load` (a file), :meth:`from_dict` (a dict as the file would hold it) or
+    ``findpath.generate.*``. Every way goes through the same checks as a file given to the CLI,
+    so a mistake raises :class:`ScenarioError` naming ``.file`` and ``.field``.
+
+    To edit one, edit its dict and make a new scenario::
+
+        d = sc.to_dict()
+        d["objects"][0]["convergence"] = 3.0
+        sc2 = findpath.Scenario.from_dict(d)
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native):
+        """Not for direct use: see load(), Scenario.from_dict() and findpath.generate."""
+        if not isinstance(native, _findpath.Scenario):
+            raise TypeError("Scenario() is made by findpath.load(path), "
+                            "Scenario.from_dict(d) or findpath.generate.*")
+        self._native = native
+
+    @classmethod
+    def load(cls, path):
+        """The scenario of a JSON file (schema 1); raises ScenarioError naming file and field."""
+        return cls(_findpath.Scenario.load(path))
+
+    @classmethod
+    def from_json(cls, text, *, file="<json>", base=None):
+        """The scenario of JSON text. ``file`` names it in errors; mesh paths are relative to
+        ``base`` (default: the current directory)."""
+        return cls(_findpath.Scenario.parse(text, file, _os.fspath(base or _os.getcwd())))
+
+    @classmethod
+    def from_dict(cls, d, *, file="<dict>", base=None):
+        """The scenario of a dict with the keys of a scenario file (``to_dict()``'s form).
+
+        NumPy arrays and numbers are taken as lists and numbers. ``file`` names the scenario in
+        errors (default ``"<dict>"``); relative mesh paths are relative to ``base`` (default:
+        the current directory). Raises ScenarioError with ``.file``, ``.field`` and the CLI's
+        message for anything a scenario file could not hold.
+        """
+        if not isinstance(d, dict):
+            reason = f"expected a dict with the keys of a scenario file, got {type(d).__name__}"
+            raise ScenarioError(f"{file}: {reason}", file, "", reason)
+        text = _json.dumps(_jsonable(d, "", file))
+        return cls.from_json(text, file=file, base=base)
+
+    def to_json(self):
+        """The scenario as schema-1 JSON text (what ``findpath generate`` writes)."""
+        return self._native.to_json()
+
+    def to_dict(self):
+        """The scenario as a dict with the keys of a scenario file; from_dict() reads it back."""
+        return _json.loads(self._native.to_json())
+
+    def save(self, path):
+        """Writes the scenario to ``path`` as JSON (schema 1), for the command line."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self._native.to_json())
+
+    @property
+    def name(self):
+        """The scenario's name (the CLI's output folder renders/<name>/)."""
+        return self._native.name
+
+    @property
+    def file(self):
+        """Where the scenario came from: a path, "<dict>" or "<generated KIND>"."""
+        return self._native.file
+
+    @property
+    def names(self):
+        """The objects' names, in order."""
+        return self._native.names
+
+    def __len__(self):
+        """The number of objects."""
+        return len(self._native)
+
+    def __repr__(self):
+        return f"<findpath.Scenario {self.name!r}: {len(self)} objects, from {self.file}>"
+
+
+def load(path):
+    """Loads a scenario file (JSON, schema 1) as the CLI does.
+
+    Raises ScenarioError with ``.file``, ``.field`` and the CLI's message (malformed JSON: the
+    line and column) for a file findpath refuses, and for one that cannot be read.
+    """
+    return Scenario.load(path)
+
+
+def _native_scenario(scenario):
+    if isinstance(scenario, Scenario):
+        return scenario._native
+    if isinstance(scenario, (str, bytes, _os.PathLike)):
+        return _findpath.Scenario.load(scenario)
+    raise TypeError(f"expected a findpath.Scenario or a path, got {type(scenario).__name__}")
+
+
+class Run:
+    """The result of :func:`simulate` or :func:`validate`.
+
+    Arrays (NumPy, read-only views of the run's own buffers: nothing is copied, and the run's
+    memory lives as long as any array over it):
+
+    - ``t``: shape (samples,), seconds.
+    - ``x``, ``v``, ``u``: shape (samples, objects, 3): positions, velocities and the controls
+      the controller gave, at each sample (every ``sample_every``-th step and the last).
+
+    The rest: ``names`` (the objects'), ``report`` (a dict with report.json's keys and values;
+    ``report["trajectory"]`` is None since nothing was written), ``verdict`` ("ok", "contact",
+    "not_arrived" or "failed", as the CLI's exit code 0, 1, 3, 1), ``verdict_line`` (the line
+    the CLI prints), ``exit_code``, ``engine`` ("rk4" or "bullet"), ``seconds`` (the engines'
+    wall time), and for a validated run ``collision_free`` and ``contacts`` (report.json's
+    list: a, b, t_start, t_end, max_depth, where).
+    """
+
+    __slots__ = ("_native", "_report", "_arrays")
+
+    def __init__(self, native):
+        """Not for direct use: made by simulate() and validate()."""
+        self._native = native
+        self._report = None
+        self._arrays = {}
+
+    def _array(self, name):
+        a = self._arrays.get(name)
+        if a is None:
+            a = self._arrays[name] = getattr(self._native, name)
+        return a
+
+    t = property(lambda self: self._array("t"),
+                 doc="Sample times, seconds: shape (samples,).")
+    x = property(lambda self: self._array("x"),
+                 doc="Positions: shape (samples, objects, 3), a view of the run's buffer.")
+    v = property(lambda self: self._array("v"),
+                 doc="Velocities: shape (samples, objects, 3), a view of the run's buffer.")
+    u = property(lambda self: self._array("u"),
+                 doc="Controls u_i: shape (samples, objects, 3), a view of the run's buffer.")
+
+    @property
+    def names(self):
+        """The objects' names, in the order of the arrays' second axis."""
+        return self._native.names
+
+    @property
+    def report(self):
+        """report.json's content as a dict (the same keys and values the CLI writes)."""
+        if self._report is None:
+            self._report = _json.loads(self._native.report_json)
+        return self._report
+
+    @property
+    def report_json(self):
+        """report.json's text, as the CLI writes it (with "trajectory": null)."""
+        return self._native.report_json
+
+    @property
+    def verdict(self):
+        """"ok", "contact" (a contact or an overlap), "not_arrived" or "failed"."""
+        return self._native.verdict
+
+    @property
+    def verdict_line(self):
+        """The verdict as the CLI prints it."""
+        return self._native.verdict_line
+
+    @property
+    def exit_code(self):
+        """The exit code the CLI would give: 0, 1 or 3."""
+        return self._native.exit_code
+
+    @property
+    def engine(self):
+        """Whose trajectory this is: "rk4" (simulate) or "bullet" (validate)."""
+        return self._native.engine
+
+    @property
+    def seconds(self):
+        """The engines' wall time, seconds."""
+        return self._native.seconds
+
+    @property
+    def collision_free(self):
+        """Validated runs: whether Bullet found no contact (None for simulate)."""
+        return self._native.collision_free
+
+    @property
+    def contacts(self):
+        """Validated runs: Bullet's contacts as report.json lists them (None for simulate)."""
+        return self.report.get("contacts") if self._native.validated else None
+
+    def __len__(self):
+        """The number of samples."""
+        return len(self.t)
+
+    def __repr__(self):
+        return (f"<findpath.Run {self.report['scenario']!r} ({self.engine}): {len(self)} samples "
+                f"of {len(self.names)} objects, verdict {self.verdict!r}>")
+
+
+def simulate(scenario, *, controller=None, avoidance=None, threads=None, sample_every=1,
+             progress=False):
+    """Runs a scenario with findpath's own integration, as ``findpath simulate`` does.
+
+    Args:
+        scenario: a Scenario, or the path of a scenario file.
+        controller: None (the scenario's), "gradient" (u = -dL/dx - K r, L falls as proved)
+            or "paper" (eq. (4)-(6) as printed); as --controller.
+        avoidance: None (the scenario's), "point" or "solid"; as --avoidance.
+        threads: controller threads; None or 0: every core. The bits do not depend on it.
+        sample_every: keep every K-th step (and the last) in the arrays; as --sample-every.
+        progress: show the CLI's progress line on standard error (when it is a terminal).
+
+    Returns:
+        A Run: ``run.t``, ``run.x``, ``run.v``, ``run.u`` (NumPy views of the run's buffers,
+        samples x objects x 3), ``run.report`` (report.json as a dict), ``run.verdict`` ("ok",
+        "contact", "not_arrived" or "failed") and ``run.verdict_line``.
+
+    The same model, engine and report as the CLI: ``findpath simulate FILE --trajectory npy``
+    writes the same bits. The GIL is released while the run computes; Ctrl-C ends the run after
+    the step under way and raises KeyboardInterrupt (nothing is kept). Raises ScenarioError,
+    UsageError (an argument) or ResourceError (the samples would not fit in memory: a larger
+    sample_every helps).
+    """
+    return Run(_findpath.simulate(_native_scenario(scenario), controller=controller,
+                                  avoidance=avoidance, threads=threads,
+                                  sample_every=sample_every, progress=progress))
+
+
+def validate(scenario, *, controller=None, avoidance=None, threads=None, sample_every=1,
+             physics_step=None, contact_response=False, progress=False):
+    """Runs a scenario in Bullet Physics beside its RK4 reference, as ``findpath validate``.
+
+    Bullet's own contact detection judges whether any two solids touched. The arrays are
+    Bullet's trajectory; ``run.collision_free`` and ``run.contacts`` its verdict, and
+    ``run.report`` holds report.json's validation keys (contacts, bullet_min_clearance,
+    deviation_from_rk4, step_bound).
+
+    Args:
+        scenario, controller, avoidance, threads, sample_every, progress: as for simulate().
+        physics_step: Bullet's substep H, seconds, a divisor of the scenario's step (default:
+            the largest for which no body moves more than 10% of the smallest radius per
+            substep); as --physics-step.
+        contact_response: let Bullet resolve contacts physically (default: it only observes).
+
+    Returns a Run (see simulate()); ``run.verdict`` is "contact" for a Bullet contact.
+    """
+    return Run(_findpath.validate(_native_scenario(scenario), controller=controller,
+                                  avoidance=avoidance, threads=threads,
+                                  sample_every=sample_every, physics_step=physics_step,
+                                  contact_response=contact_response, progress=progress))
+
+
+_BOOL_COLUMNS = {"collision_free", "liapunov_monotone", "completed", "all_arrived"}
+_INT_COLUMNS = {"run", "arrived", "stalled"}
+
+
+def _vary_text(name, values):
+    if isinstance(values, str):
+        return f"{name}={values}"
+    values = list(values.tolist() if hasattr(values, "tolist") else values)
+    return f"{name}=" + ",".join(repr(float(v)) for v in values)
+
+
+def read_table(path):
+    """A sweep.csv as findpath writes it, as a NumPy structured array (one field a column:
+    run, the varied parameters, the outcomes; an empty cell, "never arrived", is NaN), or as a
+    pandas DataFrame where pandas is installed."""
+    import csv
+    import numpy as np
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+
+    def kind(name):
+        return bool if name in _BOOL_COLUMNS else np.int64 if name in _INT_COLUMNS else np.float64
+
+    def cell(name, text):
+        if name in _BOOL_COLUMNS:
+            return text == "true"
+        if name in _INT_COLUMNS:
+            return int(text)
+        return float(text) if text else np.nan
+
+    table = np.array([tuple(cell(n, c) for n, c in zip(header, row)) for row in body],
+                     dtype=[(n, kind(n)) for n in header])
+    try:
+        import pandas
+    except ImportError:
+        return table
+    return pandas.DataFrame(table)
+
+
+def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs=None,
+          out=None, plots=False, restart=False, progress=False):
+    """A parameter study, as ``findpath sweep``: every combination of the varied parameters,
+    each run through the same pipeline (RK4, Bullet as the judge), in parallel.
+
+    Args:
+        scenario: a Scenario or the path of a scenario file.
+        vary: a dict {NAME: values}, NAME as --vary's: alpha, beta, gyroscopic,
+            convergence:OBJECT, alpha:OBJECT/AVOID or beta:OBJECT/OBJECT; values a list of
+            numbers or --vary's text ("1..25", "0..1..0.25"). The first varies slowest.
+        engine: "rk4" (default) or "bullet" for the metrics; collision_free is Bullet's.
+        jobs: runs in parallel (None or 0: every core); the rows do not depend on it.
+        out: a folder for sweep.csv and report.json (and plots/, index.html with plots=True);
+            an earlier sweep of the same study there is resumed (restart=True: started
+            afresh). Default: a temporary folder, removed.
+
+    Returns the rows of sweep.csv as a NumPy structured array (a pandas DataFrame where pandas
+    is installed): run, the parameters, max_time_to_target, min_clearance_point,
+    min_clearance_solid, collision_free, path_length, max_control, liapunov_monotone,
+    completed, all_arrived, arrived, stalled (and time_to_target:NAME for few objects).
+    Ctrl-C finishes the runs under way, keeps their rows in out's sweep.csv and raises
+    KeyboardInterrupt; the same call resumes.
+    """
+    import tempfile
+    if not isinstance(vary, dict):
+        raise UsageError(f"vary: expected a dict {{NAME: values}}, got {type(vary).__name__}",
+                         "vary", "vary")
+    texts = [_vary_text(k, v) for k, v in vary.items()]
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = _os.fspath(out) if out is not None else tmp
+        _findpath.sweep(_native_scenario(scenario), texts, controller, avoidance, engine, jobs,
+                        folder, plots, restart, progress)
+        return read_table(_os.path.join(folder, "sweep.csv"))
+
+
+from . import generate  # noqa: E402  (it needs Scenario)

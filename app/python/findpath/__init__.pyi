@@ -1,0 +1,119 @@
+# Type stubs of the package findpath (editors complete from these; the docstrings are in
+# __init__.py and generate.py).
+import os
+from typing import Any, Literal, Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from . import generate as generate
+
+__version__: str
+
+PathLike = Union[str, bytes, os.PathLike[str]]
+Verdict = Literal["ok", "contact", "not_arrived", "failed"]
+
+class Error(Exception): ...
+
+class ScenarioError(Error, ValueError):
+    file: str
+    field: str
+    reason: str
+    def __init__(self, message: str, file: str = ..., field: str = ..., reason: str = ...) -> None: ...
+
+class UsageError(Error, ValueError):
+    option: str
+    keyword: str
+    def __init__(self, message: str, option: str = ..., keyword: str = ...) -> None: ...
+
+class ResourceError(Error, MemoryError):
+    file: str
+    field: str
+    def __init__(self, message: str, file: str = ..., field: str = ...) -> None: ...
+
+class OutputError(Error, OSError): ...
+
+class Scenario:
+    @classmethod
+    def load(cls, path: PathLike) -> Scenario: ...
+    @classmethod
+    def from_json(cls, text: str, *, file: str = ..., base: Optional[PathLike] = ...) -> Scenario: ...
+    @classmethod
+    def from_dict(cls, d: dict[str, Any], *, file: str = ..., base: Optional[PathLike] = ...) -> Scenario: ...
+    def to_json(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def save(self, path: PathLike) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def file(self) -> str: ...
+    @property
+    def names(self) -> list[str]: ...
+    def __len__(self) -> int: ...
+
+class Run:
+    @property
+    def t(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def x(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def v(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def u(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def report(self) -> dict[str, Any]: ...
+    @property
+    def report_json(self) -> str: ...
+    @property
+    def verdict(self) -> Verdict: ...
+    @property
+    def verdict_line(self) -> str: ...
+    @property
+    def exit_code(self) -> int: ...
+    @property
+    def engine(self) -> Literal["rk4", "bullet"]: ...
+    @property
+    def seconds(self) -> float: ...
+    @property
+    def collision_free(self) -> Optional[bool]: ...
+    @property
+    def contacts(self) -> Optional[list[dict[str, Any]]]: ...
+    def __len__(self) -> int: ...
+
+def load(path: PathLike) -> Scenario: ...
+def simulate(
+    scenario: Union[Scenario, PathLike],
+    *,
+    controller: Optional[Literal["gradient", "paper"]] = ...,
+    avoidance: Optional[Literal["point", "solid"]] = ...,
+    threads: Optional[int] = ...,
+    sample_every: int = ...,
+    progress: bool = ...,
+) -> Run: ...
+def validate(
+    scenario: Union[Scenario, PathLike],
+    *,
+    controller: Optional[Literal["gradient", "paper"]] = ...,
+    avoidance: Optional[Literal["point", "solid"]] = ...,
+    threads: Optional[int] = ...,
+    sample_every: int = ...,
+    physics_step: Optional[float] = ...,
+    contact_response: bool = ...,
+    progress: bool = ...,
+) -> Run: ...
+def read_table(path: PathLike) -> Any: ...
+def sweep(
+    scenario: Union[Scenario, PathLike],
+    vary: dict[str, Union[str, list[float], npt.NDArray[np.float64]]],
+    *,
+    controller: Optional[Literal["gradient", "paper"]] = ...,
+    avoidance: Optional[Literal["point", "solid"]] = ...,
+    engine: Literal["rk4", "bullet"] = ...,
+    jobs: Optional[int] = ...,
+    out: Optional[PathLike] = ...,
+    plots: bool = ...,
+    restart: bool = ...,
+    progress: bool = ...,
+) -> Any: ...

@@ -1,0 +1,55 @@
+"""The exceptions findpath raises, each with the message the command line prints."""
+
+
+class Error(Exception):
+    """Base class of findpath's own errors. ``str(error)`` is the CLI's message."""
+
+
+class ScenarioError(Error, ValueError):
+    """A scenario that findpath refuses, from a file, a dict or an edit.
+
+    Attributes:
+        file: where the scenario came from (a path, ``"<dict>"`` or ``"<generated ...>"``).
+        field: the JSON path of the field at fault, e.g. ``"objects[1].radius"`` (``""`` for
+            the whole file, such as malformed JSON).
+        reason: what was expected, without the file and field.
+    """
+
+    def __init__(self, message, file="", field="", reason=""):
+        super().__init__(message)
+        self.file = file
+        self.field = field
+        self.reason = reason
+
+
+class UsageError(Error, ValueError):
+    """An argument outside what findpath takes (a word, a count, a step).
+
+    Attributes:
+        option: the option as the CLI spells it (``"--count"``, ``"sample_every"``).
+        keyword: the Python keyword it is (``"count"``, ``"sample_every"``).
+    """
+
+    def __init__(self, message, option="", keyword=""):
+        super().__init__(message)
+        self.option = option
+        self.keyword = keyword
+
+
+class ResourceError(Error, MemoryError):
+    """A run whose samples or model would not fit in this machine's memory.
+
+    The message says what would help (a larger ``sample_every``, a coarser mesh).
+
+    Attributes:
+        file: the scenario it concerns, field: the field at fault where there is one.
+    """
+
+    def __init__(self, message, file="", field=""):
+        super().__init__(message)
+        self.file = file
+        self.field = field
+
+
+class OutputError(Error, OSError):
+    """A file or folder findpath cannot write."""

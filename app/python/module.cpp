@@ -1,0 +1,421 @@
+// findpath._findpath: the Python front end's native half. Like the CLI it is a thin layer over
+// findpath_pipeline (loadScenario, applyOverrides, compileModel, checkRun, runEngines,
+// runReportJson, verdictOf, generateScenario): nothing here computes what the CLI computes
+// otherwise. The package's Python half (app/python/findpath) adds the exception classes, the
+// generate namespace and the docstrings' signatures.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli.hpp"
+#include "findpath/core/format.hpp"
+#include "findpath/core/memory.hpp"
+#include "findpath/io/output.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "findpath/platform/memory.hpp"
+#include "generate.hpp"
+#include "pipeline.hpp"
+#include "progress.hpp"
+#include "study.hpp"
+#include "sweep.hpp"
+#include "verdict.hpp"
+
+namespace py = pybind11;
+namespace fp = findpath;
+
+namespace {
+
+// A scenario as Python holds it: the scenario and the name of where it came from (a file, or
+// "<dict>"), which every error about it names.
+struct PyScenario {
+  fp::Scenario scenario;
+  std::string file;
+};
+
+// What a run leaves: the model it ran, the engines' result (its trajectory is what run.x and the
+// others view), the report as report.json's text and the verdict. Shared by the Python Run and
+// every array over its buffers.
+struct RunState {
+  std::unique_ptr<fp::Model> model;
+  fp::RunResult run;
+  std::string report;
+  fp::Verdict verdict;
+  std::string file;
+};
+
+// Sets one of the package's exception classes (findpath/_errors.py), with the CLI's message.
+void raise(const char* cls, const std::string& message, py::dict attrs) {
+  py::object type = py::module_::import("findpath._errors").attr(cls);
+  py::object error = type(message, **attrs);
+  PyErr_SetObject(type.ptr(), error.ptr());
+}
+
+void translate(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const fp::ScenarioError& e) {
+    raise("ScenarioError", e.what(),
+          py::dict(py::arg("file") = e.file(), py::arg("field") = e.field(),
+                   py::arg("reason") = e.message()));
+  } catch (const fp::UsageError& e) {
+    // The option as the CLI spells it ("--sample-every") and as a keyword ("sample_every").
+    std::string keyword = e.option();
+    while (!keyword.empty() && keyword[0] == '-') keyword.erase(0, 1);
+    for (char& c : keyword) c = c == '-' ? '_' : c;
+    raise("UsageError", e.what(),
+          py::dict(py::arg("option") = e.option(), py::arg("keyword") = keyword));
+  } catch (const fp::MemoryError& e) {
+    raise("ResourceError", e.what(),
+          py::dict(py::arg("file") = e.file(), py::arg("field") = e.field()));
+  } catch (const fp::MemoryLimitError& e) {
+    raise("ResourceError", e.what(), py::dict());
+  } catch (const fp::OutputError& e) {
+    raise("OutputError", e.what(), py::dict());
+  }
+}
+
+std::string pathText(const py::object& path) {
+  return py::str(py::module_::import("os").attr("fsdecode")(path));
+}
+
+PyScenario scenarioOf(const py::object& scenario) {
+  if (py::isinstance<PyScenario>(scenario)) return scenario.cast<PyScenario>();
+  const std::string file = pathText(scenario);
+  py::gil_scoped_release release;
+  return {fp::loadScenario(file), file};
+}
+
+std::string word(const std::optional<std::string>& value, const char* keyword,
+                 std::initializer_list<const char*> choices) {
+  if (!value) return "";
+  std::string list;
+  size_t k = 0;
+  for (const char* c : choices) {
+    if (*value == c) return *value;
+    list += std::string(k == 0 ? "" : k + 1 == choices.size() ? " or " : ", ") + c;
+    ++k;
+  }
+  throw fp::UsageError(keyword, "expected " + list + ", got \"" + *value + "\"");
+}
+
+// A run's inputs, checked as the CLI's validators check the options.
+struct RunRequest {
+  fp::Scenario scenario;
+  std::string file;
+  fp::EngineOptions options;
+  int threads = 0;
+};
+
+RunRequest request(const py::object& scenario, const std::optional<std::string>& controller,
+                   const std::optional<std::string>& avoidance, std::optional<int> threads,
+                   int sampleEvery, const char* threadsKeyword = "threads") {
+  RunRequest r;
+  PyScenario s = scenarioOf(scenario);
+  r.scenario = std::move(s.scenario);
+  r.file = std::move(s.file);
+  fp::applyOverrides(r.scenario, word(controller, "controller", {"gradient", "paper"}),
+                     word(avoidance, "avoidance", {"point", "solid"}));
+  if (threads && (*threads < 0 || *threads > fp::mostThreads())) {
+    throw fp::UsageError(threadsKeyword,
+                         "expected a whole number in [0, " + std::to_string(fp::mostThreads()) +
+                             "], got " + std::to_string(*threads) +
+                             " (0 or None: every core; more threads than cores only "
+                             "slow a run)");
+  }
+  r.threads = threads.value_or(0);
+  if (sampleEvery < 1) {
+    throw fp::UsageError("sample_every",
+                         "expected a whole number >= 1, got " + std::to_string(sampleEvery));
+  }
+  r.options.sampleEvery = sampleEvery;
+  r.options.keepEvery = sampleEvery;
+  return r;
+}
+
+// Runs `work` on a thread of its own with the GIL released, while this thread looks for
+// signals a few times a second (Python runs its handlers only on the main thread, and only when
+// asked): Ctrl-C sets `stop`, the engines end after the step under way, and the handler's
+// exception (KeyboardInterrupt) is raised here once the worker has finished.
+template <class Work>
+void runReleased(std::atomic<bool>& stop, Work work) {
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false, signalled = false;
+  std::exception_ptr error;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        work();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+      finished.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(40), [&] { return done; })) {
+      if (signalled) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire acquire;
+        // The handler's exception stays set on this thread until it is raised below.
+        signalled = PyErr_CheckSignals() != 0;
+      }
+      if (signalled) stop = true;
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (signalled) throw py::error_already_set();
+  if (error) std::rethrow_exception(error);
+}
+
+std::shared_ptr<RunState> runScenario(RunRequest r, bool progress, const std::string& label) {
+  auto state = std::make_shared<RunState>();
+  state->file = r.file;
+  std::atomic<bool> stop{false};
+  runReleased(stop, [&] {
+    state->model = std::make_unique<fp::Model>(fp::compileModel(r.scenario, r.file));
+    const fp::Model& model = *state->model;
+    fp::checkRun(model, r.options, r.file, fp::MemoryRemedy::SampleEvery);
+    fp::ThreadPool pool(r.threads);
+    r.options.loop.stop = &stop;
+    fp::RunProgress bar(label, model, !progress,
+                        "\"integrator\": \"adaptive\" or a larger \"step\", or max_speed and "
+                        "max_acceleration limits in the scenario");
+    r.options.progress = &bar;
+    state->run = fp::runEngines(model, r.options, &pool);
+    state->run.samples = state->run.trajectory.samples();
+    if (stop) return;
+    state->report = fp::runReportJson(model, state->run, fp::TrajectoryFormat::None);
+    state->verdict = fp::verdictOf(model, state->run);
+  });
+  return state;
+}
+
+// A NumPy array over part of the run's buffer; the Run owns the buffer and stays alive as the
+// array's base for as long as the array does. Read-only: it is the run's record.
+py::array view(const py::object& owner, const double* data, std::vector<py::ssize_t> shape,
+               std::vector<py::ssize_t> strides) {
+  py::array a(py::dtype::of<double>(), std::move(shape), std::move(strides), data, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+// which: 0 positions, 1 velocities, 2 controls; samples x objects x 3 over the trajectory's
+// blocks (each sample holds x, v and u of every object in turn).
+py::array states(const py::object& self, int which) {
+  const RunState& s = *self.cast<std::shared_ptr<RunState>>();
+  const fp::Trajectory& tr = s.run.trajectory;
+  const py::ssize_t n = s.model->objectCount(), samples = tr.samples();
+  static const double empty = 0.0;
+  const double* base = samples > 0 ? tr.position(0).data() : &empty;
+  const py::ssize_t d = sizeof(double);
+  return view(self, base + which * 3 * n, {samples, n, 3}, {9 * n * d, 3 * d, d});
+}
+
+py::object jsonLoads(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_findpath, m) {
+  m.doc() = "findpath's native module; use the package findpath.";
+  py::register_exception_translator(translate);
+
+  py::class_<PyScenario>(m, "Scenario")
+      .def_static(
+          "load",
+          [](const py::object& path) {
+            const std::string file = pathText(path);
+            py::gil_scoped_release release;
+            return PyScenario{fp::loadScenario(file), file};
+          },
+          py::arg("path"))
+      .def_static(
+          "parse",
+          [](const std::string& text, const std::string& file, const std::string& base) {
+            py::gil_scoped_release release;
+            return PyScenario{fp::parseScenario(text, file, base), file};
+          },
+          py::arg("text"), py::arg("file"), py::arg("base"))
+      .def("to_json", [](const PyScenario& s) { return fp::scenarioToJson(s.scenario); })
+      .def_property_readonly("name", [](const PyScenario& s) { return s.scenario.name; })
+      .def_property_readonly("file", [](const PyScenario& s) { return s.file; })
+      .def_property_readonly("names",
+                             [](const PyScenario& s) {
+                               std::vector<std::string> names;
+                               for (const fp::ObjectSpec& o : s.scenario.objects)
+                                 names.push_back(o.name);
+                               return names;
+                             })
+      .def("__len__", [](const PyScenario& s) { return s.scenario.objects.size(); })
+      .def("__copy__", [](const PyScenario& s) { return s; });
+
+  py::class_<RunState, std::shared_ptr<RunState>>(m, "Run")
+      .def_property_readonly("t",
+                             [](const py::object& self) {
+                               const RunState& s = *self.cast<std::shared_ptr<RunState>>();
+                               const std::vector<double>& t = s.run.trajectory.time;
+                               static const double empty = 0.0;
+                               return view(self, t.empty() ? &empty : t.data(),
+                                           {static_cast<py::ssize_t>(t.size())}, {sizeof(double)});
+                             })
+      .def_property_readonly("x", [](const py::object& self) { return states(self, 0); })
+      .def_property_readonly("v", [](const py::object& self) { return states(self, 1); })
+      .def_property_readonly("u", [](const py::object& self) { return states(self, 2); })
+      .def_property_readonly("names",
+                             [](const RunState& s) {
+                               std::vector<std::string> names;
+                               for (const fp::ObjectResult& o : s.run.report.objects)
+                                 names.push_back(o.name);
+                               return names;
+                             })
+      .def_property_readonly("report_json", [](const RunState& s) { return s.report; })
+      .def_property_readonly("verdict", [](const RunState& s) { return s.verdict.outcome; })
+      .def_property_readonly("verdict_line", [](const RunState& s) { return s.verdict.line; })
+      .def_property_readonly("exit_code", [](const RunState& s) { return s.verdict.code; })
+      .def_property_readonly("engine", [](const RunState& s) { return fp::toString(s.run.engine); })
+      .def_property_readonly("seconds", [](const RunState& s) { return s.run.seconds; })
+      .def_property_readonly("file", [](const RunState& s) { return s.file; })
+      .def_property_readonly("validated",
+                             [](const RunState& s) { return s.run.validation.has_value(); })
+      .def_property_readonly("collision_free", [](const RunState& s) -> py::object {
+        if (!s.run.validation) return py::none();
+        return py::bool_(s.run.validation->collisionFree());
+      });
+
+  m.def(
+      "simulate",
+      [](const py::object& scenario, std::optional<std::string> controller,
+         std::optional<std::string> avoidance, std::optional<int> threads, int sampleEvery,
+         bool progress) {
+        RunRequest r = request(scenario, controller, avoidance, threads, sampleEvery);
+        return runScenario(std::move(r), progress, "simulate");
+      },
+      py::arg("scenario"), py::kw_only(), py::arg("controller") = py::none(),
+      py::arg("avoidance") = py::none(), py::arg("threads") = py::none(),
+      py::arg("sample_every") = 1, py::arg("progress") = false);
+
+  m.def(
+      "validate",
+      [](const py::object& scenario, std::optional<std::string> controller,
+         std::optional<std::string> avoidance, std::optional<int> threads, int sampleEvery,
+         std::optional<double> physicsStep, bool contactResponse, bool progress) {
+        RunRequest r = request(scenario, controller, avoidance, threads, sampleEvery);
+        r.options.engine = fp::EngineKind::Bullet;
+        if (physicsStep) {
+          if (!std::isfinite(*physicsStep) || !(*physicsStep > 0.0)) {
+            throw fp::UsageError(
+                "physics_step", "expected a number > 0, got " + fp::formatNumber(*physicsStep, 17));
+          }
+          r.options.physicsStep = *physicsStep;
+        }
+        r.options.contactResponse = contactResponse;
+        const std::string label = "validate " + r.scenario.name;
+        return runScenario(std::move(r), progress, label);
+      },
+      py::arg("scenario"), py::kw_only(), py::arg("controller") = py::none(),
+      py::arg("avoidance") = py::none(), py::arg("threads") = py::none(),
+      py::arg("sample_every") = 1, py::arg("physics_step") = py::none(),
+      py::arg("contact_response") = false, py::arg("progress") = false);
+
+  m.def(
+      "generate",
+      [](const std::string& kind, std::optional<long long> count,
+         std::optional<double> sphereRadius, double objectRadius, std::optional<double> range,
+         const std::string& layout, double spacing, std::optional<double> maxSpeed,
+         std::optional<double> maxAcceleration, unsigned long long seed) {
+        auto positive = [](const char* keyword, double v) {
+          if (!std::isfinite(v) || !(v > 0.0)) {
+            throw fp::UsageError(keyword, "expected a number > 0, got " + fp::formatNumber(v, 17));
+          }
+          return v;
+        };
+        fp::GenerateSpec spec;
+        spec.kind = word(kind, "kind", {"sphere-swap", "ring-swap", "lattice", "random"});
+        spec.layout = word(layout, "layout", {"fibonacci", "rings"});
+        spec.countGiven = count.has_value();
+        if (count) {
+          if (*count < 1 || *count > fp::kMostGeneratedObjects) {
+            throw fp::UsageError("count", "expected a whole number in [1, " +
+                                              std::to_string(fp::kMostGeneratedObjects) +
+                                              "], got " + std::to_string(*count));
+          }
+          spec.count = static_cast<int>(*count);
+        }
+        if (sphereRadius) spec.sphereRadius = positive("sphere_radius", *sphereRadius);
+        spec.objectRadius = positive("object_radius", objectRadius);
+        if (range) spec.range = positive("range", *range);
+        spec.spacing = positive("spacing", spacing);
+        if (maxSpeed) spec.maxSpeed = positive("max_speed", *maxSpeed);
+        if (maxAcceleration) spec.maxAcceleration = positive("max_acceleration", *maxAcceleration);
+        spec.seed = seed;
+        py::gil_scoped_release release;
+        fp::Generated made = fp::generateScenario(spec);
+        return PyScenario{std::move(made.scenario), "<generated " + kind + ">"};
+      },
+      py::arg("kind"), py::arg("count"), py::arg("sphere_radius"), py::arg("object_radius"),
+      py::arg("range"), py::arg("layout"), py::arg("spacing"), py::arg("max_speed"),
+      py::arg("max_acceleration"), py::arg("seed"));
+
+  m.def(
+      "sweep",
+      [](const py::object& scenario, const std::vector<std::string>& vary,
+         std::optional<std::string> controller, std::optional<std::string> avoidance,
+         std::optional<std::string> engine, std::optional<int> jobs, const std::string& out,
+         bool plots, bool restart, bool progress) {
+        RunRequest r = request(scenario, controller, avoidance, jobs, 1, "jobs");
+        if (vary.empty()) {
+          throw fp::UsageError("vary", "expected at least one parameter to vary, got none");
+        }
+        std::vector<fp::SweepVariable> vars;
+        for (const std::string& v : vary) vars.push_back(fp::parseVary(v, r.scenario));
+        const fp::StudyGrid grid(std::move(r.scenario), std::move(vars));
+        fp::SweepOptions opt;
+        opt.file = r.file;
+        opt.engine = word(engine, "engine", {"rk4", "bullet"}) == "bullet" ? fp::EngineKind::Bullet
+                                                                           : fp::EngineKind::Rk4;
+        opt.jobs = r.threads;
+        opt.out = out;
+        opt.quiet = !progress;
+        opt.plots = plots;
+        opt.restart = restart;
+        std::atomic<bool> stop{false};
+        opt.stop = &stop;
+        fp::SweepResult res;
+        runReleased(stop, [&] {
+          fp::checkSweep(grid, r.file, opt.jobs);
+          res = fp::runSweep(grid, opt);
+        });
+        py::dict d;
+        d["runs"] = res.runs;
+        d["done"] = res.done;
+        d["resumed"] = res.resumed;
+        d["seconds"] = res.seconds;
+        return d;
+      },
+      py::arg("scenario"), py::arg("vary"), py::arg("controller"), py::arg("avoidance"),
+      py::arg("engine"), py::arg("jobs"), py::arg("out"), py::arg("plots"), py::arg("restart"),
+      py::arg("progress"));
+
+  m.def("report", [](const RunState& s) { return jsonLoads(s.report); });
+  m.attr("version") = FINDPATH_VERSION;
+}
