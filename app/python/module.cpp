@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -193,7 +194,27 @@ std::shared_ptr<RunState> runScenario(RunRequest r, bool progress, const std::st
   runReleased(stop, [&] {
     state->model = std::make_unique<fp::Model>(fp::compileModel(r.scenario, r.file));
     const fp::Model& model = *state->model;
-    fp::checkRun(model, r.options, r.file, fp::MemoryRemedy::SampleEvery);
+    try {
+      fp::checkRun(model, r.options, r.file, fp::MemoryRemedy::SampleEvery);
+    } catch (const fp::MemoryError& e) {
+      // What would fit: the smallest sample_every whose samples take the share findpath uses.
+      const double share = fp::kMemoryShare * e.available();
+      int k = r.options.keepEvery;
+      while (k < std::numeric_limits<int>::max() / 2 && fp::trajectoryBytes(model, k) > share)
+        k *= 2;
+      int lo = std::max(1, k / 2);
+      while (lo < k) {
+        const int mid = lo + (k - lo) / 2;
+        if (fp::trajectoryBytes(model, mid) > share) {
+          lo = mid + 1;
+        } else {
+          k = mid;
+        }
+      }
+      if (fp::trajectoryBytes(model, k) > share) throw;
+      throw e.withExpected(e.expected() + ", or fewer samples kept with sample_every=" +
+                           std::to_string(k) + " or more");
+    }
     fp::ThreadPool pool(r.threads);
     r.options.loop.stop = &stop;
     fp::RunProgress bar(label, model, !progress,
@@ -219,7 +240,8 @@ py::array view(const py::object& owner, const double* data, std::vector<py::ssiz
 }
 
 // which: 0 positions, 1 velocities, 2 controls; samples x objects x 3 over the trajectory's
-// blocks (each sample holds x, v and u of every object in turn).
+// blocks (each sample holds x, v and u in turn, each an n x 3 column-major Points: the x
+// coordinates of every object, then the y, then the z).
 py::array states(const py::object& self, int which) {
   const RunState& s = *self.cast<std::shared_ptr<RunState>>();
   const fp::Trajectory& tr = s.run.trajectory;
@@ -227,7 +249,7 @@ py::array states(const py::object& self, int which) {
   static const double empty = 0.0;
   const double* base = samples > 0 ? tr.position(0).data() : &empty;
   const py::ssize_t d = sizeof(double);
-  return view(self, base + which * 3 * n, {samples, n, 3}, {9 * n * d, 3 * d, d});
+  return view(self, base + which * 3 * n, {samples, n, 3}, {9 * n * d, d, n * d});
 }
 
 py::object jsonLoads(const std::string& text) {

@@ -53,3 +53,9 @@ class ResourceError(Error, MemoryError):
 
 class OutputError(Error, OSError):
     """A file or folder findpath cannot write."""
+
+
+# Shown as findpath.ScenarioError (and so on) in tracebacks, where users meet them.
+for _cls in (Error, ScenarioError, UsageError, ResourceError, OutputError):
+    _cls.__module__ = "findpath"
+del _cls
