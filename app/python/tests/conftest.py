@@ -1,0 +1,41 @@
+"""What the Python tests share: the findpath executable beside the module (FINDPATH_EXE, set by
+CTest) and the repository's scenarios."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+SCENARIOS = ROOT / "assets" / "scenarios"
+
+
+@pytest.fixture(scope="session")
+def exe():
+    path = os.environ.get("FINDPATH_EXE")
+    if not path:
+        pytest.fail("FINDPATH_EXE is not set: run the Python tests through CTest")
+    return path
+
+
+def cli(exe, *args, check=True):
+    """Runs the findpath executable; returns the CompletedProcess."""
+    done = subprocess.run([exe, *map(str, args)], capture_output=True, text=True)
+    if check and done.returncode not in (0, 3):
+        raise AssertionError(f"findpath {' '.join(map(str, args))} gave {done.returncode}: "
+                             f"{done.stderr}")
+    return done
+
+
+def cli_run(exe, command, scenario, out, *extra):
+    """`findpath COMMAND SCENARIO --trajectory npy --out OUT -q --no-plots`: the trajectory
+    (samples x objects x 9), the times, report.json as a dict, and the exit code."""
+    done = cli(exe, command, scenario, "--trajectory", "npy", "--out", out, "-q", "--no-plots",
+               *extra)
+    traj = np.load(pathlib.Path(out) / "trajectory.npy")
+    t = np.load(pathlib.Path(out) / "time.npy")
+    report = json.loads((pathlib.Path(out) / "report.json").read_text())
+    return traj, t, report, done.returncode
