@@ -71,6 +71,32 @@ findpath_test_suite(media_tests media
   SOURCES media/media_test.cpp media/plots_test.cpp
   LIBS findpath::media findpath::io)
 
+# The Python module's tests (pytest, Debian's python3-pytest; app/python/tests), one CTest test a
+# file, labelled python. The top-level CMakeLists leaves the module, and so these, out of a
+# sanitized build (the module cannot be loaded into an uninstrumented python3).
+if(FINDPATH_PYTHON)
+  set(_tests
+    "test_api.py|scenarios load, edit and round-trip, every layout generates, help explains"
+    "test_bits.py|simulate, validate and sweep give the CLI's bits, report.json and rows"
+    "test_errors.py|every error names its file and field with the CLI's message"
+    "test_interrupt.py|Ctrl-C raises KeyboardInterrupt within a fraction of a second"
+    "test_memory.py|a 10,000-object trajectory is viewed, not copied"
+    "test_examples.py|the examples run and draw their figures"
+    "test_install.py|cmake --install and pip install . give an importable package")
+  foreach(t ${_tests})
+    string(REPLACE "|" ";" t "${t}")
+    list(GET t 0 file)
+    list(GET t 1 what)
+    set(name "python: ${what}")
+    add_test(NAME "${name}"
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+        ${PROJECT_SOURCE_DIR}/app/python/tests/${file})
+    set_tests_properties("${name}" PROPERTIES LABELS python TIMEOUT 300
+      ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FINDPATH_EXE=$<TARGET_FILE:findpath>;FINDPATH_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # The scenario fuzzer's target with a plain main: the seeds (every committed scenario, good and
 # bad) and every input the fuzzer ever failed on must pass it.
 add_executable(fuzz_replay fuzz/scenario_fuzzer.cpp fuzz/replay_main.cpp)

@@ -21,27 +21,4 @@ install(TARGETS findpath_python LIBRARY DESTINATION ${FINDPATH_PYTHON_INSTALL_DI
 list(TRANSFORM _package_files PREPEND findpath/)
 install(FILES ${_package_files} DESTINATION ${FINDPATH_PYTHON_INSTALL_DIR}/findpath)
 
-# The tests (pytest, Debian's python3-pytest), one CTest test a file, labelled python. The
-# top-level CMakeLists leaves the module, and so these, out of a sanitized build.
-if(FINDPATH_BUILD_TESTS)
-  set(_tests
-    "api|test_api.py|scenarios load, edit and round-trip, every layout generates, help explains"
-    "bits|test_bits.py|simulate and validate give the CLI's trajectory bits and report.json"
-    "errors|test_errors.py|every error names its file and field with the CLI's message"
-    "interrupt|test_interrupt.py|Ctrl-C raises KeyboardInterrupt within a fraction of a second"
-    "memory|test_memory.py|a 10,000-object trajectory is viewed, not copied"
-    "examples|test_examples.py|the examples run and draw their figures"
-    "install|test_install.py|cmake --install and pip install . give an importable package")
-  foreach(t ${_tests})
-    string(REPLACE "|" ";" t "${t}")
-    list(GET t 1 file)
-    list(GET t 2 what)
-    set(name "python: ${what}")
-    add_test(NAME "${name}"
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-        ${CMAKE_CURRENT_SOURCE_DIR}/tests/${file})
-    set_tests_properties("${name}" PROPERTIES LABELS python TIMEOUT 300
-      ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FINDPATH_EXE=$<TARGET_FILE:findpath>;FINDPATH_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
-  endforeach()
-endif()
+# Its tests: tests/CMakeLists.txt (label python).

@@ -438,6 +438,27 @@ PYBIND11_MODULE(_findpath, m) {
       py::arg("engine"), py::arg("jobs"), py::arg("out"), py::arg("plots"), py::arg("restart"),
       py::arg("progress"));
 
+  // For app/bench/python_bench.py: the seconds of the same pipeline as simulate() run in C++
+  // alone on this thread (load, model, checks, engines, report, verdict), the GIL released.
+  m.def(
+      "_time_pipeline",
+      [](const std::string& file, int threads) {
+        py::gil_scoped_release release;
+        const auto start = std::chrono::steady_clock::now();
+        const fp::Scenario sc = fp::loadScenario(file);
+        const fp::Model model = fp::compileModel(sc, file);
+        fp::EngineOptions eo;
+        eo.keepEvery = 1;
+        fp::checkRun(model, eo, file, fp::MemoryRemedy::SampleEvery);
+        fp::ThreadPool pool(threads);
+        fp::RunResult run = fp::runEngines(model, eo, &pool);
+        run.samples = run.trajectory.samples();
+        const std::string report = fp::runReportJson(model, run, fp::TrajectoryFormat::None);
+        const fp::Verdict verdict = fp::verdictOf(model, run);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      py::arg("file"), py::arg("threads"));
+
   m.def("report", [](const RunState& s) { return jsonLoads(s.report); });
   m.attr("version") = FINDPATH_VERSION;
 }
