@@ -34,6 +34,17 @@ Points fromJson(const nlohmann::json& rows) {
 // Scenarios that reach every branch of the controller: point and solid, uniform parameters and
 // per-pair overrides (including 0, which switches a pair off), few objects (scalar loop) and
 // enough for the 8-wide loop.
+// Random states checked per scenario against automatic differentiation. Under the sanitizers
+// (CI's second pass, built -O1) AutoDiffScalar costs some forty times what it does here: one
+// state per scenario there still runs every scenario's code for memory errors, and the plain
+// build checks them all.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+int statesPer(int states) { return kSanitized ? 1 : states; }
+
 std::vector<Scenario> variedScenarios() {
   std::vector<Scenario> out;
   for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
@@ -153,7 +164,7 @@ TEST_CASE("The paper controller matches eq. (4)-(6) as printed in the vectors",
 
 TEST_CASE("The gradient controller equals minus the autodiff gradient of L",
           "[liapunov][autodiff]") {
-  CHECK(checkAgainstAutodiff(variedScenarios(), 42, 8) == 80);
+  CHECK(checkAgainstAutodiff(variedScenarios(), 42, statesPer(8)) == 10 * statesPer(8));
 }
 
 TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along the paper's",
@@ -257,7 +268,7 @@ std::vector<Scenario> localScenarios() {
 TEST_CASE("The local controller equals minus the autodiff gradient of the local L",
           "[liapunov][local][autodiff]") {
   const std::vector<Scenario> scenarios = localScenarios();
-  CHECK(checkAgainstAutodiff(scenarios, 11, 4) == 4 * 22);
+  CHECK(checkAgainstAutodiff(scenarios, 11, statesPer(4)) == statesPer(4) * 22);
   for (const Scenario& sc : scenarios) {
     // Some pairs in reach, not all (except where nothing is avoided).
     if (sc.beta > 0.0 && sc.objects.size() > 3 && sc.interactionRange > 5.0) {
