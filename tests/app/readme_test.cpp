@@ -38,10 +38,6 @@ namespace {
   X("docs/layout.md")         \
   X("docs/python.md")
 
-// Written on another branch (issue 25's Python module): until it lands, its absence is a
-// warning, and links to it are allowed. Once the file exists it is checked like every page.
-const std::set<std::string> kWrittenElsewhere = {"docs/python.md"};
-
 // How a fenced block is treated, from its info string.
 enum class BlockKind { Shell, Illustration, Long, Other };
 
@@ -393,10 +389,6 @@ std::vector<std::string> brokenLinks(const std::filesystem::path& root, const st
         file.empty() ? std::filesystem::path(page)
                      : (std::filesystem::path(page).parent_path() / file).lexically_normal();
     const std::string where = page + " line " + std::to_string(number) + ": " + target;
-    if (kWrittenElsewhere.count(resolved.generic_string()) &&
-        !std::filesystem::exists(root / resolved)) {
-      continue;
-    }
     if (!std::filesystem::exists(root / resolved)) {
       broken.push_back(where + ": " + resolved.generic_string() + " does not exist");
       continue;
@@ -418,11 +410,6 @@ void checkLinks(const std::string& page) {
 }
 
 void checkPage(const std::string& page) {
-  if (kWrittenElsewhere.count(page) && !std::filesystem::exists(sourceDir() / page)) {
-    WARN(page << " is written on another branch, and is not here yet");
-    SUCCEED();
-    return;
-  }
   REQUIRE(std::filesystem::is_regular_file(sourceDir() / page));
   checkLinks(page);
   runPageCommands(page, 0);
@@ -460,7 +447,7 @@ TEST_CASE("Every page of docs/ is one the docs test checks", "[cli][readme][docs
     INFO(page << " has no test case: add it to FINDPATH_DOC_PAGES in tests/app/readme_test.cpp");
     CHECK(known.count(page) == 1);
   }
-  CHECK(pages >= known.size() - kWrittenElsewhere.size());
+  CHECK(pages >= known.size());
 }
 
 TEST_CASE("The docs test finds a broken link, a misspelt marker and a block without its note",
