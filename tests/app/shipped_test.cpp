@@ -14,7 +14,24 @@ struct Verdict {
   int simulate;  // exit code: 0 no contact and all home, 1 contact or failure, 3 not all home
   int validate;  // the same under Bullet; -1: not run here (too long for the suite), see why
   const char* why;
+  bool swarm = false;  // hundreds of objects or more
 };
+
+// Under the sanitizers (CI's second pass) the swarms took 16 minutes of the pass's 17 and run no
+// code the small scenarios and the swarm tests do not: there they are left to the plain build.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
+bool runHere(const std::string& name, const Verdict& v) {
+  if (kSanitized && v.swarm) {
+    WARN(name << ": a swarm, left to the plain build under the sanitizers");
+    return false;
+  }
+  return true;
+}
 
 const std::map<std::string, Verdict>& table() {
   static const std::map<std::string, Verdict> t = {
@@ -23,10 +40,11 @@ const std::map<std::string, Verdict>& table() {
       {"example2", {0, 0, ""}},
       // The paper's admitted failure (section VIII): released head-on, both stall.
       {"head-on", {3, 3, ""}},
-      {"lattice1000", {0, -1, "validate takes 30 s; simulate covers its verdict"}},
-      {"sphere-swap-800", {0, 0, ""}},
+      {"lattice1000", {0, -1, "validate takes 30 s; simulate covers its verdict", true}},
+      {"sphere-swap-800", {0, 0, "", true}},
       // RVO2-3D's rings under its limits (speed and acceleration 2): see the test below.
-      {"sphere-swap-limited", {0, -1, "validate takes 20 s; bullet_test checks limits in Bullet"}},
+      {"sphere-swap-limited",
+       {0, -1, "validate takes 20 s; bullet_test checks limits in Bullet", true}},
       {"warehouse", {0, 0, ""}},
       {"window", {0, 0, ""}},
   };
@@ -60,12 +78,14 @@ TEST_CASE("Every shipped scenario has a documented verdict", "[cli][shipped]") {
 }
 
 TEST_CASE("Every shipped scenario simulates to its documented verdict", "[cli][shipped]") {
-  for (const auto& [name, v] : table()) check(name, "simulate", v.simulate);
+  for (const auto& [name, v] : table()) {
+    if (runHere(name, v)) check(name, "simulate", v.simulate);
+  }
 }
 
 TEST_CASE("Every shipped scenario validates to its documented verdict", "[cli][shipped]") {
   for (const auto& [name, v] : table()) {
-    if (v.validate >= 0) check(name, "validate", v.validate);
+    if (v.validate >= 0 && runHere(name, v)) check(name, "validate", v.validate);
   }
 }
 
