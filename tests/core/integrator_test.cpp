@@ -8,37 +8,16 @@
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "oscillator.hpp"
 #include "support.hpp"
 
 using namespace findpath;
 
 namespace {
 
-// One object, nothing to avoid: the damped oscillator x'' + k x' + (x - p) = 0 (as rk4_test),
-// integrated adaptively on a grid of `step`.
+// The oscillator of oscillator.hpp, over 4.0 s, integrated adaptively on a grid of `step`.
 Scenario oscillator(double step) {
-  Scenario sc;
-  sc.name = "oscillator";
-  sc.duration = 4.0;
-  sc.step = step;
-  sc.integrator = IntegratorKind::Adaptive;
-  ObjectSpec o;
-  o.name = "A1";
-  o.position = Eigen::Vector3d(3.0, -1.0, 2.0);
-  o.velocity = Eigen::Vector3d(0.5, 1.0, -2.0);
-  o.radius = 1.0;
-  o.target = {"T1", Eigen::Vector3d(1.0, 1.0, 1.0), 0.5};
-  o.convergence = Eigen::Vector3d::Constant(0.5);
-  sc.objects.push_back(o);
-  return sc;
-}
-
-Eigen::Vector3d exact(const Scenario& sc, double t) {
-  const ObjectSpec& o = sc.objects[0];
-  const double k = 0.5, w = std::sqrt(1.0 - k * k / 4.0);
-  const Eigen::Vector3d a = o.position - o.target.center;
-  const Eigen::Vector3d b = (o.velocity + 0.5 * k * a) / w;
-  return o.target.center + std::exp(-0.5 * k * t) * (a * std::cos(w * t) + b * std::sin(w * t));
+  return test::oscillator(step, 4.0, IntegratorKind::Adaptive);
 }
 
 // The whole run: its end and what the integrator did.
@@ -70,7 +49,7 @@ TEST_CASE("Dormand-Prince's error falls about 32x per halving of the step", "[in
     CHECK(r.stats.steps == std::lround(sc.duration / h));
     CHECK(r.stats.rejectedForError + r.stats.rejectedForCertificate == 0);
     errors.push_back((r.trajectory.position(r.trajectory.samples() - 1).row(0).transpose() -
-                      exact(sc, sc.duration))
+                      test::oscillatorExact(sc, sc.duration))
                          .norm());
   }
   for (size_t k = 1; k < errors.size(); ++k) {
@@ -90,7 +69,8 @@ TEST_CASE("A grid step too long for the tolerance is split: steps rejected for t
   CHECK(r.stats.steps > 4);
   CHECK(r.stats.smallestStep < 1.0);
   // Within the tolerance of the exact solution all the same.
-  CHECK((r.trajectory.position(4).row(0).transpose() - exact(sc, 4.0)).norm() < 1e-4);
+  CHECK((r.trajectory.position(4).row(0).transpose() - test::oscillatorExact(sc, 4.0)).norm() <
+        1e-4);
 }
 
 TEST_CASE("Steps on which L would rise are rejected by the certificate's guard, and L never rises",

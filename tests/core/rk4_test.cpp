@@ -6,36 +6,16 @@
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "oscillator.hpp"
 #include "support.hpp"
 
 using namespace findpath;
 
 namespace {
 
-// One object, nothing to avoid (alpha = beta = 0): u = -(x - p) - k r, a damped oscillator
-// x'' + k x' + (x - p) = 0 with the closed form p + e^{-kt/2} (A cos wt + B sin wt).
+// The oscillator of oscillator.hpp, over 10.0 s.
 Scenario oscillator(double step) {
-  Scenario sc;
-  sc.name = "oscillator";
-  sc.duration = 10.0;
-  sc.step = step;
-  ObjectSpec o;
-  o.name = "A1";
-  o.position = Eigen::Vector3d(3.0, -1.0, 2.0);
-  o.velocity = Eigen::Vector3d(0.5, 1.0, -2.0);
-  o.radius = 1.0;
-  o.target = {"T1", Eigen::Vector3d(1.0, 1.0, 1.0), 0.5};
-  o.convergence = Eigen::Vector3d(0.5, 0.5, 0.5);
-  sc.objects.push_back(o);
-  return sc;
-}
-
-Eigen::Vector3d oscillatorExact(const Scenario& sc, double t) {
-  const ObjectSpec& o = sc.objects[0];
-  const double k = 0.5, w = std::sqrt(1.0 - k * k / 4.0);
-  const Eigen::Vector3d a = o.position - o.target.center;
-  const Eigen::Vector3d b = (o.velocity + 0.5 * k * a) / w;
-  return o.target.center + std::exp(-0.5 * k * t) * (a * std::cos(w * t) + b * std::sin(w * t));
+  return test::oscillator(step, 10.0);
 }
 
 }  // namespace
@@ -48,7 +28,8 @@ TEST_CASE("RK4's error falls about 16x per halving of the step", "[rk4][order]")
     REQUIRE(tr.failure.empty());
     REQUIRE(tr.time.back() == 10.0);
     errors.push_back(
-        (tr.position(tr.samples() - 1).row(0).transpose() - oscillatorExact(sc, 10.0)).norm());
+        (tr.position(tr.samples() - 1).row(0).transpose() - test::oscillatorExact(sc, 10.0))
+            .norm());
   }
   for (size_t k = 1; k < errors.size(); ++k) {
     const double ratio = errors[k - 1] / errors[k];
