@@ -83,6 +83,9 @@ if(FINDPATH_PYTHON)
     "test_memory.py|a 10,000-object trajectory is viewed, not copied"
     "test_examples.py|the examples run and draw their figures"
     "test_install.py|cmake --install and pip install . give an importable package")
+  if(FINDPATH_BUILD_GL_TESTS)
+    list(APPEND _tests "test_render.py|render writes the CLI's frames, poster and run files")
+  endif()
   foreach(t ${_tests})
     string(REPLACE "|" ";" t "${t}")
     list(GET t 0 file)

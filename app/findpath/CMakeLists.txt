@@ -7,13 +7,13 @@ pkg_check_modules(NLopt REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 # (ranks.cpp, a sweep's MPI ranks, is each front end's own: MPI in the executable where found,
 # one process in the Python module.)
 add_library(findpath_pipeline STATIC cli.cpp pipeline.cpp progress.cpp verdict.cpp generate.cpp
-  study.cpp sweep.cpp)
+  study.cpp sweep.cpp render.cpp)
 target_include_directories(findpath_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(findpath_pipeline PUBLIC findpath::core findpath::io findpath::physics
   findpath::render findpath::platform findpath::media CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE findpath_flags)
 target_compile_definitions(findpath_pipeline PUBLIC FINDPATH_VERSION="${PROJECT_VERSION}")
-add_executable(findpath main.cpp simulate.cpp validate.cpp render.cpp ranks.cpp merge.cpp tune.cpp)
+add_executable(findpath main.cpp simulate.cpp validate.cpp ranks.cpp merge.cpp tune.cpp)
 target_link_libraries(findpath PRIVATE findpath_pipeline PkgConfig::NLopt findpath_flags)
 # MPI (mpirun -np K findpath sweep ...): built where CMake finds it.
 set(MPI_CXX_SKIP_MPICXX ON)

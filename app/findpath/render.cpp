@@ -14,20 +14,20 @@
 #include "findpath/render/scene_builder.hpp"
 #include "pipeline.hpp"
 #include "progress.hpp"
+#include "render.hpp"
 #include "verdict.hpp"
 
 namespace findpath {
 
 namespace {
 
-struct RenderArgs {
-  RunOptions run;
-  std::string engine = "bullet", camera = "iso", gl = "osmesa", labels = "auto";
-  std::string trajectory = "auto";
-  int width = 1280, height = 720;
-  double fps = 30.0, physicsStep = 0.0;
-  bool noFrames = false, noVideo = false, ghost = false;
-};
+Verdict interrupted() {
+  Verdict v;
+  v.line = "interrupted";
+  v.code = kExitInterrupted;
+  v.outcome = "interrupted";
+  return v;
+}
 
 // Bytes the pictures take while a render runs: the 4x multisampled colour and depth buffers,
 // the resolved image, its read-back copy, the frames queued for PNG and video, a PNG being
@@ -37,9 +37,11 @@ double imageBytes(int width, int height) {
   return pixels * (4 * (4 + 4) + 4 + 3 + 3 * 2 * queuedFrames(width, height) + 3);
 }
 
-int render(const RenderArgs& a) {
+}  // namespace
+
+Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<bool>* stop) {
   const auto start = std::chrono::steady_clock::now();
-  const Scenario sc = loadScenarioWith(a.run);
+  const Scenario sc = given ? *given : loadScenarioWith(a.run);
   const std::string& file = a.run.scenario;
   const Model model = compileModel(sc, file);
   EngineOptions eo;
@@ -81,8 +83,9 @@ int render(const RenderArgs& a) {
   ThreadPool pool(a.run.threads);
   // Ctrl-C or SIGTERM: during the run, the step under way ends it; during the drawing, the frame
   // under way; what was made so far is kept whole.
-  catchStopSignals();
-  eo.loop.stop = &stopFlag();
+  if (!stop) catchStopSignals();
+  const std::atomic<bool>& stopping = stop ? *stop : stopFlag();
+  eo.loop.stop = &stopping;
   RunProgress running("render: the run", model, a.run.quiet,
                       eo.engine == EngineKind::Bullet
                           ? "a larger --physics-step, --engine rk4, or max_speed and "
@@ -95,7 +98,7 @@ int render(const RenderArgs& a) {
     std::cerr << "findpath: render interrupted during the run, at t = " << formatNumber(run.end)
               << " s of " << formatNumber(model.duration())
               << " s; no frames were drawn; the run's files hold it up to then\n";
-    return kExitInterrupted;
+    return interrupted();
   }
   const bool bullet = eo.engine == EngineKind::Bullet;
   SceneStyle style;
@@ -136,7 +139,7 @@ int render(const RenderArgs& a) {
   int drawn = 0;
   {
     FramePipeline pipeline(po);
-    for (int k = 0; k < count && !stopFlag(); ++k, ++drawn) {
+    for (int k = 0; k < count && !stopping; ++k, ++drawn) {
       const double t = k / a.fps;
       const auto t0 = std::chrono::steady_clock::now();
       renderer.draw(scene.frame(t, scene.camera(a.camera, t, aspect)));
@@ -148,11 +151,11 @@ int render(const RenderArgs& a) {
     pipeline.finish();
   }
   progress.finish();
-  if (stopFlag()) {
+  if (stopping) {
     writeRunFiles(dir, model, run, format, true);
     std::cerr << "findpath: render interrupted after " << drawn << " of " << count
               << " frames; the video and the frames hold those\n";
-    return kExitInterrupted;
+    return interrupted();
   }
   renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
   const std::filesystem::path poster = dir / (sc.name + ".png");
@@ -178,7 +181,13 @@ int render(const RenderArgs& a) {
     std::cout << "\n";
   }
   // The verdict validate (or simulate, under --engine rk4) would give this run.
-  return verdict.code;
+  return verdict;
+}
+
+namespace {
+
+int render(const RenderArgs& a) {
+  return renderRun(a, nullptr, nullptr).code;
 }
 
 }  // namespace

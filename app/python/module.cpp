@@ -30,6 +30,7 @@
 #include "generate.hpp"
 #include "pipeline.hpp"
 #include "progress.hpp"
+#include "render.hpp"
 #include "study.hpp"
 #include "sweep.hpp"
 #include "verdict.hpp"
@@ -436,6 +437,66 @@ PYBIND11_MODULE(_findpath, m) {
       },
       py::arg("scenario"), py::arg("vary"), py::arg("controller"), py::arg("avoidance"),
       py::arg("engine"), py::arg("jobs"), py::arg("out"), py::arg("plots"), py::arg("restart"),
+      py::arg("progress"));
+
+  m.def(
+      "render",
+      [](const py::object& scenario, std::optional<std::string> controller,
+         std::optional<std::string> avoidance, std::optional<int> threads, const std::string& out,
+         std::optional<std::string> engine, const std::string& camera, int width, int height,
+         double fps, std::optional<double> physicsStep, bool frames, bool video, bool ghost,
+         std::optional<std::string> labels, std::optional<std::string> gl,
+         std::optional<std::string> trajectory, bool plots, bool progress) {
+        RunRequest r = request(scenario, controller, avoidance, threads, 1);
+        fp::RenderArgs a;
+        a.run.scenario = r.file;
+        a.run.out = out;
+        a.run.threads = r.threads;
+        a.run.quiet = !progress;
+        a.run.noPlots = !plots;
+        a.engine = word(engine, "engine", {"bullet", "rk4"});
+        a.camera = camera;
+        a.gl = word(gl, "gl", {"osmesa", "egl"});
+        a.labels = word(labels, "labels", {"auto", "all", "objects", "none"});
+        a.trajectory = word(trajectory, "trajectory", {"auto", "csv", "npy", "none"});
+        for (auto [keyword, pixels] : {std::pair{"width", width}, std::pair{"height", height}}) {
+          if (pixels < 16 || pixels > 8192) {
+            throw fp::UsageError(
+                keyword, "expected a whole number in [16, 8192], got " + std::to_string(pixels));
+          }
+        }
+        a.width = width;
+        a.height = height;
+        if (!(fps >= 1.0 && fps <= 240.0)) {
+          throw fp::UsageError("fps",
+                               "expected a number in [1, 240], got " + fp::formatNumber(fps, 17));
+        }
+        a.fps = fps;
+        if (physicsStep) {
+          if (!std::isfinite(*physicsStep) || !(*physicsStep > 0.0)) {
+            throw fp::UsageError(
+                "physics_step", "expected a number > 0, got " + fp::formatNumber(*physicsStep, 17));
+          }
+          a.physicsStep = *physicsStep;
+        }
+        a.noFrames = !frames;
+        a.noVideo = !video;
+        a.ghost = ghost;
+        std::atomic<bool> stop{false};
+        fp::Verdict verdict;
+        runReleased(stop, [&] { verdict = fp::renderRun(a, &r.scenario, &stop); });
+        py::dict d;
+        d["out"] = fp::outputDir(out, r.scenario.name).string();
+        d["name"] = r.scenario.name;
+        d["verdict"] = verdict.outcome;
+        d["verdict_line"] = verdict.line;
+        d["exit_code"] = verdict.code;
+        return d;
+      },
+      py::arg("scenario"), py::arg("controller"), py::arg("avoidance"), py::arg("threads"),
+      py::arg("out"), py::arg("engine"), py::arg("camera"), py::arg("width"), py::arg("height"),
+      py::arg("fps"), py::arg("physics_step"), py::arg("frames"), py::arg("video"),
+      py::arg("ghost"), py::arg("labels"), py::arg("gl"), py::arg("trajectory"), py::arg("plots"),
       py::arg("progress"));
 
   // For app/bench/python_bench.py: the seconds of the same pipeline as simulate() run in C++

@@ -30,7 +30,8 @@ __version__ = _findpath.version
 
 __all__ = [
     "Error", "OutputError", "ResourceError", "ScenarioError", "UsageError",
-    "Scenario", "Run", "load", "simulate", "validate", "sweep", "read_table", "generate",
+    "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",
+    "generate",
 ]
 
 
@@ -320,6 +321,56 @@ def validate(scenario, *, controller=None, avoidance=None, threads=None, sample_
                                   avoidance=avoidance, threads=threads,
                                   sample_every=sample_every, physics_step=physics_step,
                                   contact_response=contact_response, progress=progress))
+
+
+def render(scenario, *, out=None, engine="bullet", camera="iso", width=1280, height=720,
+           fps=30.0, physics_step=None, frames=True, video=True, ghost=False, labels="auto",
+           gl="osmesa", trajectory="auto", plots=True, controller=None, avoidance=None,
+           threads=None, progress=False):
+    """A run drawn off-screen (OSMesa or EGL, no display), as ``findpath render``: PNG frames,
+    an H.264 video and a poster of the whole paths, beside the run's files and page.
+
+    Args:
+        scenario: a Scenario or the path of a scenario file.
+        out: the folder (default: renders/<scenario name>/, as the CLI's).
+        engine: "bullet" (default: contacts drawn as they happen) or "rk4".
+        camera: "iso" (default), "top", "front", "side", "orbit", or a view the scenario
+            defines.
+        width, height: pixels, even, 16 to 8192 (default 1280 x 720).
+        fps: frames per second of simulated time, 1 to 240 (default 30).
+        physics_step: Bullet's substep (see validate()).
+        frames, video: write the PNG frames (OUT/frames/) and the video (OUT/NAME.mp4).
+        ghost: draw each whole path faintly from the start.
+        labels: "auto", "all", "objects" or "none".
+        gl: "osmesa" (default) or "egl".
+        trajectory: how the run's samples are written, as --trajectory: "auto", "csv", "npy"
+            or "none".
+        plots: write plots/ and index.html (they need gnuplot).
+        controller, avoidance, threads, progress: as for simulate().
+
+    Returns a dict: ``out`` (the folder), ``poster``, ``video`` and ``frames`` (paths, or None
+    where not made), ``report`` (the folder's report.json), ``verdict``, ``verdict_line`` and
+    ``exit_code`` (as the CLI's). Ctrl-C ends the run after the step under way, or the drawing
+    after the frame under way; what was made is kept whole (report.json says "interrupted")
+    and KeyboardInterrupt is raised.
+    """
+    d = _findpath.render(_native_scenario(scenario), controller, avoidance, threads,
+                         "" if out is None else _os.fspath(out), engine, camera, width, height,
+                         float(fps), physics_step, frames, video, ghost, labels, gl, trajectory,
+                         plots, progress)
+    folder = d["out"]
+    with open(_os.path.join(folder, "report.json"), encoding="utf-8") as f:
+        report = _json.load(f)
+    return {
+        "out": folder,
+        "poster": _os.path.join(folder, d["name"] + ".png"),
+        "video": _os.path.join(folder, d["name"] + ".mp4") if video else None,
+        "frames": _os.path.join(folder, "frames") if frames else None,
+        "report": report,
+        "verdict": d["verdict"],
+        "verdict_line": d["verdict_line"],
+        "exit_code": d["exit_code"],
+    }
 
 
 _BOOL_COLUMNS = {"collision_free", "liapunov_monotone", "completed", "all_arrived"}
