@@ -113,6 +113,16 @@ std::string word(const std::optional<std::string>& value, const char* keyword,
   throw fp::UsageError(keyword, "expected " + list + ", got \"" + *value + "\"");
 }
 
+// Bullet's substep as --physics-step takes it: > 0 (None: 0, automatic).
+double physicsStepOf(std::optional<double> step) {
+  if (!step) return 0.0;
+  if (!std::isfinite(*step) || !(*step > 0.0)) {
+    throw fp::UsageError("physics_step",
+                         "expected a number > 0, got " + fp::formatNumber(*step, 17));
+  }
+  return *step;
+}
+
 // A run's inputs, checked as the CLI's validators check the options.
 struct RunRequest {
   fp::Scenario scenario;
@@ -344,13 +354,7 @@ PYBIND11_MODULE(_findpath, m) {
          std::optional<double> physicsStep, bool contactResponse, bool progress) {
         RunRequest r = request(scenario, controller, avoidance, threads, sampleEvery);
         r.options.engine = fp::EngineKind::Bullet;
-        if (physicsStep) {
-          if (!std::isfinite(*physicsStep) || !(*physicsStep > 0.0)) {
-            throw fp::UsageError(
-                "physics_step", "expected a number > 0, got " + fp::formatNumber(*physicsStep, 17));
-          }
-          r.options.physicsStep = *physicsStep;
-        }
+        r.options.physicsStep = physicsStepOf(physicsStep);
         r.options.contactResponse = contactResponse;
         const std::string label = "validate " + r.scenario.name;
         return runScenario(std::move(r), progress, label);
@@ -472,13 +476,7 @@ PYBIND11_MODULE(_findpath, m) {
                                "expected a number in [1, 240], got " + fp::formatNumber(fps, 17));
         }
         a.fps = fps;
-        if (physicsStep) {
-          if (!std::isfinite(*physicsStep) || !(*physicsStep > 0.0)) {
-            throw fp::UsageError(
-                "physics_step", "expected a number > 0, got " + fp::formatNumber(*physicsStep, 17));
-          }
-          a.physicsStep = *physicsStep;
-        }
+        a.physicsStep = physicsStepOf(physicsStep);
         a.noFrames = !frames;
         a.noVideo = !video;
         a.ghost = ghost;
