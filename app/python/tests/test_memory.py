@@ -15,16 +15,16 @@ def rss():
 
 def test_a_10000_object_trajectory_is_viewed_not_copied():
     d = findpath.generate.sphere_swap(10000).to_dict()
-    d["duration"] = 30 * d["step"]
+    d["duration"] = 12 * d["step"]
     run = findpath.simulate(findpath.Scenario.from_dict(d))
     samples, n = len(run.t), 10000
-    assert n == len(run.names) and samples >= 31
+    assert n == len(run.names) and samples == 13
     size = samples * n * 9 * 8  # x, v and u of every sample
     before = rss()
     native = run._native
     x, v, u, t = native.x, native.v, native.u, native.t
     after = rss()
-    # A copy of x, v and u would add `size` bytes (about 22 MB here); the views add none.
+    # A copy of x, v and u would add `size` bytes (9.4 MB here); the views add none.
     assert after - before < size / 20, (after - before, size)
     for a in (x, v, u):
         assert a.shape == (samples, n, 3) and a.dtype == np.float64
