@@ -30,6 +30,7 @@
 #include "generate.hpp"
 #include "pipeline.hpp"
 #include "progress.hpp"
+#include "render.hpp"
 #include "study.hpp"
 #include "sweep.hpp"
 #include "verdict.hpp"
@@ -110,6 +111,16 @@ std::string word(const std::optional<std::string>& value, const char* keyword,
     ++k;
   }
   throw fp::UsageError(keyword, "expected " + list + ", got \"" + *value + "\"");
+}
+
+// Bullet's substep as --physics-step takes it: > 0 (None: 0, automatic).
+double physicsStepOf(std::optional<double> step) {
+  if (!step) return 0.0;
+  if (!std::isfinite(*step) || !(*step > 0.0)) {
+    throw fp::UsageError("physics_step",
+                         "expected a number > 0, got " + fp::formatNumber(*step, 17));
+  }
+  return *step;
 }
 
 // A run's inputs, checked as the CLI's validators check the options.
@@ -343,13 +354,7 @@ PYBIND11_MODULE(_findpath, m) {
          std::optional<double> physicsStep, bool contactResponse, bool progress) {
         RunRequest r = request(scenario, controller, avoidance, threads, sampleEvery);
         r.options.engine = fp::EngineKind::Bullet;
-        if (physicsStep) {
-          if (!std::isfinite(*physicsStep) || !(*physicsStep > 0.0)) {
-            throw fp::UsageError(
-                "physics_step", "expected a number > 0, got " + fp::formatNumber(*physicsStep, 17));
-          }
-          r.options.physicsStep = *physicsStep;
-        }
+        r.options.physicsStep = physicsStepOf(physicsStep);
         r.options.contactResponse = contactResponse;
         const std::string label = "validate " + r.scenario.name;
         return runScenario(std::move(r), progress, label);
@@ -436,6 +441,60 @@ PYBIND11_MODULE(_findpath, m) {
       },
       py::arg("scenario"), py::arg("vary"), py::arg("controller"), py::arg("avoidance"),
       py::arg("engine"), py::arg("jobs"), py::arg("out"), py::arg("plots"), py::arg("restart"),
+      py::arg("progress"));
+
+  m.def(
+      "render",
+      [](const py::object& scenario, std::optional<std::string> controller,
+         std::optional<std::string> avoidance, std::optional<int> threads, const std::string& out,
+         std::optional<std::string> engine, const std::string& camera, int width, int height,
+         double fps, std::optional<double> physicsStep, bool frames, bool video, bool ghost,
+         std::optional<std::string> labels, std::optional<std::string> gl,
+         std::optional<std::string> trajectory, bool plots, bool progress) {
+        RunRequest r = request(scenario, controller, avoidance, threads, 1);
+        fp::RenderArgs a;
+        a.run.scenario = r.file;
+        a.run.out = out;
+        a.run.threads = r.threads;
+        a.run.quiet = !progress;
+        a.run.noPlots = !plots;
+        a.engine = word(engine, "engine", {"bullet", "rk4"});
+        a.camera = camera;
+        a.gl = word(gl, "gl", {"osmesa", "egl"});
+        a.labels = word(labels, "labels", {"auto", "all", "objects", "none"});
+        a.trajectory = word(trajectory, "trajectory", {"auto", "csv", "npy", "none"});
+        for (auto [keyword, pixels] : {std::pair{"width", width}, std::pair{"height", height}}) {
+          if (pixels < 16 || pixels > 8192) {
+            throw fp::UsageError(
+                keyword, "expected a whole number in [16, 8192], got " + std::to_string(pixels));
+          }
+        }
+        a.width = width;
+        a.height = height;
+        if (!(fps >= 1.0 && fps <= 240.0)) {
+          throw fp::UsageError("fps",
+                               "expected a number in [1, 240], got " + fp::formatNumber(fps, 17));
+        }
+        a.fps = fps;
+        a.physicsStep = physicsStepOf(physicsStep);
+        a.noFrames = !frames;
+        a.noVideo = !video;
+        a.ghost = ghost;
+        std::atomic<bool> stop{false};
+        fp::Verdict verdict;
+        runReleased(stop, [&] { verdict = fp::renderRun(a, &r.scenario, &stop); });
+        py::dict d;
+        d["out"] = fp::outputDir(out, r.scenario.name).string();
+        d["name"] = r.scenario.name;
+        d["verdict"] = verdict.outcome;
+        d["verdict_line"] = verdict.line;
+        d["exit_code"] = verdict.code;
+        return d;
+      },
+      py::arg("scenario"), py::arg("controller"), py::arg("avoidance"), py::arg("threads"),
+      py::arg("out"), py::arg("engine"), py::arg("camera"), py::arg("width"), py::arg("height"),
+      py::arg("fps"), py::arg("physics_step"), py::arg("frames"), py::arg("video"),
+      py::arg("ghost"), py::arg("labels"), py::arg("gl"), py::arg("trajectory"), py::arg("plots"),
       py::arg("progress"));
 
   // For app/bench/python_bench.py: the seconds of the same pipeline as simulate() run in C++
