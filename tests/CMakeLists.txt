@@ -82,7 +82,8 @@ if(FINDPATH_PYTHON)
     "test_interrupt.py|Ctrl-C raises KeyboardInterrupt within a fraction of a second"
     "test_memory.py|a 10,000-object trajectory is viewed, not copied"
     "test_examples.py|the examples run and draw their figures"
-    "test_install.py|cmake --install and pip install . give an importable package")
+    "test_install.py|cmake --install and pip install . give an importable package"
+    "test_tune.py|tune searches as the CLI does, refuses what it refuses, and stops on Ctrl-C")
   if(FINDPATH_BUILD_GL_TESTS)
     list(APPEND _tests "test_render.py|render writes the CLI's frames, poster and run files")
   endif()

@@ -36,6 +36,7 @@
 #include "progress.hpp"
 #include "ranks.hpp"
 #include "study.hpp"
+#include "tune.hpp"
 #include "verdict.hpp"
 
 namespace findpath {
@@ -49,12 +50,12 @@ struct Interval {
   double lo = 0.0, hi = 0.0;
 };
 
-const std::vector<std::string> kObjectives = {"max_time_to_target", "makespan",  "flowtime",
+const std::vector<std::string> kObjectives = {"max_time_to_target", "makespan",    "flowtime",
                                               "total_path_length",  "max_control", "max_speed",
                                               "max_acceleration"};
 const std::vector<std::string> kMetrics = {
-    "max_time_to_target", "makespan",         "flowtime",            "total_path_length",
-    "max_control",        "max_speed",        "max_acceleration",    "min_clearance_solid",
+    "max_time_to_target", "makespan",  "flowtime",         "total_path_length",
+    "max_control",        "max_speed", "max_acceleration", "min_clearance_solid",
     "min_clearance_point"};
 
 struct Constraint {
@@ -187,16 +188,6 @@ bool better(const Evaluation& a, const Evaluation& b) {
     return a.totalViolation < b.totalViolation;
   return a.objective < b.objective;
 }
-
-struct TuneArgs {
-  RunOptions run;
-  std::vector<std::string> vary, require;
-  std::string minimize = "max_time_to_target";
-  std::string engine = "rk4";
-  long long budget = 40;
-  unsigned long long seed = 1;
-  int jobs = 0;
-};
 
 class Tuner {
  public:
@@ -343,7 +334,8 @@ void runParallel(size_t count, int jobs, const std::atomic<bool>& stop,
   };
   {
     std::vector<std::jthread> pool;
-    for (int j = 1; j < std::min<int>(jobs, static_cast<int>(count)); ++j) pool.emplace_back(worker);
+    for (int j = 1; j < std::min<int>(jobs, static_cast<int>(count)); ++j)
+      pool.emplace_back(worker);
     worker();
   }
   if (failure) std::rethrow_exception(failure);
@@ -364,18 +356,19 @@ void requireStartableBox(const Tuner& tuner, const Scenario& base, const TuneArg
       checkScenarioRanges(sc, "");
       Model check(sc);
     } catch (const ScenarioError& e) {
-      throw UsageError(
-          "--vary", "the run at " +
-                        describe(tuner, Evaluation{"", tuner.toValues(unit), {}, 0.0, {}, 0.0}) +
-                        " cannot start: " + e.inFile(a.run.scenario).what());
+      throw UsageError("--vary",
+                       "the run at " +
+                           describe(tuner, Evaluation{"", tuner.toValues(unit), {}, 0.0, {}, 0.0}) +
+                           " cannot start: " + e.inFile(a.run.scenario).what());
     }
   }
 }
 
 // 1a. The design, in the unit cube: the scenario's own values (where a parameter is one number,
 // else the box's middle), then a Latin hypercube of the rest.
-std::vector<std::vector<double>> designPoints(const Scenario& base, const std::vector<Interval>& box,
-                                              long long count, unsigned long long seed) {
+std::vector<std::vector<double>> designPoints(const Scenario& base,
+                                              const std::vector<Interval>& box, long long count,
+                                              unsigned long long seed) {
   std::vector<std::vector<double>> design;
   std::vector<double> own(box.size());
   for (size_t q = 0; q < box.size(); ++q) {
@@ -479,14 +472,8 @@ std::vector<Evaluation> restartSearches(const Tuner& tuner, const Designed& desi
         std::vector<double> start;  // the design point it starts from, and its evaluation
         const Evaluation* started;
       };
-      Context ctx{&tuner,
-                  &searched[r],
-                  "restart " + std::to_string(r + 1),
-                  scale,
-                  &stop,
-                  &tally,
-                  design[designed.point[order[r]]],
-                  &all[order[r]]};
+      Context ctx{&tuner, &searched[r], "restart " + std::to_string(r + 1), scale,
+                  &stop,  &tally,       design[designed.point[order[r]]],   &all[order[r]]};
       opt.set_min_objective(
           [](const std::vector<double>& x, std::vector<double>&, void* data) {
             auto& c = *static_cast<Context*>(data);
@@ -525,8 +512,8 @@ std::vector<Evaluation> restartSearches(const Tuner& tuner, const Designed& desi
 void writeObjectivePlot(const std::filesystem::path& dir, const std::string& scenarioName,
                         const std::string& objective, const std::vector<Evaluation>& all) {
   const std::string label = objectiveLabel(objective);
-  PlotSpec spec{"objective", scenarioName + ": " + label + " of each evaluation", "evaluation", {},
-                900, 540};
+  PlotSpec spec{
+      "objective", scenarioName + ": " + label + " of each evaluation", "evaluation", {}, 900, 540};
   PlotPanel panel(label);
   PlotSeries ok{"feasible", "#2a7f3f", {}, {}, false, false, false, true};
   PlotSeries no{"infeasible", "#c0392b", {}, {}, false, false, false, true};
@@ -668,9 +655,9 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
   return best.feasible() ? kExitOk : kExitFailed;
 }
 
-int tune(const TuneArgs& a) {
+int tune(const TuneArgs& a, const Scenario* given, const std::atomic<bool>* stopGiven) {
   const auto start = std::chrono::steady_clock::now();
-  const Scenario base = loadScenarioWith(a.run);
+  const Scenario base = given ? *given : loadScenarioWith(a.run);
   std::vector<Interval> box;
   for (const std::string& v : a.vary) {
     box.push_back(parseInterval(v, base));
@@ -691,12 +678,12 @@ int tune(const TuneArgs& a) {
   const Tuner tuner(base, box, constraints, a.minimize, engine, a.run.scenario);
   requireStartableBox(tuner, base, a);
   const std::filesystem::path dir = outputDir(a.run.out, base.name, "-tune");
-  catchStopSignals();
+  if (!stopGiven) catchStopSignals();
   // Under mpirun or srun: rank 0 hands the design's runs to the other ranks as they ask (the
   // restarts, each a chain of single runs, stay on rank 0's threads) and writes everything.
   Ranks ranks;
   if (ranks.rank() == 0) prepareOutputDir(dir);
-  const std::atomic<bool>& stop = stopFlag();
+  const std::atomic<bool>& stop = stopGiven ? *stopGiven : stopFlag();
   const int jobs = std::max(1, resolveThreads(a.jobs));
 
   const long long designCount = std::max(1LL, a.budget / 2);
@@ -720,6 +707,10 @@ int tune(const TuneArgs& a) {
 
 }  // namespace
 
+int tuneRun(const TuneArgs& a, const Scenario* scenario, const std::atomic<bool>* stop) {
+  return tune(a, scenario, stop);
+}
+
 Command addTune(CLI::App& app) {
   auto args = std::make_shared<TuneArgs>();
   TuneArgs& a = *args;
@@ -733,9 +724,9 @@ Command addTune(CLI::App& app) {
             "named); 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM: what was evaluated "
             "is kept, the best so far in tuned.json).");
   addRunOptions(cmd, a.run);
-  cmd->add_option("--vary", a.vary,
-                  "NAME=LOW:HIGH with NAME " + parameterForms(true) +
-                      "; repeat for more parameters")
+  cmd->add_option(
+         "--vary", a.vary,
+         "NAME=LOW:HIGH with NAME " + parameterForms(true) + "; repeat for more parameters")
       ->required();
   cmd->add_option("--minimize", a.minimize,
                   "max_time_to_target (default; a run where some object never arrives counts "
@@ -761,7 +752,7 @@ Command addTune(CLI::App& app) {
                   "Evaluations in parallel (default 0: all cores); the result is the same for "
                   "any value")
       ->check(threadCount());
-  return {cmd, [args] { return tune(*args); }};
+  return {cmd, [args] { return tuneRun(*args, nullptr, nullptr); }};
 }
 
 }  // namespace findpath

@@ -33,6 +33,7 @@
 #include "render.hpp"
 #include "study.hpp"
 #include "sweep.hpp"
+#include "tune.hpp"
 #include "verdict.hpp"
 
 namespace py = pybind11;
@@ -73,8 +74,9 @@ void translate(std::exception_ptr p) {
           py::dict(py::arg("file") = e.file(), py::arg("field") = e.field(),
                    py::arg("reason") = e.message()));
   } catch (const fp::UsageError& e) {
-    // The option as the CLI spells it ("--sample-every") and as a keyword ("sample_every").
-    std::string keyword = e.option();
+    // The option as the CLI spells it ("--sample-every", "--vary alpha=1") and as a keyword
+    // ("sample_every", "vary").
+    std::string keyword = e.option().substr(0, e.option().find(' '));
     while (!keyword.empty() && keyword[0] == '-') keyword.erase(0, 1);
     for (char& c : keyword) c = c == '-' ? '_' : c;
     raise("UsageError", e.what(),
@@ -131,6 +133,18 @@ struct RunRequest {
   int threads = 0;
 };
 
+// threads= or jobs=: None or 0 (every core) up to what findpath allows.
+int threadCountOf(std::optional<int> threads, const char* keyword) {
+  if (threads && (*threads < 0 || *threads > fp::mostThreads())) {
+    throw fp::UsageError(keyword, "expected a whole number in [0, " +
+                                      std::to_string(fp::mostThreads()) + "], got " +
+                                      std::to_string(*threads) +
+                                      " (0 or None: every core; more threads than cores only "
+                                      "slow a run)");
+  }
+  return threads.value_or(0);
+}
+
 RunRequest request(const py::object& scenario, const std::optional<std::string>& controller,
                    const std::optional<std::string>& avoidance, std::optional<int> threads,
                    int sampleEvery, const char* threadsKeyword = "threads") {
@@ -140,14 +154,7 @@ RunRequest request(const py::object& scenario, const std::optional<std::string>&
   r.file = std::move(s.file);
   fp::applyOverrides(r.scenario, word(controller, "controller", {"gradient", "paper"}),
                      word(avoidance, "avoidance", {"point", "solid"}));
-  if (threads && (*threads < 0 || *threads > fp::mostThreads())) {
-    throw fp::UsageError(threadsKeyword,
-                         "expected a whole number in [0, " + std::to_string(fp::mostThreads()) +
-                             "], got " + std::to_string(*threads) +
-                             " (0 or None: every core; more threads than cores only "
-                             "slow a run)");
-  }
-  r.threads = threads.value_or(0);
+  r.threads = threadCountOf(threads, threadsKeyword);
   if (sampleEvery < 1) {
     throw fp::UsageError("sample_every",
                          "expected a whole number >= 1, got " + std::to_string(sampleEvery));
@@ -155,6 +162,18 @@ RunRequest request(const py::object& scenario, const std::optional<std::string>&
   r.options.sampleEvery = sampleEvery;
   r.options.keepEvery = sampleEvery;
   return r;
+}
+
+// The CLI's run options of a request writing into `out` (its progress bar and plots as asked).
+fp::RunOptions runOptionsOf(const RunRequest& r, const std::string& out, bool progress,
+                            bool plots) {
+  fp::RunOptions o;
+  o.scenario = r.file;
+  o.out = out;
+  o.threads = r.threads;
+  o.quiet = !progress;
+  o.noPlots = !plots;
+  return o;
 }
 
 // Runs `work` on a thread of its own with the GIL released, while this thread looks for
@@ -453,11 +472,7 @@ PYBIND11_MODULE(_findpath, m) {
          std::optional<std::string> trajectory, bool plots, bool progress) {
         RunRequest r = request(scenario, controller, avoidance, threads, 1);
         fp::RenderArgs a;
-        a.run.scenario = r.file;
-        a.run.out = out;
-        a.run.threads = r.threads;
-        a.run.quiet = !progress;
-        a.run.noPlots = !plots;
+        a.run = runOptionsOf(r, out, progress, plots);
         a.engine = word(engine, "engine", {"bullet", "rk4"});
         a.camera = camera;
         a.gl = word(gl, "gl", {"osmesa", "egl"});
@@ -495,6 +510,46 @@ PYBIND11_MODULE(_findpath, m) {
       py::arg("out"), py::arg("engine"), py::arg("camera"), py::arg("width"), py::arg("height"),
       py::arg("fps"), py::arg("physics_step"), py::arg("frames"), py::arg("video"),
       py::arg("ghost"), py::arg("labels"), py::arg("gl"), py::arg("trajectory"), py::arg("plots"),
+      py::arg("progress"));
+
+  m.def(
+      "tune",
+      [](const py::object& scenario, const std::vector<std::string>& vary,
+         const std::string& minimize, const std::vector<std::string>& require,
+         std::optional<std::string> controller, std::optional<std::string> avoidance,
+         std::optional<std::string> engine, long long budget, unsigned long long seed,
+         std::optional<int> jobs, std::optional<int> threads, const std::string& out, bool plots,
+         bool progress) {
+        RunRequest r = request(scenario, controller, avoidance, threads, 1);
+        if (vary.empty()) {
+          throw fp::UsageError("vary", "expected at least one parameter to vary, got none");
+        }
+        if (budget < 1) {
+          throw fp::UsageError("budget",
+                               "expected a whole number >= 1, got " + std::to_string(budget));
+        }
+        fp::TuneArgs a;
+        a.run = runOptionsOf(r, out, progress, plots);
+        a.vary = vary;
+        a.require = require;
+        a.minimize = word(minimize, "minimize",
+                          {"max_time_to_target", "makespan", "flowtime", "total_path_length",
+                           "max_control", "max_speed", "max_acceleration"});
+        a.engine = engine ? word(engine, "engine", {"rk4", "bullet"}) : "rk4";
+        a.budget = budget;
+        a.seed = seed;
+        a.jobs = threadCountOf(jobs, "jobs");
+        std::atomic<bool> stop{false};
+        int code = 0;
+        runReleased(stop, [&] { code = fp::tuneRun(a, &r.scenario, &stop); });
+        py::dict d;
+        d["out"] = fp::outputDir(out, r.scenario.name, "-tune").string();
+        d["exit_code"] = code;
+        return d;
+      },
+      py::arg("scenario"), py::arg("vary"), py::arg("minimize"), py::arg("require"),
+      py::arg("controller"), py::arg("avoidance"), py::arg("engine"), py::arg("budget"),
+      py::arg("seed"), py::arg("jobs"), py::arg("threads"), py::arg("out"), py::arg("plots"),
       py::arg("progress"));
 
   // For app/bench/python_bench.py: the seconds of the same pipeline as simulate() run in C++

@@ -31,7 +31,7 @@ __version__ = _findpath.version
 __all__ = [
     "Error", "OutputError", "ResourceError", "ScenarioError", "UsageError",
     "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",
-    "generate",
+    "tune", "Tuned", "generate",
 ]
 
 
@@ -373,8 +373,9 @@ def render(scenario, *, out=None, engine="bullet", camera="iso", width=1280, hei
     }
 
 
-_BOOL_COLUMNS = {"collision_free", "liapunov_monotone", "completed", "all_arrived"}
-_INT_COLUMNS = {"run", "arrived", "stalled"}
+_BOOL_COLUMNS = {"collision_free", "liapunov_monotone", "completed", "all_arrived", "feasible"}
+_INT_COLUMNS = {"run", "evaluation", "arrived", "stalled"}
+_TEXT_COLUMNS = {"phase"}
 
 
 def _vary_text(name, values):
@@ -385,9 +386,9 @@ def _vary_text(name, values):
 
 
 def read_table(path):
-    """A sweep.csv as findpath writes it, as a NumPy structured array (one field a column:
-    run, the varied parameters, the outcomes; an empty cell, "never arrived", is NaN), or as a
-    pandas DataFrame where pandas is installed."""
+    """A sweep.csv or tune.csv as findpath writes it, as a NumPy structured array (one field a
+    column: run or evaluation, the parameters, the outcomes; an empty cell, "never arrived", is
+    NaN), or as a pandas DataFrame where pandas is installed."""
     import csv
     import numpy as np
     with open(path, newline="", encoding="utf-8") as f:
@@ -395,9 +396,13 @@ def read_table(path):
     header, body = rows[0], rows[1:]
 
     def kind(name):
+        if name in _TEXT_COLUMNS:
+            return "U" + str(max([len(row[header.index(name)]) for row in body] + [1]))
         return bool if name in _BOOL_COLUMNS else np.int64 if name in _INT_COLUMNS else np.float64
 
     def cell(name, text):
+        if name in _TEXT_COLUMNS:
+            return text
         if name in _BOOL_COLUMNS:
             return text == "true"
         if name in _INT_COLUMNS:
@@ -432,7 +437,8 @@ def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs
     Returns the rows of sweep.csv as a NumPy structured array (a pandas DataFrame where pandas
     is installed): run, the parameters, max_time_to_target, min_clearance_point,
     min_clearance_solid, collision_free, path_length, max_control, liapunov_monotone,
-    completed, all_arrived, arrived, stalled (and time_to_target:NAME for few objects).
+    completed, all_arrived, arrived, stalled, makespan, flowtime, max_speed, max_acceleration
+    (and time_to_target:NAME for few objects).
     Ctrl-C finishes the runs under way, keeps their rows in out's sweep.csv and raises
     KeyboardInterrupt; the same call resumes.
     """
@@ -446,6 +452,88 @@ def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs
         _findpath.sweep(_native_scenario(scenario), texts, controller, avoidance, engine, jobs,
                         folder, plots, restart, progress)
         return read_table(_os.path.join(folder, "sweep.csv"))
+
+
+def _interval_text(name, box):
+    if isinstance(box, str):
+        return f"{name}={box}"
+    try:
+        low, high = (float(v) for v in box)
+    except (TypeError, ValueError):
+        raise UsageError(f"vary: expected (LOW, HIGH) for {name}, got {box!r}", "vary",
+                         "vary") from None
+    return f"{name}={low!r}:{high!r}"
+
+
+class Tuned:
+    """What tune() found: ``best`` (the parameters, a dict; None when no evaluation met the
+    constraints), ``closest`` (the best evaluation's parameters, feasible or not),
+    ``objective`` (its value), ``feasible``, ``scenario`` (tuned.json as a Scenario: the
+    scenario at those parameters), ``table`` (tune.csv: one row an evaluation), ``report``
+    (report.json as a dict), ``validate`` (the verdict line of the best, validated again in
+    Bullet), ``exit_code`` (the CLI's: 0 feasible, 1 not) and ``out`` (the folder, None when
+    it was a temporary one)."""
+
+    def __init__(self, folder, exit_code, keep):
+        with open(_os.path.join(folder, "report.json"), encoding="utf-8") as f:
+            self.report = _json.load(f)
+        chosen = self.report.get("best") or self.report.get("closest")
+        self.closest = dict(chosen["parameters"]) if chosen else None
+        self.best = self.closest if self.report.get("best") else None
+        self.feasible = self.best is not None
+        self.objective = chosen["objective"] if chosen else None
+        self.validate = self.report.get("validate", {}).get("verdict")
+        self.table = read_table(_os.path.join(folder, "tune.csv"))
+        tuned = _os.path.join(folder, "tuned.json")
+        self.scenario = Scenario.load(tuned) if _os.path.exists(tuned) else None
+        self.exit_code = exit_code
+        self.out = folder if keep else None
+
+    def __repr__(self):
+        what = "best" if self.feasible else "closest (infeasible)"
+        return (f"<findpath.Tuned {len(self.table)} evaluations, {what} {self.closest}, "
+                f"{self.report.get('objective')} {self.objective}>")
+
+
+def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="rk4", budget=40,
+         seed=1, jobs=None, threads=None, out=None, plots=False, controller=None,
+         avoidance=None, progress=False):
+    """Parameters that minimise an objective under constraints, as ``findpath tune``: a seeded
+    Latin hypercube, then NLopt's Subplex restarts from its best points; each evaluation a run
+    through the same pipeline as sweep()'s, Bullet judging collision_free. The best is
+    validated again in Bullet.
+
+    Args:
+        scenario: a Scenario or the path of a scenario file.
+        vary: a dict {NAME: (LOW, HIGH)} (or NAME: "LOW:HIGH"), NAME as --vary's: alpha, beta,
+            gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or beta:OBJECT/OBJECT.
+        minimize: max_time_to_target (default), makespan, flowtime, total_path_length,
+            max_control, max_speed or max_acceleration.
+        require: constraints, each as --require's text: "all_arrived", "collision_free" or
+            "METRIC>=V" / "METRIC<=V" (e.g. "max_speed<=28", "min_clearance_solid>=0.5").
+        engine: "rk4" (default) or "bullet" for the metrics; collision_free is Bullet's.
+        budget: evaluations in all (default 40). seed: the design's seed; the same seed, the
+            same result, for any jobs.
+        jobs: evaluations in parallel (None or 0: every core). threads: the final validation's.
+        out: the folder for tuned.json, tune.csv, report.json and best/ (and plots/, index.html
+            with plots=True). Default: a temporary folder, removed.
+
+    Returns a Tuned. Ctrl-C ends the search after the evaluations under way (what was
+    evaluated is kept in out) and raises KeyboardInterrupt.
+    """
+    import tempfile
+    if not isinstance(vary, dict):
+        raise UsageError(f"vary: expected a dict {{NAME: (LOW, HIGH)}}, got {type(vary).__name__}",
+                         "vary", "vary")
+    if isinstance(require, str):
+        require = [require]
+    texts = [_interval_text(k, v) for k, v in vary.items()]
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = _os.fspath(out) if out is not None else _os.path.join(tmp, "tune")
+        d = _findpath.tune(_native_scenario(scenario), texts, minimize, list(require), controller,
+                           avoidance, engine, int(budget), int(seed), jobs, threads, folder, plots,
+                           progress)
+        return Tuned(d["out"], d["exit_code"], out is not None)
 
 
 from . import generate  # noqa: E402  (it needs Scenario)

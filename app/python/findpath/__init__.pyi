@@ -1,7 +1,7 @@
 # Type stubs of the package findpath (editors complete from these; the docstrings are in
 # __init__.py and generate.py).
 import os
-from typing import Any, Literal, Optional, Union
+from typing import Any, Literal, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -117,6 +117,35 @@ def sweep(
     restart: bool = ...,
     progress: bool = ...,
 ) -> Any: ...
+class Tuned:
+    best: Optional[dict[str, float]]
+    closest: Optional[dict[str, float]]
+    objective: Optional[float]
+    feasible: bool
+    scenario: Optional[Scenario]
+    table: Any
+    report: dict[str, Any]
+    validate: Optional[str]
+    exit_code: int
+    out: Optional[str]
+def tune(
+    scenario: Union[Scenario, PathLike],
+    vary: dict[str, Union[str, tuple[float, float], list[float]]],
+    *,
+    minimize: Literal["max_time_to_target", "makespan", "flowtime", "total_path_length",
+                      "max_control", "max_speed", "max_acceleration"] = ...,
+    require: Union[str, Sequence[str]] = ...,
+    engine: Literal["rk4", "bullet"] = ...,
+    budget: int = ...,
+    seed: int = ...,
+    jobs: Optional[int] = ...,
+    threads: Optional[int] = ...,
+    out: Optional[PathLike] = ...,
+    plots: bool = ...,
+    controller: Optional[Literal["gradient", "paper"]] = ...,
+    avoidance: Optional[Literal["point", "solid"]] = ...,
+    progress: bool = ...,
+) -> Tuned: ...
 def render(
     scenario: Union[Scenario, PathLike],
     *,

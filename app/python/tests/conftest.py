@@ -4,7 +4,10 @@ CTest) and the repository's scenarios."""
 import json
 import os
 import pathlib
+import signal
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -39,3 +42,25 @@ def cli_run(exe, command, scenario, out, *extra):
     t = np.load(pathlib.Path(out) / "time.npy")
     report = json.loads((pathlib.Path(out) / "report.json").read_text())
     return traj, t, report, done.returncode
+
+
+def interrupt_child(code, wait):
+    """Runs `python -c code`, a child that prints "ready", starts long work, and on
+    KeyboardInterrupt prints "interrupted MONOTONIC-TIME" and exits 42; sends it SIGINT `wait`
+    seconds after "ready". Returns the seconds from SIGINT to "interrupted" and the lines the
+    child printed after that."""
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        assert child.stdout.readline().strip() == "ready", child.stderr.read()
+        time.sleep(wait)
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        line = child.stdout.readline().split()
+        assert line and line[0] == "interrupted", child.stderr.read()
+        rest, err = child.communicate(timeout=60)
+        assert child.returncode == 42, err
+    finally:
+        child.kill()
+        child.wait()
+    return float(line[1]) - sent, rest.splitlines()

@@ -1,12 +1,9 @@
 """Ctrl-C in a long run: KeyboardInterrupt within a fraction of a second, even with 10,000
 objects, and the process goes on as Python does after any KeyboardInterrupt."""
 
-import os
-import signal
-import subprocess
-import sys
 import textwrap
-import time
+
+from conftest import interrupt_child
 
 CHILD = textwrap.dedent("""
     import sys, time
@@ -28,22 +25,8 @@ CHILD = textwrap.dedent("""
 
 
 def interrupt(count, wait):
-    child = subprocess.Popen([sys.executable, "-c", CHILD.format(count=count)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                             env=os.environ)
-    try:
-        assert child.stdout.readline().strip() == "ready"
-        time.sleep(wait)  # the model compiled and the run under way
-        sent = time.monotonic()
-        child.send_signal(signal.SIGINT)
-        line = child.stdout.readline().split()
-        assert line and line[0] == "interrupted", child.stderr.read()
-        latency = float(line[1]) - sent
-        after = child.stdout.readline().split()
-        assert after[0] == "after" and child.wait(60) == 42, child.stderr.read()
-    finally:
-        child.kill()
-        child.wait()
+    latency, after = interrupt_child(CHILD.format(count=count), wait)
+    assert after and after[0].startswith("after ")
     print(f"{count} objects: KeyboardInterrupt {latency * 1000:.0f} ms after SIGINT")
     return latency
 
@@ -73,23 +56,10 @@ def test_ctrl_c_in_a_sweep_keeps_the_rows_done(tmp_path):
     import json
     from conftest import SCENARIOS
     out = tmp_path / "study"
-    child = subprocess.Popen(
-        [sys.executable, "-c", SWEEP.format(scenario=str(SCENARIOS / "example1.json"),
-                                            out=str(out))],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ)
-    try:
-        assert child.stdout.readline().strip() == "ready"
-        time.sleep(2.0)
-        sent = time.monotonic()
-        child.send_signal(signal.SIGINT)
-        line = child.stdout.readline().split()
-        assert line and line[0] == "interrupted", child.stderr.read()
-        assert child.wait(60) == 42
-    finally:
-        child.kill()
-        child.wait()
+    latency, _ = interrupt_child(SWEEP.format(scenario=str(SCENARIOS / "example1.json"),
+                                              out=str(out)), 2.0)
     # The runs under way finish first (each a few tenths of a second here).
-    assert float(line[1]) - sent < 5.0
+    assert latency < 5.0
     rows = (out / "sweep.csv").read_text().splitlines()
     report = json.loads((out / "report.json").read_text())
     assert 1 < len(rows) < 401 and report["interrupted"] is True

@@ -1,0 +1,109 @@
+"""findpath.tune searches as `findpath tune` does: the same evaluations, files and best; the same
+errors; Ctrl-C keeps what was evaluated."""
+
+import json
+import textwrap
+
+import pytest
+
+import findpath
+from conftest import SCENARIOS, cli, interrupt_child
+
+EXAMPLE1 = SCENARIOS / "example1.json"
+
+
+def files(folder):
+    return sorted(p.relative_to(folder) for p in folder.rglob("*") if p.is_file())
+
+
+def test_tune_writes_what_the_cli_tune_writes(exe, tmp_path):
+    args = ["--vary", "alpha=2:12", "--vary", "beta=0.5:3", "--minimize", "makespan",
+            "--require", "collision_free", "--require", "max_speed<=40", "--budget", "6",
+            "--seed", "3"]
+    done = cli(exe, "tune", EXAMPLE1, *args, "--out", tmp_path / "cli", "-q", "--no-plots")
+    t = findpath.tune(EXAMPLE1, {"alpha": (2, 12), "beta": "0.5:3"}, minimize="makespan",
+                      require=["collision_free", "max_speed<=40"], budget=6, seed=3,
+                      out=tmp_path / "py")
+    cli_dir, py_dir = tmp_path / "cli", tmp_path / "py"
+    assert t.exit_code == done.returncode == 0 and t.out == str(py_dir)
+    assert files(cli_dir) == files(py_dir)
+    for name in files(cli_dir):
+        if name.name == "report.json" and len(name.parts) == 1:
+            continue  # its "seconds" differ
+        assert (cli_dir / name).read_bytes() == (py_dir / name).read_bytes(), name
+    report = json.loads((cli_dir / "report.json").read_text())
+    del report["seconds"], t.report["seconds"]
+    assert t.report == report
+    # The Tuned says what the files say.
+    assert t.feasible and t.best == report["best"]["parameters"] == t.closest
+    assert t.objective == report["best"]["objective"]
+    assert t.validate == report["validate"]["verdict"]
+    assert len(t.table) == 6 and list(t.table["evaluation"]) == list(range(6))
+    assert t.table["phase"][0] == "design" and t.table["feasible"].dtype == bool
+    assert t.table["objective:makespan"][report["best"]["evaluation"]] == t.objective
+    assert t.scenario.to_dict()["alpha"] == pytest.approx(t.best["alpha"])
+
+
+def test_an_infeasible_tune_names_the_closest_and_a_temporary_folder_is_removed():
+    t = findpath.tune(EXAMPLE1, {"alpha": (2, 12)}, require="min_clearance_solid>=1000",
+                      budget=2)
+    assert t.exit_code == 1 and not t.feasible and t.best is None
+    assert t.closest is not None and set(t.closest) == {"alpha"}
+    assert t.out is None and t.report["best"] is None
+    assert t.table["violation:min_clearance_solid>=1000"].min() > 0
+
+
+@pytest.mark.parametrize("kwargs, cli_args", [
+    (dict(vary={"alpha": (12, 2)}), ["--vary", "alpha=12.0:2.0"]),
+    (dict(vary={"speed": (1, 2)}), ["--vary", "speed=1.0:2.0"]),
+    (dict(vary={"alpha": (1, 2)}, require="speed<3"), ["--vary", "alpha=1.0:2.0", "--require",
+                                                       "speed<3"]),
+])
+def test_tune_refuses_as_the_cli_does(exe, tmp_path, kwargs, cli_args):
+    done = cli(exe, "tune", EXAMPLE1, *cli_args, "--out", tmp_path / "o", "-q", check=False)
+    assert done.returncode == 2
+    with pytest.raises(findpath.UsageError) as e:
+        findpath.tune(EXAMPLE1, out=tmp_path / "p", **kwargs)
+    assert "findpath: " + str(e.value) == done.stderr.strip().splitlines()[0]
+    assert e.value.keyword in ("vary", "require")
+    assert not (tmp_path / "p").exists()
+
+
+@pytest.mark.parametrize("kwargs, keyword", [
+    (dict(vary=[("alpha", 1, 2)]), "vary"),
+    (dict(vary={"alpha": (1, 2, 3)}), "vary"),
+    (dict(vary={"alpha": (1, 2)}, minimize="speed"), "minimize"),
+    (dict(vary={"alpha": (1, 2)}, engine="ode"), "engine"),
+    (dict(vary={"alpha": (1, 2)}, budget=0), "budget"),
+    (dict(vary={"alpha": (1, 2)}, jobs=-1), "jobs"),
+])
+def test_tune_arguments_name_their_keyword(kwargs, keyword):
+    with pytest.raises(findpath.UsageError) as e:
+        findpath.tune(EXAMPLE1, **kwargs)
+    assert e.value.keyword == keyword
+
+
+TUNE = textwrap.dedent("""
+    import sys, time
+    import findpath
+    print("ready", flush=True)
+    try:
+        findpath.tune({scenario!r}, {{"alpha": (1, 400)}}, budget=100000, out={out!r}, jobs=2)
+    except KeyboardInterrupt:
+        print("interrupted", time.monotonic(), flush=True)
+        sys.exit(42)
+    print("finished", flush=True)
+""")
+
+
+def test_ctrl_c_in_a_tune_keeps_what_was_evaluated(tmp_path):
+    out = tmp_path / "tune"
+    latency, _ = interrupt_child(TUNE.format(scenario=str(EXAMPLE1), out=str(out)), 2.0)
+    # The evaluations under way finish, then the best so far is validated in Bullet.
+    assert latency < 5.0
+    report = json.loads((out / "report.json").read_text())
+    rows = (out / "tune.csv").read_text().splitlines()
+    assert report["interrupted"] is True and 1 < len(rows) < 100001
+    assert report["evaluations"] == len(rows) - 1
+    assert all(r.count(",") == rows[0].count(",") for r in rows)
+    assert (out / "tuned.json").exists() and (out / "best" / "report.json").exists()
