@@ -64,3 +64,11 @@ def interrupt_child(code, wait):
         child.kill()
         child.wait()
     return float(line[1]) - sent, rest.splitlines()
+
+
+def records(table):
+    """A table sweep(), tune() or read_table() gave (a DataFrame where pandas is installed, else
+    a NumPy structured array) as a structured array."""
+    if isinstance(table, np.ndarray):
+        return table
+    return table.to_records(index=False)

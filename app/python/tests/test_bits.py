@@ -2,12 +2,18 @@
 for Examples 1 and 2 and a generated swarm, with simulate and with validate."""
 
 import json
+import sys
 
 import numpy as np
 import pytest
 
 import findpath
-from conftest import SCENARIOS, cli, cli_run
+from conftest import SCENARIOS, cli, cli_run, records
+
+try:
+    import pandas
+except ImportError:
+    pandas = None
 
 
 def same_bits(a, b):
@@ -90,11 +96,11 @@ def test_the_verdict_is_the_exit_code(exe, tmp_path):
     assert "not arrived" in run.verdict_line
 
 
-def test_sweep_writes_the_cli_rows(exe, tmp_path):
+def test_sweep_writes_the_cli_rows(exe, tmp_path, monkeypatch):
     path = SCENARIOS / "example1.json"
     cli(exe, "sweep", path, "--vary", "alpha=4,6", "--out", tmp_path / "cli", "-q", "--no-plots",
         "--jobs", "2")
-    table = findpath.sweep(path, {"alpha": [4, 6]}, out=tmp_path / "py", jobs=2)
+    table = records(findpath.sweep(path, {"alpha": [4, 6]}, out=tmp_path / "py", jobs=2))
     expected = (tmp_path / "cli" / "sweep.csv").read_bytes()
     assert (tmp_path / "py" / "sweep.csv").read_bytes() == expected
     header = expected.decode().splitlines()[0].split(",")
@@ -102,8 +108,17 @@ def test_sweep_writes_the_cli_rows(exe, tmp_path):
     assert list(table["alpha"]) == [4.0, 6.0] and list(table["run"]) == [0, 1]
     assert table["collision_free"].dtype == bool
     # The CLI's range syntax, and a temporary folder: the same rows.
-    again = findpath.sweep(path, {"alpha": "4..6..2"})
+    again = records(findpath.sweep(path, {"alpha": "4..6..2"}))
     assert again.tobytes() == table.tobytes()
+    # The same table in both forms: a DataFrame where pandas is installed, a structured array
+    # where it is not (hidden here).
+    frame = findpath.read_table(tmp_path / "py" / "sweep.csv")
+    if pandas is not None:
+        assert isinstance(frame, pandas.DataFrame) and list(frame.columns) == header
+        assert frame.to_records(index=False).tobytes() == table.tobytes()
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    plain = findpath.read_table(tmp_path / "py" / "sweep.csv")
+    assert isinstance(plain, np.ndarray) and plain.tobytes() == table.tobytes()
     with pytest.raises(findpath.UsageError) as e:
         findpath.sweep(path, {"speed": [1]})
     assert "speed" in str(e.value)

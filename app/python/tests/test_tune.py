@@ -7,7 +7,7 @@ import textwrap
 import pytest
 
 import findpath
-from conftest import SCENARIOS, cli, interrupt_child
+from conftest import SCENARIOS, cli, interrupt_child, records
 
 EXAMPLE1 = SCENARIOS / "example1.json"
 
@@ -38,9 +38,10 @@ def test_tune_writes_what_the_cli_tune_writes(exe, tmp_path):
     assert t.feasible and t.best == report["best"]["parameters"] == t.closest
     assert t.objective == report["best"]["objective"]
     assert t.validate == report["validate"]["verdict"]
-    assert len(t.table) == 6 and list(t.table["evaluation"]) == list(range(6))
-    assert t.table["phase"][0] == "design" and t.table["feasible"].dtype == bool
-    assert t.table["objective:makespan"][report["best"]["evaluation"]] == t.objective
+    table = records(t.table)
+    assert len(table) == 6 and list(table["evaluation"]) == list(range(6))
+    assert table["phase"][0] == "design" and table["feasible"].dtype == bool
+    assert table["objective:makespan"][report["best"]["evaluation"]] == t.objective
     assert t.scenario.to_dict()["alpha"] == pytest.approx(t.best["alpha"])
 
 
@@ -50,7 +51,7 @@ def test_an_infeasible_tune_names_the_closest_and_a_temporary_folder_is_removed(
     assert t.exit_code == 1 and not t.feasible and t.best is None
     assert t.closest is not None and set(t.closest) == {"alpha"}
     assert t.out is None and t.report["best"] is None
-    assert t.table["violation:min_clearance_solid>=1000"].min() > 0
+    assert records(t.table)["violation:min_clearance_solid>=1000"].min() > 0
 
 
 @pytest.mark.parametrize("kwargs, cli_args", [
