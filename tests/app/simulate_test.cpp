@@ -263,3 +263,34 @@ TEST_CASE("simulate: a failed run says what happened and what would help", "[cli
     if (std::string(file) == "adaptive.json") CHECK_THAT(r.err, !Catch::Contains("smaller"));
   }
 }
+
+TEST_CASE("simulate and validate: a failure where the limits saturated says so, not rounding",
+          "[cli][failure][limits]") {
+  // The dense rings start under limits 2/2 failed with "this is rounding at the scene's scale"
+  // (and, in Bullet, "the adaptive integrator tried them"), where 18 objects were saturated: no
+  // control within max_acceleration could keep them apart. Here two objects meet head-on at
+  // 1.9 units/s with 0.01 units/s^2 to brake with.
+  const auto dir = freshDir("findpath_cli_saturated_failure");
+  std::filesystem::create_directories(dir);
+  nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
+  sc["integrator"] = "adaptive";
+  sc["max_speed"] = 2.0;
+  sc["max_acceleration"] = 0.01;
+  sc["objects"][0]["velocity"] = {1.9, 0.0, 0.0};
+  sc["objects"][1]["velocity"] = {-1.9, 0.0, 0.0};
+  writeText(dir / "limited.json", sc.dump());
+  for (const char* command : {"simulate", "validate"}) {
+    INFO(command);
+    const Result r = run(std::string(command) + " " + (dir / "limited.json").string() +
+                         " --no-plots --out " + (dir / command).string());
+    CHECK(r.code == 1);
+    const std::string said = r.out + r.err;
+    CHECK_THAT(said, Catch::Contains("RUN FAILED"));
+    CHECK_THAT(said, Catch::Contains("entered the avoided sphere of object"));
+    CHECK_THAT(said, Catch::Contains("2 objects were saturated there"));
+    CHECK_THAT(said, Catch::Contains("try a larger max_acceleration"));
+    CHECK_THAT(said, !Catch::Contains("rounding"));
+    CHECK_THAT(said, !Catch::Contains("the adaptive integrator tried them"));
+  }
+  std::filesystem::remove_all(dir);
+}

@@ -133,7 +133,7 @@ std::string Integrator::rk4Step(double h, double t1) {
   ++stats_.steps;
   stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
   if (!finite || !e.inDomain || !(e.liapunov <= limit_)) {
-    return describeFailure(model_, xn_, vn_, t1);
+    return describeFailure(model_, xn_, vn_, t1, {false, std::max(d.now.saturated, e.saturated)});
   }
   d.x.swap(xn_);
   d.v.swap(vn_);
@@ -238,7 +238,9 @@ std::string Integrator::adaptiveTo(double t1) {
       std::ostringstream why;
       why << "at t = " << d.t << " s the adaptive step fell below " << floor
           << " s: L or the state could not be kept in D(L) ("
-          << (finite ? describeFailure(model_, xn_, vn_, d.t + h) : "it stopped being finite")
+          << (finite ? describeFailure(model_, xn_, vn_, d.t + h,
+                                       {false, std::max(d.now.saturated, atStage6.saturated)})
+                     : "it stopped being finite")
           << ")";
       return why.str();
     }

@@ -547,11 +547,13 @@ std::string BulletSession::advanceTo(double t) {
 // by Bullet's closest-distance queries.
 std::string BulletSession::evaluate(double t) {
   Impl& s = *impl_;
+  const int saturatedBefore = s.steering.data().now.saturated;
   s.steering.evaluateNow();
   RunData& d = s.steering.data();
   d.t = t;
   if (!d.x.allFinite() || !d.v.allFinite() || !d.now.inDomain) {
-    s.failure = describeFailure(s.model, d.x, d.v, t);
+    s.failure =
+        describeFailure(s.model, d.x, d.v, t, {true, std::max(saturatedBefore, d.now.saturated)});
     return s.failure;
   }
   d.settle();
