@@ -35,7 +35,7 @@ int worseExit(int a, int b);
 std::string arrivalLine(const Model& model, const Report& report, double end);
 
 // What the run asked of the vehicles: "vehicles: top speed 1.999 (A492), largest |u| 2 (A19),
-// path 1.37 times the straight line on average; makespan 193.5 s, flowtime 99374 s", and under
+// path 1.37 times the straight line on average; makespan 196 s, flowtime 99740.5 s", and under
 // limits whether they held and where the construction saturated.
 std::string vehicleLine(const Model& model, const Report& report);
 

@@ -90,6 +90,33 @@ TEST_CASE("Steps on which L would rise are rejected by the certificate's guard, 
   CHECK(rep.liapunov.monotone);
 }
 
+TEST_CASE("After the certificate rejects a step, the steps grow back gently, not by 5x at once",
+          "[integrator][certificate][limits]") {
+  // RVO2-3D's rings on a sphere of radius 400 (2,511 objects) under limits 2 and 2, the shipped
+  // limited swap's gains and samples: as the step grows from 0.125 s at the start, steps let L
+  // rise. Growing back by the error's factor (up to 5) after each rejection, 8 of 32 attempts
+  // were rejected; probing upwards by 1.2x a step, 3 of 30 (and at 77,619 objects, 125 of 275
+  // attempts against 6 of 111).
+  SwarmSpec spec;
+  spec.size = 400.0;
+  Scenario sc = sphereSwapRings(spec, 3.2);
+  sc.alpha = sc.beta = 0.4;
+  sc.interactionRange = 12.0;
+  sc.step = 0.125;
+  sc.duration = 2.0;
+  sc.integrator = IntegratorKind::Adaptive;
+  sc.maxSpeed = sc.maxAcceleration = 2.0;
+  const Model m(sc);
+  REQUIRE(m.objectCount() == 2511);
+  const Run r = integrate(m);
+  REQUIRE(r.trajectory.failure.empty());
+  INFO(r.stats.steps << " steps, " << r.stats.rejectedForError << " rejected for error, "
+                     << r.stats.rejectedForCertificate << " for the certificate");
+  CHECK(r.stats.rejectedForCertificate > 0);
+  CHECK(r.stats.rejectedForCertificate <= 4);
+  CHECK(analyse(m, r.trajectory).liapunov.monotone);
+}
+
 TEST_CASE("RK4 and the adaptive integrator give the same bits on 1, 2 and 3 threads, split",
           "[integrator][determinism]") {
   // 300 objects of a random swarm with the local L, on pools that split every job (the stages'

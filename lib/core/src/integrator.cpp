@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "findpath/core/rk4.hpp"
@@ -17,6 +18,10 @@ constexpr double kDivergedGrowth = 100.0;
 constexpr double kRelativeTolerance = 1e-6, kAbsoluteTolerance = 1e-6;
 // A rise of L beyond this fraction of L(0) is not rounding (as metrics.cpp counts it).
 constexpr double kCertificateSlack = 1e-12;
+// After a step the certificate rejected, the next steps may grow by at most this factor each,
+// from the step then accepted, until they reach the largest step again (kNoCap: no such bound).
+constexpr double kCertificateProbe = 1.2;
+constexpr double kNoCap = std::numeric_limits<double>::infinity();
 // Objects of a stage's arithmetic worth a thread of their own (below, whole-matrix arithmetic:
 // the same operations on each element, without the parts' cost at a few objects).
 constexpr long long kStageGrain = 1000;
@@ -222,7 +227,15 @@ std::string Integrator::adaptiveTo(double t1) {
       stats_.smallestStep = stats_.steps == 1 ? h : std::min(stats_.smallestStep, h);
       // The next step from the error; a landing step's shortening does not carry over.
       const double grow = err > 0.0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
-      if (!last || h >= h_) h_ = std::min(h * grow, 10.0 * model_.step());
+      if (!last || h >= h_) h_ = std::min({h * grow, 10.0 * model_.step(), certificateCap_});
+      // Where the certificate rejected a step, its limit moves slowly with the state: grow
+      // back towards it gently rather than by the error's factor of up to 5, which would be
+      // rejected again (a limited 10,000-object swap had 4 of 10 attempts rejected so; 1 in 8 with
+      // this).
+      if (std::isfinite(certificateCap_)) {
+        certificateCap_ *= kCertificateProbe;
+        if (certificateCap_ >= 10.0 * model_.step()) certificateCap_ = kNoCap;
+      }
       // Between grid points a signal may stop the run (the state is then no sample).
       if (!last && stepped(d.t)) return {};
       continue;
@@ -233,6 +246,7 @@ std::string Integrator::adaptiveTo(double t1) {
     } else {
       ++stats_.rejectedForCertificate;
       h_ = 0.5 * h;
+      certificateCap_ = h_;
     }
     if (h_ < floor) {
       std::ostringstream why;
