@@ -63,13 +63,9 @@ void tuneEvaluationExample1(benchmark::State& state) {
 }
 BENCHMARK(tuneEvaluationExample1)->Unit(benchmark::kMillisecond);
 
-// One controller call on a generated scene of n objects (no extra obstacles): n(n-1) moving and
-// n(n-1) fixed pair terms. Arguments: n, threads, avoidance (0 point, 1 solid).
-void controllerThroughput(benchmark::State& state) {
-  fp::Scenario sc = fp::latticeScenario(static_cast<int>(state.range(0)), 0, 7);
-  sc.avoidance = state.range(2) ? fp::AvoidanceKind::Solid : fp::AvoidanceKind::Point;
-  const fp::Model model(sc);
-  const int threads = static_cast<int>(state.range(1));
+// The timed loop of the controller benchmarks: one evaluation of the model's start a
+// iteration on `threads` threads; returns the pair terms of a call.
+long long timedCalls(benchmark::State& state, const fp::Model& model, int threads) {
   fp::ThreadPool pool(threads);
   fp::RunData data(model, &pool);
   fp::Points u;
@@ -79,7 +75,17 @@ void controllerThroughput(benchmark::State& state) {
         data.evaluate(model.initialState().position, model.initialState().velocity, u).pairTerms;
     benchmark::DoNotOptimize(u.data());
   }
-  const double terms = static_cast<double>(perCall) * state.iterations();
+  return perCall;
+}
+
+// One controller call on a generated scene of n objects (no extra obstacles): n(n-1) moving and
+// n(n-1) fixed pair terms. Arguments: n, threads, avoidance (0 point, 1 solid).
+void controllerThroughput(benchmark::State& state) {
+  fp::Scenario sc = fp::latticeScenario(static_cast<int>(state.range(0)), 0, 7);
+  sc.avoidance = state.range(2) ? fp::AvoidanceKind::Solid : fp::AvoidanceKind::Point;
+  const fp::Model model(sc);
+  const int threads = static_cast<int>(state.range(1));
+  const double terms = static_cast<double>(timedCalls(state, model, threads)) * state.iterations();
   state.counters["pair_terms/s"] = benchmark::Counter(terms, benchmark::Counter::kIsRate);
   state.counters["per_core"] = benchmark::Counter(terms / threads, benchmark::Counter::kIsRate);
 }
@@ -109,16 +115,8 @@ fp::Model swarm(int n) {
 // where the global L would take about n^2 terms.
 void controllerLocal(benchmark::State& state) {
   const fp::Model model = swarm(static_cast<int>(state.range(0)));
-  fp::ThreadPool pool(static_cast<int>(state.range(1)));
-  fp::RunData data(model, &pool);
-  fp::Points u;
-  long long perCall = 0;
-  for (auto _ : state) {
-    perCall =
-        data.evaluate(model.initialState().position, model.initialState().velocity, u).pairTerms;
-    benchmark::DoNotOptimize(u.data());
-  }
-  const double terms = static_cast<double>(perCall);
+  const double terms =
+      static_cast<double>(timedCalls(state, model, static_cast<int>(state.range(1))));
   state.counters["terms/call"] = terms;
   state.counters["calls/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
