@@ -14,6 +14,12 @@ same bits as ``findpath simulate`` and ``findpath validate``)::
     run = findpath.validate(swarm)       # Bullet Physics judges the contacts
     run.collision_free, run.contacts
 
+    table = findpath.sweep(sc, {"alpha": [4, 6, 8]})          # findpath sweep's rows
+    t = findpath.tune(sc, {"alpha": (2, 12)}, minimize="makespan",
+                      require=["collision_free"])              # findpath tune's search
+    t.best, t.objective
+    findpath.render(sc, out="renders/example1")                # frames, video, poster
+
 Errors are :class:`ScenarioError` (with ``.file`` and ``.field``), :class:`UsageError` (an
 argument), :class:`ResourceError` (memory) and :class:`OutputError`, each with the CLI's
 message. Ctrl-C stops a run within a fraction of a second and raises KeyboardInterrupt.
