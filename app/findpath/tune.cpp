@@ -667,7 +667,12 @@ int tune(const TuneArgs& a, const Scenario* given, const std::atomic<bool>* stop
     }
   }
   std::vector<Constraint> constraints;
-  for (const std::string& c : a.require) constraints.push_back(parseConstraint(c));
+  for (const std::string& c : a.require) {
+    constraints.push_back(parseConstraint(c));
+    for (size_t q = 0; q + 1 < constraints.size(); ++q) {
+      if (constraints[q].text == c) throw UsageError("--require " + c, c + " is required twice");
+    }
+  }
   // Every evaluation is kept until the files are written: its design point, its Evaluation (its
   // values, row and violations) twice over, and its line of tune.csv; about 2 KB.
   requireMemory("--budget", static_cast<double>(a.budget), "evaluations",

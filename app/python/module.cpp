@@ -46,6 +46,7 @@ namespace {
 struct PyScenario {
   fp::Scenario scenario;
   std::string file;
+  std::string dir;  // where its relative mesh paths are found (a file's folder, or base=)
 };
 
 // What a run leaves: the model it ran, the engines' result (its trajectory is what run.x and the
@@ -99,7 +100,7 @@ PyScenario scenarioOf(const py::object& scenario) {
   if (py::isinstance<PyScenario>(scenario)) return scenario.cast<PyScenario>();
   const std::string file = pathText(scenario);
   py::gil_scoped_release release;
-  return {fp::loadScenario(file), file};
+  return {fp::loadScenario(file), file, std::filesystem::path(file).parent_path().string()};
 }
 
 std::string word(const std::optional<std::string>& value, const char* keyword,
@@ -129,6 +130,7 @@ double physicsStepOf(std::optional<double> step) {
 struct RunRequest {
   fp::Scenario scenario;
   std::string file;
+  std::string dir;  // PyScenario::dir
   fp::EngineOptions options;
   int threads = 0;
 };
@@ -152,6 +154,7 @@ RunRequest request(const py::object& scenario, const std::optional<std::string>&
   PyScenario s = scenarioOf(scenario);
   r.scenario = std::move(s.scenario);
   r.file = std::move(s.file);
+  r.dir = std::move(s.dir);
   fp::applyOverrides(r.scenario, word(controller, "controller", {"gradient", "paper"}),
                      word(avoidance, "avoidance", {"point", "solid"}));
   r.threads = threadCountOf(threads, threadsKeyword);
@@ -298,14 +301,15 @@ PYBIND11_MODULE(_findpath, m) {
           [](const py::object& path) {
             const std::string file = pathText(path);
             py::gil_scoped_release release;
-            return PyScenario{fp::loadScenario(file), file};
+            return PyScenario{fp::loadScenario(file), file,
+                              std::filesystem::path(file).parent_path().string()};
           },
           py::arg("path"))
       .def_static(
           "parse",
           [](const std::string& text, const std::string& file, const std::string& base) {
             py::gil_scoped_release release;
-            return PyScenario{fp::parseScenario(text, file, base), file};
+            return PyScenario{fp::parseScenario(text, file, base), file, base};
           },
           py::arg("text"), py::arg("file"), py::arg("base"))
       .def("to_json", [](const PyScenario& s) { return fp::scenarioToJson(s.scenario); })
@@ -416,7 +420,7 @@ PYBIND11_MODULE(_findpath, m) {
         spec.seed = seed;
         py::gil_scoped_release release;
         fp::Generated made = fp::generateScenario(spec);
-        return PyScenario{std::move(made.scenario), "<generated " + kind + ">"};
+        return PyScenario{std::move(made.scenario), "<generated " + kind + ">", ""};
       },
       py::arg("kind"), py::arg("count"), py::arg("sphere_radius"), py::arg("object_radius"),
       py::arg("range"), py::arg("layout"), py::arg("spacing"), py::arg("max_speed"),
@@ -541,6 +545,8 @@ PYBIND11_MODULE(_findpath, m) {
         a.jobs = threadCountOf(jobs, "jobs");
         std::atomic<bool> stop{false};
         int code = 0;
+        // tuned.json names its meshes by absolute paths (a scenario from a dict has no folder).
+        fp::absolutePaths(r.scenario, r.dir);
         runReleased(stop, [&] { code = fp::tuneRun(a, &r.scenario, &stop); });
         py::dict d;
         d["out"] = fp::outputDir(out, r.scenario.name, "-tune").string();

@@ -95,8 +95,8 @@ TEST_CASE("After the certificate rejects a step, the steps grow back gently, not
   // RVO2-3D's rings on a sphere of radius 400 (2,511 objects) under limits 2 and 2, the shipped
   // limited swap's gains and samples: as the step grows from 0.125 s at the start, steps let L
   // rise. Growing back by the error's factor (up to 5) after each rejection, 8 of 32 attempts
-  // were rejected; probing upwards by 1.2x a step, 3 of 30 (and at 77,619 objects, 125 of 275
-  // attempts against 6 of 111).
+  // were rejected; probing upwards by 1.2x a step, 4 of 30 (and at 77,619 objects, 125 of 275
+  // attempts against 8 of 113).
   SwarmSpec spec;
   spec.size = 400.0;
   Scenario sc = sphereSwapRings(spec, 3.2);

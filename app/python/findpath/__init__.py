@@ -525,7 +525,7 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
             with plots=True). Default: a temporary folder, removed.
 
     Returns a Tuned. Ctrl-C ends the search after the evaluations under way (what was
-    evaluated is kept in out) and raises KeyboardInterrupt.
+    evaluated is kept in out, when given) and raises KeyboardInterrupt.
     """
     import tempfile
     if not isinstance(vary, dict):
@@ -533,6 +533,11 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
                          "vary", "vary")
     if isinstance(require, str):
         require = [require]
+    for keyword, value, low, high in (("budget", budget, 1, 2**63 - 1),
+                                      ("seed", seed, 0, 2**64 - 1)):
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise UsageError(f"{keyword}: expected a whole number in [{low}, {high}], got "
+                             f"{value!r}", keyword, keyword)
     texts = [_interval_text(k, v) for k, v in vary.items()]
     with tempfile.TemporaryDirectory() as tmp:
         folder = _os.fspath(out) if out is not None else _os.path.join(tmp, "tune")

@@ -51,13 +51,19 @@ def interrupt_child(code, wait):
     child printed after that."""
     child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, env=os.environ)
+    def said():  # the child's stderr, without waiting on a child that goes on
+        child.kill()
+        return child.communicate(timeout=60)[1]
+
     try:
-        assert child.stdout.readline().strip() == "ready", child.stderr.read()
+        if child.stdout.readline().strip() != "ready":
+            raise AssertionError(said())
         time.sleep(wait)
         sent = time.monotonic()
         child.send_signal(signal.SIGINT)
         line = child.stdout.readline().split()
-        assert line and line[0] == "interrupted", child.stderr.read()
+        if not (line and line[0] == "interrupted"):
+            raise AssertionError(f"{line}: {said()}")
         rest, err = child.communicate(timeout=60)
         assert child.returncode == 42, err
     finally:

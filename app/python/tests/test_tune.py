@@ -2,6 +2,7 @@
 errors; Ctrl-C keeps what was evaluated."""
 
 import json
+import os
 import textwrap
 
 import pytest
@@ -45,9 +46,13 @@ def test_tune_writes_what_the_cli_tune_writes(exe, tmp_path):
     assert t.scenario.to_dict()["alpha"] == pytest.approx(t.best["alpha"])
 
 
-def test_an_infeasible_tune_names_the_closest_and_a_temporary_folder_is_removed():
+def test_an_infeasible_tune_names_the_closest_and_a_temporary_folder_is_removed(tmp_path,
+                                                                                monkeypatch):
+    import tempfile
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     t = findpath.tune(EXAMPLE1, {"alpha": (2, 12)}, require="min_clearance_solid>=1000",
                       budget=2)
+    assert list(tmp_path.iterdir()) == []
     assert t.exit_code == 1 and not t.feasible and t.best is None
     assert t.closest is not None and set(t.closest) == {"alpha"}
     assert t.out is None and t.report["best"] is None
@@ -59,6 +64,8 @@ def test_an_infeasible_tune_names_the_closest_and_a_temporary_folder_is_removed(
     (dict(vary={"speed": (1, 2)}), ["--vary", "speed=1.0:2.0"]),
     (dict(vary={"alpha": (1, 2)}, require="speed<3"), ["--vary", "alpha=1.0:2.0", "--require",
                                                        "speed<3"]),
+    (dict(vary={"alpha": (1, 2)}, require=["all_arrived", "all_arrived"]),
+     ["--vary", "alpha=1.0:2.0", "--require", "all_arrived", "--require", "all_arrived"]),
 ])
 def test_tune_refuses_as_the_cli_does(exe, tmp_path, kwargs, cli_args):
     done = cli(exe, "tune", EXAMPLE1, *cli_args, "--out", tmp_path / "o", "-q", check=False)
@@ -77,6 +84,8 @@ def test_tune_refuses_as_the_cli_does(exe, tmp_path, kwargs, cli_args):
     (dict(vary={"alpha": (1, 2)}, engine="ode"), "engine"),
     (dict(vary={"alpha": (1, 2)}, budget=0), "budget"),
     (dict(vary={"alpha": (1, 2)}, jobs=-1), "jobs"),
+    (dict(vary={"alpha": (1, 2)}, seed=-1), "seed"),
+    (dict(vary={"alpha": (1, 2)}, budget=2**63), "budget"),
 ])
 def test_tune_arguments_name_their_keyword(kwargs, keyword):
     with pytest.raises(findpath.UsageError) as e:
@@ -95,6 +104,16 @@ TUNE = textwrap.dedent("""
         sys.exit(42)
     print("finished", flush=True)
 """)
+
+
+def test_a_dict_scenario_with_meshes_tunes_and_its_tuned_json_finds_them(tmp_path):
+    d = json.loads((SCENARIOS / "warehouse.json").read_text())
+    d["duration"] = 2.0
+    sc = findpath.Scenario.from_dict(d, base=SCENARIOS)
+    t = findpath.tune(sc, {"alpha": (1, 3)}, budget=1, out=tmp_path / "t")
+    assert t.scenario is not None and len(t.scenario) == len(sc)
+    tuned = json.loads((tmp_path / "t" / "tuned.json").read_text())
+    assert all(os.path.isabs(o["mesh"]) for o in tuned["obstacles"] if "mesh" in o)
 
 
 def test_ctrl_c_in_a_tune_keeps_what_was_evaluated(tmp_path):

@@ -18,8 +18,9 @@ constexpr double kDivergedGrowth = 100.0;
 constexpr double kRelativeTolerance = 1e-6, kAbsoluteTolerance = 1e-6;
 // A rise of L beyond this fraction of L(0) is not rounding (as metrics.cpp counts it).
 constexpr double kCertificateSlack = 1e-12;
-// After a step the certificate rejected, the next steps may grow by at most this factor each,
-// from the step then accepted, until they reach the largest step again (kNoCap: no such bound).
+// After a step the certificate rejected, the steps are bounded by half that step, the bound
+// grown by this factor with every accepted step until it reaches the largest step (kNoCap: no
+// bound).
 constexpr double kCertificateProbe = 1.2;
 constexpr double kNoCap = std::numeric_limits<double>::infinity();
 // Objects of a stage's arithmetic worth a thread of their own (below, whole-matrix arithmetic:
@@ -229,7 +230,8 @@ std::string Integrator::adaptiveTo(double t1) {
       const double grow = err > 0.0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
       if (!last || h >= h_) h_ = std::min({h * grow, 10.0 * model_.step(), certificateCap_});
       // Where the certificate rejected a step, its limit moves slowly with the state: grow
-      // back towards it gently rather than by the error's factor of up to 5, which would be
+      // back towards it gently (the bound grows 1.2x with every accepted step, landing steps
+      // included) rather than by the error's factor of up to 5, which would be
       // rejected again (a limited 10,000-object swap had 4 of 10 attempts rejected so; 1 in 8 with
       // this).
       if (std::isfinite(certificateCap_)) {
@@ -246,7 +248,8 @@ std::string Integrator::adaptiveTo(double t1) {
     } else {
       ++stats_.rejectedForCertificate;
       h_ = 0.5 * h;
-      certificateCap_ = h_;
+      // A landing step's remnant says little of the step the state allows.
+      if (!last) certificateCap_ = h_;
     }
     if (h_ < floor) {
       std::ostringstream why;

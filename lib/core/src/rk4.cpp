@@ -61,18 +61,20 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
            "L and can leave D(L) whatever the step";
     if (model.integrator() == IntegratorKind::Rk4)
       why << " (or, if the step is the cause, a smaller one than " << model.step() << " s)";
-  } else if (cause.saturated > 0) {
-    why << "; " << cause.saturated << (cause.saturated == 1 ? " object was" : " objects were")
-        << " saturated there (no control within max_acceleration could keep L falling), so the "
-           "certificate that keeps the objects apart did not hold and no smaller step can help: "
-           "try a larger max_acceleration, larger gaps, or smaller gains";
-  } else if (cause.bullet) {
-    why << "; try a smaller --physics-step";
-  } else if (model.integrator() == IntegratorKind::Adaptive) {
-    why << "; no smaller step can help (the adaptive integrator tried them): this is rounding at "
-           "the scene's scale; try larger gaps or radii, or smaller gains";
   } else {
-    why << "; try a smaller step than " << model.step() << " s";
+    const bool adaptive = !cause.bullet && model.integrator() == IntegratorKind::Adaptive;
+    if (cause.bullet) why << "; try a smaller --physics-step";
+    if (!cause.bullet && !adaptive) why << "; try a smaller step than " << model.step() << " s";
+    if (cause.saturated > 0) {
+      // Where the limits saturated, the certificate that keeps the objects apart did not hold.
+      why << "; " << cause.saturated << (cause.saturated == 1 ? " object was" : " objects were")
+          << " saturated there (no control within max_acceleration could keep L falling)"
+          << (adaptive ? ", so no smaller step can help" : "")
+          << ": try a larger max_acceleration, larger gaps, or smaller gains";
+    } else if (adaptive) {
+      why << "; no smaller step can help (the adaptive integrator tried them): this is rounding "
+             "at the scene's scale; try larger gaps or radii, or smaller gains";
+    }
   }
   return why.str();
 }

@@ -57,8 +57,8 @@ class Integrator : public Engine {
   Points errorShare_[2];  // adaptive: each element's share of the error norm (x, then v)
   std::vector<unsigned char> finite_;  // per part of the last check
   double h_ = 0.0;                     // the adaptive step to try next
-  // After a step the certificate rejected, the largest step to try: the step that was then
-  // accepted, grown by kCertificateProbe a step (infinite: no certificate rejection to heed).
+  // After a (non-landing) step the certificate rejected, the largest step to try: half the
+  // rejected one, grown by kCertificateProbe with every accepted step (infinite: none to heed).
   double certificateCap_ = std::numeric_limits<double>::infinity();
   double scale_ = 1.0;  // the scene's size, for the absolute tolerance
   IntegrationStats stats_;
