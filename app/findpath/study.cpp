@@ -125,11 +125,13 @@ std::string pairProblem(const Scenario& sc, int i, const std::string& avoid, boo
 
 const std::vector<TunableParameter>& tunableParameters() {
   static const std::vector<TunableParameter> table = {
-      {ParameterRef::Alpha, "alpha", "alpha_ij of eq. 3 for every object and obstacle or other target"},
+      {ParameterRef::Alpha, "alpha",
+       "alpha_ij of eq. 3 for every object and obstacle or other target"},
       {ParameterRef::Beta, "beta", "beta_ij of eq. 3 for every pair of objects"},
       {ParameterRef::Gyroscopic, "gyroscopic", "the gain of gyroscopic steering"},
       {ParameterRef::Convergence, "convergence:OBJECT", "rho = gamma = upsilon of one object"},
-      {ParameterRef::PairAlpha, "alpha:OBJECT/AVOID", "alpha_ij of one object for one target or obstacle"},
+      {ParameterRef::PairAlpha, "alpha:OBJECT/AVOID",
+       "alpha_ij of one object for one target or obstacle"},
       {ParameterRef::PairBeta, "beta:OBJECT/OBJECT", "beta_ij of one pair of objects"},
   };
   return table;
@@ -452,7 +454,6 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   r.allArrived = rep.allArrived;
   r.makespan = rep.makespan;
   r.flowtime = rep.flowtime;
-  r.maxAcceleration = r.maxControl;
   return r;
 }
 
@@ -477,7 +478,7 @@ std::string studyLine(long long run, const StudyRow& r) {
           "," + number(r.maxControl) + "," + flag(r.monotone) + "," + flag(r.completed) + "," +
           flag(r.allArrived) + "," + std::to_string(r.arrived) + "," + std::to_string(r.stalled) +
           "," + opt(r.makespan) + "," + opt(r.flowtime) + "," + number(r.maxSpeed) + "," +
-          number(r.maxAcceleration);
+          number(r.maxControl);
   return line + "\n";
 }
 
@@ -514,7 +515,7 @@ StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid) {
   r.makespan = opt(f[k++]);
   r.flowtime = opt(f[k++]);
   r.maxSpeed = std::stod(f[k++]);
-  r.maxAcceleration = std::stod(f[k++]);
+  ++k;  // max_acceleration: max_control again
   return r;
 }
 

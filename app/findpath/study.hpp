@@ -106,11 +106,11 @@ struct StudyRow {
   double clearancePoint = 0, clearanceSolid = 0, pathLength = 0, maxControl = 0;
   bool collisionFree = false, monotone = false, completed = false, allArrived = false;
   int arrived = 0, stalled = 0;
-  // What the run asked of a vehicle (report.json's makespan, flowtime, and the largest of the
-  // objects' max_speed and max_acceleration, the latter |u| as max_control): none where some
-  // object did not arrive.
+  // What the run asked of a vehicle: report.json's makespan and flowtime (none where some
+  // object did not arrive) and the largest of the objects' max_speed. (Its max_acceleration is
+  // |u|, maxControl: the column max_acceleration of sweep.csv and tune.csv repeats it.)
   std::optional<double> makespan, flowtime;
-  double maxSpeed = 0, maxAcceleration = 0;
+  double maxSpeed = 0;
 };
 
 // Runs run k of the grid through the pipeline (RK4, Bullet as the judge) on this thread.

@@ -151,7 +151,7 @@ double metric(const std::string& name, const StudyRow& r, const Scenario& sc) {
   if (name == "total_path_length") return r.pathLength;
   if (name == "max_control") return r.maxControl;
   if (name == "max_speed") return r.maxSpeed;
-  if (name == "max_acceleration") return r.maxAcceleration;
+  if (name == "max_acceleration") return r.maxControl;
   if (name == "min_clearance_solid") return r.clearanceSolid;
   return r.clearancePoint;
 }
@@ -285,7 +285,7 @@ std::string line(size_t k, const Evaluation& e) {
        flag(r.collisionFree) + "," + shortestNumber(r.pathLength) + "," +
        shortestNumber(r.maxControl) + "," + flag(r.allArrived) + "," + std::to_string(r.arrived) +
        "," + std::to_string(r.stalled) + "," + optional(r.makespan) + "," + optional(r.flowtime) +
-       "," + shortestNumber(r.maxSpeed) + "," + shortestNumber(r.maxAcceleration);
+       "," + shortestNumber(r.maxSpeed) + "," + shortestNumber(r.maxControl);
   return s + "\n";
 }
 

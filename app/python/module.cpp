@@ -524,13 +524,10 @@ PYBIND11_MODULE(_findpath, m) {
          std::optional<std::string> engine, long long budget, unsigned long long seed,
          std::optional<int> jobs, std::optional<int> threads, const std::string& out, bool plots,
          bool progress) {
+        // budget and seed: checked by the package's tune(), before pybind11 converts them.
         RunRequest r = request(scenario, controller, avoidance, threads, 1);
         if (vary.empty()) {
           throw fp::UsageError("vary", "expected at least one parameter to vary, got none");
-        }
-        if (budget < 1) {
-          throw fp::UsageError("budget",
-                               "expected a whole number >= 1, got " + std::to_string(budget));
         }
         fp::TuneArgs a;
         a.run = runOptionsOf(r, out, progress, plots);

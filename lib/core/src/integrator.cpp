@@ -232,8 +232,7 @@ std::string Integrator::adaptiveTo(double t1) {
       // Where the certificate rejected a step, its limit moves slowly with the state: grow
       // back towards it gently (the bound grows 1.2x with every accepted step, landing steps
       // included) rather than by the error's factor of up to 5, which would be
-      // rejected again (a limited 10,000-object swap had 4 of 10 attempts rejected so; 1 in 8 with
-      // this).
+      // rejected again (a limited 10,000-object swap had 4 of 10 attempts rejected so).
       if (std::isfinite(certificateCap_)) {
         certificateCap_ *= kCertificateProbe;
         if (certificateCap_ >= 10.0 * model_.step()) certificateCap_ = kNoCap;

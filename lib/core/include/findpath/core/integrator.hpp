@@ -4,9 +4,8 @@
 // and L at each grid point.
 #pragma once
 
-#include <limits>
-
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
