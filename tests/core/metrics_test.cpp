@@ -3,6 +3,9 @@
 
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
+#include "findpath/core/run_data.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/core/thread_pool.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "support.hpp"
 
@@ -107,4 +110,66 @@ TEST_CASE("The certificate residual tells the gradient controller from the paper
   CHECK(g.liapunov.monotone);
   CHECK_FALSE(p.liapunov.monotone);
   CHECK(p.liapunov.maxIncrease > 1.0);
+}
+
+TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
+          "[metrics][determinism]") {
+  // 300 objects under limits (the clearances, the per-object pass, the limits' nearest and the
+  // percentiles all in parts), observed on pools that split every job.
+  SwarmSpec spec;
+  spec.count = 300;
+  Scenario sc = randomSwarm(spec);
+  sc.duration = 1.0;
+  sc.maxSpeed = 3.0;
+  sc.maxAcceleration = 4.0;
+  const Model m(sc);
+  const Trajectory tr = runRk4(m);
+  REQUIRE(tr.failure.empty());
+  std::vector<Report> reports;
+  for (int threads : {1, 2, 3}) {
+    ThreadPool pool(threads, ThreadPool::Split::Always);
+    RunMonitor monitor(m, tr.samples() - 1, &pool);
+    RunData data(m, &pool);
+    Points ignored;
+    for (int s = 0; s < tr.samples(); ++s) {
+      data.t = tr.time[s];
+      data.x = tr.position(s);
+      data.v = tr.velocity(s);
+      data.u = tr.control(s);
+      data.now = data.evaluate(data.x, data.v, ignored);
+      data.settle();
+      monitor.observe(data);
+    }
+    reports.push_back(monitor.finish());
+  }
+  const Report& one = reports[0];
+  // What the comparison rests on is there to compare: limits named, clearances known.
+  REQUIRE_FALSE(one.limits.speed.object.empty());
+  REQUIRE_FALSE(one.limits.acceleration.object.empty());
+  REQUIRE(one.solidClearance.known());
+  REQUIRE(one.series.distancePercentiles.size() == 4);
+  for (const Report& r : reports) {
+    CHECK(r.solidClearance.value == one.solidClearance.value);
+    CHECK(r.solidClearance.a == one.solidClearance.a);
+    CHECK(r.solidClearance.b == one.solidClearance.b);
+    CHECK(r.pointClearance.value == one.pointClearance.value);
+    CHECK(r.limits.held == one.limits.held);
+    CHECK(r.limits.speed.object == one.limits.speed.object);
+    CHECK(r.limits.speed.value == one.limits.speed.value);
+    CHECK(r.limits.speed.t == one.limits.speed.t);
+    CHECK(r.limits.acceleration.object == one.limits.acceleration.object);
+    CHECK(r.limits.acceleration.value == one.limits.acceleration.value);
+    int differ = 0;
+    for (size_t i = 0; i < one.objects.size(); ++i) {
+      const ObjectResult &a = r.objects[i], &b = one.objects[i];
+      differ += a.pathLength != b.pathLength || a.maxSpeed != b.maxSpeed ||
+                a.maxControl != b.maxControl || a.minClearance != b.minClearance ||
+                a.timeToTarget != b.timeToTarget;
+    }
+    CHECK(differ == 0);
+    for (size_t k = 0; k < 4; ++k) {
+      CHECK(r.series.distancePercentiles[k].points() == one.series.distancePercentiles[k].points());
+      CHECK(r.series.controlPercentiles[k].points() == one.series.controlPercentiles[k].points());
+    }
+  }
 }

@@ -685,10 +685,7 @@ long long Controller::compute(const Points& x, Points& out, double sign, const P
       // objects' order in parts of the objects (threads writing rows of random objects would
       // share cache lines), with the damping where asked.
       sortedRows_.resize(n);
-      Partition work;
-      work.bounds.resize(parts + 1);
-      for (int t = 0; t <= parts; ++t) work.bounds[t] = lists_->partBegin(t);
-      parallelFor(pool_, work,
+      parallelFor(pool_, lists_->work(),
                   [&](int begin, int end, int t) { localRows(begin, end, sign, scratch_[t]); });
       const std::vector<int>& rank = lists_->rank();
       const Points& k = model_.convergence();

@@ -113,7 +113,7 @@ struct RunMonitor::Impl {
   bool byPair = false;
   std::vector<int> pairOf;                   // object pair (i, j > i) -> index, row-major over i
   std::vector<double> pairPoint, pairSolid;  // this step's values
-  std::vector<double> scratch;
+  std::vector<double> distances, controls;   // this step's, per object (many objects)
   double lastSolid = kInf;
   // Many objects: the pairs within reach, from the run's neighbour lists and the model's grid of
   // fixed antitargets, in parts among the run's threads.
@@ -276,7 +276,9 @@ struct RunMonitor::Impl {
                  double& stepSolid) {
     const double reach = rep.clearanceReach;
     const std::vector<int>& order = a.order();
-    const Partition parts = Partition::uniform(n, partsFor(pool, n, kClearanceGrain));
+    // In the lists' parts, of about equal work (and each in the cache of the thread that
+    // refreshed its records), whatever the number of parts: the result is the same.
+    const Partition parts = a.work();
     partsOf.resize(std::max<size_t>(partsOf.size(), parts.parts()));
     auto rows = [&](int begin, int end, int part) {
       Part& p = partsOf[part];
@@ -372,9 +374,9 @@ struct RunMonitor::Impl {
     }
   }
 
-  void percentiles(std::vector<Series>& out, double t) {
+  // min, median, 90th percentile and max of v (reordered) at step t.
+  void percentiles(std::vector<Series>& out, std::vector<double>& v, double t) const {
     if (out.empty()) return;
-    std::vector<double>& v = scratch;
     const size_t last = v.size() - 1;
     auto at = [&](double q) {
       const size_t k = static_cast<size_t>(std::llround(q * last));
@@ -387,18 +389,44 @@ struct RunMonitor::Impl {
     out[3].add(step, t, *std::max_element(v.begin(), v.end()));
   }
 
+  // The object nearest its limit among those a part of the objects saw at this step (index -1:
+  // none), kept as LimitsSummary::Worst keeps it: the first of the largest ratios.
+  struct Nearest {
+    int i = -1;
+    double value = 0.0, limit = 0.0;
+    void consider(int object, double v, double l) {
+      if (!std::isfinite(l)) return;
+      if (i < 0 || v / l > (limit > 0.0 ? value / limit : 0.0)) i = object, value = v, limit = l;
+    }
+  };
+  struct alignas(128) LimitsPart {  // one per part of the objects, on cache lines of its own
+    Nearest speed, acceleration;
+    bool held = true;
+  };
+  std::vector<LimitsPart> limitsParts;
+
   // Object i against its limits at step t.
-  void limitsAt(int i, double t, double speed, double control) {
-    LimitsSummary& ls = rep.limits;
+  void limitsAt(int i, double speed, double control, LimitsPart& part) const {
     const double top = m.maxSpeed()(i), push = m.maxAcceleration()(i);
-    auto worse = [&](LimitsSummary::Worst& w, double value, double limit) {
-      if (!std::isfinite(limit)) return;
-      if (w.object.empty() || value / limit > w.ratio()) w = {m.objectName(i), t, value, limit};
-    };
-    worse(ls.speed, speed, top);
-    worse(ls.acceleration, control, push);
+    part.speed.consider(i, speed, top);
+    part.acceleration.consider(i, control, push);
     // The acceleration limit holds to rounding (the nearest admissible control is computed).
-    if (!(speed < top) || control > push * (1.0 + 1e-12)) ls.held = false;
+    if (!(speed < top) || control > push * (1.0 + 1e-12)) part.held = false;
+  }
+
+  // The parts' nearest at step t, merged in order into the run's (the first largest kept).
+  void mergeLimits(int parts, double t) {
+    LimitsSummary& ls = rep.limits;
+    auto merge = [&](LimitsSummary::Worst& w, const Nearest& p) {
+      if (p.i < 0) return;
+      if (w.object.empty() || p.value / p.limit > w.ratio())
+        w = {m.objectName(p.i), t, p.value, p.limit};
+    };
+    for (int k = 0; k < parts; ++k) {
+      merge(ls.speed, limitsParts[k].speed);
+      merge(ls.acceleration, limitsParts[k].acceleration);
+      ls.held = ls.held && limitsParts[k].held;
+    }
   }
 
   // The evaluation's saturation at step t, and L's rise over the step just taken.
@@ -453,47 +481,68 @@ struct RunMonitor::Impl {
     ls.final = L;
   }
 
+  // Object i at step t: arrival, its maxima, path, limits and rest.
+  void objectAt(int i, double t, const Points& x, const Points& v, double toTarget, double control,
+                LimitsPart& part) {
+    ObjectResult& o = rep.objects[i];
+    const bool inside = toTarget <= m.targetRadius()(i);
+    // The stay under way: since when it is inside; leaving ends it.
+    if (inside && !o.timeToTarget) o.timeToTarget = t;
+    if (!inside && o.timeToTarget) o.timeToTarget.reset(), o.leftTarget = t;
+    const double speed = v.row(i).norm();
+    o.maxControl = std::max(o.maxControl, control);
+    o.maxSpeed = std::max(o.maxSpeed, speed);
+    if (step > 0) o.pathLength += (x.row(i) - lastX.row(i)).norm();
+    if (m.limited()) limitsAt(i, speed, control, part);
+    // At rest outside the target: since when.
+    const bool rest =
+        !inside && speed < rep.stallTolerance.speed && control < rep.stallTolerance.acceleration;
+    if (!rest) {
+      restSince[i] = std::nan("");
+    } else if (std::isnan(restSince[i])) {
+      restSince[i] = t;
+      restAt[i] = x.row(i).transpose();
+    }
+  }
+
   void observe(const RunData& d) {
     const double t = d.t, L = d.now.liapunov;
     const Points &x = d.x, &v = d.v, &u = d.u;
     clearances(t, x, d.neighbours());
     const bool few = n <= kObjectsShownOneByOne;
-    if (!few) scratch.resize(n);
-    for (int i = 0; i < n; ++i) {
-      ObjectResult& o = rep.objects[i];
-      const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
-      const bool inside = toTarget <= m.targetRadius()(i);
-      // The stay under way: since when it is inside; leaving ends it.
-      if (inside && !o.timeToTarget) o.timeToTarget = t;
-      if (!inside && o.timeToTarget) o.timeToTarget.reset(), o.leftTarget = t;
-      const double control = u.row(i).norm();
-      const double speed = v.row(i).norm();
-      o.maxControl = std::max(o.maxControl, control);
-      o.maxSpeed = std::max(o.maxSpeed, speed);
-      if (step > 0) o.pathLength += (x.row(i) - lastX.row(i)).norm();
-      if (m.limited()) limitsAt(i, t, speed, control);
-      // At rest outside the target: since when.
-      const bool rest = !inside && v.row(i).norm() < rep.stallTolerance.speed &&
-                        control < rep.stallTolerance.acceleration;
-      if (!rest) {
-        restSince[i] = std::nan("");
-      } else if (std::isnan(restSince[i])) {
-        restSince[i] = t;
-        restAt[i] = x.row(i).transpose();
-      }
-      if (few) {
+    if (few) {
+      limitsParts.assign(1, LimitsPart{});
+      for (int i = 0; i < n; ++i) {
+        const double toTarget = (x.row(i) - m.targetCenter().row(i)).norm();
+        objectAt(i, t, x, v, toTarget, u.row(i).norm(), limitsParts[0]);
         rep.series.distance[i].add(step, t, toTarget);
         rep.series.controlX[i].add(step, t, u(i, 0));
         rep.series.controlY[i].add(step, t, u(i, 1));
         rep.series.controlZ[i].add(step, t, u(i, 2));
-      } else {
-        scratch[i] = toTarget;
       }
-    }
-    if (!few) {
-      percentiles(rep.series.distancePercentiles, t);
-      for (int i = 0; i < n; ++i) scratch[i] = u.row(i).norm();
-      percentiles(rep.series.controlPercentiles, t);
+      mergeLimits(1, t);
+    } else {
+      // In parts of the objects (each object's numbers its own, the limits' nearest merged in
+      // order), then the two sets of percentiles side by side.
+      distances.resize(n);
+      controls.resize(n);
+      const Partition parts = Partition::uniform(n, partsFor(pool, n, kClearanceGrain));
+      limitsParts.assign(parts.parts(), LimitsPart{});
+      parallelFor(pool, parts, [&](int begin, int end, int part) {
+        for (int i = begin; i < end; ++i) {
+          distances[i] = (x.row(i) - m.targetCenter().row(i)).norm();
+          controls[i] = u.row(i).norm();
+          objectAt(i, t, x, v, distances[i], controls[i], limitsParts[part]);
+        }
+      });
+      mergeLimits(parts.parts(), t);
+      parallelFor(pool, Partition::uniform(2, parts.parts() > 1 ? 2 : 1),
+                  [&](int begin, int end, int) {
+                    for (int k = begin; k < end; ++k) {
+                      if (k == 0) percentiles(rep.series.distancePercentiles, distances, t);
+                      if (k == 1) percentiles(rep.series.controlPercentiles, controls, t);
+                    }
+                  });
     }
     if (m.limited()) saturationAt(d.now, t, step > 0 ? L - l1 : 0.0);
     liapunov(t, L, d.now.dissipation);

@@ -89,11 +89,19 @@ class NeighbourLists {
   // one of them.
   const std::vector<Record>& records() const { return records_; }
   const std::vector<double>& r() const { return r_; }
-  // Where part t of the update's parts begins (t = parts: the end), so that each has about the
-  // same work, counted as list entries plus kRowCost for each row. Between rebuilds, part t of
-  // the sorted copies is refreshed by thread t of the pool, whose cache it is then in: its rows
-  // are best read there (a row's result does not depend on the part it is in).
-  int partBegin(int t) const { return bounds_[t]; }
+  // The update's parts of the sorted positions, each of about the same work, counted as list
+  // entries plus kRowCost for each row (one part before the first update). Between rebuilds,
+  // part t of the sorted copies is refreshed by thread t of the pool, whose cache it is then in:
+  // its rows are best read there (a row's result does not depend on the part it is in).
+  Partition work() const {
+    Partition p;
+    if (parts_ > 0) {
+      p.bounds = bounds_;
+    } else {
+      p.bounds = {0, static_cast<int>(rank_.size())};
+    }
+    return p;
+  }
   static constexpr int kRowCost = 8;
   // The neighbours of the sphere at sorted position s: sorted positions, ascending.
   const int* row(int s, int& count) const {
