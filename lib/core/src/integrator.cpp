@@ -168,17 +168,39 @@ std::string Integrator::adaptiveTo(double t1) {
     auto kx = [&](int s) -> const Points& { return s == 0 ? d.v : kx_[s]; };
     auto kv = [&](int s) -> const Points& { return s == 0 ? d.u : kv_[s]; };
     for (int s = 1; s < 7; ++s) {
+      // x + sum_j (h a_sj) k_j, element by element in that order (as whole-matrix passes would
+      // add them, without contraction), a block of each column at a time so that the terms are
+      // added in the cache rather than in a pass over memory each.
+      double c[6];
+      const double *sx[6], *sv[6];
+      int terms = 0;
+      for (int j = 0; j < s; ++j) {
+        if (kA[s][j] == 0.0) continue;
+        c[terms] = h * kA[s][j];
+        sx[terms] = kx(j).data();
+        sv[terms] = kv(j).data();
+        ++terms;
+      }
       inParts([&](int b, int e, int) {
-        auto xn = xn_.middleRows(b, e - b);
-        auto vn = vn_.middleRows(b, e - b);
-        xn = d.x.middleRows(b, e - b);
-        vn = d.v.middleRows(b, e - b);
-        for (int j = 0; j < s; ++j) {
-          if (kA[s][j] == 0.0) continue;
-          xn += (h * kA[s][j]) * kx(j).middleRows(b, e - b);
-          vn += (h * kA[s][j]) * kv(j).middleRows(b, e - b);
+        constexpr int kBlock = 256;
+        for (int a = 0; a < 3; ++a) {
+          for (int lo = a * n + b, end = a * n + e; lo < end; lo += kBlock) {
+            const int len = std::min(kBlock, end - lo);
+            double* xn = xn_.data() + lo;
+            double* vn = vn_.data() + lo;
+            std::copy_n(d.x.data() + lo, len, xn);
+            std::copy_n(d.v.data() + lo, len, vn);
+            for (int j = 0; j < terms; ++j) {
+              const double cj = c[j];
+              const double *kxj = sx[j] + lo, *kvj = sv[j] + lo;
+              for (int k = 0; k < len; ++k) {
+                xn[k] += cj * kxj[k];
+                vn[k] += cj * kvj[k];
+              }
+            }
+            std::copy_n(vn, len, kx_[s].data() + lo);
+          }
         }
-        kx_[s].middleRows(b, e - b) = vn;
       });
       atStage6 = d.evaluate(xn_, vn_, kv_[s]);
     }

@@ -10,6 +10,7 @@
 #include "findpath/core/liapunov.hpp"
 #include "findpath/core/spatial.hpp"
 #include "findpath/core/thread_pool.hpp"
+#include "records_simd.hpp"
 
 namespace findpath {
 
@@ -328,11 +329,41 @@ struct RunMonitor::Impl {
         int e = 0;
         for (; e + 4 <= count; e += 4) {
           int hit = 0;
+#if defined(__AVX__)
+          // The same tests on four lanes: the same operations in the same order (no
+          // contraction), so the same mask.
+          __m256d ox, oy, oz, ignored;
+          simd::loadRecords(a.records().data(), list + e, ox, oy, oz, ignored);
+          const double* rr = a.r().data();
+          const __m256d rj =
+              _mm256_setr_pd(rr[list[e]], rr[list[e + 1]], rr[list[e + 2]], rr[list[e + 3]]);
+          const __m256d ri4 = _mm256_set1_pd(ri);
+          const __m256d dx = _mm256_sub_pd(_mm256_set1_pd(at.x), ox);
+          const __m256d dy = _mm256_sub_pd(_mm256_set1_pd(at.y), oy);
+          const __m256d dz = _mm256_sub_pd(_mm256_set1_pd(at.z), oz);
+          const __m256d q = _mm256_add_pd(
+              _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+          const __m256d limit = _mm256_add_pd(_mm256_set1_pd(reach + ri), rj);
+          const __m256d sum = _mm256_add_pd(ri4, rj);
+          __m256d bound = _mm256_add_pd(_mm256_set1_pd(own), sum);
+          bound = _mm256_max_pd(bound, _mm256_add_pd(_mm256_set1_pd(p.stepSolid), sum));
+          bound = _mm256_max_pd(bound,
+                                _mm256_add_pd(_mm256_set1_pd(p.stepPoint), _mm256_max_pd(ri4, rj)));
+          const __m256d within = _mm256_cmp_pd(q, _mm256_mul_pd(limit, limit), _CMP_LT_OQ);
+          const __m256d positive = _mm256_cmp_pd(bound, _mm256_setzero_pd(), _CMP_GT_OQ);
+          const __m256d closer = _mm256_cmp_pd(
+              q,
+              _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(bound, bound), _mm256_set1_pd(1.0 + 1e-9)),
+                            _mm256_set1_pd(1e-300)),
+              _CMP_LE_OQ);
+          hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_and_pd(within, positive), closer));
+#else
           for (int k = 0; k < 4; ++k) {
             double q, rj;
             squared(e + k, q, rj);
             hit |= static_cast<int>(nearer(q, rj, true)) << k;
           }
+#endif
           for (int k = 0; k < 4; ++k) {
             if (hit & (1 << k)) pair(e + k);
           }
