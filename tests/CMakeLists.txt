@@ -33,7 +33,7 @@ findpath_test_suite(core_tests core
     core/thread_pool_test.cpp
   LIBS findpath::core findpath::io nlohmann_json::nlohmann_json)
 findpath_test_suite(io_tests io
-  SOURCES io/scenario_json_test.cpp io/results_test.cpp
+  SOURCES io/scenario_json_test.cpp io/results_test.cpp io/trajectory_file_test.cpp
   LIBS findpath::io findpath::platform nlohmann_json::nlohmann_json)
 # The CLI, black box: one file per command.
 findpath_test_suite(cli_tests cli

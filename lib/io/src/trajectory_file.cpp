@@ -2,8 +2,13 @@
 
 #include "findpath/io/csv.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cstring>
+
+#if defined(__linux__)
+#include <fcntl.h>
+#endif
 
 namespace findpath {
 
@@ -63,12 +68,12 @@ TrajectoryFile::TrajectoryFile(const std::filesystem::path& dir, TrajectoryForma
   main_ = std::make_unique<AtomicFile>(dir / (csv ? "trajectory.csv" : "trajectory.npy"));
   out_ = std::fopen(main_->temp().c_str(), "wb");
   if (!out_) throw OutputError(main_->path().string() + ": cannot be written");
-  const std::string head =
-      csv ? std::string("t,object,x,y,z,vx,vy,vz,ux,uy,uz\n")
-          : npyHeader("0, " + std::to_string(model.objectCount()) + ", 9");
+  const std::string head = csv ? std::string("t,object,x,y,z,vx,vy,vz,ux,uy,uz\n")
+                               : npyHeader("0, " + std::to_string(model.objectCount()) + ", 9");
   if (std::fwrite(head.data(), 1, head.size(), out_) != head.size()) {
     throw OutputError(main_->path().string() + ": writing failed (disk full?)");
   }
+  written_ = started_ = dropped_ = static_cast<long long>(head.size());
   if (csv) {
     for (int i = 0; i < model.objectCount(); ++i) names_.push_back(csvField(model.objectName(i)));
   } else {
@@ -110,6 +115,9 @@ void TrajectoryFile::writerLoop() {
       error = main_->path().string() + ": writing failed (disk full?)";
     } else if (c.time && std::fwrite(&c.t, sizeof c.t, 1, times_) != 1) {
       error = time_->path().string() + ": writing failed (disk full?)";
+    } else {
+      written_ += static_cast<long long>(c.bytes.size());
+      error = stream();
     }
     lock.lock();
     busy_ = false;
@@ -117,6 +125,36 @@ void TrajectoryFile::writerLoop() {
     if (spare_.size() < kQueued) spare_.push_back(std::move(c));
     room_.notify_all();
   }
+}
+
+// A trajectory of gigabytes, left to the page cache, is written back when the cache is full of
+// it: during the next run, which then waits for the disk (a 10,000-object swap writing 4.3 GB
+// took 19 s alone, up to 31 s right after another). Every kStreamWindow bytes are started on
+// their way to the disk as they are written, and the window before them, on the disk by then,
+// is dropped from the cache: at most two windows are dirty at any time. Hints only: where the
+// file system does not take them, nothing changes but the cache.
+std::string TrajectoryFile::stream() {
+#if defined(__linux__)
+  constexpr long long kStreamWindow = 32LL << 20;
+  if (!streaming_ || written_ - started_ < kStreamWindow) return {};
+  if (std::fflush(out_) != 0) return main_->path().string() + ": writing failed (disk full?)";
+  const int fd = fileno(out_);
+  if (::sync_file_range(fd, started_, written_ - started_, SYNC_FILE_RANGE_WRITE) != 0) {
+    if (errno == EIO) return main_->path().string() + ": writing failed (an I/O error)";
+    streaming_ = false;
+    return {};
+  }
+  if (started_ > dropped_) {
+    const unsigned flags =
+        SYNC_FILE_RANGE_WAIT_BEFORE | SYNC_FILE_RANGE_WRITE | SYNC_FILE_RANGE_WAIT_AFTER;
+    if (::sync_file_range(fd, dropped_, started_ - dropped_, flags) != 0 && errno == EIO)
+      return main_->path().string() + ": writing failed (an I/O error)";
+    ::posix_fadvise(fd, dropped_, started_ - dropped_, POSIX_FADV_DONTNEED);
+    dropped_ = started_;
+  }
+  started_ = written_;
+#endif
+  return {};
 }
 
 void TrajectoryFile::rethrow() {

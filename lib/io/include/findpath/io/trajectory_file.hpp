@@ -53,11 +53,17 @@ class TrajectoryFile : public StepObserver {
     double t = 0.0;
     bool time = false;
   };
-  Chunk freeChunk();         // a chunk to fill (a written one reused)
-  void send(Chunk chunk);    // to the writer thread; rethrows its failure
-  void drain();              // waits until everything sent is written; rethrows
+  Chunk freeChunk();       // a chunk to fill (a written one reused)
+  void send(Chunk chunk);  // to the writer thread; rethrows its failure
+  void drain();            // waits until everything sent is written; rethrows
   void writerLoop();
   void rethrow();
+  std::string stream();  // the writer thread's: the written bytes on their way to the disk
+  // The main file's bytes the writer thread has written, has started on their way to the disk,
+  // and has seen there and dropped from the page cache (offsets in the file, its header
+  // included).
+  long long written_ = 0, started_ = 0, dropped_ = 0;
+  bool streaming_ = true;  // false where the file system does not take the hints
   TrajectoryFormat format_;
   const Model& model_;
   int every_;

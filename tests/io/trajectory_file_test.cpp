@@ -1,0 +1,63 @@
+// The trajectory as it is streamed to its file, past the windows in which its bytes are sent on
+// their way to the disk and dropped from the page cache.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "findpath/core/run_data.hpp"
+#include "findpath/core/synthetic.hpp"
+#include "findpath/io/trajectory_file.hpp"
+
+using namespace findpath;
+
+TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory]") {
+  // 3,000 objects: 216,000 bytes a sample, 400 samples: 86 MB of .npy, windows of 32 MB.
+  SwarmSpec spec;
+  spec.count = 3000;
+  const Model m(randomSwarm(spec));
+  RunData d(m, nullptr);
+  const int n = m.objectCount(), samples = 400;
+  const auto dir = std::filesystem::temp_directory_path() / "findpath_trajectory_windows";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // Sample s, object i, field f: a value that names all three.
+  auto value = [&](int s, int i, int f) { return s * 1e6 + i * 10.0 + f + 0.25; };
+  {
+    TrajectoryFile file(dir, TrajectoryFormat::Npy, m, 1);
+    d.x.resize(n, 3), d.v.resize(n, 3), d.u.resize(n, 3);
+    for (int s = 0; s < samples; ++s) {
+      d.t = 0.5 * s;
+      for (int i = 0; i < n; ++i) {
+        for (int a = 0; a < 3; ++a) {
+          d.x(i, a) = value(s, i, a);
+          d.v(i, a) = value(s, i, 3 + a);
+          d.u(i, a) = value(s, i, 6 + a);
+        }
+      }
+      file.observe(d);
+    }
+    file.finish();
+  }
+  const auto path = dir / "trajectory.npy";
+  REQUIRE(std::filesystem::file_size(path) == 128 + 9ull * sizeof(double) * n * samples);
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(128);
+  std::vector<double> row(9 * static_cast<size_t>(n));
+  long long wrong = 0;
+  for (int s = 0; s < samples; ++s) {
+    in.read(reinterpret_cast<char*>(row.data()), static_cast<std::streamsize>(row.size() * 8));
+    REQUIRE(in.good());
+    for (int i = 0; i < n; ++i) {
+      for (int f = 0; f < 9; ++f) wrong += row[9 * static_cast<size_t>(i) + f] != value(s, i, f);
+    }
+  }
+  CHECK(wrong == 0);
+  std::ifstream times(dir / "time.npy", std::ios::binary);
+  times.seekg(128);
+  std::vector<double> t(samples);
+  times.read(reinterpret_cast<char*>(t.data()), samples * 8);
+  REQUIRE(times.good());
+  CHECK(t.back() == 0.5 * (samples - 1));
+  std::filesystem::remove_all(dir);
+}
