@@ -3,7 +3,6 @@
 
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
-#include "findpath/core/run_data.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/core/thread_pool.hpp"
 #include "findpath/io/scenario_json.hpp"
@@ -128,19 +127,7 @@ TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
   std::vector<Report> reports;
   for (int threads : {1, 2, 3}) {
     ThreadPool pool(threads, ThreadPool::Split::Always);
-    RunMonitor monitor(m, tr.samples() - 1, &pool);
-    RunData data(m, &pool);
-    Points ignored;
-    for (int s = 0; s < tr.samples(); ++s) {
-      data.t = tr.time[s];
-      data.x = tr.position(s);
-      data.v = tr.velocity(s);
-      data.u = tr.control(s);
-      data.now = data.evaluate(data.x, data.v, ignored);
-      data.settle();
-      monitor.observe(data);
-    }
-    reports.push_back(monitor.finish());
+    reports.push_back(analyse(m, tr, &pool));
   }
   const Report& one = reports[0];
   // What the comparison rests on is there to compare: limits named, clearances known.

@@ -665,11 +665,11 @@ double RunMonitor::lastClearance() const {
   return impl_->lastSolid;
 }
 
-Report analyse(const Model& m, const Trajectory& tr) {
-  RunMonitor monitor(m, std::max(0, tr.samples() - 1));
+Report analyse(const Model& m, const Trajectory& tr, ThreadPool* pool) {
+  RunMonitor monitor(m, std::max(0, tr.samples() - 1), pool);
   // L at each sample by the controller (the local L through the run's lists, at O(n)); the
   // control the stored samples hold.
-  RunData data(m, nullptr);
+  RunData data(m, pool);
   Points ignored;
   for (int s = 0; s < tr.samples(); ++s) {
     data.t = tr.time[s];

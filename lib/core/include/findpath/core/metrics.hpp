@@ -179,8 +179,10 @@ class RunMonitor : public StepObserver {
   std::unique_ptr<Impl> impl_;
 };
 
-// The report of stored samples, as a monitor would see them if they were every step.
-Report analyse(const Model& model, const Trajectory& trajectory);
+// The report of stored samples, as a monitor would see them if they were every step; pool:
+// threads for the controller and the report's passes (null: this thread alone), the same report
+// for any.
+Report analyse(const Model& model, const Trajectory& trajectory, ThreadPool* pool = nullptr);
 
 // Objects in the report at which the plots and the console switch from one line (or series)
 // per object to a summary.
