@@ -113,15 +113,16 @@ TEST_CASE("The certificate residual tells the gradient controller from the paper
 
 TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
           "[metrics][determinism]") {
-  // 300 objects under limits (the clearances, the per-object pass, the limits' nearest and the
-  // percentiles all in parts), observed on pools that split every job.
+  // 400 objects under limits (the clearances through the lists, the per-object pass, the
+  // limits' nearest and the percentiles, all in parts), observed on pools that split every job.
   SwarmSpec spec;
-  spec.count = 300;
+  spec.count = 400;
   Scenario sc = randomSwarm(spec);
   sc.duration = 1.0;
   sc.maxSpeed = 3.0;
   sc.maxAcceleration = 4.0;
   const Model m(sc);
+  REQUIRE(m.clearanceReach() > 0.0);  // pairs within reach, not all pairs
   const Trajectory tr = runRk4(m);
   REQUIRE(tr.failure.empty());
   std::vector<Report> reports;

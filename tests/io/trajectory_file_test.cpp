@@ -4,6 +4,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "findpath/core/run_data.hpp"
 #include "findpath/core/synthetic.hpp"
@@ -18,7 +21,8 @@ TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory
   const Model m(randomSwarm(spec));
   RunData d(m, nullptr);
   const int n = m.objectCount(), samples = 400;
-  const auto dir = std::filesystem::temp_directory_path() / "findpath_trajectory_windows";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("findpath_trajectory_windows_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   // Sample s, object i, field f: a value that names all three.

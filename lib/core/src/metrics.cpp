@@ -346,9 +346,11 @@ struct RunMonitor::Impl {
           const __m256d limit = _mm256_add_pd(_mm256_set1_pd(reach + ri), rj);
           const __m256d sum = _mm256_add_pd(ri4, rj);
           __m256d bound = _mm256_add_pd(_mm256_set1_pd(own), sum);
-          bound = _mm256_max_pd(bound, _mm256_add_pd(_mm256_set1_pd(p.stepSolid), sum));
-          bound = _mm256_max_pd(bound,
-                                _mm256_add_pd(_mm256_set1_pd(p.stepPoint), _mm256_max_pd(ri4, rj)));
+          // std::max's choices, operand for operand: std::max(a, b) is a < b ? b : a, and
+          // _mm256_max_pd(b, a) is b > a ? b : a.
+          bound = _mm256_max_pd(_mm256_add_pd(_mm256_set1_pd(p.stepSolid), sum), bound);
+          bound = _mm256_max_pd(_mm256_add_pd(_mm256_set1_pd(p.stepPoint), _mm256_max_pd(rj, ri4)),
+                                bound);
           const __m256d within = _mm256_cmp_pd(q, _mm256_mul_pd(limit, limit), _CMP_LT_OQ);
           const __m256d positive = _mm256_cmp_pd(bound, _mm256_setzero_pd(), _CMP_GT_OQ);
           const __m256d closer = _mm256_cmp_pd(
