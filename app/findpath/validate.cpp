@@ -83,6 +83,10 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
   }
   const Verdict verdict = verdictOf(*p.model, run);
   if (!a.run.noPlots) writeRunPage(p.dir, *p.model, run, verdict);
+  // As simulate does, quiet or not: a run that failed says why on the error stream.
+  if (!run.failure.empty()) {
+    std::cerr << "findpath: " << p.file << ": the run failed: " << run.failure << "\n";
+  }
   return {p.name, verdict.line, verdict.code, *run.validation};
 }
 

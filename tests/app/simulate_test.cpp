@@ -291,6 +291,13 @@ TEST_CASE("simulate and validate: a failure where the limits saturated says so, 
     CHECK_THAT(said, Catch::Contains("try a larger max_acceleration"));
     CHECK_THAT(said, !Catch::Contains("rounding"));
     CHECK_THAT(said, !Catch::Contains("the adaptive integrator tried them"));
+    // Quiet, the failure is still said, on the error stream (validate -q used to say nothing).
+    const Result quiet = run(std::string(command) + " " + (dir / "limited.json").string() +
+                             " -q --no-plots --out " + (dir / command).string());
+    CHECK(quiet.code == 1);
+    CHECK(quiet.out.empty());
+    CHECK_THAT(quiet.err, Catch::Contains("limited.json: the run failed: "));
+    CHECK_THAT(quiet.err, Catch::Contains("try a larger max_acceleration"));
   }
   std::filesystem::remove_all(dir);
 }
