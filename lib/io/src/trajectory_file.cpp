@@ -141,22 +141,19 @@ std::string TrajectoryFile::stream() {
   const int fd = fileno(out_);
   // Where the file system does not take the hint, streaming stops; any other error is the
   // writing's (the waits report what the disk refused: EIO, ENOSPC, EDQUOT, ...).
-  auto failed = [&](bool& unsupported) {
-    unsupported = errno == EINVAL || errno == ESPIPE || errno == ENOSYS || errno == EOPNOTSUPP;
-    if (unsupported) streaming_ = false;
-    return unsupported ? std::string()
-                       : main_->path().string() + ": writing failed (" + std::strerror(errno) + ")";
+  auto refused = [&]() -> std::string {
+    if (errno == EINVAL || errno == ESPIPE || errno == ENOSYS || errno == EOPNOTSUPP) {
+      streaming_ = false;
+      return {};
+    }
+    return main_->path().string() + ": writing failed (" + std::strerror(errno) + ")";
   };
-  bool unsupported = false;
   if (::sync_file_range(fd, started_, written_ - started_, SYNC_FILE_RANGE_WRITE) != 0)
-    return failed(unsupported);
+    return refused();
   if (started_ > dropped_) {
     const unsigned flags =
         SYNC_FILE_RANGE_WAIT_BEFORE | SYNC_FILE_RANGE_WRITE | SYNC_FILE_RANGE_WAIT_AFTER;
-    if (::sync_file_range(fd, dropped_, started_ - dropped_, flags) != 0) {
-      const std::string error = failed(unsupported);
-      if (!error.empty() || unsupported) return error;
-    }
+    if (::sync_file_range(fd, dropped_, started_ - dropped_, flags) != 0) return refused();
     ::posix_fadvise(fd, dropped_, started_ - dropped_, POSIX_FADV_DONTNEED);
     dropped_ = started_;
   }
