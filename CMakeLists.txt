@@ -100,6 +100,17 @@ find_package(Threads REQUIRED)
 # Bullet in double precision, as findpath::bullet (its CMake package or pkg-config, checked).
 include(cmake/FindBulletDouble.cmake)
 
+# A library of the plug-in, installed for find_package(findpath) as findpath::NAME: its headers
+# (the caller's include/) and the target in findpathTargets.
+function(findpath_plugin_library target name)
+  add_library(findpath::${name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS ${target} EXPORT findpathTargets)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
 add_subdirectory(lib/core)
 add_subdirectory(lib/physics)
 if(FINDPATH_BUILD_APP)

@@ -14,9 +14,7 @@ add_library(findpath_core
   src/spatial.cpp
   src/synthetic.cpp
   src/thread_pool.cpp)
-add_library(findpath::core ALIAS findpath_core)
-target_include_directories(findpath_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+findpath_plugin_library(findpath_core core)
 target_link_libraries(findpath_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:findpath_flags>)
 # Public: Eigen's fixed-size types align to the vector width, so everything that shares them
 # with findpath must be compiled for the same processor level.
@@ -27,7 +25,3 @@ endif()
 if(FINDPATH_SANITIZE)
   target_link_options(findpath_core INTERFACE $<INSTALL_INTERFACE:-fsanitize=${FINDPATH_SANITIZE}>)
 endif()
-# Installed with the plug-in: find_package(findpath) gives findpath::core.
-set_target_properties(findpath_core PROPERTIES EXPORT_NAME core)
-install(TARGETS findpath_core EXPORT findpathTargets)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
