@@ -37,12 +37,11 @@ Generated generateScenario(const GenerateSpec& a) {
                          std::to_string(a.count) +
                          " (sphere-swap and ring-swap send a single object across)");
   }
-  SwarmSpec spec;
-  spec.count = a.count;
-  spec.objectRadius = a.objectRadius;
-  spec.size = a.sphereRadius;
-  spec.seed = a.seed;
-  spec.interactionRange = a.range;
+  const SwarmSpec spec{.count = a.count,
+                       .objectRadius = a.objectRadius,
+                       .size = a.sphereRadius,
+                       .seed = a.seed,
+                       .interactionRange = a.range};
   const bool rings = a.layout == "rings";
   if (rings && a.kind != "sphere-swap") {
     throw UsageError("--layout",

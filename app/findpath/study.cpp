@@ -25,6 +25,12 @@ std::string number(double v) {
   return shortestNumber(v);
 }
 
+// One varied parameter appended to an identity's vary: "name=v1,v2,..." after a space.
+void addVaried(std::string& vary, const std::string& name, const std::vector<double>& values) {
+  vary += (vary.empty() ? "" : " ") + name + "=";
+  for (size_t k = 0; k < values.size(); ++k) vary += (k ? "," : "") + number(values[k]);
+}
+
 int objectIndex(const Scenario& sc, const std::string& name) {
   for (size_t i = 0; i < sc.objects.size(); ++i) {
     if (sc.objects[i].name == name) return static_cast<int>(i);
@@ -386,17 +392,14 @@ std::string StudyIdentity::differences(const StudyIdentity& e) const {
 }
 
 StudyIdentity identityOf(const SweepSummary& s) {
-  StudyIdentity id;
-  id.scenario = s.scenario;
-  id.contentHash = s.contentHash;
-  id.engine = s.engine;
-  id.controller = s.controller;
-  id.avoidance = s.avoidance;
-  id.version = s.version;
-  for (const auto& [name, values] : s.vary) {
-    id.vary += (id.vary.empty() ? "" : " ") + name + "=";
-    for (size_t k = 0; k < values.size(); ++k) id.vary += (k ? "," : "") + number(values[k]);
-  }
+  StudyIdentity id{.scenario = s.scenario,
+                   .contentHash = s.contentHash,
+                   .engine = s.engine,
+                   .controller = s.controller,
+                   .avoidance = s.avoidance,
+                   .vary = {},
+                   .version = s.version};
+  for (const auto& [name, values] : s.vary) addVaried(id.vary, name, values);
   return id;
 }
 
@@ -416,10 +419,7 @@ StudyIdentity identify(const StudyGrid& grid, EngineKind engine) {
   id.engine = toString(engine);
   id.controller = toString(sc.controller);
   id.avoidance = toString(sc.avoidance);
-  for (const SweepVariable& v : grid.vars()) {
-    id.vary += (id.vary.empty() ? "" : " ") + v.name + "=";
-    for (size_t k = 0; k < v.values.size(); ++k) id.vary += (k ? "," : "") + number(v.values[k]);
-  }
+  for (const SweepVariable& v : grid.vars()) addVaried(id.vary, v.name, v.values);
   id.version = FINDPATH_VERSION;
   return id;
 }

@@ -100,6 +100,23 @@ ObjectSpec swarmObject(int i, const Eigen::Vector3d& from, const Eigen::Vector3d
   return o;
 }
 
+// n objects at radius times the unit points onUnit(i) of a shape ("sphere" or "ring", as
+// swarmSize knows them), each sent to the point opposite; `shape` names it in the description.
+template <class OnUnit>
+Scenario oppositeSwap(const SwarmSpec& spec, const std::string& kind, const std::string& name,
+                      const std::string& shape, OnUnit onUnit) {
+  const int n = spec.count;
+  const double radius = spec.size > 0.0 ? spec.size : swarmSize(kind, n, spec.objectRadius);
+  Scenario sc = swarmBase(name + "-" + std::to_string(n), spec);
+  sc.description = "generated: " + objectCount(n) + " on " + shape + " of radius " +
+                   formatNumber(radius, 6) + ", each sent to the point opposite";
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = onUnit(i);
+    sc.objects.push_back(swarmObject(i, radius * p, -radius * p, spec.objectRadius));
+  }
+  return sc;
+}
+
 }  // namespace
 
 double swarmSize(const std::string& kind, int count, double r) {
@@ -112,34 +129,23 @@ double swarmSize(const std::string& kind, int count, double r) {
 
 Scenario sphereSwap(const SwarmSpec& spec) {
   const int n = spec.count;
-  const double radius = spec.size > 0.0 ? spec.size : swarmSize("sphere", n, spec.objectRadius);
-  Scenario sc = swarmBase("sphere-swap-" + std::to_string(n), spec);
-  sc.description = "generated: " + objectCount(n) + " on a sphere of radius " +
-                   formatNumber(radius, 6) +
-                   ", each sent to the point opposite (the antipodal swap)";
   // A Fibonacci lattice: evenly spread, deterministic.
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
+  Scenario sc = oppositeSwap(spec, "sphere", "sphere-swap", "a sphere", [&](int i) {
     const double z = n == 1 ? 0.0 : 1.0 - 2.0 * (i + 0.5) / n;
     const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const Eigen::Vector3d p(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
-    sc.objects.push_back(swarmObject(i, radius * p, -radius * p, spec.objectRadius));
-  }
+    return Eigen::Vector3d(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+  });
+  sc.description += " (the antipodal swap)";
   return sc;
 }
 
 Scenario ringSwap(const SwarmSpec& spec) {
   const int n = spec.count;
-  const double radius = spec.size > 0.0 ? spec.size : swarmSize("ring", n, spec.objectRadius);
-  Scenario sc = swarmBase("ring-swap-" + std::to_string(n), spec);
-  sc.description = "generated: " + objectCount(n) + " on a circle of radius " +
-                   formatNumber(radius, 6) + ", each sent to the point opposite";
-  for (int i = 0; i < n; ++i) {
+  return oppositeSwap(spec, "ring", "ring-swap", "a circle", [&](int i) {
     const double a = 2.0 * M_PI * i / n;
-    const Eigen::Vector3d p(std::cos(a), std::sin(a), 0.0);
-    sc.objects.push_back(swarmObject(i, radius * p, -radius * p, spec.objectRadius));
-  }
-  return sc;
+    return Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
+  });
 }
 
 Scenario randomSwarm(const SwarmSpec& spec) {
