@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "findpath/core/scenario.hpp"
+
 namespace findpath::test {
 
 inline std::filesystem::path sourceDir() {
@@ -68,6 +70,18 @@ inline std::string vectorCaseScenario(const nlohmann::json& c, const std::string
       {"controller", controller}, {"objects", c["objects"]}};
   if (c.contains("obstacles")) sc["obstacles"] = c["obstacles"];
   return sc.dump();
+}
+
+// A scenario with no objects yet: its name, time span and fixed step, and default alpha and beta.
+inline Scenario bareScenario(const std::string& name, double duration, double step,
+                             double alpha = 0.0, double beta = 0.0) {
+  Scenario sc;
+  sc.name = name;
+  sc.duration = duration;
+  sc.step = step;
+  sc.alpha = alpha;
+  sc.beta = beta;
+  return sc;
 }
 
 }  // namespace findpath::test

@@ -77,18 +77,33 @@ inline std::filesystem::path freshDir(const char* name) {
   return dir;
 }
 
-// A scenario of the repository cut to `seconds` of simulated time, written into `dir`.
-inline std::filesystem::path shortScenario(const std::string& name, const std::string& duration,
-                                           const std::filesystem::path& dir) {
+// The same folder, created.
+inline std::filesystem::path madeDir(const char* name) {
+  const auto dir = freshDir(name);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// A committed scenario with one top-level field's value replaced (as JSON text), written as
+// dir/file.
+inline std::filesystem::path scenarioWith(const std::string& name, const std::string& field,
+                                          const std::string& value,
+                                          const std::filesystem::path& dir,
+                                          const std::string& file) {
   std::filesystem::create_directories(dir);
   std::string text = readText(scenarioPath(name));
-  const std::string key = "\"duration\": ";
+  const std::string key = "\"" + field + "\": ";
   const size_t at = text.find(key);
   const size_t end = text.find_first_of(",\n", at);
-  text.replace(at, end - at, key + duration);
-  const auto file = dir / ("short-" + name + ".json");
-  writeText(file, text);
-  return file;
+  text.replace(at, end - at, key + value);
+  writeText(dir / file, text);
+  return dir / file;
+}
+
+// A scenario of the repository cut to `duration` seconds of simulated time, written into `dir`.
+inline std::filesystem::path shortScenario(const std::string& name, const std::string& duration,
+                                           const std::filesystem::path& dir) {
+  return scenarioWith(name, "duration", duration, dir, "short-" + name + ".json");
 }
 
 inline std::vector<std::string> csvRows(const std::filesystem::path& file) {

@@ -75,8 +75,7 @@ TEST_CASE("A bad scenario exits 2 with the file, the field and what was expected
 
 TEST_CASE("A start that --avoidance solid puts outside D(L) is refused", "[cli][errors]") {
   // Two objects of radius 1 start 1.5 apart: fine as points (1.5 > 1), not as solids (1.5 < 2).
-  const auto dir = freshDir("findpath_cli_solid");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_solid");
   const std::string text = R"({"name": "close", "duration": 1, "step": 0.1, "alpha": 1, "beta": 1,
     "objects": [
       {"name": "A1", "position": [0, 0, 0], "radius": 1, "target": {"center": [9, 0, 0], "radius": 1}, "convergence": 1},
@@ -135,8 +134,7 @@ TEST_CASE(
 
 TEST_CASE("trajectory.csv is bit-identical run after run and for any --threads",
           "[cli][determinism]") {
-  const auto dir = freshDir("findpath_cli_threads");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_threads");
   // 400 objects and 50 obstacles: 339 000 pair terms a call, enough for the controller to split
   // its rows across threads.
   findpath::Scenario sc = findpath::latticeScenario(400, 50, 1);
@@ -177,8 +175,7 @@ TEST_CASE(
     "[cli][names]") {
   // Issue 26: "A,1" and "A\"2" broke trajectory.csv (12-cell rows) and sweep.csv's header, and
   // "A=3:x/y" could not be addressed by --vary.
-  const auto dir = freshDir("findpath_cli_names");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_names");
   nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("example1")));
   sc["duration"] = 2;
   const std::vector<std::string> names = {"A,1", "A\"2", "A=3:x/y"};
@@ -223,8 +220,7 @@ TEST_CASE(
 
 TEST_CASE("sweep --vary names a pair whose names hold '/' unambiguously, or asks for quotes",
           "[cli][names]") {
-  const auto dir = freshDir("findpath_cli_names_slash");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_names_slash");
   nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("example2")));
   sc["duration"] = 1;
   // "a/b" avoiding "c", or "a" avoiding "b/c": both pairs exist.

@@ -31,8 +31,7 @@ std::string pageMedia(const std::filesystem::path& page) {
 }  // namespace
 
 TEST_CASE("The report page loads in Chromium with its plots, poster and video", "[cli][page]") {
-  const auto dir = freshDir("findpath_cli_page");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_page");
   REQUIRE(run("validate assets/scenarios/example2.json -q --out " + (dir / "v").string()).code ==
           0);
   CHECK(pageMedia(dir / "v" / "index.html") == "images 4/4; video none");

@@ -74,8 +74,7 @@ TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames a
   const auto [sig, group] =
       GENERATE(table<int, bool>({{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}}));
   INFO("signal " << sig << (group ? " to the process group" : " to findpath"));
-  const auto dir = freshDir("findpath_cli_render_int");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_render_int");
   auto frames = [&] {
     int n = 0;
     std::error_code ec;
@@ -130,8 +129,7 @@ TEST_CASE("render: every size the help allows works, tall, wide and large", "[cl
 
 TEST_CASE("render: names the font cannot draw are refused before any work, others are drawn",
           "[cli][render][text]") {
-  const auto dir = freshDir("findpath_cli_render_names");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_render_names");
   std::string text = readText(scenarioPath("example1"));
   text.replace(text.find("\"duration\": 40"), 14, "\"duration\": 0.5");
   std::string greek = text;

@@ -34,12 +34,8 @@ TEST_CASE("An output folder that cannot be written exits 2 and names it", "[cli]
 
 TEST_CASE("A run that blows up exits 1 and keeps what it computed", "[cli][failure]") {
   const auto dir = freshDir("findpath_cli_fail");
-  std::filesystem::create_directories(dir);
-  std::string text = readText(scenarioPath("example1"));
-  text.replace(text.find("\"step\": 0.01"), 12, "\"step\": 2.0");
-  writeText(dir / "big_step.json", text);
-  const Result r =
-      run("simulate " + (dir / "big_step.json").string() + " --out " + (dir / "out").string());
+  const auto big = scenarioWith("example1", "step", "2.0", dir, "big_step.json");
+  const Result r = run("simulate " + big.string() + " --out " + (dir / "out").string());
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("smaller step"));
   const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
@@ -91,12 +87,8 @@ TEST_CASE(
     "the step it suggests holds",
     "[cli][liapunov]") {
   const auto dir = freshDir("findpath_cli_rise");
-  std::filesystem::create_directories(dir);
-  std::string text = readText(scenarioPath("example1"));
-  text.replace(text.find("\"step\": 0.01"), 12, "\"step\": 0.4");
-  writeText(dir / "coarse.json", text);
-  const Result r =
-      run("simulate " + (dir / "coarse.json").string() + " --out " + (dir / "out").string());
+  const auto coarse = scenarioWith("example1", "step", "0.4", dir, "coarse.json");
+  const Result r = run("simulate " + coarse.string() + " --out " + (dir / "out").string());
   CHECK_THAT(r.out, Catch::Contains("WARNING: L ROSE by up to "));
   CHECK_THAT(r.out, Catch::Contains("the step 0.4 s is too large for RK4 here; "));
   const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
@@ -106,14 +98,13 @@ TEST_CASE(
   // The page says so in amber.
   CHECK_THAT(readText(dir / "out" / "index.html"), Catch::Contains("class=\"verdict warning\""));
   // At the suggested step L falls throughout.
-  text.replace(text.find("\"step\": 0.4"), 11, "\"step\": " + std::to_string(suggested));
-  writeText(dir / "fine.json", text);
-  REQUIRE(run("simulate " + (dir / "fine.json").string() + " -q --no-plots --out " +
-              (dir / "fine").string())
-              .code != 2);
-  const auto fine = nlohmann::json::parse(readText(dir / "fine" / "report.json"));
+  const auto fine = scenarioWith("example1", "step", std::to_string(suggested), dir, "fine.json");
+  REQUIRE(
+      run("simulate " + fine.string() + " -q --no-plots --out " + (dir / "fine").string()).code !=
+      2);
+  const auto fineReport = nlohmann::json::parse(readText(dir / "fine" / "report.json"));
   INFO("suggested step " << suggested);
-  CHECK(fine["liapunov"]["monotone"] == true);
+  CHECK(fineReport["liapunov"]["monotone"] == true);
 }
 
 TEST_CASE("simulate: no metric depends on --sample-every", "[cli][sampling]") {
@@ -138,8 +129,7 @@ TEST_CASE("simulate: no metric depends on --sample-every", "[cli][sampling]") {
 }
 
 TEST_CASE("simulate: one object has no pairs, and says so", "[cli]") {
-  const auto dir = freshDir("findpath_cli_alone");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_alone");
   writeText(dir / "alone.json", R"({"name": "alone", "duration": 20, "step": 0.01, "alpha": 1,
     "beta": 1, "objects": [{"name": "A1", "position": [0, 0, 0], "radius": 1,
     "target": {"center": [10, 0, 0], "radius": 1}, "convergence": 1}]})");
@@ -209,8 +199,7 @@ TEST_CASE("simulate --trajectory auto: CSV up to a million rows, .npy beyond",
           "[cli][trajectory]") {
   // Issue 26: exactly 1,000,000 rows went to .npy (the count was an upper bound, 2 too many).
   // Ten objects far apart, 99,999 steps: step 0 and every step, 10 rows each.
-  const auto dir = freshDir("findpath_cli_auto_rows");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_auto_rows");
   std::string objects;
   for (int i = 0; i < 10; ++i) {
     const std::string y = std::to_string(100 * i);
@@ -244,8 +233,7 @@ TEST_CASE("simulate: a failed run says what happened and what would help", "[cli
   // Issue 26: head-on under the printed controller said "try a smaller step than 0.01 s", where
   // 0.001 s and the adaptive integrator fail at the same t = 0.88 s; and the adaptive message
   // said "try a smaller step" after saying its step fell below 1e-12 s.
-  const auto dir = freshDir("findpath_cli_failure_advice");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_failure_advice");
   nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
   sc["step"] = 0.001;
   writeText(dir / "fine.json", sc.dump());
@@ -270,8 +258,7 @@ TEST_CASE("simulate and validate: a failure where the limits saturated says so, 
   // (and, in Bullet, "the adaptive integrator tried them"), where 18 objects were saturated: no
   // control within max_acceleration could keep them apart. Here two objects meet head-on at
   // 1.9 units/s with 0.01 units/s^2 to brake with.
-  const auto dir = freshDir("findpath_cli_saturated_failure");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_saturated_failure");
   nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
   sc["integrator"] = "adaptive";
   sc["max_speed"] = 2.0;

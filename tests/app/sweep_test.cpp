@@ -97,8 +97,7 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
   const auto [sig, group] =
       GENERATE(table<int, bool>({{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}}));
   INFO("signal " << sig << (group ? " to the process group" : " to findpath"));
-  const auto dir = freshDir("findpath_cli_sweep_int");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_sweep_int");
   // Interrupted once some rows are in.
   const int status = interruptWhen(
       "sweep assets/scenarios/example1.json --jobs 1 --no-plots -q --vary beta=1,2,3,4,5,6,7,8 "
@@ -188,8 +187,7 @@ TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][
 }
 
 TEST_CASE("sweep: a resume refuses rows of another set-up and says what changed", "[cli][sweep]") {
-  const auto dir = freshDir("findpath_cli_sweep_identity");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_sweep_identity");
   std::filesystem::copy_file(scenarioPath("example2"), dir / "e2.json");
   const std::string sweep = "sweep '" + (dir / "e2.json").string() +
                             "' --vary beta=4,6 --no-plots --out '" + (dir / "out").string() + "'";

@@ -13,6 +13,11 @@ int lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
+// tune of Example 1 with these arguments, without plots, into dir.
+Result tuneExample1(const std::string& args, const std::filesystem::path& dir) {
+  return run("tune assets/scenarios/example1.json " + args + " --no-plots --out " + dir.string());
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -54,9 +59,7 @@ TEST_CASE("tune: when no point meets the constraints it names the closest and ex
           "[cli][tune]") {
   const auto dir = freshDir("findpath_cli_tune_none");
   const Result r =
-      run("tune assets/scenarios/example1.json --vary alpha=1:10 --require "
-          "'min_clearance_solid>=1000' --budget 4 --no-plots --out " +
-          dir.string());
+      tuneExample1("--vary alpha=1:10 --require 'min_clearance_solid>=1000' --budget 4", dir);
   CHECK(r.code == 1);
   CHECK_THAT(r.out, Catch::Contains("no evaluation met the constraints; closest: alpha = "));
   CHECK_THAT(r.out, Catch::Contains("min_clearance_solid>=1000 missed by"));
@@ -90,10 +93,10 @@ TEST_CASE("tune: Ctrl-C keeps what was evaluated, writes the best so far and exi
 TEST_CASE("tune: --minimize makespan under a top-speed constraint gives the run's own makespan",
           "[cli][tune]") {
   const auto dir = freshDir("findpath_cli_tune_makespan");
-  const Result r =
-      run("tune assets/scenarios/example1.json --vary alpha=1:20 --minimize makespan --require "
-          "collision_free --require 'max_speed<=28' --budget 8 --no-plots --out " +
-          dir.string());
+  const Result r = tuneExample1(
+      "--vary alpha=1:20 --minimize makespan --require collision_free --require "
+      "'max_speed<=28' --budget 8",
+      dir);
   INFO(r.out << r.err);
   REQUIRE(r.code == 0);
   const std::string csv = readText(dir / "tune.csv");

@@ -63,8 +63,7 @@ TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
 }
 
 TEST_CASE("validate: two scenarios of one name do not overwrite each other", "[cli][validate]") {
-  const auto dir = freshDir("findpath_cli_same_name");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_same_name");
   std::filesystem::copy_file(scenarioPath("example1"), dir / "copy.json");
   const Result r = run("validate assets/scenarios/example1.json '" + (dir / "copy.json").string() +
                        "' --no-plots --out " + (dir / "out").string());

@@ -42,8 +42,7 @@ std::string screenshotPixels(const std::filesystem::path& png) {
 
 TEST_CASE("view: a scripted window shows the objects where the camera projects them",
           "[cli][view]") {
-  const auto dir = freshDir("findpath_cli_view");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view");
   const Result r =
       runUnderX("assets/scenarios/example1.json --frames 60 --screenshot '" +
                 (dir / "shot.png").string() + "' --report '" + (dir / "state.json").string() + "'");
@@ -74,8 +73,7 @@ TEST_CASE("view: a scripted window shows the objects where the camera projects t
 }
 
 TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
-  const auto dir = freshDir("findpath_cli_view_keys");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_keys");
   const auto paused =
       viewerReport("assets/scenarios/example1.json --frames 40 --keys space@10", dir, "pause.json");
   CHECK(paused["paused"] == true);
@@ -92,8 +90,7 @@ TEST_CASE("view: keys pause and restart the run", "[cli][view]") {
 TEST_CASE("view: unscripted, physics keeps up with the wall clock where it costs little",
           "[cli][view]") {
   // No --frames: physics steps to the wall clock within each frame's budget (Esc ends it).
-  const auto dir = freshDir("findpath_cli_view_clock");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_clock");
   const auto state =
       viewerReport("assets/scenarios/example1.json --keys Esc@45", dir, "state.json");
   const double sim = state["sim_time"], wall = state["seconds"];
@@ -122,8 +119,7 @@ TEST_CASE("view: without a display it says so and points to render, and bad inpu
 
 TEST_CASE("view: a file changed on disk is reloaded, and a bad one shows its error in the window",
           "[cli][view]") {
-  const auto dir = freshDir("findpath_cli_view_reload");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_reload");
   std::filesystem::copy_file(scenarioPath("example1"), dir / "live.json");
   // Half-way through, the file is replaced by one with a negative radius.
   const std::string swap = "(sleep 1; cp '" +
@@ -142,8 +138,7 @@ TEST_CASE("view: a file changed on disk is reloaded, and a bad one shows its err
 }
 
 TEST_CASE("view: a script that would not do what it says is warned about", "[cli][view]") {
-  const auto dir = freshDir("findpath_cli_view_warn");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_warn");
   const Result r = runUnderX(
       "assets/scenarios/example1.json --frames 20 --keys R@30,Esc@10 --clicks 5:5@25 "
       "--screenshot '" +
@@ -188,8 +183,7 @@ TEST_CASE(
     "view: in a crowd a click picks the object under the mouse, shows it and draws it in its "
     "own colour, and a click on nothing lets it go",
     "[cli][view][crowd]") {
-  const auto dir = freshDir("findpath_cli_view_pick");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_pick");
   const auto file = "'" + crowdScenario(dir).string() + "'";
   // Scripted runs are the same run: where the first shows an object after 30 frames, the
   // second clicks at frame 30, before it steps.
@@ -238,8 +232,7 @@ TEST_CASE(
     "view: a crowd's panel has one convergence control for all its objects, and its + sets "
     "every one",
     "[cli][view][crowd]") {
-  const auto dir = freshDir("findpath_cli_view_all");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_all");
   const auto file = "'" + crowdScenario(dir).string() + "'";
   const auto before = viewerReport(file + " --frames 5", dir, "before.json");
   std::vector<std::string> labels;
@@ -257,8 +250,7 @@ TEST_CASE(
 
 TEST_CASE("view: a small scene keeps a row per object, and a click picks there too",
           "[cli][view]") {
-  const auto dir = freshDir("findpath_cli_view_small");
-  std::filesystem::create_directories(dir);
+  const auto dir = madeDir("findpath_cli_view_small");
   const auto before = viewerReport("assets/scenarios/example1.json --frames 10", dir, "a.json");
   std::vector<std::string> labels;
   for (const auto& c : before["controls"]) labels.push_back(c["label"]);

@@ -90,8 +90,7 @@ TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pa
           "[controller][local]") {
   // A dense swarm moved a little at each call, as an integrator does: the controller that keeps
   // its lists agrees with a fresh one at every state, and rebuilt them some times, not always.
-  SwarmSpec spec;
-  spec.count = 600;
+  const SwarmSpec spec{.count = 600};
   const Scenario sc = randomSwarm(spec);
   const Model m(sc);
   RunData kept(m, nullptr);
@@ -117,8 +116,7 @@ TEST_CASE("The local controller's lists, kept across calls on two threads, give 
           "[controller][local][determinism]") {
   // A pool that splits every job: the rows, the lists and their refresh in parts, moved at each
   // call so that the lists are kept some calls and rebuilt at others.
-  SwarmSpec spec;
-  spec.count = 800;
+  const SwarmSpec spec{.count = 800};
   const Model m(randomSwarm(spec));
   ThreadPool pool(2, ThreadPool::Split::Always);
   RunData one(m, nullptr), two(m, &pool);
@@ -145,8 +143,7 @@ TEST_CASE("Equal radii take a shortcut that gives the general path's bits", "[co
   // Every object of a generated swarm has the same radius, and the local controller then leaves
   // r_j out of its gather. Make one object a little smaller: every row whose neighbours do not
   // include it must come out the same, to the bit, on the general path.
-  SwarmSpec spec;
-  spec.count = 600;
+  const SwarmSpec spec{.count = 600};
   const Scenario same = randomSwarm(spec);
   Scenario other = same;
   other.objects[0].radius *= 0.9;
@@ -171,8 +168,7 @@ TEST_CASE("Equal radii take a shortcut that gives the general path's bits", "[co
 TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
           "[controller][determinism][gyroscopic]") {
   // Pools that split every job, so that the gyroscopic rows are computed in parts.
-  SwarmSpec spec;
-  spec.count = 500;
+  const SwarmSpec spec{.count = 500};
   Scenario sc = randomSwarm(spec);
   sc.gyroscopic = 1.5;
   const Model m(sc);

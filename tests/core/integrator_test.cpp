@@ -97,8 +97,7 @@ TEST_CASE("After the certificate rejects a step, the steps grow back gently, not
   // rise. Growing back by the error's factor (up to 5) after each rejection, 8 of 32 attempts
   // were rejected; probing upwards by 1.2x a step, 4 of 30 (and at 77,619 objects, 125 of 275
   // attempts against 8 of 113).
-  SwarmSpec spec;
-  spec.size = 400.0;
+  const SwarmSpec spec{.size = 400.0};
   Scenario sc = sphereSwapRings(spec, 3.2);
   sc.alpha = sc.beta = 0.4;
   sc.interactionRange = 12.0;
@@ -121,8 +120,7 @@ TEST_CASE("RK4 and the adaptive integrator give the same bits on 1, 2 and 3 thre
           "[integrator][determinism]") {
   // 300 objects of a random swarm with the local L, on pools that split every job (the stages'
   // arithmetic, the controller's rows, the lists): sizes no grain would split.
-  SwarmSpec spec;
-  spec.count = 300;
+  const SwarmSpec spec{.count = 300};
   for (IntegratorKind kind : {IntegratorKind::Rk4, IntegratorKind::Adaptive}) {
     Scenario sc = randomSwarm(spec);
     sc.integrator = kind;

@@ -43,7 +43,9 @@ constexpr bool kSanitized = true;
 #else
 constexpr bool kSanitized = false;
 #endif
-int statesPer(int states) { return kSanitized ? 1 : states; }
+int statesPer(int states) {
+  return kSanitized ? 1 : states;
+}
 
 std::vector<Scenario> variedScenarios() {
   std::vector<Scenario> out;
@@ -129,6 +131,15 @@ std::pair<double, double> rateAndCertificate(const Model& m, const AutoGradient&
   return {dldt, -(m.convergence().array() * s.velocity.array().square()).sum()};
 }
 
+// The same at a random state of m, under m's own controller.
+std::pair<double, double> rateAtRandomState(const Model& m, std::mt19937_64& rng) {
+  const State s = perturbed(m, rng);
+  const AutoGradient ad = autodiff(m, s.position, s.velocity);
+  Points u;
+  test::evaluateOnce(m, s.position, s.velocity, u);
+  return rateAndCertificate(m, ad, s, u);
+}
+
 }  // namespace
 
 TEST_CASE("L and -dL/dx match the sympy vectors", "[liapunov][vectors]") {
@@ -174,12 +185,7 @@ TEST_CASE("Along the gradient controller dL/dt = -sum r^T K r exactly, not along
     for (ControllerKind kind : {ControllerKind::Gradient, ControllerKind::Paper}) {
       Scenario sc = base;
       sc.controller = kind;
-      const Model m(sc);
-      const State s = perturbed(m, rng);
-      const AutoGradient ad = autodiff(m, s.position, s.velocity);
-      Points u;
-      test::evaluateOnce(m, s.position, s.velocity, u);
-      const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
+      const auto [dldt, certificate] = rateAtRandomState(Model(sc), rng);
       if (kind == ControllerKind::Gradient) {
         CHECK(dldt == Approx(certificate).epsilon(1e-9));
       } else {
@@ -289,12 +295,7 @@ TEST_CASE("Along the local gradient controller dL/dt = -sum r^T K r exactly",
           "[liapunov][local][certificate]") {
   std::mt19937_64 rng(5);
   for (const Scenario& sc : localScenarios()) {
-    const Model m(sc);
-    const State s = perturbed(m, rng);
-    const AutoGradient ad = autodiff(m, s.position, s.velocity);
-    Points u;
-    test::evaluateOnce(m, s.position, s.velocity, u);
-    const auto [dldt, certificate] = rateAndCertificate(m, ad, s, u);
+    const auto [dldt, certificate] = rateAtRandomState(Model(sc), rng);
     CHECK(dldt == Approx(certificate).epsilon(1e-9));
   }
 }

@@ -13,12 +13,7 @@ using namespace findpath;
 namespace {
 
 Scenario twoObjects() {
-  Scenario sc;
-  sc.name = "pass";
-  sc.duration = 2.0;
-  sc.step = 0.5;
-  sc.alpha = 0.0;
-  sc.beta = 1.0;
+  Scenario sc = test::bareScenario("pass", 2.0, 0.5, 0.0, 1.0);
   for (int i = 0; i < 2; ++i) {
     ObjectSpec o;
     o.name = i == 0 ? "A1" : "A2";
@@ -115,8 +110,7 @@ TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
           "[metrics][determinism]") {
   // 400 objects under limits (the clearances through the lists, the per-object pass, the
   // limits' nearest and the percentiles, all in parts), observed on pools that split every job.
-  SwarmSpec spec;
-  spec.count = 400;
+  const SwarmSpec spec{.count = 400};
   Scenario sc = randomSwarm(spec);
   sc.duration = 1.0;
   sc.maxSpeed = 3.0;

@@ -6,15 +6,13 @@
 #include <cmath>
 
 #include "findpath/core/scenario.hpp"
+#include "support.hpp"
 
 namespace findpath::test {
 
 inline Scenario oscillator(double step, double duration,
                            IntegratorKind integrator = IntegratorKind::Rk4) {
-  Scenario sc;
-  sc.name = "oscillator";
-  sc.duration = duration;
-  sc.step = step;
+  Scenario sc = bareScenario("oscillator", duration, step);
   sc.integrator = integrator;
   ObjectSpec o;
   o.name = "A1";

@@ -16,8 +16,7 @@ using namespace findpath;
 
 TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory]") {
   // 3,000 objects: 216,000 bytes a sample, 400 samples: 86 MB of .npy, windows of 32 MB.
-  SwarmSpec spec;
-  spec.count = 3000;
+  const SwarmSpec spec{.count = 3000};
   const Model m(randomSwarm(spec));
   RunData d(m, nullptr);
   const int n = m.objectCount(), samples = 400;

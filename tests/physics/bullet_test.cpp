@@ -10,6 +10,8 @@
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/physics/liapunov_steering.hpp"
 #include "support.hpp"
+// A user's own Bullet world, without gravity, as the installed plug-in's consumer makes one.
+#include "../install/consumer/world.hpp"
 
 using namespace findpath;
 
@@ -29,12 +31,7 @@ ObjectSpec object(const char* name, Eigen::Vector3d from, Eigen::Vector3d to, do
 // A1 from (-10, 0, 0) to (30, 0, 0) and A2 from (10, offset, 0) to (-30, offset, 0): head-on,
 // `offset` apart sideways. With alpha = beta = 0 each is a damped spring, x2(t) = -x1(t).
 Scenario crossing(double offset, double beta) {
-  Scenario sc;
-  sc.name = "crossing";
-  sc.duration = 6.0;
-  sc.step = 0.01;
-  sc.alpha = 0.0;
-  sc.beta = beta;
+  Scenario sc = test::bareScenario("crossing", 6.0, 0.01, 0.0, beta);
   sc.avoidance = AvoidanceKind::Solid;
   sc.objects = {object("A1", {-10, 0, 0}, {30, 0, 0}),
                 object("A2", {10, offset, 0}, {-30, offset, 0})};
@@ -57,16 +54,6 @@ double analyticContact(double offset) {
   }
   return hi;
 }
-
-// A user's own Bullet world, without gravity, for the plug-in.
-struct UserWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  UserWorld() { world.setGravity(btVector3(0, 0, 0)); }
-};
 
 struct BulletRun {
   Trajectory trajectory;  // every sample of the Bullet run
@@ -108,6 +95,20 @@ std::unique_ptr<btRigidBody> userBody(btDiscreteDynamicsWorld& world, btSphereSh
   b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
   world.addRigidBody(b.get());
   return b;
+}
+
+// Steps a user's world steered by the plug-in for 1 s, 10 frames of 0.1 s of 20 internal
+// substeps of 0.005 s each, and checks it against findpath's own driver at that step (sample
+// 100 of ours): the two agree to rounding.
+void stepOneSecondAgainst(btDiscreteDynamicsWorld& world, LiapunovSteering& steering,
+                          const BulletRun& ours) {
+  for (int frame = 0; frame < 10; ++frame) world.stepSimulation(0.1, 20, 0.005);
+  CHECK(steering.substeps() == 200);
+  Points x, v;
+  steering.readState(x, v);
+  const double gap = (x - ours.trajectory.position(100)).cwiseAbs().maxCoeff();
+  INFO("gap " << gap);
+  CHECK(gap < 1e-9);
 }
 
 // Largest distance between two runs' positions of any object at their common samples.
@@ -191,12 +192,7 @@ TEST_CASE("A near miss of 0.3 is not a contact, a graze 0.3 deep is", "[physics]
 
 TEST_CASE("Contacts with an obstacle and with another object's target are detected",
           "[physics][contact]") {
-  Scenario sc;
-  sc.name = "through";
-  sc.duration = 8.0;
-  sc.step = 0.01;
-  sc.alpha = 0.0;
-  sc.beta = 0.0;
+  Scenario sc = test::bareScenario("through", 8.0, 0.01);
   // A1 runs straight through obstacle O1; A2 runs straight through A3's target.
   sc.objects = {object("A1", {0, 0, 0}, {20, 0, 0}, 2.0),
                 object("A2", {0, 10, 0}, {20, 10, 0}, 2.0),
@@ -218,7 +214,7 @@ TEST_CASE("The plug-in steers a user's own world, several substeps per stepSimul
   const Scenario sc = loadScenario(test::scenarioPath("example1"));
   // The reference: findpath's own driver, one substep per call.
   const BulletRun ours = validate(sc, 0.005);
-  UserWorld user;
+  OwnWorld user;
   btDiscreteDynamicsWorld& world = user.world;
   btSphereShape shape(4.0);
   std::vector<std::unique_ptr<btRigidBody>> bodies;
@@ -231,15 +227,7 @@ TEST_CASE("The plug-in steers a user's own world, several substeps per stepSimul
     bodies.push_back(std::move(b));
   }
   steering.start();
-  // 10 frames of 0.1 s, each 20 internal substeps of 0.005 s.
-  for (int frame = 0; frame < 10; ++frame) world.stepSimulation(0.1, 20, 0.005);
-  CHECK(steering.substeps() == 200);
-  Points x, v;
-  steering.readState(x, v);
-  // After 1 s (sample 100 of ours) the two drivers agree to rounding.
-  const double gap = (x - ours.trajectory.position(100)).cwiseAbs().maxCoeff();
-  INFO("gap " << gap);
-  CHECK(gap < 1e-9);
+  stepOneSecondAgainst(world, steering, ours);
   for (auto& b : bodies) world.removeRigidBody(b.get());
 }
 
@@ -286,7 +274,7 @@ TEST_CASE("The plug-in steers a compiled Model's bodies without compiling it aga
   const Scenario sc = loadScenario(test::scenarioPath("example2"));
   const Model model(sc);
   const BulletRun ours = validate(sc, 0.005);
-  UserWorld user;
+  OwnWorld user;
   btDiscreteDynamicsWorld& world = user.world;
   std::vector<std::unique_ptr<btSphereShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
@@ -308,13 +296,7 @@ TEST_CASE("The plug-in steers a compiled Model's bodies without compiling it aga
   ThreadPool pool(2);
   LiapunovSteering steering(world, model, raw, &pool);
   CHECK(&steering.model() == &model);
-  for (int frame = 0; frame < 10; ++frame) world.stepSimulation(0.1, 20, 0.005);
-  CHECK(steering.substeps() == 200);
-  Points x, v;
-  steering.readState(x, v);
-  const double gap = (x - ours.trajectory.position(100)).cwiseAbs().maxCoeff();
-  INFO("gap " << gap);
-  CHECK(gap < 1e-9);
+  stepOneSecondAgainst(world, steering, ours);
   CHECK_THROWS_AS(LiapunovSteering(world, model, {raw[0]}), std::invalid_argument);
   for (auto& b : bodies) world.removeRigidBody(b.get());
 }
@@ -390,7 +372,7 @@ TEST_CASE("Under limits Bullet's run arrives with both limits held at every samp
 TEST_CASE("The plug-in takes the limits and holds them in a user's world of fixed substeps",
           "[physics][plugin][limits]") {
   const Scenario sc = limitedExample1();
-  UserWorld user;
+  OwnWorld user;
   btDiscreteDynamicsWorld& world = user.world;
   btSphereShape shape(4.0);
   std::vector<std::unique_ptr<btRigidBody>> bodies;

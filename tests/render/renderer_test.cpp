@@ -347,8 +347,7 @@ namespace {
 struct Crowd {
   Crowd() : model(scenario()), tr(runRk4(model, {1})), rep(analyse(model, tr)) {}
   static Scenario scenario() {
-    SwarmSpec spec;
-    spec.count = 100;
+    const SwarmSpec spec{.count = 100};
     Scenario sc = sphereSwap(spec);
     sc.duration = 30.0;
     return sc;

@@ -8,14 +8,11 @@
 #include <vector>
 
 #include "findpath/physics/liapunov_steering.hpp"
+#include "world.hpp"
 
 int main() {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, 0));
+  OwnWorld own;
+  btDiscreteDynamicsWorld& world = own.world;
 
   // Bodies get their start in the construction info, as Bullet intends.
   btSphereShape ball(1.0);
@@ -33,9 +30,9 @@ int main() {
   pillar.setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0)));
   world.addCollisionObject(&pillar);
 
-  findpath::LiapunovSteering steering(world, {/*alpha*/ 4.0, /*beta*/ 4.0,
-                                              findpath::ControllerKind::Gradient,
-                                              findpath::AvoidanceKind::Solid, /*pairs*/ {}});
+  findpath::LiapunovSteering steering(
+      world, {/*alpha*/ 4.0, /*beta*/ 4.0, findpath::ControllerKind::Gradient,
+              findpath::AvoidanceKind::Solid, /*pairs*/ {}});
   // Each body to a target sphere (centre, radius), with its convergence (rho, gamma, upsilon).
   steering.addObject(*bodies[0], "A1", btVector3(20, 3, 0), 1.5, btVector3(1, 1, 1));
   steering.addObject(*bodies[1], "A2", btVector3(-20, -3, 0), 1.5, btVector3(1, 1, 1));

@@ -8,13 +8,11 @@
 #include <string>
 
 #include "findpath/physics/liapunov_steering.hpp"
+#include "world.hpp"
 
 int main() {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  OwnWorld own;
+  btDiscreteDynamicsWorld& world = own.world;
   try {
     findpath::LiapunovSteering steering(world, findpath::SteeringParams{});
   } catch (const std::logic_error& e) {
