@@ -4,6 +4,8 @@
 #include "control_support.hpp"
 #include "findpath/core/controller.hpp"
 #include "findpath/core/synthetic.hpp"
+#include "findpath/io/scenario_json.hpp"
+#include "support.hpp"
 
 #include <random>
 
@@ -189,4 +191,37 @@ TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
   CHECK(out[0] == out[2]);
   CHECK(parts[0] == parts[1]);
   CHECK(parts[0] == parts[2]);
+}
+
+TEST_CASE("A stage's control alone is the u of a whole evaluation, bit for bit",
+          "[controller][determinism]") {
+  // The integrators ask their stage points for u alone (Controller::control, which skips L,
+  // D(L) and the dissipation): the global L under both controllers, the local one with
+  // gyroscopic steering, and limits, each along a few states so that kept lists are reused.
+  Scenario paper = loadScenario(test::scenarioPath("example1"));
+  paper.controller = ControllerKind::Paper;
+  Scenario turned = randomSwarm({.count = 600});
+  turned.gyroscopic = 1.5;
+  Scenario limited = randomSwarm({.count = 600});
+  limited.maxSpeed = 3.0;
+  limited.maxAcceleration = 4.0;
+  ThreadPool pool(2, ThreadPool::Split::Always);
+  for (const Scenario& sc :
+       {loadScenario(test::scenarioPath("example1")), paper, turned, limited}) {
+    INFO(sc.name << (sc.controller == ControllerKind::Paper ? ", paper" : "") << ", gyroscopic "
+                 << sc.gyroscopic << ", max_speed " << sc.maxSpeed);
+    const Model m(sc);
+    RunData whole(m, &pool), alone(m, &pool);
+    Points x = m.initialState().position;
+    std::srand(3);
+    const Points r = 0.5 * Points::Random(m.objectCount(), 3);
+    for (int k = 0; k < 3; ++k) {
+      Points a, b;
+      const Evaluation e = whole.evaluate(x, r, a);
+      alone.control(x, r, b);
+      CHECK(e.inDomain);
+      CHECK((a.array() == b.array()).all());
+      x += 0.05 * r;
+    }
+  }
 }

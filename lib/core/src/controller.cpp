@@ -714,7 +714,7 @@ long long Controller::compute(const Points& x, Points& out, double sign, const P
   return model_.globalPairTerms();
 }
 
-Evaluation Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
+void Controller::follow(const Points& position) {
   const Model& m = model_;
   // The lists follow the positions wherever a stage reads them; the local L's rows update them
   // themselves, with G.
@@ -722,19 +722,37 @@ Evaluation Controller::accelerations(const Points& position, const Points& veloc
     lists_->update(position, m.objectRadius(), pool_,
                    partsFor(pool_, m.objectCount(), kLocalRowGrain));
   }
-  Evaluation e;
-  if (m.limited()) return limited(position, velocity, u);
+}
+
+long long Controller::unlimited(const Points& position, const Points& velocity, Points& u) {
+  const Model& m = model_;
   // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
-  e.pairTerms =
+  const long long terms =
       compute(position, u, m.controller() == ControllerKind::Gradient ? 1.0 : -1.0, &velocity);
   if (m.gyroscopic() > 0.0) {
     gyroscopicSteering(m, *lists_, pool_, position, velocity, gyro_);
     u += gyro_;
   }
+  return terms;
+}
+
+Evaluation Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
+  const Model& m = model_;
+  follow(position);
+  if (m.limited()) return limited(position, velocity, u);
+  Evaluation e;
+  e.pairTerms = unlimited(position, velocity, u);
   e.liapunov = (g_.array() * (1.0 + f_.array())).sum() + 0.5 * velocity.squaredNorm();
   e.inDomain = low_.size() == 0 || low_.minCoeff() > 0.0;
   e.dissipation = (velocity.array().square() * m.convergence().array()).sum();
   return e;
+}
+
+long long Controller::control(const Points& position, const Points& velocity, Points& u) {
+  follow(position);
+  // The limits' construction computes its sums in the pass that gives u.
+  if (model_.limited()) return limited(position, velocity, u).pairTerms;
+  return unlimited(position, velocity, u);
 }
 
 // The construction of limits.hpp: the rows' -dL/dx_i with A for G, then per object u°_i = rows_i

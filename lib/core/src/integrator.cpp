@@ -103,11 +103,11 @@ std::string Integrator::rk4Step(double h, double t1) {
     });
   };
   stage(0.5, v0, u0, xs_, v2_);
-  d.evaluate(xs_, v2_, k2_);
+  d.control(xs_, v2_, k2_);
   stage(0.5, v2_, k2_, xs_, v3_);
-  d.evaluate(xs_, v3_, k3_);
+  d.control(xs_, v3_, k3_);
   stage(1.0, v3_, k3_, xs_, vs_);
-  d.evaluate(xs_, vs_, k4_);
+  d.control(xs_, vs_, k4_);
   if (!split) {
     xn_ = x0 + (h / 6.0) * (v0 + 2.0 * v2_ + 2.0 * v3_ + vs_);
     vn_ = v0 + (h / 6.0) * (u0 + 2.0 * k2_ + 2.0 * k3_ + k4_);
@@ -202,7 +202,12 @@ std::string Integrator::adaptiveTo(double t1) {
           }
         }
       });
-      atStage6 = d.evaluate(xn_, vn_, kv_[s]);
+      // Only the last stage's point, the step's 5th-order solution, is judged.
+      if (s < 6) {
+        d.control(xn_, vn_, kv_[s]);
+      } else {
+        atStage6 = d.evaluate(xn_, vn_, kv_[s]);
+      }
     }
     // xn_, vn_ is the 5th-order solution (the last stage's point), kv_[6] the control there.
     // Each element's share of the error norm in parts, summed in one fixed order after.

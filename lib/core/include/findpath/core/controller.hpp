@@ -58,11 +58,18 @@ class Controller {
   // With the scenario's gyroscopic gain g > 0, each u_i also gets omega_i x r_i
   // (gyroscopicSteering).
   Evaluation accelerations(const Points& position, const Points& velocity, Points& u);
+  // The same u alone, for an integrator's stage point, whose L, D(L) and dissipation no one
+  // reads (the sums over every object that give them are skipped); returns the pair terms.
+  long long control(const Points& position, const Points& velocity, Points& u);
 
   const Model& model() const { return model_; }
 
  private:
   struct Scratch;
+  // The lists brought to the positions where a stage reads them before the rows do.
+  void follow(const Points& position);
+  // u of an unlimited model (rows, -K r, gyroscopic steering); returns the pair terms.
+  long long unlimited(const Points& position, const Points& velocity, Points& u);
   void rows(const Points& x, Points& out, int begin, int end, double sign);
   // The local L's rows of sorted positions [begin, end): into `direct` (and low_, f_), minus
   // K r where damping_ is set, where given; else into sortedRows_.

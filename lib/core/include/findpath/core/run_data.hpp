@@ -29,6 +29,8 @@ class RunData {
   Evaluation evaluate(const Points& x, const Points& r, Points& u) {
     return controller_.accelerations(x, r, u);
   }
+  // u alone at an integrator's stage point (Controller::control).
+  void control(const Points& x, const Points& r, Points& u) { controller_.control(x, r, u); }
   // Evaluates the state itself: u and now, from t, x and v.
   void evaluateState() { now = evaluate(x, v, u); }
   // Called by the engine once the state is final at a time the run looks at: the neighbour lists
