@@ -34,6 +34,11 @@ from . import _findpath
 
 __version__ = _findpath.version
 
+
+def _passed(attr, doc):
+    """A read-only attribute of the native object, passed through as it is."""
+    return property(lambda self: getattr(self._native, attr), doc=doc)
+
 __all__ = [
     "Error", "OutputError", "ResourceError", "ScenarioError", "UsageError",
     "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",
@@ -134,20 +139,9 @@ class Scenario:
         with open(path, "w", encoding="utf-8") as f:
             f.write(self._native.to_json())
 
-    @property
-    def name(self):
-        """The scenario's name (the CLI's output folder renders/<name>/)."""
-        return self._native.name
-
-    @property
-    def file(self):
-        """Where the scenario came from: a path, "<dict>" or "<generated KIND>"."""
-        return self._native.file
-
-    @property
-    def names(self):
-        """The objects' names, in order."""
-        return self._native.names
+    name = _passed("name", "The scenario's name (the CLI's output folder renders/<name>/).")
+    file = _passed("file", 'Where the scenario came from: a path, "<dict>" or "<generated KIND>".')
+    names = _passed("names", "The objects' names, in order.")
 
     def __len__(self):
         """The number of objects."""
@@ -215,10 +209,7 @@ class Run:
     u = property(lambda self: self._array("u"),
                  doc="Controls u_i: shape (samples, objects, 3), a view of the run's buffer.")
 
-    @property
-    def names(self):
-        """The objects' names, in the order of the arrays' second axis."""
-        return self._native.names
+    names = _passed("names", "The objects' names, in the order of the arrays' second axis.")
 
     @property
     def report(self):
@@ -227,40 +218,17 @@ class Run:
             self._report = _json.loads(self._native.report_json)
         return self._report
 
-    @property
-    def report_json(self):
-        """report.json's text, as the CLI writes it (with "trajectory": null)."""
-        return self._native.report_json
-
-    @property
-    def verdict(self):
-        """"ok", "contact" (a contact or an overlap), "not_arrived" or "failed"."""
-        return self._native.verdict
-
-    @property
-    def verdict_line(self):
-        """The verdict as the CLI prints it."""
-        return self._native.verdict_line
-
-    @property
-    def exit_code(self):
-        """The exit code the CLI would give: 0, 1 or 3."""
-        return self._native.exit_code
-
-    @property
-    def engine(self):
-        """Whose trajectory this is: "rk4" (simulate) or "bullet" (validate)."""
-        return self._native.engine
-
-    @property
-    def seconds(self):
-        """The engines' wall time, seconds."""
-        return self._native.seconds
-
-    @property
-    def collision_free(self):
-        """Validated runs: whether Bullet found no contact (None for simulate)."""
-        return self._native.collision_free
+    report_json = _passed(
+        "report_json", 'report.json\'s text, as the CLI writes it (with "trajectory": null).')
+    verdict = _passed(
+        "verdict", '"ok", "contact" (a contact or an overlap), "not_arrived" or "failed".')
+    verdict_line = _passed("verdict_line", "The verdict as the CLI prints it.")
+    exit_code = _passed("exit_code", "The exit code the CLI would give: 0, 1 or 3.")
+    engine = _passed(
+        "engine", 'Whose trajectory this is: "rk4" (simulate) or "bullet" (validate).')
+    seconds = _passed("seconds", "The engines' wall time, seconds.")
+    collision_free = _passed(
+        "collision_free", "Validated runs: whether Bullet found no contact (None for simulate).")
 
     @property
     def contacts(self):
