@@ -1,12 +1,14 @@
 // Shared by the tests: where things are, and scenarios built in code.
 #pragma once
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "findpath/core/scenario.hpp"
 
@@ -82,6 +84,17 @@ inline Scenario bareScenario(const std::string& name, double duration, double st
   sc.alpha = alpha;
   sc.beta = beta;
   return sc;
+}
+
+// Errors (or deviations) measured at steps halved one after another: each against the one before
+// within [low, high], as an order p shows 2^p (16 for RK4, 32 for Dormand-Prince's fifth order).
+inline void checkHalvingRatios(const std::vector<double>& errors, double low, double high) {
+  for (size_t k = 1; k < errors.size(); ++k) {
+    const double ratio = errors[k - 1] / errors[k];
+    INFO("step halved: " << errors[k - 1] << " -> " << errors[k] << ", ratio " << ratio);
+    CHECK(ratio > low);
+    CHECK(ratio < high);
+  }
 }
 
 }  // namespace findpath::test

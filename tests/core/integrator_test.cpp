@@ -48,16 +48,9 @@ TEST_CASE("Dormand-Prince's error falls about 32x per halving of the step", "[in
     INFO("h = " << h);
     CHECK(r.stats.steps == std::lround(sc.duration / h));
     CHECK(r.stats.rejectedForError + r.stats.rejectedForCertificate == 0);
-    errors.push_back((r.trajectory.position(r.trajectory.samples() - 1).row(0).transpose() -
-                      test::oscillatorExact(sc, sc.duration))
-                         .norm());
+    errors.push_back(test::endError(sc, r.trajectory));
   }
-  for (size_t k = 1; k < errors.size(); ++k) {
-    const double ratio = errors[k - 1] / errors[k];
-    INFO("h halved: error " << errors[k - 1] << " -> " << errors[k] << ", ratio " << ratio);
-    CHECK(ratio > 26.0);
-    CHECK(ratio < 38.0);
-  }
+  test::checkHalvingRatios(errors, 26.0, 38.0);
 }
 
 TEST_CASE("A grid step too long for the tolerance is split: steps rejected for their error",

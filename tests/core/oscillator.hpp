@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "findpath/core/scenario.hpp"
+#include "findpath/core/trajectory.hpp"
 #include "support.hpp"
 
 namespace findpath::test {
@@ -32,6 +33,12 @@ inline Eigen::Vector3d oscillatorExact(const Scenario& sc, double t) {
   const Eigen::Vector3d a = o.position - o.target.center;
   const Eigen::Vector3d b = (o.velocity + 0.5 * k * a) / w;
   return o.target.center + std::exp(-0.5 * k * t) * (a * std::cos(w * t) + b * std::sin(w * t));
+}
+
+// How far a run of the oscillator `sc` ends from the closed form at its last sample.
+inline double endError(const Scenario& sc, const Trajectory& tr) {
+  return (tr.position(tr.samples() - 1).row(0).transpose() - oscillatorExact(sc, tr.time.back()))
+      .norm();
 }
 
 }  // namespace findpath::test

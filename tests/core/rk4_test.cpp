@@ -27,16 +27,9 @@ TEST_CASE("RK4's error falls about 16x per halving of the step", "[rk4][order]")
     const Trajectory tr = runRk4(Model(sc));
     REQUIRE(tr.failure.empty());
     REQUIRE(tr.time.back() == 10.0);
-    errors.push_back(
-        (tr.position(tr.samples() - 1).row(0).transpose() - test::oscillatorExact(sc, 10.0))
-            .norm());
+    errors.push_back(test::endError(sc, tr));
   }
-  for (size_t k = 1; k < errors.size(); ++k) {
-    const double ratio = errors[k - 1] / errors[k];
-    INFO("h halved: error " << errors[k - 1] << " -> " << errors[k] << ", ratio " << ratio);
-    CHECK(ratio > 14.0);
-    CHECK(ratio < 18.0);
-  }
+  test::checkHalvingRatios(errors, 14.0, 18.0);
 }
 
 TEST_CASE("A step that does not divide the duration ends exactly on it", "[rk4]") {

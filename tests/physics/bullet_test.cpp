@@ -126,14 +126,9 @@ TEST_CASE("Bullet approaches the RK4 reference at first order as the substep shr
   const Scenario sc = loadScenario(test::scenarioPath("example1"));
   std::vector<double> dev;
   for (double h : {0.01, 0.005, 0.0025}) dev.push_back(validate(sc, h).validation.deviationFromRk4);
-  for (size_t k = 1; k < dev.size(); ++k) {
-    const double ratio = dev[k - 1] / dev[k];
-    INFO("deviation " << dev[k - 1] << " -> " << dev[k] << ", ratio " << ratio);
-    // Semi-implicit Euler is first order: halving H halves the deviation. A force applied one
-    // substep late, or accumulated over substeps, would show as a ratio off 2 or no convergence.
-    CHECK(ratio > 1.9);
-    CHECK(ratio < 2.1);
-  }
+  // Semi-implicit Euler is first order: halving H halves the deviation. A force applied one
+  // substep late, or accumulated over substeps, would show as a ratio off 2 or no convergence.
+  test::checkHalvingRatios(dev, 1.9, 2.1);
 }
 
 TEST_CASE("Bullet and RK4 agree on Examples 1 and 2", "[physics][examples]") {
