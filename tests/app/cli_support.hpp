@@ -69,6 +69,16 @@ int interruptWhen(const std::string& args, Ready ready, int sig = SIGINT, bool t
   return status;
 }
 
+// findpath with these arguments refuses them as a usage or input error: exit 2, and `message` on
+// the error stream. A macro, so that a failure names the test's own line.
+#define CHECK_REFUSED(args, message)                                      \
+  do {                                                                    \
+    const ::findpath::test::Result refused = ::findpath::test::run(args); \
+    INFO("findpath " << (args) << "\nstderr: " << refused.err);           \
+    CHECK(refused.code == 2);                                             \
+    CHECK_THAT(refused.err, Catch::Contains(message));                    \
+  } while (false)
+
 // A folder of the temporary folder, empty; each test case uses its own name, so that parallel
 // cases never share one.
 inline std::filesystem::path freshDir(const char* name) {

@@ -51,9 +51,7 @@ TEST_CASE("Usage errors exit 2", "[cli][errors]") {
   CHECK(run("").code == 2);
   CHECK(run("frobnicate").code == 2);
   CHECK(run("simulate").code == 2);
-  const Result bad = run("simulate assets/scenarios/example1.json --controller best");
-  CHECK(bad.code == 2);
-  CHECK_THAT(bad.err, Catch::Contains("--controller"));
+  CHECK_REFUSED("simulate assets/scenarios/example1.json --controller best", "--controller");
   CHECK(run("simulate assets/scenarios/example1.json --sample-every 0").code == 2);
   CHECK(run("simulate assets/scenarios/example1.json --bogus").code == 2);
 }
@@ -68,9 +66,7 @@ TEST_CASE("A bad scenario exits 2 with the file, the field and what was expected
         "expected a positive number, got -4\n");
   CHECK(r.out.empty());
   CHECK_FALSE(std::filesystem::exists("/tmp/findpath_never"));
-  const Result missing = run("simulate nowhere.json");
-  CHECK(missing.code == 2);
-  CHECK_THAT(missing.err, Catch::Contains("nowhere.json: cannot be opened"));
+  CHECK_REFUSED("simulate nowhere.json", "nowhere.json: cannot be opened");
 }
 
 TEST_CASE("A start that --avoidance solid puts outside D(L) is refused", "[cli][errors]") {
@@ -230,11 +226,10 @@ TEST_CASE("sweep --vary names a pair whose names hold '/' unambiguously, or asks
   sc["obstacles"][1]["name"] = "c";
   writeText(dir / "slash.json", sc.dump());
   const std::string sweep = "sweep " + (dir / "slash.json").string() + " -q --no-plots --vary ";
-  const Result both = run(sweep + "alpha:a/b/c=1,2 --out " + (dir / "x").string());
-  CHECK(both.code == 2);
-  CHECK_THAT(both.err, Catch::Contains("names \"a\" avoiding \"b/c\" or \"a/b\" avoiding \"c\"; "
-                                       "expected alpha:OBJECT/AVOID with the names in double "
-                                       "quotes where a name holds '/'"));
+  CHECK_REFUSED(sweep + "alpha:a/b/c=1,2 --out " + (dir / "x").string(),
+                "names \"a\" avoiding \"b/c\" or \"a/b\" avoiding \"c\"; "
+                "expected alpha:OBJECT/AVOID with the names in double "
+                "quotes where a name holds '/'");
   CHECK(run(sweep + "'alpha:\"a/b\"/c=1,2' --out " + (dir / "one").string()).code == 0);
   CHECK(run(sweep + "'alpha:a/\"b/c\"=1,2' --out " + (dir / "two").string()).code == 0);
   CHECK(findpath::csvCells(csvRows(dir / "one" / "sweep.csv")[0])[1] == "alpha:\"a/b\"/c");
@@ -250,10 +245,9 @@ TEST_CASE("sweep --vary names the kind a pair takes: no pairs[0] of a file that 
   CHECK(beta.err ==
         "findpath: --vary beta:A1/T1=1: \"T1\" is a target: beta:OBJECT/OBJECT takes two objects "
         "(alpha:A1/T1 for a target or an obstacle)\n");
-  const Result alpha = run(e1 + "alpha:A1/A2=1");
-  CHECK(alpha.code == 2);
-  CHECK_THAT(alpha.err, Catch::Contains("\"A2\" is an object: alpha:OBJECT/AVOID takes a target "
-                                        "or an obstacle (beta:A1/A2 for an object)"));
+  CHECK_REFUSED(e1 + "alpha:A1/A2=1",
+                "\"A2\" is an object: alpha:OBJECT/AVOID takes a target "
+                "or an obstacle (beta:A1/A2 for an object)");
   CHECK_THAT(run(e1 + "alpha:A1/T1=1").err, Catch::Contains("\"T1\" is A1's own target"));
   CHECK_THAT(run(e1 + "beta:A1/A1=1").err, Catch::Contains("an object cannot avoid itself"));
   CHECK_THAT(run(e1 + "beta:A9/A1=1").err, Catch::Contains("\"A9\" names no object"));

@@ -36,10 +36,9 @@ TEST_CASE("generate random sends every object to another object's start, never i
       CHECK(starts == targets);  // each target is another object's start
     }
   }
-  const Result one = run("generate random --count 1 --out " + (dir / "one.json").string());
-  CHECK(one.code == 2);
-  CHECK_THAT(one.err, Catch::Contains("--count: random sends each object to another object's "
-                                      "start, so it needs at least 2; got 1"));
+  CHECK_REFUSED("generate random --count 1 --out " + (dir / "one.json").string(),
+                "--count: random sends each object to another object's "
+                "start, so it needs at least 2; got 1");
   CHECK_FALSE(std::filesystem::exists(dir / "one.json"));
 }
 

@@ -59,10 +59,8 @@ TEST_CASE("render: bad options exit 2 and say what was expected", "[cli][render]
   CHECK(cam.code == 2);
   CHECK_THAT(cam.err,
              Catch::Contains("--camera: unknown camera \"fisheye\" (expected one of: iso, top"));
-  const Result odd =
-      run("render assets/scenarios/example1.json --width 321 --out /tmp/findpath_cli_odd");
-  CHECK(odd.code == 2);
-  CHECK_THAT(odd.err, Catch::Contains("--width: expected an even number of pixels"));
+  CHECK_REFUSED("render assets/scenarios/example1.json --width 321 --out /tmp/findpath_cli_odd",
+                "--width: expected an even number of pixels");
   CHECK(run("render assets/scenarios/example1.json --engine euler").code == 2);
   CHECK(run("render assets/scenarios/example1.json --fps 0").code == 2);
 }

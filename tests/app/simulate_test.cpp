@@ -27,9 +27,8 @@ TEST_CASE("simulate writes trajectory.csv and report.json and prints a summary",
 }
 
 TEST_CASE("An output folder that cannot be written exits 2 and names it", "[cli][errors]") {
-  const Result r = run("simulate assets/scenarios/example1.json --out /proc/findpath/out");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("/proc/findpath/out: cannot create the output folder"));
+  CHECK_REFUSED("simulate assets/scenarios/example1.json --out /proc/findpath/out",
+                "/proc/findpath/out: cannot create the output folder");
 }
 
 TEST_CASE("A run that blows up exits 1 and keeps what it computed", "[cli][failure]") {

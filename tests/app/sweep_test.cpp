@@ -85,11 +85,9 @@ TEST_CASE("sweep: one job or two give the same CSV, and a cut-short sweep resume
   CHECK_THAT(again.out, Catch::Contains("(2 kept from before)"));
   CHECK(readText(one / "sweep.csv") == full);
   // Another sweep's CSV is not mixed in.
-  const Result other =
-      run("sweep assets/scenarios/example2.json --vary beta=1,2 -q --out " + one.string());
-  CHECK(other.code == 2);
-  CHECK_THAT(other.err, Catch::Contains("holds a sweep of another set-up (--vary was alpha=3,6 "
-                                        "convergence:A1=4,5,6 and is beta=1,2 now)"));
+  CHECK_REFUSED("sweep assets/scenarios/example2.json --vary beta=1,2 -q --out " + one.string(),
+                "holds a sweep of another set-up (--vary was alpha=3,6 "
+                "convergence:A1=4,5,6 and is beta=1,2 now)");
 }
 
 TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows and exits 130",
@@ -167,22 +165,18 @@ TEST_CASE("sweep --vary takes ranges, START..STOP and START..STOP..STEP, mixed w
   for (const std::string& row : csvRows(dir / "tenths" / "sweep.csv"))
     column += fields(row)[1] + " ";
   CHECK(column == "alpha 0 0.1 0.2 0.3 0.4 0.5 ");
-  const Result huge = run("sweep " + file.string() + " --vary alpha=1..1e12");
-  CHECK(huge.code == 2);
-  CHECK_THAT(huge.err, Catch::Contains("\"1..1e12\" has 1e+12 values; expected at most"));
+  CHECK_REFUSED("sweep " + file.string() + " --vary alpha=1..1e12",
+                "\"1..1e12\" has 1e+12 values; expected at most");
 }
 
 TEST_CASE("sweep: bad --vary exits 2 and says what was expected", "[cli][sweep][errors]") {
-  const Result name = run("sweep assets/scenarios/example1.json --vary gamma=1,2");
-  CHECK(name.code == 2);
-  CHECK_THAT(name.err, Catch::Contains("expected alpha, beta, gyroscopic, convergence:OBJECT"));
-  const Result obj = run("sweep assets/scenarios/example1.json --vary convergence:A9=1,2");
-  CHECK(obj.code == 2);
-  CHECK_THAT(obj.err, Catch::Contains("\"A9\" names no object"));
-  const Result val = run("sweep assets/scenarios/example1.json --vary alpha=1,x");
-  CHECK(val.code == 2);
-  CHECK_THAT(val.err, Catch::Contains("expected numbers separated by commas, or a range "
-                                      "START..STOP[..STEP], got \"x\""));
+  CHECK_REFUSED("sweep assets/scenarios/example1.json --vary gamma=1,2",
+                "expected alpha, beta, gyroscopic, convergence:OBJECT");
+  CHECK_REFUSED("sweep assets/scenarios/example1.json --vary convergence:A9=1,2",
+                "\"A9\" names no object");
+  CHECK_REFUSED("sweep assets/scenarios/example1.json --vary alpha=1,x",
+                "expected numbers separated by commas, or a range "
+                "START..STOP[..STEP], got \"x\"");
   CHECK(run("sweep assets/scenarios/example1.json --vary convergence:A1=0,1").code == 2);
 }
 
@@ -199,16 +193,12 @@ TEST_CASE("sweep: a resume refuses rows of another set-up and says what changed"
   CHECK_THAT(engine.err, Catch::Contains("--engine was rk4 and is bullet now"));
   CHECK_THAT(engine.err, Catch::Contains("run with --restart to start afresh"));
   // Another controller.
-  const Result controller = run(sweep + " --controller paper");
-  CHECK(controller.code == 2);
-  CHECK_THAT(controller.err, Catch::Contains("the controller was gradient and is paper now"));
+  CHECK_REFUSED(sweep + " --controller paper", "the controller was gradient and is paper now");
   // The scenario edited: its alpha changed.
   std::string text = readText(dir / "e2.json");
   text.replace(text.find("\"alpha\": 6"), 10, "\"alpha\": 5");
   writeText(dir / "e2.json", text);
-  const Result edited = run(sweep);
-  CHECK(edited.code == 2);
-  CHECK_THAT(edited.err, Catch::Contains("the scenario's content changed"));
+  CHECK_REFUSED(sweep, "the scenario's content changed");
   CHECK(readText(dir / "out" / "sweep.csv") == rows);  // nothing was overwritten
   // --restart starts afresh, with the new content.
   const Result again = run(sweep + " --restart");
@@ -216,9 +206,8 @@ TEST_CASE("sweep: a resume refuses rows of another set-up and says what changed"
   CHECK_THAT(again.out, Catch::Contains("2 runs in"));
   CHECK(readText(dir / "out" / "sweep.csv") != rows);
   // The same parameter twice is refused.
-  const Result twice = run("sweep assets/scenarios/example1.json --vary beta=1,2 --vary beta=3");
-  CHECK(twice.code == 2);
-  CHECK_THAT(twice.err, Catch::Contains("--vary beta: the parameter is varied twice"));
+  CHECK_REFUSED("sweep assets/scenarios/example1.json --vary beta=1,2 --vary beta=3",
+                "--vary beta: the parameter is varied twice");
 }
 
 TEST_CASE("sweep: rows say whether everyone arrived and how many stalled", "[cli][sweep]") {
@@ -257,6 +246,15 @@ std::map<std::string, std::string> tree(const std::filesystem::path& dir) {
 
 const char* kGrid = "sweep assets/scenarios/example1.json --vary alpha=2,4,6,8 --vary beta=3,9 ";
 
+// The grid's shards I/3 for each I of `shards` into `parts`, quietly (flags: more of sweep's).
+void sweepShards(const std::filesystem::path& parts, std::initializer_list<int> shards,
+                 const std::string& flags = "") {
+  for (int i : shards)
+    REQUIRE(run(std::string(kGrid) + "-q " + flags + "--shard " + std::to_string(i) + "/3 --out " +
+                parts.string())
+                .code == 0);
+}
+
 }  // namespace
 
 TEST_CASE("sweep --shard and merge give the files of one sweep, byte for byte",
@@ -294,26 +292,18 @@ TEST_CASE(
     "nothing",
     "[cli][sweep][shard][errors]") {
   const auto dir = freshDir("findpath_cli_merge_errors");
-  for (int i : {0, 2})
-    REQUIRE(run(std::string(kGrid) + "-q --shard " + std::to_string(i) + "/3 --out " +
-                (dir / "parts").string())
-                .code == 0);
-  const Result missing =
-      run("merge " + (dir / "parts").string() + " --out " + (dir / "m1").string());
-  CHECK(missing.code == 2);
-  CHECK_THAT(missing.err, Catch::Contains("shard 1/3 of example1's sweep missing"));
-  const Result twice =
-      run("merge " + (dir / "parts").string() + " " + (dir / "parts" / "shard-0-of-3").string() +
-          " --out " + (dir / "m2").string());
-  CHECK(twice.code == 2);
-  CHECK_THAT(twice.err, Catch::Contains("is shard 0/3, as"));
+  sweepShards(dir / "parts", {0, 2});
+  CHECK_REFUSED("merge " + (dir / "parts").string() + " --out " + (dir / "m1").string(),
+                "shard 1/3 of example1's sweep missing");
+  CHECK_REFUSED("merge " + (dir / "parts").string() + " " +
+                    (dir / "parts" / "shard-0-of-3").string() + " --out " + (dir / "m2").string(),
+                "is shard 0/3, as");
   REQUIRE(run("sweep assets/scenarios/example1.json --vary alpha=2,4 -q --shard 1/3 --out " +
               (dir / "other").string())
               .code == 0);
-  const Result other = run("merge " + (dir / "parts").string() + " " + (dir / "other").string() +
-                           " --out " + (dir / "m3").string());
-  CHECK(other.code == 2);
-  CHECK_THAT(other.err, Catch::Contains("is a shard of another sweep"));
+  CHECK_REFUSED("merge " + (dir / "parts").string() + " " + (dir / "other").string() + " --out " +
+                    (dir / "m3").string(),
+                "is a shard of another sweep");
   for (const char* m : {"m1", "m2", "m3"}) CHECK_FALSE(std::filesystem::exists(dir / m));
 }
 
@@ -322,10 +312,7 @@ TEST_CASE("merge refuses a shard whose rows were cut or lost, naming the shard a
   // Issue 26: a last row cut to 11 of its 17 cells merged with exit 0, and so did a shard with a
   // row deleted ("merged 3 shards, 5 runs", the merged report.json then "interrupted").
   const auto dir = freshDir("findpath_cli_merge_rows");
-  for (int i = 0; i < 3; ++i)
-    REQUIRE(run(std::string(kGrid) + "-q --no-plots --shard " + std::to_string(i) + "/3 --out " +
-                (dir / "parts").string())
-                .code == 0);
+  sweepShards(dir / "parts", {0, 1, 2}, "--no-plots ");
   const auto one = dir / "parts" / "shard-1-of-3" / "sweep.csv";
   const std::string whole = readText(one);
   auto merge = [&](const std::string& out) {
@@ -365,21 +352,17 @@ TEST_CASE("merge --out never overwrites another sweep's folder without --restart
           "[cli][sweep][shard][errors]") {
   // Issue 26: merge wrote over another sweep's folder silently (sweep refuses).
   const auto dir = freshDir("findpath_cli_merge_out");
-  for (int i = 0; i < 3; ++i)
-    REQUIRE(run(std::string(kGrid) + "-q --no-plots --shard " + std::to_string(i) + "/3 --out " +
-                (dir / "parts").string())
-                .code == 0);
+  sweepShards(dir / "parts", {0, 1, 2}, "--no-plots ");
   REQUIRE(run("sweep assets/scenarios/example1.json --vary beta=1,2 -q --no-plots --out " +
               (dir / "other").string())
               .code == 0);
   const std::string before = readText(dir / "other" / "sweep.csv");
   const std::string merge = "merge " + (dir / "parts").string() + " --no-plots -q --out ";
-  const Result r = run(merge + (dir / "other").string());
-  CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("--out: " + (dir / "other").string() +
-                                    " holds another sweep (--vary was beta=1,2 and is "
-                                    "alpha=2,4,6,8 beta=3,9 now); expected a folder of its own, "
-                                    "or --restart to replace it"));
+  CHECK_REFUSED(merge + (dir / "other").string(),
+                "--out: " + (dir / "other").string() +
+                    " holds another sweep (--vary was beta=1,2 and is "
+                    "alpha=2,4,6,8 beta=3,9 now); expected a folder of its own, "
+                    "or --restart to replace it");
   CHECK(readText(dir / "other" / "sweep.csv") == before);
   // The same merge again may write over its own files; --restart replaces another's.
   REQUIRE(run(merge + (dir / "merged").string()).code == 0);

@@ -50,14 +50,12 @@ TEST_CASE("validate: several scenarios give a line each and a table", "[cli][val
 }
 
 TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
-  const Result step =
-      run("validate assets/scenarios/example1.json --physics-step 0.003 --out "
-          "/tmp/findpath_cli_bad_step");
-  CHECK(step.code == 2);
-  CHECK_THAT(step.err, Catch::Contains("--physics-step: expected a divisor of the scenario step"));
-  const Result bad = run("validate tests/io/bad_scenarios/zero_step.json");
-  CHECK(bad.code == 2);
-  CHECK_THAT(bad.err, Catch::Contains("zero_step.json: step: expected a positive number, got 0"));
+  CHECK_REFUSED(
+      "validate assets/scenarios/example1.json --physics-step 0.003 --out "
+      "/tmp/findpath_cli_bad_step",
+      "--physics-step: expected a divisor of the scenario step");
+  CHECK_REFUSED("validate tests/io/bad_scenarios/zero_step.json",
+                "zero_step.json: step: expected a positive number, got 0");
   CHECK(run("validate").code == 2);
   CHECK(run("validate assets/scenarios/example1.json --physics-step -1").code == 2);
 }

@@ -196,10 +196,13 @@ TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
 TEST_CASE("A stage's control alone is the u of a whole evaluation, bit for bit",
           "[controller][determinism]") {
   // The integrators ask their stage points for u alone (Controller::control, which skips L,
-  // D(L) and the dissipation): the global L under both controllers, the local one with
-  // gyroscopic steering, and limits, each along a few states so that kept lists are reused.
+  // D(L) and the dissipation): the global L under both controllers and with gyroscopic steering
+  // (whose lists the controller brings to each state itself), the local one with gyroscopic
+  // steering, and limits, each along a few states so that kept lists are reused.
   Scenario paper = loadScenario(test::scenarioPath("example1"));
   paper.controller = ControllerKind::Paper;
+  Scenario globalTurned = loadScenario(test::scenarioPath("example1"));
+  globalTurned.gyroscopic = 1.5;
   Scenario turned = randomSwarm({.count = 600});
   turned.gyroscopic = 1.5;
   Scenario limited = randomSwarm({.count = 600});
@@ -207,7 +210,7 @@ TEST_CASE("A stage's control alone is the u of a whole evaluation, bit for bit",
   limited.maxAcceleration = 4.0;
   ThreadPool pool(2, ThreadPool::Split::Always);
   for (const Scenario& sc :
-       {loadScenario(test::scenarioPath("example1")), paper, turned, limited}) {
+       {loadScenario(test::scenarioPath("example1")), paper, globalTurned, turned, limited}) {
     INFO(sc.name << (sc.controller == ControllerKind::Paper ? ", paper" : "") << ", gyroscopic "
                  << sc.gyroscopic << ", max_speed " << sc.maxSpeed);
     const Model m(sc);

@@ -39,6 +39,7 @@ def _passed(attr, doc):
     """A read-only attribute of the native object, passed through as it is."""
     return property(lambda self: getattr(self._native, attr), doc=doc)
 
+
 __all__ = [
     "Error", "OutputError", "ResourceError", "ScenarioError", "UsageError",
     "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",

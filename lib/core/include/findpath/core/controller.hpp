@@ -59,7 +59,8 @@ class Controller {
   // (gyroscopicSteering).
   Evaluation accelerations(const Points& position, const Points& velocity, Points& u);
   // The same u alone, for an integrator's stage point, whose L, D(L) and dissipation no one
-  // reads (the sums over every object that give them are skipped); returns the pair terms.
+  // reads: without limits the sums over every object that give them are skipped (under limits
+  // they come with u, in the same pass); returns the pair terms.
   long long control(const Points& position, const Points& velocity, Points& u);
 
   const Model& model() const { return model_; }
