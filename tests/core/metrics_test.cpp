@@ -1,5 +1,7 @@
 // The report of a run, on trajectories whose answers are known by construction.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
@@ -25,6 +27,21 @@ Scenario twoObjects() {
     sc.objects.push_back(o);
   }
   return sc;
+}
+
+// The reports of sc's RK4 run on 1, 2 and 3 threads, on pools that split every job; its
+// clearances measured through the lists (pairs within reach), not over all pairs.
+std::vector<Report> reportsOnSplitPools(const Scenario& sc) {
+  const Model m(sc);
+  REQUIRE(m.clearanceReach() > 0.0);
+  const Trajectory tr = runRk4(m);
+  REQUIRE(tr.failure.empty());
+  std::vector<Report> reports;
+  for (int threads : {1, 2, 3}) {
+    ThreadPool pool(threads, ThreadPool::Split::Always);
+    reports.push_back(analyse(m, tr, &pool));
+  }
+  return reports;
 }
 
 }  // namespace
@@ -115,15 +132,7 @@ TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
   sc.duration = 1.0;
   sc.maxSpeed = 3.0;
   sc.maxAcceleration = 4.0;
-  const Model m(sc);
-  REQUIRE(m.clearanceReach() > 0.0);  // pairs within reach, not all pairs
-  const Trajectory tr = runRk4(m);
-  REQUIRE(tr.failure.empty());
-  std::vector<Report> reports;
-  for (int threads : {1, 2, 3}) {
-    ThreadPool pool(threads, ThreadPool::Split::Always);
-    reports.push_back(analyse(m, tr, &pool));
-  }
+  const std::vector<Report> reports = reportsOnSplitPools(sc);
   const Report& one = reports[0];
   // What the comparison rests on is there to compare: limits named, clearances known.
   REQUIRE_FALSE(one.limits.speed.object.empty());
@@ -154,4 +163,49 @@ TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
       CHECK(r.series.controlPercentiles[k].points() == one.series.controlPercentiles[k].points());
     }
   }
+}
+
+TEST_CASE(
+    "Of equal clearances the report names one neighbour pair, whatever the threads, and "
+    "every object its own least",
+    "[metrics][determinism][clearance]") {
+  // 1000 objects at rest on a lattice of spacing 10 (each at its target, nothing to avoid), in
+  // shuffled order: every neighbour pair is exactly 10 - 1.5 - 1.5 = 7 apart, at every step.
+  // The clearances' pass meets each pair once, from the earlier of its two rows, so an object
+  // whose neighbours all come before it learns its least from theirs.
+  Scenario sc = test::bareScenario("still lattice", 0.05, 0.01);
+  sc.interactionRange = 12.0;
+  sc.targetsAvoided = false;
+  std::vector<Eigen::Vector3d> at;
+  for (int x = 0; x < 10; ++x)
+    for (int y = 0; y < 10; ++y)
+      for (int z = 0; z < 10; ++z) at.emplace_back(10.0 * x, 10.0 * y, 10.0 * z);
+  std::mt19937_64 rng(11);
+  std::shuffle(at.begin(), at.end(), rng);
+  for (size_t i = 0; i < at.size(); ++i) {
+    ObjectSpec o;
+    o.name = "A" + std::to_string(i + 1);
+    o.position = at[i];
+    o.velocity = Eigen::Vector3d::Zero();
+    o.radius = 1.5;
+    o.target = {"T" + std::to_string(i + 1), at[i], 3.0};
+    o.convergence = Eigen::Vector3d::Constant(6.0);
+    sc.objects.push_back(o);
+  }
+  const std::vector<Report> reports = reportsOnSplitPools(sc);
+  for (const Report& r : reports) {
+    CHECK(r.solidClearance.value == 7.0);
+    CHECK(r.pointClearance.value == 8.5);
+    CHECK(r.solidClearance.a == reports[0].solidClearance.a);
+    CHECK(r.solidClearance.b == reports[0].solidClearance.b);
+    CHECK(r.pointClearance.a == reports[0].pointClearance.a);
+    CHECK(r.pointClearance.b == reports[0].pointClearance.b);
+    int least = 0;
+    for (const ObjectResult& o : r.objects) least += o.minClearance == 7.0;
+    CHECK(least == 1000);
+  }
+  // The pair named is a pair of neighbours.
+  auto index = [](const std::string& name) { return std::stoi(name.substr(1)) - 1; };
+  const Report& one = reports[0];
+  CHECK((at[index(one.solidClearance.a)] - at[index(one.solidClearance.b)]).norm() == 10.0);
 }

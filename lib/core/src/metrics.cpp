@@ -89,6 +89,9 @@ struct RunMonitor::Impl {
     double value = kInf;
     int a = -1, b = -1;
     bool fixed = false;
+    // Where the pair stands in the order the rows meet it from its first object (that row's
+    // position, and the entry's there): of equal values, the first in that order is kept.
+    int row = 0, entry = 0;
   };
   struct alignas(128) Part {  // one per thread, on cache lines of its own
     double stepPoint = kInf, stepSolid = kInf;
@@ -120,6 +123,13 @@ struct RunMonitor::Impl {
   // fixed antitargets, in parts among the run's threads.
   ThreadPool* pool = nullptr;
   std::vector<Part> partsOf;
+  // Each object pair is met once, from the row earlier in the lists' order, which lowers the
+  // other object's least clearance in its part's `lowered` (object order); merged after the
+  // pass with each row's own (`own`). `least`: every object's least clearance before the pass,
+  // in the lists' order, bounding what an entry could lower.
+  std::vector<std::vector<double>> lowered;
+  std::vector<double> own, least;
+  std::vector<double> leastOf;  // each object's least clearance so far, in object order
 
   Impl(const Model& model, long long expectedSteps, ThreadPool* threads)
       : m(model), n(model.objectCount()), steps(expectedSteps + 1), pool(threads) {
@@ -266,13 +276,27 @@ struct RunMonitor::Impl {
     }
   }
 
-  static void keep(Closest& c, double value, int a, int b, bool fixed) {
-    if (value < c.value) c = {value, a, b, fixed};
+  // c takes the pair (value, a, b) where its value is smaller, or equal and the pair comes
+  // first in the rows' order (at: its row and entry, asked for only then).
+  template <class At>
+  static void keep(Closest& c, double value, int a, int b, bool fixed, At at) {
+    if (value > c.value) return;
+    const auto [row, entry] = at();
+    if (value < c.value || row < c.row || (row == c.row && entry < c.entry))
+      c = {value, a, b, fixed, row, entry};
+  }
+  static bool before(const Closest& x, const Closest& y) {
+    return x.a >= 0 &&
+           (y.a < 0 || x.value < y.value ||
+            (x.value == y.value && (x.row < y.row || (x.row == y.row && x.entry < y.entry))));
   }
 
-  // The pairs within reach, through a grid of the objects (rows in its order, split among the
-  // pool's threads; each row updates only its own object) and the fixed grid. The same result
-  // for any number of threads: the parts are merged in order, the first smallest kept.
+  // The pairs within reach, through the lists (rows in their order, split among the pool's
+  // threads) and the fixed grid. Each object pair is met once, from the row earlier in the
+  // lists' order, and gives both objects' least clearances with the operations the other row
+  // would have used ((reach + ri) + rj, (d - ri) - rj from i's side), so the result is the same
+  // as meeting it from both; of equal clearances, the first in the order of the rows of the
+  // pairs' first objects is kept. The same result for any number of threads.
   void nearPairs(double t, const Points& x, const NeighbourLists& a, double& stepPoint,
                  double& stepSolid) {
     const double reach = rep.clearanceReach;
@@ -281,96 +305,134 @@ struct RunMonitor::Impl {
     // refreshed its records), whatever the number of parts: the result is the same.
     const Partition parts = a.work();
     partsOf.resize(std::max<size_t>(partsOf.size(), parts.parts()));
+    if (lowered.size() < static_cast<size_t>(parts.parts())) lowered.resize(parts.parts());
+    for (int part = 0; part < parts.parts(); ++part) lowered[part].resize(n, kInf);
+    own.resize(n);
+    least.resize(n);
+    if (leastOf.empty()) {
+      leastOf.resize(n);
+      for (int i = 0; i < n; ++i) leastOf[i] = rep.objects[i].minClearance;
+    }
+    parallelFor(pool, Partition::uniform(n, parts.parts()), [&](int begin, int end, int) {
+      for (int s = begin; s < end; ++s) least[s] = leastOf[order[s]];
+    });
+    const double* rr = a.r().data();
     auto rows = [&](int begin, int end, int part) {
       Part& p = partsOf[part];
+      std::vector<double>& low = lowered[part];
       p.stepPoint = p.stepSolid = kInf;
       p.point = p.solid = Closest{};
       for (int si = begin; si < end; ++si) {
         const int i = order[si];
-        const double ri = a.r()[si];
-        double own = rep.objects[i].minClearance;
+        const double ri = rr[si];
+        double mine = least[si];
         int count = 0;
         const int* list = a.row(si, count);
         const NeighbourLists::Record& at = a.records()[si];
-        // q: the squared distance to entry e; whether it is within reach and nearer than what it
-        // could lower: i's own least clearance, and (counted from its first object) the part's
-        // least at this sample. The second test is looser than that by far more than rounding.
+        // Entry e (a later row, sj): the squared distance q, and whether it is within reach of
+        // either side and nearer than what it could lower: either object's least clearance, or
+        // the part's least at this sample. Looser than that by far more than rounding.
         auto squared = [&](int e, double& q, double& rj) {
           const NeighbourLists::Record& o = a.records()[list[e]];
           const double dx = at.x - o.x, dy = at.y - o.y, dz = at.z - o.z;
-          rj = a.r()[list[e]];
+          rj = rr[list[e]];
           q = dx * dx + dy * dy + dz * dz;
         };
-        auto nearer = [&](double q, double rj, bool first) {
-          const double limit = reach + ri + rj, sum = ri + rj;
-          double bound = own + sum;
-          if (first) bound = std::max({bound, p.stepSolid + sum, p.stepPoint + std::max(ri, rj)});
-          return (q < limit * limit) & (bound > 0.0) & (q <= bound * bound * (1.0 + 1e-9) + 1e-300);
+        auto nearer = [&](int e, double q, double rj) {
+          const double limit = std::max(reach + ri + rj, reach + rj + ri), sum = ri + rj;
+          const double bound = std::max({mine + sum, least[list[e]] + sum, p.stepSolid + sum,
+                                         p.stepPoint + std::max(ri, rj)});
+          return (list[e] > si) & (q < limit * limit) & (bound > 0.0) &
+                 (q <= bound * bound * (1.0 + 1e-9) + 1e-300);
         };
         auto pair = [&](int e) {
           double q, rj;
           squared(e, q, rj);
-          const int j = order[list[e]];
-          if (!nearer(q, rj, j > i)) return;
+          const int sj = list[e], j = order[sj];
           const double d = std::sqrt(q);
-          const double solid = d - ri - rj;
-          own = std::min(own, solid);
-          if (j < i) return;  // the pair counted once, from its first object
+          // Each side as its own row would see it.
+          const double limitI = reach + ri + rj, limitJ = reach + rj + ri;
+          const bool nearI = q < limitI * limitI, nearJ = q < limitJ * limitJ;
+          if (nearI) mine = std::min(mine, d - ri - rj);
+          if (nearJ) low[j] = std::min(low[j], d - rj - ri);
+          // The pair counted once, from its first object f (and its second, s).
+          const bool iFirst = i < j;
+          if (!(iFirst ? nearI : nearJ)) return;
+          const int f = iFirst ? i : j, o = iFirst ? j : i;
+          const double rf = iFirst ? ri : rj, ro = iFirst ? rj : ri;
+          const double solid = d - rf - ro;
           // The point sense is asymmetric: the larger sphere's surface is nearer the other.
-          const bool jLarger = rj >= ri;
-          const double point = d - (jLarger ? rj : ri);
-          keep(p.point, point, jLarger ? i : j, jLarger ? j : i, false);
-          keep(p.solid, solid, i, j, false);
+          const bool oLarger = ro >= rf;
+          const double point = d - (oLarger ? ro : rf);
+          // Where the first object's row meets it: this entry, or i's place in j's row.
+          auto where = [&]() -> std::pair<int, int> {
+            if (iFirst) return {si, e};
+            int c = 0;
+            const int* other = a.row(sj, c);
+            return {sj, static_cast<int>(std::find(other, other + c, si) - other)};
+          };
+          keep(p.point, point, oLarger ? f : o, oLarger ? o : f, false, where);
+          keep(p.solid, solid, f, o, false, where);
           p.stepPoint = std::min(p.stepPoint, point);
           p.stepSolid = std::min(p.stepSolid, solid);
         };
         // Four entries at a time without a branch each: most groups hold none that could lower
-        // anything (the bounds only fall along the row, so testing with the group's first is safe).
+        // anything (the bounds only fall along the row, so testing with the group's first is
+        // safe), and the entries of earlier rows are passed over.
         int e = 0;
         for (; e + 4 <= count; e += 4) {
           int hit = 0;
 #if defined(__AVX__)
-          // The same tests on four lanes: the same operations in the same order (no
-          // contraction), so the same mask.
+          const __m128i later = _mm_cmpgt_epi32(
+              _mm_loadu_si128(reinterpret_cast<const __m128i*>(list + e)), _mm_set1_epi32(si));
+          if (_mm_movemask_epi8(later) == 0) continue;
           __m256d ox, oy, oz, ignored;
           simd::loadRecords(a.records().data(), list + e, ox, oy, oz, ignored);
-          const double* rr = a.r().data();
           const __m256d rj =
               _mm256_setr_pd(rr[list[e]], rr[list[e + 1]], rr[list[e + 2]], rr[list[e + 3]]);
+          const __m256d lj = _mm256_setr_pd(least[list[e]], least[list[e + 1]], least[list[e + 2]],
+                                            least[list[e + 3]]);
           const __m256d ri4 = _mm256_set1_pd(ri);
           const __m256d dx = _mm256_sub_pd(_mm256_set1_pd(at.x), ox);
           const __m256d dy = _mm256_sub_pd(_mm256_set1_pd(at.y), oy);
           const __m256d dz = _mm256_sub_pd(_mm256_set1_pd(at.z), oz);
           const __m256d q = _mm256_add_pd(
               _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-          const __m256d limit = _mm256_add_pd(_mm256_set1_pd(reach + ri), rj);
+          const __m256d limit =
+              _mm256_max_pd(_mm256_add_pd(_mm256_set1_pd(reach + ri), rj),
+                            _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(reach), rj), ri4));
           const __m256d sum = _mm256_add_pd(ri4, rj);
-          __m256d bound = _mm256_add_pd(_mm256_set1_pd(own), sum);
-          // std::max's choices, operand for operand: std::max(a, b) is a < b ? b : a, and
-          // _mm256_max_pd(b, a) is b > a ? b : a.
+          __m256d bound = _mm256_add_pd(_mm256_max_pd(_mm256_set1_pd(mine), lj), sum);
           bound = _mm256_max_pd(_mm256_add_pd(_mm256_set1_pd(p.stepSolid), sum), bound);
           bound = _mm256_max_pd(_mm256_add_pd(_mm256_set1_pd(p.stepPoint), _mm256_max_pd(rj, ri4)),
                                 bound);
           const __m256d within = _mm256_cmp_pd(q, _mm256_mul_pd(limit, limit), _CMP_LT_OQ);
           const __m256d positive = _mm256_cmp_pd(bound, _mm256_setzero_pd(), _CMP_GT_OQ);
+          // Looser than the scalar test (1 + 2e-9): the lanes' rounding may differ from it.
           const __m256d closer = _mm256_cmp_pd(
               q,
-              _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(bound, bound), _mm256_set1_pd(1.0 + 1e-9)),
+              _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(bound, bound), _mm256_set1_pd(1.0 + 2e-9)),
                             _mm256_set1_pd(1e-300)),
               _CMP_LE_OQ);
-          hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_and_pd(within, positive), closer));
+          hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_and_pd(within, positive), closer)) &
+                _mm_movemask_ps(_mm_castsi128_ps(later));
 #else
           for (int k = 0; k < 4; ++k) {
             double q, rj;
             squared(e + k, q, rj);
-            hit |= static_cast<int>(nearer(q, rj, true)) << k;
+            hit |= static_cast<int>(nearer(e + k, q, rj)) << k;
           }
 #endif
           for (int k = 0; k < 4; ++k) {
             if (hit & (1 << k)) pair(e + k);
           }
         }
-        for (; e < count; ++e) pair(e);
+        for (; e < count; ++e) {
+          if (list[e] <= si) continue;
+          double q, rj;
+          squared(e, q, rj);
+          if (nearer(e, q, rj)) pair(e);
+        }
         int fixedCount = 0;
         const int* cand = m.fixedGrid().candidates(x.row(i).transpose(), fixedCount);
         for (int c = 0; c < fixedCount; ++c) {
@@ -381,30 +443,45 @@ struct RunMonitor::Impl {
           if (q >= limit * limit) continue;
           const double point = std::sqrt(q) - m.fixedRadius()(k);
           const double solid = point - ri;
-          own = std::min(own, solid);
-          keep(p.point, point, i, k, true);
-          keep(p.solid, solid, i, k, true);
+          mine = std::min(mine, solid);
+          auto where = [&]() -> std::pair<int, int> { return {si, count + c}; };
+          keep(p.point, point, i, k, true, where);
+          keep(p.solid, solid, i, k, true, where);
           p.stepPoint = std::min(p.stepPoint, point);
           p.stepSolid = std::min(p.stepSolid, solid);
         }
-        rep.objects[i].minClearance = own;
+        own[i] = mine;
       }
     };
     parallelFor(pool, parts, rows);
-    auto name = [&](int k, bool fixed) { return fixed ? m.fixedName(k) : m.objectName(k); };
+    // Each object's least: its own row's and what the other rows lowered (a minimum, in any
+    // order the same); the parts' buffers made ready for the next pass.
+    parallelFor(pool, Partition::uniform(n, parts.parts()), [&](int begin, int end, int) {
+      for (int i = begin; i < end; ++i) {
+        double v = own[i];
+        for (int part = 0; part < parts.parts(); ++part) {
+          v = std::min(v, lowered[part][i]);
+          lowered[part][i] = kInf;
+        }
+        leastOf[i] = v;
+        rep.objects[i].minClearance = v;
+      }
+    });
+    Closest point, solid;
     for (int part = 0; part < parts.parts(); ++part) {
       const Part& p = partsOf[part];
       stepPoint = std::min(stepPoint, p.stepPoint);
       stepSolid = std::min(stepSolid, p.stepSolid);
-      if (p.point.a >= 0 &&
-          (p.point.value < rep.pointClearance.value || !rep.pointClearance.known()))
-        consider(rep.pointClearance, p.point.value, m.objectName(p.point.a),
-                 name(p.point.b, p.point.fixed), t);
-      if (p.solid.a >= 0 &&
-          (p.solid.value < rep.solidClearance.value || !rep.solidClearance.known()))
-        consider(rep.solidClearance, p.solid.value, m.objectName(p.solid.a),
-                 name(p.solid.b, p.solid.fixed), t);
+      if (before(p.point, point)) point = p.point;
+      if (before(p.solid, solid)) solid = p.solid;
     }
+    auto name = [&](int k, bool fixed) { return fixed ? m.fixedName(k) : m.objectName(k); };
+    if (point.a >= 0 && (point.value < rep.pointClearance.value || !rep.pointClearance.known()))
+      consider(rep.pointClearance, point.value, m.objectName(point.a), name(point.b, point.fixed),
+               t);
+    if (solid.a >= 0 && (solid.value < rep.solidClearance.value || !rep.solidClearance.known()))
+      consider(rep.solidClearance, solid.value, m.objectName(solid.a), name(solid.b, solid.fixed),
+               t);
   }
 
   // min, median, 90th percentile and max of v (reordered) at step t.
