@@ -277,10 +277,11 @@ struct RunMonitor::Impl {
   }
 
   // c takes the pair (value, a, b) where its value is smaller, or equal and the pair comes
-  // first in the rows' order (at: its row and entry, asked for only then).
+  // first in the rows' order (at: its row and entry, asked for only then); never a NaN, as the
+  // plain "smaller" test it replaced never took one.
   template <class At>
   static void keep(Closest& c, double value, int a, int b, bool fixed, At at) {
-    if (value > c.value) return;
+    if (!(value <= c.value)) return;
     const auto [row, entry] = at();
     if (value < c.value || row < c.row || (row == c.row && entry < c.entry))
       c = {value, a, b, fixed, row, entry};
