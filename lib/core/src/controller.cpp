@@ -567,6 +567,8 @@ void globalRows(const Model& m, const Points& x, const Eigen::VectorXd& g, const
 constexpr long long kLocalRowGrain = 1000;
 // Pair terms of the global L worth a thread of their own.
 constexpr long long kGlobalTermGrain = 75000;
+// How many objects ahead a pass in the objects' order asks for the line of a sorted row.
+constexpr int kAhead = 16;
 // Objects of gyroscopic steering worth a thread (each a scan of its neighbour list).
 constexpr long long kGyroscopicGrain = 1000;
 
@@ -592,23 +594,23 @@ Controller::Controller(const Model& model, NeighbourLists* lists, ThreadPool* po
 
 Controller::~Controller() = default;
 
-void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points* direct) {
+void Controller::localRows(int begin, int end, double sign, Scratch& sc) {
   const Model& m = model_;
   const double range = m.interactionRange();
   const NeighbourLists& a = *lists_;
   const std::vector<int>& order = a.order();
-  const Points& p = m.targetCenter();
   const bool fixedAny = !m.fixedGrid().empty();
-  const double* weight = weights();
+  const bool anyParams = m.hasRowParams();
   // Rows in cell order: neighbouring rows read the same part of the sorted arrays.
-  // Each row's own numbers from the sorted arrays too: read in order, they stream from the cache
-  // of the thread that wrote them, where x(i, .) of random objects would cost a transfer each.
+  // Each row's own numbers from the sorted arrays too, and its results into them: read and
+  // written in order, they stream from the cache of the thread that wrote them, where the
+  // arrays of objects (x, the targets, u) would cost a transfer of a line for each number of a
+  // random object (at 100,000 objects, from memory).
   const NeighbourLists::Record* rec = a.records().data();
   const int far = m.objectCount();  // a padding record
   for (int si = begin; si < end; ++si) {
-    const int i = order[si];
     const LocalRow row{rec[si].x, rec[si].y, rec[si].z, rec[si].value, a.r()[si], sign, range};
-    const Model::RowParams* params = m.rowParams(i);
+    const Model::RowParams* params = anyParams ? m.rowParams(order[si]) : nullptr;
     RowSums r;
     if (m.defaultBeta() > 0.0 || params) {
       int len = 0;
@@ -628,21 +630,8 @@ void Controller::localRows(int begin, int end, double sign, Scratch& sc, Points*
         r = uniformRow(row, a, list, len, far, m.defaultBeta(), m.solid(), equalRadii_);
       }
     }
-    if (fixedAny) sc.terms += fixedRow(m, row, i, sc.fixed, r);
-    const double xi[3] = {row.xi, row.yi, row.zi};
-    SortedRow o{{0.0, 0.0, 0.0}, r.low, r.sums(0)};
-    for (int k = 0; k < 3; ++k)
-      o.u[k] = ownTerm(xi[k] - p(i, k), weight, i, r.sums(0)) + r.sums(1 + k);
-    if (direct) {
-      const Points& kc = m.convergence();
-      for (int k = 0; k < 3; ++k) {
-        (*direct)(i, k) = damping_ ? o.u[k] - kc(i, k) * (*damping_)(i, k) : o.u[k];
-      }
-      low_(i) = o.low;
-      f_(i) = o.f;
-    } else {
-      sortedRows_[si] = o;  // in sorted order: threads writing random objects' rows share lines
-    }
+    if (fixedAny) sc.terms += fixedRow(m, row, order[si], sc.fixed, r);
+    sortedRows_[si] = SortedRow{{r.sums(1), r.sums(2), r.sums(3)}, r.low, r.sums(0)};
   }
 }
 
@@ -677,30 +666,35 @@ long long Controller::compute(const Points& x, Points& out, double sign, const P
     g_.resize(n);
     lists_->update(x, model_.objectRadius(), pool_, parts, &g_, gOf);
     for (Scratch& sc : scratch_) sc.terms = 0;
-    damping_ = velocity;
-    if (parts <= 1) {
-      localRows(0, n, sign, scratch_[0], &out);
-    } else {
-      // The rows in parts of equal work, written in sorted order, then copied back to the
-      // objects' order in parts of the objects (threads writing rows of random objects would
-      // share cache lines), with the damping where asked.
-      sortedRows_.resize(n);
-      parallelFor(pool_, lists_->work(),
-                  [&](int begin, int end, int t) { localRows(begin, end, sign, scratch_[t]); });
-      const std::vector<int>& rank = lists_->rank();
-      const Points& k = model_.convergence();
-      parallelFor(pool_, Partition::uniform(n, parts), [&](int begin, int end, int) {
-        for (int i = begin; i < end; ++i) {
-          const SortedRow& o = sortedRows_[rank[i]];
-          for (int a = 0; a < 3; ++a) {
-            out(i, a) = velocity ? o.u[a] - k(i, a) * (*velocity)(i, a) : o.u[a];
-          }
-          low_(i) = o.low;
-          f_(i) = o.f;
+    // The rows in parts of equal work, written in sorted order, then u in the objects' order, in
+    // parts of the objects (threads writing rows of random objects would share cache lines):
+    // the own term (eq. 4-6), the rows' sums and the damping where asked.
+    sortedRows_.resize(n);
+    parallelFor(pool_, lists_->work(),
+                [&](int begin, int end, int t) { localRows(begin, end, sign, scratch_[t]); });
+    const std::vector<int>& rank = lists_->rank();
+    const Points& p = model_.targetCenter();
+    const Points& k = model_.convergence();
+    const double* weight = weights();
+    parallelFor(pool_, Partition::uniform(n, parts), [&](int begin, int end, int) {
+      for (int i = begin; i < end; ++i) {
+        // The rows of random positions: asked for some objects ahead, so that their lines come
+        // from memory while the objects before them are done (at 100,000 objects this pass
+        // otherwise waits on one miss an object).
+        if (i + kAhead < end) {
+          const SortedRow* ahead = &sortedRows_[rank[i + kAhead]];
+          __builtin_prefetch(ahead);  // a row's two lines, where it straddles two
+          __builtin_prefetch(&ahead->f);
         }
-      });
-    }
-    damping_ = nullptr;
+        const SortedRow& o = sortedRows_[rank[i]];
+        for (int a = 0; a < 3; ++a) {
+          const double u = ownTerm(x(i, a) - p(i, a), weight, i, o.f) + o.sums[a];
+          out(i, a) = velocity ? u - k(i, a) * (*velocity)(i, a) : u;
+        }
+        low_(i) = o.low;
+        f_(i) = o.f;
+      }
+    });
     long long terms = 0;
     for (const Scratch& sc : scratch_) terms += sc.terms;
     return terms;

@@ -72,9 +72,8 @@ class Controller {
   // u of an unlimited model (rows, -K r, gyroscopic steering); returns the pair terms.
   long long unlimited(const Points& position, const Points& velocity, Points& u);
   void rows(const Points& x, Points& out, int begin, int end, double sign);
-  // The local L's rows of sorted positions [begin, end): into `direct` (and low_, f_), minus
-  // K r where damping_ is set, where given; else into sortedRows_.
-  void localRows(int begin, int end, double sign, Scratch& scratch, Points* direct = nullptr);
+  // The local L's rows of sorted positions [begin, end): their sums into sortedRows_.
+  void localRows(int begin, int end, double sign, Scratch& scratch);
   // -dL/dx (with sign for the last sum), minus K r where velocity is given; returns the terms.
   long long compute(const Points& x, Points& out, double sign, const Points* velocity);
   // The construction of limits.hpp over the rows.
@@ -85,13 +84,12 @@ class Controller {
   const Model& model_;
   NeighbourLists* lists_;
   ThreadPool* pool_;
-  Eigen::VectorXd g_;    // G_j of every object at the current call
-  Eigen::VectorXd low_;  // per row: the smallest W or V of an avoided pair at the last call
-  Eigen::VectorXd f_;    // per row: F_i = sum alpha/W + sum beta/V at the last call
-  const Points* damping_ = nullptr;  // the velocities of the call, for -K r in the rows' pass
-  bool equalRadii_ = false;          // every object has the same radius
-  struct SortedRow {                 // a row's results, at its sorted position
-    double u[3], low, f;
+  Eigen::VectorXd g_;        // G_j of every object at the current call
+  Eigen::VectorXd low_;      // per row: the smallest W or V of an avoided pair at the last call
+  Eigen::VectorXd f_;        // per row: F_i = sum alpha/W + sum beta/V at the last call
+  bool equalRadii_ = false;  // every object has the same radius
+  struct SortedRow {         // a row's avoidance sums (eq. 4-6), low and F_i, at its position
+    double sums[3], low, f;
   };
   std::vector<SortedRow> sortedRows_;
   std::vector<Scratch> scratch_;

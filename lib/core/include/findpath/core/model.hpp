@@ -139,6 +139,8 @@ class Model {
     Eigen::VectorXd betaRow;   // beta_ij, j < n
     Eigen::VectorXd betaCol;   // beta_ji, j < n
   };
+  // Whether any object has them.
+  bool hasRowParams() const { return !rows_.empty(); }
   // Null if object i uses the defaults throughout.
   const RowParams* rowParams(int i) const {
     return rowIndex_[i] < 0 ? nullptr : &rows_[rowIndex_[i]];
