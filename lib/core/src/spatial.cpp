@@ -244,15 +244,25 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     records_.assign(n + 4, Record{kFar, kFar, kFar, 0.0});
     r_.assign(n + 4, 0.0);
     rank_.resize(n);
-    for (int s = 0; s < n; ++s) rank_[grid_.order()[s]] = s;
+    for (int s = 0; s < n; ++s) {
+      rank_[grid_.order()[s]] = s;
+      r_[s] = radius(grid_.order()[s]);  // the radii do not change between builds
+    }
   }
   // The sorted copies, each part of them by the thread whose rows read it most.
   auto refresh = [&](int begin, int end) {
     const std::vector<int>& order = grid_.order();
     for (int s = begin; s < end; ++s) {
+      // Random spheres' numbers: their lines asked for some spheres ahead, so that they come
+      // from memory (at 100,000 spheres) while the ones before them are copied.
+      if (s + kAhead < end) {
+        const int ahead = order[s + kAhead];
+        for (int a = 0; a < 3; ++a) __builtin_prefetch(&x(ahead, a));
+        if (value) __builtin_prefetch(&(*value)(ahead));
+      }
       const int j = order[s];
       Record& o = records_[s];
-      o.x = x(j, 0), o.y = x(j, 1), o.z = x(j, 2), r_[s] = radius(j);
+      o.x = x(j, 0), o.y = x(j, 1), o.z = x(j, 2);
       if (value) o.value = (*value)(j);
     }
   };

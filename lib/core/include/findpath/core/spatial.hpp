@@ -70,9 +70,9 @@ class NeighbourLists {
 
   // The positions now (radius and value: per sphere, value carried along in sorted order for the
   // caller, in Record::value; without it the records keep what they held, zeros after a
-  // rebuild). Rebuilds the lists
-  // when needed and returns whether it did; the work is split among the pool's threads in
-  // `parts` parts (1 without a pool).
+  // rebuild; the radii are read at a rebuild, and must be the same at every update). Rebuilds
+  // the lists when needed and returns whether it did; the work is split among the pool's threads
+  // in `parts` parts (1 without a pool).
   // before(begin, end), where given, is called first for ranges of the spheres that cover them
   // all, each on one of the pool's threads (the caller computes value there).
   bool update(const Points& x, const Eigen::VectorXd& radius, ThreadPool* pool, int parts,
@@ -123,6 +123,7 @@ class NeighbourLists {
              int* o) const;
 
   static constexpr int kUpdatesPerBuild = 12;
+  static constexpr int kAhead = 48;  // how many spheres ahead a gather asks for their lines
   double reach_, skin_, leastSkin_;
   long long updatesSinceBuild_ = 0;
   CellGrid grid_;
