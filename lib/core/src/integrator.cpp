@@ -187,7 +187,7 @@ std::string Integrator::adaptiveTo(double t1) {
           for (int lo = a * n + b, end = a * n + e; lo < end; lo += kBlock) {
             const int len = std::min(kBlock, end - lo);
             double* xn = xn_.data() + lo;
-            double* vn = vn_.data() + lo;
+            double* vn = kx_[s].data() + lo;  // the stage's velocity is its k for x
             std::copy_n(d.x.data() + lo, len, xn);
             std::copy_n(d.v.data() + lo, len, vn);
             for (int j = 0; j < terms; ++j) {
@@ -198,25 +198,24 @@ std::string Integrator::adaptiveTo(double t1) {
                 vn[k] += cj * kvj[k];
               }
             }
-            std::copy_n(vn, len, kx_[s].data() + lo);
           }
         }
       });
       // Only the last stage's point, the step's 5th-order solution, is judged.
       if (s < 6) {
-        d.control(xn_, vn_, kv_[s]);
+        d.control(xn_, kx_[s], kv_[s]);
       } else {
-        atStage6 = d.evaluate(xn_, vn_, kv_[s]);
+        atStage6 = d.evaluate(xn_, kx_[s], kv_[s]);
       }
     }
-    // xn_, vn_ is the 5th-order solution (the last stage's point), kv_[6] the control there.
+    // xn_, kx_[6] is the 5th-order solution (the last stage's point), kv_[6] the control there.
     // Each element's share of the error norm in parts, summed in one fixed order after.
     finite_.assign(pool_ ? pool_->size() : 1, 1);
     const int parts = inParts([&](int b, int e, int t) {
       const int len = e - b;
       for (int part = 0; part < 2; ++part) {
         const Points& y0 = part == 0 ? d.x : d.v;
-        const Points& y1 = part == 0 ? xn_ : vn_;
+        const Points& y1 = part == 0 ? xn_ : kx_[6];
         auto err = errorShare_[part].middleRows(b, len);
         err.setZero();
         for (int s = 0; s < 7; ++s) {
@@ -231,7 +230,7 @@ std::string Integrator::adaptiveTo(double t1) {
                                                    .array());
         err = (err.array() / tol).square().matrix();
       }
-      finite_[t] = xn_.middleRows(b, len).allFinite() && vn_.middleRows(b, len).allFinite() &&
+      finite_[t] = xn_.middleRows(b, len).allFinite() && kx_[6].middleRows(b, len).allFinite() &&
                    kv_[6].middleRows(b, len).allFinite();
     });
     double err = errorShare_[0].sum() + errorShare_[1].sum();
@@ -247,7 +246,7 @@ std::string Integrator::adaptiveTo(double t1) {
         finite && atStage6.inDomain && (!gradient || l <= d.now.liapunov + slack + saturated);
     if (finite && err <= 1.0 && certified) {
       d.x.swap(xn_);
-      d.v.swap(vn_);
+      d.v.swap(kx_[6]);  // the old velocities: no stage reads kx_[6] before writing it
       d.u.swap(kv_[6]);
       d.now = atStage6;
       d.t = last ? t1 : d.t + h;
@@ -281,7 +280,7 @@ std::string Integrator::adaptiveTo(double t1) {
       std::ostringstream why;
       why << "at t = " << d.t << " s the adaptive step fell below " << floor
           << " s: L or the state could not be kept in D(L) ("
-          << (finite ? describeFailure(model_, xn_, vn_, d.t + h,
+          << (finite ? describeFailure(model_, xn_, kx_[6], d.t + h,
                                        {false, std::max(d.now.saturated, atStage6.saturated)})
                      : "it stopped being finite")
           << ")";
