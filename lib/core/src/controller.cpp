@@ -720,7 +720,8 @@ void Controller::follow(const Points& position) {
 
 long long Controller::unlimited(const Points& position, const Points& velocity, Points& u) {
   const Model& m = model_;
-  // -K r within the rows' pass (u_i - K_i r_i, as a pass of its own would give).
+  // -K r within the pass in the objects' order after the rows (u_i - K_i r_i, as a pass of its
+  // own would give).
   const long long terms =
       compute(position, u, m.controller() == ControllerKind::Gradient ? 1.0 : -1.0, &velocity);
   if (m.gyroscopic() > 0.0) {

@@ -52,7 +52,7 @@ class Integrator : public Engine {
   double limit_ = 0.0;
   // Scratch of the stages, allocated once.
   Points xs_, vs_, v2_, v3_, k2_, k3_, k4_;
-  Points kx_[7], kv_[7], xn_, vn_, un_;
+  Points kx_[7], kv_[7], xn_, vn_, un_;  // vn_: RK4's (a Dormand-Prince stage's is its kx_)
   Points errorShare_[2];  // adaptive: each element's share of the error norm (x, then v)
   std::vector<unsigned char> finite_;  // per part of the last check
   double h_ = 0.0;                     // the adaptive step to try next

@@ -123,7 +123,7 @@ class NeighbourLists {
              int* o) const;
 
   static constexpr int kUpdatesPerBuild = 12;
-  static constexpr int kAhead = 48;  // how many spheres ahead a gather asks for their lines
+  static constexpr int kAhead = 48;  // how many spheres ahead the refresh asks for their lines
   double reach_, skin_, leastSkin_;
   long long updatesSinceBuild_ = 0;
   CellGrid grid_;
