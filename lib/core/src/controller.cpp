@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "records_simd.hpp"
@@ -24,13 +26,9 @@ Eigen::Map<const Lane<L>> load(const double* p) {
   return Eigen::Map<const Lane<L>>(p);
 }
 
-// A parameter that is the same for every pair of the row (no per-pair override).
-struct Uniform {
-  double value;
-  template <int L>
-  double at(int) const {
-    return value;
-  }
+// A parameter with no per-pair zeros: every pair is avoided, so 1/W is kept as it is and W or V
+// is the pair's own.
+struct EveryPairAvoided {
   template <int L>
   const Lane<L>& mask(int, const Lane<L>& inv) const {
     return inv;
@@ -41,21 +39,24 @@ struct Uniform {
   }
 };
 
+// A parameter that is the same for every pair of the row (no per-pair override).
+struct Uniform : EveryPairAvoided {
+  double value;
+  explicit Uniform(double v) : value(v) {}
+  template <int L>
+  double at(int) const {
+    return value;
+  }
+};
+
 // One parameter scaled per antitarget by positive weights (a mesh's share among its cover).
-struct Weighted {
+struct Weighted : EveryPairAvoided {
   double value;
   const double* w;
+  Weighted(double v, const double* weights) : value(v), w(weights) {}
   template <int L>
   Lane<L> at(int k) const {
     return value * load<L>(w + k);
-  }
-  template <int L>
-  const Lane<L>& mask(int, const Lane<L>& inv) const {
-    return inv;
-  }
-  template <int L>
-  const Lane<L>& active(int, const Lane<L>& distance) const {
-    return distance;
   }
 };
 
@@ -86,6 +87,26 @@ struct Sums {
   Lane<L> z = Lane<L>::Zero();
   // Smallest W_ik or V_ij of an avoided pair: <= 0 means the state has left D(L).
   Lane<L> low = Lane<L>::Constant(std::numeric_limits<double>::infinity());
+  // One term: a into F_i, and c (x_i - c) into the avoidance sum.
+  template <class Offset>
+  void add(const Lane<L>& a, const Lane<L>& c, const Offset& d) {
+    f += a;
+    x += c * d.x;
+    y += c * d.y;
+    z += c * d.z;
+  }
+};
+
+// x_i - c for L antitargets from index j of the columns cx, cy, cz, and its squared length q.
+template <int L>
+struct Offset {
+  Lane<L> x, y, z, q;
+  Offset(double xi, double yi, double zi, const double* cx, const double* cy, const double* cz,
+         int j)
+      : x(xi - load<L>(cx + j)),
+        y(yi - load<L>(cy + j)),
+        z(zi - load<L>(cz + j)),
+        q(x * x + y * y + z * z) {}
 };
 
 // A row's sums (F_i, then the three components of the avoidance sum) and its smallest W or V.
@@ -108,53 +129,41 @@ struct Row {
 // coefficient of (x_i - x_j) in -dL/dx_i: beta_ij G_i / V_ij^2 + sign * beta_ji G_j / V_ji^2.
 template <int L, bool Solid, class Bij, class Bji>
 inline void movingTerm(int j, const Row& r, const Bij& bij, const Bji& bji, Sums<L>& s) {
-  const Lane<L> dx = r.xi - load<L>(r.cx + j);
-  const Lane<L> dy = r.yi - load<L>(r.cy + j);
-  const Lane<L> dz = r.zi - load<L>(r.cz + j);
-  const Lane<L> q = dx * dx + dy * dy + dz * dz;
+  const Offset<L> o(r.xi, r.yi, r.zi, r.cx, r.cy, r.cz, j);
   const Lane<L> rj = load<L>(r.radius + j);
   Lane<L> invIj, invJi;
   if constexpr (Solid) {
     const Lane<L> sum = rj + r.ri;
-    const Lane<L> v = 0.5 * (q - sum * sum);
+    const Lane<L> v = 0.5 * (o.q - sum * sum);
     const Lane<L> inv = v.inverse();
     s.low = s.low.min(bij.template active<L>(j, v));
     invIj = bij.template mask<L>(j, inv);
     invJi = bji.template mask<L>(j, inv);
   } else {
-    const Lane<L> vij = 0.5 * (q - rj * rj);
+    const Lane<L> vij = 0.5 * (o.q - rj * rj);
     s.low = s.low.min(bij.template active<L>(j, vij));
     invIj = bij.template mask<L>(j, vij.inverse().eval());
-    invJi = bji.template mask<L>(j, (0.5 * (q - r.ri * r.ri)).inverse().eval());
+    invJi = bji.template mask<L>(j, (0.5 * (o.q - r.ri * r.ri)).inverse().eval());
   }
   const Lane<L> a = bij.template at<L>(j) * invIj;
-  s.f += a;
   const Lane<L> c =
       a * (r.gi * invIj) + r.sign * (bji.template at<L>(j) * load<L>(r.g + j)) * invJi * invJi;
-  s.x += c * dx;
-  s.y += c * dy;
-  s.z += c * dz;
+  s.add(a, c, o);
 }
 
 // One fixed antitarget k of object i (eq. 3): W_ik, its share alpha/W of F_i, and the
 // coefficient alpha_ik G_i / W_ik^2 of (x_i - c_k) in -dL/dx_i.
 template <int L, bool Solid, class A>
 inline void fixedTerm(int k, const Row& r, const A& alpha, Sums<L>& s) {
-  const Lane<L> dx = r.xi - load<L>(r.cx + k);
-  const Lane<L> dy = r.yi - load<L>(r.cy + k);
-  const Lane<L> dz = r.zi - load<L>(r.cz + k);
-  const Lane<L> q = dx * dx + dy * dy + dz * dz;
+  const Offset<L> o(r.xi, r.yi, r.zi, r.cx, r.cy, r.cz, k);
   Lane<L> rk = load<L>(r.radius + k);
   if constexpr (Solid) rk += r.ri;
-  const Lane<L> w = 0.5 * (q - rk * rk);
+  const Lane<L> w = 0.5 * (o.q - rk * rk);
   s.low = s.low.min(alpha.template active<L>(k, w));
   const Lane<L> inv = alpha.template mask<L>(k, w.inverse().eval());
   const Lane<L> a = alpha.template at<L>(k) * inv;
-  s.f += a;
   const Lane<L> c = a * (r.gi * inv);
-  s.x += c * dx;
-  s.y += c * dy;
-  s.z += c * dz;
+  s.add(a, c, o);
 }
 
 // Sums over [begin, skip) and (skip, end): every antitarget but the object itself or its own
@@ -361,50 +370,38 @@ struct LocalRow {
 
 template <int L, bool Solid>
 inline void localMovingTerm(int j, const LocalRow& r, const Neighbours& nb, Sums<L>& s) {
-  const Lane<L> dx = r.xi - load<L>(nb.x.data() + j);
-  const Lane<L> dy = r.yi - load<L>(nb.y.data() + j);
-  const Lane<L> dz = r.zi - load<L>(nb.z.data() + j);
-  const Lane<L> q = dx * dx + dy * dy + dz * dz;
+  const Offset<L> o(r.xi, r.yi, r.zi, nb.x.data(), nb.y.data(), nb.z.data(), j);
   const Lane<L> rj = load<L>(nb.r.data() + j);
   const Lane<L> bij = load<L>(nb.p.data() + j), bji = load<L>(nb.q.data() + j);
   // Avoided radii: V_ij keeps A_i's centre out of rho_ij, V_ji A_j's out of rho_ji.
   const Lane<L> rhoIj = Solid ? (rj + r.ri).eval() : rj;
   const Lane<L> rhoJi = Solid ? (rj + r.ri).eval() : Lane<L>::Constant(r.ri);
-  const Lane<L> vij = 0.5 * (q - rhoIj * rhoIj), vji = 0.5 * (q - rhoJi * rhoJi);
+  const Lane<L> vij = 0.5 * (o.q - rhoIj * rhoIj), vji = 0.5 * (o.q - rhoJi * rhoJi);
   Lane<L> psiIj, dIj, psiJi, dJi;
   barrier<Lane<L>>(vij, inverseReach<Lane<L>>(rhoIj, r.range), psiIj, dIj);
   barrier<Lane<L>>(vji, inverseReach<Lane<L>>(rhoJi, r.range), psiJi, dJi);
   const auto onIj = bij > 0.0, onJi = bji > 0.0;
   s.low = s.low.min(onIj.select(vij, std::numeric_limits<double>::infinity()));
   const Lane<L> a = onIj.select(bij * psiIj, 0.0);
-  s.f += a;
   const Lane<L> c = onIj.select(bij * r.gi * dIj, 0.0) +
                     r.sign * onJi.select(bji * load<L>(nb.g.data() + j) * dJi, 0.0);
-  s.x += c * dx;
-  s.y += c * dy;
-  s.z += c * dz;
+  s.add(a, c, o);
 }
 
 template <int L, bool Solid>
 inline void localFixedTerm(int k, const LocalRow& r, const Neighbours& nb, Sums<L>& s) {
-  const Lane<L> dx = r.xi - load<L>(nb.x.data() + k);
-  const Lane<L> dy = r.yi - load<L>(nb.y.data() + k);
-  const Lane<L> dz = r.zi - load<L>(nb.z.data() + k);
-  const Lane<L> q = dx * dx + dy * dy + dz * dz;
+  const Offset<L> o(r.xi, r.yi, r.zi, nb.x.data(), nb.y.data(), nb.z.data(), k);
   Lane<L> rho = load<L>(nb.r.data() + k);
   if constexpr (Solid) rho += r.ri;
-  const Lane<L> w = 0.5 * (q - rho * rho);
+  const Lane<L> w = 0.5 * (o.q - rho * rho);
   Lane<L> psi, d;
   barrier<Lane<L>>(w, inverseReach<Lane<L>>(rho, r.range), psi, d);
   const Lane<L> alpha = load<L>(nb.p.data() + k);
   const auto on = alpha > 0.0;
   s.low = s.low.min(on.select(w, std::numeric_limits<double>::infinity()));
   const Lane<L> a = on.select(alpha * psi, 0.0);
-  s.f += a;
   const Lane<L> c = on.select(alpha * r.gi * d, 0.0);
-  s.x += c * dx;
-  s.y += c * dy;
-  s.z += c * dz;
+  s.add(a, c, o);
 }
 
 template <bool Moving, bool Solid>
@@ -479,29 +476,23 @@ template <bool Solid, bool EqualRadii, bool Plus>
   return out;
 }
 
-// uniformSums for the run's kind: solid or point, equal radii or not, gradient or paper.
+// f(std::true_type) or f(std::false_type): a run-time flag as a compile-time constant.
+template <class F>
+decltype(auto) withFlag(bool flag, F&& f) {
+  return flag ? f(std::true_type{}) : f(std::false_type{});
+}
+
+// uniformSums for the run's kind: solid or point, equal radii or not, gradient or paper. Direct
+// calls, which the compiler inlines (through a table of pointers the swap ran 1.27 times slower).
 RowSums uniformRow(const LocalRow& r, const NeighbourLists& lists, const int* list, int len,
                    int far, double beta, bool solid, bool equal) {
-  const bool plus = r.sign > 0.0;
-  const int kind = (solid ? 4 : 0) + (equal ? 2 : 0) + (plus ? 1 : 0);
-  switch (kind) {
-    case 7:
-      return uniformSums<true, true, true>(r, lists, list, len, far, beta);
-    case 6:
-      return uniformSums<true, true, false>(r, lists, list, len, far, beta);
-    case 5:
-      return uniformSums<true, false, true>(r, lists, list, len, far, beta);
-    case 4:
-      return uniformSums<true, false, false>(r, lists, list, len, far, beta);
-    case 3:
-      return uniformSums<false, true, true>(r, lists, list, len, far, beta);
-    case 2:
-      return uniformSums<false, true, false>(r, lists, list, len, far, beta);
-    case 1:
-      return uniformSums<false, false, true>(r, lists, list, len, far, beta);
-    default:
-      return uniformSums<false, false, false>(r, lists, list, len, far, beta);
-  }
+  return withFlag(solid, [&](auto s) {
+    return withFlag(equal, [&](auto e) {
+      return withFlag(r.sign > 0.0, [&](auto plus) {
+        return uniformSums<s(), e(), plus()>(r, lists, list, len, far, beta);
+      });
+    });
+  });
 }
 
 // Row i's fixed antitargets within reach, from the model's grid (candidates: fixed antitargets,
