@@ -411,43 +411,44 @@ class RangeCheck {
   double size_ = 0.0;
 };
 
+// Calls f(item, path) for each item of one of a scenario's lists, path its field ("objects[2]").
+template <class T, class F>
+void eachIn(const std::vector<T>& items, const char* list, F&& f) {
+  for (size_t k = 0; k < items.size(); ++k) {
+    f(items[k], std::string(list) + "[" + std::to_string(k) + "]");
+  }
+}
+
 }  // namespace
 
 void checkScenarioRanges(const Scenario& sc, const std::string& file) {
   const RangeCheck check(sc, file);
   // Coordinates first: the scene's size, against which the lengths are then checked, is theirs.
-  for (size_t i = 0; i < sc.objects.size(); ++i) {
-    const ObjectSpec& o = sc.objects[i];
-    const std::string f = "objects[" + std::to_string(i) + "]";
+  eachIn(sc.objects, "objects", [&](const ObjectSpec& o, const std::string& f) {
     check.any(o.position, f + ".position");
     check.any(o.velocity, f + ".velocity");
     check.any(o.target.center, f + ".target.center");
-  }
-  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
-    const ObstacleSpec& o = sc.obstacles[k];
-    const std::string f = "obstacles[" + std::to_string(k) + "]";
+  });
+  eachIn(sc.obstacles, "obstacles", [&](const ObstacleSpec& o, const std::string& f) {
     if (!o.isMesh()) {
       check.any(o.center, f + ".center");
-      continue;
+      return;
     }
     check.any(o.position, f + ".position");
     check.any(o.rotation, f + ".rotation");
     for (int a = 0; a < 3; ++a) check.quantity(o.scale(a), f + ".scale");
     check.any(o.mesh.vertices.cwiseAbs().maxCoeff(), f + ".scale",
               "the mesh's coordinates (after its position, rotation and scale)");
-  }
-  for (size_t k = 0; k < sc.views.size(); ++k) {
-    const std::string f = "views[" + std::to_string(k) + "]";
-    check.any(sc.views[k].eye, f + ".eye");
-    check.any(sc.views[k].lookAt, f + ".look_at");
-  }
+  });
+  eachIn(sc.views, "views", [&](const ViewSpec& v, const std::string& f) {
+    check.any(v.eye, f + ".eye");
+    check.any(v.lookAt, f + ".look_at");
+  });
   check.quantity(sc.duration, "duration");
   check.quantity(sc.step, "step");
   check.quantity(sc.alpha, "alpha", true);
   check.quantity(sc.beta, "beta", true);
-  for (size_t i = 0; i < sc.objects.size(); ++i) {
-    const ObjectSpec& o = sc.objects[i];
-    const std::string f = "objects[" + std::to_string(i) + "]";
+  eachIn(sc.objects, "objects", [&](const ObjectSpec& o, const std::string& f) {
     check.length(o.radius, f + ".radius");
     check.quantity(o.mass, f + ".mass");
     check.length(o.target.radius, f + ".target.radius");
@@ -456,31 +457,25 @@ void checkScenarioRanges(const Scenario& sc, const std::string& file) {
       check.quantity(o.convergence(a),
                      f + ".convergence" + (one ? std::string() : "[" + std::to_string(a) + "]"));
     }
-  }
-  for (size_t k = 0; k < sc.obstacles.size(); ++k) {
-    const ObstacleSpec& o = sc.obstacles[k];
-    const std::string f = "obstacles[" + std::to_string(k) + "]";
+  });
+  eachIn(sc.obstacles, "obstacles", [&](const ObstacleSpec& o, const std::string& f) {
     check.length(o.isMesh() ? o.coverRadius : o.radius,
                  f + (o.isMesh() ? ".cover_radius" : ".radius"));
-  }
-  for (size_t k = 0; k < sc.pairs.size(); ++k) {
-    const PairOverride& p = sc.pairs[k];
+  });
+  eachIn(sc.pairs, "pairs", [&](const PairOverride& p, const std::string& f) {
     check.quantity(p.value,
-                   "pairs[" + std::to_string(k) + "]." +
-                       (p.parameter == PairOverride::Parameter::Alpha ? "alpha" : "beta"),
-                   true);
-  }
+                   f + (p.parameter == PairOverride::Parameter::Alpha ? ".alpha" : ".beta"), true);
+  });
   if (sc.interactionRange != 0.0) check.length(sc.interactionRange, "interaction_range");
   check.quantity(sc.gyroscopic, "gyroscopic", true);
   // Limits: 0 is none; a top speed squared and to the fourth power (the velocity barrier's
   // eta) stay finite within the quantities' range.
   check.quantity(sc.maxSpeed, "max_speed", true);
   check.quantity(sc.maxAcceleration, "max_acceleration", true);
-  for (size_t i = 0; i < sc.objects.size(); ++i) {
-    const std::string f = "objects[" + std::to_string(i) + "]";
-    check.quantity(sc.objects[i].maxSpeed, f + ".max_speed", true);
-    check.quantity(sc.objects[i].maxAcceleration, f + ".max_acceleration", true);
-  }
+  eachIn(sc.objects, "objects", [&](const ObjectSpec& o, const std::string& f) {
+    check.quantity(o.maxSpeed, f + ".max_speed", true);
+    check.quantity(o.maxAcceleration, f + ".max_acceleration", true);
+  });
 }
 
 Scenario parseScenario(const std::string& text, const std::string& label,

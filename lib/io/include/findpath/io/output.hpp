@@ -4,16 +4,11 @@
 #pragma once
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 
-namespace findpath {
+#include "findpath/io/errors.hpp"
 
-// An output that cannot be written: names the path and the reason.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace findpath {
 
 // Creates the folder (and its parents) or throws OutputError.
 void prepareOutputDir(const std::filesystem::path& dir);
