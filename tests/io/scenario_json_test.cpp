@@ -11,63 +11,24 @@ using namespace findpath;
 
 namespace {
 
-// Every field of two scenarios, one by one (not the writer's text against itself).
+// Two lists of a scenario, item by item, naming the first that differs.
+template <class T>
+void requireSameList(const std::vector<T>& a, const std::vector<T>& b, const char* list) {
+  INFO(list);
+  REQUIRE(a.size() == b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    INFO("[" << k << "]");
+    REQUIRE(a[k] == b[k]);
+  }
+}
+
+// Every field of two scenarios (their defaulted ==, not the writer's text against itself).
 void requireSameScenario(const Scenario& a, const Scenario& b) {
-  CHECK(a.name == b.name);
-  CHECK(a.description == b.description);
-  CHECK(a.duration == b.duration);
-  CHECK(a.step == b.step);
-  CHECK(a.alpha == b.alpha);
-  CHECK(a.beta == b.beta);
-  CHECK(a.controller == b.controller);
-  CHECK(a.avoidance == b.avoidance);
-  REQUIRE(a.objects.size() == b.objects.size());
-  for (size_t i = 0; i < a.objects.size(); ++i) {
-    const ObjectSpec &p = a.objects[i], &q = b.objects[i];
-    INFO("object " << p.name);
-    CHECK(p.name == q.name);
-    CHECK(p.position == q.position);
-    CHECK(p.velocity == q.velocity);
-    CHECK(p.radius == q.radius);
-    CHECK(p.mass == q.mass);
-    CHECK(p.target.name == q.target.name);
-    CHECK(p.target.center == q.target.center);
-    CHECK(p.target.radius == q.target.radius);
-    CHECK(p.convergence == q.convergence);
-    CHECK(p.modelFile == q.modelFile);
-    CHECK(p.model.vertices == q.model.vertices);
-    CHECK(p.model.triangles == q.model.triangles);
-  }
-  REQUIRE(a.obstacles.size() == b.obstacles.size());
-  for (size_t k = 0; k < a.obstacles.size(); ++k) {
-    const ObstacleSpec &p = a.obstacles[k], &q = b.obstacles[k];
-    INFO("obstacle " << p.name);
-    CHECK(p.name == q.name);
-    CHECK(p.isMesh() == q.isMesh());
-    CHECK(p.center == q.center);
-    CHECK(p.radius == q.radius);
-    CHECK(p.meshFile == q.meshFile);
-    CHECK(p.position == q.position);
-    CHECK(p.rotation == q.rotation);
-    CHECK(p.scale == q.scale);
-    CHECK(p.coverRadius == q.coverRadius);
-    CHECK(p.mesh.vertices == q.mesh.vertices);
-    CHECK(p.mesh.triangles == q.mesh.triangles);
-  }
-  REQUIRE(a.pairs.size() == b.pairs.size());
-  for (size_t k = 0; k < a.pairs.size(); ++k) {
-    CHECK(a.pairs[k].parameter == b.pairs[k].parameter);
-    CHECK(a.pairs[k].object == b.pairs[k].object);
-    CHECK(a.pairs[k].avoid == b.pairs[k].avoid);
-    CHECK(a.pairs[k].value == b.pairs[k].value);
-  }
-  REQUIRE(a.views.size() == b.views.size());
-  for (size_t k = 0; k < a.views.size(); ++k) {
-    CHECK(a.views[k].name == b.views[k].name);
-    CHECK(a.views[k].eye == b.views[k].eye);
-    CHECK(a.views[k].lookAt == b.views[k].lookAt);
-    CHECK(a.views[k].fov == b.views[k].fov);
-  }
+  requireSameList(a.objects, b.objects, "objects");
+  requireSameList(a.obstacles, b.obstacles, "obstacles");
+  requireSameList(a.pairs, b.pairs, "pairs");
+  requireSameList(a.views, b.views, "views");
+  CHECK(a == b);
 }
 
 }  // namespace
@@ -116,6 +77,13 @@ TEST_CASE("A scenario with overrides survives a round trip through JSON", "[io]"
   const std::string text = scenarioToJson(sc);
   const Scenario back = parseScenario(text, "roundtrip");
   requireSameScenario(sc, back);
+  // The comparison sees a field the writer might drop, in an object and in the scenario.
+  Scenario other = back;
+  other.objects[2].maxSpeed = 9.0;
+  CHECK_FALSE(other == sc);
+  other = back;
+  other.gyroscopic = 0.5;
+  CHECK_FALSE(other == sc);
   CHECK(back.objects[1].convergence == Eigen::Vector3d(1, 2, 3));
   CHECK(back.pairs.size() == 2);
   CHECK(back.pairs[1].parameter == PairOverride::Parameter::Beta);

@@ -8,6 +8,14 @@
 
 namespace findpath {
 
+bool MeshData::operator==(const MeshData& o) const {
+  auto same = [](const auto& a, const auto& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
+  };
+  return same(vertices, o.vertices) && same(normals, o.normals) && same(triangles, o.triangles) &&
+         colour == o.colour;
+}
+
 MeshData MeshData::transformed(const Eigen::Vector3d& position, const Eigen::Vector3d& rot,
                                const Eigen::Vector3d& scale) const {
   const double d = M_PI / 180.0;

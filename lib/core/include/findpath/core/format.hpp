@@ -12,7 +12,6 @@ std::string formatNumber(double v, int significant = 4);
 // The shortest text that reads back to the same double ("0.1", "6.0554123"): for files.
 std::string shortestNumber(double v);
 
-
 // "1.5 GiB", "730 MiB", "4 KiB", "12 bytes".
 std::string formatBytes(double bytes);
 

@@ -16,13 +16,15 @@ struct MeshData {
   Eigen::Vector3f colour = Eigen::Vector3f(0.6f, 0.6f, 0.62f);  // base colour, 0..1
 
   bool empty() const { return triangles.rows() == 0; }
+  // The same sizes and numbers (Eigen's own == is for matrices of one size).
+  bool operator==(const MeshData& o) const;
   // The mesh scaled, rotated (degrees about x, then y, then z) and moved to `position`.
   MeshData transformed(const Eigen::Vector3d& position, const Eigen::Vector3d& rotationDegrees,
                        const Eigen::Vector3d& scale) const;
 };
 
 struct CoverSphere {
-  Eigen::Vector3d center;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0.0;
 };
 

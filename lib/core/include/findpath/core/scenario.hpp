@@ -59,6 +59,7 @@ struct ObstacleSpec {
     o.radius = radius;
     return o;
   }
+  bool operator==(const ObstacleSpec&) const = default;
 };
 
 // The target T_i of one object: a sphere around the point it is steered to.
@@ -66,6 +67,7 @@ struct TargetSpec {
   std::string name;                                  // unique; "T<k>" for the k-th object
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // (p_i1, p_i2, p_i3), scene units
   double radius = 0.0;                               // rp_i, scene units, > 0
+  bool operator==(const TargetSpec&) const = default;
 };
 
 // One moving object A_i of system (2).
@@ -83,6 +85,7 @@ struct ObjectSpec {
   // |r_i| (scene units per second) and its largest |u_i| (scene units per second squared).
   double maxSpeed = 0.0;
   double maxAcceleration = 0.0;
+  bool operator==(const ObjectSpec&) const = default;
 };
 
 // A per-pair override of a control parameter: alpha_ij (object avoids a target or obstacle)
@@ -94,6 +97,7 @@ struct PairOverride {
   std::string
       avoid;  // name of an obstacle, another object's target (alpha) or another object (beta)
   double value = 0.0;  // the parameter, >= 0; 0 turns that avoidance off
+  bool operator==(const PairOverride&) const = default;
 };
 
 // A camera a scenario defines for rendering, besides the named ones (iso, top, front, side, orbit).
@@ -102,6 +106,7 @@ struct ViewSpec {
   Eigen::Vector3d eye = Eigen::Vector3d::Zero();     // camera position, scene units
   Eigen::Vector3d lookAt = Eigen::Vector3d::Zero();  // the point at the image centre, scene units
   double fov = 40.0;                                 // vertical field of view, degrees, in (0, 180)
+  bool operator==(const ViewSpec&) const = default;
 };
 
 // A whole scenario, schema version 1.
@@ -135,6 +140,8 @@ struct Scenario {
   // the construction of limits.hpp, in every engine.
   double maxSpeed = 0.0;
   double maxAcceleration = 0.0;
+  // Field by field, numbers exactly: what a scenario file reads back as equals what was written.
+  bool operator==(const Scenario&) const = default;
 };
 
 // A scenario that cannot be run: where (file, field as a JSON path) and what was expected.
