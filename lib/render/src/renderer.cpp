@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 
 #include "findpath/core/format.hpp"
@@ -64,15 +65,52 @@ void icosphere(std::vector<float>& vertices, std::vector<unsigned>& indices,
   }
 }
 
-const char* kSphereVs = R"(#version 330 core
-layout(location = 0) in vec3 aPos;
-layout(location = 1) in vec4 aCenterRadius;
-layout(location = 2) in vec4 aColour;
-uniform mat4 uViewProj;
-out vec3 vNormal;
-out vec3 vWorld;
-out vec4 vColour;
-void main() {
+// The inputs of a vertex shader from one buffer: their GLSL declarations, at locations first,
+// first + 1, ..., packed one after another in each vertex (or, divisor 1, each instance). The
+// shader's "layout(location = ...) in" lines and GL's attribute pointers are both written from
+// it (glsl() and Impl::attributes()), so the two cannot disagree.
+struct VertexLayout {
+  GLuint first = 0;
+  std::vector<std::string> inputs;  // "vec3 aPos": float or vecN, then the name
+  GLuint divisor = 0;
+
+  static int components(const std::string& input) {
+    return input.rfind("float ", 0) == 0 ? 1 : input[3] - '0';
+  }
+  int stride() const {
+    int n = 0;
+    for (const std::string& in : inputs) n += components(in);
+    return n;
+  }
+  std::string glsl() const {
+    std::string out;
+    for (size_t k = 0; k < inputs.size(); ++k) {
+      out += "layout(location = " + std::to_string(first + k) + ") in " + inputs[k] + ";\n";
+    }
+    return out;
+  }
+};
+
+const VertexLayout kSphereVertex{0, {"vec3 aPos"}};
+// The instance buffer of spheres and impostors: each sphere's centre and radius, and colour.
+const VertexLayout kSphereInstance{1, {"vec4 aCenterRadius", "vec4 aColour"}, 1};
+const VertexLayout kMeshVertex{0, {"vec3 aPos", "vec3 aNormal"}};
+const VertexLayout kImpostorVertex{0, {"vec2 aCorner"}};
+const VertexLayout kLineVertex{
+    0, {"vec3 aA", "vec3 aB", "vec2 aSide", "vec4 aColour", "float aWidth"}};
+const VertexLayout kTextVertex{0, {"vec2 aPixel", "vec2 aUv", "vec4 aColour"}};
+
+// A vertex shader: its inputs from `layouts`, then `body` (uniforms, outputs and main).
+std::string vertexShader(std::initializer_list<const VertexLayout*> layouts, const char* body) {
+  std::string src = "#version 330 core\n";
+  for (const VertexLayout* l : layouts) src += l->glsl();
+  return src + body;
+}
+
+// What the sphere and mesh vertex shaders hand to the shaded fragment shader (Q: in or out).
+#define FINDPATH_SHADED(Q) Q " vec3 vNormal;\n" Q " vec3 vWorld;\n" Q " vec4 vColour;\n"
+
+const char* kSphereVs = "uniform mat4 uViewProj;\n" FINDPATH_SHADED("out") R"(void main() {
   vec3 w = aCenterRadius.xyz + aCenterRadius.w * aPos;
   vNormal = aPos;
   vWorld = w;
@@ -80,17 +118,11 @@ void main() {
   gl_Position = uViewProj * vec4(w, 1.0);
 })";
 
-const char* kMeshVs = R"(#version 330 core
-layout(location = 0) in vec3 aPos;
-layout(location = 1) in vec3 aNormal;
-uniform mat4 uViewProj;
+const char* kMeshVs = R"(uniform mat4 uViewProj;
 uniform mat4 uModel;
 uniform mat3 uNormal;
 uniform vec4 uColour;
-out vec3 vNormal;
-out vec3 vWorld;
-out vec4 vColour;
-void main() {
+)" FINDPATH_SHADED("out") R"(void main() {
   vec4 w = uModel * vec4(aPos, 1.0);
   vNormal = uNormal * aNormal;
   vWorld = w.xyz;
@@ -98,8 +130,11 @@ void main() {
   gl_Position = uViewProj * w;
 })";
 
-// The lighting of every sphere and mesh: a key light, a fill from the viewer, a highlight.
+// The lighting of every sphere and mesh: a key light, a fill from the viewer, a highlight; the
+// eye and the light are set by draw().
 #define FINDPATH_SHADE                                                                \
+  "uniform vec3 uEye;\n"                                                              \
+  "uniform vec3 uLight;\n"                                                            \
   "vec3 shade(vec3 n, vec3 world, vec4 colour) {\n"                                   \
   "  vec3 v = normalize(uEye - world);\n"                                             \
   "  vec3 h = normalize(uLight + v);\n"                                               \
@@ -110,18 +145,12 @@ void main() {
   "}\n"
 
 const char* kSphereFs =
-    "#version 330 core\n"
-    "in vec3 vNormal;\n"
-    "in vec3 vWorld;\n"
-    "in vec4 vColour;\n"
-    "uniform vec3 uEye;\n"
-    "uniform vec3 uLight;\n"
-    "out vec4 fragColour;\n" FINDPATH_SHADE
-    "void main() {\n"
-    "  vec3 n = normalize(vNormal);\n"
-    "  if (!gl_FrontFacing) n = -n;\n"
-    "  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);\n"
-    "}\n";
+    "#version 330 core\n" FINDPATH_SHADED("in") "out vec4 fragColour;\n" FINDPATH_SHADE
+                                                R"(void main() {
+  vec3 n = normalize(vNormal);
+  if (!gl_FrontFacing) n = -n;
+  fragColour = vec4(shade(n, vWorld, vColour), vColour.a);
+})";
 
 // Impostor spheres: one triangle each, facing the eye and circumscribing the sphere's silhouette
 // (seen from distance d, a sphere of radius r fills a disc of radius r t / sqrt(d^2 - r^2) on the
@@ -129,11 +158,7 @@ const char* kSphereFs =
 // miss, and shades the hit: a sphere exact at any size for one triangle, where an icosphere
 // takes 1280 (two triangles a quad cost llvmpipe more than the triangle's 30% more pixels;
 // point sprites, 1 primitive each, drew slower still).
-const char* kImpostorVs = R"(#version 330 core
-layout(location = 0) in vec2 aCorner;
-layout(location = 1) in vec4 aCenterRadius;
-layout(location = 2) in vec4 aColour;
-uniform mat4 uViewProj;
+const char* kImpostorVs = R"(uniform mat4 uViewProj;
 uniform vec3 uEye;
 uniform int uFront;
 out vec3 vWorld;
@@ -168,21 +193,19 @@ void main() {
   "  vec3 hit = uEye + (-b + side * sqrt(disc)) * dir;\n"           \
   "  vec3 n = -side * (hit - vSphere.xyz) / vSphere.w;\n"
 
-// What both impostor fragment shaders read.
+// What both impostor fragment shaders read, with the lighting.
 #define FINDPATH_IMPOSTOR_INPUTS \
   "#version 330 core\n"          \
   "in vec3 vWorld;\n"            \
   "flat in vec4 vSphere;\n"      \
   "flat in vec4 vColour;\n"      \
-  "uniform vec3 uEye;\n"         \
-  "uniform vec3 uLight;\n"
+  "out vec4 fragColour;\n" FINDPATH_SHADE
 
 // Impostors that write the hit's depth, so that spheres meeting intersect as spheres do: opaque
 // ones, and the inner (uInner = 1: the far hit) and outer faces of translucent ones.
 const char* kImpostorFs = FINDPATH_IMPOSTOR_INPUTS
     "uniform mat4 uViewProj;\n"
     "uniform int uInner;\n"
-    "out vec4 fragColour;\n" FINDPATH_SHADE
     "void main() {\n"
     "  float side = uInner == 1 ? 1.0 : -1.0;\n" FINDPATH_IMPOSTOR_HIT
     "  vec4 clip = uViewProj * vec4(hit, 1.0);\n"
@@ -193,20 +216,13 @@ const char* kImpostorFs = FINDPATH_IMPOSTOR_INPUTS
 // Small translucent impostors (drawn with uFront = 1): their outer face only, at the depth of
 // the triangle through the sphere's nearest point, so that the depth test runs before the shader
 // and the fragments behind opaque spheres cost nothing (a sphere this small shows no inner face).
-const char* kImpostorTranslucentFs =
-    FINDPATH_IMPOSTOR_INPUTS "out vec4 fragColour;\n" FINDPATH_SHADE
-                             "void main() {\n"
-                             "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
-                             "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
-                             "}\n";
+const char* kImpostorTranslucentFs = FINDPATH_IMPOSTOR_INPUTS
+    "void main() {\n"
+    "  float side = -1.0;\n" FINDPATH_IMPOSTOR_HIT
+    "  fragColour = vec4(shade(n, hit, vColour), vColour.a);\n"
+    "}\n";
 
-const char* kLineVs = R"(#version 330 core
-layout(location = 0) in vec3 aA;
-layout(location = 1) in vec3 aB;
-layout(location = 2) in vec2 aSide;
-layout(location = 3) in vec4 aColour;
-layout(location = 4) in float aWidth;
-uniform mat4 uViewProj;
+const char* kLineVs = R"(uniform mat4 uViewProj;
 uniform vec2 uViewport;
 out vec4 vColour;
 void main() {
@@ -228,11 +244,7 @@ in vec4 vColour;
 out vec4 fragColour;
 void main() { fragColour = vColour; })";
 
-const char* kTextVs = R"(#version 330 core
-layout(location = 0) in vec2 aPixel;
-layout(location = 1) in vec2 aUv;
-layout(location = 2) in vec4 aColour;
-uniform vec2 uViewport;
+const char* kTextVs = R"(uniform vec2 uViewport;
 uniform vec2 uAtlasSize;
 out vec2 vUv;
 out vec4 vColour;
@@ -312,74 +324,106 @@ struct Renderer::Impl {
   }
   std::string rendererName;
 
+  // Throws RenderError, with GL's log, where `status` of a shader or program is false.
+  template <class GetStatus, class GetLog>
+  void require(GLuint object, GLenum status, GetStatus getStatus, GetLog getLog, const char* what) {
+    GLint ok = 0;
+    getStatus(object, status, &ok);
+    if (ok) return;
+    char log[2048];
+    getLog(object, sizeof log, nullptr, log);
+    throw RenderError(std::string(what) + log);
+  }
+
   GLuint shader(GLenum type, const char* src) {
     const GLuint s = gl.CreateShader(type);
     gl.ShaderSource(s, 1, &src, nullptr);
     gl.CompileShader(s);
-    GLint ok = 0;
-    gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[2048];
-      gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
-      throw RenderError(std::string("shader does not compile: ") + log);
-    }
+    require(s, GL_COMPILE_STATUS, gl.GetShaderiv, gl.GetShaderInfoLog, "shader does not compile: ");
     return s;
   }
 
-  GLuint program(const char* vs, const char* fs) {
-    const GLuint p = gl.CreateProgram(), v = shader(GL_VERTEX_SHADER, vs),
+  GLuint program(const std::string& vs, const char* fs) {
+    const GLuint p = gl.CreateProgram(), v = shader(GL_VERTEX_SHADER, vs.c_str()),
                  f = shader(GL_FRAGMENT_SHADER, fs);
     gl.AttachShader(p, v);
     gl.AttachShader(p, f);
     gl.LinkProgram(p);
     gl.DeleteShader(v);
     gl.DeleteShader(f);
-    GLint ok = 0;
-    gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[2048];
-      gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
-      throw RenderError(std::string("shader program does not link: ") + log);
-    }
+    require(p, GL_LINK_STATUS, gl.GetProgramiv, gl.GetProgramInfoLog,
+            "shader program does not link: ");
     return p;
   }
 
-  void attrib(GLuint index, int size, int stride, int offset, int divisor = 0) {
-    gl.EnableVertexAttribArray(index);
-    gl.VertexAttribPointer(
-        index, size, GL_FLOAT, GL_FALSE, stride * sizeof(float),
-        reinterpret_cast<const void*>(static_cast<size_t>(offset) * sizeof(float)));
-    gl.VertexAttribDivisor(index, divisor);
+  // A new vertex array, bound.
+  GLuint vertexArray() {
+    GLuint a = 0;
+    gl.GenVertexArrays(1, &a);
+    gl.BindVertexArray(a);
+    return a;
   }
 
+  // A new buffer bound at `target`, holding `bytes` of `data` (null: filled per frame).
+  GLuint buffer(GLenum target, size_t bytes = 0, const void* data = nullptr) {
+    GLuint b = 0;
+    gl.GenBuffers(1, &b);
+    gl.BindBuffer(target, b);
+    if (data) gl.BufferData(target, bytes, data, GL_STATIC_DRAW);
+    return b;
+  }
+
+  // Points the vertex array's attributes of `layout` at the bound array buffer (floats).
+  void attributes(const VertexLayout& layout) {
+    const int stride = layout.stride();
+    int offset = 0;
+    GLuint index = layout.first;
+    for (const std::string& input : layout.inputs) {
+      const int size = VertexLayout::components(input);
+      gl.EnableVertexAttribArray(index);
+      gl.VertexAttribPointer(
+          index, size, GL_FLOAT, GL_FALSE, stride * sizeof(float),
+          reinterpret_cast<const void*>(static_cast<size_t>(offset) * sizeof(float)));
+      gl.VertexAttribDivisor(index, layout.divisor);
+      offset += size;
+      ++index;
+    }
+  }
+
+  // A renderbuffer of the image's size in `format`, multisampled `samples` times (0: not).
+  GLuint renderbuffer(GLenum format, GLsizei samples) {
+    GLuint b = 0;
+    gl.GenRenderbuffers(1, &b);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, b);
+    if (samples > 0) {
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, width, height);
+    } else {
+      gl.RenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+    }
+    return b;
+  }
+
+  // A framebuffer drawing into a colour and a depth renderbuffer, or RenderError naming `what`.
+  GLuint framebuffer(GLuint colourBuffer, GLuint depthBuffer, const char* what) {
+    GLuint f = 0;
+    gl.GenFramebuffers(1, &f);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, f);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colourBuffer);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthBuffer);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError(std::string("the ") + what + " framebuffer is incomplete");
+    }
+    return f;
+  }
+
+  // Drawn multisampled, resolved into the plain one to be read.
   void makeFramebuffers() {
-    gl.GenRenderbuffers(1, &msColour);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, msColour);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, width, height);
-    gl.GenRenderbuffers(1, &msDepth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, msDepth);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT24, width,
-                                      height);
-    gl.GenFramebuffers(1, &msFbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, msFbo);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msColour);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msDepth);
-    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw RenderError("the multisampled framebuffer is incomplete");
-    }
-    gl.GenRenderbuffers(1, &colour);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, colour);
-    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    gl.GenRenderbuffers(1, &depth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, depth);
-    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
-    gl.GenFramebuffers(1, &fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw RenderError("the resolve framebuffer is incomplete");
-    }
+    msColour = renderbuffer(GL_RGBA8, kSamples);
+    msDepth = renderbuffer(GL_DEPTH_COMPONENT24, kSamples);
+    msFbo = framebuffer(msColour, msDepth, "multisampled");
+    colour = renderbuffer(GL_RGBA8, 0);
+    depth = renderbuffer(GL_DEPTH_COMPONENT24, 0);
+    fbo = framebuffer(colour, depth, "resolve");
   }
 
   // Uploads the glyphs that came since the last frame.
@@ -439,17 +483,10 @@ struct Renderer::Impl {
     for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
       for (int c = 0; c < 3; ++c) idx.push_back(static_cast<unsigned>(m.triangles(t, c)));
     }
-    gl.GenVertexArrays(1, &g.vao);
-    gl.BindVertexArray(g.vao);
-    gl.GenBuffers(1, &g.vbo);
-    gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, v.size() * sizeof(float), v.data(), GL_STATIC_DRAW);
-    attrib(0, 3, 6, 0);
-    attrib(1, 3, 6, 3);
-    gl.GenBuffers(1, &g.ibo);
-    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data(),
-                  GL_STATIC_DRAW);
+    g.vao = vertexArray();
+    g.vbo = buffer(GL_ARRAY_BUFFER, v.size() * sizeof(float), v.data());
+    attributes(kMeshVertex);
+    g.ibo = buffer(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data());
     meshes.emplace(++lastHandle, g);
     return {lastHandle};
   }
@@ -622,63 +659,41 @@ Renderer::Renderer(const ProcLoader& proc, int width, int height, const std::str
                       "x multisampling");
   }
   r.makeFramebuffers();
-  r.sphereProg = r.program(kSphereVs, kSphereFs);
-  r.lineProg = r.program(kLineVs, kFlatFs);
-  r.textProg = r.program(kTextVs, kTextFs);
-  r.meshProg = r.program(kMeshVs, kSphereFs);
-  r.impostorProg = r.program(kImpostorVs, kImpostorFs);
-  r.translucentImpostorProg = r.program(kImpostorVs, kImpostorTranslucentFs);
+  const std::string impostorVs = vertexShader({&kImpostorVertex, &kSphereInstance}, kImpostorVs);
+  r.sphereProg = r.program(vertexShader({&kSphereVertex, &kSphereInstance}, kSphereVs), kSphereFs);
+  r.lineProg = r.program(vertexShader({&kLineVertex}, kLineVs), kFlatFs);
+  r.textProg = r.program(vertexShader({&kTextVertex}, kTextVs), kTextFs);
+  r.meshProg = r.program(vertexShader({&kMeshVertex}, kMeshVs), kSphereFs);
+  r.impostorProg = r.program(impostorVs, kImpostorFs);
+  r.translucentImpostorProg = r.program(impostorVs, kImpostorTranslucentFs);
 
   std::vector<float> verts;
   std::vector<unsigned> idx;
   icosphere(verts, idx, r.lodStart);
-  gl.GenVertexArrays(1, &r.sphereVao);
-  gl.BindVertexArray(r.sphereVao);
-  gl.GenBuffers(1, &r.sphereVbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.sphereVbo);
-  gl.BufferData(GL_ARRAY_BUFFER, verts.size() * sizeof(float), verts.data(), GL_STATIC_DRAW);
-  r.attrib(0, 3, 3, 0);
-  gl.GenBuffers(1, &r.sphereIbo);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.sphereIbo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data(), GL_STATIC_DRAW);
-  gl.GenBuffers(1, &r.instanceVbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.instanceVbo);
-  r.attrib(1, 4, 8, 0, 1);
-  r.attrib(2, 4, 8, 4, 1);
+  r.sphereVao = r.vertexArray();
+  r.sphereVbo = r.buffer(GL_ARRAY_BUFFER, verts.size() * sizeof(float), verts.data());
+  r.attributes(kSphereVertex);
+  r.sphereIbo = r.buffer(GL_ELEMENT_ARRAY_BUFFER, idx.size() * sizeof(unsigned), idx.data());
+  r.instanceVbo = r.buffer(GL_ARRAY_BUFFER);
+  r.attributes(kSphereInstance);
 
   // The triangle around the unit circle: its corners 2 from the centre.
   const float corners[] = {0.0f, 2.0f, -1.7320508f, -1.0f, 1.7320508f, -1.0f};
   const unsigned triangle[] = {0, 1, 2};
-  gl.GenVertexArrays(1, &r.impostorVao);
-  gl.BindVertexArray(r.impostorVao);
-  gl.GenBuffers(1, &r.impostorVbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.impostorVbo);
-  gl.BufferData(GL_ARRAY_BUFFER, sizeof(corners), corners, GL_STATIC_DRAW);
-  r.attrib(0, 2, 2, 0);
-  gl.GenBuffers(1, &r.impostorIbo);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.impostorIbo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(triangle), triangle, GL_STATIC_DRAW);
+  r.impostorVao = r.vertexArray();
+  r.impostorVbo = r.buffer(GL_ARRAY_BUFFER, sizeof(corners), corners);
+  r.attributes(kImpostorVertex);
+  r.impostorIbo = r.buffer(GL_ELEMENT_ARRAY_BUFFER, sizeof(triangle), triangle);
   gl.BindBuffer(GL_ARRAY_BUFFER, r.instanceVbo);
-  r.attrib(1, 4, 8, 0, 1);
-  r.attrib(2, 4, 8, 4, 1);
+  r.attributes(kSphereInstance);
 
-  gl.GenVertexArrays(1, &r.lineVao);
-  gl.BindVertexArray(r.lineVao);
-  gl.GenBuffers(1, &r.lineVbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.lineVbo);
-  r.attrib(0, 3, 13, 0);
-  r.attrib(1, 3, 13, 3);
-  r.attrib(2, 2, 13, 6);
-  r.attrib(3, 4, 13, 8);
-  r.attrib(4, 1, 13, 12);
+  r.lineVao = r.vertexArray();
+  r.lineVbo = r.buffer(GL_ARRAY_BUFFER);
+  r.attributes(kLineVertex);
 
-  gl.GenVertexArrays(1, &r.textVao);
-  gl.BindVertexArray(r.textVao);
-  gl.GenBuffers(1, &r.textVbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.textVbo);
-  r.attrib(0, 2, 8, 0);
-  r.attrib(1, 2, 8, 2);
-  r.attrib(2, 4, 8, 4);
+  r.textVao = r.vertexArray();
+  r.textVbo = r.buffer(GL_ARRAY_BUFFER);
+  r.attributes(kTextVertex);
 
   if (FT_Init_FreeType(&r.freetype)) throw RenderError("FreeType cannot start");
   const std::string file = fontFile.empty() ? defaultFontFile() : fontFile;
