@@ -38,6 +38,7 @@
 
 namespace py = pybind11;
 namespace fp = findpath;
+using namespace pybind11::literals;
 
 namespace {
 
@@ -455,12 +456,8 @@ PYBIND11_MODULE(_findpath, m) {
           fp::checkSweep(grid, r.file, opt.jobs);
           res = fp::runSweep(grid, opt);
         });
-        py::dict d;
-        d["runs"] = res.runs;
-        d["done"] = res.done;
-        d["resumed"] = res.resumed;
-        d["seconds"] = res.seconds;
-        return d;
+        return py::dict("runs"_a = res.runs, "done"_a = res.done, "resumed"_a = res.resumed,
+                        "seconds"_a = res.seconds);
       },
       py::arg("scenario"), py::arg("vary"), py::arg("controller"), py::arg("avoidance"),
       py::arg("engine"), py::arg("jobs"), py::arg("out"), py::arg("plots"), py::arg("restart"),
@@ -502,13 +499,9 @@ PYBIND11_MODULE(_findpath, m) {
         std::atomic<bool> stop{false};
         fp::Verdict verdict;
         runReleased(stop, [&] { verdict = fp::renderRun(a, &r.scenario, &stop); });
-        py::dict d;
-        d["out"] = fp::outputDir(out, r.scenario.name).string();
-        d["name"] = r.scenario.name;
-        d["verdict"] = verdict.outcome;
-        d["verdict_line"] = verdict.line;
-        d["exit_code"] = verdict.code;
-        return d;
+        return py::dict("out"_a = fp::outputDir(out, r.scenario.name).string(),
+                        "name"_a = r.scenario.name, "verdict"_a = verdict.outcome,
+                        "verdict_line"_a = verdict.line, "exit_code"_a = verdict.code);
       },
       py::arg("scenario"), py::arg("controller"), py::arg("avoidance"), py::arg("threads"),
       py::arg("out"), py::arg("engine"), py::arg("camera"), py::arg("width"), py::arg("height"),
@@ -545,10 +538,8 @@ PYBIND11_MODULE(_findpath, m) {
         // tuned.json names its meshes by absolute paths (a scenario from a dict has no folder).
         fp::absolutePaths(r.scenario, r.dir);
         runReleased(stop, [&] { code = fp::tuneRun(a, &r.scenario, &stop); });
-        py::dict d;
-        d["out"] = fp::outputDir(out, r.scenario.name, "-tune").string();
-        d["exit_code"] = code;
-        return d;
+        return py::dict("out"_a = fp::outputDir(out, r.scenario.name, "-tune").string(),
+                        "exit_code"_a = code);
       },
       py::arg("scenario"), py::arg("vary"), py::arg("minimize"), py::arg("require"),
       py::arg("controller"), py::arg("avoidance"), py::arg("engine"), py::arg("budget"),

@@ -61,17 +61,13 @@ def main():
         x, v = traj[:, :, 0:3], traj[:, :, 3:6]
         speed = np.linalg.norm(v, axis=2)  # samples x objects: read here
         radius = np.linalg.norm(x, axis=2)
-        fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+        fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
         for q, label in ((50, "median"), (90, "90th percentile"), (100, "fastest")):
             left.plot(t, np.percentile(speed, q, axis=1), label=label)
-        left.set_xlabel("t (s)")
-        left.set_ylabel("speed")
+        left.set(xlabel="t (s)", ylabel="speed", title=f"{traj.shape[1]} objects: speeds")
         left.legend()
-        left.set_title(f"{traj.shape[1]} objects: speeds")
         right.hist(radius[-1], bins=50)
-        right.set_xlabel("distance from the centre at the end")
-        right.set_title("where the swarm is")
-        fig.tight_layout()
+        right.set(xlabel="distance from the centre at the end", title="where the swarm is")
         fig.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
 

@@ -38,22 +38,18 @@ def main():
         print(f"rho = {rho:5.2f}: {run.verdict:11s} makespan {makespan[-1]:7.2f} s, "
               f"closest {closest[-1]:6.2f}")
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
     left.plot(gains, makespan, "o-", label="makespan (s)")
     left.plot(gains, closest, "s-", label="closest approach, surface to surface")
-    left.set_xlabel("convergence gain rho (every object)")
+    left.set(xlabel="convergence gain rho (every object)",
+             title="Example 1: gain against time and clearance")
     left.legend()
-    left.set_title("Example 1: gain against time and clearance")
     for run, rho in zip(runs[:: max(1, len(runs) // 4)], gains[:: max(1, len(runs) // 4)]):
         for i, name in enumerate(run.names):
             right.plot(run.x[:, i, 0], run.x[:, i, 1], lw=0.8,
                        label=f"rho {rho:g}" if i == 0 else None)
-    right.set_aspect("equal")
-    right.set_xlabel("x")
-    right.set_ylabel("y")
+    right.set(aspect="equal", xlabel="x", ylabel="y", title="paths (x, y)")
     right.legend(fontsize="small")
-    right.set_title("paths (x, y)")
-    fig.tight_layout()
     fig.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
 
