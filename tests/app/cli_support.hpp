@@ -69,6 +69,28 @@ int interruptWhen(const std::string& args, Ready ready, int sig = SIGINT, bool t
   return status;
 }
 
+// How a user stops a command: Ctrl-C at a terminal signals the whole process group (child
+// processes such as ffmpeg included); kill or a scheduler signals findpath alone, with SIGINT or
+// SIGTERM. GENERATE(from_range(everyStop())) runs a test case once for each.
+struct Stop {
+  int sig;
+  bool group;
+};
+
+inline const std::vector<Stop>& everyStop() {
+  static const std::vector<Stop> stops = {{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}};
+  return stops;
+}
+
+inline std::ostream& operator<<(std::ostream& os, const Stop& s) {
+  return os << "signal " << s.sig << (s.group ? " to the process group" : " to findpath");
+}
+
+template <class Ready>
+int interruptWhen(const std::string& args, Ready ready, const Stop& stop) {
+  return interruptWhen(args, ready, stop.sig, stop.group);
+}
+
 // findpath with these arguments refuses them as a usage or input error: exit 2, and `message` on
 // the error stream. A macro, so that a failure names the test's own line.
 #define CHECK_REFUSED(args, message)                                      \
@@ -114,6 +136,15 @@ inline std::filesystem::path scenarioWith(const std::string& name, const std::st
 inline std::filesystem::path shortScenario(const std::string& name, const std::string& duration,
                                            const std::filesystem::path& dir) {
   return scenarioWith(name, "duration", duration, dir, "short-" + name + ".json");
+}
+
+// The first line of `text` that holds `part` (empty if none), without its newline.
+inline std::string lineWith(const std::string& text, const std::string& part) {
+  const size_t at = text.find(part);
+  if (at == std::string::npos) return "";
+  const size_t begin = text.rfind('\n', at);
+  const size_t from = begin == std::string::npos ? 0 : begin + 1;
+  return text.substr(from, text.find('\n', at) - from);
 }
 
 inline std::vector<std::string> csvRows(const std::filesystem::path& file) {

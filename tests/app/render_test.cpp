@@ -69,9 +69,8 @@ TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames a
           "[cli][render][signal]") {
   // Ctrl-C at a terminal signals the whole process group, ffmpeg included: the video must
   // survive that too.
-  const auto [sig, group] =
-      GENERATE(table<int, bool>({{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}}));
-  INFO("signal " << sig << (group ? " to the process group" : " to findpath"));
+  const Stop stop = GENERATE(from_range(everyStop()));
+  INFO(stop);
   const auto dir = madeDir("findpath_cli_render_int");
   auto frames = [&] {
     int n = 0;
@@ -86,7 +85,7 @@ TEST_CASE("render: SIGINT or SIGTERM closes a playable video, keeps the frames a
       "render assets/scenarios/example1.json --engine rk4 --width 320 --height 180 --no-plots -q "
       "--out '" +
           dir.string() + "'",
-      [&] { return frames() >= 20; }, sig, group);
+      [&] { return frames() >= 20; }, stop);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));

@@ -47,10 +47,13 @@ TEST_CASE("simulate: objects that stall are named, where and since when, and exi
   const auto dir = freshDir("findpath_cli_stall");
   const Result r = run("simulate assets/scenarios/head-on.json --out " + dir.string());
   CHECK(r.code == 3);
-  CHECK_THAT(r.out, Catch::Contains("STALLED: 2 of 2 objects at rest outside their targets, A1 at "
-                                    "rest 66.1 from its target since t = "));
-  CHECK_THAT(r.out, Catch::Contains("(a saddle of L)"));
-  CHECK_THAT(r.out, Catch::Contains("no overlap in 40 s"));
+  // One verdict line: each object where it rests, since when and why, then the overlap check.
+  CHECK_THAT(
+      lineWith(r.out, "STALLED:"),
+      Catch::Matches("  STALLED: 2 of 2 objects at rest outside their targets, "
+                     "A1 at rest 66\\.1 from its target since t = [0-9.]+ s \\(a saddle of L\\); "
+                     "A2 at rest 66\\.1 from its target since t = [0-9.]+ s \\(a saddle of L\\); "
+                     "no overlap in 40 s; closest: .*"));
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));
   CHECK(report["all_arrived"] == false);
   for (const auto& o : report["objects"]) {

@@ -92,9 +92,8 @@ TEST_CASE("sweep: one job or two give the same CSV, and a cut-short sweep resume
 
 TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows and exits 130",
           "[cli][sweep][signal]") {
-  const auto [sig, group] =
-      GENERATE(table<int, bool>({{SIGINT, true}, {SIGINT, false}, {SIGTERM, false}}));
-  INFO("signal " << sig << (group ? " to the process group" : " to findpath"));
+  const Stop stop = GENERATE(from_range(everyStop()));
+  INFO(stop);
   const auto dir = madeDir("findpath_cli_sweep_int");
   // Interrupted once some rows are in.
   const int status = interruptWhen(
@@ -104,7 +103,7 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
       [&] {
         return std::filesystem::exists(dir / "sweep.csv") && csvRows(dir / "sweep.csv").size() >= 4;
       },
-      sig, group);
+      stop);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const size_t kept = csvRows(dir / "sweep.csv").size() - 1;

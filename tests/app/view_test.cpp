@@ -170,11 +170,28 @@ std::string clickAt(double x, double y, int frame) {
          std::to_string(frame);
 }
 
-// A swap of 100 objects (a crowd) written into dir.
-std::filesystem::path crowdScenario(const std::filesystem::path& dir) {
-  const auto file = dir / "swap100.json";
-  REQUIRE(run("generate sphere-swap --count 100 -q --out '" + file.string() + "'").code == 0);
-  return file;
+// A swap of 100 objects (a crowd) in a fresh folder: the folder, the scenario quoted for the
+// shell, and the viewer's report after `frames` frames.
+struct Crowd {
+  std::filesystem::path dir;
+  std::string file;
+  nlohmann::json before;
+};
+
+Crowd crowdAfter(const char* folder, int frames) {
+  const auto dir = madeDir(folder);
+  const auto scenario = dir / "swap100.json";
+  REQUIRE(run("generate sphere-swap --count 100 -q --out '" + scenario.string() + "'").code == 0);
+  const std::string file = "'" + scenario.string() + "'";
+  return {dir, file,
+          viewerReport(file + " --frames " + std::to_string(frames), dir, "before.json")};
+}
+
+// The labels of the panel's controls, top to bottom.
+std::vector<std::string> controlLabels(const nlohmann::json& report) {
+  std::vector<std::string> labels;
+  for (const auto& c : report["controls"]) labels.push_back(c["label"]);
+  return labels;
 }
 
 }  // namespace
@@ -183,11 +200,9 @@ TEST_CASE(
     "view: in a crowd a click picks the object under the mouse, shows it and draws it in its "
     "own colour, and a click on nothing lets it go",
     "[cli][view][crowd]") {
-  const auto dir = madeDir("findpath_cli_view_pick");
-  const auto file = "'" + crowdScenario(dir).string() + "'";
   // Scripted runs are the same run: where the first shows an object after 30 frames, the
   // second clicks at frame 30, before it steps.
-  const auto before = viewerReport(file + " --frames 30", dir, "before.json");
+  const auto [dir, file, before] = crowdAfter("findpath_cli_view_pick", 30);
   CHECK(before["picked"].is_null());
   const auto& front = frontObject(before);
   const std::string name = front["name"];
@@ -232,12 +247,8 @@ TEST_CASE(
     "view: a crowd's panel has one convergence control for all its objects, and its + sets "
     "every one",
     "[cli][view][crowd]") {
-  const auto dir = madeDir("findpath_cli_view_all");
-  const auto file = "'" + crowdScenario(dir).string() + "'";
-  const auto before = viewerReport(file + " --frames 5", dir, "before.json");
-  std::vector<std::string> labels;
-  for (const auto& c : before["controls"]) labels.push_back(c["label"]);
-  CHECK(labels == std::vector<std::string>{"alpha", "beta", "convergence, all 100"});
+  const auto [dir, file, before] = crowdAfter("findpath_cli_view_all", 5);
+  CHECK(controlLabels(before) == std::vector<std::string>{"alpha", "beta", "convergence, all 100"});
   // InputDouble's + is the square button at the right end of its frame.
   const auto& rect = before["controls"][2]["rect"];
   const double x1 = rect[2], y0 = rect[1], y1 = rect[3];
@@ -252,10 +263,8 @@ TEST_CASE("view: a small scene keeps a row per object, and a click picks there t
           "[cli][view]") {
   const auto dir = madeDir("findpath_cli_view_small");
   const auto before = viewerReport("assets/scenarios/example1.json --frames 10", dir, "a.json");
-  std::vector<std::string> labels;
-  for (const auto& c : before["controls"]) labels.push_back(c["label"]);
-  CHECK(labels == std::vector<std::string>{"alpha", "beta", "convergence A1", "convergence A2",
-                                           "convergence A3"});
+  CHECK(controlLabels(before) == std::vector<std::string>{"alpha", "beta", "convergence A1",
+                                                          "convergence A2", "convergence A3"});
   const auto& a2 = before["objects"][1];
   const auto picked = viewerReport("assets/scenarios/example1.json --frames 11 --clicks " +
                                        clickAt(a2["pixel"][0], a2["pixel"][1], 10),
