@@ -22,8 +22,10 @@ void requireSameList(const std::vector<T>& a, const std::vector<T>& b, const cha
   }
 }
 
-// Every field of two scenarios (their defaulted ==, not the writer's text against itself).
+// Every field of two scenarios (their defaulted ==, not the writer's text against itself). The
+// two texts first, only so that a failure shows which field differs.
 void requireSameScenario(const Scenario& a, const Scenario& b) {
+  CHECK(scenarioToJson(a) == scenarioToJson(b));
   requireSameList(a.objects, b.objects, "objects");
   requireSameList(a.obstacles, b.obstacles, "obstacles");
   requireSameList(a.pairs, b.pairs, "pairs");

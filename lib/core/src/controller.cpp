@@ -489,7 +489,8 @@ RowSums uniformRow(const LocalRow& r, const NeighbourLists& lists, const int* li
   return withFlag(solid, [&](auto s) {
     return withFlag(equal, [&](auto e) {
       return withFlag(r.sign > 0.0, [&](auto plus) {
-        return uniformSums<s(), e(), plus()>(r, lists, list, len, far, beta);
+        return uniformSums<decltype(s)::value, decltype(e)::value, decltype(plus)::value>(
+            r, lists, list, len, far, beta);
       });
     });
   });

@@ -74,8 +74,14 @@ struct VertexLayout {
   std::vector<std::string> inputs;  // "vec3 aPos": float or vecN, then the name
   GLuint divisor = 0;
 
+  // Floats only (attributes() declares GL_FLOAT): 1 for float, N for vecN.
   static int components(const std::string& input) {
-    return input.rfind("float ", 0) == 0 ? 1 : input[3] - '0';
+    if (input.rfind("float ", 0) == 0) return 1;
+    if (input.size() > 4 && input.rfind("vec", 0) == 0 && input[3] >= '2' && input[3] <= '4' &&
+        input[4] == ' ') {
+      return input[3] - '0';
+    }
+    throw RenderError("a vertex input of a type the renderer does not lay out: " + input);
   }
   int stride() const {
     int n = 0;
