@@ -185,14 +185,15 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
                             const std::function<void(int, int)>& before) {
   const int n = static_cast<int>(x.rows());
   const bool threaded = parts > 1 && pool != nullptr;
-  if (!threaded) parts = 1;  // the parts the lists and bounds_ are kept for
+  if (!threaded) parts = 1;  // the parts the lists and work_ are kept for
+  ThreadPool* const threads = threaded ? pool : nullptr;
+  const Partition uniform = Partition::uniform(n, parts);
   // Two spheres close in by at most the sum of their moves: rebuilt once the two farthest moves
   // add up to 0.95 of the skin. The moves (and the caller's `before`) in parts of the spheres.
   bool rebuild = parts != parts_ || built_.rows() != n;
   if (!rebuild) moved_.resize(n);
   farthest_.assign(parts, Farthest{});
-  auto measure = [&](int t) {
-    const int begin = n * t / parts, end = n * (t + 1) / parts;
+  parallelFor(threads, uniform, [&](int begin, int end, int t) {
     if (before) before(begin, end);
     if (rebuild) return;
     Farthest& f = farthest_[t];
@@ -208,12 +209,7 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
         f.first = std::max(d, f.first);
       }
     }
-  };
-  if (threaded) {
-    pool->run(parts, measure);
-  } else {
-    measure(0);
-  }
+  });
   if (!rebuild) {
     double first = 0.0, second = 0.0;  // the two largest of all: among the parts' two largest
     bool finite = true;
@@ -250,7 +246,7 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     }
   }
   // The sorted copies, each part of them by the thread whose rows read it most.
-  auto refresh = [&](int begin, int end) {
+  auto refresh = [&](int begin, int end, int) {
     const std::vector<int>& order = grid_.order();
     for (int s = begin; s < end; ++s) {
       // Random spheres' numbers: their lines asked for some spheres ahead, so that they come
@@ -267,25 +263,17 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     }
   };
   if (threaded && !rebuild) {
-    pool->run(parts, [&](int t) { refresh(bounds_[t], bounds_[t + 1]); });
+    parallelFor(pool, work_, refresh);
   } else {
-    refresh(0, n);
+    refresh(0, n, 0);
   }
   if (!rebuild) return false;
   built_ = x;
   parts_ = parts;
   ++builds_;
-  partLists_.resize(std::max(1, parts));
-  auto part = [&](int t) {
-    Part& p = partLists_[t];
-    build(n * t / parts, n * (t + 1) / parts, p);
-  };
-  if (!threaded) {
-    partLists_.resize(1);
-    part(0);
-  } else {
-    pool->run(parts, part);
-  }
+  partLists_.resize(parts);
+  parallelFor(threads, uniform,
+              [&](int begin, int end, int t) { build(begin, end, partLists_[t]); });
   start_.assign(1, 0);
   entries_.clear();
   for (int t = 0; t < parts; ++t) {
@@ -293,8 +281,8 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     for (int c : p.counts) start_.push_back(start_.back() + c);
     entries_.insert(entries_.end(), p.entries.begin(), p.entries.end());
   }
-  bounds_.resize(parts + 1);
-  for (int t = 0; t <= parts; ++t) bounds_[t] = balancedBound(t, parts);
+  work_.bounds.resize(parts + 1);
+  for (int t = 0; t <= parts; ++t) work_.bounds[t] = balancedBound(t, parts);
   return true;
 }
 

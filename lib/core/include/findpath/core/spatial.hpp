@@ -93,15 +93,7 @@ class NeighbourLists {
   // entries plus kRowCost for each row (one part before the first update). Between rebuilds,
   // part t of the sorted copies is refreshed by thread t of the pool, whose cache it is then in:
   // its rows are best read there (a row's result does not depend on the part it is in).
-  Partition work() const {
-    Partition p;
-    if (parts_ > 0) {
-      p.bounds = bounds_;
-    } else {
-      p.bounds = {0, static_cast<int>(rank_.size())};
-    }
-    return p;
-  }
+  const Partition& work() const { return work_; }
   static constexpr int kRowCost = 8;
   // The neighbours of the sphere at sorted position s: sorted positions, ascending.
   const int* row(int s, int& count) const {
@@ -138,7 +130,8 @@ class NeighbourLists {
   long long builds_ = 0;
   std::vector<Record> records_;
   std::vector<double> r_;
-  std::vector<int> rank_, bounds_;
+  std::vector<int> rank_;
+  Partition work_;
   std::vector<long long> start_;
   std::vector<int> entries_;
   struct alignas(128) Part {  // one per thread, on cache lines of its own
