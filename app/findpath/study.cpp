@@ -176,64 +176,66 @@ std::optional<double> parameterValue(const Scenario& sc, const ParameterRef& p) 
 
 ParameterRef resolveParameter(const std::string& name, const Scenario& sc,
                               const std::string& option) {
-  ParameterRef p;
-  if (name == "alpha" || name == "beta" || name == "gyroscopic") {
-    p.kind = name == "alpha"  ? ParameterRef::Alpha
-             : name == "beta" ? ParameterRef::Beta
-                              : ParameterRef::Gyroscopic;
-    return p;
-  }
+  // The table's form whose word before ':' is the name's, with a ':' where the name has one.
   const size_t colon = name.find(':');
-  const std::string kind = name.substr(0, colon),
+  const std::string word = name.substr(0, colon),
                     rest = colon == std::string::npos ? std::string() : name.substr(colon + 1);
-  if (kind == "convergence" && colon != std::string::npos) {
-    p.kind = ParameterRef::Convergence;
+  const TunableParameter* entry = nullptr;
+  for (const TunableParameter& t : tunableParameters()) {
+    const std::string form = t.form;
+    const size_t c = form.find(':');
+    if ((c == std::string::npos) == (colon == std::string::npos) && form.substr(0, c) == word) {
+      entry = &t;
+    }
+  }
+  if (entry == nullptr) throw UsageError(option, "expected " + parameterForms());
+  ParameterRef p;
+  p.kind = entry->kind;
+  if (colon == std::string::npos) return p;
+  if (p.kind == ParameterRef::Convergence) {
     p.object = objectIndex(sc, unquoted(rest));
     if (p.object < 0) {
       throw UsageError(option, "\"" + unquoted(rest) + "\" names no object of the scenario");
     }
     return p;
   }
-  if ((kind == "alpha" || kind == "beta") && colon != std::string::npos) {
-    const bool alpha = kind == "alpha";
-    p.kind = alpha ? ParameterRef::PairAlpha : ParameterRef::PairBeta;
-    // Names may hold '/' too: the pair is the split at a '/' that leaves an object on the left
-    // and what it may avoid on the right.
-    std::vector<std::pair<int, std::string>> fits;
-    std::string problem;
-    for (size_t slash = rest.find('/'); slash != std::string::npos;
-         slash = rest.find('/', slash + 1)) {
-      const int i = objectIndex(sc, unquoted(rest.substr(0, slash)));
-      if (i < 0) continue;
-      const std::string avoid = unquoted(rest.substr(slash + 1));
-      const std::string why = pairProblem(sc, i, avoid, alpha);
-      if (why.empty()) {
-        fits.emplace_back(i, avoid);
-      } else if (problem.empty()) {
-        problem = why;
-      }
+  // A pair: alpha:OBJECT/AVOID or beta:OBJECT/OBJECT.
+  const bool alpha = p.kind == ParameterRef::PairAlpha;
+  // Names may hold '/' too: the pair is the split at a '/' that leaves an object on the left
+  // and what it may avoid on the right.
+  std::vector<std::pair<int, std::string>> fits;
+  std::string problem;
+  for (size_t slash = rest.find('/'); slash != std::string::npos;
+       slash = rest.find('/', slash + 1)) {
+    const int i = objectIndex(sc, unquoted(rest.substr(0, slash)));
+    if (i < 0) continue;
+    const std::string avoid = unquoted(rest.substr(slash + 1));
+    const std::string why = pairProblem(sc, i, avoid, alpha);
+    if (why.empty()) {
+      fits.emplace_back(i, avoid);
+    } else if (problem.empty()) {
+      problem = why;
     }
-    if (fits.size() == 1) {
-      p.object = fits[0].first;
-      p.avoid = fits[0].second;
-      return p;
-    }
-    const std::string form = kind + (alpha ? ":OBJECT/AVOID" : ":OBJECT/OBJECT");
-    if (fits.size() > 1) {
-      std::string pairs;
-      for (const auto& [i, avoid] : fits) {
-        pairs += (pairs.empty() ? "" : " or ") +
-                 ("\"" + sc.objects[i].name + "\" avoiding \"" + avoid + "\"");
-      }
-      throw UsageError(option, "names " + pairs + "; expected " + form +
-                                   " with the names in double quotes where a name holds '/'");
-    }
-    if (!problem.empty()) throw UsageError(option, problem);
-    if (rest.find('/') == std::string::npos) throw UsageError(option, "expected " + form);
-    throw UsageError(option, "\"" + unquoted(rest.substr(0, rest.find('/'))) +
-                                 "\" names no object of the scenario (expected " + form + ")");
   }
-  throw UsageError(option, "expected " + parameterForms());
+  if (fits.size() == 1) {
+    p.object = fits[0].first;
+    p.avoid = fits[0].second;
+    return p;
+  }
+  const std::string form = entry->form;
+  if (fits.size() > 1) {
+    std::string pairs;
+    for (const auto& [i, avoid] : fits) {
+      pairs += (pairs.empty() ? "" : " or ") +
+               ("\"" + sc.objects[i].name + "\" avoiding \"" + avoid + "\"");
+    }
+    throw UsageError(option, "names " + pairs + "; expected " + form +
+                                 " with the names in double quotes where a name holds '/'");
+  }
+  if (!problem.empty()) throw UsageError(option, problem);
+  if (rest.find('/') == std::string::npos) throw UsageError(option, "expected " + form);
+  throw UsageError(option, "\"" + unquoted(rest.substr(0, rest.find('/'))) +
+                               "\" names no object of the scenario (expected " + form + ")");
 }
 
 std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
