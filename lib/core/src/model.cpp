@@ -26,8 +26,8 @@ std::string objectField(int i) {
 
 }  // namespace
 
-Model::Model(const Scenario& sc, double availableMemory)
-    : name_(sc.name),
+Model::Model(const Scenario& sc, double availableMemory, unsigned build)
+    : name_((requireSameBuild(build, coreBuildWord(), "findpath::core"), sc.name)),
       n_(static_cast<int>(sc.objects.size())),
       duration_(sc.duration),
       step_(sc.step),

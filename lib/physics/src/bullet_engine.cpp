@@ -441,8 +441,8 @@ struct BulletSession::Impl {
   }
 };
 
-BulletSession::BulletSession(const Model& model, const BulletOptions& options)
-    : impl_(std::make_unique<Impl>(model, options)) {}
+BulletSession::BulletSession(const Model& model, const BulletOptions& options, unsigned build)
+    : impl_((requireSameBuild(build), std::make_unique<Impl>(model, options))) {}
 BulletSession::~BulletSession() = default;
 
 const Model& BulletSession::model() const {

@@ -20,26 +20,11 @@ Eigen::Vector3d toEigen(const btVector3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-std::string describeBuild(unsigned word) {
-  static const char* vectors[] = {"no SSE2", "SSE2 (-march=x86-64)", "AVX (-march=x86-64-v3)",
-                                  "AVX-512 (-march=x86-64-v4 or native)"};
-  return "Eigen aligned to " + std::to_string(word >> 8) + " bytes with " + vectors[word & 3] +
-         ", btScalar of " + std::to_string((word >> 4) & 15) + " bytes";
-}
-
-// The program's build settings against the plug-in's (buildWord in the header).
-void requireSameBuild(unsigned theirs) {
-  if (theirs == buildWord()) return;
-  throw std::logic_error(
-      "findpath: this program was compiled with other settings than findpath's plug-in: the "
-      "plug-in has " +
-      describeBuild(buildWord()) + ", this program " + describeBuild(theirs) +
-      "; Eigen's fixed-size types would not match and memory would be corrupted. Expected the "
-      "code that includes findpath's headers compiled with the plug-in's -march (CMake: link "
-      "findpath::physics or findpath::core, which carry it) and Bullet in double precision");
-}
-
 }  // namespace
+
+void requireSameBuild(unsigned programBuild) {
+  requireSameBuild(programBuild, buildWord(), "findpath's plug-in");
+}
 
 LiapunovSteering::LiapunovSteering(btDiscreteDynamicsWorld& world, SteeringParams params,
                                    unsigned build)

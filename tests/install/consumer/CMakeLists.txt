@@ -7,7 +7,7 @@ find_package(findpath CONFIG REQUIRED)
 add_executable(steered_world main.cpp)
 target_link_libraries(steered_world PRIVATE findpath::physics)
 # The same program's kind compiled for another processor level: the plug-in must refuse it.
-add_executable(wrong_build wrong_build.cpp)
+add_executable(wrong_build wrong_build.cpp right_build.cpp)
 target_link_libraries(wrong_build PRIVATE findpath::physics)
 # A source's own options come after the usage requirements' -march, so they win.
 set_source_files_properties(wrong_build.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")

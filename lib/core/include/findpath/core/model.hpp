@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "findpath/core/build.hpp"
 #include "findpath/core/points.hpp"
 #include "findpath/core/scenario.hpp"
 #include "findpath/core/spatial.hpp"
@@ -24,7 +25,10 @@ class Model {
   // availableMemory bytes; 0: no limit), then compiles it and checks the compiled start (inside
   // D(L), targets reachable: ScenarioError). Compile once per run: every engine of the run reads
   // the same Model.
-  explicit Model(const Scenario& scenario, double availableMemory = 0.0);
+  // build: leave it (the caller's build settings; std::logic_error says what to change if they
+  // are not findpath's, before anything of the caller's is kept).
+  explicit Model(const Scenario& scenario, double availableMemory = 0.0,
+                 unsigned build = coreBuildWord());
 
   int objectCount() const { return n_; }
   // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles'

@@ -10,6 +10,7 @@
 #include "findpath/core/engine.hpp"
 #include "findpath/core/trajectory.hpp"
 #include "findpath/core/validation.hpp"
+#include "findpath/physics/build.hpp"
 
 namespace findpath {
 
@@ -34,8 +35,9 @@ class BulletSession : public Engine {
  public:
   // The model (and the options' pool) must outlive the session. The start is evaluated at once
   // (data() holds u and L there). Throws std::invalid_argument if options.physicsStep is given
-  // and does not divide the model's step (see physicsStepProblem).
-  BulletSession(const Model& model, const BulletOptions& options);
+  // and does not divide the model's step (see physicsStepProblem). build: leave it (the caller's
+  // build settings; std::logic_error says what to change if they are not the plug-in's).
+  BulletSession(const Model& model, const BulletOptions& options, unsigned build = buildWord());
   ~BulletSession() override;
   BulletSession(const BulletSession&) = delete;
   BulletSession& operator=(const BulletSession&) = delete;

@@ -12,26 +12,9 @@
 
 #include "findpath/core/model.hpp"
 #include "findpath/core/run_data.hpp"
+#include "findpath/physics/build.hpp"
 
 namespace findpath {
-
-// The build settings that fix the layout of the types findpath's headers share with a program
-// (Eigen's fixed-size vectors align to the vector width the processor level allows; btScalar is
-// Bullet's precision), as a word. Evaluated where it is called, so in the program's own build: the
-// plug-in's constructors take it as a defaulted argument and compare it with the plug-in's own,
-// as Jolt's VerifyJoltVersionID does, because a mismatch corrupts memory silently.
-inline constexpr unsigned buildWord() {
-  unsigned vector = 0;
-#if defined(__AVX512F__)
-  vector = 3;
-#elif defined(__AVX__)
-  vector = 2;
-#elif defined(__SSE2__)
-  vector = 1;
-#endif
-  return (static_cast<unsigned>(EIGEN_MAX_STATIC_ALIGN_BYTES) << 8) |
-         (static_cast<unsigned>(sizeof(btScalar)) << 4) | vector;
-}
 
 struct SteeringParams {
   double alpha = 6.0;  // default alpha_ij (targets and obstacles), >= 0
