@@ -101,7 +101,6 @@ class NeighbourLists {
     return entries_.data() + start_[s];
   }
   long long builds() const { return builds_; }
-  double skin() const { return skin_; }
   long long entries() const { return static_cast<long long>(entries_.size()); }
   // Where a padding entry sits: far enough that nothing is near it, near enough that its squares
   // stay finite.
