@@ -88,8 +88,8 @@ struct Sums {
   // Smallest W_ik or V_ij of an avoided pair: <= 0 means the state has left D(L).
   Lane<L> low = Lane<L>::Constant(std::numeric_limits<double>::infinity());
   // One term: a into F_i, and c (x_i - c) into the avoidance sum.
-  template <class Offset>
-  void add(const Lane<L>& a, const Lane<L>& c, const Offset& d) {
+  template <class Along>
+  void add(const Lane<L>& a, const Lane<L>& c, const Along& d) {
     f += a;
     x += c * d.x;
     y += c * d.y;

@@ -3,7 +3,8 @@
 #pragma once
 
 #include <LinearMath/btScalar.h>
-#include <Eigen/Core>
+
+#include "findpath/core/build.hpp"
 
 namespace findpath {
 
