@@ -22,6 +22,10 @@ TEST_CASE("validate: collision-free exits 0 with a verdict and the Bullet keys",
   CHECK(report["deviation_from_rk4"].get<double>() > 0.0);
   CHECK(report["step_bound"]["held"] == true);
   CHECK(report.contains("liapunov"));
+  // Each state Bullet reached evaluated once, a sample's included; the reference's RK4 4 a step.
+  CHECK(report["bullet_controller_evaluations"] == report["substeps"].get<long long>() + 1);
+  CHECK(report["integration"]["controller_evaluations"] ==
+        4 * report["integration"]["steps"].get<long long>() + 1);
 }
 
 TEST_CASE("validate: a contact exits 1 and says who touched whom", "[cli][validate]") {

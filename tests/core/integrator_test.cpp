@@ -109,6 +109,29 @@ TEST_CASE("After the certificate rejects a step, the steps grow back gently, not
   CHECK(analyse(m, r.trajectory).liapunov.monotone);
 }
 
+TEST_CASE(
+    "A run's controller evaluations are its stages': RK4 4 a step, Dormand-Prince 6 an "
+    "attempt, the start once",
+    "[integrator][evaluations]") {
+  // The first same-as-last stage of Dormand-Prince is the last accepted step's seventh, not
+  // evaluated again; a rejected attempt costs its six all the same.
+  Scenario sc = loadScenario(test::scenarioPath("head-on"));
+  sc.integrator = IntegratorKind::Adaptive;
+  sc.step = 0.5;
+  const Run adaptive = integrate(Model(sc));
+  REQUIRE(adaptive.trajectory.failure.empty());
+  const IntegrationStats& a = adaptive.stats;
+  REQUIRE(a.rejectedForCertificate > 0);
+  CHECK(a.evaluations == 6 * (a.steps + a.rejectedForError + a.rejectedForCertificate) + 1);
+
+  sc.integrator = IntegratorKind::Rk4;
+  sc.step = 0.05;
+  const Run rk4 = integrate(Model(sc));
+  REQUIRE(rk4.trajectory.failure.empty());
+  CHECK(rk4.stats.steps == std::lround(sc.duration / sc.step));
+  CHECK(rk4.stats.evaluations == 4 * rk4.stats.steps + 1);
+}
+
 TEST_CASE("RK4 and the adaptive integrator give the same bits on 1, 2 and 3 threads, split",
           "[integrator][determinism]") {
   // 300 objects of a random swarm with the local L, on pools that split every job (the stages'

@@ -364,6 +364,25 @@ TEST_CASE("Under limits Bullet's run arrives with both limits held at every samp
   CHECK(run.validation.speedGuardedSubsteps == 0);
 }
 
+TEST_CASE("A Bullet sample costs one controller evaluation: each state reached is evaluated once",
+          "[physics][evaluations]") {
+  // The state at a sample is evaluated to be checked and measured, and the next substep steers
+  // with that evaluation rather than evaluating it again; under limits each substep's start is
+  // evaluated before its length is chosen, and steers with it too. Judged or not, on a grid of
+  // substeps chosen automatically: one evaluation for each state, the start's included.
+  const Scenario plain = loadScenario(test::scenarioPath("example1"));
+  for (const Scenario& sc : {plain, limitedExample1()}) {
+    const Model m(sc);
+    for (bool judged : {false, true}) {
+      const BulletRun run = runBullet(m, {}, judged);
+      REQUIRE(run.trajectory.failure.empty());
+      INFO((m.limited() ? "limited" : "unlimited") << (judged ? ", judged" : ""));
+      REQUIRE(run.validation.substeps >= stepCount(m));
+      CHECK(run.validation.evaluations == run.validation.substeps + 1);
+    }
+  }
+}
+
 TEST_CASE("The plug-in takes the limits and holds them in a user's world of fixed substeps",
           "[physics][plugin][limits]") {
   const Scenario sc = limitedExample1();

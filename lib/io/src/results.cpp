@@ -139,7 +139,8 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
        {{"steps", info.integration.steps},
         {"rejected_for_error", info.integration.rejectedForError},
         {"rejected_for_certificate", info.integration.rejectedForCertificate},
-        {"smallest_step", info.integration.smallestStep}}},
+        {"smallest_step", info.integration.smallestStep},
+        {"controller_evaluations", info.integration.evaluations}}},
       {"steps", rep.steps},
       {"reached", info.end},
       {"trajectory", info.trajectory.empty() ? json(nullptr) : json(info.trajectory)},
@@ -192,6 +193,7 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                          {"chosen", b.automatic ? "automatic" : "given"},
                          {"speed_guarded_substeps", val->speedGuardedSubsteps}};
     doc["substeps"] = val->substeps;
+    doc["bullet_controller_evaluations"] = val->evaluations;
   }
   return doc.dump(2) + "\n";
 }

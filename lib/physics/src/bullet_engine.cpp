@@ -572,6 +572,7 @@ Validation BulletSession::validation() const {
   val.contacts = impl_->monitor.events();
   val.substeps = impl_->steering.substeps();
   val.speedGuardedSubsteps = impl_->steering.guardedSubsteps();
+  val.evaluations = impl_->steering.data().evaluations();
   val.bulletMinClearance = impl_->best;
   if (!std::isfinite(val.bulletMinClearance.value)) val.bulletMinClearance = {};
   val.failure = impl_->failure;

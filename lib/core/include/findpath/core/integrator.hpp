@@ -22,6 +22,7 @@ struct IntegrationStats {
   long long rejectedForError = 0;        // adaptive: the error estimate was above tolerance
   long long rejectedForCertificate = 0;  // adaptive: L rose, or the state left D(L)
   double smallestStep = 0.0;             // seconds
+  long long evaluations = 0;  // of the controller, the start's included (RunData::evaluations)
 };
 
 class Integrator : public Engine {
@@ -39,7 +40,11 @@ class Integrator : public Engine {
   std::string advanceTo(double t) override;
   const RunData& data() const override { return data_; }
   double currentStep() const override;
-  const IntegrationStats& stats() const { return stats_; }
+  IntegrationStats stats() const {
+    IntegrationStats s = stats_;
+    s.evaluations = data_.evaluations();
+    return s;
+  }
 
  private:
   std::string rk4Step(double h, double t1);

@@ -27,10 +27,17 @@ class RunData {
   // The run's controller at (x, r): u into `u`, and what it found there. Its neighbour lists
   // follow x.
   Evaluation evaluate(const Points& x, const Points& r, Points& u) {
+    ++evaluations_;
     return controller_.accelerations(x, r, u);
   }
   // u alone at an integrator's stage point (Controller::control).
-  void control(const Points& x, const Points& r, Points& u) { controller_.control(x, r, u); }
+  void control(const Points& x, const Points& r, Points& u) {
+    ++evaluations_;
+    controller_.control(x, r, u);
+  }
+  // How many times the controller was evaluated over the run (either call above): a run's cost
+  // in its own unit, as an ODE solver counts its right-hand side's evaluations.
+  long long evaluations() const { return evaluations_; }
   // Evaluates the state itself: u and now, from t, x and v.
   void evaluateState() { now = evaluate(x, v, u); }
   // Called by the engine once the state is final at a time the run looks at: the neighbour lists
@@ -53,6 +60,7 @@ class RunData {
   ThreadPool* pool_;
   std::unique_ptr<NeighbourLists> lists_;
   Controller controller_;
+  long long evaluations_ = 0;
 };
 
 }  // namespace findpath

@@ -37,6 +37,9 @@ struct Validation {
   // Substeps whose control was shortened to keep a top speed within the substep (a fixed substep
   // too long for the state; the certificate does not hold there): 0 with the automatic substep.
   long long speedGuardedSubsteps = 0;
+  // Controller evaluations of the judge's steering, the start's included: one per state it
+  // reached (substeps + 1), a sample's state being the next substep's start.
+  long long evaluations = 0;
   std::string failure;  // empty if the judge's run reached its duration; otherwise why it stopped
   bool collisionFree() const { return contacts.empty(); }
 };
