@@ -426,13 +426,16 @@ StudyIdentity identify(const StudyGrid& grid, EngineKind engine) {
   return id;
 }
 
-StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, EngineKind engine) {
+StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, EngineKind engine,
+                  const std::atomic<bool>* stop) {
   const Model model = compileModel(grid.scenario(k), file);
   EngineOptions eo;
   eo.engine = engine;
   eo.judge = true;  // collision_free is always Bullet's
   eo.clearanceQueries = false;
+  eo.loop.stop = stop;
   const RunResult run = runEngines(model, eo, nullptr);
+  if (run.interrupted) throw RunInterrupted();
   const Report& rep = run.report;
   StudyRow r;
   r.values = grid.values(k);

@@ -3,9 +3,11 @@
 // Every run goes through the same pipeline as a single validate.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -113,8 +115,16 @@ struct StudyRow {
   double maxSpeed = 0;
 };
 
-// Runs run k of the grid through the pipeline (RK4, Bullet as the judge) on this thread.
-StudyRow runStudy(const StudyGrid& grid, long long run, const std::string& file, EngineKind engine);
+// A study's run that a signal stopped before its end: it gives no row (a sweep runs it again
+// when resumed).
+struct RunInterrupted : std::runtime_error {
+  RunInterrupted() : std::runtime_error("interrupted") {}
+};
+
+// Runs run k of the grid through the pipeline (RK4, Bullet as the judge) on this thread. Once
+// `stop` is set (a signal) the run ends at the step under way and RunInterrupted is thrown.
+StudyRow runStudy(const StudyGrid& grid, long long run, const std::string& file, EngineKind engine,
+                  const std::atomic<bool>* stop = nullptr);
 
 std::string studyHeader(const StudyGrid& grid);
 std::string studyLine(long long run, const StudyRow& row);

@@ -132,12 +132,14 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
         k = todo[next++];
       }
       try {
-        const StudyRow r = runStudy(grid, k, opt.file, opt.engine);
+        const StudyRow r = runStudy(grid, k, opt.file, opt.engine, opt.stop);
         std::lock_guard lock(m);
         lines[k] = studyLine(k, r);
         ++res.done;
         keep();
         progress.update(static_cast<long long>(lines.size()));
+      } catch (const RunInterrupted&) {
+        return;  // no row: a resumed sweep runs it again
       } catch (...) {
         std::lock_guard lock(m);
         if (!failure) failure = std::current_exception();
@@ -280,7 +282,7 @@ Command addSweep(CLI::App& app) {
          "NAME=V1,V2,... with NAME " + parameterForms(true) +
              "; a value may be a range "
              "START..STOP (steps of 1: alpha=1..25) or START..STOP..STEP (beta=0..1..0.25), mixed "
-         "with commas; repeat for a grid (the first varies slowest)")
+             "with commas; repeat for a grid (the first varies slowest)")
       ->required();
   cmd->add_option("--engine", a.engine,
                   "rk4 (default) or bullet for the metrics; collision_free is always Bullet's")

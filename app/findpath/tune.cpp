@@ -22,6 +22,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -226,8 +227,10 @@ class Tuner {
     return studyLine(0, runStudy(gridAt(values), 0, file_, engine_));
   }
 
-  Evaluation evaluate(const std::vector<double>& values, const std::string& phase) const {
-    return score(values, runStudy(gridAt(values), 0, file_, engine_), phase);
+  // Throws RunInterrupted once `stop` ends the run (the evaluation is then not made).
+  Evaluation evaluate(const std::vector<double>& values, const std::string& phase,
+                      const std::atomic<bool>* stop) const {
+    return score(values, runStudy(gridAt(values), 0, file_, engine_, stop), phase);
   }
   Evaluation score(const std::vector<double>& values, const StudyRow& row,
                    const std::string& phase) const {
@@ -422,7 +425,12 @@ Designed evaluateDesign(const Tuner& tuner, const std::vector<std::vector<double
     }
   } else {
     runParallel(design.size(), jobs, stop, [&](size_t k) {
-      Evaluation e = tuner.evaluate(tuner.toValues(design[k]), "design");
+      Evaluation e;
+      try {
+        e = tuner.evaluate(tuner.toValues(design[k]), "design", &stop);
+      } catch (const RunInterrupted&) {
+        return;  // the point is not evaluated; the handing out stops with the flag
+      }
       std::lock_guard lock(tally.m);
       designed[k] = std::move(e);
       done[k] = true;
@@ -481,7 +489,12 @@ std::vector<Evaluation> restartSearches(const Tuner& tuner, const Designed& desi
             if (x == c.start) {
               return c.started->objective / c.scale + 1000.0 * c.started->totalViolation;
             }
-            Evaluation e = c.tuner->evaluate(c.tuner->toValues(x), c.phase);
+            Evaluation e;
+            try {
+              e = c.tuner->evaluate(c.tuner->toValues(x), c.phase, c.stop);
+            } catch (const RunInterrupted&) {
+              throw nlopt::forced_stop();
+            }
             const double merit = e.objective / c.scale + 1000.0 * e.totalViolation;
             c.out->push_back(std::move(e));
             c.tally->tick();
@@ -584,24 +597,31 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
   absolutePaths(tuned, std::filesystem::path(a.run.scenario).parent_path());
   writeFileAtomic(dir / "tuned.json", scenarioToJson(tuned));
 
-  // The best, validated again in Bullet with its own page.
-  const Model model = compileModel(tuned, (dir / "tuned.json").string());
-  EngineOptions eo;
-  eo.engine = EngineKind::Bullet;
-  const std::filesystem::path bestDir = dir / "best";
-  prepareOutputDir(bestDir);
-  ThreadPool pool(a.run.threads);
-  const TrajectoryFormat format = trajectoryFormat("auto", model, 1, bestDir);
-  const RunResult run = runRecorded(model, eo, &pool, bestDir, format);
-  writeRunFiles(bestDir, model, run, format);
-  const Verdict verdict = verdictOf(model, run);
-  report["validate"] = {{"verdict", verdict.line}, {"exit_code", verdict.code}};
+  // The best, validated again in Bullet with its own page; not after a signal, which asked for
+  // the command to end (that run may be as long as any evaluation).
+  std::optional<Verdict> verdict;
+  if (!interrupted) {
+    const Model model = compileModel(tuned, (dir / "tuned.json").string());
+    EngineOptions eo;
+    eo.engine = EngineKind::Bullet;
+    const std::filesystem::path bestDir = dir / "best";
+    prepareOutputDir(bestDir);
+    ThreadPool pool(a.run.threads);
+    const TrajectoryFormat format = trajectoryFormat("auto", model, 1, bestDir);
+    const RunResult run = runRecorded(model, eo, &pool, bestDir, format);
+    writeRunFiles(bestDir, model, run, format);
+    verdict = verdictOf(model, run);
+    if (!a.run.noPlots) writeRunPage(bestDir, model, run, *verdict);
+  }
+  const std::string validated =
+      verdict ? verdict->line : "not run (interrupted; run findpath validate on tuned.json)";
+  report["validate"] =
+      verdict ? json{{"verdict", verdict->line}, {"exit_code", verdict->code}} : json(nullptr);
   writeFileAtomic(dir / "report.json", report.dump(2) + "\n");
 
   if (!a.run.noPlots) {
     PageContent page;
     page.title = base.name + " tune";
-    writeRunPage(bestDir, model, run, verdict);
     try {
       writeObjectivePlot(dir, base.name, a.minimize, all);
       page.plots.push_back(dir / "plots" / "objective.png");
@@ -610,14 +630,15 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
     }
     page.verdict = (best.feasible() ? "best: " : "NO FEASIBLE POINT; closest: ") +
                    describe(tuner, best) + ", " + a.minimize + " " +
-                   formatNumber(best.objective, 4) + "; validate: " + verdict.line;
-    page.tone = best.feasible() && verdict.code == kExitOk ? PageTone::Good : PageTone::Bad;
+                   formatNumber(best.objective, 4) + "; validate: " + validated;
+    page.tone =
+        best.feasible() && verdict && verdict->code == kExitOk ? PageTone::Good : PageTone::Bad;
     page.facts = {
         {"evaluations", std::to_string(all.size()) + " of a budget of " + std::to_string(a.budget)},
         {"method", report["method"].get<std::string>()},
         {"seed", std::to_string(a.seed)},
-        {"time", formatNumber(seconds, 3) + " s"},
-        {"best run", "best/index.html"}};
+        {"time", formatNumber(seconds, 3) + " s"}};
+    if (verdict) page.facts.push_back({"best run", "best/index.html"});
     page.header = splitCells(header(tuner));
     for (size_t k = 0; k < all.size() && k < 200; ++k)
       page.rows.push_back(splitCells(line(k, all[k])));
@@ -643,9 +664,10 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
       if (!best.row.completed) std::cout << (first ? "" : ", ") << "the run failed";
       std::cout << ")";
     }
-    std::cout << "\n  validate (Bullet) of tuned.json: " << verdict.line << "\n  wrote "
+    std::cout << "\n  validate (Bullet) of tuned.json: " << validated << "\n  wrote "
               << (dir / "tuned.json").string() << ", tune.csv, report.json"
-              << (a.run.noPlots ? "" : ", plots/, index.html") << " and best/\n";
+              << (a.run.noPlots ? "" : ", plots/, index.html") << (verdict ? " and best/" : "")
+              << "\n";
   }
   if (interrupted) {
     std::cerr << "findpath: tune interrupted after " << all.size()

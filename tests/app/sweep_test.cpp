@@ -116,6 +116,46 @@ TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows 
   CHECK(report["rows"] == kept);
 }
 
+TEST_CASE("sweep and tune: a signal stops the run under way, however long, and exits 130",
+          "[cli][sweep][tune][signal]") {
+  // A new user's report: a sweep or tune of long runs ignored Ctrl-C until the runs under way
+  // ended, minutes later. Example 1 over 8000 s runs for about a minute here, RK4 and Bullet.
+  const Stop stop = GENERATE(from_range(everyStop()));
+  const bool sweep = GENERATE(true, false);
+  INFO(stop << (sweep ? ", sweep" : ", tune"));
+  const auto dir = freshDir("findpath_cli_study_long");
+  const auto scenario = shortScenario("example1", "8000", dir);
+  const auto out = dir / "out";
+  const std::string args = (sweep ? "sweep '" + scenario.string() + "' --vary beta=1,2"
+                                  : "tune '" + scenario.string() + "' --vary beta=1:6 --budget 2") +
+                           " --jobs 1 --no-plots -q --out '" + out.string() + "'";
+  const auto start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point signalled;
+  const int status = interruptWhen(
+      args,
+      [&] {
+        signalled = std::chrono::steady_clock::now();
+        return signalled - start > std::chrono::milliseconds(1000);
+      },
+      stop);
+  const double after =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  INFO("exited " << after << " s after the signal");
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  CHECK(after < 5.0);
+  const auto report = nlohmann::json::parse(readText(out / "report.json"));
+  CHECK(report["interrupted"] == true);
+  if (sweep) {
+    CHECK(report["rows"] == 0);  // the run stopped gives no row
+    CHECK(csvRows(out / "sweep.csv").size() == 1u);
+  } else {
+    CHECK(report["evaluations"] == 0);
+    CHECK(report["best"].is_null());
+    CHECK_FALSE(std::filesystem::exists(out / "best"));
+  }
+}
+
 TEST_CASE("sweep: a finished run's row is on disk within a second, even if findpath is killed",
           "[cli][sweep][signal]") {
   // Issue 26: rows were written only when a later row came, so SIGKILL after three fast runs,

@@ -457,7 +457,7 @@ class Tuned:
         self.best = self.closest if self.report.get("best") else None
         self.feasible = self.best is not None
         self.objective = chosen["objective"] if chosen else None
-        self.validate = self.report.get("validate", {}).get("verdict")
+        self.validate = (self.report.get("validate") or {}).get("verdict")
         self.table = read_table(_os.path.join(folder, "tune.csv"))
         tuned = _os.path.join(folder, "tuned.json")
         self.scenario = Scenario.load(tuned) if _os.path.exists(tuned) else None

@@ -119,11 +119,13 @@ def test_a_dict_scenario_with_meshes_tunes_and_its_tuned_json_finds_them(tmp_pat
 def test_ctrl_c_in_a_tune_keeps_what_was_evaluated(tmp_path):
     out = tmp_path / "tune"
     latency, _ = interrupt_child(TUNE.format(scenario=str(EXAMPLE1), out=str(out)), 2.0)
-    # The evaluations under way finish, then the best so far is validated in Bullet.
+    # The evaluations under way stop; the best so far goes to tuned.json, and is not validated
+    # again (that run may be as long as any evaluation: the user asked to stop).
     assert latency < 5.0
     report = json.loads((out / "report.json").read_text())
     rows = (out / "tune.csv").read_text().splitlines()
     assert report["interrupted"] is True and 1 < len(rows) < 100001
     assert report["evaluations"] == len(rows) - 1
     assert all(r.count(",") == rows[0].count(",") for r in rows)
-    assert (out / "tuned.json").exists() and (out / "best" / "report.json").exists()
+    assert (out / "tuned.json").exists() and not (out / "best").exists()
+    assert report["validate"] is None
