@@ -148,6 +148,36 @@ TEST_CASE("The nearest admissible control: within the ball, on the plane, or on 
   CHECK(rest.u.isApprox(Eigen::Vector3d(0.0, 1.2, 1.6)));
 }
 
+TEST_CASE("The nearest admissible control is never longer than the limit, not even by an ulp",
+          "[limits]") {
+  // A new user's report: sphere-swap-limited (limit 2) reported a worst acceleration of
+  // 2.0000000000000004, so that tune's --require 'max_acceleration<=2' could never be met. The
+  // clip (a / |u|) u rounds to either side of the ball; every branch is drawn here.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_real_distribution<double> share(0.0, 1.0);
+  int projected = 0, saturated = 0;
+  Points rows(1, 3);
+  for (int draw = 0; draw < 20000; ++draw) {
+    const double a = std::vector<double>{2.0, 0.5, 1.0, 50.0, 0.1, 3.7}[draw % 6];
+    const Eigen::Vector3d u(noise(rng), noise(rng), noise(rng)),
+        q(noise(rng), noise(rng), noise(rng));
+    const Eigen::Vector3d r = draw % 7 == 0 ? Eigen::Vector3d::Zero()
+                                            : Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const LimitedControl lc =
+        limitControl(10.0 * a * u, r, 10.0 * a * q, Eigen::Vector3d::Constant(share(rng)),
+                     1.0 + 3.0 * share(rng), a);
+    projected += lc.projected;
+    saturated += lc.saturated;
+    rows.row(0) = lc.u.transpose();  // as the trajectory holds it, and the report reads it
+    INFO("draw " << draw << ", |u| - a = " << lc.u.norm() - a);
+    REQUIRE(lc.u.norm() <= a);
+    REQUIRE(rows.rowwise().norm()(0) <= a);
+  }
+  CHECK(projected > 15000);
+  CHECK(saturated > 0);
+}
+
 TEST_CASE(
     "Example 1 with max_speed 3 and max_acceleration 1 arrives, the limits held and L never "
     "rising",
@@ -169,8 +199,9 @@ TEST_CASE(
   CHECK_FALSE(rep.overlap());
   for (int s = 0; s < tr.samples(); ++s) {
     CHECK(tr.velocity(s).rowwise().norm().maxCoeff() < 3.0);
-    CHECK(tr.control(s).rowwise().norm().maxCoeff() <= 1.0 * (1.0 + 1e-12));
+    CHECK(tr.control(s).rowwise().norm().maxCoeff() <= 1.0);
   }
+  CHECK(rep.limits.acceleration.value <= 1.0);
   // The limits bind: without them Example 1 moves faster and pushes harder.
   const Model free(loadScenario(test::scenarioPath("example1")));
   const Report unbounded = analyse(free, runRk4(free));

@@ -354,7 +354,7 @@ TEST_CASE("Under limits Bullet's run arrives with both limits held at every samp
   REQUIRE(run.trajectory.failure.empty());
   for (int s = 0; s < run.trajectory.samples(); ++s) {
     CHECK(run.trajectory.velocity(s).rowwise().norm().maxCoeff() < 3.0);
-    CHECK(run.trajectory.control(s).rowwise().norm().maxCoeff() <= 1.0 * (1.0 + 1e-12));
+    CHECK(run.trajectory.control(s).rowwise().norm().maxCoeff() <= 1.0);
   }
   const Report rep = analyse(m, run.trajectory);
   CHECK(rep.allArrived);

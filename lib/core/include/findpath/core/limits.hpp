@@ -69,6 +69,16 @@ S attractionTerm(const S& e2, double knee) {
   return e2 / (sqrt(S(1.0) + e2 / S(knee * knee)) + S(1.0));
 }
 
+// u where rounding left it longer than a (the clip (a / |u|) u, or a point of the circle, may
+// come out an ulp or two beyond the ball): shortened by a few ulps until |u| <= a (1 - 2^-50),
+// so that no reported acceleration exceeds the limit the user set, even by 1e-16. The margin
+// of four ulps covers any order of summing |u|'s squares (a row of the trajectory, NumPy's
+// norm), which can differ from this one by an ulp or two.
+inline void holdLength(Eigen::Vector3d& u, double a) {
+  const double inside = a * (1.0 - 0x1p-50);
+  for (int k = 0; k < 16 && u.norm() > inside; ++k) u *= 1.0 - 0x1p-51;
+}
+
 // What the limits made of one object's control.
 struct LimitedControl {
   Eigen::Vector3d u;         // the control
@@ -93,6 +103,7 @@ inline LimitedControl limitControl(const Eigen::Vector3d& uNominal, const Eigen:
   if (!(speed > 0.0)) {
     // At rest only |u| <= a binds: nothing of u enters dL/dt.
     out.u = (a / length) * uNominal;
+    holdLength(out.u, a);
     out.dissipation = 0.0;
     return out;
   }
@@ -117,6 +128,7 @@ inline LimitedControl limitControl(const Eigen::Vector3d& uNominal, const Eigen:
       }
     }
   }
+  holdLength(out.u, a);
   out.dissipation = minusQ.dot(r) - c * r.dot(out.u);
   return out;
 }
