@@ -478,6 +478,27 @@ void checkScenarioRanges(const Scenario& sc, const std::string& file) {
   });
 }
 
+namespace {
+
+// What a common slip at byte `at` of a malformed file is, in a sentence (empty if none is seen):
+// JSON has no NaN, Infinity, comments or single quotes, which other formats allow.
+std::string jsonHint(const std::string& text, size_t at) {
+  if (at >= text.size()) return "";
+  auto letter = [&](size_t k) { return std::isalpha(static_cast<unsigned char>(text[k])) != 0; };
+  size_t begin = at, end = at;
+  while (begin > 0 && letter(begin - 1)) --begin;
+  while (end < text.size() && letter(end)) ++end;
+  std::string word = text.substr(begin, end - begin);
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (word == "nan" || word == "inf" || word == "infinity")
+    return " (JSON has no NaN or Infinity: every number of a scenario is a finite one)";
+  if (text[at] == '/') return " (JSON has no comments: a scenario's \"description\" holds text)";
+  if (text[at] == '\'') return " (JSON's strings and keys take double quotes)";
+  return "";
+}
+
+}  // namespace
+
 Scenario parseScenario(const std::string& text, const std::string& label,
                        const std::filesystem::path& base) {
   json doc;
@@ -485,13 +506,17 @@ Scenario parseScenario(const std::string& text, const std::string& label,
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
-    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line ..."; keep
-    // only its explanation and give the position ourselves.
-    const size_t colon = what.rfind(": ");
+    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 1, column
+    // 9: syntax error while parsing value - invalid literal; last read: '[N'"; keep its
+    // explanation (after the position's colon, not the last one: the text it echoes may hold
+    // one) and give the position ourselves.
+    const size_t at = what.find("column");
+    const size_t colon = what.find(": ", at == std::string::npos ? 0 : at);
     const std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+    const size_t where = e.byte == 0 ? 0 : std::min<size_t>(e.byte - 1, text.size());
     throw ScenarioError(
         label, "",
-        "malformed JSON at " + lineColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + reason);
+        "malformed JSON at " + lineColumn(text, where) + ": " + reason + jsonHint(text, where));
   } catch (const json::exception& e) {
     // A number too large for a double has no position in nlohmann's report: find it.
     JsonScan(text, label).run();
