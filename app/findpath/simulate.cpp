@@ -110,13 +110,21 @@ int simulate(const SimulateArgs& a) {
   eo.progress = &progress;
   const RunResult run = runRecorded(model, eo, &pool, dir, format);
   writeRunFiles(dir, model, run, format, run.interrupted);
-  if (run.interrupted || stopFlag()) {
+  if (run.interrupted) {
     std::cerr << "findpath: simulate interrupted at t = " << formatNumber(run.end) << " s of "
               << formatNumber(model.duration()) << " s; report.json says so"
               << (format == TrajectoryFormat::None
                       ? ""
                       : ", and " + trajectoryFiles(format) + " hold the samples up to then")
               << "\n";
+    return kExitInterrupted;
+  }
+  if (stopFlag()) {
+    // The signal came after the run's last step: its files are whole, only the page is not.
+    std::cerr << "findpath: simulate interrupted after the run's end (t = " << formatNumber(run.end)
+              << " s): report.json"
+              << (format == TrajectoryFormat::None ? "" : " and " + trajectoryFiles(format))
+              << " are whole; plots/ and index.html were not drawn\n";
     return kExitInterrupted;
   }
   const Verdict verdict = verdictOf(model, run);

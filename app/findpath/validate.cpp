@@ -76,9 +76,18 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
   const RunResult run = runRecorded(*p.model, eo, &pool, p.dir, p.format);
   writeRunFiles(p.dir, *p.model, run, p.format, run.interrupted);
   if (run.interrupted || stopFlag()) {
-    std::cerr << "findpath: validate interrupted in " << p.file << " at t = "
-              << formatNumber(run.end) << " s of " << formatNumber(p.model->duration()) << " s; "
-              << p.dir.string() << " holds the run up to then\n";
+    if (run.interrupted) {
+      std::cerr << "findpath: validate interrupted in " << p.file
+                << " at t = " << formatNumber(run.end) << " s of "
+                << formatNumber(p.model->duration()) << " s; " << p.dir.string()
+                << " holds the run up to then\n";
+    } else {
+      // The signal came after the run's last step: its files are whole, only the page is not.
+      std::cerr << "findpath: validate interrupted in " << p.file
+                << " after the run's end (t = " << formatNumber(run.end)
+                << " s): " << p.dir.string()
+                << " holds the whole run, without plots/ and index.html\n";
+    }
     return {p.name, "interrupted", kExitInterrupted, *run.validation};
   }
   const Verdict verdict = verdictOf(*p.model, run);
@@ -98,8 +107,12 @@ void printTable(const std::vector<Validated>& verdicts) {
             << "substep\n";
   for (const Validated& v : verdicts) {
     const Validation& x = v.validation;
-    std::cout << std::setw(16) << v.scenario << std::setw(16)
-              << (x.collisionFree() ? "collision-free" : "CONTACT") << std::setw(10)
+    // The verdict's word, as its exit code says it: a stall or a failure is not "collision-free".
+    const char* word = !x.collisionFree()          ? "CONTACT"
+                       : v.code == kExitNotArrived ? "NOT ARRIVED"
+                       : v.code != kExitOk         ? "RUN FAILED"
+                                                   : "collision-free";
+    std::cout << std::setw(16) << v.scenario << std::setw(16) << word << std::setw(10)
               << x.contacts.size() << std::setw(24)
               << (x.bulletMinClearance.a + "-" + x.bulletMinClearance.b + " at " +
                   formatNumber(x.bulletMinClearance.t) + " s")

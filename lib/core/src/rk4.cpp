@@ -15,10 +15,12 @@ int stepCount(const Model& model) {
 
 namespace {
 
-// The first object at or above its top speed, or -1.
+// The first object at or above a top speed it has, or -1 (an object without one has none to
+// reach, even where its speed overflowed to inf).
 int fastestOverLimit(const Model& model, const Points& v) {
   for (int i = 0; i < v.rows(); ++i) {
-    if (!(v.row(i).norm() < model.maxSpeed()(i))) return i;
+    const double top = model.maxSpeed()(i);
+    if (std::isfinite(top) && !(v.row(i).norm() < top)) return i;
   }
   return -1;
 }
