@@ -53,6 +53,21 @@ TEST_CASE("validate: several scenarios give a line each and a table", "[cli][val
   CHECK(std::filesystem::exists(dir / "example2" / "trajectory.csv"));
 }
 
+TEST_CASE("validate: the table's verdict is the run's, a stall's not collision-free",
+          "[cli][validate]") {
+  // A new user's report: head-on stalls (exit 3), and the table called it "collision-free".
+  const auto dir = freshDir("findpath_cli_many_stall");
+  const Result r =
+      run("validate assets/scenarios/head-on.json assets/scenarios/example1.json "
+          "--no-plots --trajectory none --out " +
+          dir.string());
+  CHECK(r.code == 3);
+  CHECK_THAT(lineWith(r.out, "head-on    "),
+             Catch::StartsWith("head-on         NOT ARRIVED     0 "));
+  CHECK_THAT(lineWith(r.out, "example1    "),
+             Catch::StartsWith("example1        collision-free  0 "));
+}
+
 TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
   CHECK_REFUSED(
       "validate assets/scenarios/example1.json --physics-step 0.003 --out "

@@ -111,3 +111,22 @@ TEST_CASE("A step that jumps into an obstacle names the time, the object and the
   CHECK(tr.samples() == 3);
   CHECK(tr.time.back() == Approx(0.2));
 }
+
+TEST_CASE("A failure names a top speed only where the object has one", "[rk4][errors]") {
+  // A new user's report: with no limits set, a speed that overflowed to inf was "not below its
+  // max_speed inf". Without limits it is a divergence; with a top speed, that limit.
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  const Model free(sc);
+  const Points& x = free.initialState().position;
+  Points v = free.initialState().velocity;
+  v.row(1) = Eigen::RowVector3d(1e200, 1e200, 0.0);  // finite, its norm is not
+  const std::string diverged = describeFailure(free, x, v, 1.5);
+  INFO(diverged);
+  CHECK(diverged.find("max_speed") == std::string::npos);
+  CHECK(diverged.find("diverged") != std::string::npos);
+  sc.maxSpeed = 30.0;
+  const Model limited(sc);
+  const std::string fast = describeFailure(limited, x, v, 1.5);
+  INFO(fast);
+  CHECK(fast.find("the speed of A2 reached inf, not below its max_speed 30") != std::string::npos);
+}
