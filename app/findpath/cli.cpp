@@ -122,7 +122,8 @@ void exitCodes(CLI::App* cmd, const std::string& codes) {
   cmd->footer("Exit codes: " + codes);
 }
 
-void addRunOptions(CLI::App* cmd, RunOptions& a, std::vector<std::string>* several) {
+void addRunOptions(CLI::App* cmd, RunOptions& a, std::vector<std::string>* several,
+                   const std::string& suffix) {
   if (several) {
     cmd->add_option("scenarios", *several,
                     "Scenario files (JSON, schema 1; see docs/scenarios.md; several give one line "
@@ -143,7 +144,15 @@ void addRunOptions(CLI::App* cmd, RunOptions& a, std::vector<std::string>* sever
   cmd->add_option("--out", a.out,
                   several ? "Output folder (default renders/<scenario name>/; with several "
                             "scenarios, DIR/<scenario name>/)"
-                          : "Output folder (default: renders/<scenario name>/)");
+                          : "Output folder (default: renders/<scenario name>" + suffix + "/)")
+      ->check(CLI::Validator(
+          [](std::string& dir) {
+            return dir.empty() ? std::string(
+                                     "expected a folder, got an empty text (leave --out "
+                                     "out for the default)")
+                               : std::string();
+          },
+          ""));
   cmd->add_option("--threads", a.threads,
                   "Controller threads for large scenes (default 0: all cores); results are "
                   "bit-identical for any value")

@@ -42,9 +42,10 @@ struct RunOptions {
 };
 
 // The scenario positional, --controller, --avoidance, --out, --threads, -q and --no-plots.
-// `several`: the command takes one or more scenario files (validate), gathered there.
+// `several`: the command takes one or more scenario files (validate), gathered there. `suffix`:
+// what outputDir adds to the scenario's name for the default folder ("-sweep", "-tune").
 void addRunOptions(CLI::App* command, RunOptions& options,
-                   std::vector<std::string>* several = nullptr);
+                   std::vector<std::string>* several = nullptr, const std::string& suffix = "");
 // --trajectory csv|npy|none|auto, where a command writes the run's samples.
 void addTrajectoryOption(CLI::App* command, std::string& format);
 

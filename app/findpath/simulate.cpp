@@ -115,7 +115,9 @@ int simulate(const SimulateArgs& a) {
               << formatNumber(model.duration()) << " s; report.json says so"
               << (format == TrajectoryFormat::None
                       ? ""
-                      : ", and " + trajectoryFiles(format) + " hold the samples up to then")
+                      : ", and " + trajectoryFiles(format) +
+                            (format == TrajectoryFormat::Csv ? " holds" : " hold") +
+                            " the samples up to then")
               << "\n";
     return kExitInterrupted;
   }

@@ -271,7 +271,7 @@ Command addSweep(CLI::App& app) {
       "The parameter study of section VII: run every combination of the varied parameters, in "
       "parallel, and write sweep.csv, report.json, plots of each outcome against each "
       "parameter and index.html");
-  addRunOptions(cmd, a.run);
+  addRunOptions(cmd, a.run, nullptr, "-sweep");
   exitCodes(cmd,
             "0 every run done (each run's verdict is in its row); 2 bad input or usage, --out "
             "holding another sweep, or a file that cannot be written; 1 a failure of findpath "

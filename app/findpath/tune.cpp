@@ -750,7 +750,7 @@ Command addTune(CLI::App& app) {
             "0 a feasible point found; 1 no evaluation met the constraints (the closest is "
             "named); 2 bad input or usage; 130 interrupted (Ctrl-C, SIGTERM: what was evaluated "
             "is kept, the best so far in tuned.json).");
-  addRunOptions(cmd, a.run);
+  addRunOptions(cmd, a.run, nullptr, "-tune");
   cmd->add_option(
          "--vary", a.vary,
          "NAME=LOW:HIGH with NAME " + parameterForms(true) + "; repeat for more parameters")

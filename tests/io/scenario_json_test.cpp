@@ -118,6 +118,20 @@ TEST_CASE("Defaults: velocity zero, mass 1, target names T<k>", "[io]") {
   CHECK(sc.objects[0].target.name == "T1");
 }
 
+TEST_CASE("Schema 1 may be written 1.0, and 2 and 1.5 are refused", "[io][errors]") {
+  auto with = [](const char* schema) {
+    return std::string(R"({"schema": )") + schema +
+           R"(, "name": "d", "duration": 1, "step": 0.1, "alpha": 0, "beta": 0,
+      "objects": [{"name": "X", "position": [0, 0, 0], "radius": 1,
+      "target": {"center": [5, 0, 0], "radius": 1}, "convergence": 1}]})";
+  };
+  CHECK(parseScenario(with("1.0"), "inline").name == "d");
+  CHECK_THROWS_WITH(parseScenario(with("2"), "inline"),
+                    Catch::Contains("expected 1 (the only schema version), got 2"));
+  CHECK_THROWS_WITH(parseScenario(with("1.5"), "inline"),
+                    Catch::Contains("expected 1 (the only schema version), got 1.5"));
+}
+
 TEST_CASE("Every bad scenario under tests/io/bad_scenarios gives its own message", "[io][errors]") {
   const auto dir = test::sourceDir() / "tests" / "io";
   std::filesystem::current_path(dir);

@@ -531,7 +531,8 @@ Scenario parseScenario(const std::string& text, const std::string& label,
                      "targets_avoided", "interaction_range", "integrator", "gyroscopic",
                      "max_speed", "max_acceleration"});
   if (auto s = root.member("schema", false)) {
-    if (!s->raw().is_number_integer() || s->raw().get<long long>() != 1) {
+    // 1 written as 1.0 is 1 all the same.
+    if (!s->raw().is_number() || s->raw().get<double>() != 1.0) {
       s->fail("expected 1 (the only schema version), got " + shown(s->raw()));
     }
   }
