@@ -383,6 +383,31 @@ TEST_CASE("A Bullet sample costs one controller evaluation: each state reached i
   }
 }
 
+TEST_CASE("Objects without a largest acceleration do not shrink Bullet's substep to a sliver",
+          "[physics][limits]") {
+  // A new user's report: 12 on a ring, three with limits of their own (A1 top speed 1.5, A2
+  // acceleration 0.5, A3 top speed 2), the rest none. The control's change of an object with
+  // no largest acceleration was measured against its own |u|, ~0 at rest at its target: a
+  // substep of 1.7e-12 s, 197 in one sample, where 8 do.
+  SwarmSpec spec;
+  spec.count = 12;
+  Scenario sc = ringSwap(spec);
+  sc.duration = 60.0;
+  sc.step = 0.01;
+  sc.objects[0].maxSpeed = 1.5;
+  sc.objects[1].maxAcceleration = 0.5;
+  sc.objects[2].maxSpeed = 2.0;
+  const Model m(sc);
+  REQUIRE(m.limited());
+  const BulletRun run = runBullet(m, {});
+  REQUIRE(run.trajectory.failure.empty());
+  const StepBound& b = run.validation.bound;
+  INFO("shortest substep " << b.physicsStep << " s, " << b.substepsPerSample
+                           << " in a sample at most, " << run.validation.substeps << " in all");
+  CHECK(b.physicsStep > 1e-3 * m.step());
+  CHECK(b.substepsPerSample <= 20);
+}
+
 TEST_CASE("The plug-in takes the limits and holds them in a user's world of fixed substeps",
           "[physics][plugin][limits]") {
   const Scenario sc = limitedExample1();

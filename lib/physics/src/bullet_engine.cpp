@@ -517,14 +517,22 @@ std::string BulletSession::advanceTo(double t) {
       const RunData& d = s.steering.data();
       const Eigen::VectorXd& push = s.model.maxAcceleration();
       if (s.lastControl.rows() == d.u.rows() && s.lastSubstep > 0.0) {
+        // An object without a largest acceleration of its own measures its change against the
+        // crowd's largest one (or, with none, the largest control now), not against its own
+        // |u|: near rest at its target that is ~0, and any jitter shrank the substep to 1e-12 s.
+        double crowd = 0.0;
+        for (int i = 0; i < d.u.rows(); ++i)
+          crowd = std::max(crowd, std::isfinite(push(i)) ? push(i) : d.u.row(i).norm());
         double change = 0.0;
         for (int i = 0; i < d.u.rows(); ++i) {
-          const double scale = std::isfinite(push(i)) ? push(i) : d.u.row(i).norm() + 1e-300;
+          const double scale =
+              std::isfinite(push(i)) ? push(i) : std::max(d.u.row(i).norm(), crowd) + 1e-300;
           change = std::max(change, (d.u.row(i) - s.lastControl.row(i)).norm() / scale);
         }
         s.controlStep = change > 0.0
                             ? std::min(2.0 * s.lastSubstep, s.lastSubstep * kControlChange / change)
                             : 2.0 * s.lastSubstep;
+        s.controlStep = std::max(s.controlStep, kLeastSubstep * s.model.step());
       }
       s.lastControl = d.u;
       allowed = std::min(
