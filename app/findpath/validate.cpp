@@ -30,6 +30,7 @@ struct Validated {
   std::string scenario, line;
   int code = kExitOk;
   Validation validation;
+  double end = 0.0;  // the time the run reached, seconds
 };
 
 // A scenario loaded, checked and compiled: everything a run needs but the run.
@@ -88,7 +89,7 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
                 << " s): " << p.dir.string()
                 << " holds the whole run, without plots/ and index.html\n";
     }
-    return {p.name, "interrupted", kExitInterrupted, *run.validation};
+    return {p.name, "interrupted", kExitInterrupted, *run.validation, run.end};
   }
   const Verdict verdict = verdictOf(*p.model, run);
   if (!a.run.noPlots) writeRunPage(p.dir, *p.model, run, verdict);
@@ -96,7 +97,7 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
   if (!run.failure.empty()) {
     std::cerr << "findpath: " << p.file << ": the run failed: " << run.failure << "\n";
   }
-  return {p.name, verdict.line, verdict.code, *run.validation};
+  return {p.name, verdict.line, verdict.code, *run.validation, run.end};
 }
 
 void printTable(const std::vector<Validated>& verdicts) {
@@ -117,7 +118,12 @@ void printTable(const std::vector<Validated>& verdicts) {
               << (x.bulletMinClearance.a + "-" + x.bulletMinClearance.b + " at " +
                   formatNumber(x.bulletMinClearance.t) + " s")
               << std::setw(12) << formatNumber(x.bulletMinClearance.value, 4) << std::setw(14)
-              << formatNumber(x.deviationFromRk4, 3) << formatNumber(x.bound.physicsStep, 3)
+              << formatNumber(x.deviationFromRk4, 3)
+              // The mean substep: the automatic one follows the state, and its shortest
+              // (report.json's physics_step) may be a sliver where a vehicle nears its top speed.
+              << formatNumber(
+                     x.substeps > 0 ? v.end / static_cast<double>(x.substeps) : x.bound.physicsStep,
+                     3)
               << " s\n";
   }
 }
