@@ -1,5 +1,7 @@
 // findpath generate: scenarios of any size, written as schema-1 JSON: the antipodal swap on a
 // sphere (RVO2-3D's benchmark) or a ring, a lattice, random points.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <limits>
@@ -25,6 +27,41 @@ struct GenerateArgs {
 // Bytes a scenario of this many objects takes while generated, written and then run (about a
 // kilobyte an object over all of it, measured from the JSON and the model).
 constexpr double kBytesPerObject = 4096.0;
+
+// Under limits: the shipped sphere-swap-limited's gains and samples (docs/vehicle-limits.md:
+// the generator's gains 6, tuned for unbounded controls, ask more than a vehicle can brake, and
+// left 9,151 of 10,000 objects moving at 600 s), and a duration of 3 times the least time the
+// farthest trip takes at the limits (the shipped swap arrives at 1.9 times it).
+constexpr double kLimitedGain = 0.4;
+constexpr double kLimitedStep = 0.125;
+constexpr double kLimitedDurationFactor = 3.0;
+
+// The least time a trip of `distance` takes from rest to rest at top speed `speed` and largest
+// acceleration `push` (either infinite: none): covered at the top speed, or accelerating half
+// the way and braking the other half.
+double leastTripTime(double distance, double speed, double push) {
+  const double cruising = std::isfinite(speed) ? distance / speed : 0.0;
+  const double pushed = std::isfinite(push) ? 2.0 * std::sqrt(distance / push) : 0.0;
+  return std::max(cruising, pushed);
+}
+
+void settleForLimits(Scenario& sc) {
+  const double speed = sc.maxSpeed > 0.0 ? sc.maxSpeed : std::numeric_limits<double>::infinity();
+  const double push =
+      sc.maxAcceleration > 0.0 ? sc.maxAcceleration : std::numeric_limits<double>::infinity();
+  double least = 0.0;
+  for (const ObjectSpec& o : sc.objects)
+    least = std::max(least, leastTripTime((o.target.center - o.position).norm(), speed, push));
+  sc.alpha = sc.beta = kLimitedGain;
+  sc.step = kLimitedStep;
+  // Whole tens of seconds, and never shorter than the unlimited swarms' 60 s.
+  sc.duration =
+      std::max(sc.duration, 10.0 * std::ceil(kLimitedDurationFactor * least / 10.0 - 1e-9));
+  sc.description += "; under limits: gains " + formatNumber(kLimitedGain) + ", samples every " +
+                    formatNumber(kLimitedStep) + " s, " + formatNumber(sc.duration) +
+                    " s (3 times the least time of the farthest trip, " + formatNumber(least, 4) +
+                    " s)";
+}
 
 }  // namespace
 
@@ -62,6 +99,7 @@ Generated generateScenario(const GenerateSpec& a) {
                                           : latticeSwarm(spec);
   if (a.maxSpeed > 0.0) sc.maxSpeed = a.maxSpeed;
   if (a.maxAcceleration > 0.0) sc.maxAcceleration = a.maxAcceleration;
+  if (sc.maxSpeed > 0.0 || sc.maxAcceleration > 0.0) settleForLimits(sc);
   // What every command would refuse to load, refused here with the option that made it.
   try {
     checkScenarioRanges(sc, "");
@@ -71,6 +109,8 @@ Generated generateScenario(const GenerateSpec& a) {
     throw UsageError(f == "interaction_range"                           ? "--range"
                      : f == "max_speed"                                 ? "--max-speed"
                      : f == "max_acceleration"                          ? "--max-acceleration"
+                     : f == "duration" && a.maxSpeed > 0.0              ? "--max-speed"
+                     : f == "duration"                                  ? "--max-acceleration"
                      : rings && f.find("position") != std::string::npos ? "--spacing"
                      : length || a.sphereRadius == 0.0                  ? "--object-radius"
                                                                         : "--sphere-radius",
@@ -153,7 +193,9 @@ Command addGenerate(CLI::App& app) {
       ->check(atLeast(0.0, true));
   cmd->add_option("--max-speed", a.maxSpeed,
                   "Every object's top speed, scene units/s (the scenario's max_speed; default: "
-                  "none)")
+                  "none). With it or --max-acceleration the gains are 0.4, the samples 0.125 s "
+                  "apart and the duration 3 times the farthest trip's least time at the limits "
+                  "(docs/vehicle-limits.md)")
       ->check(atLeast(0.0, true));
   cmd->add_option("--max-acceleration", a.maxAcceleration,
                   "Every object's largest acceleration, scene units/s^2 (max_acceleration; "

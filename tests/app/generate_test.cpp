@@ -107,3 +107,28 @@ TEST_CASE("generate --out into a folder writes <name>.json there", "[cli][genera
   CHECK(again.code == 0);
   CHECK(std::filesystem::is_regular_file(dir / "adir" / "ring-swap-4.json"));
 }
+
+TEST_CASE("generate with limits writes a scenario whose vehicles can get home", "[cli][generate]") {
+  // A new user's report: --max-speed 2 --max-acceleration 2 kept the unlimited swarms' gains 6
+  // and 60 s, where a 200-unit trip takes at least 100 s: 50 of 50 objects not home, exit 3.
+  const auto dir = freshDir("findpath_cli_generate_limits");
+  const auto file = dir / "s50.json";
+  REQUIRE(run("generate sphere-swap --count 50 --max-speed 2 --max-acceleration 2 -q --out " +
+              file.string())
+              .code == 0);
+  const json sc = generated(file);
+  CHECK(sc["alpha"] == 0.4);
+  CHECK(sc["beta"] == 0.4);
+  CHECK(sc["step"] == 0.125);
+  CHECK(sc["duration"] == 300.0);  // 3 times 200 / 2, the farthest trip at the top speed
+  const Result r = run("simulate " + file.string() + " --no-plots --trajectory none --out " +
+                       (dir / "run").string());
+  INFO(r.out << r.err);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("all 50 objects arrived"));
+  // Acceleration alone: 2 sqrt(200 / 0.5) = 40 s at the least, and never below 60 s.
+  REQUIRE(run("generate sphere-swap --count 50 --max-acceleration 0.5 -q --out " +
+              (dir / "a.json").string())
+              .code == 0);
+  CHECK(generated(dir / "a.json")["duration"] == 120.0);
+}
