@@ -77,17 +77,25 @@ std::string arrivalLine(const Model& m, const Report& rep, double end) {
 std::string vehicleLine(const Model& m, const Report& rep) {
   const ObjectResult* fastest = nullptr;
   const ObjectResult* hardest = nullptr;
+  // The path ratio of the objects that arrived: one still on its way has covered less than the
+  // straight line, and its ratio below 1 says nothing of the path it takes.
   double ratio = 0.0;
+  size_t arrived = 0;
   for (const ObjectResult& o : rep.objects) {
     if (!fastest || o.maxSpeed > fastest->maxSpeed) fastest = &o;
     if (!hardest || o.maxControl > hardest->maxControl) hardest = &o;
-    ratio += o.pathRatio;
+    if (o.arrived) ratio += o.pathRatio, ++arrived;
   }
+  std::string paths = arrived == 0
+                          ? "no path to compare with the straight line (no object arrived)"
+                          : "paths " + formatNumber(ratio / static_cast<double>(arrived), 3) +
+                                " times the straight line on average" +
+                                (arrived < rep.objects.size()
+                                     ? " (of the " + std::to_string(arrived) + " that arrived)"
+                                     : "");
   std::string line = "vehicles: top speed " + formatNumber(fastest->maxSpeed, 4) + " (" +
                      fastest->name + "), largest |u| " + formatNumber(hardest->maxControl, 4) +
-                     " (" + hardest->name + "), paths " +
-                     formatNumber(ratio / static_cast<double>(rep.objects.size()), 3) +
-                     " times the straight line on average";
+                     " (" + hardest->name + "), " + paths;
   if (rep.makespan) {
     line += "; makespan " + formatNumber(*rep.makespan) + " s, flowtime " +
             formatNumber(*rep.flowtime, 6) + " s";

@@ -54,6 +54,9 @@ TEST_CASE("simulate: objects that stall are named, where and since when, and exi
                      "A1 at rest 66\\.1 from its target since t = [0-9.]+ s \\(a saddle of L\\); "
                      "A2 at rest 66\\.1 from its target since t = [0-9.]+ s \\(a saddle of L\\); "
                      "no overlap in 40 s; closest: .*"));
+  // No path ratio of objects on their way (below 1) passed off as an average path.
+  CHECK_THAT(lineWith(r.out, "vehicles:"),
+             Catch::EndsWith("no path to compare with the straight line (no object arrived)"));
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));
   CHECK(report["all_arrived"] == false);
   for (const auto& o : report["objects"]) {

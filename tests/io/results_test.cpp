@@ -60,6 +60,31 @@ TEST_CASE("report.json holds the keys of simulate", "[io][results]") {
     CHECK(doc["liapunov"].contains(key));
   }
   CHECK(doc["liapunov"]["monotone"] == true);
+  CHECK(doc["objects"][1]["limits"]["max_speed"].is_null());
+  CHECK(doc["objects"][1]["limits"]["max_acceleration"].is_null());
+}
+
+TEST_CASE("report.json gives each object the limits it was given beside what it reached",
+          "[io][results][limits]") {
+  // A new user's report: with per-object limits, report.json said "per object" and no value.
+  Scenario sc = loadScenario(test::scenarioPath("example2"));
+  for (ObjectSpec& o : sc.objects) o.velocity = Eigen::Vector3d::Zero();
+  sc.maxAcceleration = 20.0;
+  sc.objects[0].maxSpeed = 1.5;
+  sc.objects[2].maxAcceleration = 5.0;
+  const Model m(sc);
+  const Trajectory tr = runRk4(m, {10});
+  RunInfo info;
+  info.scenario = "example2";
+  info.engine = "rk4";
+  const auto doc = nlohmann::json::parse(reportJson(m, analyse(m, tr), info));
+  CHECK(doc["limits"]["max_speed"] == "per object");
+  const auto& objects = doc["objects"];
+  CHECK(objects[0]["limits"]["max_speed"] == 1.5);
+  CHECK(objects[0]["limits"]["max_acceleration"] == 20.0);
+  CHECK(objects[1]["limits"]["max_speed"].is_null());
+  CHECK(objects[2]["limits"]["max_acceleration"] == 5.0);
+  CHECK(objects[0]["max_speed"].get<double>() < 1.5);  // what it reached, below its limit
 }
 
 TEST_CASE("Files are written whole, through a temporary that does not stay", "[io][results]") {

@@ -101,7 +101,9 @@ json limitsJson(const Model& m, const LimitsSummary& ls) {
 std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                        const Validation* val) {
   json objects = json::array();
-  for (const ObjectResult& o : rep.objects) {
+  auto limitOf = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  for (size_t i = 0; i < rep.objects.size(); ++i) {
+    const ObjectResult& o = rep.objects[i];
     json stalled = nullptr;
     if (o.stalled) {
       stalled = {{"t", o.stalled->since},
@@ -109,19 +111,25 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                  {"distance_to_target", o.stalled->distanceToTarget},
                  {"critical_point", o.stalled->saddle ? "saddle" : "local minimum"}};
     }
-    objects.push_back({{"name", o.name},
-                       {"arrived", o.arrived},
-                       {"stalled", stalled},
-                       {"final_position", vec3(o.finalPosition)},
-                       {"final_distance_to_target", o.finalDistanceToTarget},
-                       {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)},
-                       {"path_length", o.pathLength},
-                       {"path_ratio", o.pathRatio},
-                       {"max_speed", o.maxSpeed},
-                       {"max_acceleration", o.maxControl},
-                       {"max_control", o.maxControl},
-                       {"min_clearance_solid",
-                        std::isfinite(o.minClearance) ? json(o.minClearance) : json(nullptr)}});
+    objects.push_back(
+        {{"name", o.name},
+         {"arrived", o.arrived},
+         {"stalled", stalled},
+         {"final_position", vec3(o.finalPosition)},
+         {"final_distance_to_target", o.finalDistanceToTarget},
+         {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)},
+         {"path_length", o.pathLength},
+         {"path_ratio", o.pathRatio},
+         {"max_speed", o.maxSpeed},
+         {"max_acceleration", o.maxControl},
+         {"max_control", o.maxControl},
+         {"min_clearance_solid",
+          std::isfinite(o.minClearance) ? json(o.minClearance) : json(nullptr)},
+         // The limits this object was given (its own, else the scenario's), beside
+         // what it reached above: null where it has none.
+         {"limits",
+          {{"max_speed", limitOf(m.maxSpeed()(static_cast<int>(i)))},
+           {"max_acceleration", limitOf(m.maxAcceleration()(static_cast<int>(i)))}}}});
   }
   const LiapunovSummary& l = rep.liapunov;
   json doc = {
