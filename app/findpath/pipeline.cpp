@@ -196,6 +196,31 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
   writeFileAtomic(dir / "report.json", runReportJson(model, run, format, interrupted));
 }
 
+void prepareRunFolder(const std::filesystem::path& dir) {
+  prepareOutputDir(dir);
+  std::vector<std::filesystem::path> owned = {"report.json", "trajectory.csv", "trajectory.npy",
+                                              "time.npy", "index.html"};
+  for (const std::string& name : runPlotNames()) {
+    for (const char* ext : {".png", ".dat", ".gp"})
+      owned.push_back(std::filesystem::path("plots") / (name + ext));
+  }
+  std::error_code ec;
+  for (const std::filesystem::path& p : owned) {
+    if (std::filesystem::is_directory(dir / p, ec)) {
+      throw OutputError((dir / p).string() +
+                        ": is a folder where findpath writes a file; expected it moved away, or "
+                        "another --out");
+    }
+  }
+  for (const std::filesystem::path& p : owned) {
+    if (!std::filesystem::remove(dir / p, ec) && ec) {
+      throw OutputError((dir / p).string() +
+                        ": an earlier run's file cannot be removed: " + ec.message());
+    }
+  }
+  std::filesystem::remove(dir / "plots", ec);  // only where it is empty now
+}
+
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,
                       const std::filesystem::path& dir, TrajectoryFormat format) {
   TrajectoryFile file(dir, format, model, options.sampleEvery);
@@ -238,7 +263,12 @@ bool writeRunPage(const std::filesystem::path& dir, const Model& m, const RunRes
                                                 : "no pairs"}};
   if (val) {
     page.facts.push_back({"deviation from RK4", formatNumber(val->deviationFromRk4, 3)});
-    page.facts.push_back({"physics substep", formatNumber(val->bound.physicsStep, 3) + " s"});
+    page.facts.push_back(
+        {"physics substep", val->bound.automatic && val->substeps > 0
+                                ? formatNumber(run.end / static_cast<double>(val->substeps), 3) +
+                                      " s on average (automatic), the shortest " +
+                                      formatNumber(val->bound.physicsStep, 3) + " s"
+                                : formatNumber(val->bound.physicsStep, 3) + " s"});
   }
   int arrived = 0, stalled = 0;
   for (const ObjectResult& o : rep.objects) arrived += o.arrived, stalled += o.stalled.has_value();

@@ -101,12 +101,18 @@ struct PageMedia {
   std::filesystem::path poster, video;  // empty: none made by this run
 };
 struct Verdict;
-// Returns false (after a warning on standard error) if the plots could not be drawn: the page is
-// written all the same and says why. The run's outcome, not the plots, sets the exit code.
+// DIR made ready for a run (prepareOutputDir), the files a run writes there refused where they
+// are folders (OutputError, before anything runs: the run could not replace them at its end),
+// and what an earlier run left there removed (report.json, the trajectory in either format,
+// index.html and the plots), so that the folder never shows one run's report beside another's
+// figures, even when this one is interrupted or skips its plots.
+void prepareRunFolder(const std::filesystem::path& dir);
 // The engines with the samples streamed to DIR's trajectory file(s) as they come.
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,
                       const std::filesystem::path& dir, TrajectoryFormat format);
 
+// Returns false (after a warning on standard error) if the plots could not be drawn: the page is
+// written all the same and says why. The run's outcome, not the plots, sets the exit code.
 bool writeRunPage(const std::filesystem::path& dir, const Model& model, const RunResult& run,
                   const Verdict& verdict, const PageMedia& media = {});
 

@@ -114,10 +114,10 @@ std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file
   RunData start(live->model, &pool);
   start.evaluateState();
   const double terms = static_cast<double>(start.now.pairTerms) * 4.0 * stepCount(live->model);
-  const double until = terms > kReferenceTerms
-                           ? std::max(live->model.step(),
-                                      live->model.duration() * kReferenceTerms / terms)
-                           : 0.0;
+  const double until =
+      terms > kReferenceTerms
+          ? std::max(live->model.step(), live->model.duration() * kReferenceTerms / terms)
+          : 0.0;
   live->reference = runRk4(live->model, {1, &pool, until});
   BulletOptions bo;
   bo.clearanceQueries = false;

@@ -293,3 +293,37 @@ TEST_CASE("simulate and validate: a failure where the limits saturated says so, 
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("simulate into a used folder leaves nothing of the earlier run beside its own",
+          "[cli][errors]") {
+  // A new user's report: the second run's report.json said gradient, while index.html and
+  // plots/ still showed the first (paper, with an overlap) and its trajectory.csv stayed beside
+  // the new trajectory.npy.
+  const auto dir = freshDir("findpath_cli_reused");
+  REQUIRE(run("simulate assets/scenarios/example1.json --controller paper -q --out " +
+              dir.string())
+              .code == 1);
+  REQUIRE(std::filesystem::exists(dir / "trajectory.csv"));
+  writeText(dir / "notes.txt", "mine\n");  // not findpath's: kept
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --no-plots --trajectory npy --out " +
+              dir.string())
+              .code == 0);
+  CHECK(std::filesystem::exists(dir / "report.json"));
+  CHECK(std::filesystem::exists(dir / "trajectory.npy"));
+  CHECK_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
+  CHECK_FALSE(std::filesystem::exists(dir / "index.html"));
+  CHECK_FALSE(std::filesystem::exists(dir / "plots"));
+  CHECK(readText(dir / "notes.txt") == "mine\n");
+}
+
+TEST_CASE("simulate refuses, before it runs, a folder where its report.json would go",
+          "[cli][errors]") {
+  // A new user's report: the whole run went to trajectory.csv, then report.json could not
+  // replace a folder of that name: exit 2 and a half-written output.
+  const auto dir = freshDir("findpath_cli_report_folder");
+  std::filesystem::create_directories(dir / "report.json");
+  CHECK_REFUSED("simulate assets/scenarios/example1.json --no-plots --out " + dir.string(),
+                "report.json: is a folder where findpath writes a file; expected it moved "
+                "away, or another --out");
+  CHECK_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
+}

@@ -168,6 +168,12 @@ std::vector<PlotSpec> runPlots(const Model& m, const Report& rep, const Validati
   return out;
 }
 
+const std::vector<std::string>& runPlotNames() {
+  static const std::vector<std::string> names = {"controls", "liapunov", "clearance", "distance",
+                                                 "closest"};
+  return names;
+}
+
 std::vector<std::filesystem::path> writeRunPlots(const std::filesystem::path& dir, const Model& m,
                                                  const Report& rep, const Validation* val) {
   std::error_code ec;

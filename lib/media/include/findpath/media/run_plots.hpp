@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "findpath/core/metrics.hpp"
@@ -23,6 +24,9 @@ namespace findpath {
 //   closest    many objects only: how close each object came to anything, as a histogram.
 std::vector<PlotSpec> runPlots(const Model& model, const Report& report,
                                const Validation* validation);
+
+// Every name runPlots may give a figure (each written as NAME.png, NAME.dat and NAME.gp).
+const std::vector<std::string>& runPlotNames();
 
 // Writes them into dir (created). Returns the PNG paths. Throws MediaError (no gnuplot, ...).
 std::vector<std::filesystem::path> writeRunPlots(const std::filesystem::path& dir,
