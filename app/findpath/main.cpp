@@ -1,5 +1,6 @@
 // findpath: the command-line tool. Each command lives in its own file (commands.hpp); this file
 // registers them, parses, and runs the one that was asked for.
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 
@@ -13,6 +14,26 @@ std::string nearest(const std::string& word, const std::vector<findpath::Command
   std::vector<std::string> names;
   for (const findpath::Command& c : commands) names.push_back(c.app->get_name());
   return findpath::nearestWord(word, names);
+}
+
+// The first "--name" of argv from `from` that `cmd` has no option of, with the nearest one it
+// has ("" if every one is known): CLI11 alone says only "arguments were not expected".
+// For the top level (`top`), only the words before the command are its own.
+std::pair<std::string, std::string> unknownOption(const CLI::App& cmd, int argc, char** argv,
+                                                  int from, bool top) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : cmd.get_options()) {
+    for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+  }
+  for (int k = from; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if (arg == "--" || (top && arg[0] != '-')) break;  // what follows is not its option
+    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
+    const std::string name = arg.substr(0, arg.find('='));
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      return {name, findpath::nearestWord(name, names)};
+  }
+  return {};
 }
 
 }  // namespace
@@ -55,6 +76,20 @@ int main(int argc, char** argv) {
                 << " (commands: " << list << ")\n";
       return fp::kExitBadInput;
     }
+  }
+  // A misspelt option, named with the nearest one: "--ot" is "--out".
+  const CLI::App* chosen = &app;
+  for (const fp::Command& c : commands) {
+    if (argc > 1 && c.app->get_name() == argv[1]) chosen = c.app;
+  }
+  if (const auto [name, near] =
+          unknownOption(*chosen, argc, argv, chosen == &app ? 1 : 2, chosen == &app);
+      !name.empty()) {
+    std::cerr << "findpath: " << name << ": unknown option"
+              << (chosen == &app ? "" : " of " + chosen->get_name())
+              << (near.empty() ? "" : "; did you mean \"" + near + "\"?") << " (see " << help
+              << ")\n";
+    return fp::kExitBadInput;
   }
   try {
     app.parse(argc, argv);

@@ -1,0 +1,1 @@
+simulate assets/scenarios/example1.json --ot {out}
