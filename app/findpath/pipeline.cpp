@@ -196,7 +196,7 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
   writeFileAtomic(dir / "report.json", runReportJson(model, run, format, interrupted));
 }
 
-void prepareRunFolder(const std::filesystem::path& dir) {
+void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
   prepareOutputDir(dir);
   std::vector<std::filesystem::path> owned = {"report.json", "trajectory.csv", "trajectory.npy",
                                               "time.npy", "index.html"};
@@ -205,6 +205,12 @@ void prepareRunFolder(const std::filesystem::path& dir) {
       owned.push_back(std::filesystem::path("plots") / (name + ext));
   }
   std::error_code ec;
+  if (plots && std::filesystem::exists(dir / "plots", ec) &&
+      !std::filesystem::is_directory(dir / "plots", ec)) {
+    throw OutputError((dir / "plots").string() +
+                      ": is a file where findpath writes its plots folder; expected it moved "
+                      "away, --no-plots, or another --out");
+  }
   for (const std::filesystem::path& p : owned) {
     if (std::filesystem::is_directory(dir / p, ec)) {
       throw OutputError((dir / p).string() +
@@ -213,12 +219,14 @@ void prepareRunFolder(const std::filesystem::path& dir) {
     }
   }
   for (const std::filesystem::path& p : owned) {
+    if (!std::filesystem::exists(dir / p, ec)) continue;  // none (or plots/ is a file)
     if (!std::filesystem::remove(dir / p, ec) && ec) {
       throw OutputError((dir / p).string() +
                         ": an earlier run's file cannot be removed: " + ec.message());
     }
   }
-  std::filesystem::remove(dir / "plots", ec);  // only where it is empty now
+  if (std::filesystem::is_directory(dir / "plots", ec))
+    std::filesystem::remove(dir / "plots", ec);  // only where it is empty now
 }
 
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,

@@ -79,7 +79,7 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
   Renderer renderer([&](const char* name) { return context->proc(name); }, a.width, a.height);
   const std::filesystem::path dir = outputDir(a.run.out, sc.name);
   const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, 1, dir);
-  prepareRunFolder(dir);
+  prepareRunFolder(dir, !a.run.noPlots);
   ThreadPool pool(a.run.threads);
   // Ctrl-C or SIGTERM: during the run, the step under way ends it; during the drawing, the frame
   // under way; what was made so far is kept whole.

@@ -99,7 +99,7 @@ int simulate(const SimulateArgs& a) {
   checkRun(model, eo, a.run.scenario, MemoryRemedy::SampleEvery);
   const std::filesystem::path dir = outputDir(a.run.out, sc.name);
   const TrajectoryFormat format = trajectoryFormat(a.trajectory, model, a.sampleEvery, dir);
-  prepareRunFolder(dir);
+  prepareRunFolder(dir, !a.run.noPlots);
   ThreadPool pool(a.run.threads);
   // Ctrl-C or SIGTERM: the step under way ends the run; its files hold the samples so far.
   catchStopSignals();

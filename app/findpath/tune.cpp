@@ -605,7 +605,7 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
     EngineOptions eo;
     eo.engine = EngineKind::Bullet;
     const std::filesystem::path bestDir = dir / "best";
-    prepareRunFolder(bestDir);
+    prepareRunFolder(bestDir, !a.run.noPlots);
     ThreadPool pool(a.run.threads);
     const TrajectoryFormat format = trajectoryFormat("auto", model, 1, bestDir);
     const RunResult run = runRecorded(model, eo, &pool, bestDir, format);

@@ -67,7 +67,7 @@ Prepared prepare(const ValidateArgs& a, const std::string& file, bool many,
 }
 
 Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo) {
-  prepareRunFolder(p.dir);
+  prepareRunFolder(p.dir, !a.run.noPlots);
   ThreadPool pool(a.run.threads);
   eo.loop.stop = &stopFlag();
   RunProgress progress("validate " + p.name, *p.model, a.run.quiet,

@@ -300,8 +300,7 @@ TEST_CASE("simulate into a used folder leaves nothing of the earlier run beside 
   // plots/ still showed the first (paper, with an overlap) and its trajectory.csv stayed beside
   // the new trajectory.npy.
   const auto dir = freshDir("findpath_cli_reused");
-  REQUIRE(run("simulate assets/scenarios/example1.json --controller paper -q --out " +
-              dir.string())
+  REQUIRE(run("simulate assets/scenarios/example1.json --controller paper -q --out " + dir.string())
               .code == 1);
   REQUIRE(std::filesystem::exists(dir / "trajectory.csv"));
   writeText(dir / "notes.txt", "mine\n");  // not findpath's: kept
@@ -326,4 +325,13 @@ TEST_CASE("simulate refuses, before it runs, a folder where its report.json woul
                 "report.json: is a folder where findpath writes a file; expected it moved "
                 "away, or another --out");
   CHECK_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
+  // A file where the plots folder goes would skip the plots at the end, after the whole run.
+  std::filesystem::remove(dir / "report.json");
+  writeText(dir / "plots", "mine\n");
+  CHECK_REFUSED("simulate assets/scenarios/example1.json --out " + dir.string(),
+                "plots: is a file where findpath writes its plots folder; expected it moved "
+                "away, --no-plots, or another --out");
+  CHECK(run("simulate assets/scenarios/example1.json -q --no-plots --out " + dir.string()).code ==
+        0);
+  CHECK(readText(dir / "plots") == "mine\n");
 }
