@@ -78,11 +78,19 @@ void translate(std::exception_ptr p) {
   } catch (const fp::UsageError& e) {
     // The option as the CLI spells it ("--sample-every", "--vary alpha=1") and as a keyword
     // ("sample_every", "vary").
+    // A check of the bindings' own names the keyword ("count"); the option is then its CLI
+    // spelling ("--count"), as everywhere.
     std::string keyword = e.option().substr(0, e.option().find(' '));
     while (!keyword.empty() && keyword[0] == '-') keyword.erase(0, 1);
     for (char& c : keyword) c = c == '-' ? '_' : c;
+    std::string option = e.option();
+    if (!option.empty() && option[0] != '-') {
+      option = "--" + option;
+      for (size_t k = 2; k < option.size() && option[k] != ' '; ++k)
+        option[k] = option[k] == '_' ? '-' : option[k];
+    }
     raise("UsageError", e.what(),
-          py::dict(py::arg("option") = e.option(), py::arg("keyword") = keyword));
+          py::dict(py::arg("option") = option, py::arg("keyword") = keyword));
   } catch (const fp::MemoryError& e) {
     raise("ResourceError", e.what(),
           py::dict(py::arg("file") = e.file(), py::arg("field") = e.field()));

@@ -29,7 +29,7 @@ import json as _json
 import math as _math
 import os as _os
 
-from ._errors import Error, OutputError, ResourceError, ScenarioError, UsageError
+from ._errors import Error, OutputError, ResourceError, ScenarioError, TableError, UsageError
 from . import _findpath
 
 __version__ = _findpath.version
@@ -41,7 +41,7 @@ def _passed(attr, doc):
 
 
 __all__ = [
-    "Error", "OutputError", "ResourceError", "ScenarioError", "UsageError",
+    "Error", "OutputError", "ResourceError", "ScenarioError", "TableError", "UsageError",
     "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",
     "tune", "Tuned", "generate",
 ]
@@ -366,9 +366,18 @@ def read_table(path):
     NaN), or as a pandas DataFrame where pandas is installed."""
     import csv
     import numpy as np
-    with open(path, newline="", encoding="utf-8") as f:
+    where = _os.fspath(path)
+    with open(path, newline="", encoding="utf-8", errors="replace") as f:
         rows = list(csv.reader(f))
+    if not rows or not rows[0] or rows[0][0] not in ("run", "evaluation"):
+        first = ",".join(rows[0])[:40] if rows and rows[0] else ""
+        raise TableError(f"{where}: line 1: expected a sweep.csv or tune.csv (a header from "
+                         f"\"run\" or \"evaluation\"), got {first!r}", where, 1)
     header, body = rows[0], rows[1:]
+    for k, row in enumerate(body):
+        if len(row) != len(header):
+            raise TableError(f"{where}: line {k + 2}: expected {len(header)} cells, got {len(row)} "
+                             f"(a cut file?)", where, k + 2)
 
     def kind(name):
         if name in _TEXT_COLUMNS:
@@ -384,7 +393,15 @@ def read_table(path):
             return int(text)
         return float(text) if text else np.nan
 
-    table = np.array([tuple(cell(n, c) for n, c in zip(header, row)) for row in body],
+    def checked(k, column, text):
+        try:
+            return cell(column, text)
+        except ValueError:
+            raise TableError(f"{where}: line {k + 2}, column {column}: expected a number, got "
+                             f"{text!r}", where, k + 2, column) from None
+
+    table = np.array([tuple(checked(k, n, c) for n, c in zip(header, row))
+                      for k, row in enumerate(body)],
                      dtype=[(n, kind(n)) for n in header])
     try:
         import pandas
@@ -420,7 +437,7 @@ def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs
     import tempfile
     if not isinstance(vary, dict):
         raise UsageError(f"vary: expected a dict {{NAME: values}}, got {type(vary).__name__}",
-                         "vary", "vary")
+                         "--vary", "vary")
     texts = [_vary_text(k, v) for k, v in vary.items()]
     with tempfile.TemporaryDirectory() as tmp:
         folder = _os.fspath(out) if out is not None else tmp
@@ -435,7 +452,7 @@ def _interval_text(name, box):
     try:
         low, high = (float(v) for v in box)
     except (TypeError, ValueError):
-        raise UsageError(f"vary: expected (LOW, HIGH) for {name}, got {box!r}", "vary",
+        raise UsageError(f"vary: expected (LOW, HIGH) for {name}, got {box!r}", "--vary",
                          "vary") from None
     return f"{name}={low!r}:{high!r}"
 
@@ -499,14 +516,14 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
     import tempfile
     if not isinstance(vary, dict):
         raise UsageError(f"vary: expected a dict {{NAME: (LOW, HIGH)}}, got {type(vary).__name__}",
-                         "vary", "vary")
+                         "--vary", "vary")
     if isinstance(require, str):
         require = [require]
     for keyword, value, low, high in (("budget", budget, 1, 2**63 - 1),
                                       ("seed", seed, 0, 2**64 - 1)):
         if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
             raise UsageError(f"{keyword}: expected a whole number in [{low}, {high}], got "
-                             f"{value!r}", keyword, keyword)
+                             f"{value!r}", "--" + keyword, keyword)
     texts = [_interval_text(k, v) for k, v in vary.items()]
     with tempfile.TemporaryDirectory() as tmp:
         folder = _os.fspath(out) if out is not None else _os.path.join(tmp, "tune")

@@ -32,6 +32,11 @@ class ResourceError(Error, MemoryError):
     def __init__(self, message: str, file: str = ..., field: str = ...) -> None: ...
 
 class OutputError(Error, OSError): ...
+class TableError(Error, ValueError):
+    file: str
+    line: int
+    column: str
+    def __init__(self, message: str, file: str = ..., line: int = ..., column: str = ...) -> None: ...
 
 class Scenario:
     @classmethod

@@ -26,7 +26,7 @@ class UsageError(Error, ValueError):
     """An argument outside what findpath takes (a word, a count, a step).
 
     Attributes:
-        option: the option as the CLI spells it (``"--count"``, ``"sample_every"``).
+        option: the option as the CLI spells it (``"--count"``, ``"--sample-every"``).
         keyword: the Python keyword it is (``"count"``, ``"sample_every"``).
     """
 
@@ -55,7 +55,22 @@ class OutputError(Error, OSError):
     """A file or folder findpath cannot write."""
 
 
+class TableError(Error, ValueError):
+    """A file ``read_table`` cannot read as the sweep.csv or tune.csv findpath writes.
+
+    Attributes:
+        file: the file, line: its line at fault (1 the header), column: the column's name
+            (``""`` for a whole line).
+    """
+
+    def __init__(self, message, file="", line=0, column=""):
+        super().__init__(message)
+        self.file = file
+        self.line = line
+        self.column = column
+
+
 # Shown as findpath.ScenarioError (and so on) in tracebacks, where users meet them.
-for _cls in (Error, ScenarioError, UsageError, ResourceError, OutputError):
+for _cls in (Error, ScenarioError, UsageError, ResourceError, OutputError, TableError):
     _cls.__module__ = "findpath"
 del _cls

@@ -176,3 +176,24 @@ def test_generate_arguments_name_their_keyword(call, keyword):
     with pytest.raises(findpath.UsageError) as e:
         call()
     assert e.value.keyword == keyword
+    # The option is always the CLI's spelling, whichever layer refused the value.
+    assert e.value.option == "--" + keyword.replace("_", "-")
+
+
+def test_a_bad_table_is_named_with_its_line_and_column(tmp_path):
+    bad = tmp_path / "x.json"
+    bad.write_text('{"name": "not a table"}\n')
+    with pytest.raises(findpath.TableError) as e:
+        findpath.read_table(bad)
+    assert str(bad) in str(e.value) and "expected a sweep.csv or tune.csv" in str(e.value)
+    assert isinstance(e.value, ValueError) and e.value.file == str(bad) and e.value.line == 1
+    table = tmp_path / "sweep.csv"
+    table.write_text("run,alpha,all_arrived\n0,1.5,true\n1,abc,false\n")
+    with pytest.raises(findpath.TableError) as e:
+        findpath.read_table(table)
+    assert str(e.value) == f"{table}: line 3, column alpha: expected a number, got 'abc'"
+    assert e.value.line == 3 and e.value.column == "alpha"
+    table.write_text("run,alpha,all_arrived\n0,1.5\n")
+    with pytest.raises(findpath.TableError) as e:
+        findpath.read_table(table)
+    assert str(e.value) == f"{table}: line 2: expected 3 cells, got 2 (a cut file?)"
