@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 #include "findpath/core/format.hpp"
@@ -196,6 +197,26 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
   writeFileAtomic(dir / "report.json", runReportJson(model, run, format, interrupted));
 }
 
+namespace {
+
+// Whether `file`, of a name a run writes, is findpath's own by its content where a user's own
+// could bear that name (the page, the report, the CSV trajectory): only those are removed.
+bool writtenByFindpath(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(65536, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const std::string name = file.filename().string();
+  if (name == "index.html") return head.find("<title>findpath: ") != std::string::npos;
+  if (name == "trajectory.csv") return head.rfind("t,object,x,y,z,vx,vy,vz,ux,uy,uz\n", 0) == 0;
+  if (name == "report.json")
+    return head.find("\"engine\"") != std::string::npos &&
+           head.find("\"liapunov\"") != std::string::npos;
+  return true;  // trajectory.npy and time.npy, and the plots in findpath's plots/
+}
+
+}  // namespace
+
 void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
   prepareOutputDir(dir);
   std::vector<std::filesystem::path> owned = {"report.json", "trajectory.csv", "trajectory.npy",
@@ -218,14 +239,18 @@ void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
                         "another --out");
     }
   }
+  // A plots/ that links elsewhere is not emptied: what it holds is outside DIR.
+  const bool plotsHere = !std::filesystem::is_symlink(dir / "plots", ec);
   for (const std::filesystem::path& p : owned) {
     if (!std::filesystem::exists(dir / p, ec)) continue;  // none (or plots/ is a file)
+    if (*p.begin() == "plots" && !plotsHere) continue;
+    if (!std::filesystem::is_symlink(dir / p, ec) && !writtenByFindpath(dir / p)) continue;
     if (!std::filesystem::remove(dir / p, ec) && ec) {
       throw OutputError((dir / p).string() +
                         ": an earlier run's file cannot be removed: " + ec.message());
     }
   }
-  if (std::filesystem::is_directory(dir / "plots", ec))
+  if (plotsHere && std::filesystem::is_directory(dir / "plots", ec))
     std::filesystem::remove(dir / "plots", ec);  // only where it is empty now
 }
 

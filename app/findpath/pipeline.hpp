@@ -105,7 +105,9 @@ struct Verdict;
 // are folders (OutputError, before anything runs: the run could not replace them at its end),
 // and what an earlier run left there removed (report.json, the trajectory in either format,
 // index.html and the plots), so that the folder never shows one run's report beside another's
-// figures, even when this one is interrupted or skips its plots. `plots`: the run draws them
+// figures, even when this one is interrupted or skips its plots. A file of one of those names
+// that findpath did not write (a page without findpath's title, say) is left alone, and so is
+// what a plots/ linked elsewhere holds. `plots`: the run draws them
 // (DIR/plots must then be no file).
 void prepareRunFolder(const std::filesystem::path& dir, bool plots);
 // The engines with the samples streamed to DIR's trajectory file(s) as they come.

@@ -313,6 +313,13 @@ TEST_CASE("simulate into a used folder leaves nothing of the earlier run beside 
   CHECK_FALSE(std::filesystem::exists(dir / "index.html"));
   CHECK_FALSE(std::filesystem::exists(dir / "plots"));
   CHECK(readText(dir / "notes.txt") == "mine\n");
+  // A page of that name that findpath did not write is the user's: kept (--out . in a site).
+  const auto site = madeDir("findpath_cli_reused_site");
+  writeText(site / "index.html", "<html><title>my site</title></html>\n");
+  REQUIRE(
+      run("simulate assets/scenarios/example1.json -q --no-plots --out " + site.string()).code ==
+      0);
+  CHECK(readText(site / "index.html") == "<html><title>my site</title></html>\n");
 }
 
 TEST_CASE("simulate refuses, before it runs, a folder where its report.json would go",
