@@ -83,7 +83,8 @@ struct Command {
 };
 
 // From here on SIGINT and SIGTERM only set the flag that stopFlag() returns: the command
-// finishes what is under way (a frame, the runs in flight), keeps it, and exits 130.
+// stops at the step under way (of a run, or the frame being drawn), keeps what is whole, and
+// exits 130.
 void catchStopSignals();
 const std::atomic<bool>& stopFlag();
 

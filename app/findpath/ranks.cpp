@@ -22,7 +22,7 @@ bool launchedByMpi() {
   return false;
 }
 
-enum Tag { kAsk = 1, kResult = 2, kFailed = 3, kAssign = 4 };
+enum Tag { kAsk = 1, kResult = 2, kFailed = 3, kAssign = 4, kStopped = 5 };
 
 std::string receiveText(int source, int tag, MPI_Status& status) {
   MPI_Probe(source, tag, MPI_COMM_WORLD, &status);
@@ -97,9 +97,9 @@ void Ranks::serve(const std::vector<long long>& todo,
       const std::string text = receiveText(source, status.MPI_TAG + 10, textStatus);
       if (status.MPI_TAG == kFailed) {
         if (failure.empty()) failure = "rank " + std::to_string(source) + ": " + text;
-      } else {
+      } else if (status.MPI_TAG == kResult) {
         done(run, text);
-      }
+      }  // kStopped: a signal ended the run there; it gives nothing
     }
     long long assign = -1;
     if (failure.empty() && !stop() && next < todo.size()) assign = todo[next++];
@@ -112,7 +112,7 @@ void Ranks::serve(const std::vector<long long>& todo,
 #endif
 }
 
-void Ranks::work(const std::function<std::string(long long)>& work) {
+void Ranks::work(const std::function<std::optional<std::string>(long long)>& work) {
 #ifdef FINDPATH_WITH_MPI
   long long ask = 0;
   MPI_Send(&ask, 1, MPI_LONG_LONG, 0, kAsk, MPI_COMM_WORLD);
@@ -123,7 +123,12 @@ void Ranks::work(const std::function<std::string(long long)>& work) {
     int tag = kResult;
     std::string text;
     try {
-      text = work(k);
+      const std::optional<std::string> result = work(k);
+      if (result) {
+        text = *result;
+      } else {
+        tag = kStopped;
+      }
     } catch (const std::exception& e) {
       tag = kFailed;
       text = e.what();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,9 @@ class Ranks {
              const std::function<void(long long, const std::string&)>& done,
              const std::function<bool()>& stop);
   // The other ranks: asks for work until there is none, computing `work(k)` for each k given.
-  // An exception's message goes back to rank 0.
-  void work(const std::function<std::string(long long)>& work);
+  // An exception's message goes back to rank 0; no result (a run a signal stopped) is neither a
+  // result nor a failure there.
+  void work(const std::function<std::optional<std::string>(long long)>& work);
 
   // Ends every rank at once with this exit code (after the error was printed): the others may
   // be waiting for work that will not come.

@@ -55,8 +55,13 @@ SweepResult runSweep(const StudyGrid& grid, const SweepOptions& opt) {
   checkCombinations(grid, opt.file);
   if (opt.ranks && opt.ranks->rank() > 0) {
     // An MPI worker: runs what rank 0 hands out; rank 0 writes everything.
-    opt.ranks->work(
-        [&](long long k) { return studyLine(k, runStudy(grid, k, opt.file, opt.engine)); });
+    opt.ranks->work([&](long long k) -> std::optional<std::string> {
+      try {
+        return studyLine(k, runStudy(grid, k, opt.file, opt.engine, opt.stop));
+      } catch (const RunInterrupted&) {
+        return std::nullopt;  // rank 0 counts no row; the same command resumes it
+      }
+    });
     res.worker = true;
     return res;
   }

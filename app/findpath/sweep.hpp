@@ -16,7 +16,7 @@ struct SweepOptions {
   int jobs = 0;                         // parallel runs, 0 = the machine's cores
   std::filesystem::path out;            // sweep.csv, report.json, plots/, index.html
   bool quiet = false, plots = true, restart = false;
-  const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: finish the runs under way
+  const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: stop the runs under way
   Shard shard;                              // the runs of one shard only (default: all)
   Ranks* ranks = nullptr;                   // an MPI launch's ranks (null: this process alone)
 };

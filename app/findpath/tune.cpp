@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -222,9 +223,15 @@ class Tuner {
     for (size_t q = 0; q < box_.size(); ++q) vars.push_back({box_[q].name, {values[q]}});
     return StudyGrid(base_, std::move(vars));
   }
-  // The run, as the line of sweep.csv it gives (what an MPI rank sends back).
-  std::string runLine(const std::vector<double>& values) const {
-    return studyLine(0, runStudy(gridAt(values), 0, file_, engine_));
+  // The run, as the line of sweep.csv it gives (what an MPI rank sends back); none where `stop`
+  // ended it.
+  std::optional<std::string> runLine(const std::vector<double>& values,
+                                     const std::atomic<bool>* stop) const {
+    try {
+      return studyLine(0, runStudy(gridAt(values), 0, file_, engine_, stop));
+    } catch (const RunInterrupted&) {
+      return std::nullopt;
+    }
   }
 
   // Throws RunInterrupted once `stop` ends the run (the evaluation is then not made).
@@ -547,11 +554,27 @@ void writeObjectivePlot(const std::filesystem::path& dir, const std::string& sce
   writePlot(dir / "plots", spec);
 }
 
+// An earlier tune's files in dir that this one might not write again (tuned.json, best/, the page
+// and its plot, where it is interrupted early or skips its plots): removed, so that the folder
+// never shows one tune's best beside another's table. Only where dir's tune.csv is findpath's.
+void clearEarlierTune(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "tune.csv");
+  std::string first;
+  if (!std::getline(in, first) || first.rfind("evaluation,phase,", 0) != 0) return;
+  std::error_code ec;
+  for (const char* name : {"tuned.json", "index.html", "plots/objective.png", "plots/objective.dat",
+                           "plots/objective.gp"})
+    std::filesystem::remove(dir / name, ec);
+  std::filesystem::remove_all(dir / "best", ec);
+  if (std::filesystem::is_directory(dir / "plots", ec)) std::filesystem::remove(dir / "plots", ec);
+}
+
 // 3. The files: tune.csv, report.json, tuned.json, the best validated again in Bullet with its
 // own page (best/), the page and the console's summary. Returns the exit code.
 int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base,
                      const std::vector<Evaluation>& all, const std::filesystem::path& dir,
-                     bool interrupted, double seconds) {
+                     const std::atomic<bool>& stop, double seconds) {
+  bool interrupted = stop.load();
   const std::vector<Interval>& box = tuner.box();
   const std::vector<Constraint>& constraints = tuner.constraints();
   size_t bestIndex = 0;
@@ -577,6 +600,7 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
     report["vary"].push_back({{"name", iv.name}, {"low", iv.lo}, {"high", iv.hi}});
   if (all.empty()) {
     report["best"] = nullptr;
+    report["validate"] = nullptr;
     writeFileAtomic(dir / "report.json", report.dump(2) + "\n");
     std::cerr << "findpath: tune interrupted before any evaluation finished\n";
     return kExitInterrupted;
@@ -598,20 +622,31 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
   writeFileAtomic(dir / "tuned.json", scenarioToJson(tuned));
 
   // The best, validated again in Bullet with its own page; not after a signal, which asked for
-  // the command to end (that run may be as long as any evaluation).
+  // the command to end (that run may be as long as any evaluation), and a signal during it ends
+  // it: best/ then holds nothing.
   std::optional<Verdict> verdict;
+  const std::filesystem::path bestDir = dir / "best";
   if (!interrupted) {
     const Model model = compileModel(tuned, (dir / "tuned.json").string());
     EngineOptions eo;
     eo.engine = EngineKind::Bullet;
-    const std::filesystem::path bestDir = dir / "best";
+    eo.loop.stop = &stop;
     prepareRunFolder(bestDir, !a.run.noPlots);
     ThreadPool pool(a.run.threads);
     const TrajectoryFormat format = trajectoryFormat("auto", model, 1, bestDir);
     const RunResult run = runRecorded(model, eo, &pool, bestDir, format);
-    writeRunFiles(bestDir, model, run, format);
-    verdict = verdictOf(model, run);
-    if (!a.run.noPlots) writeRunPage(bestDir, model, run, *verdict);
+    if (run.interrupted || stop.load()) {
+      interrupted = true;
+      report["interrupted"] = true;
+    } else {
+      writeRunFiles(bestDir, model, run, format);
+      verdict = verdictOf(model, run);
+      if (!a.run.noPlots) writeRunPage(bestDir, model, run, *verdict);
+    }
+  }
+  if (!verdict) {
+    std::error_code ignored;
+    std::filesystem::remove_all(bestDir, ignored);  // findpath's own folder: no half run in it
   }
   const std::string validated =
       verdict ? verdict->line : "not run (interrupted; run findpath validate on tuned.json)";
@@ -709,14 +744,17 @@ int tune(const TuneArgs& a, const Scenario* given, const std::atomic<bool>* stop
   // Under mpirun or srun: rank 0 hands the design's runs to the other ranks as they ask (the
   // restarts, each a chain of single runs, stay on rank 0's threads) and writes everything.
   Ranks ranks;
-  if (ranks.rank() == 0) prepareOutputDir(dir);
+  if (ranks.rank() == 0) {
+    prepareOutputDir(dir);
+    clearEarlierTune(dir);
+  }
   const std::atomic<bool>& stop = stopGiven ? *stopGiven : stopFlag();
   const int jobs = std::max(1, resolveThreads(a.jobs));
 
   const long long designCount = std::max(1LL, a.budget / 2);
   const std::vector<std::vector<double>> design = designPoints(base, box, designCount, a.seed);
   if (ranks.rank() > 0) {
-    ranks.work([&](long long k) { return tuner.runLine(tuner.toValues(design[k])); });
+    ranks.work([&](long long k) { return tuner.runLine(tuner.toValues(design[k]), &stop); });
     return kExitOk;
   }
   Tally tally(a.budget, a.run.quiet);
@@ -726,10 +764,9 @@ int tune(const TuneArgs& a, const Scenario* given, const std::atomic<bool>* stop
        restartSearches(tuner, designed, design, a.budget - designCount, jobs, tally, stop))
     all.push_back(std::move(e));
   tally.progress.finish();
-  const bool interrupted = stop.load();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return writeTuneResults(a, tuner, base, all, dir, interrupted, seconds);
+  return writeTuneResults(a, tuner, base, all, dir, stop, seconds);
 }
 
 }  // namespace

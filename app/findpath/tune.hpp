@@ -23,8 +23,8 @@ struct TuneArgs {
 
 // Tunes `scenario` (null: a.run.scenario's file with the overrides), writing tuned.json,
 // tune.csv, report.json, best/ (and plots/, index.html unless a.run.noPlots) into a.run.out
-// (default renders/<name>-tune/). `stop` (null: SIGINT and SIGTERM, caught from here on) ends
-// the search after the evaluations under way; what was evaluated is kept. Returns the exit
+// (default renders/<name>-tune/). `stop` (null: SIGINT and SIGTERM, caught from here on) stops
+// the evaluations under way; what finished is kept, and best/ is not run. Returns the exit
 // code: 0 feasible, 1 none feasible, kExitInterrupted. Throws UsageError for a bad --vary or
 // --require, a box whose corners cannot start, or a budget that would not fit in memory.
 int tuneRun(const TuneArgs& a, const Scenario* scenario, const std::atomic<bool>* stop);

@@ -90,7 +90,7 @@ TEST_CASE("sweep: one job or two give the same CSV, and a cut-short sweep resume
                 "convergence:A1=4,5,6 and is beta=1,2 now)");
 }
 
-TEST_CASE("sweep: SIGINT or SIGTERM finishes the runs under way, keeps the rows and exits 130",
+TEST_CASE("sweep: SIGINT or SIGTERM keeps the finished runs' rows and exits 130",
           "[cli][sweep][signal]") {
   const Stop stop = GENERATE(from_range(everyStop()));
   INFO(stop);

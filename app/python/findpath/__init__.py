@@ -431,8 +431,8 @@ def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs
     min_clearance_solid, collision_free, path_length, max_control, liapunov_monotone,
     completed, all_arrived, arrived, stalled, makespan, flowtime, max_speed, max_acceleration
     (and time_to_target:NAME for few objects).
-    Ctrl-C finishes the runs under way, keeps their rows in out's sweep.csv and raises
-    KeyboardInterrupt; the same call resumes.
+    Ctrl-C stops the runs under way (they give no row), keeps the finished runs' rows in out's
+    sweep.csv and raises KeyboardInterrupt; the same call resumes.
     """
     import tempfile
     if not isinstance(vary, dict):
@@ -510,8 +510,9 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
         out: the folder for tuned.json, tune.csv, report.json and best/ (and plots/, index.html
             with plots=True). Default: a temporary folder, removed.
 
-    Returns a Tuned. Ctrl-C ends the search after the evaluations under way (what was
-    evaluated is kept in out, when given) and raises KeyboardInterrupt.
+    Returns a Tuned. Ctrl-C stops the evaluations under way (what finished is kept in out,
+    when given, the best of it in tuned.json, not validated again) and raises
+    KeyboardInterrupt.
     """
     import tempfile
     if not isinstance(vary, dict):

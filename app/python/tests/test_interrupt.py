@@ -58,7 +58,7 @@ def test_ctrl_c_in_a_sweep_keeps_the_rows_done(tmp_path):
     out = tmp_path / "study"
     latency, _ = interrupt_child(SWEEP.format(scenario=str(SCENARIOS / "example1.json"),
                                               out=str(out)), 2.0)
-    # The runs under way finish first (each a few tenths of a second here).
+    # The runs under way stop at their step under way, and give no row.
     assert latency < 5.0
     rows = (out / "sweep.csv").read_text().splitlines()
     report = json.loads((out / "report.json").read_text())
