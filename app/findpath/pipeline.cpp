@@ -199,9 +199,10 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
 
 namespace {
 
-// Whether `file`, of a name a run writes, is findpath's own by its content where a user's own
-// could bear that name (the page, the report, the CSV trajectory): only those are removed.
-bool writtenByFindpath(const std::filesystem::path& file) {
+// Whether `file`, of a name a run writes, is findpath's own by its content (the page by its title,
+// the CSV trajectory by its header, the report by its keys); the .npy files and the plots are
+// taken for findpath's where the folder's report.json is (`runFolder`).
+bool writtenByFindpath(const std::filesystem::path& file, bool runFolder) {
   std::ifstream in(file, std::ios::binary);
   std::string head(65536, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
@@ -212,19 +213,27 @@ bool writtenByFindpath(const std::filesystem::path& file) {
   if (name == "report.json")
     return head.find("\"engine\"") != std::string::npos &&
            head.find("\"liapunov\"") != std::string::npos;
-  return true;  // trajectory.npy and time.npy, and the plots in findpath's plots/
+  return runFolder;  // trajectory.npy and time.npy, and the plots
 }
 
 }  // namespace
 
-void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
-  prepareOutputDir(dir);
+namespace {
+
+// The files a run writes into its folder.
+std::vector<std::filesystem::path> runFiles() {
   std::vector<std::filesystem::path> owned = {"report.json", "trajectory.csv", "trajectory.npy",
                                               "time.npy", "index.html"};
   for (const std::string& name : runPlotNames()) {
     for (const char* ext : {".png", ".dat", ".gp"})
       owned.push_back(std::filesystem::path("plots") / (name + ext));
   }
+  return owned;
+}
+
+}  // namespace
+
+void checkRunFolder(const std::filesystem::path& dir, bool plots) {
   std::error_code ec;
   if (plots && std::filesystem::exists(dir / "plots", ec) &&
       !std::filesystem::is_directory(dir / "plots", ec)) {
@@ -232,19 +241,28 @@ void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
                       ": is a file where findpath writes its plots folder; expected it moved "
                       "away, --no-plots, or another --out");
   }
-  for (const std::filesystem::path& p : owned) {
+  for (const std::filesystem::path& p : runFiles()) {
     if (std::filesystem::is_directory(dir / p, ec)) {
       throw OutputError((dir / p).string() +
                         ": is a folder where findpath writes a file; expected it moved away, or "
                         "another --out");
     }
   }
+}
+
+void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
+  checkRunFolder(dir, plots);
+  prepareOutputDir(dir);
+  std::error_code ec;
   // A plots/ that links elsewhere is not emptied: what it holds is outside DIR.
   const bool plotsHere = !std::filesystem::is_symlink(dir / "plots", ec);
-  for (const std::filesystem::path& p : owned) {
+  const bool runFolder = std::filesystem::is_regular_file(dir / "report.json", ec) &&
+                         writtenByFindpath(dir / "report.json", false);
+  for (const std::filesystem::path& p : runFiles()) {
     if (!std::filesystem::exists(dir / p, ec)) continue;  // none (or plots/ is a file)
     if (*p.begin() == "plots" && !plotsHere) continue;
-    if (!std::filesystem::is_symlink(dir / p, ec) && !writtenByFindpath(dir / p)) continue;
+    if (!std::filesystem::is_symlink(dir / p, ec) && !writtenByFindpath(dir / p, runFolder))
+      continue;
     if (!std::filesystem::remove(dir / p, ec) && ec) {
       throw OutputError((dir / p).string() +
                         ": an earlier run's file cannot be removed: " + ec.message());

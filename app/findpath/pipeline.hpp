@@ -106,10 +106,13 @@ struct Verdict;
 // and what an earlier run left there removed (report.json, the trajectory in either format,
 // index.html and the plots), so that the folder never shows one run's report beside another's
 // figures, even when this one is interrupted or skips its plots. A file of one of those names
-// that findpath did not write (a page without findpath's title, say) is left alone, and so is
-// what a plots/ linked elsewhere holds. `plots`: the run draws them
+// that findpath did not write (a page without findpath's title, say) is left alone: the .npy
+// files and the plots are removed only where DIR's report.json is findpath's. What a plots/
+// linked elsewhere holds is never touched. `plots`: the run draws them
 // (DIR/plots must then be no file).
 void prepareRunFolder(const std::filesystem::path& dir, bool plots);
+// prepareRunFolder's refusals alone, for a command that checks every folder before any runs.
+void checkRunFolder(const std::filesystem::path& dir, bool plots);
 // The engines with the samples streamed to DIR's trajectory file(s) as they come.
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,
                       const std::filesystem::path& dir, TrajectoryFormat format);

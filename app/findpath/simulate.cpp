@@ -126,7 +126,8 @@ int simulate(const SimulateArgs& a) {
     std::cerr << "findpath: simulate interrupted after the run's end (t = " << formatNumber(run.end)
               << " s): report.json"
               << (format == TrajectoryFormat::None ? "" : " and " + trajectoryFiles(format))
-              << " are whole; plots/ and index.html were not drawn\n";
+              << (format == TrajectoryFormat::None ? " is" : " are") << " whole"
+              << (a.run.noPlots ? "" : "; plots/ and index.html were not drawn") << "\n";
     return kExitInterrupted;
   }
   const Verdict verdict = verdictOf(model, run);

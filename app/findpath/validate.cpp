@@ -63,6 +63,7 @@ Prepared prepare(const ValidateArgs& a, const std::string& file, bool many,
     throw OutputError(p.dir.string() + ": is a file, expected an output folder");
   }
   p.format = trajectoryFormat(a.trajectory, *p.model, 1, p.dir);
+  checkRunFolder(p.dir, !a.run.noPlots);
   return p;
 }
 
@@ -86,8 +87,8 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
       // The signal came after the run's last step: its files are whole, only the page is not.
       std::cerr << "findpath: validate interrupted in " << p.file
                 << " after the run's end (t = " << formatNumber(run.end)
-                << " s): " << p.dir.string()
-                << " holds the whole run, without plots/ and index.html\n";
+                << " s): " << p.dir.string() << " holds the whole run"
+                << (a.run.noPlots ? "" : ", without plots/ and index.html") << "\n";
     }
     return {p.name, "interrupted", kExitInterrupted, *run.validation, run.end};
   }

@@ -303,7 +303,8 @@ TEST_CASE("simulate into a used folder leaves nothing of the earlier run beside 
   REQUIRE(run("simulate assets/scenarios/example1.json --controller paper -q --out " + dir.string())
               .code == 1);
   REQUIRE(std::filesystem::exists(dir / "trajectory.csv"));
-  writeText(dir / "notes.txt", "mine\n");  // not findpath's: kept
+  REQUIRE(std::filesystem::exists(dir / "plots" / "controls.png"));  // gnuplot drew them
+  writeText(dir / "notes.txt", "mine\n");                            // not findpath's: kept
   REQUIRE(run("simulate assets/scenarios/example1.json -q --no-plots --trajectory npy --out " +
               dir.string())
               .code == 0);

@@ -68,6 +68,16 @@ TEST_CASE("validate: the table's verdict is the run's, a stall's not collision-f
              Catch::StartsWith("example1        collision-free  0 "));
 }
 
+TEST_CASE("validate: every output folder is checked before any scenario runs",
+          "[cli][validate][errors]") {
+  const auto dir = freshDir("findpath_cli_many_folders");
+  std::filesystem::create_directories(dir / "example2" / "report.json");
+  CHECK_REFUSED("validate assets/scenarios/example1.json assets/scenarios/example2.json --out " +
+                    dir.string(),
+                "example2/report.json: is a folder where findpath writes a file");
+  CHECK_FALSE(std::filesystem::exists(dir / "example1"));
+}
+
 TEST_CASE("validate: bad input exits 2", "[cli][validate][errors]") {
   CHECK_REFUSED(
       "validate assets/scenarios/example1.json --physics-step 0.003 --out "
