@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <csignal>
 #include <iostream>
+#include <map>
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
@@ -17,21 +18,39 @@ std::string nearest(const std::string& word, const std::vector<findpath::Command
 }
 
 // The first "--name" of argv from `from` that `cmd` has no option of, with the nearest one it
-// has ("" if every one is known): CLI11 alone says only "arguments were not expected".
-// For the top level (`top`), only the words before the command are its own.
+// has ("" if every one is known): CLI11 alone says only "arguments were not expected". The values
+// a known option takes are passed over (CLI11 takes them whatever they look like: `--out --x`),
+// and with --help nothing is refused (the help is what was asked for). For the top level
+// (`top`), only the words before the command are its own.
 std::pair<std::string, std::string> unknownOption(const CLI::App& cmd, int argc, char** argv,
                                                   int from, bool top) {
-  std::vector<std::string> names;
+  std::map<std::string, const CLI::Option*> known;
   for (const CLI::Option* o : cmd.get_options()) {
-    for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+    for (const std::string& n : o->get_lnames()) known["--" + n] = o;
+    for (const std::string& n : o->get_snames()) known["-" + n] = o;
+  }
+  std::vector<std::string> names;
+  for (const auto& [name, option] : known) {
+    if (name.size() > 2) names.push_back(name);
+  }
+  for (int k = from; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if (arg == "--" || (top && arg[0] != '-')) break;
+    if (arg == "--help" || arg == "-h") return {};
   }
   for (int k = from; k < argc; ++k) {
     const std::string arg = argv[k];
     if (arg == "--" || (top && arg[0] != '-')) break;  // what follows is not its option
-    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
-    const std::string name = arg.substr(0, arg.find('='));
-    if (std::find(names.begin(), names.end(), name) == names.end())
+    if (arg.size() < 2 || arg[0] != '-' || arg == "-") continue;
+    const bool isLong = arg.compare(0, 2, "--") == 0;
+    const std::string name = isLong ? arg.substr(0, arg.find('=')) : arg.substr(0, 2);
+    const auto it = known.find(name);
+    if (it == known.end()) {
+      if (!isLong) continue;  // a short flag of CLI11's own, or a negative number: CLI11 judges
       return {name, findpath::nearestWord(name, names)};
+    }
+    const bool inline_ = isLong ? arg.find('=') != std::string::npos : arg.size() > 2;
+    if (!inline_) k += std::max(0, it->second->get_items_expected_min());
   }
   return {};
 }
