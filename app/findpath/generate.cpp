@@ -30,8 +30,9 @@ constexpr double kBytesPerObject = 4096.0;
 
 // Under limits: the shipped sphere-swap-limited's gains and samples (docs/vehicle-limits.md:
 // the generator's gains 6, tuned for unbounded controls, ask more than a vehicle can brake, and
-// left 9,151 of 10,000 objects moving at 600 s), and a duration of 3 times the least time the
-// farthest trip takes at the limits (the shipped swap arrives at 1.9 times it).
+// left 9,151 of 10,000 objects moving at 600 s), and a duration of at least 3 times the least
+// time the farthest trip takes at the limits (the shipped swap arrives at 1.9 times it), in whole
+// tens of seconds, and never shorter than the kind's own duration.
 constexpr double kLimitedGain = 0.4;
 constexpr double kLimitedStep = 0.125;
 constexpr double kLimitedDurationFactor = 3.0;
@@ -54,13 +55,13 @@ void settleForLimits(Scenario& sc) {
     least = std::max(least, leastTripTime((o.target.center - o.position).norm(), speed, push));
   sc.alpha = sc.beta = kLimitedGain;
   sc.step = kLimitedStep;
-  // Whole tens of seconds, and never shorter than the unlimited swarms' 60 s.
+  // Whole tens of seconds, and never shorter than the kind's own duration (60 s, the lattice 40).
   sc.duration =
       std::max(sc.duration, 10.0 * std::ceil(kLimitedDurationFactor * least / 10.0 - 1e-9));
   sc.description += "; under limits: gains " + formatNumber(kLimitedGain) + ", samples every " +
                     formatNumber(kLimitedStep) + " s, " + formatNumber(sc.duration) +
-                    " s (3 times the least time of the farthest trip, " + formatNumber(least, 4) +
-                    " s)";
+                    " s (at least 3 times the least time of the farthest trip, " +
+                    formatNumber(least, 4) + " s)";
 }
 
 }  // namespace
@@ -191,11 +192,12 @@ Command addGenerate(CLI::App& app) {
                   "The rings' S (default 3.2: 637 objects on a sphere of radius 100, the closest "
                   "3.40 apart; RVO2-3D's example uses 2.5, where its objects start overlapping)")
       ->check(atLeast(0.0, true));
-  cmd->add_option("--max-speed", a.maxSpeed,
-                  "Every object's top speed, scene units/s (the scenario's max_speed; default: "
-                  "none). With it or --max-acceleration the gains are 0.4, the samples 0.125 s "
-                  "apart and the duration 3 times the farthest trip's least time at the limits "
-                  "(docs/vehicle-limits.md)")
+  cmd->add_option(
+         "--max-speed", a.maxSpeed,
+         "Every object's top speed, scene units/s (the scenario's max_speed; default: "
+         "none). With it or --max-acceleration the gains are 0.4, the samples 0.125 s "
+         "apart and the duration at least 3 times the farthest trip's least time at the limits "
+         "(docs/vehicle-limits.md)")
       ->check(atLeast(0.0, true));
   cmd->add_option("--max-acceleration", a.maxAcceleration,
                   "Every object's largest acceleration, scene units/s^2 (max_acceleration; "
