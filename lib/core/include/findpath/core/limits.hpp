@@ -96,7 +96,14 @@ inline LimitedControl limitControl(const Eigen::Vector3d& uNominal, const Eigen:
   out.u = uNominal;
   const double nominal = c * (r.array().square() * damping.array()).sum();  // D_i
   out.dissipation = nominal;
-  if (!(uNominal.squaredNorm() > a * a)) return out;
+  if (!(uNominal.squaredNorm() > a * a)) {
+    // Within the ball, but maybe within an ulp of its edge: kept inside as a projected one is.
+    if (std::isfinite(a) && uNominal.squaredNorm() > a * a * (1.0 - 0x1p-48)) {
+      holdLength(out.u, a);
+      out.dissipation = minusQ.dot(r) - c * r.dot(out.u);
+    }
+    return out;
+  }
   out.projected = true;
   const double speed = r.norm();
   const double length = uNominal.norm();
