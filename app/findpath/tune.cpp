@@ -516,7 +516,7 @@ std::vector<Evaluation> restartSearches(const Tuner& tuner, const Designed& desi
       } catch (const nlopt::roundoff_limited&) {
       }
     };
-    // Every restart runs to its end once started (a signal ends each at its next evaluation).
+    // Every restart runs to its end once started (a signal ends each at the evaluation under way).
     static const std::atomic<bool> never{false};
     runParallel(static_cast<size_t>(restarts), jobs, never,
                 [&](size_t r) { search(static_cast<int>(r)); });
