@@ -56,11 +56,9 @@ TEST_CASE("validate: several scenarios give a line each and a table", "[cli][val
 TEST_CASE("validate: the table's verdict is the run's, a stall's not collision-free",
           "[cli][validate]") {
   // A new user's report: head-on stalls (exit 3), and the table called it "collision-free".
-  const auto dir = freshDir("findpath_cli_many_stall");
-  const Result r =
-      run("validate assets/scenarios/head-on.json assets/scenarios/example1.json "
-          "--no-plots --trajectory none --out " +
-          dir.string());
+  const std::string both = "assets/scenarios/head-on.json assets/scenarios/example1.json";
+  const Result r = run("validate " + both + " --no-plots --trajectory none --out " +
+                       freshDir("findpath_cli_many_stall").string());
   CHECK(r.code == 3);
   CHECK_THAT(lineWith(r.out, "head-on    "),
              Catch::StartsWith("head-on         NOT ARRIVED     0 "));
