@@ -54,19 +54,49 @@ target_compile_options(findpath_flags INTERFACE -Wall -Wextra -Wpedantic
   # Identical bits for identical input: no contraction into FMA behind the source's back.
   -ffp-contract=off)
 
-# The Python module `findpath` (app/python): built by default where CMake finds Python 3 with
-# NumPy and pybind11 (Debian: python3-dev python3-numpy pybind11-dev). Never in a sanitized
-# build: the module would be loaded into an uninstrumented python3, where ASan's runtime is not
-# the first library and aborts the import, so there the module and its tests are left out.
+# The Python module `findpath` (app/python), with Python 3, its headers, NumPy and pybind11
+# (Debian: python3-dev python3-numpy pybind11-dev). AUTO builds it where they are found and says
+# why not elsewhere; only the user's ON or OFF is kept, so that the next configure looks again.
+# Never in a sanitized build: the module would be loaded into an uninstrumented python3, where
+# ASan's runtime is not the first library and aborts the import.
+set(_findpath_python_doc
+  "Build the Python module findpath (pybind11, NumPy): AUTO where it can be, ON (or fail), OFF")
+# The option used to be a BOOL that cached AUTO's OFF as if the user had chosen it: ask again.
+get_property(_findpath_python_old_doc CACHE FINDPATH_PYTHON PROPERTY HELPSTRING)
+if(_findpath_python_old_doc STREQUAL "Build the Python module findpath (pybind11, NumPy)")
+  set(FINDPATH_PYTHON AUTO CACHE STRING "${_findpath_python_doc}" FORCE)
+endif()
+set(FINDPATH_PYTHON AUTO CACHE STRING "${_findpath_python_doc}")
+set_property(CACHE FINDPATH_PYTHON PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${FINDPATH_PYTHON}" _findpath_python_asked)
+if(NOT _findpath_python_asked MATCHES "^(AUTO|ON|OFF|TRUE|FALSE|YES|NO|Y|N|1|0)$")
+  message(FATAL_ERROR "findpath: FINDPATH_PYTHON is \"${FINDPATH_PYTHON}\"; expected AUTO, ON or OFF")
+endif()
 set(_findpath_python_why "")
-if(NOT FINDPATH_BUILD_APP)
+if(NOT _findpath_python_asked STREQUAL "AUTO" AND NOT FINDPATH_PYTHON)
+  set(_findpath_python_why "FINDPATH_PYTHON is OFF")
+elseif(NOT FINDPATH_BUILD_APP)
   set(_findpath_python_why "FINDPATH_BUILD_APP is OFF")
 elseif(FINDPATH_SANITIZE)
   set(_findpath_python_why "a sanitized build (FINDPATH_SANITIZE=${FINDPATH_SANITIZE}) cannot be loaded into python3")
 else()
+  # FindPython takes the first python3 it meets, with or without NumPy (pyenv's and conda's
+  # come before Debian's): unless told which, take the first of these that has NumPy and headers.
+  if(NOT Python3_EXECUTABLE)
+    find_program(_findpath_python_first python3 NO_CACHE)
+    foreach(_candidate IN ITEMS ${_findpath_python_first} /usr/bin/python3)
+      execute_process(COMMAND ${_candidate} -c
+        "import os, sysconfig, numpy; assert os.path.isfile(os.path.join(sysconfig.get_paths()['include'], 'Python.h'))"
+        RESULT_VARIABLE _findpath_python_fails OUTPUT_QUIET ERROR_QUIET)
+      if(_findpath_python_fails EQUAL 0)
+        set(Python3_EXECUTABLE ${_candidate})
+        break()
+      endif()
+    endforeach()
+  endif()
   find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy QUIET)
   if(NOT Python3_FOUND)
-    set(_findpath_python_why "no Python 3 with its headers and NumPy found (Debian: python3-dev python3-numpy; another interpreter: -DPython3_EXECUTABLE=/usr/bin/python3)")
+    set(_findpath_python_why "no Python 3 with its headers and NumPy found (Debian: python3-dev python3-numpy; another interpreter: -DPython3_EXECUTABLE=...)")
   else()
     find_package(pybind11 2.6 CONFIG QUIET)
     if(NOT pybind11_FOUND)
@@ -75,24 +105,17 @@ else()
   endif()
 endif()
 if(_findpath_python_why STREQUAL "")
-  set(_findpath_python_default ON)
-else()
-  set(_findpath_python_default OFF)
-endif()
-option(FINDPATH_PYTHON "Build the Python module findpath (pybind11, NumPy)" ${_findpath_python_default})
-if(FINDPATH_PYTHON AND NOT _findpath_python_why STREQUAL "")
-  message(FATAL_ERROR "findpath: FINDPATH_PYTHON is ON, but ${_findpath_python_why}")
-endif()
-if(FINDPATH_PYTHON)
+  set(FINDPATH_PYTHON_MODULE ON)
   # The module is a shared object: every static library it links must be position-independent.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
   message(STATUS "findpath: Python module built (Python ${Python3_VERSION} at ${Python3_EXECUTABLE}, "
     "NumPy ${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION}): import findpath with "
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python; -DFINDPATH_PYTHON=OFF leaves it out")
-elseif(_findpath_python_why STREQUAL "")
-  message(STATUS "findpath: Python module not built: FINDPATH_PYTHON is OFF")
-else()
+elseif(_findpath_python_asked STREQUAL "AUTO" OR NOT FINDPATH_PYTHON)
+  set(FINDPATH_PYTHON_MODULE OFF)
   message(STATUS "findpath: Python module not built: ${_findpath_python_why}")
+else()
+  message(FATAL_ERROR "findpath: FINDPATH_PYTHON is ON, but ${_findpath_python_why}")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -122,7 +145,7 @@ if(FINDPATH_BUILD_APP)
   add_subdirectory(lib/platform)
   add_subdirectory(lib/media)
   add_subdirectory(app/findpath)
-  if(FINDPATH_PYTHON)
+  if(FINDPATH_PYTHON_MODULE)
     add_subdirectory(app/python)
   endif()
 endif()

@@ -74,7 +74,7 @@ findpath_test_suite(media_tests media
 # The Python module's tests (pytest, Debian's python3-pytest; app/python/tests), one CTest test a
 # file, labelled python. The top-level CMakeLists leaves the module, and so these, out of a
 # sanitized build (the module cannot be loaded into an uninstrumented python3).
-if(FINDPATH_PYTHON)
+if(FINDPATH_PYTHON_MODULE)
   set(_tests
     "test_api.py|scenarios load, edit and round-trip, every layout generates, help explains"
     "test_bits.py|simulate, validate and sweep give the CLI's bits, report.json and rows"
@@ -116,6 +116,12 @@ target_link_libraries(fuzz_replay_model PRIVATE findpath::io findpath_flags)
 add_test(NAME "fuzz: the model fuzzer's seeds and regression inputs replay clean"
   COMMAND fuzz_replay_model ${PROJECT_SOURCE_DIR}/assets/scenarios
     ${PROJECT_SOURCE_DIR}/tests/io/bad_scenarios ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions)
+
+# How a configure decides on the Python module, where the first python3 lacks NumPy.
+add_test(NAME "configure: the Python module is built with a python3 that has NumPy, and only the user's choice is cached"
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/configure/python_module ${PROJECT_SOURCE_DIR})
+set_tests_properties("configure: the Python module is built with a python3 that has NumPy, and only the user's choice is cached"
+  PROPERTIES LABELS configure SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The plug-in installed and used from another CMake project (the README's example), and refused
 # by a program of another build; then the same from a plug-in-only build (Eigen and Bullet alone),
