@@ -124,9 +124,11 @@ find_package(Threads REQUIRED)
 include(cmake/FindBulletDouble.cmake)
 
 # A library of the plug-in, installed for find_package(findpath) as findpath::NAME: its headers
-# (the caller's include/) and the target in findpathTargets.
+# (the caller's include/) and the target in findpathTargets. Public C++20: the headers need it
+# (a defaulted operator==, among others), whatever standard the consumer's compiler defaults to.
 function(findpath_plugin_library target name)
   add_library(findpath::${name} ALIAS ${target})
+  target_compile_features(${target} PUBLIC cxx_std_20)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})

@@ -2,8 +2,8 @@
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=<where findpath was installed>
 cmake_minimum_required(VERSION 3.25)
 project(steered_world LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
 find_package(findpath CONFIG REQUIRED)
+# No C++ standard of its own: findpath::physics brings the C++20 its headers need.
 add_executable(steered_world main.cpp)
 target_link_libraries(steered_world PRIVATE findpath::physics)
 # The same program's kind compiled for another processor level: the plug-in must refuse it.
