@@ -78,21 +78,36 @@ std::string vehicleLine(const Model& m, const Report& rep) {
   const ObjectResult* fastest = nullptr;
   const ObjectResult* hardest = nullptr;
   // The path ratio of the objects that arrived: one still on its way has covered less than the
-  // straight line, and its ratio below 1 says nothing of the path it takes.
+  // straight line, and its ratio below 1 says nothing of the path it takes. One that started at
+  // its target centre has no ratio (the straight line is 0 long).
   double ratio = 0.0;
-  size_t arrived = 0;
+  size_t arrived = 0, counted = 0;
   for (const ObjectResult& o : rep.objects) {
     if (!fastest || o.maxSpeed > fastest->maxSpeed) fastest = &o;
     if (!hardest || o.maxControl > hardest->maxControl) hardest = &o;
-    if (o.arrived) ratio += o.pathRatio, ++arrived;
+    if (!o.arrived) continue;
+    ++arrived;
+    if (o.pathRatio) ratio += *o.pathRatio, ++counted;
   }
-  std::string paths = arrived == 0
-                          ? "no path to compare with the straight line (no object arrived)"
-                          : "paths " + formatNumber(ratio / static_cast<double>(arrived), 3) +
-                                " times the straight line on average" +
-                                (arrived < rep.objects.size()
-                                     ? " (of the " + std::to_string(arrived) + " that arrived)"
-                                     : "");
+  std::string paths;
+  if (counted == 0) {
+    paths = std::string("no path to compare with the straight line (") +
+            (arrived == 0 ? "no object arrived"
+                          : "every object that arrived started at its target centre") +
+            ")";
+  } else {
+    paths = "paths " + formatNumber(ratio / static_cast<double>(counted), 3) +
+            " times the straight line on average";
+    if (counted < rep.objects.size()) {
+      const size_t home = arrived - counted;
+      paths += " (of the " + std::to_string(arrived) + " that arrived" +
+               (home == 0 ? std::string()
+                          : ", leaving out " + std::to_string(home) +
+                                (home == 1 ? " that started at its target centre"
+                                           : " that started at their target centres")) +
+               ")";
+    }
+  }
   std::string line = "vehicles: top speed " + formatNumber(fastest->maxSpeed, 4) + " (" +
                      fastest->name + "), largest |u| " + formatNumber(hardest->maxControl, 4) +
                      " (" + hardest->name + "), " + paths;

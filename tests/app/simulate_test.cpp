@@ -343,3 +343,45 @@ TEST_CASE("simulate refuses, before it runs, a folder where its report.json woul
         0);
   CHECK(readText(dir / "plots") == "mine\n");
 }
+
+namespace {
+
+// `sc` written as dir/NAME.json and simulated into dir/NAME.
+Result simulateAs(const std::filesystem::path& dir, const std::string& name,
+                  const nlohmann::json& sc) {
+  writeText(dir / (name + ".json"), sc.dump());
+  return run("simulate " + (dir / (name + ".json")).string() + " --no-plots --out " +
+             (dir / name).string());
+}
+
+}  // namespace
+
+TEST_CASE("simulate: an object that starts at its target centre has no path ratio",
+          "[cli][arrival]") {
+  const auto dir = madeDir("findpath_cli_home");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  auto startHome = [&](int i) {
+    sc["objects"][i]["position"] = sc["objects"][i]["target"]["center"];
+    sc["objects"][i]["velocity"] = {0, 0, 0};
+  };
+  // A1 at home: its straight line is 0 long, so no ratio, and the average is of A2 and A3.
+  startHome(0);
+  const Result one = simulateAs(dir, "one", sc);
+  REQUIRE(one.code == 0);
+  CHECK_THAT(lineWith(one.out, "vehicles:"),
+             Catch::Matches(".*, paths 1\\.[0-9]+ times the straight line on average \\(of the 3 "
+                            "that arrived, leaving out 1 that started at its target centre\\);.*"));
+  const auto report = nlohmann::json::parse(readText(dir / "one" / "report.json"));
+  CHECK(report["objects"][0]["path_ratio"].is_null());
+  CHECK(report["objects"][0]["path_length"].get<double>() > 0.0);
+  for (int i : {1, 2}) CHECK(report["objects"][i]["path_ratio"].get<double>() >= 1.0);
+  // Every object at home: no average at all, rather than 0.
+  startHome(1), startHome(2);
+  const Result all = simulateAs(dir, "all", sc);
+  REQUIRE(all.code == 0);
+  CHECK_THAT(lineWith(all.out, "vehicles:"),
+             Catch::Contains("no path to compare with the straight line (every object that "
+                             "arrived started at its target centre)"));
+  for (const auto& o : nlohmann::json::parse(readText(dir / "all" / "report.json"))["objects"])
+    CHECK(o["path_ratio"].is_null());
+}

@@ -94,6 +94,27 @@ TEST_CASE("Arrival is the start of the last stay inside the target", "[metrics]"
   CHECK_FALSE(left.objects[0].arrived);
 }
 
+TEST_CASE("An object that starts at its target centre has no path ratio", "[metrics]") {
+  // A1 starts at its target's centre and is pushed 1 away and back; A2 goes straight home.
+  Scenario sc = twoObjects();
+  sc.objects[0].position = sc.objects[0].target.center;
+  const Model m(sc);
+  const Eigen::Vector3d a2(10, -1.5, 0), home2(-10, 50, 0);
+  Trajectory tr;
+  const double away[] = {0.0, 1.0, 0.0};
+  for (int s = 0; s < 3; ++s) {
+    const Eigen::Vector3d p2 = a2 + (home2 - a2) * (s / 2.0);
+    Points x(2, 3);
+    x << 10, 50 + away[s], 0, p2(0), p2(1), p2(2);
+    tr.append(0.5 * s, x, Points::Zero(2, 3), Points::Zero(2, 3));
+  }
+  const Report rep = analyse(m, tr);
+  CHECK(rep.objects[0].pathLength == Approx(2.0));
+  CHECK_FALSE(rep.objects[0].pathRatio.has_value());
+  REQUIRE(rep.objects[1].pathRatio.has_value());
+  CHECK(*rep.objects[1].pathRatio == Approx(1.0));
+}
+
 TEST_CASE("Time to target is the first sample with the centre inside the target", "[metrics]") {
   const Model m(twoObjects());
   Trajectory tr;

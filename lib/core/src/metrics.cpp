@@ -704,7 +704,7 @@ struct RunMonitor::Impl {
     for (int i = 0; i < n; ++i) {
       ObjectResult& o = rep.objects[i];
       const double straight = (m.targetCenter().row(i) - m.initialState().position.row(i)).norm();
-      o.pathRatio = straight > 0.0 ? o.pathLength / straight : 0.0;
+      if (straight > 0.0) o.pathRatio = o.pathLength / straight;
       if (o.timeToTarget) {
         makespan = std::max(makespan, *o.timeToTarget);
         flowtime += *o.timeToTarget;

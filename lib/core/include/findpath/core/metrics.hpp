@@ -51,10 +51,12 @@ struct ObjectResult {
   bool arrived = false;              // inside T_i at the end
   std::optional<Stall> stalled;      // at rest outside T_i at the end
   double pathLength = 0.0;           // length of the path over every step, scene units
-  double pathRatio = 0.0;            // pathLength over the straight distance to the target
-  double maxSpeed = 0.0;             // largest |r_i| at any step, units per second
-  double maxControl = 0.0;           // largest |u_i| at any step, units per second squared
-  double minClearance = 0.0;         // its own closest approach, surface to surface
+  // pathLength over the straight distance from the start to the target centre; none for an
+  // object that starts there (that line is 0 long).
+  std::optional<double> pathRatio;
+  double maxSpeed = 0.0;      // largest |r_i| at any step, units per second
+  double maxControl = 0.0;    // largest |u_i| at any step, units per second squared
+  double minClearance = 0.0;  // its own closest approach, surface to surface
 };
 
 // What a run asked of the vehicles' limits (limits.hpp), over every step.
