@@ -384,6 +384,14 @@ class RangeCheck {
                       "a number within [1e-50, 1e50], got " + shortestNumber(v) + why());
     }
   }
+  // A limit: a quantity, or 0 for none, which a file says by leaving the key out (it refuses 0).
+  void limit(double v, const std::string& field) const {
+    if (v == 0.0) return;
+    if (!(v >= kSmallestNumber && v <= kLargestNumber)) {
+      fail(field, "expected a number within [1e-50, 1e50] (or none, for no limit), got " +
+                      shortestNumber(v) + why());
+    }
+  }
   // A length: a quantity that the scene's coordinates also resolve.
   void length(double v, const std::string& field) const {
     quantity(v, field);
@@ -468,13 +476,13 @@ void checkScenarioRanges(const Scenario& sc, const std::string& file) {
   });
   if (sc.interactionRange != 0.0) check.length(sc.interactionRange, "interaction_range");
   check.quantity(sc.gyroscopic, "gyroscopic", true);
-  // Limits: 0 is none; a top speed squared and to the fourth power (the velocity barrier's
-  // eta) stay finite within the quantities' range.
-  check.quantity(sc.maxSpeed, "max_speed", true);
-  check.quantity(sc.maxAcceleration, "max_acceleration", true);
+  // A top speed squared and to the fourth power (the velocity barrier's eta) stay finite
+  // within the quantities' range.
+  check.limit(sc.maxSpeed, "max_speed");
+  check.limit(sc.maxAcceleration, "max_acceleration");
   eachIn(sc.objects, "objects", [&](const ObjectSpec& o, const std::string& f) {
-    check.quantity(o.maxSpeed, f + ".max_speed", true);
-    check.quantity(o.maxAcceleration, f + ".max_acceleration", true);
+    check.limit(o.maxSpeed, f + ".max_speed");
+    check.limit(o.maxAcceleration, f + ".max_acceleration");
   });
 }
 
