@@ -127,14 +127,15 @@ std::string vehicleLine(const Model& m, const Report& rep) {
   line += "\n  limits: " + speed + (speed.empty() || push.empty() ? "" : ", ") + push + ": " +
           (ls.held ? "held" : "BROKEN");
   if (ls.acceleration.limit > 0.0) {
-    line += "; the acceleration limit acted in " + std::to_string(ls.projected) + " object-steps";
+    line +=
+        "; the acceleration limit acted in " + countOf(ls.projected, "object-step", "object-steps");
   }
   if (ls.saturatedSteps > 0) {
     line += "; saturated (no control within the limit kept the object's share of dL/dt) in " +
-            std::to_string(ls.saturatedSteps) + " steps, " +
-            std::to_string(ls.saturatedObjectCount) +
-            " objects, t = " + formatNumber(ls.firstSaturated) + " to " +
-            formatNumber(ls.lastSaturated) + " s: L " +
+            countOf(ls.saturatedSteps, "step", "steps") + ", " +
+            countOf(ls.saturatedObjectCount, "object", "objects") +
+            ", t = " + formatNumber(ls.firstSaturated) + " to " + formatNumber(ls.lastSaturated) +
+            " s: L " +
             (ls.roseWhileSaturated ? "ROSE by up to " + formatNumber(ls.maxRiseWhileSaturated, 3)
                                    : std::string("did not rise"));
   }
@@ -180,9 +181,12 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
     if (arrival.empty()) {
       double last = 0.0;
       for (const ObjectResult& o : rep.objects) last = std::max(last, o.timeToTarget.value_or(0));
-      v.line = none + ", and all " + std::to_string(m.objectCount()) + " object" +
-               (m.objectCount() > 1 ? "s" : "") +
-               " arrived (the last at t = " + formatNumber(last) + " s)";
+      const int n = m.objectCount();
+      v.line = none + ", and " +
+               (n == 1   ? std::string("the object arrived (at t = ")
+                : n == 2 ? std::string("both objects arrived (the last at t = ")
+                         : "all " + std::to_string(n) + " objects arrived (the last at t = ") +
+               formatNumber(last) + " s)";
     } else {
       v.line = arrival + "; " + none;
       v.code = kExitNotArrived;
@@ -209,8 +213,8 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
     if (ls.roseWhileSaturated) {
       v.line += "; WARNING: L rose by up to " + formatNumber(ls.maxRiseWhileSaturated, 3) +
                 " where no control within the limits could keep it falling (saturated, " +
-                std::to_string(ls.saturatedObjectCount) +
-                " objects from t = " + formatNumber(ls.firstSaturated) +
+                countOf(ls.saturatedObjectCount, "object", "objects") +
+                " from t = " + formatNumber(ls.firstSaturated) +
                 " s): the certificate does not hold there";
       if (v.tone == Tone::Good) v.tone = Tone::Warning;
     }

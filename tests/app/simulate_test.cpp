@@ -1,5 +1,6 @@
 // findpath simulate, black box: files, summary, failures.
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "cli_support.hpp"
 
@@ -384,4 +385,18 @@ TEST_CASE("simulate: an object that starts at its target centre has no path rati
                              "arrived started at its target centre)"));
   for (const auto& o : nlohmann::json::parse(readText(dir / "all" / "report.json"))["objects"])
     CHECK(o["path_ratio"].is_null());
+}
+
+TEST_CASE("simulate: the verdict counts one object as one, and two as both", "[cli][arrival]") {
+  const auto dir = madeDir("findpath_cli_counts");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["objects"].erase(2);
+  const Result two = simulateAs(dir, "two", sc);
+  REQUIRE(two.code == 0);
+  CHECK_THAT(two.out,
+             Catch::Contains("no overlap in 40 s, and both objects arrived (the last at "));
+  sc["objects"].erase(1);
+  const Result one = simulateAs(dir, "one", sc);
+  REQUIRE(one.code == 0);
+  CHECK_THAT(one.out, Catch::Contains("no overlap in 40 s, and the object arrived (at t = "));
 }

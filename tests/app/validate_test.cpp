@@ -130,7 +130,8 @@ TEST_CASE("validate: gyroscopic steering steers the Bullet run too: the head-on 
       run("validate " + (dir / "turned.json").string() + " --out " + (dir / "out").string());
   INFO(r.out << r.err);
   REQUIRE(r.code == 0);
-  CHECK_THAT(r.out, Catch::StartsWith("collision-free: no contact in 40 s, and all 2 objects"));
+  CHECK_THAT(r.out,
+             Catch::StartsWith("collision-free: no contact in 40 s, and both objects arrived"));
   const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
   CHECK(report["gyroscopic"] == 1.0);
   CHECK(report["all_arrived"] == true);

@@ -11,15 +11,6 @@
 
 namespace findpath {
 
-namespace {
-
-// "1 object", "800 objects".
-std::string objectCount(int n) {
-  return std::to_string(n) + (n == 1 ? " object" : " objects");
-}
-
-}  // namespace
-
 Scenario latticeScenario(int n, int obstacles, std::uint64_t seed, double spacing) {
   std::mt19937_64 rng(seed);
   // The top 53 bits as a double in [0, 1): the same on every standard library.
@@ -35,7 +26,7 @@ Scenario latticeScenario(int n, int obstacles, std::uint64_t seed, double spacin
   Scenario sc;
   sc.name = "lattice" + std::to_string(n);
   sc.description =
-      "generated: " + objectCount(n) + " on a cubic lattice of spacing " +
+      "generated: " + countOf(n, "object", "objects") + " on a cubic lattice of spacing " +
       formatNumber(spacing, 6) +
       ", each sent to a target on a second lattice offset by half a spacing" +
       (obstacles > 0 ? ", and " + std::to_string(obstacles) +
@@ -108,8 +99,8 @@ Scenario oppositeSwap(const SwarmSpec& spec, const std::string& kind, const std:
   const int n = spec.count;
   const double radius = spec.size > 0.0 ? spec.size : swarmSize(kind, n, spec.objectRadius);
   Scenario sc = swarmBase(name + "-" + std::to_string(n), spec);
-  sc.description = "generated: " + objectCount(n) + " on " + shape + " of radius " +
-                   formatNumber(radius, 6) + ", each sent to the point opposite";
+  sc.description = "generated: " + countOf(n, "object", "objects") + " on " + shape +
+                   " of radius " + formatNumber(radius, 6) + ", each sent to the point opposite";
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = onUnit(i);
     sc.objects.push_back(swarmObject(i, radius * p, -radius * p, spec.objectRadius));
@@ -152,9 +143,9 @@ Scenario randomSwarm(const SwarmSpec& spec) {
   const int n = spec.count;
   const double half = spec.size > 0.0 ? spec.size : swarmSize("random", n, spec.objectRadius);
   Scenario sc = swarmBase("random-" + std::to_string(n), spec);
-  sc.description = "generated: " + objectCount(n) + " at random points of a box of half side " +
-                   formatNumber(half, 6) + " (seed " + std::to_string(spec.seed) +
-                   "), each to another's start";
+  sc.description = "generated: " + countOf(n, "object", "objects") +
+                   " at random points of a box of half side " + formatNumber(half, 6) + " (seed " +
+                   std::to_string(spec.seed) + "), each to another's start";
   std::mt19937_64 rng(spec.seed);
   auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   // Starts on a jittered lattice, so that none overlap; targets a random permutation of it.

@@ -12,6 +12,9 @@ std::string formatNumber(double v, int significant = 4);
 // The shortest text that reads back to the same double ("0.1", "6.0554123"): for files.
 std::string shortestNumber(double v);
 
+// "1 object", "2 objects": n and the word for that many.
+std::string countOf(long long n, const std::string& one, const std::string& many);
+
 // "1.5 GiB", "730 MiB", "4 KiB", "12 bytes".
 std::string formatBytes(double bytes);
 
