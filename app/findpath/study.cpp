@@ -434,6 +434,10 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   eo.judge = true;  // collision_free is always Bullet's
   eo.clearanceQueries = false;
   eo.loop.stop = stop;
+  // Times as report.json gives them: on the step grid as the grid reads.
+  auto time = [&](std::optional<double> t) {
+    return t ? std::optional(onStepGrid(*t, model.step())) : std::nullopt;
+  };
   const RunResult run = runEngines(model, eo, nullptr);
   if (run.interrupted) throw RunInterrupted();
   const Report& rep = run.report;
@@ -442,9 +446,9 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   r.maxTimeToTarget = 0.0;
   const bool each = perObject(grid.base());
   for (const ObjectResult& o : rep.objects) {
-    if (each) r.timeToTarget.push_back(o.timeToTarget);
+    if (each) r.timeToTarget.push_back(time(o.timeToTarget));
     if (!o.timeToTarget) r.maxTimeToTarget.reset();
-    if (r.maxTimeToTarget) r.maxTimeToTarget = std::max(*r.maxTimeToTarget, *o.timeToTarget);
+    if (r.maxTimeToTarget) r.maxTimeToTarget = std::max(*r.maxTimeToTarget, *time(o.timeToTarget));
     r.pathLength += o.pathLength;
     r.maxControl = std::max(r.maxControl, o.maxControl);
     r.maxSpeed = std::max(r.maxSpeed, o.maxSpeed);
@@ -457,8 +461,8 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   r.monotone = rep.liapunov.monotone;
   r.completed = run.failure.empty() && run.validation->failure.empty();
   r.allArrived = rep.allArrived;
-  r.makespan = rep.makespan;
-  r.flowtime = rep.flowtime;
+  r.makespan = time(rep.makespan);
+  r.flowtime = time(rep.flowtime);
   return r;
 }
 

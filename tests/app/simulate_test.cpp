@@ -1,5 +1,6 @@
 // findpath simulate, black box: files, summary, failures.
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "cli_support.hpp"
@@ -399,4 +400,24 @@ TEST_CASE("simulate: the verdict counts one object as one, and two as both", "[c
   const Result one = simulateAs(dir, "one", sc);
   REQUIRE(one.code == 0);
   CHECK_THAT(one.out, Catch::Contains("no overlap in 40 s, and the object arrived (at t = "));
+}
+
+TEST_CASE("simulate: report.json gives times on the step grid as the grid reads", "[cli]") {
+  // A1 arrives at step 2024 of 0.01 s, which as a double product is 20.240000000000002.
+  const auto dir = freshDir("findpath_cli_grid_times");
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --no-plots --out " + dir.string()).code ==
+          0);
+  const std::string text = readText(dir / "report.json");
+  CHECK_THAT(text, Catch::Contains("\"time_to_target\": 20.24,"));
+  CHECK_THAT(text, Catch::Contains("\"makespan\": 20.24,"));
+  CHECK_THAT(text, Catch::Contains("\"flowtime\": 59.77,"));
+  // No time in it has the tail of a rounding error.
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (!Catch::Matches(" *\"(t|time_to_target|makespan|flowtime|reached)\": .*").match(line))
+      continue;
+    INFO(line);
+    CHECK(line.find("0000000") == std::string::npos);
+    CHECK(line.find("9999999") == std::string::npos);
+  }
 }

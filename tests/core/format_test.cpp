@@ -5,6 +5,19 @@
 
 using namespace findpath;
 
+TEST_CASE("A time on the step grid reads as the grid's decimal", "[format]") {
+  CHECK(164 * 0.01 != 1.64);
+  CHECK(onStepGrid(164 * 0.01, 0.01) == 1.64);
+  CHECK(shortestNumber(onStepGrid(2024 * 0.01, 0.01)) == "20.24");
+  CHECK(onStepGrid(3 * 2.5e-6, 2.5e-6) == 7.5e-6);
+  CHECK(onStepGrid(0.0, 0.01) == 0.0);
+  // A sum of grid times (a flowtime) is on the grid too.
+  CHECK(onStepGrid(0.1 + 0.2, 0.1) == 0.3);
+  // Off the grid (a shortened last step, a Bullet substep): as it is.
+  CHECK(onStepGrid(40.0 + 0.01 / 8, 0.01) == 40.0 + 0.01 / 8);
+  CHECK(onStepGrid(40.0, 0.3) == 40.0);
+}
+
 TEST_CASE("A count says one thing in the singular", "[format]") {
   CHECK(countOf(1, "object", "objects") == "1 object");
   CHECK(countOf(0, "object", "objects") == "0 objects");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 
 namespace findpath {
@@ -15,6 +16,40 @@ std::string formatNumber(double v, int significant) {
 std::string shortestNumber(double v) {
   char buf[32];
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+double onStepGrid(double t, double step) {
+  if (!(step > 0.0) || !std::isfinite(t) || t < 0.0) return t;
+  const double steps = std::round(t / step);
+  if (!(std::abs(t / step - steps) <= 1e-6) || steps > 1e15) return t;
+  // The step as digits times a power of ten ("2.5e-06": 25 and -7), the digits times k.
+  const std::string text = shortestNumber(step);
+  const size_t e = text.find('e');
+  std::string digits;
+  int exponent = e == std::string::npos ? 0 : std::stoi(text.substr(e + 1));
+  bool fraction = false;
+  for (size_t i = 0; i < std::min(e, text.size()); ++i) {
+    if (text[i] == '.') {
+      fraction = true;
+    } else {
+      digits += text[i];
+      exponent -= fraction;
+    }
+  }
+  auto k = static_cast<unsigned long long>(steps);
+  std::string product;
+  unsigned long long carry = 0;
+  for (size_t i = digits.size(); i-- > 0;) {
+    carry += static_cast<unsigned long long>(digits[i] - '0') * k;
+    product.insert(product.begin(), static_cast<char>('0' + carry % 10));
+    carry /= 10;
+  }
+  for (; carry > 0; carry /= 10)
+    product.insert(product.begin(), static_cast<char>('0' + carry % 10));
+  product += "e" + std::to_string(exponent);
+  double v = t;
+  std::from_chars(product.data(), product.data() + product.size(), v);
+  return v;
 }
 
 std::string countOf(long long n, const std::string& one, const std::string& many) {

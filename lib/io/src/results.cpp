@@ -1,5 +1,6 @@
 #include "findpath/io/results.hpp"
 
+#include "findpath/core/format.hpp"
 #include "findpath/io/csv.hpp"
 
 #include <charconv>
@@ -19,9 +20,9 @@ void appendNumber(std::string& out, double v) {
   out.append(buf, res.ptr);
 }
 
-json clearanceJson(const Clearance& c) {
+json clearanceJson(const Clearance& c, double step) {
   if (!c.known()) return nullptr;
-  return {{"value", c.value}, {"a", c.a}, {"b", c.b}, {"t", c.t}};
+  return {{"value", c.value}, {"a", c.a}, {"b", c.b}, {"t", onStepGrid(c.t, step)}};
 }
 
 json vec3(const Eigen::Vector3d& v) {
@@ -63,10 +64,10 @@ json sharedLimit(const Eigen::VectorXd& limit) {
   return limit.minCoeff() == limit.maxCoeff() ? json(limit(0)) : json("per object");
 }
 
-json worstJson(const LimitsSummary::Worst& w) {
+json worstJson(const LimitsSummary::Worst& w, double step) {
   if (w.object.empty()) return nullptr;
   return {{"object", w.object},
-          {"t", w.t},
+          {"t", onStepGrid(w.t, step)},
           {"value", w.value},
           {"limit", w.limit},
           {"ratio", w.ratio()}};
@@ -80,8 +81,8 @@ json limitsJson(const Model& m, const LimitsSummary& ls) {
   if (ls.saturatedSteps > 0) {
     saturated = {{"steps", ls.saturatedSteps},
                  {"object_steps", ls.saturatedObjectSteps},
-                 {"first", ls.firstSaturated},
-                 {"last", ls.lastSaturated},
+                 {"first", onStepGrid(ls.firstSaturated, m.step())},
+                 {"last", onStepGrid(ls.lastSaturated, m.step())},
                  {"objects", ls.saturatedObjects},
                  {"object_count", ls.saturatedObjectCount},
                  {"liapunov_rose", ls.roseWhileSaturated},
@@ -90,8 +91,8 @@ json limitsJson(const Model& m, const LimitsSummary& ls) {
   return {{"max_speed", sharedLimit(m.maxSpeed())},
           {"max_acceleration", sharedLimit(m.maxAcceleration())},
           {"held", ls.held},
-          {"worst_speed", worstJson(ls.speed)},
-          {"worst_acceleration", worstJson(ls.acceleration)},
+          {"worst_speed", worstJson(ls.speed, m.step())},
+          {"worst_acceleration", worstJson(ls.acceleration, m.step())},
           {"acceleration_limited_steps", ls.projected},
           {"saturated", saturated}};
 }
@@ -100,13 +101,17 @@ json limitsJson(const Model& m, const LimitsSummary& ls) {
 
 std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
                        const Validation* val) {
+  // Times of the samples, which are on the step grid, as the grid reads.
+  auto time = [&](std::optional<double> t) {
+    return t ? json(onStepGrid(*t, m.step())) : json(nullptr);
+  };
   json objects = json::array();
   auto limitOf = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   for (size_t i = 0; i < rep.objects.size(); ++i) {
     const ObjectResult& o = rep.objects[i];
     json stalled = nullptr;
     if (o.stalled) {
-      stalled = {{"t", o.stalled->since},
+      stalled = {{"t", time(o.stalled->since)},
                  {"position", vec3(o.stalled->position)},
                  {"distance_to_target", o.stalled->distanceToTarget},
                  {"critical_point", o.stalled->saddle ? "saddle" : "local minimum"}};
@@ -117,7 +122,7 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
          {"stalled", stalled},
          {"final_position", vec3(o.finalPosition)},
          {"final_distance_to_target", o.finalDistanceToTarget},
-         {"time_to_target", o.timeToTarget ? json(*o.timeToTarget) : json(nullptr)},
+         {"time_to_target", time(o.timeToTarget)},
          {"path_length", o.pathLength},
          {"path_ratio", o.pathRatio ? json(*o.pathRatio) : json(nullptr)},
          {"max_speed", o.maxSpeed},
@@ -150,15 +155,15 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
         {"smallest_step", info.integration.smallestStep},
         {"controller_evaluations", info.integration.evaluations}}},
       {"steps", rep.steps},
-      {"reached", info.end},
+      {"reached", time(info.end)},
       {"trajectory", info.trajectory.empty() ? json(nullptr) : json(info.trajectory)},
       {"samples", info.samples},
       {"completed", info.failure.empty() && !info.interrupted},
       {"interrupted", info.interrupted},
       {"failure", info.failure.empty() ? json(nullptr) : json(info.failure)},
       {"all_arrived", rep.allArrived},
-      {"makespan", rep.makespan ? json(*rep.makespan) : json(nullptr)},
-      {"flowtime", rep.flowtime ? json(*rep.flowtime) : json(nullptr)},
+      {"makespan", time(rep.makespan)},
+      {"flowtime", time(rep.flowtime)},
       {"limits", limitsJson(m, rep.limits)},
       {"stall_tolerance",
        {{"speed", rep.stallTolerance.speed},
@@ -166,15 +171,15 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
         {"time", rep.stallTolerance.time}}},
       {"objects", objects},
       {"min_clearance",
-       {{"point", clearanceJson(rep.pointClearance)},
-        {"solid", clearanceJson(rep.solidClearance)},
+       {{"point", clearanceJson(rep.pointClearance, m.step())},
+        {"solid", clearanceJson(rep.solidClearance, m.step())},
         {"reach", rep.clearanceReach > 0.0 ? json(rep.clearanceReach) : json(nullptr)}}},
       {"liapunov",
        {{"initial", l.initial},
         {"final", l.final},
         {"monotone", l.monotone},
         {"max_increase", l.maxIncrease},
-        {"max_increase_at", l.monotone ? json(nullptr) : json(l.maxIncreaseAt)},
+        {"max_increase_at", l.monotone ? json(nullptr) : time(l.maxIncreaseAt)},
         {"certificate_residual", l.certificateResidual},
         {"suggested_step", l.suggestedStep > 0.0 ? json(l.suggestedStep) : json(nullptr)}}},
   };
@@ -183,15 +188,15 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
     for (const ContactEvent& c : val->contacts) {
       contacts.push_back({{"a", c.a},
                           {"b", c.b},
-                          {"t_start", c.tStart},
-                          {"t_end", c.tEnd},
+                          {"t_start", time(c.tStart)},
+                          {"t_end", time(c.tEnd)},
                           {"max_depth", c.maxDepth},
                           {"where", {c.where(0), c.where(1), c.where(2)}}});
     }
     const StepBound& b = val->bound;
     doc["contacts"] = contacts;
     doc["collision_free"] = val->collisionFree();
-    doc["bullet_min_clearance"] = clearanceJson(val->bulletMinClearance);
+    doc["bullet_min_clearance"] = clearanceJson(val->bulletMinClearance, m.step());
     doc["deviation_from_rk4"] = val->deviationFromRk4;
     doc["step_bound"] = {{"physics_step", b.physicsStep},
                          {"substeps_per_sample", b.substepsPerSample},

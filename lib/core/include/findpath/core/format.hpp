@@ -12,6 +12,11 @@ std::string formatNumber(double v, int significant = 4);
 // The shortest text that reads back to the same double ("0.1", "6.0554123"): for files.
 std::string shortestNumber(double v);
 
+// t as the step grid reads where t is k steps (within a millionth of a step): the decimal
+// product of k and the step's shortest text, 164 * 0.01 = 1.64, where the double product is
+// 1.6400000000000001. Any other t as it is.
+double onStepGrid(double t, double step);
+
 // "1 object", "2 objects": n and the word for that many.
 std::string countOf(long long n, const std::string& one, const std::string& many);
 
