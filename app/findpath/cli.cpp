@@ -31,17 +31,24 @@ extern "C" void onStopSignal(int) {
 CLI::Validator bounded(const std::string& want, std::function<bool(double)> ok) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !ok(v)) {
-          return "expected a number " + want + ", got " + text;
-        }
+        const std::optional<double> v = decimalNumber(text);
+        if (!v || !ok(*v)) return "expected a number " + want + ", got " + text;
         return {};
       },
       "NUMBER " + want);
 }
 
 }  // namespace
+
+std::optional<double> decimalNumber(const std::string& text) {
+  // from_chars reads decimal alone, and no '+'.
+  const char* begin = text.data() + (text.size() > 1 && text[0] == '+' && text[1] != '-');
+  const char* end = text.data() + text.size();
+  double v = 0.0;
+  const auto res = std::from_chars(begin, end, v, std::chars_format::general);
+  if (begin == end || res.ec != std::errc() || res.ptr != end || !std::isfinite(v)) return {};
+  return v;
+}
 
 CLI::Validator atLeast(double lo, bool strict) {
   return bounded(std::string(strict ? "> " : ">= ") + formatNumber(lo, 6),

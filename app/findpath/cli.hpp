@@ -7,6 +7,7 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ void addRunOptions(CLI::App* command, RunOptions& options,
 // --trajectory csv|npy|none|auto, where a command writes the run's samples.
 void addTrajectoryOption(CLI::App* command, std::string& format);
 
+// A whole argument read as a finite decimal number ("16", "+2.5", "-1e-3"), none otherwise: no
+// hexadecimal ("0x10", which strtod takes as 16), spaces, infinity or NaN. Every number option.
+std::optional<double> decimalNumber(const std::string& text);
 // Number options as findpath says everything else: what was expected and what came. NaN and
 // infinity are outside every bound (CLI11's Range lets NaN through).
 CLI::Validator atLeast(double lo, bool strict = false);

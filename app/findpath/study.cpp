@@ -1,7 +1,6 @@
 #include "study.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -278,16 +277,14 @@ SweepVariable parseVary(const std::string& text, const Scenario& sc) {
   SweepVariable v{text.substr(0, eq), {}};
   const auto [lo, strict] = parameterDomain(v.name, sc, option);
   auto value = [&](const std::string& item, const std::string& whole) {
-    double x = 0;
-    const auto res = std::from_chars(item.data(), item.data() + item.size(), x);
-    if (item.empty() || res.ec != std::errc() || res.ptr != item.data() + item.size() ||
-        !std::isfinite(x)) {
+    const std::optional<double> x = decimalNumber(item);
+    if (!x) {
       throw UsageError(option,
                        "expected numbers separated by commas, or a range START..STOP[..STEP], "
                        "got \"" +
                            whole + "\"");
     }
-    return x;
+    return *x;
   };
   std::stringstream list(text.substr(eq + 1));
   std::string item;
@@ -434,13 +431,13 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   eo.judge = true;  // collision_free is always Bullet's
   eo.clearanceQueries = false;
   eo.loop.stop = stop;
+  const RunResult run = runEngines(model, eo, nullptr);
+  if (run.interrupted) throw RunInterrupted();
+  const Report& rep = run.report;
   // Times as report.json gives them: on the step grid as the grid reads.
   auto time = [&](std::optional<double> t) {
     return t ? std::optional(onStepGrid(*t, model.step())) : std::nullopt;
   };
-  const RunResult run = runEngines(model, eo, nullptr);
-  if (run.interrupted) throw RunInterrupted();
-  const Report& rep = run.report;
   StudyRow r;
   r.values = grid.values(k);
   r.maxTimeToTarget = 0.0;

@@ -78,16 +78,9 @@ struct Evaluation {
 
 // A whole text read as a finite number, or a UsageError naming `option` and `where`.
 double finiteNumber(const std::string& s, const std::string& option, const std::string& where) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (s.empty() || used != s.size() || !std::isfinite(v))
-    throw UsageError(option, "expected a finite number " + where + ", got \"" + s + "\"");
-  return v;
+  const std::optional<double> v = decimalNumber(s);
+  if (!v) throw UsageError(option, "expected a finite number " + where + ", got \"" + s + "\"");
+  return *v;
 }
 
 Interval parseInterval(const std::string& text, const Scenario& sc) {
