@@ -44,7 +44,9 @@ SWEEP = textwrap.dedent("""
     import findpath
     print("ready", flush=True)
     try:
-        findpath.sweep({scenario!r}, {{"alpha": "1..400"}}, out={out!r}, jobs=2)
+        # 40,000 runs of Example 1 (about 10 ms each): minutes, far longer than the test waits.
+        findpath.sweep({scenario!r}, {{"alpha": "1..400", "beta": "1..100"}}, out={out!r},
+                       jobs=2)
     except KeyboardInterrupt:
         print("interrupted", time.monotonic(), flush=True)
         sys.exit(42)
@@ -62,7 +64,7 @@ def test_ctrl_c_in_a_sweep_keeps_the_rows_done(tmp_path):
     assert latency < 5.0
     rows = (out / "sweep.csv").read_text().splitlines()
     report = json.loads((out / "report.json").read_text())
-    assert 1 < len(rows) < 401 and report["interrupted"] is True
+    assert 1 < len(rows) < 40001 and report["interrupted"] is True
     assert report["rows"] == len(rows) - 1
     # Whole rows only: each has the header's cells.
     assert all(r.count(",") == rows[0].count(",") for r in rows)
