@@ -36,7 +36,7 @@ def test_cmake_install_puts_the_package_in_the_prefix(tmp_path):
 
 def test_pip_installs_offline_into_a_venv(tmp_path):
     venv = tmp_path / "venv"
-    subprocess.run(["/usr/bin/python3", "-m", "venv", "--system-site-packages", str(venv)],
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)],
                    check=True)
     pip = subprocess.run([str(venv / "bin" / "pip"), "install", "--no-build-isolation",
                           "--no-index", "--no-deps", str(ROOT)],
