@@ -46,7 +46,12 @@ double leastTripTime(double distance, double speed, double push) {
   return std::max(cruising, pushed);
 }
 
-void settleForLimits(Scenario& sc) {
+// Under an acceleration limit the barriers count braking distances and are added to L
+// (braking.hpp), so they reach no farther than this share of the closest gap at the targets:
+// L is 0 with every object home.
+constexpr double kHomeGapShare = 0.85;
+
+void settleForLimits(Scenario& sc, bool rangeGiven) {
   const double speed = sc.maxSpeed > 0.0 ? sc.maxSpeed : std::numeric_limits<double>::infinity();
   const double push =
       sc.maxAcceleration > 0.0 ? sc.maxAcceleration : std::numeric_limits<double>::infinity();
@@ -55,6 +60,12 @@ void settleForLimits(Scenario& sc) {
     least = std::max(least, leastTripTime((o.target.center - o.position).norm(), speed, push));
   sc.alpha = sc.beta = kLimitedGain;
   sc.step = kLimitedStep;
+  if (sc.maxAcceleration > 0.0 && !rangeGiven && sc.objects.size() > 1) {
+    double largest = 0.0;
+    for (const ObjectSpec& o : sc.objects) largest = std::max(largest, o.radius);
+    const double gap = closestTargets(sc) - 2.0 * largest;
+    if (gap > 0.0) sc.interactionRange = std::min(sc.interactionRange, kHomeGapShare * gap);
+  }
   // Whole tens of seconds, and never shorter than the kind's own duration (60 s, the lattice 40).
   sc.duration =
       std::max(sc.duration, 10.0 * std::ceil(kLimitedDurationFactor * least / 10.0 - 1e-9));
@@ -100,7 +111,12 @@ Generated generateScenario(const GenerateSpec& a) {
                                           : latticeSwarm(spec);
   if (a.maxSpeed > 0.0) sc.maxSpeed = a.maxSpeed;
   if (a.maxAcceleration > 0.0) sc.maxAcceleration = a.maxAcceleration;
-  if (sc.maxSpeed > 0.0 || sc.maxAcceleration > 0.0) settleForLimits(sc);
+  if (a.maxAcceleration > 0.0 && !(a.maxSpeed > 0.0)) {
+    throw UsageError("--max-acceleration",
+                     "a largest acceleration needs a top speed too (--max-speed): the avoidance "
+                     "counts each object's braking distance, which grows with its speed");
+  }
+  if (sc.maxSpeed > 0.0 || sc.maxAcceleration > 0.0) settleForLimits(sc, a.range > 0.0);
   // What every command would refuse to load, refused here with the option that made it.
   try {
     checkScenarioRanges(sc, "");

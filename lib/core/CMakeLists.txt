@@ -1,5 +1,6 @@
 # findpath::core: the paper's mathematics. Eigen only: no Bullet, GL, JSON or assimp.
 add_library(findpath_core
+  src/braking.cpp
   src/build.cpp
   src/controller.cpp
   src/format.cpp

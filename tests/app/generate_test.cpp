@@ -126,9 +126,16 @@ TEST_CASE("generate with limits writes a scenario whose vehicles can get home", 
   INFO(r.out << r.err);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("all 50 objects arrived"));
-  // Acceleration alone: 2 sqrt(200 / 0.5) = 40 s at the least, and never below 60 s.
-  REQUIRE(run("generate sphere-swap --count 50 --max-acceleration 0.5 -q --out " +
+  // The acceleration binds: 2 sqrt(200 / 0.5) = 40 s at the least, and never below 60 s.
+  REQUIRE(run("generate sphere-swap --count 50 --max-speed 100 --max-acceleration 0.5 -q --out " +
               (dir / "a.json").string())
               .code == 0);
   CHECK(generated(dir / "a.json")["duration"] == 120.0);
+  // An acceleration limit without a top speed: nothing would bound the braking distances.
+  const Result alone = run("generate sphere-swap --count 50 --max-acceleration 0.5 -q --out " +
+                           (dir / "b.json").string());
+  CHECK(alone.code == 2);
+  CHECK_THAT(alone.err, Catch::Contains("--max-acceleration: a largest acceleration needs a top "
+                                        "speed too (--max-speed)"));
+  CHECK_FALSE(std::filesystem::exists(dir / "b.json"));
 }

@@ -259,13 +259,14 @@ TEST_CASE("simulate: a failed run says what happened and what would help", "[cli
   }
 }
 
-TEST_CASE("simulate and validate: a failure where the limits saturated says so, not rounding",
+TEST_CASE("simulate and validate: a start that cannot brake is refused, naming the pair",
           "[cli][failure][limits]") {
-  // The dense rings start under limits 2/2 failed with "this is rounding at the scene's scale"
-  // (and, in Bullet, "the adaptive integrator tried them"), where 18 objects were saturated: no
-  // control within max_acceleration could keep them apart. Here two objects meet head-on at
-  // 1.9 units/s with 0.01 units/s^2 to brake with.
-  const auto dir = madeDir("findpath_cli_saturated_failure");
+  // The dense rings start under limits 2/2 used to fail at t = 0.74 s, 62 objects saturated: no
+  // control within max_acceleration could keep them apart. Now the avoidance counts braking
+  // distances and a crowd that can brake stays safe (braking_test.cpp); a start that cannot is
+  // refused before anything runs. Here two objects meet head-on at 1.9 units/s with 0.01 units/s^2
+  // to brake with: each needs 200.556 to stop.
+  const auto dir = madeDir("findpath_cli_unbrakeable");
   nlohmann::json sc = nlohmann::json::parse(readText(scenarioPath("head-on")));
   sc["integrator"] = "adaptive";
   sc["max_speed"] = 2.0;
@@ -277,21 +278,11 @@ TEST_CASE("simulate and validate: a failure where the limits saturated says so, 
     INFO(command);
     const Result r = run(std::string(command) + " " + (dir / "limited.json").string() +
                          " --no-plots --out " + (dir / command).string());
-    CHECK(r.code == 1);
-    const std::string said = r.out + r.err;
-    CHECK_THAT(said, Catch::Contains("RUN FAILED"));
-    CHECK_THAT(said, Catch::Contains("entered the avoided sphere of object"));
-    CHECK_THAT(said, Catch::Contains("2 objects were saturated there"));
-    CHECK_THAT(said, Catch::Contains("try a larger max_acceleration"));
-    CHECK_THAT(said, !Catch::Contains("rounding"));
-    CHECK_THAT(said, !Catch::Contains("the adaptive integrator tried them"));
-    // Quiet, the failure is still said, on the error stream (validate -q used to say nothing).
-    const Result quiet = run(std::string(command) + " " + (dir / "limited.json").string() +
-                             " -q --no-plots --out " + (dir / command).string());
-    CHECK(quiet.code == 1);
-    CHECK(quiet.out.empty());
-    CHECK_THAT(quiet.err, Catch::Contains("limited.json: the run failed: "));
-    CHECK_THAT(quiet.err, Catch::Contains("try a larger max_acceleration"));
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("limited.json: objects[0].velocity: A1 cannot brake clear "
+                                      "of object A2: their gap is"));
+    CHECK_THAT(r.err, Catch::Contains("A1 stops within 200.556 and A2 within 200.556"));
+    CHECK_FALSE(std::filesystem::exists(dir / command / "report.json"));
   }
   std::filesystem::remove_all(dir);
 }

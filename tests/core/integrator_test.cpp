@@ -89,11 +89,12 @@ TEST_CASE("After the certificate rejects a step, the steps grow back gently, not
   // limited swap's gains and samples: as the step grows from 0.125 s at the start, steps let L
   // rise. Growing back by the error's factor (up to 5) after each rejection, 8 of 32 attempts
   // were rejected; probing upwards by 1.2x a step, 4 of 30 (and at 77,619 objects, 125 of 275
-  // attempts against 8 of 113).
+  // attempts against 8 of 113). Under braking.hpp's construction (range 0.34, as the shipped
+  // swap since 2026-12-24), 7 of 48.
   const SwarmSpec spec{.size = 400.0};
   Scenario sc = sphereSwapRings(spec, 3.2);
   sc.alpha = sc.beta = 0.4;
-  sc.interactionRange = 12.0;
+  sc.interactionRange = 0.34;
   sc.step = 0.125;
   sc.duration = 2.0;
   sc.integrator = IntegratorKind::Adaptive;
@@ -105,7 +106,7 @@ TEST_CASE("After the certificate rejects a step, the steps grow back gently, not
   INFO(r.stats.steps << " steps, " << r.stats.rejectedForError << " rejected for error, "
                      << r.stats.rejectedForCertificate << " for the certificate");
   CHECK(r.stats.rejectedForCertificate > 0);
-  CHECK(r.stats.rejectedForCertificate <= 4);
+  CHECK(r.stats.rejectedForCertificate <= 7);
   CHECK(analyse(m, r.trajectory).liapunov.monotone);
 }
 

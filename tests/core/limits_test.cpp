@@ -18,31 +18,27 @@ using test::AutoGradient;
 
 namespace {
 
-// Scenes that reach every branch: point and solid, global and local L, per-pair overrides, an
-// object without limits of its own among limited ones, speed alone, acceleration alone.
+// Scenes under a top speed alone (an acceleration limit is braking.hpp's, braking_test.cpp):
+// point and solid, global and local L, per-pair overrides, an object without a top speed of
+// its own among limited ones, gyroscopic steering.
 std::vector<Scenario> limitedScenarios() {
   std::vector<Scenario> out;
   for (AvoidanceKind av : {AvoidanceKind::Point, AvoidanceKind::Solid}) {
     Scenario sc = latticeScenario(27, 11, 3);
     sc.avoidance = av;
     sc.maxSpeed = 3.0;
-    sc.maxAcceleration = 2.0;
     out.push_back(sc);
     sc.interactionRange = 6.0;
     sc.pairs = {{PairOverride::Parameter::Beta, "A3", "A12", 0.0},
                 {PairOverride::Parameter::Alpha, "A5", "O2", 9.0}};
     sc.objects[4].maxSpeed = 5.0;
-    sc.objects[7].maxAcceleration = 0.5;
     out.push_back(sc);
   }
   Scenario speed = latticeScenario(12, 4, 5);
   speed.maxSpeed = 2.5;
+  speed.gyroscopic = 2.0;
+  speed.interactionRange = 8.0;
   out.push_back(speed);
-  Scenario push = latticeScenario(12, 4, 6);
-  push.maxAcceleration = 1.5;
-  push.gyroscopic = 2.0;
-  push.interactionRange = 8.0;
-  out.push_back(push);
   return out;
 }
 
@@ -66,12 +62,14 @@ State nearLimits(const Model& m, std::mt19937_64& rng) {
 
 }  // namespace
 
-TEST_CASE("Under limits, L is the automatic derivative's and dL/dt is what the controller says",
-          "[limits][autodiff]") {
+TEST_CASE(
+    "Under a top speed, L is the automatic derivative's and dL/dt is what the controller says",
+    "[limits][autodiff]") {
   std::mt19937_64 rng(23);
-  int projected = 0, saturated = 0, states = 0;
+  int states = 0, aboveKnee = 0;
   for (const Scenario& sc : limitedScenarios()) {
     const Model m(sc);
+    REQUIRE_FALSE(m.braking());
     for (int k = 0; k < 12; ++k, ++states) {
       const State s = nearLimits(m, rng);
       const AutoGradient ad = autodiff(m, s.position, s.velocity);
@@ -80,71 +78,59 @@ TEST_CASE("Under limits, L is the automatic derivative's and dL/dt is what the c
       INFO(sc.name << " " << toString(sc.avoidance) << " range " << sc.interactionRange << " state "
                    << k);
       CHECK(e.liapunov == Approx(ad.value).epsilon(1e-10));
-      // dL/dt along system (2) under this u, from the derivative of L's definition.
       const double dldt =
           (ad.dx.array() * s.velocity.array()).sum() + (ad.dr.array() * u.array()).sum();
       const double scale = (ad.dx.array() * s.velocity.array()).abs().sum() +
                            (ad.dr.array() * u.array()).abs().sum();
       CHECK(std::abs(dldt + e.dissipation) <= 1e-9 * scale);
-      projected += e.projected;
-      saturated += e.saturated;
+      CHECK(e.saturated == 0);
       for (int i = 0; i < m.objectCount(); ++i) {
-        CHECK(u.row(i).norm() <= m.maxAcceleration()(i) * (1.0 + 1e-12));
-        // The velocity barrier's gradient is c_i r_i: parallel to r_i, c_i >= 1.
-        const double c = ad.dr.row(i).dot(s.velocity.row(i)) / s.velocity.row(i).squaredNorm();
+        // The velocity barrier's gradient is c_i r_i: parallel to r_i, c_i >= 1, and exactly 1
+        // below the knee.
+        const double s2 = s.velocity.row(i).squaredNorm();
+        const double c = ad.dr.row(i).dot(s.velocity.row(i)) / s2;
         CHECK((ad.dr.row(i) - c * s.velocity.row(i)).norm() <= 1e-9 * ad.dr.row(i).norm());
         CHECK(c >= 1.0);
-        // Each object's own share of dL/dt dissipates, except where it saturated.
-        const double share = ad.dx.row(i).dot(s.velocity.row(i)) + ad.dr.row(i).dot(u.row(i));
-        const bool saturatedHere =
-            std::find(std::begin(e.saturatedObjects), std::end(e.saturatedObjects), i) !=
-            std::end(e.saturatedObjects);
-        if (!saturatedHere && e.saturated <= static_cast<int>(Evaluation::kSaturatedNamed)) {
-          CHECK(share <= 1e-9 * (std::abs(ad.dx.row(i).dot(s.velocity.row(i))) + 1.0));
-        }
-        // Where the limit did not act, u is the gradient controller -q / c - w K r (plus the
-        // gyroscopic part, which does no work), w the bounded attraction's weight.
-        if (m.gyroscopic() == 0.0 && u.row(i).norm() < 0.999 * m.maxAcceleration()(i)) {
-          const double knee = m.attractionKnee()(i);
-          const double e2 = (s.position.row(i) - m.targetCenter().row(i)).squaredNorm();
-          const double w = std::isfinite(knee) ? 1.0 / std::sqrt(1.0 + e2 / (knee * knee)) : 1.0;
+        const double knee = kSpeedKnee * m.maxSpeed()(i);
+        if (s2 < knee * knee) CHECK(c == 1.0);
+        aboveKnee += s2 > knee * knee;
+        // u is the gradient controller -q / c - K r, plus the gyroscopic part, which does no work.
+        if (m.gyroscopic() == 0.0) {
           const Eigen::RowVector3d expected =
-              -ad.dx.row(i) / c - w * m.convergence().row(i).cwiseProduct(s.velocity.row(i));
+              -ad.dx.row(i) / c - m.convergence().row(i).cwiseProduct(s.velocity.row(i));
           CHECK((u.row(i) - expected).norm() <= 1e-9 * (expected.norm() + 1.0));
         }
       }
     }
   }
-  INFO(states << " states, " << projected << " projected, " << saturated << " saturated");
-  // Every branch was taken: the limit acted, and somewhere no control kept the certificate.
-  CHECK(projected > 0);
-  CHECK(saturated > 0);
+  INFO(states << " states, " << aboveKnee << " object-states above the knee");
+  CHECK(aboveKnee > 0);
 }
 
 TEST_CASE("The nearest admissible control: within the ball, on the plane, or on their circle",
           "[limits]") {
-  const Eigen::Vector3d k(0.5, 0.5, 0.5), r(1.0, 0.0, 0.0);
-  // Within the limit: untouched, its dissipation c r^T K r.
-  const LimitedControl free = limitControl({0.3, 0.2, 0.0}, r, {0.8, 0.2, 0.0}, k, 2.0, 1.0);
+  const Eigen::Vector3d p(2.0, 0.0, 0.0);
+  // Admissible: untouched.
+  const Admissible free = nearestAdmissible({0.3, 0.2, 0.0}, p, 1.0, 1.0);
   CHECK_FALSE(free.projected);
-  CHECK(free.dissipation == Approx(2.0 * 0.5));
-  // Downhill (q . r < 0): the radial clip keeps the certificate.
-  const LimitedControl clip = limitControl({3.0, 4.0, 0.0}, r, {3.0, 4.0, 0.0}, k, 1.0, 1.0);
+  CHECK(free.u.isApprox(Eigen::Vector3d(0.3, 0.2, 0.0)));
+  // Outside the ball, inside the halfspace: the radial clip.
+  const Admissible clip = nearestAdmissible({-3.0, 4.0, 0.0}, p, 0.0, 1.0);
   CHECK(clip.projected);
   CHECK_FALSE(clip.saturated);
-  CHECK(clip.u.isApprox(Eigen::Vector3d(0.6, 0.8, 0.0)));
-  // Uphill: the plane n . u = beta, then the circle where it meets the sphere.
-  const LimitedControl plane = limitControl({-1.0, 3.0, 0.0}, r, {-0.9, 0.0, 0.0}, k, 1.0, 2.0);
-  CHECK(plane.u.norm() <= 2.0 * (1.0 + 1e-12));
-  CHECK(plane.dissipation == Approx(kTheta * 0.5));
-  // No control brakes hard enough: the hardest braking, a positive share of dL/dt.
-  const LimitedControl hard = limitControl({-9.0, 0.0, 0.0}, r, {-9.0, 0.0, 0.0}, k, 1.0, 1.0);
+  CHECK(clip.u.isApprox(Eigen::Vector3d(-0.6, 0.8, 0.0)));
+  // Inside the ball, beyond the plane p . u = bound: onto the plane.
+  const Admissible plane = nearestAdmissible({0.5, 0.5, 0.0}, p, -0.4, 2.0);
+  CHECK(plane.u.isApprox(Eigen::Vector3d(-0.2, 0.5, 0.0)));
+  // Beyond both: the circle where they meet.
+  const Admissible circle = nearestAdmissible({0.0, 3.0, 0.0}, p, -1.2, 1.0);
+  CHECK(circle.u.isApprox(Eigen::Vector3d(-0.6, 0.8, 0.0)));
+  // The set is empty: the hardest push against p, and saturated.
+  const Admissible hard = nearestAdmissible({0.0, 0.0, 0.0}, p, -3.0, 1.0);
   CHECK(hard.saturated);
   CHECK(hard.u.isApprox(Eigen::Vector3d(-1.0, 0.0, 0.0)));
-  CHECK(hard.dissipation == Approx(-9.0 + 1.0));
-  // At rest nothing of u enters dL/dt: the radial clip.
-  const LimitedControl rest =
-      limitControl({0.0, 6.0, 8.0}, Eigen::Vector3d::Zero(), {0.0, 6.0, 8.0}, k, 1.0, 2.0);
+  // p = 0 (at rest): only the ball binds.
+  const Admissible rest = nearestAdmissible({0.0, 6.0, 8.0}, Eigen::Vector3d::Zero(), 0.0, 2.0);
   CHECK(rest.u.isApprox(Eigen::Vector3d(0.0, 1.2, 1.6)));
 }
 
@@ -156,26 +142,25 @@ TEST_CASE("The nearest admissible control is never longer than the limit, not ev
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
   std::uniform_real_distribution<double> share(0.0, 1.0);
-  int projected = 0, saturated = 0;
+  int projected = 0;
   Points rows(1, 3);
   for (int draw = 0; draw < 20000; ++draw) {
     const double a = std::vector<double>{2.0, 0.5, 1.0, 50.0, 0.1, 3.7}[draw % 6];
-    const Eigen::Vector3d u(noise(rng), noise(rng), noise(rng)),
-        q(noise(rng), noise(rng), noise(rng));
-    const Eigen::Vector3d r = draw % 7 == 0 ? Eigen::Vector3d::Zero()
+    const Eigen::Vector3d u(noise(rng), noise(rng), noise(rng));
+    const Eigen::Vector3d p = draw % 7 == 0 ? Eigen::Vector3d::Zero()
                                             : Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-    const LimitedControl lc =
-        limitControl(10.0 * a * u, r, 10.0 * a * q, Eigen::Vector3d::Constant(share(rng)),
-                     1.0 + 3.0 * share(rng), a);
-    projected += lc.projected;
-    saturated += lc.saturated;
-    rows.row(0) = lc.u.transpose();  // as the trajectory holds it, and the report reads it
-    INFO("draw " << draw << ", |u| - a = " << lc.u.norm() - a);
-    REQUIRE(lc.u.norm() <= a);
+    // A bound the ball can meet (>= -a |p|), as braking.hpp guarantees.
+    const double bound = -a * p.norm() * share(rng);
+    const Admissible ad = nearestAdmissible(10.0 * a * u, p, bound, a);
+    projected += ad.projected;
+    rows.row(0) = ad.u.transpose();  // as the trajectory holds it, and the report reads it
+    INFO("draw " << draw << ", |u| - a = " << ad.u.norm() - a);
+    REQUIRE_FALSE(ad.saturated);
+    REQUIRE(ad.u.norm() <= a);
     REQUIRE(rows.rowwise().norm()(0) <= a);
+    REQUIRE(p.dot(ad.u) <= bound + 1e-12 * (1.0 + std::abs(bound)));
   }
   CHECK(projected > 15000);
-  CHECK(saturated > 0);
 }
 
 TEST_CASE(
@@ -189,6 +174,9 @@ TEST_CASE(
   sc.maxSpeed = 3.0;
   sc.maxAcceleration = 1.0;
   sc.duration = 200.0;
+  // Solid: the braking clearance keeps the solids apart (point avoidance, the paper's, keeps the
+  // centres out of the others' spheres, and lets these spheres overlap).
+  sc.avoidance = AvoidanceKind::Solid;
   const Model m(sc);
   const Trajectory tr = runRk4(m);
   REQUIRE(tr.failure.empty());

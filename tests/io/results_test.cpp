@@ -69,8 +69,10 @@ TEST_CASE("report.json gives each object the limits it was given beside what it 
   // A new user's report: with per-object limits, report.json said "per object" and no value.
   Scenario sc = loadScenario(test::scenarioPath("example2"));
   for (ObjectSpec& o : sc.objects) o.velocity = Eigen::Vector3d::Zero();
-  sc.maxAcceleration = 20.0;
+  // (An acceleration limit needs a top speed: A2 has neither.)
   sc.objects[0].maxSpeed = 1.5;
+  sc.objects[0].maxAcceleration = 20.0;
+  sc.objects[2].maxSpeed = 8.0;
   sc.objects[2].maxAcceleration = 5.0;
   const Model m(sc);
   const Trajectory tr = runRk4(m, {10});

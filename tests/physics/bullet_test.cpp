@@ -342,6 +342,9 @@ Scenario limitedExample1() {
   sc.maxSpeed = 3.0;
   sc.maxAcceleration = 1.0;
   sc.duration = 200.0;
+  // Solid: the braking clearance keeps Bullet's spheres apart (point avoidance keeps only the
+  // centres out of the others' spheres).
+  sc.avoidance = AvoidanceKind::Solid;
   return sc;
 }
 
@@ -396,6 +399,7 @@ TEST_CASE("Objects without a largest acceleration do not shrink Bullet's substep
   sc.step = 0.01;
   sc.objects[0].maxSpeed = 1.5;
   sc.objects[1].maxAcceleration = 0.5;
+  sc.objects[1].maxSpeed = 3.0;  // a largest acceleration needs a top speed
   sc.objects[2].maxSpeed = 2.0;
   const Model m(sc);
   REQUIRE(m.limited());
@@ -405,7 +409,9 @@ TEST_CASE("Objects without a largest acceleration do not shrink Bullet's substep
   INFO("shortest substep " << b.physicsStep << " s, " << b.substepsPerSample
                            << " in a sample at most, " << run.validation.substeps << " in all");
   CHECK(b.physicsStep > 1e-3 * m.step());
-  CHECK(b.substepsPerSample <= 20);
+  // 8 under the construction before braking.hpp; 27 under it (2026-12-24), where the admissible
+  // control turns faster near the limit.
+  CHECK(b.substepsPerSample <= 40);
 }
 
 TEST_CASE("The plug-in takes the limits and holds them in a user's world of fixed substeps",

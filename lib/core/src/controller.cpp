@@ -726,6 +726,7 @@ long long Controller::unlimited(const Points& position, const Points& velocity, 
 Evaluation Controller::accelerations(const Points& position, const Points& velocity, Points& u) {
   const Model& m = model_;
   follow(position);
+  if (m.braking()) return braking(position, velocity, u);
   if (m.limited()) return limited(position, velocity, u);
   Evaluation e;
   e.pairTerms = unlimited(position, velocity, u);
@@ -738,14 +739,14 @@ Evaluation Controller::accelerations(const Points& position, const Points& veloc
 long long Controller::control(const Points& position, const Points& velocity, Points& u) {
   follow(position);
   // The limits' construction computes its sums in the pass that gives u.
+  if (model_.braking()) return braking(position, velocity, u).pairTerms;
   if (model_.limited()) return limited(position, velocity, u).pairTerms;
   return unlimited(position, velocity, u);
 }
 
-// The construction of limits.hpp: the rows' -dL/dx_i with A for G, then per object u°_i = rows_i
-// / c_i - K_i r_i (+ gyroscopic steering) and, where it asks for more than a_i, the nearest
-// control that keeps the certificate; in parts of the objects, each object's numbers its own, the
-// parts' sums added in order.
+// The construction of limits.hpp under top speeds alone: the rows' -dL/dx_i, then per object
+// u_i = rows_i / c_i - K_i r_i (+ gyroscopic steering); in parts of the objects, each object's
+// numbers its own, the parts' sums added in order.
 Evaluation Controller::limited(const Points& x, const Points& r, Points& u) {
   const Model& m = model_;
   const int n = m.objectCount();
@@ -754,7 +755,6 @@ Evaluation Controller::limited(const Points& x, const Points& r, Points& u) {
   const bool turned = m.gyroscopic() > 0.0;
   if (turned) gyroscopicSteering(m, *lists_, pool_, x, r, gyro_);
   u.resize(n, 3);
-  const double* weight = weights();
   const Partition parts = Partition::uniform(n, partsFor(pool_, n, kLocalRowGrain));
   limitParts_.assign(parts.parts(), LimitPart{});
   parallelFor(pool_, parts, [&](int begin, int end, int part) {
@@ -763,42 +763,23 @@ Evaluation Controller::limited(const Points& x, const Points& r, Points& u) {
       const Eigen::Vector3d ri = r.row(i).transpose();
       const double s = ri.squaredNorm();
       const double top = m.maxSpeed()(i), eta = m.speedBarrier()(i);
-      double c = 1.0;
-      if (eta > 0.0) {
-        const double room = top * top - s;
-        acc.speedRoom = std::min(acc.speedRoom, room / (top * top));
-        c = 1.0 + 2.0 * eta / (room * room);
-      }
+      if (eta > 0.0) acc.speedRoom = std::min(acc.speedRoom, (top * top - s) / (top * top));
+      const double c = speedSlope(s, top, eta);
       acc.kinetic += kineticTerm(s, top, eta);
       const Eigen::Vector3d minusQ = rows_.row(i).transpose();
-      // The damping K_i w_i: the bounded attraction's weight lets a vehicle far from its target
-      // cruise at its top speed instead of at |dA/dx| / K (limits.hpp).
-      const Eigen::Vector3d k = m.convergence().row(i).transpose() * (weight ? weight[i] : 1.0);
+      const Eigen::Vector3d k = m.convergence().row(i).transpose();
       Eigen::Vector3d nominal = minusQ / c - k.cwiseProduct(ri);
       if (turned) nominal += gyro_.row(i).transpose();
-      const LimitedControl lc = limitControl(nominal, ri, minusQ, k, c, m.maxAcceleration()(i));
-      u.row(i) = lc.u.transpose();
-      acc.dissipation += lc.dissipation;
-      acc.projected += lc.projected;
-      if (lc.saturated) {
-        if (acc.saturated < static_cast<int>(Evaluation::kSaturatedNamed))
-          acc.first[acc.saturated] = i;
-        ++acc.saturated;
-        acc.rise += std::max(0.0, -lc.dissipation);
-      }
+      u.row(i) = nominal.transpose();
+      acc.dissipation += minusQ.dot(ri) - c * ri.dot(nominal);
     }
   });
+  // No control is limited here: nothing is projected, nothing saturates.
   double kinetic = 0.0, room = 1.0;
   for (const LimitPart& acc : limitParts_) {
     kinetic += acc.kinetic;
     room = std::min(room, acc.speedRoom);
     e.dissipation += acc.dissipation;
-    e.projected += acc.projected;
-    constexpr int named = static_cast<int>(Evaluation::kSaturatedNamed);
-    for (int k = 0; k < std::min(acc.saturated, named) && e.saturated + k < named; ++k)
-      e.saturatedObjects[e.saturated + k] = acc.first[k];
-    e.saturated += acc.saturated;
-    e.saturationRise += acc.rise;
   }
   e.liapunov = (g_.array() * (1.0 + f_.array())).sum() + kinetic;
   // D(L) now also asks every limited object to stay below its top speed.

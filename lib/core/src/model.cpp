@@ -5,6 +5,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "findpath/core/braking.hpp"
 #include "findpath/core/format.hpp"
 #include "findpath/core/limits.hpp"
 #include "findpath/core/memory.hpp"
@@ -43,6 +44,7 @@ Model::Model(const Scenario& sc, double availableMemory, unsigned build)
   requireCoverMemory(sc, availableMemory);
   compile(sc);
   requireStartInDomain();
+  requireBrakeableStart();
   requireReachableTargets(sc);
 }
 
@@ -88,6 +90,19 @@ void Model::validate(const Scenario& sc) const {
     throw ScenarioError("", "controller",
                         "the paper's controller as printed is not the gradient of L, so nothing "
                         "holds max_speed or max_acceleration; expected \"gradient\" with limits");
+  }
+  // A braking distance |r|^2 / (2 b) bounds whom an object must watch only under a top speed.
+  for (int i = 0; i < n_; ++i) {
+    const ObjectSpec& o = sc.objects[i];
+    const double top = o.maxSpeed > 0.0 ? o.maxSpeed : sc.maxSpeed;
+    const double push = o.maxAcceleration > 0.0 ? o.maxAcceleration : sc.maxAcceleration;
+    if (push > 0.0 && !(top > 0.0)) {
+      throw ScenarioError(
+          "", o.maxAcceleration > 0.0 ? objectField(i) + ".max_acceleration" : "max_acceleration",
+          o.name + " has a largest acceleration (" + fmt(push) +
+              ") but no top speed; expected max_speed too (for the object or the scenario): "
+              "its braking distance, which the avoidance counts, grows with its speed");
+    }
   }
   // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
   std::unordered_map<std::string, std::string> fieldOf;
@@ -202,6 +217,7 @@ void Model::compile(const Scenario& sc) {
   maxAcceleration_.setConstant(n_, none);
   speedBarrier_.setZero(n_);
   attractionKnee_.setConstant(n_, none);
+  brakingRate_.setConstant(n_, none);
   for (int i = 0; i < n_; ++i) {
     const ObjectSpec& o = sc.objects[i];
     const double top = o.maxSpeed > 0.0 ? o.maxSpeed : sc.maxSpeed;
@@ -214,6 +230,7 @@ void Model::compile(const Scenario& sc) {
     if (push > 0.0) {
       maxAcceleration_(i) = push;
       attractionKnee_(i) = kAttractionKnee * push;
+      brakingRate_(i) = kBrakeShare * push;
       accelerationLimited_ = true;
     }
   }
@@ -283,7 +300,19 @@ void Model::compileStatic() {
   clearanceReach_ = pairs <= kAllPairsPerStep ? 0.0 : local() ? range_ : 8.0 * rmax;
   gyroscopicReach_ = 2.0 * (objectRadius_ + targetRadius_);
   const double gyro = gyroscopic_ > 0.0 ? gyroscopicReach_.maxCoeff() : 0.0;
-  neighbourReach_ = std::max({range_, gyro, clearanceReach_});
+  // Under an acceleration limit a pair's barrier reaches as far as the range plus both braking
+  // spheroids at the top speeds (braking.hpp).
+  double stopping = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    if (std::isfinite(brakingRate_(i))) {
+      stopping =
+          std::max(stopping, supportBound(maxSpeed_(i) * maxSpeed_(i) / (2.0 * brakingRate_(i))));
+    }
+  }
+  // The roundabout's steering (braking.hpp) looks one avoided radius past the braking paths.
+  const double steering = braking() ? kSteerReach * (solid() ? 2.0 : 1.0) * rmax : 0.0;
+  neighbourReach_ = std::max(
+      {local() ? std::max(range_, steering) + 2.0 * stopping : 0.0, gyro, clearanceReach_});
   neighbourSkin_ = 0.15 * (neighbourReach_ + 2.0 * rmax);
   // The global L: every pair whose default parameter is > 0.
   const long long n = n_;
@@ -299,7 +328,7 @@ void Model::compileStatic() {
       for (int k = 0; k < fixed; ++k) matters[k] = matters[k] || p->alphaRow(k) > 0.0;
     }
   }
-  fixedGridReach_ = std::max({solidRadius, local() ? range_ + solidRadius : 0.0,
+  fixedGridReach_ = std::max({solidRadius, local() ? range_ + stopping + solidRadius : 0.0,
                               gyro > 0.0 ? gyro + solidRadius : 0.0,
                               clearanceReach_ > 0.0 ? clearanceReach_ + rmax : 0.0});
   std::vector<int> index;
@@ -349,6 +378,30 @@ void Model::requireStartInDomain() const {
                             " avoidance needs more than " + fmt(radius) +
                             " (the initial state must lie in D(L))");
   }
+}
+
+Model::~Model() = default;
+Model::Model(const Model&) = default;
+Model& Model::operator=(const Model&) = default;
+
+void Model::requireBrakeableStart() const {
+  if (!braking()) return;
+  const BrakingViolation bad = findBrakingViolation(*this, initial_.position, initial_.velocity);
+  if (bad.object < 0) return;
+  const int i = bad.object;
+  const std::string what =
+      bad.moving       ? "object " + objectNames_[bad.other]
+      : bad.other < n_ ? "target " + fixedNames_[bad.other] + " of " + objectNames_[bad.other]
+                       : "obstacle " + fixedNames_[bad.other];
+  std::string stops = objectNames_[i] + " stops within " + fmt(bad.stopping);
+  if (bad.moving) stops += " and " + objectNames_[bad.other] + " within " + fmt(bad.otherStopping);
+  throw ScenarioError(
+      "", objectField(i) + ".velocity",
+      objectNames_[i] + " cannot brake clear of " + what + ": their gap is " + fmt(bad.gap) + " (" +
+          toString(avoidance_) + " avoidance), and braking at " + fmt(kBrakeShare * 100.0) +
+          "% of max_acceleration " + stops +
+          ", so that their braking paths meet; expected a start from which every object can brake "
+          "without touching (slower, or farther apart)");
 }
 
 void Model::requireCoverMemory(const Scenario& sc, double available) const {

@@ -192,6 +192,18 @@ double closestStarts(const Scenario& sc) {
   const int n = static_cast<int>(sc.objects.size());
   Points x(n, 3);
   for (int i = 0; i < n; ++i) x.row(i) = sc.objects[i].position.transpose();
+  return closestPair(x);
+}
+
+double closestTargets(const Scenario& sc) {
+  const int n = static_cast<int>(sc.objects.size());
+  Points x(n, 3);
+  for (int i = 0; i < n; ++i) x.row(i) = sc.objects[i].target.center.transpose();
+  return closestPair(x);
+}
+
+double closestPair(const Points& x) {
+  const int n = static_cast<int>(x.rows());
   double best = std::numeric_limits<double>::infinity();
   if (n < 2) return best;
   // Grid cells of the mean spacing, widened until a pair is found no farther than a cell: the

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -76,8 +77,10 @@ class Controller {
   void localRows(int begin, int end, double sign, Scratch& scratch);
   // -dL/dx (with sign for the last sum), minus K r where velocity is given; returns the terms.
   long long compute(const Points& x, Points& out, double sign, const Points* velocity);
-  // The construction of limits.hpp over the rows.
+  // The construction of limits.hpp over the rows (a top speed alone).
   Evaluation limited(const Points& x, const Points& r, Points& u);
+  // braking.hpp's L and controller (some acceleration limited), in braking.cpp.
+  Evaluation braking(const Points& x, const Points& r, Points& u);
   // The bounded attraction's weights w_i of this call (null where no acceleration is limited).
   const double* weights() const { return model_.accelerationLimited() ? weight_.data() : nullptr; }
 
@@ -96,8 +99,11 @@ class Controller {
   Points gyro_;                    // the part gyroscopic steering adds
   Eigen::VectorXd weight_;         // w_i of the bounded attraction at the current call
   Points rows_;                    // -dL/dx_i, where objects have limits
+  Points brakingVectors_;          // w_i of braking.hpp at the current call
   struct alignas(128) LimitPart {  // one part's sums of the limits' pass, on lines of its own
     double kinetic = 0.0, dissipation = 0.0, rise = 0.0, speedRoom = 1.0;
+    double value = 0.0, low = std::numeric_limits<double>::infinity();  // braking's L and least h
+    long long terms = 0;
     int projected = 0, saturated = 0;
     int first[Evaluation::kSaturatedNamed] = {-1, -1, -1, -1};
   };

@@ -29,6 +29,11 @@ class Model {
   // are not findpath's, before anything of the caller's is kept).
   explicit Model(const Scenario& scenario, double availableMemory = 0.0,
                  unsigned build = coreBuildWord());
+  // Out of line, so that a Model is always freed by findpath's own code: an inline destructor
+  // in a program of another build frees Eigen's arrays as that build allocates them.
+  ~Model();
+  Model(const Model&);
+  Model& operator=(const Model&);
 
   int objectCount() const { return n_; }
   // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles'
@@ -108,6 +113,10 @@ class Model {
   const Eigen::VectorXd& maxAcceleration() const { return maxAcceleration_; }
   const Eigen::VectorXd& speedBarrier() const { return speedBarrier_; }
   const Eigen::VectorXd& attractionKnee() const { return attractionKnee_; }
+  // b_i = kBrakeShare a_i, the rate each braking distance assumes (+inf where a_i is: braking.hpp).
+  const Eigen::VectorXd& brakingRate() const { return brakingRate_; }
+  // Where some acceleration is limited, L counts each object's braking distance (braking.hpp).
+  bool braking() const { return accelerationLimited_; }
   bool limited() const { return limited_; }
   bool speedLimited() const { return speedLimited_; }
   bool accelerationLimited() const { return accelerationLimited_; }
@@ -157,6 +166,7 @@ class Model {
   void compile(const Scenario& sc);
   void compileStatic();
   void requireStartInDomain() const;
+  void requireBrakeableStart() const;
   void requireReachableTargets(const Scenario& sc) const;
   std::string name_;
   int n_ = 0;
@@ -185,7 +195,7 @@ class Model {
   double clearanceReach_ = 0.0;
   Eigen::VectorXd gyroscopicReach_;
   long long globalPairTerms_ = 0;
-  Eigen::VectorXd maxSpeed_, maxAcceleration_, speedBarrier_, attractionKnee_;
+  Eigen::VectorXd maxSpeed_, maxAcceleration_, speedBarrier_, attractionKnee_, brakingRate_;
   bool limited_ = false, speedLimited_ = false, accelerationLimited_ = false;
 };
 
@@ -201,5 +211,20 @@ struct DomainViolation {
 // The first pair (in object order) whose W_ik or V_ij <= 0 while its alpha or beta is > 0;
 // object == -1 if the positions lie in D(L).
 DomainViolation findDomainViolation(const Model& model, const Points& position);
+
+// Where braking paths meet (braking.hpp): the braking clearance h of object i against object or
+// fixed antitarget `other` is <= 0, with the pair's gap (centres' distance less the avoided
+// radius) and both stopping distances |r|^2 / (2 b) (0 for a fixed one).
+struct BrakingViolation {
+  int object = -1;
+  int other = -1;
+  bool moving = false;
+  double clearance = 0.0, gap = 0.0, stopping = 0.0, otherStopping = 0.0;
+};
+
+// The first such pair (in object order, fixed antitargets first) of a model with braking(); object
+// == -1 if every object can brake clear of all it avoids.
+BrakingViolation findBrakingViolation(const Model& model, const Points& position,
+                                      const Points& velocity);
 
 }  // namespace findpath

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "findpath/core/points.hpp"
 #include "findpath/core/scenario.hpp"
 
 namespace findpath {
@@ -44,5 +45,8 @@ Scenario latticeSwarm(const SwarmSpec& spec);
 double swarmSize(const std::string& kind, int count, double objectRadius);
 // The smallest distance between two objects' starts (centre to centre).
 double closestStarts(const Scenario& scenario);
+// The same of the target centres, and of any points (+inf for fewer than two).
+double closestTargets(const Scenario& scenario);
+double closestPair(const Points& x);
 
 }  // namespace findpath
