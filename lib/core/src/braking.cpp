@@ -53,7 +53,8 @@ void addPair(const Eigen::Vector3d& d, const Eigen::Vector3d& wi, const Eigen::V
   double nearR = -1.0;  // the larger avoided radius of the pair's terms: its smaller h
   if (ownWeight > 0.0) nearR = ownR;
   if (otherWeight > 0.0) nearR = std::max(nearR, otherR);
-  const double along = separationAlongCentres(d, wi, wo);
+  const CentreLines lines = separationAlongCentres(d, wi, wo);
+  const double along = lines.objects;
   // The roundabout's steering, from the line of centres (smooth, and no solve): within one
   // avoided radius of the pair's braking paths.
   const double steerReach = kSteerReach * ownR;
@@ -61,9 +62,9 @@ void addPair(const Eigen::Vector3d& d, const Eigen::Vector3d& wi, const Eigen::V
     const double near = 1.0 - (along - ownR) / steerReach;
     sums.steer += (near * near / d.norm()) * d;
   }
-  // f along the line of centres is at most the separation: a pair surely at h >= rho costs no
+  // f along either line of centres is at most the separation: a pair surely at h >= rho costs no
   // solve.
-  if (!(along - nearR < rho)) return;
+  if (!(std::max(along, lines.spheroids) - nearR < rho)) return;
   ++sums.terms;
   const Separation sep = separation(d, wi, wo);
   const Eigen::Vector3d byRi = byVelocity(ri, bi, sep.byWi);

@@ -138,14 +138,35 @@ struct Separation {
   int iterations = 0;
 };
 
-// f(m) along the line of centres, m = d / |d|: at most the maximum, so a pair whose f there
-// already clears the range needs no solve.
-inline double separationAlongCentres(const Eigen::Vector3d& d, const Eigen::Vector3d& wi,
-                                     const Eigen::Vector3d& wj) {
+// sigma(m; w) alone, of a unit m.
+inline double supportValue(const Eigen::Vector3d& m, const Eigen::Vector3d& w) {
+  const double t = m.dot(w);
+  return 0.5 * (t + std::sqrt(t * t + kBrakingWidth * kBrakingWidth * w.squaredNorm()));
+}
+
+// f(m) along the line of the objects' centres, m = d / |d|, and along that of the spheroids'
+// centres (x + w / 2): each at most the maximum, so a pair whose f there already clears the
+// range needs no solve.
+struct CentreLines {
+  double objects, spheroids;
+};
+inline CentreLines separationAlongCentres(const Eigen::Vector3d& d, const Eigen::Vector3d& wi,
+                                          const Eigen::Vector3d& wj) {
   const double dist = d.norm();
-  if (!(dist > 0.0)) return -std::numeric_limits<double>::infinity();
+  if (!(dist > 0.0)) {
+    const double none = -std::numeric_limits<double>::infinity();
+    return {none, none};
+  }
   const Eigen::Vector3d m = d / dist;
-  return dist - support(-m, wi).value - support(m, wj).value;
+  CentreLines out;
+  out.objects = dist - supportValue(-m, wi) - supportValue(m, wj);
+  out.spheroids = out.objects;
+  const Eigen::Vector3d centres = d + 0.5 * (wi - wj);
+  if (centres.squaredNorm() > 0.0) {
+    const Eigen::Vector3d c = centres.normalized();
+    out.spheroids = c.dot(d) - supportValue(-c, wi) - supportValue(c, wj);
+  }
+  return out;
 }
 
 // max over unit m of f(m) = m.d - sigma(-m; wi) - sigma(m; wj), d = x_i - x_j, by Newton's
@@ -164,9 +185,18 @@ inline Separation separation(const Eigen::Vector3d& d, const Eigen::Vector3d& wi
     out.value = -std::numeric_limits<double>::infinity();
     return out;
   }
+  // From the line of the spheroids' centres (x + w / 2), nearer m* than the line of the objects'
+  // where the braking vectors differ, if it is as good a start.
   Eigen::Vector3d m = d / dist;
   Support si = support(-m, wi), sj = support(m, wj);
   double f = dist - si.value - sj.value;
+  const Eigen::Vector3d centres = d + 0.5 * (wi - wj);
+  if (centres.squaredNorm() > 0.0) {
+    const Eigen::Vector3d c = centres.normalized();
+    const Support ci = support(-c, wi), cj = support(c, wj);
+    const double fc = c.dot(d) - ci.value - cj.value;
+    if (fc > f) m = c, si = ci, sj = cj, f = fc;
+  }
   const double scale = dist + wi.norm() + wj.norm();
   const bool still = !(wi.squaredNorm() > 0.0) && !(wj.squaredNorm() > 0.0);
   for (int it = 0; !still && it < 16; ++it) {
