@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "findpath/core/format.hpp"
+#include "findpath/core/model.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/output.hpp"
 #include "findpath/io/scenario_json.hpp"
@@ -120,6 +121,18 @@ Generated generateScenario(const GenerateSpec& a) {
   // What every command would refuse to load, refused here with the option that made it.
   try {
     checkScenarioRanges(sc, "");
+    // A duration the limits stretched past what a run can count (--max-speed 1e-9: 6e11 s).
+    if (sc.maxSpeed > 0.0 || sc.maxAcceleration > 0.0) {
+      try {
+        requireStepCount(sc.duration, sc.step);
+      } catch (const ScenarioError&) {
+        throw ScenarioError("", "duration",
+                            formatNumber(sc.duration) +
+                                " s (3 times the farthest trip at the limits) " + "in steps of " +
+                                formatNumber(sc.step) +
+                                " s is more steps than a run can count; expected larger limits");
+      }
+    }
   } catch (const ScenarioError& e) {
     const std::string& f = e.field();
     const bool length = f.find("radius") != std::string::npos;

@@ -55,14 +55,7 @@ void Model::validate(const Scenario& sc) const {
                         "expected a finite number >= 0 (0: off), got " + fmt(gyroscopic_));
   }
   if (n_ == 0) throw ScenarioError("", "objects", "expected at least one object");
-  // Step counts and sample indices are ints.
-  const double steps = std::ceil(duration_ / step_);
-  if (!(steps < std::numeric_limits<int>::max() - 2)) {
-    throw ScenarioError("", "step",
-                        "duration / step is " + fmt(steps) + " steps, more than the " +
-                            std::to_string(std::numeric_limits<int>::max() - 3) +
-                            " a run can take; expected a larger step or a shorter duration");
-  }
+  requireStepCount(duration_, step_);
   // Limits: positive and finite where given, a start below the top speed, and a controller that
   // is the gradient of L (nothing else keeps a limit by construction).
   auto limit = [&](double value, const std::string& field) {
@@ -377,6 +370,17 @@ void Model::requireStartInDomain() const {
                             fmt(dist) + " from that centre, and " + toString(avoidance_) +
                             " avoidance needs more than " + fmt(radius) +
                             " (the initial state must lie in D(L))");
+  }
+}
+
+void requireStepCount(double duration, double step) {
+  // Step counts and sample indices are ints.
+  const double steps = std::ceil(duration / step);
+  if (!(steps < std::numeric_limits<int>::max() - 2)) {
+    throw ScenarioError("", "step",
+                        "duration / step is " + fmt(steps) + " steps, more than the " +
+                            std::to_string(std::numeric_limits<int>::max() - 3) +
+                            " a run can take; expected a larger step or a shorter duration");
   }
 }
 

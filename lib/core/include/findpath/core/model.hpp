@@ -199,6 +199,9 @@ class Model {
   bool limited_ = false, speedLimited_ = false, accelerationLimited_ = false;
 };
 
+// ScenarioError (field "step") where duration / step is more steps than a run can count.
+void requireStepCount(double duration, double step);
+
 // Where a state leaves D(L): object i's centre inside the avoided sphere of fixed antitarget k
 // (moving = false) or of object k (moving = true), with the W or V value found there.
 struct DomainViolation {
