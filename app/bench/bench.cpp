@@ -56,7 +56,12 @@ void tuneEvaluationExample1(benchmark::State& state) {
     fp::Trajectory tr = fp::runRk4(model, {1});
     fp::Report rep = fp::analyse(model, tr);
     fp::BulletSession judge(model, opt);
-    for (int s = 1; s <= fp::stepCount(model); ++s) judge.advanceTo(fp::gridTime(model, s));
+    for (int s = 1; s <= fp::stepCount(model); ++s) {
+      if (const std::string failure = judge.advanceTo(fp::gridTime(model, s)); !failure.empty()) {
+        state.SkipWithError(failure.c_str());
+        break;
+      }
+    }
     benchmark::DoNotOptimize(rep.liapunov.final);
     benchmark::DoNotOptimize(judge.contacts().size());
   }

@@ -129,6 +129,10 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
   kept.finish();
   run.failure = loop.failure;
   run.trajectory.failure = run.failure;
+  if (judge) {
+    run.judgeFailure = loop.judgeFailure;
+    run.judgeEnd = loop.judgeEnd;
+  }
   run.end = loop.end;
   run.interrupted = loop.interrupted;
   run.integration = integrator.stats();
@@ -187,6 +191,11 @@ std::string runReportJson(const Model& model, const RunResult& run, TrajectoryFo
   info.integration = run.integration;
   info.failure = run.failure;
   info.end = run.end;
+  if (run.validation) {
+    info.judge = run.engine == EngineKind::Bullet ? "rk4" : "bullet";
+    info.judgeFailure = run.judgeFailure;
+    info.judgeEnd = run.judgeFailure.empty() ? run.end : run.judgeEnd;
+  }
   return reportJson(
       model, run.report, info,
       run.engine == EngineKind::Bullet && run.validation ? &*run.validation : nullptr);

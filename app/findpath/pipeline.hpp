@@ -75,9 +75,13 @@ struct RunResult {
   double end = 0.0;                      // the time the reported run reached, seconds
   Report report;                         // what the reported engine's run achieved, every step
   std::optional<Validation> validation;  // Bullet's verdict, where Bullet ran
-  IntegrationStats integration;          // what the integrator did
-  long long samples = 0;                 // samples written (sampleEvery)
-  double seconds = 0.0;                  // wall time of the engines
+  // Why the engine beside the reported one (the judge, or the RK4 reference of a Bullet run)
+  // stopped early, and when: the deviation between the two covers only that far.
+  std::string judgeFailure;
+  double judgeEnd = 0.0;
+  IntegrationStats integration;  // what the integrator did
+  long long samples = 0;         // samples written (sampleEvery)
+  double seconds = 0.0;          // wall time of the engines
 };
 // `sinks` see every step of the reported engine (a trajectory file, say).
 RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPool* pool,

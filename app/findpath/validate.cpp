@@ -30,7 +30,9 @@ struct Validated {
   std::string scenario, line;
   int code = kExitOk;
   Validation validation;
-  double end = 0.0;  // the time the run reached, seconds
+  double end = 0.0;          // the time the run reached, seconds
+  std::string judgeFailure;  // the RK4 reference's failure, if it stopped early
+  double judgeEnd = 0.0;     // and the time it reached
 };
 
 // A scenario loaded, checked and compiled: everything a run needs but the run.
@@ -90,7 +92,8 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
                 << " s): " << p.dir.string() << " holds the whole run"
                 << (a.run.noPlots ? "" : ", without plots/ and index.html") << "\n";
     }
-    return {p.name, "interrupted", kExitInterrupted, *run.validation, run.end};
+    return {p.name,  "interrupted",    kExitInterrupted, *run.validation,
+            run.end, run.judgeFailure, run.judgeEnd};
   }
   const Verdict verdict = verdictOf(*p.model, run);
   if (!a.run.noPlots) writeRunPage(p.dir, *p.model, run, verdict);
@@ -98,7 +101,8 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
   if (!run.failure.empty()) {
     std::cerr << "findpath: " << p.file << ": the run failed: " << run.failure << "\n";
   }
-  return {p.name, verdict.line, verdict.code, *run.validation, run.end};
+  return {p.name,  verdict.line,     verdict.code, *run.validation,
+          run.end, run.judgeFailure, run.judgeEnd};
 }
 
 void printTable(const std::vector<Validated>& verdicts) {
@@ -119,7 +123,9 @@ void printTable(const std::vector<Validated>& verdicts) {
               << (x.bulletMinClearance.a + "-" + x.bulletMinClearance.b + " at " +
                   formatNumber(x.bulletMinClearance.t) + " s")
               << std::setw(12) << formatNumber(x.bulletMinClearance.value, 4) << std::setw(14)
-              << formatNumber(x.deviationFromRk4, 3)
+              << (v.judgeFailure.empty() ? formatNumber(x.deviationFromRk4, 3)
+                                         : formatNumber(x.deviationFromRk4, 3) + " to " +
+                                               formatNumber(v.judgeEnd) + " s")
               // The mean substep: the automatic one follows the state, and its shortest
               // (report.json's physics_step) may be a sliver where a vehicle nears its top speed.
               << formatNumber(

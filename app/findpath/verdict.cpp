@@ -219,6 +219,15 @@ Verdict verdictOf(const Model& m, const RunResult& run) {
       if (v.tone == Tone::Good) v.tone = Tone::Warning;
     }
   }
+  if (!run.judgeFailure.empty()) {
+    // The engine beside the reported one stopped: what compares the two covers only that far.
+    v.line += std::string("; WARNING: the ") + (judged ? "RK4 reference" : "Bullet judge") +
+              " failed at t = " + formatNumber(run.judgeEnd) + " s (" + run.judgeFailure +
+              (judged ? "): the deviation from RK4 covers only its first "
+                      : "): Bullet judged only the first ") +
+              formatNumber(run.judgeEnd) + " s";
+    if (v.tone == Tone::Good) v.tone = Tone::Warning;
+  }
   const LiapunovSummary& l = rep.liapunov;
   if (!judged && l.suggestedStep > 0.0) {
     v.line += "; WARNING: L ROSE by up to " + formatNumber(l.maxIncrease, 3) +

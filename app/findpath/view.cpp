@@ -99,6 +99,7 @@ struct Live {
   std::unique_ptr<RunMonitor> monitor;         // the live run's metrics, sample by sample
   std::vector<float> liapunov, clearance, at;  // the panel's histories, and their times
   double closest = std::numeric_limits<double>::infinity();
+  std::string failure;  // why the run stopped (it is then not stepped again until a restart)
 };
 
 // A run of the scenario, ready to step: compiled once, a head of its RK4 run (which frames the
@@ -355,8 +356,12 @@ void Viewer::sample() {
 void Viewer::stepTo(double t, bool sampled) {
   if (!live_) return;
   t = std::min(t, live_->model.duration());
-  if (t <= live_->session->time()) return;
-  live_->session->advanceTo(t);
+  if (t <= live_->session->time() || !live_->failure.empty()) return;
+  live_->failure = live_->session->advanceTo(t);
+  if (!live_->failure.empty()) {
+    std::cerr << "findpath: view: the run stopped at t = " << fmt(live_->session->time())
+              << " s: " << live_->failure << "\n";
+  }
   if (sampled) sample();
 }
 
@@ -624,7 +629,7 @@ int Viewer::run() {
         credit_ = std::min(kMostPhysics, credit_ + std::clamp(kFrameBudget - drawing, kLeastPhysics,
                                                               kMostPhysics));
         const double end = std::min(goal, live_->model.duration()) - 1e-12;
-        while (live_->session->time() < end &&
+        while (live_->session->time() < end && live_->failure.empty() &&
                credit_ >= std::min(chunkSubsteps_ * substepCost_, kMostPhysics)) {
           const double t0 = window_.seconds(), from = live_->session->time();
           const double substep = live_->session->bound().physicsStep;
@@ -686,6 +691,10 @@ int Viewer::run() {
                ? " (running at " + fmt(achieved_, 2) + "x: the scene is too big for real time)"
                : "") +
           "   F1: help");
+      if (!live_->failure.empty()) {
+        view.overlay.push_back("RUN FAILED at t = " + fmt(live_->session->time()) +
+                               " s: " + live_->failure + "   R: restart");
+      }
       if (help_) {
         for (const char* line :
              {"drag: orbit   right/middle drag: pan   wheel: zoom   click: pick an object",

@@ -136,3 +136,31 @@ TEST_CASE("validate: gyroscopic steering steers the Bullet run too: the head-on 
   CHECK(report["gyroscopic"] == 1.0);
   CHECK(report["all_arrived"] == true);
 }
+
+TEST_CASE("validate: where the RK4 reference fails, the verdict, the table and report.json say so",
+          "[cli][validate]") {
+  // A new maintainer's report: Example 1 at a step of 0.5 s, where RK4 diverges at t = 12 s;
+  // validate said collision-free and a deviation from RK4 of 393, with no word of the failure.
+  const auto dir = madeDir("findpath_cli_reference_failed");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["step"] = 0.5;
+  writeText(dir / "coarse.json", sc.dump());
+  const Result r =
+      run("validate " + (dir / "coarse.json").string() + " " + scenarioPath("example2").string() +
+          " --no-plots --out " + (dir / "out").string());
+  INFO(r.out << r.err);
+  CHECK(r.code == 0);  // Bullet's run, the reported one, is collision-free and home
+  CHECK_THAT(r.out, Catch::Contains("WARNING: the RK4 reference failed at t = 11.5 s (at t = 12 s "
+                                    "the integration diverged"));
+  CHECK_THAT(r.out, Catch::Contains("the deviation from RK4 covers only its first 11.5 s"));
+  CHECK_THAT(r.out, Catch::Contains(" to 11.5 s"));  // the table's column
+  const auto report = nlohmann::json::parse(readText(dir / "out" / "example1" / "report.json"));
+  CHECK(report["judge"]["engine"] == "rk4");
+  CHECK(report["judge"]["completed"] == false);
+  CHECK(report["judge"]["reached"] == 11.5);
+  CHECK_THAT(report["judge"]["failure"].get<std::string>(),
+             Catch::StartsWith("at t = 12 s the integration diverged"));
+  const auto fine = nlohmann::json::parse(readText(dir / "out" / "example2" / "report.json"));
+  CHECK(fine["judge"]["completed"] == true);
+  CHECK(fine["judge"]["failure"].is_null());
+}

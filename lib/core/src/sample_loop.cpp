@@ -29,7 +29,9 @@ LoopResult runSamples(const Model& model, Engine& reported, Engine* judge, StepO
         break;
       }
       // The deviation between the two runs while both go on.
-      if (out.judgeFailure.empty()) {
+      if (!out.judgeFailure.empty()) {
+        out.judgeEnd = judge->data().t;
+      } else {
         out.deviation = std::max(out.deviation,
                                  (reported.data().x - judge->data().x).rowwise().norm().maxCoeff());
       }

@@ -161,6 +161,13 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
       {"completed", info.failure.empty() && !info.interrupted},
       {"interrupted", info.interrupted},
       {"failure", info.failure.empty() ? json(nullptr) : json(info.failure)},
+      {"judge",
+       info.judge.empty()
+           ? json(nullptr)
+           : json{{"engine", info.judge},
+                  {"completed", info.judgeFailure.empty()},
+                  {"failure", info.judgeFailure.empty() ? json(nullptr) : json(info.judgeFailure)},
+                  {"reached", time(info.judgeEnd)}}},
       {"all_arrived", rep.allArrived},
       {"makespan", time(rep.makespan)},
       {"flowtime", time(rep.flowtime)},

@@ -22,7 +22,7 @@ class Engine {
   // lists as of that state. If the stop flag watch() gave is set, it returns early, between two
   // of its own steps, with interrupted() true (the state is then between grid points: not a
   // sample).
-  virtual std::string advanceTo(double t) = 0;
+  [[nodiscard]] virtual std::string advanceTo(double t) = 0;
   virtual const RunData& data() const = 0;
   // The step the engine takes now, seconds: RK4's fixed step, the adaptive step to try next,
   // Bullet's last substep.
@@ -64,6 +64,7 @@ struct LoopOptions {
 struct LoopResult {
   std::string failure;       // why the reported engine stopped early; empty if it reached its end
   std::string judgeFailure;  // the same of the judge, where one ran
+  double judgeEnd = 0.0;     // the time of the judge's last sample where it failed, seconds
   double end = 0.0;          // the time of the reported engine's last sample, seconds
   double deviation = 0.0;    // largest distance between the engines' positions of an object
   bool interrupted = false;  // the stop flag ended the loop

@@ -30,6 +30,10 @@ struct RunInfo {
   IntegrationStats integration;
   std::string failure;  // why the run stopped early, empty if it reached its end
   double end = 0.0;     // the time it reached, seconds
+  // The engine that ran beside it ("rk4" as Bullet's reference, "bullet" as the judge; "" none),
+  // why it stopped early (empty: it did not) and the time it reached.
+  std::string judge, judgeFailure;
+  double judgeEnd = 0.0;
 };
 
 // The report of a run as JSON text (the keys of `findpath simulate`), and with a validation also

@@ -50,7 +50,7 @@ class BulletSession : public Engine {
   // evaluation) and, where options.clearanceQueries asked for them, Bullet's closest distances
   // there. Returns why the run cannot go on (the state stopped being finite or left D(L)), or
   // empty.
-  std::string advanceTo(double t) override;
+  [[nodiscard]] std::string advanceTo(double t) override;
   const RunData& data() const override;
   double currentStep() const override;
   std::vector<ContactEvent> contacts() const;
