@@ -44,7 +44,7 @@ const std::map<std::string, Verdict>& table() {
       {"sphere-swap-800", {0, 0, "", true}},
       // RVO2-3D's rings under its limits (speed and acceleration 2): see the test below.
       {"sphere-swap-limited",
-       {0, -1, "validate takes 20 s; bullet_test checks limits in Bullet", true}},
+       {0, -1, "validate takes about 15 min; bullet_test checks limits in Bullet", true}},
       {"warehouse", {0, 0, ""}},
       {"window", {0, 0, ""}},
   };
@@ -91,6 +91,11 @@ TEST_CASE("Every shipped scenario validates to its documented verdict", "[cli][s
 
 TEST_CASE("sphere-swap-limited: every vehicle home by 200 s within its limits, L never rising",
           "[cli][shipped][limits]") {
+  if (kSanitized) {
+    // 9 s here, many minutes under the sanitizers: braking_test.cpp's crowds cover its code there.
+    WARN("sphere-swap-limited: a swarm, left to the plain build under the sanitizers");
+    return;
+  }
   const auto report = check("sphere-swap-limited", "simulate", 0);
   CHECK(report["makespan"].get<double>() <= 200.0);
   CHECK(report["limits"]["held"] == true);

@@ -386,7 +386,9 @@ void requireStepCount(double duration, double step) {
 
 Model::~Model() = default;
 Model::Model(const Model&) = default;
+Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(const Model&) = default;
+Model& Model::operator=(Model&&) noexcept = default;
 
 void Model::requireBrakeableStart() const {
   if (!braking()) return;

@@ -33,7 +33,9 @@ class Model {
   // in a program of another build frees Eigen's arrays as that build allocates them.
   ~Model();
   Model(const Model&);
+  Model(Model&&) noexcept;
   Model& operator=(const Model&);
+  Model& operator=(Model&&) noexcept;
 
   int objectCount() const { return n_; }
   // Fixed antitargets: the n targets first (index k = object k's target), then the obstacles'
