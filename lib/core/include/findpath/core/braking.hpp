@@ -50,8 +50,9 @@
 // solids touch, the limits hold, and L is a certificate all the way.
 //
 // The control is the point of U_i nearest a desired one (a safety filter whose feasibility is
-// proved, not hoped for): toward the target at the cruising speed, slowing to arrive, pushed
-// away from neighbours by the barriers, plus gyroscopic steering where the scenario asks.
+// proved, not hoped for): toward the target at the cruising speed, slowing to arrive, turned
+// about the vertical by the neighbours ahead (a roundabout), pushed away from them by the
+// barriers, plus gyroscopic steering where the scenario asks.
 #pragma once
 
 #include <Eigen/Core>
@@ -68,11 +69,13 @@ constexpr double kBrakeShare = 0.9;
 // neighbours flying side by side lose only k |w| between them; k > 0 keeps the spheroids strictly
 // convex, so that m* is unique and h smooth.
 constexpr double kBrakingWidth = 0.1;
-// The cruising speed as a share of the top speed: inside the speed barrier's knee.
+// The cruising speed as a share of the top speed: above the speed barrier's knee (kSpeedKnee),
+// where c_i is 2.7, and below the top speed.
 constexpr double kCruise = 0.95;
 // The desired control's time constant, in units of V_i / a_i (the time to reach the top speed).
 constexpr double kTrackTime = 0.5;
-// How much of the barriers' push the desired control turns about the vertical (a roundabout).
+// How much of the cruising speed the neighbours within kSteerReach turn the desired velocity by,
+// about the vertical (a roundabout).
 constexpr double kRoundabout = 1.0;
 // How far past the braking paths (in avoided radii) a neighbour turns the roundabout.
 constexpr double kSteerReach = 1.0 / 3.0;
