@@ -92,13 +92,26 @@ TEST_CASE("Every shipped scenario validates to its documented verdict", "[cli][s
 TEST_CASE("sphere-swap-limited: every vehicle home by 200 s within its limits, L never rising",
           "[cli][shipped][limits]") {
   if (kSanitized) {
-    // 9 s here, many minutes under the sanitizers: braking_test.cpp's crowds cover its code there.
-    WARN("sphere-swap-limited: a swarm, left to the plain build under the sanitizers");
+    // 9 s here, many minutes under the sanitizers: there its first 40 s run (the crowd at its
+    // top speed, braking as the rings close in, none home yet; 0.6 s plain), and braking_test.cpp's
+    // crowds cover the rest of its code.
+    const auto dir = madeDir("findpath_shipped_limited_short");
+    const auto file = shortScenario("sphere-swap-limited", "40", dir);
+    const Result r = run("simulate " + file.string() +
+                         " -q --no-plots --trajectory none --out " + (dir / "out").string());
+    INFO(r.out << r.err);
+    REQUIRE(r.code == 3);
+    const auto report = nlohmann::json::parse(readText(dir / "out" / "report.json"));
+    CHECK(report["limits"]["held"] == true);
+    CHECK(report["limits"]["saturated"].is_null());  // no object ever saturated
+    CHECK(report["liapunov"]["monotone"] == true);
+    CHECK(report["min_clearance"]["solid"]["value"].get<double>() > 0.0);
     return;
   }
   const auto report = check("sphere-swap-limited", "simulate", 0);
   CHECK(report["makespan"].get<double>() <= 200.0);
   CHECK(report["limits"]["held"] == true);
+  CHECK(report["limits"]["saturated"].is_null());
   CHECK(report["liapunov"]["monotone"] == true);
   CHECK(report["limits"]["worst_speed"]["value"].get<double>() < 2.0);
   CHECK(report["limits"]["worst_acceleration"]["value"].get<double>() <= 2.0 * (1 + 1e-12));

@@ -375,8 +375,8 @@ TEST_CASE("simulate: an object that starts at its target centre has no path rati
   CHECK_THAT(lineWith(all.out, "vehicles:"),
              Catch::Contains("no path to compare with the straight line (every object that "
                              "arrived started at its target centre)"));
-  for (const auto& o : nlohmann::json::parse(readText(dir / "all" / "report.json"))["objects"])
-    CHECK(o["path_ratio"].is_null());
+  const auto allReport = nlohmann::json::parse(readText(dir / "all" / "report.json"));
+  for (const auto& o : allReport["objects"]) CHECK(o["path_ratio"].is_null());
 }
 
 TEST_CASE("simulate: the verdict counts one object as one, and two as both", "[cli][arrival]") {
