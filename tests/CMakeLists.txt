@@ -27,7 +27,7 @@ endfunction()
 
 findpath_test_suite(core_tests core
   SOURCES core/controller_test.cpp core/integrator_test.cpp core/liapunov_test.cpp
-    core/braking_test.cpp core/format_test.cpp core/limits_test.cpp core/model_test.cpp
+    core/braking_test.cpp core/step_test.cpp core/format_test.cpp core/limits_test.cpp core/model_test.cpp
     core/rk4_test.cpp
     core/metrics_test.cpp core/mesh_test.cpp core/memory_test.cpp core/spatial_test.cpp
     core/thread_pool_test.cpp

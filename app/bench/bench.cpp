@@ -4,7 +4,7 @@
 #include "findpath/core/integrator.hpp"
 #include "findpath/core/metrics.hpp"
 #include "findpath/core/rk4.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/core/spatial.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/scenario_json.hpp"
@@ -72,7 +72,7 @@ BENCHMARK(tuneEvaluationExample1)->Unit(benchmark::kMillisecond);
 // iteration on `threads` threads; returns the pair terms of a call.
 long long timedCalls(benchmark::State& state, const fp::Model& model, int threads) {
   fp::ThreadPool pool(threads);
-  fp::RunData data(model, &pool);
+  fp::Data data(model, &pool);
   fp::Points u;
   long long perCall = 0;
   for (auto _ : state) {

@@ -121,7 +121,7 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
   Engine* judge = reportBullet ? static_cast<Engine*>(&integrator) : session.get();
   LoopOptions lo = options.loop;
   if (options.progress) {
-    lo.progress = [&](const RunData& d) { options.progress->sample(d, reported.currentStep()); };
+    lo.progress = [&](const Data& d) { options.progress->sample(d, reported.currentStep()); };
     lo.tick = [&](double t) { options.progress->tick(t); };
   }
   const LoopResult loop = runSamples(model, reported, judge, observers, lo);

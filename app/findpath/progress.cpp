@@ -73,7 +73,7 @@ RunProgress::~RunProgress() {
   finish();
 }
 
-void RunProgress::sample(const RunData& d, double step) {
+void RunProgress::sample(const Data& d, double step) {
   step_ = step;
   const auto now = std::chrono::steady_clock::now();
   // Counted only where the line is drawn: a pass over the objects, a few times a second.

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "findpath/core/model.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 
 namespace findpath {
 
@@ -44,7 +44,7 @@ class RunProgress {
   RunProgress& operator=(const RunProgress&) = delete;
 
   // After each sample: the state there, and the step the engine takes now (seconds).
-  void sample(const RunData& data, double step);
+  void sample(const Data& data, double step);
   // Within a sample, after each of the engine's own steps: the time reached.
   void tick(double t);
   // Clears the line.

@@ -23,7 +23,7 @@
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
 #include "findpath/core/rk4.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/png.hpp"
@@ -112,7 +112,7 @@ std::unique_ptr<Live> makeLive(const Scenario& scenario, const std::string& file
   // large scene only its start is run, a budget of pair terms (a fraction of a second at a few
   // hundred million a second; a 10,000-object swap's whole reference took minutes).
   constexpr double kReferenceTerms = 4e8;
-  RunData start(live->model, &pool);
+  Data start(live->model, &pool);
   start.evaluateState();
   const double terms = static_cast<double>(start.now.pairTerms) * 4.0 * stepCount(live->model);
   const double until =
@@ -339,7 +339,7 @@ void Viewer::makeRenderer(int width, int height) {
 
 void Viewer::sample() {
   // The state the session reached, evaluated there once (the next substep steers with it).
-  const RunData& d = live_->session->data();
+  const Data& d = live_->session->data();
   live_->trail.append(d.t, d.x, d.v, d.u);
   const double l = d.now.liapunov;
   live_->monitor->observe(d);
@@ -485,7 +485,7 @@ void Viewer::pickedPanel(bool& changed) {
   }
   const int i = picked_;
   const Model& m = live_->model;
-  const RunData& d = live_->session->data();
+  const Data& d = live_->session->data();
   const double distance = (d.x.row(i) - m.targetCenter().row(i)).norm();
   ImGui::Separator();
   ImGui::Text("%s (click elsewhere to let go)", m.objectName(i).c_str());
@@ -762,7 +762,7 @@ int Viewer::run() {
       state.contacts = static_cast<long long>(live_->session->contacts().size());
       if (picked_ >= 0) {
         const Model& m = live_->model;
-        const RunData& d = live_->session->data();
+        const Data& d = live_->session->data();
         state.picked =
             ViewerState::Picked{m.objectName(picked_),
                                 d.v.row(picked_).norm(),

@@ -10,7 +10,7 @@ add_library(findpath_core
   src/mesh.cpp
   src/model.cpp
   src/rk4.cpp
-  src/run_data.cpp
+  src/data.cpp
   src/sample_loop.cpp
   src/scenario.cpp
   src/spatial.cpp

@@ -1,7 +1,7 @@
 // What the core's tests ask of the controller: one evaluation on data of its own, and -dL/dx.
 #pragma once
 
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/core/scenario.hpp"
 
 namespace findpath::test {
@@ -9,7 +9,7 @@ namespace findpath::test {
 // One evaluation of a run's controller at (x, r), on run data of its own: u into `u`.
 inline Evaluation evaluateOnce(const Model& m, const Points& x, const Points& r, Points& u,
                                ThreadPool* pool = nullptr) {
-  RunData d(m, pool);
+  Data d(m, pool);
   return d.evaluate(x, r, u);
 }
 

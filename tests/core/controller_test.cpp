@@ -95,7 +95,7 @@ TEST_CASE("The local controller's neighbour lists, kept across calls, miss no pa
   const SwarmSpec spec{.count = 600};
   const Scenario sc = randomSwarm(spec);
   const Model m(sc);
-  RunData kept(m, nullptr);
+  Data kept(m, nullptr);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> step(0.0, 0.15);
   Points x = m.initialState().position, u, fresh;
@@ -121,7 +121,7 @@ TEST_CASE("The local controller's lists, kept across calls on two threads, give 
   const SwarmSpec spec{.count = 800};
   const Model m(randomSwarm(spec));
   ThreadPool pool(2, ThreadPool::Split::Always);
-  RunData one(m, nullptr), two(m, &pool);
+  Data one(m, nullptr), two(m, &pool);
   std::mt19937_64 rng(9);
   std::normal_distribution<double> step(0.0, 0.1);
   Points x = m.initialState().position, a, b;
@@ -178,7 +178,7 @@ TEST_CASE("Gyroscopic steering gives the same bits for any number of threads",
   std::vector<Points> out, parts;
   for (int threads : {1, 2, 3}) {
     ThreadPool pool(threads, ThreadPool::Split::Always);
-    RunData d(m, &pool);
+    Data d(m, &pool);
     Points u, gyro;
     d.evaluate(m.initialState().position, v, u);
     gyroscopicSteering(m, *d.neighbours(), &pool, m.initialState().position, v, gyro);
@@ -214,7 +214,7 @@ TEST_CASE("A stage's control alone is the u of a whole evaluation, bit for bit",
     INFO(sc.name << (sc.controller == ControllerKind::Paper ? ", paper" : "") << ", gyroscopic "
                  << sc.gyroscopic << ", max_speed " << sc.maxSpeed);
     const Model m(sc);
-    RunData whole(m, &pool), alone(m, &pool);
+    Data whole(m, &pool), alone(m, &pool);
     Points x = m.initialState().position;
     std::srand(3);
     const Points r = 0.5 * Points::Random(m.objectCount(), 3);

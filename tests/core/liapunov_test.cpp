@@ -346,7 +346,7 @@ TEST_CASE("Gyroscopic steering does no work: dL/dt and -dL/dx are unchanged, and
     const Points g = test::minusGradient(sc, s.position);
     INFO(sc.name << " " << toString(sc.avoidance));
     CHECK(relativeError(g, (-ad.dx).eval()) < 1e-9);  // not a gradient: not in L
-    RunData d(m, nullptr);
+    Data d(m, nullptr);
     Points u, gyro;
     d.evaluate(s.position, s.velocity, u);
     gyroscopicSteering(m, *d.neighbours(), nullptr, s.position, s.velocity, gyro);

@@ -63,7 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     engine.watch(&stop, [&](double) {
       if (++substeps >= kMostSubsteps) stop = true;
     });
-    const fp::RunData& d = engine.data();
+    const fp::Data& d = engine.data();
     if (d.u.rows() != model.objectCount()) finding("the control has the wrong shape", text);
     if (!d.now.inDomain) finding("the Model accepted a start outside D(L)", text);
     for (int k = 1; k <= kSteps && k * model.step() <= model.duration(); ++k) {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "findpath/core/memory.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/io/scenario_json.hpp"
 
 namespace fp = findpath;
@@ -49,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // and tripped libFuzzer's timeout. Larger covers are refused with the memory message instead.
     const fp::Model model(sc, 16.0 * 1024 * 1024);
     // One controller call at the start: the model's arrays agree with each other.
-    fp::RunData data(model, nullptr);
+    fp::Data data(model, nullptr);
     data.evaluateState();
     if (data.u.rows() != model.objectCount()) finding("the control has the wrong shape", once);
     if (!data.now.inDomain) finding("the Model accepted a start outside D(L)", once);

@@ -8,7 +8,7 @@
 
 #include <unistd.h>
 
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/trajectory_file.hpp"
 
@@ -18,7 +18,7 @@ TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory
   // 3,000 objects: 216,000 bytes a sample, 400 samples: 86 MB of .npy, windows of 32 MB.
   const SwarmSpec spec{.count = 3000};
   const Model m(randomSwarm(spec));
-  RunData d(m, nullptr);
+  Data d(m, nullptr);
   const int n = m.objectCount(), samples = 400;
   const auto dir = std::filesystem::temp_directory_path() /
                    ("findpath_trajectory_windows_" + std::to_string(::getpid()));

@@ -18,7 +18,7 @@ namespace {
 // Objects worth a thread of their own (each a few Newton solves per neighbour).
 constexpr long long kBrakingGrain = 250;
 // Objects of a refresh of the lists worth a thread: the grain of the controller's rows and of
-// RunData's refresh, so that the lists keep the parts they were built in.
+// Data's refresh, so that the lists keep the parts they were built in.
 constexpr long long kListGrain = 1000;
 
 // psi(h) and psi'(h) of the local barrier in h, of range rho.

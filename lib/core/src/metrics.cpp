@@ -616,7 +616,7 @@ struct RunMonitor::Impl {
     }
   }
 
-  void observe(const RunData& d) {
+  void observe(const Data& d) {
     const double t = d.t, L = d.now.liapunov;
     const Points &x = d.x, &v = d.v, &u = d.u;
     clearances(t, x, d.neighbours());
@@ -733,7 +733,7 @@ RunMonitor::RunMonitor(const Model& model, long long expectedSteps, ThreadPool* 
     : impl_(std::make_unique<Impl>(model, expectedSteps, pool)) {}
 RunMonitor::~RunMonitor() = default;
 
-void RunMonitor::observe(const RunData& data) {
+void RunMonitor::observe(const Data& data) {
   impl_->observe(data);
 }
 
@@ -749,7 +749,7 @@ Report analyse(const Model& m, const Trajectory& tr, ThreadPool* pool) {
   RunMonitor monitor(m, std::max(0, tr.samples() - 1), pool);
   // L at each sample by the controller (the local L through the run's lists, at O(n)); the
   // control the stored samples hold.
-  RunData data(m, pool);
+  Data data(m, pool);
   Points ignored;
   for (int s = 0; s < tr.samples(); ++s) {
     data.t = tr.time[s];

@@ -29,6 +29,24 @@ int fastestOverLimit(const Model& model, const Points& v) {
 
 std::string describeFailure(const Model& model, const Points& x, const Points& v, double t,
                             FailureCause cause) {
+  return diagnoseFailure(model, x, v, t, cause).what;
+}
+
+const char* kindName(StepFailure::Kind kind) {
+  switch (kind) {
+    case StepFailure::Kind::None: return "";
+    case StepFailure::Kind::NotFinite: return "not_finite";
+    case StepFailure::Kind::LeftDomain: return "left_domain";
+    case StepFailure::Kind::Diverged: return "diverged";
+    case StepFailure::Kind::StepVanished: return "step_vanished";
+  }
+  return "";
+}
+
+StepFailure diagnoseFailure(const Model& model, const Points& x, const Points& v, double t,
+                            FailureCause cause) {
+  StepFailure f;
+  f.t = t;
   std::ostringstream why;
   why << "at t = " << t << " s ";
   const DomainViolation bad = findDomainViolation(model, x);
@@ -39,21 +57,30 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
   if (badRow >= 0) {
     why << "the " << (x.row(badRow).allFinite() ? "velocity" : "position") << " of "
         << model.objectName(badRow) << " stopped being finite";
+    f.kind = StepFailure::Kind::NotFinite;
+    f.objects = {badRow};
   } else if (const int fast = fastestOverLimit(model, v); fast >= 0) {
     why << "the speed of " << model.objectName(fast) << " reached " << v.row(fast).norm()
         << ", not below its max_speed " << model.maxSpeed()(fast) << " (the state left D(L))";
+    f.kind = StepFailure::Kind::LeftDomain;
+    f.objects = {fast};
   } else if (bad.object >= 0) {
     why << model.objectName(bad.object) << " entered the avoided sphere of "
         << (bad.moving ? "object " + model.objectName(bad.other)
                        : (bad.other < model.objectCount() ? "target " : "obstacle ") +
                              model.fixedName(bad.other))
         << " (the state left D(L))";
+    f.kind = StepFailure::Kind::LeftDomain;
+    f.objects = {bad.object};
+    if (bad.moving) f.objects.push_back(bad.other);
   } else {
     int fastest = 0;
     v.rowwise().squaredNorm().maxCoeff(&fastest);
     why << "the integration diverged (L grew more than 100-fold from its start, or the control "
            "stopped being finite); the fastest object, "
         << model.objectName(fastest) << ", moved at " << v.row(fastest).norm() << " units/s";
+    f.kind = StepFailure::Kind::Diverged;
+    f.objects = {fastest};
   }
   // What would help: the printed controller is not the gradient of L and may leave D(L) at any
   // step; under the gradient controller the exact trajectory stays in D(L), so only the step can
@@ -78,7 +105,8 @@ std::string describeFailure(const Model& model, const Points& x, const Points& v
              "at the scene's scale; try larger gaps or radii, or smaller gains";
     }
   }
-  return why.str();
+  f.what = why.str();
+  return f;
 }
 
 Trajectory runRk4(const Model& model, const Rk4Options& options) {

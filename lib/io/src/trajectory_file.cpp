@@ -228,7 +228,7 @@ void TrajectoryFile::write(double t, const Points& x, const Points& v, const Poi
   send(std::move(c));
 }
 
-void TrajectoryFile::observe(const RunData& d) {
+void TrajectoryFile::observe(const Data& d) {
   if (format_ == TrajectoryFormat::None) return;
   if (step_++ % every_ == 0) {
     write(d.t, d.x, d.v, d.u);

@@ -461,7 +461,7 @@ std::vector<ContactEvent> BulletSession::contacts() const {
 long long BulletSession::substeps() const {
   return impl_->steering.substeps();
 }
-const RunData& BulletSession::data() const {
+const Data& BulletSession::data() const {
   return impl_->steering.data();
 }
 double BulletSession::currentStep() const {
@@ -514,7 +514,7 @@ std::string BulletSession::advanceTo(double t) {
       // change since the last substep keeps the substep short where it turns fast (Bullet holds
       // it constant over the substep, and L's rise is that error).
       s.steering.evaluateNow();
-      const RunData& d = s.steering.data();
+      const Data& d = s.steering.data();
       const Eigen::VectorXd& push = s.model.maxAcceleration();
       if (s.lastControl.rows() == d.u.rows() && s.lastSubstep > 0.0) {
         // An object without a largest acceleration of its own measures its change against the
@@ -557,7 +557,7 @@ std::string BulletSession::evaluate(double t) {
   Impl& s = *impl_;
   const int saturatedBefore = s.steering.data().now.saturated;
   s.steering.evaluateNow();
-  RunData& d = s.steering.data();
+  Data& d = s.steering.data();
   d.t = t;
   if (!d.x.allFinite() || !d.v.allFinite() || !d.now.inDomain) {
     s.failure =

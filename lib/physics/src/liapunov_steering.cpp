@@ -148,7 +148,7 @@ void LiapunovSteering::start(ThreadPool* pool) {
 }
 
 void LiapunovSteering::attach(ThreadPool* pool) {
-  data_ = std::make_unique<RunData>(*model_, pool);
+  data_ = std::make_unique<Data>(*model_, pool);
   world_.setInternalTickCallback(&LiapunovSteering::preTick, this, true);
 }
 
@@ -158,7 +158,7 @@ void LiapunovSteering::preTick(btDynamicsWorld* world, btScalar timeStep) {
 
 void LiapunovSteering::evaluateNow() {
   if (fresh_) return;
-  RunData& d = *data_;
+  Data& d = *data_;
   readState(d.x, d.v);
   d.now = d.evaluate(d.x, d.v, d.u);
   fresh_ = true;
@@ -169,7 +169,7 @@ void LiapunovSteering::evaluateNow() {
 // (evaluated here, unless evaluateNow() already did at this state). Bullet clears forces only
 // after the last substep of stepSimulation, so the force is replaced, not added to.
 void LiapunovSteering::steer(double h) {
-  RunData& d = *data_;
+  Data& d = *data_;
   if (!fresh_) {
     readState(d.x, d.v);
     d.now = d.evaluate(d.x, d.v, d.u);
@@ -190,7 +190,7 @@ void LiapunovSteering::steer(double h) {
 // a top speed (a substep too long for the state, which findpath's own driver never takes), u is
 // shortened along itself until it does not, and the substep counted.
 void LiapunovSteering::guardSpeed(double h) {
-  RunData& d = *data_;
+  Data& d = *data_;
   const Eigen::VectorXd& top = model_->maxSpeed();
   bool guarded = false;
   for (int i = 0; i < d.u.rows(); ++i) {

@@ -41,7 +41,7 @@ struct Evaluation {
 
 // The controller of one run's state: the model it steers by, and the buffers it keeps between
 // calls. The neighbour lists it reads (and rebuilds when objects have moved far enough) belong
-// to the run's data and are shared with the stages that read them after it (RunData).
+// to the run's data and are shared with the stages that read them after it (Data).
 class Controller {
  public:
   // lists: the run's neighbour lists (null where the model needs none); pool: the run's threads,

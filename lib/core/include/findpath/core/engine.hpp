@@ -8,7 +8,7 @@
 #include <string>
 
 #include "findpath/core/model.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/core/trajectory.hpp"
 
 namespace findpath {
@@ -23,7 +23,7 @@ class Engine {
   // of its own steps, with interrupted() true (the state is then between grid points: not a
   // sample).
   [[nodiscard]] virtual std::string advanceTo(double t) = 0;
-  virtual const RunData& data() const = 0;
+  virtual const Data& data() const = 0;
   // The step the engine takes now, seconds: RK4's fixed step, the adaptive step to try next,
   // Bullet's last substep.
   virtual double currentStep() const = 0;
@@ -55,7 +55,7 @@ struct LoopOptions {
   // Once set (by a signal), the loop ends after the step under way: the samples so far are whole.
   const std::atomic<bool>* stop = nullptr;
   // Called after each sample of the reported engine (a progress bar), with its data.
-  std::function<void(const RunData&)> progress;
+  std::function<void(const Data&)> progress;
   // Called after each of the reported engine's own steps with the time reached, within samples
   // (a sample of microsecond substeps may take long).
   std::function<void(double)> tick;

@@ -171,7 +171,7 @@ class RunMonitor : public StepObserver {
 
   // The state at time t: positions, velocities, the control there, L there, and the run's
   // neighbour lists as of that state (the clearances of many objects read them).
-  void observe(const RunData& data) override;
+  void observe(const Data& data) override;
   Report finish();
   // The smallest clearance, surface to surface, over the pairs at the last step observed.
   double lastClearance() const;

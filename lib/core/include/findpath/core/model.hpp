@@ -2,7 +2,7 @@
 // target, its fixed antitargets (alpha, radius) and its moving antitargets (beta, radius), laid
 // out for the controller's inner loops, and every static structure the run's stages share,
 // compiled once (the fixed antitargets' grid, the reaches of the neighbour lists and of the
-// clearances, the pair counts). What a run changes lives beside it, in RunData (run_data.hpp).
+// clearances, the pair counts). What a run changes lives beside it, in Data (data.hpp).
 #pragma once
 
 #include <Eigen/Core>

@@ -19,19 +19,6 @@ int stepCount(const Model& model);
 // The time of grid point s (s * step; the last one is the duration).
 double gridTime(const Model& model, int s);
 
-// What the engine knows of a failure beyond the state: whose step it was, and whether the
-// limits had saturated (no control within them could keep L falling) just before.
-struct FailureCause {
-  bool bullet = false;  // Bullet's substeps, not findpath's integrator
-  int saturated = 0;    // objects saturated at the last good state or the rejected one
-};
-
-// Why a run stopped at time t in state (x, v): what became non-finite, or which object entered
-// which avoided sphere, and what would help (a smaller step; where the limits saturated, a larger
-// max_acceleration or larger gaps, since no step can help there).
-std::string describeFailure(const Model& model, const Points& x, const Points& v, double t,
-                            FailureCause cause = {});
-
 // Integrates from the model's initial state over [0, duration] (or options.until) with the
 // model's integrator (RK4 at the fixed step h, the paper's, or adaptive) through the sample loop,
 // keeping every options.sampleEvery-th step (and the last) in a Trajectory. Stops early if the

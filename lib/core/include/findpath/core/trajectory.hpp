@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "findpath/core/model.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 
 namespace findpath {
 
@@ -53,14 +53,14 @@ class Trajectory {
 class StepObserver {
  public:
   virtual ~StepObserver() = default;
-  virtual void observe(const RunData& data) = 0;
+  virtual void observe(const Data& data) = 0;
 };
 
 // Keeps every k-th step of a run, and its last, in a Trajectory.
 class Recorder : public StepObserver {
  public:
   Recorder(Trajectory& out, int sampleEvery) : out_(out), every_(std::max(1, sampleEvery)) {}
-  void observe(const RunData& d) override {
+  void observe(const Data& d) override {
     if (step_++ % every_ == 0) {
       out_.append(d.t, d.x, d.v, d.u);
       pending_ = false;
@@ -89,7 +89,7 @@ class Observers : public StepObserver {
  public:
   Observers(std::initializer_list<StepObserver*> list) : list_(list) {}
   explicit Observers(std::vector<StepObserver*> list) : list_(std::move(list)) {}
-  void observe(const RunData& d) override {
+  void observe(const Data& d) override {
     for (StepObserver* o : list_) o->observe(d);
   }
 

@@ -41,7 +41,7 @@ class TrajectoryFile : public StepObserver {
   TrajectoryFile(const std::filesystem::path& dir, TrajectoryFormat format, const Model& model,
                  int sampleEvery);
   ~TrajectoryFile() override;
-  void observe(const RunData& data) override;
+  void observe(const Data& data) override;
   void finish();
   long long samples() const { return samples_; }
 

@@ -51,7 +51,7 @@ class BulletSession : public Engine {
   // there. Returns why the run cannot go on (the state stopped being finite or left D(L)), or
   // empty.
   [[nodiscard]] std::string advanceTo(double t) override;
-  const RunData& data() const override;
+  const Data& data() const override;
   double currentStep() const override;
   std::vector<ContactEvent> contacts() const;
   long long substeps() const;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "findpath/core/model.hpp"
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/physics/build.hpp"
 
 namespace findpath {
@@ -83,8 +83,8 @@ class LiapunovSteering {
   // first substep will steer with, for choosing its length before it is taken.)
   void evaluateNow();
   // The steering's run data: the state and control of the last evaluation, the neighbour lists.
-  RunData& data() { return *data_; }
-  const RunData& data() const { return *data_; }
+  Data& data() { return *data_; }
+  const Data& data() const { return *data_; }
 
  private:
   static void preTick(btDynamicsWorld* world, btScalar timeStep);
@@ -99,7 +99,7 @@ class LiapunovSteering {
   std::vector<btRigidBody*> bodies_;
   std::unique_ptr<Model> owned_;  // compiled by start() from scenario_
   const Model* model_ = nullptr;
-  std::unique_ptr<RunData> data_;  // the controller, its lists and the last evaluated state
+  std::unique_ptr<Data> data_;  // the controller, its lists and the last evaluated state
   Points steered_;                 // the control of the last substep
   bool fresh_ = false;             // data_'s control is the one at the bodies' current states
   long long substeps_ = 0;
