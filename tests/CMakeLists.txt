@@ -78,6 +78,7 @@ if(FINDPATH_PYTHON_MODULE)
   set(_tests
     "test_api.py|scenarios load, edit and round-trip, every layout generates, help explains"
     "test_bits.py|simulate, validate and sweep give the CLI's bits, report.json and rows"
+    "test_step.py|a Data steps from the user's loop to simulate's bits, copies, resets and checks a state written from outside"
     "test_errors.py|every error names its file and field with the CLI's message"
     "test_interrupt.py|Ctrl-C raises KeyboardInterrupt within a fraction of a second"
     "test_memory.py|a 10,000-object trajectory is viewed, not copied"

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <limits>
@@ -24,6 +25,8 @@
 #include "cli.hpp"
 #include "findpath/core/format.hpp"
 #include "findpath/core/memory.hpp"
+#include "findpath/core/step.hpp"
+#include "findpath/core/thread_pool.hpp"
 #include "findpath/io/output.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/platform/memory.hpp"
@@ -298,6 +301,82 @@ py::object jsonLoads(const std::string& text) {
   return py::module_::import("json").attr("loads")(text);
 }
 
+
+// findpath.Model: a scenario compiled once, immutable, with the threads its Datas step on (one
+// Data at a time: the lock).
+struct PyModel {
+  std::unique_ptr<fp::Model> model;
+  std::unique_ptr<fp::ThreadPool> pool;
+  std::mutex stepping;
+  std::string file;
+};
+
+// findpath.Data: a Data of that model, and the arrays Python sees. x and v are the user's to
+// write: they live here, apart from the Data's own (which its steps swap with their buffers), and
+// a step first compares them with the Data's state; where they differ, the state was written from
+// outside, and is taken, evaluated and checked (forward) before the step.
+struct PyData {
+  std::shared_ptr<PyModel> model;
+  fp::Data data;
+  fp::Points x, v, u;
+  PyData(std::shared_ptr<PyModel> m, const fp::Data& d) : model(std::move(m)), data(d) {
+    mirror();
+  }
+  void mirror() {
+    x = data.x;
+    v = data.v;
+    u = data.u;
+  }
+  bool written() const {
+    const size_t bytes = sizeof(double) * static_cast<size_t>(x.size());
+    return std::memcmp(x.data(), data.x.data(), bytes) != 0 ||
+           std::memcmp(v.data(), data.v.data(), bytes) != 0;
+  }
+};
+
+void raiseStepFailed(const fp::Model& m, const fp::StepFailure& f) {
+  py::list names;
+  for (int i : f.objects) names.append(m.objectName(i));
+  raise("StepFailed", f.what,
+        py::dict(py::arg("kind") = fp::kindName(f.kind), py::arg("objects") = names,
+                 py::arg("t") = f.t));
+  throw py::error_already_set();
+}
+
+void requireOwn(const PyModel& m, const PyData& d) {
+  if (d.model.get() != &m) {
+    throw fp::UsageError("data", "a Data steps with the Model it was made from (findpath.Data(m))");
+  }
+}
+
+// Runs `move` on the Data under the model's lock with the GIL released, after taking a state
+// written from outside (forward: evaluated and checked; the certificate restarts there); then
+// mirrors the state into the arrays Python sees, and raises StepFailed on a failure.
+template <class Move>
+void stepped(PyModel& m, PyData& d, Move move) {
+  requireOwn(m, d);
+  fp::StepFailure f;
+  {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(m.stepping);
+    if (d.written()) {
+      d.data.x = d.x;
+      d.data.v = d.v;
+      f = fp::forward(*m.model, d.data);
+      d.data.stepping.limit = 100.0 * d.data.now.liapunov;
+    }
+    if (!f) f = move(*m.model, d.data);
+  }
+  d.mirror();
+  if (f) raiseStepFailed(*m.model, f);
+}
+
+py::array stateView(const py::object& owner, fp::Points& p, bool writable) {
+  const py::ssize_t n = p.rows(), dsz = sizeof(double);
+  py::array a(py::dtype::of<double>(), {n, py::ssize_t{3}}, {dsz, n * dsz}, p.data(), owner);
+  if (!writable) py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
 }  // namespace
 
 PYBIND11_MODULE(_findpath, m) {
@@ -366,6 +445,96 @@ PYBIND11_MODULE(_findpath, m) {
         if (!s.run.validation) return py::none();
         return py::bool_(s.run.validation->collisionFree());
       });
+
+  py::class_<PyModel, std::shared_ptr<PyModel>>(m, "Model")
+      .def(py::init([](const py::object& scenario, std::optional<int> threads) {
+             RunRequest r = request(scenario, std::nullopt, std::nullopt, threads, 1);
+             auto pm = std::make_shared<PyModel>();
+             pm->file = r.file;
+             py::gil_scoped_release release;
+             pm->model = std::make_unique<fp::Model>(fp::compileModel(r.scenario, r.file));
+             if (r.threads != 1) pm->pool = std::make_unique<fp::ThreadPool>(r.threads);
+             return pm;
+           }),
+           py::arg("scenario"), py::kw_only(), py::arg("threads") = py::none())
+      .def_property_readonly("names",
+                             [](const PyModel& pm) {
+                               std::vector<std::string> names;
+                               for (int i = 0; i < pm.model->objectCount(); ++i)
+                                 names.push_back(pm.model->objectName(i));
+                               return names;
+                             })
+      .def_property_readonly("step", [](const PyModel& pm) { return pm.model->step(); })
+      .def_property_readonly("duration", [](const PyModel& pm) { return pm.model->duration(); })
+      .def("__len__", [](const PyModel& pm) { return pm.model->objectCount(); });
+
+  py::class_<PyData, std::shared_ptr<PyData>>(m, "Data")
+      .def(py::init([](const std::shared_ptr<PyModel>& pm) {
+             fp::Data d(*pm->model, pm->pool.get());
+             {
+               py::gil_scoped_release release;
+               std::lock_guard<std::mutex> lock(pm->stepping);
+               fp::reset(*pm->model, d);
+             }
+             return std::make_shared<PyData>(pm, d);
+           }),
+           py::arg("model"))
+      .def("copy", [](const PyData& d) { return std::make_shared<PyData>(d); })
+      .def("__copy__", [](const PyData& d) { return std::make_shared<PyData>(d); })
+      .def("__deepcopy__",
+           [](const PyData& d, const py::object&) { return std::make_shared<PyData>(d); })
+      .def_property_readonly("t", [](const PyData& d) { return d.data.t; })
+      .def_property_readonly(
+          "x", [](const py::object& self) { return stateView(self, self.cast<PyData&>().x, true); })
+      .def_property_readonly(
+          "v", [](const py::object& self) { return stateView(self, self.cast<PyData&>().v, true); })
+      .def_property_readonly(
+          "u", [](const py::object& self) { return stateView(self, self.cast<PyData&>().u, false); })
+      .def_property_readonly("liapunov", [](const PyData& d) { return d.data.now.liapunov; })
+      .def_property_readonly("dissipation", [](const PyData& d) { return d.data.now.dissipation; })
+      .def_property_readonly("in_domain", [](const PyData& d) { return d.data.now.inDomain; })
+      .def_property_readonly("steps",
+                             [](const PyData& d) { return d.data.stepping.stats.steps; })
+      .def_property_readonly("evaluations", [](const PyData& d) { return d.data.evaluations(); });
+
+  m.def(
+      "step", [](PyModel& pm, PyData& d) { stepped(pm, d, [](const fp::Model& mm, fp::Data& dd) { return fp::step(mm, dd); }); },
+      py::arg("model"), py::arg("data"));
+  m.def(
+      "advance",
+      [](PyModel& pm, PyData& d, double t) {
+        requireOwn(pm, d);
+        if (!(t >= d.data.t) || !std::isfinite(t)) {
+          throw fp::UsageError("t", "expected a time >= the data's t = " + fp::formatNumber(d.data.t) +
+                                        " s, got " + fp::formatNumber(t));
+        }
+        // Step by step, so that Ctrl-C stops it between two steps.
+        while (d.data.t < t) {
+          stepped(pm, d, [t](const fp::Model& mm, fp::Data& dd) {
+            return fp::integrateTo(mm, dd, std::min(t, fp::nextGridTime(mm, dd.t)), mm.integrator());
+          });
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        }
+      },
+      py::arg("model"), py::arg("data"), py::arg("t"));
+  m.def(
+      "forward",
+      [](PyModel& pm, PyData& d) {
+        stepped(pm, d, [](const fp::Model& mm, fp::Data& dd) { return fp::forward(mm, dd); });
+      },
+      py::arg("model"), py::arg("data"));
+  m.def(
+      "reset",
+      [](PyModel& pm, PyData& d) {
+        requireOwn(pm, d);
+        {
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> lock(pm.stepping);
+          fp::reset(*pm.model, d.data);
+        }
+        d.mirror();
+      },
+      py::arg("model"), py::arg("data"));
 
   m.def(
       "simulate",

@@ -29,7 +29,8 @@ import json as _json
 import math as _math
 import os as _os
 
-from ._errors import Error, OutputError, ResourceError, ScenarioError, TableError, UsageError
+from ._errors import (Error, OutputError, ResourceError, ScenarioError, StepFailed, TableError,
+                      UsageError)
 from . import _findpath
 
 __version__ = _findpath.version
@@ -43,7 +44,8 @@ def _passed(attr, doc):
 __all__ = [
     "Error", "OutputError", "ResourceError", "ScenarioError", "TableError", "UsageError",
     "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",
-    "tune", "Tuned", "generate",
+    "tune", "Tuned", "generate", "StepFailed", "Model", "Data", "step", "advance", "forward",
+    "reset",
 ]
 
 
@@ -532,6 +534,91 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
                            avoidance, engine, int(budget), int(seed), jobs, threads, folder, plots,
                            progress)
         return Tuned(d["out"], d["exit_code"], out is not None)
+
+
+class Model:
+    """A scenario compiled once for stepping it yourself, as MuJoCo's mjModel (immutable).
+
+    ``m = findpath.Model(scenario, threads=None)`` takes a Scenario or a path; threads: the
+    controller's threads (None or 0: every core; the bits do not depend on it). Its Datas step
+    one at a time on those threads.
+    """
+
+    def __init__(self, scenario, *, threads=None):
+        self._native = _findpath.Model(_native_scenario(scenario), threads=threads)
+
+    names = _passed("names", "The objects' names, in the scenario's order.")
+    step = _passed("step", "The scenario's step: step() moves a Data to the next multiple of it.")
+    duration = _passed("duration", "The scenario's duration, seconds (step() may go past it).")
+
+    def __len__(self):
+        return len(self._native)
+
+
+class Data:
+    """The state of one run of a Model, as MuJoCo's mjData: a value you copy, reset and step.
+
+    ``d = findpath.Data(m)`` is the model's start, evaluated. ``d.x`` and ``d.v`` (objects x 3,
+    NumPy views, no copies) are yours to write: the next step, advance or forward takes the state
+    written, checks it (finite, inside D(L): else StepFailed naming the object) and restarts the
+    certificate there. ``d.u`` (the control at the state) is read-only. ``d.copy()`` (or
+    ``copy.copy(d)``) is a Data of its own that steps to the bits the original steps to.
+    """
+
+    def __init__(self, model, *, _native=None):
+        if not isinstance(model, Model):
+            raise TypeError(f"expected a findpath.Model, got {type(model).__name__}")
+        self.model = model
+        self._native = _native if _native is not None else _findpath.Data(model._native)
+
+    t = _passed("t", "The time of the state, seconds.")
+    x = _passed("x", "Positions, objects x 3: a writable view of this Data's state.")
+    v = _passed("v", "Velocities, objects x 3: a writable view of this Data's state.")
+    u = _passed("u", "The control at (x, v), objects x 3 (read-only).")
+    liapunov = _passed("liapunov", "L at the state (the certificate: it never rises).")
+    dissipation = _passed("dissipation", "-dL/dt at the state, as the construction gives it.")
+    steps = _passed("steps", "The integrator's accepted steps so far.")
+
+    def copy(self):
+        return Data(self.model, _native=self._native.copy())
+
+    __copy__ = copy
+
+    def __deepcopy__(self, memo):
+        return self.copy()
+
+
+def _natives(model, data):
+    if not isinstance(model, Model) or not isinstance(data, Data):
+        raise TypeError("expected (findpath.Model, findpath.Data)")
+    return model._native, data._native
+
+
+def step(model, data):
+    """One step of the scenario's grid (to the next multiple of its step), as simulate takes it.
+
+    Raises StepFailed (``.kind``, ``.objects``, ``.t``) where the step cannot be taken; the Data
+    keeps the last good state.
+    """
+    _findpath.step(*_natives(model, data))
+
+
+def advance(model, data, t):
+    """Steps of the grid to time t (>= data.t), the last one shortened to land on t.
+
+    Ctrl-C stops it between two steps (KeyboardInterrupt; the Data holds the state reached).
+    """
+    _findpath.advance(*_natives(model, data), float(t))
+
+
+def forward(model, data):
+    """Evaluates the state as it is (u, L), without moving; StepFailed outside D(L)."""
+    _findpath.forward(*_natives(model, data))
+
+
+def reset(model, data):
+    """Back to the model's start: the Data a fresh ``findpath.Data(model)`` is."""
+    _findpath.reset(*_natives(model, data))
 
 
 from . import generate  # noqa: E402  (it needs Scenario)

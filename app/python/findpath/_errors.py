@@ -74,3 +74,23 @@ class TableError(Error, ValueError):
 for _cls in (Error, ScenarioError, UsageError, ResourceError, OutputError, TableError):
     _cls.__module__ = "findpath"
 del _cls
+
+
+class StepFailed(Error, RuntimeError):
+    """A step of ``findpath.step``, ``advance`` or ``forward`` that could not be taken.
+
+    The Data keeps the last good state.
+
+    Attributes:
+        kind: ``"not_finite"``, ``"left_domain"`` (an object entered what it avoids, or reached
+            its top speed), ``"diverged"`` (L grew 100-fold) or ``"step_vanished"`` (the adaptive
+            step fell below its floor).
+        objects: the names of the objects it concerns.
+        t: the time of the state that failed, seconds.
+    """
+
+    def __init__(self, message, kind="", objects=(), t=0.0):
+        super().__init__(message)
+        self.kind = kind
+        self.objects = list(objects)
+        self.t = t

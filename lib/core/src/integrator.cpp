@@ -291,8 +291,8 @@ void requireOwnModel(const Model& model, const Data& data) {
     throw std::invalid_argument("findpath: a Data steps with the Model it was made from");
 }
 
-// The grid point after t: s * step for the smallest s with s * step > t (the duration where
-// that is the last one), so that a loop of steps lands on the points simulate samples.
+}  // namespace
+
 double nextGridTime(const Model& model, double t) {
   const double h = model.step();
   double s = std::floor(t / h + 0.5);
@@ -301,8 +301,6 @@ double nextGridTime(const Model& model, double t) {
   if (t < model.duration() && next >= model.duration() * (1.0 - 1e-15)) return model.duration();
   return next;
 }
-
-}  // namespace
 
 void reset(const Model& model, Data& data) {
   requireOwnModel(model, data);

@@ -63,6 +63,10 @@ void reset(const Model& model, Data& data);
 [[nodiscard]] StepFailure step(const Model& model, Data& data);
 [[nodiscard]] StepFailure step(const Model& model, Data& data, IntegratorKind kind);
 
+// The grid point after t: s * step for the smallest s with s * step > t (the duration where
+// that is the last one), so that a loop of steps lands on the points simulate samples.
+double nextGridTime(const Model& model, double t);
+
 // To time t (>= data.t): steps of the grid, the last one shortened to land on t.
 [[nodiscard]] StepFailure advance(const Model& model, Data& data, double t);
 

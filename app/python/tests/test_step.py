@@ -1,0 +1,98 @@
+"""Stepping a Data from one's own loop (findpath.Model, Data, step, advance, forward, reset):
+simulate's bits, copies that step as their originals do, a state written from outside checked
+before the next step, and failures as StepFailed."""
+
+import copy
+
+import numpy as np
+import pytest
+
+import findpath
+from conftest import SCENARIOS
+
+
+def same_bits(a, b):
+    a, b = np.ascontiguousarray(a), np.ascontiguousarray(b)
+    return a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+@pytest.fixture(scope="module")
+def example1():
+    return findpath.Model(SCENARIOS / "example1.json")
+
+
+def test_a_loop_of_steps_gives_simulates_bits(example1):
+    run = findpath.simulate(SCENARIOS / "example1.json")
+    d = findpath.Data(example1)
+    assert same_bits(d.x, run.x[0]) and same_bits(d.u, run.u[0])
+    for s in range(1, len(run.t)):
+        findpath.step(example1, d)
+        assert d.t == run.t[s]
+        assert same_bits(d.x, run.x[s]), f"sample {s}"
+        assert same_bits(d.v, run.v[s]) and same_bits(d.u, run.u[s])
+    assert d.steps == len(run.t) - 1
+
+
+def test_a_copy_steps_to_its_originals_bits_and_is_its_own(example1):
+    d = findpath.Data(example1)
+    findpath.advance(example1, d, 4.0)
+    c, cc = d.copy(), copy.deepcopy(d)
+    for data in (d, c, cc):
+        findpath.advance(example1, data, 9.0)
+    assert same_bits(c.x, d.x) and same_bits(cc.v, d.v) and c.liapunov == d.liapunov
+    before = d.x.copy()
+    findpath.step(example1, c)
+    assert same_bits(d.x, before) and not same_bits(c.x, d.x)
+
+
+def test_reset_is_a_fresh_data_and_advance_lands_on_t(example1):
+    fresh = findpath.Data(example1)
+    d = findpath.Data(example1)
+    findpath.advance(example1, d, 2.345)
+    assert d.t == 2.345
+    findpath.reset(example1, d)
+    assert d.t == 0.0 and same_bits(d.x, fresh.x) and d.liapunov == fresh.liapunov
+    with pytest.raises(findpath.UsageError):
+        findpath.advance(example1, d, -1.0)
+    other = findpath.Model(SCENARIOS / "example1.json")
+    with pytest.raises(findpath.UsageError):
+        findpath.step(other, d)
+
+
+def test_a_state_written_from_outside_is_taken_and_checked(example1):
+    d = findpath.Data(example1)
+    with pytest.raises(ValueError):
+        d.u[0, 0] = 1.0  # the control is the controller's
+    l0 = d.liapunov
+    d.x[0] += [0.5, 0.0, 0.0]  # a position read from a motion-capture system, say
+    findpath.forward(example1, d)
+    assert d.liapunov != l0 and d.t == 0.0
+    moved = d.copy()
+    findpath.step(example1, moved)
+    plain = findpath.Data(example1)
+    findpath.step(example1, plain)
+    assert not same_bits(moved.x, plain.x)
+    # Into another object's avoided sphere: refused, naming both, the state kept.
+    d.x[0] = d.x[1]
+    with pytest.raises(findpath.StepFailed) as failed:
+        findpath.step(example1, d)
+    assert failed.value.kind == "left_domain"
+    assert failed.value.objects == ["A1", "A2"]
+    assert "entered the avoided sphere of object A2" in str(failed.value)
+    d.v[2, 1] = np.nan
+    with pytest.raises(findpath.StepFailed) as nan:
+        findpath.forward(example1, d)
+    assert nan.value.kind == "not_finite" and nan.value.objects == ["A3"]
+
+
+def test_a_failed_step_raises_with_its_kind_and_time():
+    d = findpath.load(SCENARIOS / "example1.json").to_dict()
+    d["step"] = 0.5  # RK4 diverges at t = 12 s
+    m = findpath.Model(findpath.Scenario.from_dict(d))
+    d = findpath.Data(m)
+    with pytest.raises(findpath.StepFailed) as failed:
+        findpath.advance(m, d, m.duration)
+    assert failed.value.kind in ("left_domain", "diverged", "not_finite")
+    assert 0.0 < failed.value.t < m.duration
+    assert d.t < failed.value.t + 1e-12  # the last good state is kept
+    assert np.isfinite(d.x).all()
