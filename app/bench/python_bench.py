@@ -1,5 +1,6 @@
 """Benchmarks of the Python module: the Python call's overhead against the C++ run for
-Example 1, and the time to get a 10,000-object trajectory into NumPy.
+Example 1, the time to get a 10,000-object trajectory into NumPy, and stepping a Data from a
+Python loop against the same loop in C++ (Example 1) and against simulate (10,000 objects).
 
     PYTHONPATH=build/python FINDPATH_EXE=build/findpath python3 app/bench/python_bench.py \
         [--repeat 5] [--count 10000] [--steps 20]
@@ -109,6 +110,35 @@ def main():
         same = np.array_equal(traj[:, :, 0:3], run.x)
         print(f"  np.load(trajectory.npy) of the CLI's run: {loaded * 1000:.1f} ms "
               f"(memory-mapped: {mapped * 1000:.2f} ms); the same positions: {same}")
+
+    # 3. Stepping from a Python loop: findpath.step per step against the same loop of
+    # findpath::step in C++ (Example 1, 2,000 steps, 1 thread), alternated; and at 10,000 objects
+    # a Python loop of steps against simulate's engines for the same steps (every core).
+    m = findpath.Model(EXAMPLE1, threads=1)
+    py_steps, cpp_steps = [], []
+    for _ in range(args.repeat):
+        d = findpath.Data(m)
+        start = time.perf_counter()
+        for _ in range(2000):
+            findpath.step(m, d)
+        py_steps.append((time.perf_counter() - start) / 2000)
+        cpp_steps.append(findpath._findpath._time_steps(m._native, 2000) / 2000)
+    a, b = statistics.median(py_steps), statistics.median(cpp_steps)
+    print(f"Example 1, 2000 steps from a loop, median of {args.repeat}, 1 thread: "
+          f"findpath.step {a * 1e6:.2f} us a step, findpath::step in C++ {b * 1e6:.2f} us: "
+          f"{(a - b) * 1e6:+.2f} us a step from Python")
+    big = findpath.Model(sc)
+    loops, sims = [], []
+    for _ in range(args.repeat):
+        start = time.perf_counter()
+        d = findpath.Data(big)  # the start's evaluation, as simulate's engines count it
+        for _ in range(args.steps):
+            findpath.step(big, d)
+        loops.append(time.perf_counter() - start)
+        sims.append(findpath.simulate(sc).seconds)
+    a, b = statistics.median(loops), statistics.median(sims)
+    print(f"{args.count} objects, {args.steps} steps, every core: a Python loop of findpath.step "
+          f"{a:.3f} s, simulate's engines {b:.3f} s: {100 * (a - b) / b:+.1f}%")
 
 
 if __name__ == "__main__":

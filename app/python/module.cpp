@@ -744,6 +744,23 @@ PYBIND11_MODULE(_findpath, m) {
       },
       py::arg("file"), py::arg("threads"));
 
+  // For the benchmarks: `steps` steps of the model's Data from its start, in C++ alone (the loop
+  // findpath.step runs from Python), seconds.
+  m.def(
+      "_time_steps",
+      [](PyModel& pm, int steps) {
+        py::gil_scoped_release release;
+        std::lock_guard<std::mutex> lock(pm.stepping);
+        fp::Data d(*pm.model, pm.pool.get());
+        fp::reset(*pm.model, d);
+        const auto start = std::chrono::steady_clock::now();
+        for (int s = 0; s < steps; ++s) {
+          if (const fp::StepFailure f = fp::step(*pm.model, d)) throw std::runtime_error(f.what);
+        }
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      py::arg("model"), py::arg("steps"));
+
   m.def("report", [](const RunState& s) { return jsonLoads(s.report); });
   m.attr("version") = FINDPATH_VERSION;
 }
