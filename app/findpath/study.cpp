@@ -56,7 +56,9 @@ const char* kOutcomes[] = {"max_time_to_target",
                            "makespan",
                            "flowtime",
                            "max_speed",
-                           "max_acceleration"};
+                           "max_acceleration",
+                           "limits_held",
+                           "saturated"};
 constexpr size_t kOutcomeCount = sizeof(kOutcomes) / sizeof(kOutcomes[0]);
 
 std::uint64_t fnv1a(const void* data, size_t size, std::uint64_t h = 0xcbf29ce484222325ULL) {
@@ -138,6 +140,10 @@ const std::vector<TunableParameter>& tunableParameters() {
       {ParameterRef::PairAlpha, "alpha:OBJECT/AVOID",
        "alpha_ij of one object for one target or obstacle"},
       {ParameterRef::PairBeta, "beta:OBJECT/OBJECT", "beta_ij of one pair of objects"},
+      {ParameterRef::MaxSpeed, "max_speed",
+       "the scenario's top speed of every object without one of its own"},
+      {ParameterRef::MaxAcceleration, "max_acceleration",
+       "the scenario's largest acceleration of every object without one of its own"},
   };
   return table;
 }
@@ -166,6 +172,10 @@ std::optional<double> parameterValue(const Scenario& sc, const ParameterRef& p) 
       if (c.minCoeff() == c.maxCoeff()) return c(0);
       return std::nullopt;
     }
+    case ParameterRef::MaxSpeed:
+      return sc.maxSpeed > 0.0 ? std::optional(sc.maxSpeed) : std::nullopt;
+    case ParameterRef::MaxAcceleration:
+      return sc.maxAcceleration > 0.0 ? std::optional(sc.maxAcceleration) : std::nullopt;
     case ParameterRef::PairAlpha:
     case ParameterRef::PairBeta:
       break;
@@ -240,7 +250,26 @@ ParameterRef resolveParameter(const std::string& name, const Scenario& sc,
 std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& sc,
                                         const std::string& option) {
   const ParameterRef p = resolveParameter(name, sc, option);
-  return {0.0, p.kind == ParameterRef::Convergence};
+  if (p.kind == ParameterRef::MaxAcceleration) {
+    const bool everyTop =
+        sc.maxSpeed > 0.0 || (!sc.objects.empty() &&
+                              std::all_of(sc.objects.begin(), sc.objects.end(),
+                                          [](const ObjectSpec& o) { return o.maxSpeed > 0.0; }));
+    if (!everyTop) {
+      throw UsageError(option,
+                       "the scenario sets no max_speed, and an acceleration limit needs a top "
+                       "speed (docs/vehicle-limits.md): set max_speed in the scenario");
+    }
+  }
+  const bool positive = p.kind == ParameterRef::Convergence || p.kind == ParameterRef::MaxSpeed ||
+                        p.kind == ParameterRef::MaxAcceleration;
+  return {0.0, positive};
+}
+
+std::string parameterColumn(const std::string& name) {
+  const bool outcome = std::any_of(std::begin(kOutcomes), std::end(kOutcomes),
+                                   [&](const char* c) { return name == c; });
+  return outcome ? "limit:" + name : name;
 }
 
 void applyParameter(Scenario& sc, const std::string& name, double x) {
@@ -254,6 +283,12 @@ void applyParameter(Scenario& sc, const std::string& name, double x) {
       break;
     case ParameterRef::Gyroscopic:
       sc.gyroscopic = x;
+      break;
+    case ParameterRef::MaxSpeed:
+      sc.maxSpeed = x;
+      break;
+    case ParameterRef::MaxAcceleration:
+      sc.maxAcceleration = x;
       break;
     case ParameterRef::Convergence:
       sc.objects[p.object].convergence = Eigen::Vector3d::Constant(x);
@@ -460,12 +495,14 @@ StudyRow runStudy(const StudyGrid& grid, long long k, const std::string& file, E
   r.allArrived = rep.allArrived;
   r.makespan = time(rep.makespan);
   r.flowtime = time(rep.flowtime);
+  r.limitsHeld = rep.limits.held;
+  r.saturated = rep.limits.saturatedObjectSteps;
   return r;
 }
 
 std::string studyHeader(const StudyGrid& grid) {
   std::string h = "run";
-  for (const SweepVariable& v : grid.vars()) h += "," + csvField(v.name);
+  for (const SweepVariable& v : grid.vars()) h += "," + csvField(parameterColumn(v.name));
   if (perObject(grid.base())) {
     for (const ObjectSpec& o : grid.base().objects) h += "," + csvField("time_to_target:" + o.name);
   }
@@ -484,7 +521,7 @@ std::string studyLine(long long run, const StudyRow& r) {
           "," + number(r.maxControl) + "," + flag(r.monotone) + "," + flag(r.completed) + "," +
           flag(r.allArrived) + "," + std::to_string(r.arrived) + "," + std::to_string(r.stalled) +
           "," + opt(r.makespan) + "," + opt(r.flowtime) + "," + number(r.maxSpeed) + "," +
-          number(r.maxControl);
+          number(r.maxControl) + "," + flag(r.limitsHeld) + "," + std::to_string(r.saturated);
   return line + "\n";
 }
 
@@ -522,6 +559,8 @@ StudyRow parseStudyLine(const std::string& line, const StudyGrid& grid) {
   r.flowtime = opt(f[k++]);
   r.maxSpeed = std::stod(f[k++]);
   ++k;  // max_acceleration: max_control again
+  r.limitsHeld = f[k++] == "true";
+  r.saturated = std::stoll(f[k++]);
   return r;
 }
 

@@ -29,7 +29,16 @@ struct SweepVariable {
 // as they are (any characters: ':', '/', '=' and commas included); a name may be written in
 // double quotes, with "" for a quote, where a '/' in it would leave the pair ambiguous.
 struct ParameterRef {
-  enum Kind { Alpha, Beta, Gyroscopic, Convergence, PairAlpha, PairBeta } kind = Alpha;
+  enum Kind {
+    Alpha,
+    Beta,
+    Gyroscopic,
+    Convergence,
+    PairAlpha,
+    PairBeta,
+    MaxSpeed,
+    MaxAcceleration
+  } kind = Alpha;
   int object = -1;    // convergence and pairs: the object's index
   std::string avoid;  // pairs: the name of what it avoids
 };
@@ -50,10 +59,14 @@ ParameterRef resolveParameter(const std::string& name, const Scenario& scenario,
                               const std::string& option);
 
 // Checks that NAME is a parameter of the scenario; returns the smallest value it allows and
-// whether that value itself is excluded (convergence: > 0; the rest: >= 0). Throws UsageError
-// naming `option`.
+// whether that value itself is excluded (convergence and the limits: > 0; the rest: >= 0).
+// Throws UsageError naming `option` (max_acceleration where the scenario sets no top speed).
 std::pair<double, bool> parameterDomain(const std::string& name, const Scenario& scenario,
                                         const std::string& option);
+// The column of sweep.csv and tune.csv that holds parameter NAME: the name itself, but
+// "limit:max_speed" and "limit:max_acceleration" for the limits, whose names are those of the
+// outcome columns (the largest speed and |u| reached).
+std::string parameterColumn(const std::string& name);
 // Sets parameter NAME of the scenario to `value`.
 void applyParameter(Scenario& scenario, const std::string& name, double value);
 // The scenario's own value of a parameter, where it is one number (a convergence with three
@@ -113,6 +126,10 @@ struct StudyRow {
   // |u|, maxControl: the column max_acceleration of sweep.csv and tune.csv repeats it.)
   std::optional<double> makespan, flowtime;
   double maxSpeed = 0;
+  // The limits held at every step (report.json's limits.held), and the object-steps where no
+  // control within them kept L falling (limits.saturated's object_steps; 0 where none).
+  bool limitsHeld = true;
+  long long saturated = 0;
 };
 
 // A study's run that a signal stopped before its end: it gives no row (a sweep runs it again

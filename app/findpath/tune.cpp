@@ -61,7 +61,7 @@ const std::vector<std::string> kMetrics = {
     "min_clearance_point"};
 
 struct Constraint {
-  enum Kind { AtLeast, AtMost, AllArrived, CollisionFree } kind = AtLeast;
+  enum Kind { AtLeast, AtMost, AllArrived, CollisionFree, LimitsHeld, Certificate } kind = AtLeast;
   std::string text, metric;
   double bound = 0.0;
 };
@@ -115,13 +115,16 @@ Constraint parseConstraint(const std::string& text) {
   c.text = text;
   if (text == "all_arrived") return c.kind = Constraint::AllArrived, c;
   if (text == "collision_free") return c.kind = Constraint::CollisionFree, c;
+  if (text == "limits_held") return c.kind = Constraint::LimitsHeld, c;
+  if (text == "certificate" || text == "liapunov_monotone") return c.kind = Constraint::Certificate, c;
   const size_t ge = text.find(">="), le = text.find("<=");
   const size_t op = ge != std::string::npos ? ge : le;
   auto expected = [&] {
     std::string metrics;
     for (const std::string& m : kMetrics) metrics += (metrics.empty() ? "" : ", ") + m;
     return UsageError(option,
-                      "expected all_arrived, collision_free, or METRIC>=VALUE or "
+                      "expected all_arrived, collision_free, limits_held, certificate (L never "
+                      "rose; also liapunov_monotone), or METRIC>=VALUE or "
                       "METRIC<=VALUE with METRIC one of " +
                           metrics);
   };
@@ -158,6 +161,13 @@ double violationOf(const Constraint& c, const StudyRow& r, const Scenario& sc) {
     case Constraint::CollisionFree:
       // Bullet's verdict; how deep the analytic overlap went says how far from it.
       return r.collisionFree ? 0.0 : std::max(1e-3, -r.clearanceSolid);
+    case Constraint::LimitsHeld:
+      // How far beyond: the largest speed over the top speed (the acceleration is held by
+      // construction), at least a little where only a saturation says so.
+      if (r.limitsHeld) return 0.0;
+      return std::max(1e-3, sc.maxSpeed > 0.0 ? r.maxSpeed / sc.maxSpeed - 1.0 : 0.0);
+    case Constraint::Certificate:
+      return r.monotone ? 0.0 : 1.0;
     case Constraint::AtLeast:
       return std::max(0.0, c.bound - metric(c.metric, r, sc));
     case Constraint::AtMost:
@@ -263,12 +273,12 @@ class Tuner {
 
 std::string header(const Tuner& t) {
   std::string h = "evaluation,phase";
-  for (const Interval& iv : t.box()) h += "," + csvField(iv.name);
+  for (const Interval& iv : t.box()) h += "," + csvField(parameterColumn(iv.name));
   h += ",objective:" + t.objective();
   for (const Constraint& c : t.constraints()) h += "," + csvField("violation:" + c.text);
   h += ",feasible,max_time_to_target,min_clearance_point,min_clearance_solid,collision_free,"
        "total_path_length,max_control,all_arrived,arrived,stalled,makespan,flowtime,max_speed,"
-       "max_acceleration\n";
+       "max_acceleration,liapunov_monotone,limits_held,saturated\n";
   return h;
 }
 
@@ -288,7 +298,8 @@ std::string line(size_t k, const Evaluation& e) {
        flag(r.collisionFree) + "," + shortestNumber(r.pathLength) + "," +
        shortestNumber(r.maxControl) + "," + flag(r.allArrived) + "," + std::to_string(r.arrived) +
        "," + std::to_string(r.stalled) + "," + optional(r.makespan) + "," + optional(r.flowtime) +
-       "," + shortestNumber(r.maxSpeed) + "," + shortestNumber(r.maxControl);
+       "," + shortestNumber(r.maxSpeed) + "," + shortestNumber(r.maxControl) + "," +
+       flag(r.monotone) + "," + flag(r.limitsHeld) + "," + std::to_string(r.saturated);
   return s + "\n";
 }
 
@@ -792,7 +803,9 @@ Command addTune(CLI::App& app) {
                   "max_speed or max_acceleration (|u|, as max_control)")
       ->check(oneOf(kObjectives));
   cmd->add_option("--require", a.require,
-                  "all_arrived, collision_free (judged by Bullet), or METRIC>=V / METRIC<=V with "
+                  "all_arrived, collision_free (judged by Bullet), limits_held (no step broke "
+                  "max_speed or max_acceleration), certificate (L never rose; also "
+                  "liapunov_monotone), or METRIC>=V / METRIC<=V with "
                   "METRIC min_clearance_solid, min_clearance_point, max_time_to_target, "
                   "makespan, flowtime, total_path_length, max_control, max_speed or "
                   "max_acceleration; repeat for several (quote it: a shell reads > "

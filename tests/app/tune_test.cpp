@@ -102,7 +102,8 @@ TEST_CASE("tune: --minimize makespan under a top-speed constraint gives the run'
   const std::string csv = readText(dir / "tune.csv");
   CHECK_THAT(csv, Catch::StartsWith("evaluation,phase,alpha,objective:makespan,"
                                     "violation:collision_free,violation:max_speed<=28,"));
-  CHECK_THAT(csv, Catch::Contains(",makespan,flowtime,max_speed,max_acceleration\n"));
+  CHECK_THAT(csv, Catch::Contains(",makespan,flowtime,max_speed,max_acceleration,"
+                                  "liapunov_monotone,limits_held,saturated\n"));
   const auto report = nlohmann::json::parse(readText(dir / "report.json"));
   REQUIRE(report["best"].is_object());
   // The tuned scenario's own run: its makespan is the objective, its top speed the bound's.
@@ -114,4 +115,70 @@ TEST_CASE("tune: --minimize makespan under a top-speed constraint gives the run'
   double fastest = 0.0;
   for (const auto& o : rep["objects"]) fastest = std::max(fastest, o["max_speed"].get<double>());
   CHECK(fastest <= 28.0);
+}
+
+TEST_CASE("tune: --require certificate refuses a point whose L rose, and limits_held is a column",
+          "[cli][tune][limits]") {
+  // The printed controller (eq. 4-6) is not the gradient of L: along Example 1, L rises.
+  const auto dir = freshDir("findpath_cli_tune_certificate");
+  const Result r = tuneExample1(
+      "--controller paper --vary alpha=2:12 --require certificate --require limits_held "
+      "--budget 3 -q",
+      dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 1);  // no evaluation met the constraints
+  const std::vector<std::string> rows = csvRows(dir / "tune.csv");
+  REQUIRE(rows.size() == 4);
+  const std::vector<std::string> head = fields(rows[0]);
+  auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  for (size_t k = 1; k < rows.size(); ++k) {
+    const std::vector<std::string> row = fields(rows[k]);
+    CHECK(row[column("liapunov_monotone")] == "false");
+    CHECK(row[column("violation:certificate")] == "1");
+    CHECK(row[column("feasible")] == "false");
+    // No limit to break: held, nothing saturated.
+    CHECK(row[column("violation:limits_held")] == "0");
+    CHECK(row[column("limits_held")] == "true");
+    CHECK(row[column("saturated")] == "0");
+  }
+  // The gradient controller's L never rises: the same constraint is met.
+  const auto ok = freshDir("findpath_cli_tune_certificate_ok");
+  const Result g = tuneExample1("--vary alpha=2:12 --require certificate --budget 3 -q", ok);
+  INFO(g.out << g.err);
+  CHECK(g.code == 0);
+}
+
+TEST_CASE("sweep and tune vary max_speed, and max_acceleration where there is a top speed",
+          "[cli][sweep][limits]") {
+  const auto dir = madeDir("findpath_cli_vary_limits");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["max_speed"] = 40.0;
+  writeText(dir / "limited.json", sc.dump());
+  const Result r = run("sweep " + (dir / "limited.json").string() +
+                       " --vary max_speed=20,40 --vary max_acceleration=30,60 -q --no-plots --out " +
+                       (dir / "sweep").string());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  const std::vector<std::string> rows = csvRows(dir / "sweep" / "sweep.csv");
+  REQUIRE(rows.size() == 5);
+  const std::vector<std::string> head = fields(rows[0]);
+  const auto at = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  REQUIRE(at("limits_held") < head.size());
+  // The parameters' columns are told from the outcomes of the same names.
+  CHECK(head[1] == "limit:max_speed");
+  CHECK(head[2] == "limit:max_acceleration");
+  CHECK(std::count(head.begin(), head.end(), "max_speed") == 1);
+  for (size_t k = 1; k < rows.size(); ++k) {
+    const std::vector<std::string> row = fields(rows[k]);
+    // Each run under its own limits: its top speed below the row's max_speed, its |u| within
+    // the row's max_acceleration.
+    const double top = std::stod(row[1]), most = std::stod(row[2]);
+    CHECK(std::stod(row[at("max_speed")]) < top);
+    CHECK(std::stod(row[at("max_control")]) <= most * (1 + 1e-12));
+    CHECK(row[at("limits_held")] == "true");
+  }
 }

@@ -350,8 +350,9 @@ def render(scenario, *, out=None, engine="bullet", camera="iso", width=1280, hei
     }
 
 
-_BOOL_COLUMNS = {"collision_free", "liapunov_monotone", "completed", "all_arrived", "feasible"}
-_INT_COLUMNS = {"run", "evaluation", "arrived", "stalled"}
+_BOOL_COLUMNS = {"collision_free", "liapunov_monotone", "completed", "all_arrived", "feasible",
+                 "limits_held"}
+_INT_COLUMNS = {"run", "evaluation", "arrived", "stalled", "saturated"}
 _TEXT_COLUMNS = {"phase"}
 
 
@@ -431,8 +432,8 @@ def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs
     Returns the rows of sweep.csv as a NumPy structured array (a pandas DataFrame where pandas
     is installed): run, the parameters, max_time_to_target, min_clearance_point,
     min_clearance_solid, collision_free, path_length, max_control, liapunov_monotone,
-    completed, all_arrived, arrived, stalled, makespan, flowtime, max_speed, max_acceleration
-    (and time_to_target:NAME for few objects).
+    completed, all_arrived, arrived, stalled, makespan, flowtime, max_speed, max_acceleration,
+    limits_held, saturated (and time_to_target:NAME for few objects).
     Ctrl-C stops the runs under way (they give no row), keeps the finished runs' rows in out's
     sweep.csv and raises KeyboardInterrupt; the same call resumes.
     """
@@ -500,11 +501,12 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
     Args:
         scenario: a Scenario or the path of a scenario file.
         vary: a dict {NAME: (LOW, HIGH)} (or NAME: "LOW:HIGH"), NAME as --vary's: alpha, beta,
-            gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID or beta:OBJECT/OBJECT.
+            gyroscopic, convergence:OBJECT, alpha:OBJECT/AVOID, beta:OBJECT/OBJECT, max_speed or
+            max_acceleration (their columns: limit:max_speed, limit:max_acceleration).
         minimize: max_time_to_target (default), makespan, flowtime, total_path_length,
             max_control, max_speed or max_acceleration.
-        require: constraints, each as --require's text: "all_arrived", "collision_free" or
-            "METRIC>=V" / "METRIC<=V" (e.g. "max_speed<=28", "min_clearance_solid>=0.5").
+        require: constraints, each as --require's text: "all_arrived", "collision_free",
+            "limits_held", "certificate" (L never rose) or "METRIC>=V" / "METRIC<=V" (e.g. "max_speed<=28", "min_clearance_solid>=0.5").
         engine: "rk4" (default) or "bullet" for the metrics; collision_free is Bullet's.
         budget: evaluations in all (default 40). seed: the design's seed; the same seed, the
             same result, for any jobs.
