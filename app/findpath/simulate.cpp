@@ -87,7 +87,9 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << "  L: " << formatNumber(l.initial, 6) << " -> " << formatNumber(l.final, 3) << ", "
             << (l.monotone ? "never rose" : "ROSE by up to " + formatNumber(l.maxIncrease, 3))
             << "; certificate residual " << formatNumber(l.certificateResidual, 2) << "\n";
-  std::cout << "  " << vehicleLine(m, rep) << "\n";
+  std::cout << "  "
+            << vehicleLine(m, rep, run.failure.empty() ? std::nullopt : std::optional(run.end))
+            << "\n";
 }
 
 int simulate(const SimulateArgs& a) {

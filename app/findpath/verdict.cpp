@@ -74,7 +74,7 @@ std::string arrivalLine(const Model& m, const Report& rep, double end) {
   return line;
 }
 
-std::string vehicleLine(const Model& m, const Report& rep) {
+std::string vehicleLine(const Model& m, const Report& rep, std::optional<double> failedAt) {
   const ObjectResult* fastest = nullptr;
   const ObjectResult* hardest = nullptr;
   // The path ratio of the objects that arrived: one still on its way has covered less than the
@@ -125,7 +125,10 @@ std::string vehicleLine(const Model& m, const Report& rep) {
   const std::string speed = limitText(m.maxSpeed(), "max_speed");
   const std::string push = limitText(m.maxAcceleration(), "max_acceleration");
   line += "\n  limits: " + speed + (speed.empty() || push.empty() ? "" : ", ") + push + ": " +
-          (ls.held ? "held" : "BROKEN");
+          (!ls.held   ? std::string("BROKEN")
+           : failedAt ? "held up to t = " + formatNumber(*failedAt) +
+                            " s, where the run failed (the state it failed in is no sample)"
+                      : std::string("held"));
   if (ls.acceleration.limit > 0.0) {
     line +=
         "; the acceleration limit acted in " + countOf(ls.projected, "object-step", "object-steps");

@@ -4,6 +4,7 @@
 // step is too large for RK4: said, and amber, whatever the rest.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "pipeline.hpp"
@@ -36,7 +37,9 @@ std::string arrivalLine(const Model& model, const Report& report, double end);
 
 // What the run asked of the vehicles: "vehicles: top speed 1.999 (A492), largest |u| 2 (A19),
 // path 1.37 times the straight line on average; makespan 196 s, flowtime 99740.5 s", and under
-// limits whether they held and where the construction saturated.
-std::string vehicleLine(const Model& model, const Report& report);
+// limits whether they held and where the construction saturated. `failedAt`: where a failed run
+// stopped (its last sample), so that limits held up to there do not read as held by the run.
+std::string vehicleLine(const Model& model, const Report& report,
+                        std::optional<double> failedAt = std::nullopt);
 
 }  // namespace findpath

@@ -412,3 +412,17 @@ TEST_CASE("simulate: report.json gives times on the step grid as the grid reads"
     CHECK(line.find("9999999") == std::string::npos);
   }
 }
+
+TEST_CASE("simulate: limits that held up to a failure do not read as held by the run",
+          "[cli][limits]") {
+  // Example 1 under a top speed of 10 at a step of 0.05 s: RK4 carries A3 past it at 0.15 s.
+  const auto dir = madeDir("findpath_cli_held_until");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["max_speed"] = 10.0;
+  sc["step"] = 0.05;
+  const Result r = simulateAs(dir, "fast", sc);
+  REQUIRE(r.code == 1);
+  CHECK_THAT(r.out, Catch::Contains("RUN FAILED: at t = 0.15 s the speed of A3 reached"));
+  CHECK_THAT(lineWith(r.out, "limits:"),
+             Catch::Contains("limits: max_speed 10: held up to t = 0.1 s, where the run failed"));
+}

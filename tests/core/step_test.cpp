@@ -143,3 +143,21 @@ TEST_CASE("step: a failed step is a value with its kind, objects and time", "[st
   CHECK_FALSE(f.objects.empty());
   CHECK(f.what.rfind("at t = ", 0) == 0);
 }
+
+TEST_CASE("step: where the limits saturated the failure advises no smaller step", "[step]") {
+  // Saturation (no control within max_acceleration kept L falling) is no step's fault: the advice
+  // is a larger max_acceleration, larger gaps or smaller gains, and nothing beside it contradicts.
+  const Model m(loadScenario(test::scenarioPath("example1")));
+  Points x = m.initialState().position;
+  const Points v = Points::Zero(x.rows(), 3);
+  x.row(0) = x.row(1);  // inside A2's avoided sphere
+  const StepFailure plain = diagnoseFailure(m, x, v, 1.0, {false, 0});
+  CHECK(plain.what.find("try a smaller step") != std::string::npos);
+  const StepFailure saturated = diagnoseFailure(m, x, v, 1.0, {false, 3});
+  CHECK(saturated.what.find("try a smaller step") == std::string::npos);
+  CHECK(saturated.what.find("3 objects were saturated") != std::string::npos);
+  CHECK(saturated.what.find("try a larger max_acceleration") != std::string::npos);
+  const StepFailure bullet = diagnoseFailure(m, x, v, 1.0, {true, 1});
+  CHECK(bullet.what.find("--physics-step") == std::string::npos);
+  CHECK(bullet.what.find("1 object was saturated") != std::string::npos);
+}

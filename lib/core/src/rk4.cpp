@@ -92,8 +92,10 @@ StepFailure diagnoseFailure(const Model& model, const Points& x, const Points& v
       why << " (or, if the step is the cause, a smaller one than " << model.step() << " s)";
   } else {
     const bool adaptive = !cause.bullet && model.integrator() == IntegratorKind::Adaptive;
-    if (cause.bullet) why << "; try a smaller --physics-step";
-    if (!cause.bullet && !adaptive) why << "; try a smaller step than " << model.step() << " s";
+    if (cause.bullet && cause.saturated == 0) why << "; try a smaller --physics-step";
+    // Where the limits saturated no step can help: a smaller one would only be advice that fails.
+    if (!cause.bullet && !adaptive && cause.saturated == 0)
+      why << "; try a smaller step than " << model.step() << " s";
     if (cause.saturated > 0) {
       // Where the limits saturated, the certificate that keeps the objects apart did not hold.
       why << "; " << cause.saturated << (cause.saturated == 1 ? " object was" : " objects were")
