@@ -28,6 +28,7 @@
 #include "findpath/core/step.hpp"
 #include "findpath/core/thread_pool.hpp"
 #include "findpath/io/output.hpp"
+#include "findpath/physics/bullet_engine.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/platform/memory.hpp"
 #include "generate.hpp"
@@ -371,6 +372,14 @@ void stepped(PyModel& m, PyData& d, Move move) {
   if (f) raiseStepFailed(*m.model, f);
 }
 
+// findpath.Judge: the model's Bullet world (the plug-in's spheres, Bullet's contact detection),
+// advanced by the user beside a Data, as validate runs it beside RK4.
+struct PyJudge {
+  std::shared_ptr<PyModel> model;
+  std::unique_ptr<fp::BulletSession> session;
+  std::string failure;
+};
+
 py::array stateView(const py::object& owner, fp::Points& p, bool writable) {
   const py::ssize_t n = p.rows(), dsz = sizeof(double);
   py::array a(py::dtype::of<double>(), {n, py::ssize_t{3}}, {dsz, n * dsz}, p.data(), owner);
@@ -496,6 +505,81 @@ PYBIND11_MODULE(_findpath, m) {
       .def_property_readonly("steps",
                              [](const PyData& d) { return d.data.stepping.stats.steps; })
       .def_property_readonly("evaluations", [](const PyData& d) { return d.data.evaluations(); });
+
+  py::class_<PyJudge, std::shared_ptr<PyJudge>>(m, "Judge")
+      .def(py::init([](const std::shared_ptr<PyModel>& pm, std::optional<double> physicsStep,
+                       bool contactResponse) {
+             fp::BulletOptions o;
+             o.physicsStep = physicsStepOf(physicsStep);
+             o.contactResponse = contactResponse;
+             o.pool = pm->pool.get();
+             if (const std::string why = o.physicsStep > 0.0
+                                             ? fp::physicsStepProblem(*pm->model, o.physicsStep)
+                                             : std::string();
+                 !why.empty()) {
+               throw fp::UsageError("physics_step", why);
+             }
+             auto j = std::make_shared<PyJudge>();
+             j->model = pm;
+             py::gil_scoped_release release;
+             std::lock_guard<std::mutex> lock(pm->stepping);
+             j->session = std::make_unique<fp::BulletSession>(*pm->model, o);
+             return j;
+           }),
+           py::arg("model"), py::kw_only(), py::arg("physics_step") = py::none(),
+           py::arg("contact_response") = false)
+      .def(
+          "advance",
+          [](PyJudge& j, double t) {
+            if (!j.failure.empty()) {
+              throw fp::UsageError("t", "the judge failed earlier and cannot go on: " + j.failure);
+            }
+            const double now = j.session->data().t;
+            if (!(t >= now) || !std::isfinite(t)) {
+              throw fp::UsageError("t", "expected a time >= the judge's t = " +
+                                            fp::formatNumber(now) + " s, got " +
+                                            fp::formatNumber(t));
+            }
+            {
+              py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(j.model->stepping);
+              // Grid point by grid point, as validate steps it: the world's control is evaluated
+              // at each point of the scenario's step grid.
+              while (j.failure.empty() && j.session->data().t < t) {
+                const double next = std::min(t, fp::nextGridTime(*j.model->model, j.session->data().t));
+                j.failure = j.session->advanceTo(next);
+              }
+            }
+            if (!j.failure.empty()) {
+              const fp::Data& d = j.session->data();
+              fp::StepFailure f = fp::diagnoseFailure(*j.model->model, d.x, d.v, d.t, {true, 0});
+              f.what = j.failure;
+              raiseStepFailed(*j.model->model, f);
+            }
+          },
+          py::arg("t"))
+      .def_property_readonly("t", [](const PyJudge& j) { return j.session->data().t; })
+      .def_property_readonly("x",
+                             [](const py::object& self) {
+                               PyJudge& j = self.cast<PyJudge&>();
+                               fp::Points& x = const_cast<fp::Points&>(j.session->data().x);
+                               return stateView(self, x, false).attr("copy")();
+                             })
+      .def_property_readonly("v",
+                             [](const py::object& self) {
+                               PyJudge& j = self.cast<PyJudge&>();
+                               fp::Points& v = const_cast<fp::Points&>(j.session->data().v);
+                               return stateView(self, v, false).attr("copy")();
+                             })
+      .def_property_readonly("substeps", [](const PyJudge& j) { return j.session->substeps(); })
+      .def_property_readonly("contacts", [](const PyJudge& j) {
+        py::list out;
+        for (const fp::ContactEvent& c : j.session->contacts()) {
+          out.append(py::make_tuple(c.a, c.b, c.tStart, c.tEnd, c.maxDepth, c.where.x(),
+                                    c.where.y(), c.where.z()));
+        }
+        return out;
+      });
 
   m.def(
       "step", [](PyModel& pm, PyData& d) { stepped(pm, d, [](const fp::Model& mm, fp::Data& dd) { return fp::step(mm, dd); }); },

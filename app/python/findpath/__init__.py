@@ -44,8 +44,8 @@ def _passed(attr, doc):
 __all__ = [
     "Error", "OutputError", "ResourceError", "ScenarioError", "TableError", "UsageError",
     "Scenario", "Run", "load", "simulate", "validate", "render", "sweep", "read_table",
-    "tune", "Tuned", "generate", "StepFailed", "Model", "Data", "step", "advance", "forward",
-    "reset",
+    "tune", "Tuned", "generate", "StepFailed", "Model", "Data", "Judge", "step", "advance",
+    "forward", "reset",
 ]
 
 
@@ -590,19 +590,64 @@ class Data:
         return self.copy()
 
 
+class Judge:
+    """The model's Bullet world, stepped beside a Data: Bullet's own contact detection judges
+    the run, as ``findpath validate`` judges RK4's.
+
+    ``j = findpath.Judge(m, physics_step=None, contact_response=False)`` starts at the model's
+    start; ``findpath.step(m, d, judge=j)`` steps both in lockstep (or ``j.advance(t)`` alone).
+    ``j.t``, ``j.x``, ``j.v`` (copies), ``j.substeps``, ``j.contacts`` (a structured array: a, b,
+    t_start, t_end, max_depth, x, y, z) and ``j.collision_free``. A failure raises StepFailed.
+    """
+
+    def __init__(self, model, *, physics_step=None, contact_response=False):
+        if not isinstance(model, Model):
+            raise TypeError(f"expected a findpath.Model, got {type(model).__name__}")
+        self.model = model
+        self._native = _findpath.Judge(model._native, physics_step=physics_step,
+                                       contact_response=contact_response)
+
+    t = _passed("t", "The time Bullet's world has reached, seconds.")
+    x = _passed("x", "Bullet's positions, objects x 3 (a copy).")
+    v = _passed("v", "Bullet's velocities, objects x 3 (a copy).")
+    substeps = _passed("substeps", "Bullet's substeps so far.")
+
+    def advance(self, t):
+        """Bullet's world to time t (>= j.t); StepFailed where it cannot go on."""
+        self._native.advance(float(t))
+
+    @property
+    def contacts(self):
+        import numpy as np
+        rows = self._native.contacts
+        width = max([1] + [max(len(r[0]), len(r[1])) for r in rows])
+        dtype = [("a", f"U{width}"), ("b", f"U{width}"), ("t_start", "f8"), ("t_end", "f8"),
+                 ("max_depth", "f8"), ("x", "f8"), ("y", "f8"), ("z", "f8")]
+        return np.array(rows, dtype=dtype)
+
+    @property
+    def collision_free(self):
+        return len(self._native.contacts) == 0
+
+
 def _natives(model, data):
     if not isinstance(model, Model) or not isinstance(data, Data):
         raise TypeError("expected (findpath.Model, findpath.Data)")
     return model._native, data._native
 
 
-def step(model, data):
-    """One step of the scenario's grid (to the next multiple of its step), as simulate takes it.
+def step(model, data, *, judge=None):
+    """One step of the scenario's grid (to the next multiple of its step), as simulate takes it;
+    with ``judge=``, the Judge's Bullet world is advanced to the same time (lockstep).
 
     Raises StepFailed (``.kind``, ``.objects``, ``.t``) where the step cannot be taken; the Data
     keeps the last good state.
     """
     _findpath.step(*_natives(model, data))
+    if judge is not None:
+        if not isinstance(judge, Judge) or judge.model is not model:
+            raise TypeError("judge: expected a findpath.Judge of the same Model")
+        judge.advance(data.t)
 
 
 def advance(model, data, t):

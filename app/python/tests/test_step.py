@@ -96,3 +96,36 @@ def test_a_failed_step_raises_with_its_kind_and_time():
     assert 0.0 < failed.value.t < m.duration
     assert d.t < failed.value.t + 1e-12  # the last good state is kept
     assert np.isfinite(d.x).all()
+
+
+def test_a_judge_in_lockstep_is_validates_bullet_run():
+    m = findpath.Model(SCENARIOS / "example1.json")
+    d, j = findpath.Data(m), findpath.Judge(m)
+    while d.t < m.duration:
+        findpath.step(m, d, judge=j)
+    assert j.t == d.t == m.duration
+    assert j.collision_free and len(j.contacts) == 0
+    run = findpath.validate(SCENARIOS / "example1.json")
+    assert same_bits(j.x, run.x[-1])  # the same Bullet world, stepped the same way
+    assert 0.0 < np.abs(j.x - d.x).max() < 0.01  # beside RK4's, not the same numbers
+
+
+def test_a_judge_reports_the_contacts_validate_reports():
+    # The printed controller (eq. 4-6) lets A2 touch A3 in Bullet at t = 1.9 s.
+    sc = findpath.load(SCENARIOS / "example1.json").to_dict()
+    sc["controller"] = "paper"
+    sc = findpath.Scenario.from_dict(sc)
+    m = findpath.Model(sc)
+    d, j = findpath.Data(m), findpath.Judge(m)
+    findpath.advance(m, d, 5.0)
+    j.advance(5.0)
+    contacts = j.contacts
+    assert not j.collision_free
+    expected = [c for c in findpath.validate(sc).contacts if c["t_start"] < 5.0]
+    assert [(c["a"], c["b"]) for c in expected] == list(zip(contacts["a"], contacts["b"]))
+    assert contacts["t_start"][0] == pytest.approx(expected[0]["t_start"], abs=1e-12)
+    assert contacts["max_depth"][0] == pytest.approx(expected[0]["max_depth"], rel=1e-12)
+    with pytest.raises(findpath.UsageError):
+        j.advance(1.0)  # back in time
+    with pytest.raises(TypeError):
+        findpath.step(m, d, judge=findpath.Judge(findpath.Model(sc)))
