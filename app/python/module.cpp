@@ -306,9 +306,10 @@ py::object jsonLoads(const std::string& text) {
 // findpath.Model: a scenario compiled once, immutable, with the threads its Datas step on (one
 // Data at a time: the lock).
 struct PyModel {
-  std::unique_ptr<fp::Model> model;
+  std::shared_ptr<const fp::Model> model;
   std::unique_ptr<fp::ThreadPool> pool;
   std::mutex stepping;
+  fp::Scenario scenario;  // what it was compiled from (a Data's set_target edits a copy)
   std::string file;
 };
 
@@ -316,13 +317,19 @@ struct PyModel {
 // write: they live here, apart from the Data's own (which its steps swap with their buffers), and
 // a step first compares them with the Data's state; where they differ, the state was written from
 // outside, and is taken, evaluated and checked (forward) before the step.
+// A Data whose world was changed (set_target) steps under a model of its own, compiled from its
+// own copy of the scenario: `bound` (shared by its copies, which change it only by replacing it).
 struct PyData {
   std::shared_ptr<PyModel> model;
+  std::shared_ptr<const fp::Model> bound;
+  std::shared_ptr<const fp::Scenario> scenario;  // null: the model's own
   fp::Data data;
   fp::Points x, v, u;
-  PyData(std::shared_ptr<PyModel> m, const fp::Data& d) : model(std::move(m)), data(d) {
+  PyData(std::shared_ptr<PyModel> m, const fp::Data& d)
+      : model(std::move(m)), bound(model->model), data(d) {
     mirror();
   }
+  const fp::Scenario& world() const { return scenario ? *scenario : model->scenario; }
   void mirror() {
     x = data.x;
     v = data.v;
@@ -363,13 +370,13 @@ void stepped(PyModel& m, PyData& d, Move move) {
     if (d.written()) {
       d.data.x = d.x;
       d.data.v = d.v;
-      f = fp::forward(*m.model, d.data);
-      d.data.stepping.limit = 100.0 * d.data.now.liapunov;
+      f = fp::forward(*d.bound, d.data);
+      fp::restartCertificate(d.data);
     }
-    if (!f) f = move(*m.model, d.data);
+    if (!f) f = move(*d.bound, d.data);
   }
   d.mirror();
-  if (f) raiseStepFailed(*m.model, f);
+  if (f) raiseStepFailed(*d.bound, f);
 }
 
 // findpath.Judge: the model's Bullet world (the plug-in's spheres, Bullet's contact detection),
@@ -461,7 +468,8 @@ PYBIND11_MODULE(_findpath, m) {
              auto pm = std::make_shared<PyModel>();
              pm->file = r.file;
              py::gil_scoped_release release;
-             pm->model = std::make_unique<fp::Model>(fp::compileModel(r.scenario, r.file));
+             pm->model = std::make_shared<const fp::Model>(fp::compileModel(r.scenario, r.file));
+             pm->scenario = r.scenario;
              if (r.threads != 1) pm->pool = std::make_unique<fp::ThreadPool>(r.threads);
              return pm;
            }),
@@ -499,6 +507,59 @@ PYBIND11_MODULE(_findpath, m) {
           "v", [](const py::object& self) { return stateView(self, self.cast<PyData&>().v, true); })
       .def_property_readonly(
           "u", [](const py::object& self) { return stateView(self, self.cast<PyData&>().u, false); })
+      .def(
+          "set_target",
+          [](PyData& d, const std::string& name, const std::vector<double>& centre,
+             double radius) {
+            auto world = std::make_shared<fp::Scenario>(d.world());
+            auto it = std::find_if(world->objects.begin(), world->objects.end(),
+                                   [&](const fp::ObjectSpec& o) { return o.name == name; });
+            if (it == world->objects.end()) {
+              throw fp::UsageError("name", "\"" + name + "\" names no object of the model");
+            }
+            if (centre.size() != 3) {
+              throw fp::UsageError("centre", "expected 3 coordinates, got " +
+                                                 std::to_string(centre.size()));
+            }
+            it->target.center = Eigen::Vector3d(centre[0], centre[1], centre[2]);
+            it->target.radius = radius;
+            PyModel& pm = *d.model;
+            fp::StepFailure f;
+            {
+              py::gil_scoped_release release;
+              // The scenario's checks (a finite centre, a radius > 0, ...) name the field.
+              auto bound = std::make_shared<const fp::Model>(
+                  fp::compileModel(*world, pm.file + " (set_target " + name + ")"));
+              std::lock_guard<std::mutex> lock(pm.stepping);
+              if (d.written()) {
+                d.data.x = d.x;
+                d.data.v = d.v;
+              }
+              fp::Data before = d.data;
+              f = fp::rebind(*bound, d.data);
+              if (f) {
+                d.data = std::move(before);  // refused: the old world stays
+              } else {
+                d.bound = std::move(bound);
+                d.scenario = std::move(world);
+              }
+            }
+            d.mirror();
+            if (f) raiseStepFailed(*d.bound, f);
+          },
+          py::arg("name"), py::arg("centre"), py::arg("radius"))
+      .def_property_readonly("targets",
+                             [](const PyData& d) {
+                               py::list out;
+                               for (const fp::ObjectSpec& o : d.world().objects) {
+                                 out.append(py::make_tuple(
+                                     o.name,
+                                     py::make_tuple(o.target.center.x(), o.target.center.y(),
+                                                    o.target.center.z()),
+                                     o.target.radius));
+                               }
+                               return out;
+                             })
       .def_property_readonly("liapunov", [](const PyData& d) { return d.data.now.liapunov; })
       .def_property_readonly("dissipation", [](const PyData& d) { return d.data.now.dissipation; })
       .def_property_readonly("in_domain", [](const PyData& d) { return d.data.now.inDomain; })
@@ -614,6 +675,9 @@ PYBIND11_MODULE(_findpath, m) {
         {
           py::gil_scoped_release release;
           std::lock_guard<std::mutex> lock(pm.stepping);
+          d.bound = pm.model;
+          d.scenario.reset();
+          d.data = fp::Data(*pm.model, pm.pool.get());
           fp::reset(*pm.model, d.data);
         }
         d.mirror();

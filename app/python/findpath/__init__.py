@@ -581,6 +581,24 @@ class Data:
     dissipation = _passed("dissipation", "-dL/dt at the state, as the construction gives it.")
     steps = _passed("steps", "The integrator's accepted steps so far.")
 
+    def set_target(self, name, centre, radius):
+        """Sends object ``name`` to a new target (centre, radius) from this state on.
+
+        This Data (and the copies made from it after) steps under its own copy of the world;
+        the model and other Datas keep theirs, and reset() brings the model's back. The state
+        is evaluated and checked under the new targets (StepFailed where it lies outside D(L),
+        an object inside another's new target, say; the old world then stays) and the
+        certificate restarts there. A centre or radius the scenario would refuse raises
+        ScenarioError naming the field.
+        """
+        c = [float(v) for v in centre]
+        self._native.set_target(str(name), c, float(radius))
+
+    @property
+    def targets(self):
+        """{name: (centre, radius)} of every object's target, as this Data steps."""
+        return {n: (c, r) for n, c, r in self._native.targets}
+
     def copy(self):
         return Data(self.model, _native=self._native.copy())
 

@@ -129,3 +129,46 @@ def test_a_judge_reports_the_contacts_validate_reports():
         j.advance(1.0)  # back in time
     with pytest.raises(TypeError):
         findpath.step(m, d, judge=findpath.Judge(findpath.Model(sc)))
+
+
+def test_set_target_sends_objects_elsewhere_from_this_state_on():
+    m = findpath.Model(findpath.generate.ring_swap(12))
+    d = findpath.Data(m)
+    other = findpath.Data(m)
+    findpath.advance(m, d, 10.0)
+    before = d.targets
+    sent = m.names[::2]
+    for name in sent:  # half the crowd back to where it came from
+        centre, radius = before[name]
+        d.set_target(name, (-centre[0], -centre[1], centre[2]), radius)
+    assert d.t == 10.0
+    kept = d.copy()  # a copy keeps the new world
+    findpath.advance(m, d, m.duration)
+    for i, name in enumerate(m.names):
+        centre, radius = d.targets[name]
+        assert np.linalg.norm(d.x[i] - centre) < radius, name
+        if name in sent:
+            assert centre[0] == -before[name][0][0]
+    assert kept.targets == d.targets
+    # The model and its other Datas keep their world; reset brings it back.
+    assert other.targets == before and findpath.Data(m).targets == before
+    findpath.reset(m, d)
+    assert d.targets == before
+
+
+def test_set_target_refuses_a_world_the_state_cannot_be_in():
+    m = findpath.Model(SCENARIOS / "example1.json")
+    d = findpath.Data(m)
+    findpath.advance(m, d, 2.0)
+    world = d.targets
+    # A1's target around A2: A2 would be inside what it avoids.
+    with pytest.raises(findpath.StepFailed) as failed:
+        d.set_target("A1", d.x[1], 2.0)
+    assert failed.value.kind == "left_domain" and "A2" in failed.value.objects
+    assert d.targets == world  # the old world stays, and steps on
+    findpath.step(m, d)
+    with pytest.raises(findpath.ScenarioError) as bad:
+        d.set_target("A1", (0.0, 0.0, 0.0), -1.0)
+    assert "radius" in bad.value.field
+    with pytest.raises(findpath.UsageError):
+        d.set_target("nobody", (0.0, 0.0, 0.0), 1.0)

@@ -357,6 +357,27 @@ StepFailure forward(const Model& model, Data& data) {
   return {};
 }
 
+void restartCertificate(Data& data) {
+  data.stepping.limit = kDivergedGrowth * data.now.liapunov;
+}
+
+StepFailure rebind(const Model& model, Data& data) {
+  if (model.objectCount() != data.model().objectCount()) {
+    throw std::invalid_argument("findpath: rebind: the model has " +
+                                std::to_string(model.objectCount()) + " objects, the data " +
+                                std::to_string(data.model().objectCount()));
+  }
+  Data moved(model, data.pool());
+  moved.t = data.t;
+  moved.x = data.x;
+  moved.v = data.v;
+  moved.stepping = data.stepping;
+  data = std::move(moved);
+  StepFailure f = forward(model, data);
+  restartCertificate(data);
+  return f;
+}
+
 Integrator::Integrator(const Model& model, ThreadPool* pool) : model_(model), data_(model, pool) {
   reset(model, data_);
 }

@@ -74,6 +74,16 @@ double nextGridTime(const Model& model, double t);
 // moving. Fails where the state is not finite or outside D(L).
 [[nodiscard]] StepFailure forward(const Model& model, Data& data);
 
+// The certificate restarts at the state as it is: L may not grow 100-fold from here (after a
+// state or a world changed from outside).
+void restartCertificate(Data& data);
+
+// The data's state (t, x, v, where the integrator stands) under another model of as many
+// objects: the world changed between two steps (a target moved, say). The workspace is renewed,
+// the state evaluated and checked (forward), and the certificate restarts there. Throws
+// std::invalid_argument where the object counts differ.
+[[nodiscard]] StepFailure rebind(const Model& model, Data& data);
+
 // The one step of `kind` from data.t to t1 (> data.t) that every engine and the functions above
 // take: RK4 in one step of t1 - t, the adaptive integrator in as many as it needs, landing on t1.
 // `stepped(t)`, where given, is called after each adaptive step short of t1 and returns whether
