@@ -12,6 +12,7 @@
 #include <cctype>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "cli_support.hpp"
 
@@ -493,4 +494,105 @@ TEST_CASE("The sweep of 1000 runs in docs/cluster.md is a grid findpath takes", 
                        " -q --no-plots --out " + (dir / "out").string());
   CHECK(r.code == 0);
   CHECK(csvRows(dir / "out" / "sweep.csv").size() == 1 + 1000u);
+}
+
+namespace {
+
+// The text of a page outside its code blocks: what its `spans` cite.
+std::vector<std::string> citedSpans(const std::string& page) {
+  std::vector<std::string> spans;
+  bool block = false;
+  std::istringstream in(page);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("```", 0) == 0) {
+      block = !block;
+      continue;
+    }
+    if (block) continue;
+    for (size_t a = line.find('`'); a != std::string::npos; a = line.find('`', a + 1)) {
+      const size_t b = line.find('`', a + 1);
+      if (b == std::string::npos) break;
+      spans.push_back(line.substr(a + 1, b - a - 1));
+      a = b;
+    }
+  }
+  return spans;
+}
+
+bool isPath(const std::string& s) {
+  for (const char* root : {"lib/", "app/", "tests/", "assets/", "cmake/", ".ci/"}) {
+    if (s.rfind(root, 0) == 0)
+      return s.find_first_of(" *<>") == std::string::npos && s.find("...") == std::string::npos;
+  }
+  return false;
+}
+
+// A name as code spells one (camelCase, or with ::): a function, a class or a member.
+bool isCodeName(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  bool camel = s.find("::") != std::string::npos;
+  for (size_t k = 0; k < s.size(); ++k) {
+    const unsigned char c = static_cast<unsigned char>(s[k]);
+    if (!(std::isalnum(c) || c == '_' || c == ':')) return false;
+    if (k > 0 && std::isupper(c) && std::islower(static_cast<unsigned char>(s[k - 1]))) camel = true;
+  }
+  return camel;
+}
+
+// Every identifier of the code under lib/, app/ and tests/.
+std::set<std::string> codeNames() {
+  std::set<std::string> names;
+  for (const char* root : {"lib", "app", "tests"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(sourceDir() / root)) {
+      const std::string ext = e.path().extension().string();
+      if (!e.is_regular_file() || (ext != ".cpp" && ext != ".hpp" && ext != ".py")) continue;
+      const std::string text = readText(e.path());
+      std::string word;
+      for (const char ch : text + " ") {
+        if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') {
+          word += ch;
+        } else if (!word.empty()) {
+          names.insert(word);
+          word.clear();
+        }
+      }
+    }
+  }
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("Every path a page cites exists, and every name docs/layout.md cites is in the code",
+          "[cli][readme][docs]") {
+  std::vector<std::string> pages = {"README.md"};
+  for (const auto& e : std::filesystem::directory_iterator(sourceDir() / "docs"))
+    if (e.path().extension() == ".md") pages.push_back("docs/" + e.path().filename().string());
+  const std::set<std::string> names = codeNames();
+  REQUIRE(names.count("runEngines") == 1);
+  int paths = 0, cited = 0;
+  for (const std::string& page : pages) {
+    for (std::string s : citedSpans(readText(sourceDir() / page))) {
+      if (isPath(s)) {
+        while (!s.empty() && s.back() == '/') s.pop_back();
+        ++paths;
+        INFO(page << " cites " << s);
+        CHECK(std::filesystem::exists(sourceDir() / s));
+      } else if (page == "docs/layout.md" && isCodeName(s)) {
+        const std::string name = s.substr(s.rfind(':') == std::string::npos ? 0 : s.rfind(':') + 1);
+        ++cited;
+        INFO(page << " cites " << s);
+        CHECK(names.count(name) == 1);
+      }
+    }
+  }
+  CHECK(paths > 20);
+  CHECK(cited > 20);
+  // The checks find what they look for.
+  CHECK(isPath("lib/core/src/rk4.cpp"));
+  CHECK_FALSE(isPath("tests/core/..."));
+  CHECK(isCodeName("core::analyse"));
+  CHECK(isCodeName("writeRunFiles"));
+  CHECK_FALSE(isCodeName("report.json"));
+  CHECK(names.count("runBullet") == 1);  // a test helper: layout.md no longer places it in lib/
 }
