@@ -57,7 +57,7 @@ void tuneEvaluationExample1(benchmark::State& state) {
     fp::Report rep = fp::analyse(model, tr);
     fp::BulletSession judge(model, opt);
     for (int s = 1; s <= fp::stepCount(model); ++s) {
-      if (const std::string failure = judge.advanceTo(fp::gridTime(model, s)); !failure.empty()) {
+      if (const std::string failure = judge.advanceTo(fp::gridTime(model, s)).what; !failure.empty()) {
         state.SkipWithError(failure.c_str());
         break;
       }
@@ -165,7 +165,7 @@ void rk4StepLocal(benchmark::State& state) {
   fp::Integrator integrator(model, &pool);
   int s = 0;
   for (auto _ : state) {
-    const std::string failure = integrator.advanceTo(fp::gridTime(model, ++s));
+    const std::string failure = integrator.advanceTo(fp::gridTime(model, ++s)).what;
     if (!failure.empty()) {
       state.SkipWithError(failure.c_str());
       return;
@@ -205,7 +205,12 @@ void bulletSubsteps(benchmark::State& state) {
     auto session = std::make_unique<fp::BulletSession>(model, opt);
     state.ResumeTiming();
     const long steps = fp::stepCount(model);
-    for (long k = 1; k <= steps; ++k) session->advanceTo(k * model.step());
+    for (long k = 1; k <= steps; ++k) {
+      if (const fp::StepFailure f = session->advanceTo(k * model.step())) {
+        state.SkipWithError(f.what.c_str());
+        return;
+      }
+    }
     substeps += session->substeps();
     state.counters["physics_step"] = session->bound().physicsStep;
     state.PauseTiming();

@@ -128,9 +128,11 @@ RunResult runEngines(const Model& model, const EngineOptions& options, ThreadPoo
   if (options.progress) options.progress->finish();
   kept.finish();
   run.failure = loop.failure;
+  run.failed = loop.failed;
   run.trajectory.failure = run.failure;
   if (judge) {
     run.judgeFailure = loop.judgeFailure;
+    run.judgeFailed = loop.judgeFailed;
     run.judgeEnd = loop.judgeEnd;
   }
   run.end = loop.end;
@@ -190,10 +192,19 @@ std::string runReportJson(const Model& model, const RunResult& run, TrajectoryFo
   info.samples = run.samples;
   info.integration = run.integration;
   info.failure = run.failure;
+  auto whose = [&](const StepFailure& f) {
+    std::vector<std::string> names;
+    for (int i : f.objects) names.push_back(model.objectName(i));
+    return names;
+  };
+  info.failureKind = kindName(run.failed.kind);
+  info.failureObjects = whose(run.failed);
   info.end = run.end;
   if (run.validation) {
     info.judge = run.engine == EngineKind::Bullet ? "rk4" : "bullet";
     info.judgeFailure = run.judgeFailure;
+    info.judgeFailureKind = kindName(run.judgeFailed.kind);
+    info.judgeFailureObjects = whose(run.judgeFailed);
     info.judgeEnd = run.judgeFailure.empty() ? run.end : run.judgeEnd;
   }
   return reportJson(

@@ -71,6 +71,7 @@ struct RunResult {
   EngineKind engine = EngineKind::Rk4;
   Trajectory trajectory;                 // the kept samples (EngineOptions::keepEvery)
   std::string failure;                   // the reported engine's, empty if it reached its end
+  StepFailure failed;                    // the same, whole: its kind, objects and time
   bool interrupted = false;              // a signal ended the run before its end
   double end = 0.0;                      // the time the reported run reached, seconds
   Report report;                         // what the reported engine's run achieved, every step
@@ -78,6 +79,7 @@ struct RunResult {
   // Why the engine beside the reported one (the judge, or the RK4 reference of a Bullet run)
   // stopped early, and when: the deviation between the two covers only that far.
   std::string judgeFailure;
+  StepFailure judgeFailed;
   double judgeEnd = 0.0;
   IntegrationStats integration;  // what the integrator did
   long long samples = 0;         // samples written (sampleEvery)

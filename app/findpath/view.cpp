@@ -357,7 +357,7 @@ void Viewer::stepTo(double t, bool sampled) {
   if (!live_) return;
   t = std::min(t, live_->model.duration());
   if (t <= live_->session->time() || !live_->failure.empty()) return;
-  live_->failure = live_->session->advanceTo(t);
+  live_->failure = live_->session->advanceTo(t).what;
   if (!live_->failure.empty()) {
     std::cerr << "findpath: view: the run stopped at t = " << fmt(live_->session->time())
               << " s: " << live_->failure << "\n";

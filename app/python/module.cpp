@@ -608,7 +608,7 @@ PYBIND11_MODULE(_findpath, m) {
               // at each point of the scenario's step grid.
               while (j.failure.empty() && j.session->data().t < t) {
                 const double next = std::min(t, fp::nextGridTime(*j.model->model, j.session->data().t));
-                j.failure = j.session->advanceTo(next);
+                j.failure = j.session->advanceTo(next).what;
               }
             }
             if (!j.failure.empty()) {

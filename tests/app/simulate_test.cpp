@@ -425,4 +425,9 @@ TEST_CASE("simulate: limits that held up to a failure do not read as held by the
   CHECK_THAT(r.out, Catch::Contains("RUN FAILED: at t = 0.15 s the speed of A3 reached"));
   CHECK_THAT(lineWith(r.out, "limits:"),
              Catch::Contains("limits: max_speed 10: held up to t = 0.1 s, where the run failed"));
+  // The failure, whole, in report.json: its kind and the object it concerns.
+  const auto report = nlohmann::json::parse(readText(dir / "fast" / "report.json"));
+  CHECK(report["failure_kind"] == "left_domain");
+  CHECK(report["failure_objects"] == nlohmann::json::array({"A3"}));
+  CHECK_THAT(report["failure"].get<std::string>(), Catch::StartsWith("at t = 0.15 s the speed"));
 }

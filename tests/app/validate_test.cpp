@@ -160,7 +160,12 @@ TEST_CASE("validate: where the RK4 reference fails, the verdict, the table and r
   CHECK(report["judge"]["reached"] == 11.5);
   CHECK_THAT(report["judge"]["failure"].get<std::string>(),
              Catch::StartsWith("at t = 12 s the integration diverged"));
+  CHECK(report["judge"]["failure_kind"] == "diverged");
+  CHECK(report["judge"]["failure_objects"].size() == 1);
+  CHECK(report["failure_kind"].is_null());  // Bullet's run, reported, did not fail
   const auto fine = nlohmann::json::parse(readText(dir / "out" / "example2" / "report.json"));
   CHECK(fine["judge"]["completed"] == true);
   CHECK(fine["judge"]["failure"].is_null());
+  CHECK(fine["judge"]["failure_kind"].is_null());
+  CHECK(fine["judge"]["failure_objects"].is_null());
 }

@@ -67,7 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (d.u.rows() != model.objectCount()) finding("the control has the wrong shape", text);
     if (!d.now.inDomain) finding("the Model accepted a start outside D(L)", text);
     for (int k = 1; k <= kSteps && k * model.step() <= model.duration(); ++k) {
-      const std::string failure = engine.advanceTo(k * model.step());
+      const std::string failure = engine.advanceTo(k * model.step()).what;
       if (!failure.empty() || engine.interrupted()) break;
       if (!d.x.allFinite() || !d.v.allFinite() || !d.u.allFinite())
         finding("a step that did not fail left a state that is not finite", text);

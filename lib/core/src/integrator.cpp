@@ -384,10 +384,9 @@ Integrator::Integrator(const Model& model, ThreadPool* pool) : model_(model), da
 
 Integrator::~Integrator() = default;
 
-std::string Integrator::advanceTo(double t1) {
+StepFailure Integrator::advanceTo(double t1) {
   return integrateTo(model_, data_, t1, model_.integrator(),
-                     [this](double t) { return stepped(t); })
-      .what;
+                     [this](double t) { return stepped(t); });
 }
 
 double Integrator::currentStep() const {

@@ -14,17 +14,25 @@ LoopResult runSamples(const Model& model, Engine& reported, Engine* judge, StepO
   if (judge) judge->watch(options.stop, nullptr);
   for (int s = 0; s <= steps; ++s) {
     const double t = s == 0 ? 0.0 : gridTime(model, s);
-    if (s > 0) out.failure = reported.advanceTo(t);
+    if (s > 0) {
+      out.failed = reported.advanceTo(t);
+      out.failure = out.failed.what;
+    }
     if (reported.interrupted()) {
       out.failure.clear();
+      out.failed = {};
       out.interrupted = true;
       break;
     }
     if (!out.failure.empty()) break;
     if (judge && out.judgeFailure.empty()) {
-      if (s > 0) out.judgeFailure = judge->advanceTo(t);
+      if (s > 0) {
+        out.judgeFailed = judge->advanceTo(t);
+        out.judgeFailure = out.judgeFailed.what;
+      }
       if (judge->interrupted()) {
         out.judgeFailure.clear();
+        out.judgeFailed = {};
         out.interrupted = true;
         break;
       }

@@ -161,12 +161,20 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
       {"completed", info.failure.empty() && !info.interrupted},
       {"interrupted", info.interrupted},
       {"failure", info.failure.empty() ? json(nullptr) : json(info.failure)},
+      {"failure_kind", info.failureKind.empty() ? json(nullptr) : json(info.failureKind)},
+      {"failure_objects",
+       info.failureKind.empty() ? json(nullptr) : json(info.failureObjects)},
       {"judge",
        info.judge.empty()
            ? json(nullptr)
            : json{{"engine", info.judge},
                   {"completed", info.judgeFailure.empty()},
                   {"failure", info.judgeFailure.empty() ? json(nullptr) : json(info.judgeFailure)},
+                  {"failure_kind", info.judgeFailureKind.empty() ? json(nullptr)
+                                                                 : json(info.judgeFailureKind)},
+                  {"failure_objects", info.judgeFailureKind.empty()
+                                          ? json(nullptr)
+                                          : json(info.judgeFailureObjects)},
                   {"reached", time(info.judgeEnd)}}},
       {"all_arrived", rep.allArrived},
       {"makespan", time(rep.makespan)},

@@ -486,7 +486,7 @@ void BulletSession::substep(double h, double tEnd) {
   s.monitored = false;
 }
 
-std::string BulletSession::advanceTo(double t) {
+StepFailure BulletSession::advanceTo(double t) {
   Impl& s = *impl_;
   const double t0 = s.time;
   if (t <= t0) return {};
@@ -553,16 +553,17 @@ std::string BulletSession::advanceTo(double t) {
 
 // The state reached at t, evaluated once (the next substep steers with it), checked, and measured
 // by Bullet's closest-distance queries.
-std::string BulletSession::evaluate(double t) {
+StepFailure BulletSession::evaluate(double t) {
   Impl& s = *impl_;
   const int saturatedBefore = s.steering.data().now.saturated;
   s.steering.evaluateNow();
   Data& d = s.steering.data();
   d.t = t;
   if (!d.x.allFinite() || !d.v.allFinite() || !d.now.inDomain) {
-    s.failure =
-        describeFailure(s.model, d.x, d.v, t, {true, std::max(saturatedBefore, d.now.saturated)});
-    return s.failure;
+    StepFailure f =
+        diagnoseFailure(s.model, d.x, d.v, t, {true, std::max(saturatedBefore, d.now.saturated)});
+    s.failure = f.what;
+    return f;
   }
   d.settle();
   measureClearance(t);

@@ -9,6 +9,7 @@
 
 #include "findpath/core/model.hpp"
 #include "findpath/core/data.hpp"
+#include "findpath/core/step.hpp"
 #include "findpath/core/trajectory.hpp"
 
 namespace findpath {
@@ -17,12 +18,12 @@ class Engine {
  public:
   virtual ~Engine() = default;
   // From the state now to time t (> data().t): returns why the run cannot go on (not finite,
-  // outside D(L), diverged; the state then is the last good one), or empty. Afterwards data()
+  // outside D(L), diverged; the state then is the last good one), or no failure. Afterwards data()
   // holds the state at t, the control and the controller's evaluation there, and the neighbour
   // lists as of that state. If the stop flag watch() gave is set, it returns early, between two
   // of its own steps, with interrupted() true (the state is then between grid points: not a
   // sample).
-  [[nodiscard]] virtual std::string advanceTo(double t) = 0;
+  [[nodiscard]] virtual StepFailure advanceTo(double t) = 0;
   virtual const Data& data() const = 0;
   // The step the engine takes now, seconds: RK4's fixed step, the adaptive step to try next,
   // Bullet's last substep.
@@ -64,6 +65,7 @@ struct LoopOptions {
 struct LoopResult {
   std::string failure;       // why the reported engine stopped early; empty if it reached its end
   std::string judgeFailure;  // the same of the judge, where one ran
+  StepFailure failed, judgeFailed;  // the same, whole: kind, objects, time
   double judgeEnd = 0.0;     // the time of the judge's last sample where it failed, seconds
   double end = 0.0;          // the time of the reported engine's last sample, seconds
   double deviation = 0.0;    // largest distance between the engines' positions of an object

@@ -30,7 +30,7 @@ class Integrator : public Engine {
   // From the current grid point to time t (the next one). Returns why the run cannot go on
   // (not finite, out of D(L), diverged, the adaptive step vanishing), or empty; the state is
   // then the last good one.
-  [[nodiscard]] std::string advanceTo(double t) override;
+  [[nodiscard]] StepFailure advanceTo(double t) override;
   const Data& data() const override { return data_; }
   double currentStep() const override;
   IntegrationStats stats() const {

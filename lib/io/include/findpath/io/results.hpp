@@ -29,10 +29,15 @@ struct RunInfo {
   long long samples = 0;     // how many
   IntegrationStats integration;
   std::string failure;  // why the run stopped early, empty if it reached its end
+  // Its kind ("not_finite", "left_domain", "diverged", "step_vanished"; "" none) and the
+  // objects it concerns (names).
+  std::string failureKind;
+  std::vector<std::string> failureObjects;
   double end = 0.0;     // the time it reached, seconds
   // The engine that ran beside it ("rk4" as Bullet's reference, "bullet" as the judge; "" none),
   // why it stopped early (empty: it did not) and the time it reached.
-  std::string judge, judgeFailure;
+  std::string judge, judgeFailure, judgeFailureKind;
+  std::vector<std::string> judgeFailureObjects;
   double judgeEnd = 0.0;
 };
 

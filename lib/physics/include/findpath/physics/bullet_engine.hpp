@@ -50,7 +50,7 @@ class BulletSession : public Engine {
   // evaluation) and, where options.clearanceQueries asked for them, Bullet's closest distances
   // there. Returns why the run cannot go on (the state stopped being finite or left D(L)), or
   // empty.
-  [[nodiscard]] std::string advanceTo(double t) override;
+  [[nodiscard]] StepFailure advanceTo(double t) override;
   const Data& data() const override;
   double currentStep() const override;
   std::vector<ContactEvent> contacts() const;
@@ -63,7 +63,7 @@ class BulletSession : public Engine {
 
  private:
   void substep(double h, double tEnd);
-  std::string evaluate(double t);
+  StepFailure evaluate(double t);
   void measureClearance(double t);
   struct Impl;
   std::unique_ptr<Impl> impl_;
