@@ -125,7 +125,11 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
 
   const SceneMeshes meshes(renderer, model);
   scene.useMeshes(meshes);
-  const int count = std::max(1, static_cast<int>(std::lround(run.trajectory.time.back() * a.fps)));
+  // With neither frames nor a video asked for, the poster is the one picture: no frame is drawn.
+  const bool framesWanted = !a.noFrames || !a.noVideo;
+  const int count =
+      framesWanted ? std::max(1, static_cast<int>(std::lround(run.trajectory.time.back() * a.fps)))
+                   : 0;
   const double aspect = static_cast<double>(a.width) / a.height;
   PipelineOptions po;
   po.framesDir = a.noFrames ? std::filesystem::path() : frames;
@@ -134,7 +138,7 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
   po.height = a.height;
   po.fps = a.fps;
   po.pngThreads = 1;
-  Progress progress("render", count, "frames", a.run.quiet);
+  Progress progress("render", count, "frames", a.run.quiet || !framesWanted);
   double drawSeconds = 0.0;
   int drawn = 0;
   {
@@ -145,7 +149,7 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
       renderer.draw(scene.frame(t, scene.camera(a.camera, t, aspect)));
       const Image& img = renderer.readBack();
       drawSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!a.noFrames || !a.noVideo) pipeline.push(img, k);
+      pipeline.push(img, k);
       progress.update(k + 1);
     }
     pipeline.finish();
@@ -168,12 +172,19 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.run.quiet) {
-    std::cout << sc.name << ": " << count << " frames at " << a.width << "x" << a.height << ", "
-              << formatNumber(a.fps) << " frames/s of simulated time, camera " << a.camera
-              << ", engine " << a.engine << " (" << context->kind() << ", " << renderer.glRenderer()
-              << ")\n"
-              << "  drawing and read-back: " << formatNumber(count / drawSeconds, 3)
-              << " frames/s; whole job " << formatNumber(total, 3) << " s\n";
+    if (framesWanted) {
+      std::cout << sc.name << ": " << count << " frames at " << a.width << "x" << a.height << ", "
+                << formatNumber(a.fps) << " frames/s of simulated time, camera " << a.camera
+                << ", engine " << a.engine << " (" << context->kind() << ", "
+                << renderer.glRenderer() << ")\n"
+                << "  drawing and read-back: " << formatNumber(count / drawSeconds, 3)
+                << " frames/s; whole job " << formatNumber(total, 3) << " s\n";
+    } else {
+      std::cout << sc.name << ": the poster alone at " << a.width << "x" << a.height
+                << " (no frames, no video), camera " << a.camera << ", engine " << a.engine
+                << " (" << context->kind() << ", " << renderer.glRenderer() << "); whole job "
+                << formatNumber(total, 3) << " s\n";
+    }
     std::cout << "  " << verdict.line << "\n";
     std::cout << "wrote " << poster.string();
     if (!a.noVideo) std::cout << ", " << po.video.string();

@@ -147,3 +147,17 @@ TEST_CASE("render: names the font cannot draw are refused before any work, other
   CHECK_THAT(refused.err, Catch::Contains("cannot draw: \u63a2\u6d4b;"));
   CHECK_FALSE(std::filesystem::exists(dir / "c"));
 }
+
+TEST_CASE("render --no-frames --no-video draws the poster alone", "[cli][render]") {
+  // Issue 38: it drew every frame (7.5 s for one poster) and then threw them away.
+  const auto dir = freshDir("findpath_cli_render_poster_alone");
+  const Result r = run("render assets/scenarios/example1.json --width 160 --height 96 --fps 30 "
+                       "--no-frames --no-video --no-plots --out " + dir.string());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("example1: the poster alone at 160x96 (no frames, no video)"));
+  CHECK_THAT(r.out, !Catch::Contains(" frames at "));
+  CHECK(std::filesystem::is_regular_file(dir / "example1.png"));
+  CHECK_FALSE(std::filesystem::exists(dir / "frames"));
+  CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4"));
+}
