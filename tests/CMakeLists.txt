@@ -39,6 +39,7 @@ findpath_test_suite(io_tests io
 findpath_test_suite(cli_tests cli
   SOURCES app/cli_test.cpp app/simulate_test.cpp app/validate_test.cpp app/sweep_test.cpp
     app/shipped_test.cpp app/tune_test.cpp app/generate_test.cpp app/readme_test.cpp
+    app/progress_test.cpp
   LIBS findpath::io nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests findpath)
 # The README's render commands need OSMesa, as the GL tests do.

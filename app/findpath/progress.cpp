@@ -1,9 +1,15 @@
 #include "progress.hpp"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
 
 #include "findpath/core/format.hpp"
 
@@ -12,20 +18,79 @@ namespace findpath {
 namespace {
 
 constexpr int kBarWidth = 30;
+// The narrowest bar worth drawing; below it the line drops details, then the bar.
+constexpr int kMinBar = 8;
 // A run that would take longer than this is said to be slow, with what would help.
 constexpr double kSlowSeconds = 600.0;
 // ... once it has run this long, so that the pace is known.
 constexpr double kPaceSeconds = 3.0;
 
-std::string bar(double fraction) {
-  const int filled = static_cast<int>(kBarWidth * std::clamp(fraction, 0.0, 1.0));
-  return "[" + std::string(filled, '#') + std::string(kBarWidth - filled, ' ') + "]";
+std::string bar(double fraction, int width) {
+  const int filled = static_cast<int>(width * std::clamp(fraction, 0.0, 1.0));
+  return "[" + std::string(filled, '#') + std::string(width - filled, ' ') + "]";
 }
 
 std::string duration(double s) {
   if (s < 120.0) return formatNumber(s, 2) + " s";
   if (s < 7200.0) return formatNumber(s / 60.0, 2) + " min";
   return formatNumber(s / 3600.0, 3) + " h";
+}
+
+// The width of the terminal on standard error, read at every redraw so that a resize is
+// followed (an ioctl, a few times a second): its window size, else $COLUMNS, else 80.
+int terminalColumns() {
+  winsize ws{};
+  if (ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+  if (const char* env = std::getenv("COLUMNS")) {
+    int columns = 0;
+    const char* end = env + std::strlen(env);
+    const auto [at, ec] = std::from_chars(env, end, columns);
+    if (ec == std::errc() && at == end && columns > 0 && columns <= 10000) return columns;
+  }
+  return 80;
+}
+
+// "LABEL [####      ] 42%, DETAIL, ..., LEFT left" in fewer than `columns` columns (the last
+// one is left free: a terminal wraps there). What does not fit goes by priority, never cut
+// mid-number: a long label is shortened to half the line, the bar narrows to kMinBar,
+// the details go from the last, then the bar, then the label; the percentage and the time left
+// stay while they fit.
+std::string fittedLine(const std::string& label, double fraction,
+                       const std::vector<std::string>& details, const std::string& left,
+                       int columns) {
+  const int room = columns - 1;
+  const std::string percent =
+      std::to_string(static_cast<int>(std::floor(100.0 * std::clamp(fraction, 0.0, 1.0)))) + "%";
+  const std::string name = shortenText(label, std::max(12, room / 2));
+  auto tail = [&](size_t kept) {
+    std::string t = percent;
+    for (size_t k = 0; k < kept; ++k) t += ", " + details[k];
+    return t + ", " + left + " left";
+  };
+  for (size_t kept = details.size() + 1; kept-- > 0;) {
+    const std::string t = tail(kept);
+    const int free = room - textColumns(name) - textColumns(t) - 4;
+    if (free >= kMinBar) return name + " " + bar(fraction, std::min(free, kBarWidth)) + " " + t;
+  }
+  const std::string t = tail(0);
+  const int free = room - textColumns(t) - 1;
+  if (free >= 8) return shortenText(name, free) + " " + t;
+  if (textColumns(t) <= room) return t;
+  return textColumns(percent) <= room ? percent : "";
+}
+
+// Draws `line` over the one shown (`shown` columns), padding over what it leaves.
+void show(const std::string& line, int& shown) {
+  const int columns = textColumns(line);
+  const int pad = std::max(0, std::min(shown, terminalColumns() - 1) - columns);
+  std::fprintf(stderr, "\r%s%*s", line.c_str(), pad, "");
+  shown = columns;
+}
+
+// Clears the line shown, leaving the cursor at its start.
+void clear(int& shown) {
+  std::fprintf(stderr, "\r%*s\r", std::max(0, std::min(shown, terminalColumns() - 1)), "");
+  shown = 0;
 }
 
 }  // namespace
@@ -50,15 +115,16 @@ void Progress::update(long long done) {
   if (done < total_ && now - last_ < std::chrono::milliseconds(100)) return;
   last_ = now;
   const double s = seconds();
-  std::fprintf(stderr, "\r%s %s %lld/%lld %s, %.3g %s/s, %.0f s left ", label_.c_str(),
-               bar(total_ > 0 ? static_cast<double>(done) / total_ : 1.0).c_str(), done, total_,
-               unit_.c_str(), done / std::max(s, 1e-9), unit_.c_str(),
-               done > 0 ? s * (total_ - done) / done : 0.0);
+  show(fittedLine(label_, total_ > 0 ? static_cast<double>(done) / total_ : 1.0,
+                  {std::to_string(done) + "/" + std::to_string(total_) + " " + unit_,
+                   formatNumber(done / std::max(s, 1e-9), 3) + " " + unit_ + "/s"},
+                  duration(done > 0 ? s * (total_ - done) / done : 0.0), terminalColumns()),
+       shown_);
 }
 
 void Progress::finish() {
   if (!on_) return;
-  std::fprintf(stderr, "\r%*s\r", 100, "");
+  clear(shown_);
   on_ = false;
 }
 
@@ -100,7 +166,7 @@ void RunProgress::draw(double t, bool force) {
   const double left = t > 0.0 ? elapsed * (T - t) / t : 0.0;
   if (!warned_ && !quiet_ && elapsed >= kPaceSeconds && t > 0.0 && left > kSlowSeconds) {
     warned_ = true;
-    if (on_) std::fprintf(stderr, "\r%*s\r", 110, "");
+    if (on_) clear(shown_);
     std::fprintf(stderr,
                  "findpath: %s: at this pace the run needs about %s more (%s simulated of %s in "
                  "%s, step %s s)%s\n",
@@ -109,15 +175,17 @@ void RunProgress::draw(double t, bool force) {
                  faster_.empty() ? "" : ("; faster: " + faster_).c_str());
   }
   if (!on_) return;
-  std::fprintf(stderr, "\r%s %s %s/%s s simulated, %d/%d home, step %s s, %s left ", label_.c_str(),
-               bar(T > 0.0 ? t / T : 1.0).c_str(), formatNumber(t, 4).c_str(),
-               formatNumber(T, 4).c_str(), home_, model_.objectCount(),
-               formatNumber(step_, 3).c_str(), t > 0.0 ? duration(left).c_str() : "?");
+  show(fittedLine(label_, T > 0.0 ? t / T : 1.0,
+                  {formatNumber(t, 4) + "/" + formatNumber(T, 4) + " s simulated",
+                   std::to_string(home_) + "/" + std::to_string(model_.objectCount()) + " home",
+                   "step " + formatNumber(step_, 3) + " s"},
+                  t > 0.0 ? duration(left) : "?", terminalColumns()),
+       shown_);
 }
 
 void RunProgress::finish() {
   if (!on_) return;
-  std::fprintf(stderr, "\r%*s\r", 110, "");
+  clear(shown_);
   on_ = false;
 }
 

@@ -1,14 +1,15 @@
 // Progress on a terminal's standard error, nothing when quiet or when standard error is not a
-// terminal: a one-line bar for counted work ("render [####      ] 120/1200 frames, 51 frames/s,
-// 21 s left"), and a run's own line (simulated time against the duration, objects home, the
-// engine's step, the time left).
+// terminal: a one-line bar for counted work ("render [####      ] 10%, 120/1200 frames,
+// 51 frames/s, 21 s left"), and a run's own line (simulated time against the duration, objects
+// home, the engine's step, the time left). Each redraw fits the terminal's width as it is then,
+// dropping details before the percentage and the time left.
 #pragma once
 
 #include <chrono>
 #include <string>
 
-#include "findpath/core/model.hpp"
 #include "findpath/core/data.hpp"
+#include "findpath/core/model.hpp"
 
 namespace findpath {
 
@@ -30,6 +31,7 @@ class Progress {
   std::string label_, unit_;
   long long total_;
   bool on_;
+  int shown_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
 };
 
@@ -56,7 +58,7 @@ class RunProgress {
   const Model& model_;
   bool on_, quiet_, warned_ = false;
   double step_ = 0.0;
-  int home_ = 0;
+  int home_ = 0, shown_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
 };
 

@@ -23,3 +23,20 @@ TEST_CASE("A count says one thing in the singular", "[format]") {
   CHECK(countOf(0, "object", "objects") == "0 objects");
   CHECK(countOf(2, "body", "bodies") == "2 bodies");
 }
+
+TEST_CASE("Text is measured in a terminal's columns and shortened between letters", "[format]") {
+  CHECK(textColumns("A1") == 2);
+  CHECK(textColumns("\u03a91-\u00e9t\u00e9") == 6);
+  CHECK(textColumns("\u63a2\u6d4b1") == 5);  // two wide letters and a digit
+  CHECK(textColumns("\U0001f680") == 2);     // an emoji
+  CHECK(textColumns("e\u0301") == 1);        // a combining accent takes no column
+  CHECK(shortenText("sphere-swap-800", 15) == "sphere-swap-800");
+  CHECK(shortenText("sphere-swap-of-eight-hundred", 12) == "sphere-s\u2026red");
+  CHECK(textColumns(shortenText("sphere-swap-of-eight-hundred", 12)) == 12);
+  // A wide letter is never cut in half: 7 columns hold three of them and the ellipsis.
+  const std::string wide = shortenText("\u63a2\u6d4b\u63a2\u6d4b\u63a2\u6d4b", 8);
+  CHECK(wide == "\u63a2\u6d4b\u2026\u6d4b");
+  CHECK(textColumns(wide) <= 8);
+  CHECK(shortenText("abc", 0).empty());
+  CHECK(shortenText("abcdef", 1) == "\u2026");
+}

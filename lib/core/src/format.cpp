@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace findpath {
 
@@ -50,6 +51,81 @@ double onStepGrid(double t, double step) {
   double v = t;
   std::from_chars(product.data(), product.data() + product.size(), v);
   return v;
+}
+
+namespace {
+
+// The code point starting at text[at] and its length in bytes (a malformed byte: itself, 1).
+std::pair<char32_t, size_t> codePoint(const std::string& text, size_t at) {
+  const auto b = static_cast<unsigned char>(text[at]);
+  const size_t n = b < 0x80           ? 1
+                   : (b >> 5) == 0x6  ? 2
+                   : (b >> 4) == 0xe  ? 3
+                   : (b >> 3) == 0x1e ? 4
+                                      : 0;
+  if (n == 0 || at + n > text.size()) return {b, 1};
+  char32_t c = n == 1 ? b : b & (0x7f >> n);
+  for (size_t k = 1; k < n; ++k) {
+    const auto next = static_cast<unsigned char>(text[at + k]);
+    if ((next >> 6) != 0x2) return {b, 1};
+    c = (c << 6) | (next & 0x3f);
+  }
+  return {c, n};
+}
+
+// Unicode's East Asian Wide and Fullwidth blocks and the emoji, coarsely; zero-width marks.
+int columnsOf(char32_t c) {
+  if ((c >= 0x300 && c <= 0x36f) || (c >= 0x200b && c <= 0x200f) || (c >= 0xfe00 && c <= 0xfe0f) ||
+      (c >= 0x1f3fb && c <= 0x1f3ff) || (c >= 0xe0020 && c <= 0xe007f)) {
+    return 0;
+  }
+  const bool wide = (c >= 0x1100 && c <= 0x115f) || (c >= 0x2e80 && c <= 0x303e) ||
+                    (c >= 0x3041 && c <= 0x33ff) || (c >= 0x3400 && c <= 0x4dbf) ||
+                    (c >= 0x4e00 && c <= 0x9fff) || (c >= 0xa000 && c <= 0xa4cf) ||
+                    (c >= 0xac00 && c <= 0xd7a3) || (c >= 0xf900 && c <= 0xfaff) ||
+                    (c >= 0xfe30 && c <= 0xfe4f) || (c >= 0xff00 && c <= 0xff60) ||
+                    (c >= 0xffe0 && c <= 0xffe6) || (c >= 0x1f300 && c <= 0x1f64f) ||
+                    (c >= 0x1f900 && c <= 0x1f9ff) || (c >= 0x20000 && c <= 0x3fffd);
+  return wide ? 2 : 1;
+}
+
+}  // namespace
+
+int textColumns(const std::string& utf8) {
+  int columns = 0;
+  for (size_t at = 0; at < utf8.size();) {
+    const auto [c, n] = codePoint(utf8, at);
+    columns += columnsOf(c);
+    at += n;
+  }
+  return columns;
+}
+
+std::string shortenText(const std::string& utf8, int columns) {
+  if (textColumns(utf8) <= columns) return utf8;
+  if (columns < 1) return "";
+  // The letters with their columns, so that the cut falls between letters.
+  std::vector<std::pair<std::string, int>> letters;
+  for (size_t at = 0; at < utf8.size();) {
+    const auto [c, n] = codePoint(utf8, at);
+    letters.push_back({utf8.substr(at, n), columnsOf(c)});
+    at += n;
+  }
+  // Two thirds of what is left for the start, which tells names apart most often.
+  const int room = columns - 1;
+  int head = (2 * room + 2) / 3, tail = room - head;
+  std::string start, end;
+  size_t i = 0;
+  for (; i < letters.size() && letters[i].second <= head; ++i) {
+    head -= letters[i].second;
+    start += letters[i].first;
+  }
+  tail += head;
+  for (size_t j = letters.size(); j-- > i && letters[j].second <= tail;) {
+    tail -= letters[j].second;
+    end.insert(0, letters[j].first);
+  }
+  return start + "\u2026" + end;
 }
 
 std::string countOf(long long n, const std::string& one, const std::string& many) {

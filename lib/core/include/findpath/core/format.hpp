@@ -20,6 +20,14 @@ double onStepGrid(double t, double step);
 // "1 object", "2 objects": n and the word for that many.
 std::string countOf(long long n, const std::string& one, const std::string& many);
 
+// The columns a terminal gives UTF-8 text: 2 for East Asian wide letters and emoji, 0 for
+// combining marks, joiners and variation selectors, 1 for the rest (a malformed byte counts 1).
+int textColumns(const std::string& utf8);
+
+// `utf8` in at most `columns` columns: as it is if it fits, else its start and end around an
+// ellipsis ("sphere-swap-…-800"), never cutting a letter; empty if `columns` < 1.
+std::string shortenText(const std::string& utf8, int columns);
+
 // "1.5 GiB", "730 MiB", "4 KiB", "12 bytes".
 std::string formatBytes(double bytes);
 
