@@ -85,7 +85,8 @@ if(FINDPATH_PYTHON_MODULE)
     "test_memory.py|a 10,000-object trajectory is viewed, not copied"
     "test_examples.py|the examples run and draw their figures"
     "test_install.py|cmake --install and pip install . give an importable package"
-    "test_tune.py|tune searches as the CLI does, refuses what it refuses, and stops on Ctrl-C")
+    "test_tune.py|tune searches as the CLI does, refuses what it refuses, and stops on Ctrl-C"
+    "test_progress.py|every verb shows the progress line on a terminal when asked, sweep and tune included")
   if(FINDPATH_BUILD_GL_TESTS)
     list(APPEND _tests "test_render.py|render writes the CLI's frames, poster and run files")
   endif()

@@ -39,6 +39,9 @@ struct RunOptions {
   std::string out;         // the output folder; empty: renders/<scenario name>/
   int threads = 0;         // controller threads, 0 = all cores
   bool quiet = false;
+  // The summary a command prints on standard output when not quiet; the Python module's verbs
+  // return theirs instead, and their progress= shows the progress lines alone.
+  bool summary = true;
   bool noPlots = false;
 };
 

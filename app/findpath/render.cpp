@@ -171,7 +171,7 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
   }
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.run.quiet) {
+  if (!a.run.quiet && a.run.summary) {
     if (framesWanted) {
       std::cout << sc.name << ": " << count << " frames at " << a.width << "x" << a.height << ", "
                 << formatNumber(a.fps) << " frames/s of simulated time, camera " << a.camera

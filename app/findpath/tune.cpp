@@ -685,7 +685,7 @@ int writeTuneResults(const TuneArgs& a, const Tuner& tuner, const Scenario& base
     writeReportPage(dir / "index.html", page);
   }
 
-  if (!a.run.quiet) {
+  if (!a.run.quiet && a.run.summary) {
     std::cout << base.name << ": " << all.size() << " evaluations in " << formatNumber(seconds, 3)
               << " s; " << (best.feasible() ? "best" : "no evaluation met the constraints; closest")
               << ": " << describe(tuner, best) << ", " << a.minimize << " "

@@ -180,7 +180,8 @@ RunRequest request(const py::object& scenario, const std::optional<std::string>&
   return r;
 }
 
-// The CLI's run options of a request writing into `out` (its progress bar and plots as asked).
+// The CLI's run options of a request writing into `out` (its progress bar and plots as asked;
+// never the console's summary: the verb returns what it says).
 fp::RunOptions runOptionsOf(const RunRequest& r, const std::string& out, bool progress,
                             bool plots) {
   fp::RunOptions o;
@@ -188,6 +189,7 @@ fp::RunOptions runOptionsOf(const RunRequest& r, const std::string& out, bool pr
   o.out = out;
   o.threads = r.threads;
   o.quiet = !progress;
+  o.summary = false;
   o.noPlots = !plots;
   return o;
 }

@@ -428,6 +428,8 @@ def sweep(scenario, vary, *, controller=None, avoidance=None, engine="rk4", jobs
         out: a folder for sweep.csv and report.json (and plots/, index.html with plots=True);
             an earlier sweep of the same study there is resumed (restart=True: started
             afresh). Default: a temporary folder, removed.
+        progress: show the CLI's progress line (runs done, the time left) on standard error
+            when it is a terminal, as simulate()'s does.
 
     Returns the rows of sweep.csv as a NumPy structured array (a pandas DataFrame where pandas
     is installed): run, the parameters, max_time_to_target, min_clearance_point,
@@ -513,6 +515,8 @@ def tune(scenario, vary, *, minimize="max_time_to_target", require=(), engine="r
         jobs: evaluations in parallel (None or 0: every core). threads: the final validation's.
         out: the folder for tuned.json, tune.csv, report.json and best/ (and plots/, index.html
             with plots=True). Default: a temporary folder, removed.
+        progress: show the CLI's progress line (evaluations done, the time left) on standard
+            error when it is a terminal, as simulate()'s does.
 
     Returns a Tuned. Ctrl-C stops the evaluations under way (what finished is kept in out,
     when given, the best of it in tuned.json, not validated again) and raises
