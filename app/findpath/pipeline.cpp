@@ -48,22 +48,19 @@ Model compileModel(const Scenario& scenario, const std::string& file) {
   }
 }
 
-void requireDrawableNames(const Scenario& sc, const std::string& file) {
-  auto check = [&](const std::string& name, const std::string& field) {
-    const std::string missing = lettersMissing(name);
-    if (missing.empty()) return;
-    throw ScenarioError(file, field,
-                        "\"" + name + "\" has letters the font (" + defaultFontFile() +
-                            ") cannot draw: " + missing +
-                            "; expected letters it has (Latin, Greek, Cyrillic and more), so that "
-                            "labels and alerts show the whole name");
-  };
-  for (size_t i = 0; i < sc.objects.size(); ++i) {
-    check(sc.objects[i].name, "objects[" + std::to_string(i) + "].name");
-    check(sc.objects[i].target.name, "objects[" + std::to_string(i) + "].target.name");
-  }
-  for (size_t k = 0; k < sc.obstacles.size(); ++k)
-    check(sc.obstacles[k].name, "obstacles[" + std::to_string(k) + "].name");
+void noteReplacedNames(const std::string& command, const std::string& file,
+                       const std::vector<std::string>& replaced) {
+  if (replaced.empty()) return;
+  constexpr size_t kNamed = 3;
+  std::cerr << "findpath: " << command << ": " << file << ": the font (" << defaultFontFile()
+            << ") has no letters for "
+            << countOf(static_cast<long long>(replaced.size()), "name", "names")
+            << "; the pictures draw ";
+  for (size_t k = 0; k < replaced.size() && k < kNamed; ++k)
+    std::cerr << (k ? ", " : "") << replaced[k];
+  if (replaced.size() > kNamed)
+    std::cerr << " and " << replaced.size() - kNamed << " more by their fields";
+  std::cerr << " (report.json and the files keep the names whole)\n";
 }
 
 const char* toString(EngineKind engine) {

@@ -30,9 +30,10 @@ void applyOverrides(Scenario& scenario, const std::string& controller,
 // the core's refusals (ScenarioError, MemoryError) get the name of the file they concern.
 Model compileModel(const Scenario& scenario, const std::string& file);
 
-// The names a picture draws (objects, targets, obstacles) must be letters the font has: a name
-// with others is refused (ScenarioError naming `file` and the field), never drawn with holes.
-void requireDrawableNames(const Scenario& scenario, const std::string& file);
+// Says once, on standard error, which names a picture draws by their field because the font
+// has no glyph for some of their letters (SceneBuilder::namesReplaced), the first few of them.
+void noteReplacedNames(const std::string& command, const std::string& file,
+                       const std::vector<std::string>& replaced);
 
 enum class EngineKind { Rk4, Bullet };
 const char* toString(EngineKind engine);

@@ -51,15 +51,15 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
   eo.keepEvery = static_cast<double>(model.objectCount()) * stepCount(model) <= 5e6
                      ? 1
                      : std::max(1, static_cast<int>(1.0 / (a.fps * model.step())));
-  // Everything that can be refused is refused before any work: the run, the camera, the names
-  // the font must draw, the image size, and the GL context and renderer themselves.
+  // Everything that can be refused is refused before any work: the run, the camera, the image
+  // size, and the GL context and renderer themselves. A name the font cannot draw is not
+  // refused: the pictures draw its field instead, and say so.
   checkRun(model, eo, file);
   try {
     SceneBuilder::requireCamera(a.camera, sc.views);
   } catch (const std::invalid_argument& e) {
     throw UsageError("--camera", e.what());
   }
-  requireDrawableNames(sc, file);
   if (a.width % 2 || a.height % 2) {
     throw UsageError(a.width % 2 ? "--width" : "--height",
                      "expected an even number of pixels (H.264 video in yuv420p needs it)");
@@ -110,6 +110,7 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
   style.engine = bullet ? "Bullet" : "RK4";
   SceneBuilder scene(model, run.trajectory, run.report,
                      bullet ? &run.validation->contacts : nullptr, sc.views, style);
+  if (!a.run.quiet) noteReplacedNames("render", file, scene.namesReplaced());
 
   const std::filesystem::path frames = dir / "frames";
   if (!a.noFrames) {

@@ -861,7 +861,6 @@ int runViewer(ViewOptions options) {
   } catch (const std::invalid_argument& e) {
     throw UsageError("--camera", e.what());
   }
-  requireDrawableNames(sc, options.scenario);
   requireFolderFor(options.screenshot, "--screenshot");
   requireFolderFor(options.report, "--report");
   options.script = parseKeys(options.keys);
@@ -887,6 +886,7 @@ int runViewer(ViewOptions options) {
   }
   auto pool = std::make_unique<ThreadPool>(0);
   auto first = makeLive(sc, options.scenario, *pool, liveStyle(true, true));
+  if (!options.quiet) noteReplacedNames("view", options.scenario, first->scene->namesReplaced());
   std::unique_ptr<Viewer> viewer;
   try {
     viewer = std::make_unique<Viewer>(options, std::move(pool), sc, std::move(first), mtime);

@@ -124,7 +124,7 @@ TEST_CASE("render: every size the help allows works, tall, wide and large", "[cl
   CHECK(std::filesystem::exists(dir / "out" / "example1.mp4"));
 }
 
-TEST_CASE("render: names the font cannot draw are refused before any work, others are drawn",
+TEST_CASE("render: names the font cannot draw are drawn by their fields, said once",
           "[cli][render][text]") {
   const auto dir = madeDir("findpath_cli_render_names");
   std::string text = readText(scenarioPath("example1"));
@@ -134,18 +134,32 @@ TEST_CASE("render: names the font cannot draw are refused before any work, other
   writeText(dir / "greek.json", greek);
   const Result ok =
       run("render " + (dir / "greek.json").string() +
-          " --width 320 --height 180 --fps 10 --no-plots -q --out " + (dir / "g").string());
+          " --width 320 --height 180 --fps 10 --no-plots --out " + (dir / "g").string());
   CHECK(ok.code == 3);  // drawn; half a second: nobody arrives
+  CHECK(ok.err.empty());
+  // CJK and emoji (DejaVu Sans has neither): refused before, even with --labels none.
   std::string cjk = text;
   cjk.replace(cjk.find("\"name\": \"A1\""), 12, "\"name\": \"\u63a2\u6d4b1\"");
+  cjk.replace(cjk.find("\"name\": \"A2\""), 12, "\"name\": \"\U0001f680\"");
   writeText(dir / "cjk.json", cjk);
-  const Result refused =
-      run("render " + (dir / "cjk.json").string() + " --out " + (dir / "c").string());
-  CHECK(refused.code == 2);
-  CHECK_THAT(refused.err, Catch::Contains("objects[0].name: \"\u63a2\u6d4b1\" has letters the "
-                                          "font"));
-  CHECK_THAT(refused.err, Catch::Contains("cannot draw: \u63a2\u6d4b;"));
-  CHECK_FALSE(std::filesystem::exists(dir / "c"));
+  for (const char* labels : {"auto", "none"}) {
+    INFO("--labels " << labels);
+    const auto out = dir / (std::string("c-") + labels);
+    const Result drawn = run("render " + (dir / "cjk.json").string() +
+                             " --width 320 --height 180 --fps 10 --no-plots --labels " + labels +
+                             " --out " + out.string());
+    CHECK(drawn.code == 3);
+    CHECK(std::filesystem::exists(out / "example1.png"));
+    CHECK_THAT(drawn.err,
+               Catch::Contains("the font (") && Catch::Contains("has no letters for 2 names"));
+    CHECK_THAT(drawn.err, Catch::Contains("\"\u63a2\u6d4b1\" (objects[0].name) as objects[0], "
+                                          "\"\U0001f680\" (objects[1].name) as objects[1]"));
+    // Once, however many frames.
+    CHECK(drawn.err.find("has no letters") == drawn.err.rfind("has no letters"));
+    // The report keeps the names whole.
+    const auto report = nlohmann::json::parse(readText(out / "report.json"));
+    CHECK(report["objects"][0]["name"] == "\u63a2\u6d4b1");
+  }
 }
 
 TEST_CASE("render --no-frames --no-video draws the poster alone", "[cli][render]") {

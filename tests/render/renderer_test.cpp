@@ -7,6 +7,7 @@
 #include <set>
 #include <thread>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/mesh_file.hpp"
@@ -547,4 +548,36 @@ TEST_CASE(
   }
   CHECK(red > 40);
   CHECK(blue > 40);
+}
+
+TEST_CASE("A name too long is shortened where it is drawn, one the font cannot draw is its field",
+          "[render][scene][text]") {
+  Scenario sc = loadScenario(test::scenarioPath("example2"));
+  sc.name = "example2-with-a-name-far-longer-than-a-label-should-be";
+  sc.objects[0].name = "A1-" + std::string(60, 'x') + "-end";
+  sc.objects[1].name = "\u63a2\u6d4b1";
+  sc.obstacles[0].name = "\U0001f680";
+  const Model m(sc);
+  const Trajectory tr = runRk4(m, {10});
+  const Report rep = analyse(m, tr);
+  SceneStyle all;
+  all.names = Labels::All;
+  const SceneBuilder scene(m, tr, rep, nullptr, sc.views, all);
+  const SceneView v = scene.frame(5.0, scene.camera("iso"));
+  std::vector<std::string> texts;
+  for (const LabelItem& l : v.labels) texts.push_back(l.text);
+  CHECK(std::find(texts.begin(), texts.end(), shortenText(sc.objects[0].name, kLabelColumns)) !=
+        texts.end());
+  CHECK(std::find(texts.begin(), texts.end(), "objects[1]") != texts.end());
+  CHECK(std::find(texts.begin(), texts.end(), "obstacles[0]") != texts.end());
+  for (const std::string& t : texts) {
+    INFO(t);
+    CHECK(textColumns(t) <= kLabelColumns);
+    CHECK(lettersMissing(t).empty());
+  }
+  CHECK_THAT(scene.poster(scene.camera("iso")).overlay.front(),
+             Catch::StartsWith(shortenText(sc.name, kLabelColumns) + ":"));
+  CHECK(scene.namesReplaced() ==
+        std::vector<std::string>{"\"\u63a2\u6d4b1\" (objects[1].name) as objects[1]",
+                                 "\"\U0001f680\" (obstacles[0].name) as obstacles[0]"});
 }

@@ -283,24 +283,33 @@ std::string defaultFontFile() {
   return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 }
 
-std::string lettersMissing(const std::string& text, const std::string& fontFile) {
+std::vector<std::string> lettersMissingEach(const std::vector<std::string>& texts,
+                                            const std::string& fontFile) {
   FT_Library ft;
   if (FT_Init_FreeType(&ft)) throw RenderError("FreeType cannot start");
-  std::string missing;
+  std::vector<std::string> each;
   try {
     FontFace face(ft, fontFile.empty() ? defaultFontFile() : fontFile, 12);
-    for (char32_t c : decodeUtf8(text)) {
-      const std::string letter = encodeUtf8(c);
-      if ((!face.has(c) || c == U'\uFFFD') && missing.find(letter) == std::string::npos) {
-        missing += letter;
+    for (const std::string& text : texts) {
+      std::string missing;
+      for (char32_t c : decodeUtf8(text)) {
+        const std::string letter = encodeUtf8(c);
+        if ((!face.has(c) || c == U'\uFFFD') && missing.find(letter) == std::string::npos) {
+          missing += letter;
+        }
       }
+      each.push_back(std::move(missing));
     }
   } catch (...) {
     FT_Done_FreeType(ft);
     throw;
   }
   FT_Done_FreeType(ft);
-  return missing;
+  return each;
+}
+
+std::string lettersMissing(const std::string& text, const std::string& fontFile) {
+  return lettersMissingEach({text}, fontFile).front();
 }
 
 struct Renderer::Impl {

@@ -1,7 +1,9 @@
 #include "findpath/render/scene_builder.hpp"
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/palette.hpp"
 #include "findpath/render/camera.hpp"
+#include "findpath/render/renderer.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -156,6 +158,40 @@ SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, con
       contacts_(contacts),
       views_(std::move(views)),
       style_(std::move(style)) {
+  // Every name as it is drawn: shortened when long; its field when the font cannot draw it.
+  const int n = model.objectCount();
+  const auto& obstacles = model.obstacles();
+  std::vector<std::string> names{model.name()}, fields{"name"};
+  for (int i = 0; i < n; ++i) {
+    names.push_back(model.objectName(i));
+    fields.push_back("objects[" + std::to_string(i) + "]");
+  }
+  for (int i = 0; i < n; ++i) {
+    names.push_back(model.fixedName(i));
+    fields.push_back("objects[" + std::to_string(i) + "].target");
+  }
+  for (size_t q = 0; q < obstacles.size(); ++q) {
+    names.push_back(obstacles[q].name);
+    fields.push_back("obstacles[" + std::to_string(q) + "]");
+  }
+  const std::vector<std::string> missing = lettersMissingEach(names);
+  std::vector<std::string> shown(names.size());
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (missing[k].empty()) {
+      shown[k] = shortenText(names[k], kLabelColumns);
+    } else {
+      shown[k] = fields[k];
+      replaced_.push_back("\"" + names[k] + "\" (" + fields[k] + (k == 0 ? "" : ".name") + ") as " +
+                          fields[k]);
+    }
+  }
+  title_ = shown[0];
+  objectLabels_.assign(shown.begin() + 1, shown.begin() + 1 + n);
+  targetLabels_.assign(shown.begin() + 1 + n, shown.begin() + 1 + 2 * n);
+  obstacleLabels_.assign(shown.begin() + 1 + 2 * n, shown.end());
+  for (int i = 0; i < n; ++i) contactLabels_[model.objectName(i)] = objectLabels_[i];
+  for (size_t q = 0; q < obstacles.size(); ++q)
+    contactLabels_[obstacles[q].name] = obstacleLabels_[q];
   lo_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   hi_ = -lo_;
   const double rmax = model.objectRadius().maxCoeff();
@@ -187,7 +223,6 @@ SceneBuilder::SceneBuilder(const Model& model, const Trajectory& trajectory, con
   }
   // A crowd is framed on where its objects are over the run, not on the box around them: a
   // sphere of objects fills a frame that its box's corners would leave two thirds empty.
-  const int n = model.objectCount();
   const int times = std::clamp(kFramedPoints / n, 2, kFramedSamples);
   for (int k = 0; k < times; ++k) {
     const int s =
@@ -288,7 +323,7 @@ void SceneBuilder::addStatic(SceneView& v) const {
     if (showObstacleLabels()) {
       const Eigen::Vector3d top = ob.mesh.vertices.colwise().maxCoeff().transpose();
       const Eigen::Vector3d mid = 0.5 * (ob.mesh.vertices.colwise().minCoeff().transpose() + top);
-      v.labels.push_back({Eigen::Vector3d(mid(0), mid(1), top(2)), ob.name,
+      v.labels.push_back({Eigen::Vector3d(mid(0), mid(1), top(2)), obstacleLabels_[q],
                           Rgba(0.3f, 0.3f, 0.33f, 1.0f), 0.0f, -12.0f, kObstaclePriority});
     }
   }
@@ -304,8 +339,8 @@ void SceneBuilder::addStatic(SceneView& v) const {
     v.spheres.push_back({center, model_.fixedRadius()(k), c});
     if (k < n ? showTargetLabels() : showObstacleLabels()) {
       Rgba lc = k < n ? objectColour(k) : Rgba(0.3f, 0.3f, 0.33f, 1.0f);
-      v.labels.push_back({center, model_.fixedName(k), lc, 12.0f, 12.0f,
-                          k < n ? kTargetPriority : kObstaclePriority});
+      v.labels.push_back(
+          {center, fixedLabel(k), lc, 12.0f, 12.0f, k < n ? kTargetPriority : kObstaclePriority});
     }
   }
   if (style_.ghost) {
@@ -387,7 +422,7 @@ void SceneBuilder::addHighlights(SceneView& v, const Trajectory& trail, int last
         {model_.targetCenter().row(i).transpose(), model_.targetRadius()(i), target});
     if (style_.labels) {
       v.labels.push_back({wholePaths ? start : Eigen::Vector3d(x.row(i).transpose()),
-                          model_.objectName(i), c, 14.0f, -14.0f, kObjectPriority, true});
+                          objectLabels_[i], c, 14.0f, -14.0f, kObjectPriority, true});
     }
   }
 }
@@ -430,7 +465,7 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
       v.spheres.push_back({p, model_.objectRadius()(i), colours[i]});
     }
     if (showObjectLabels())
-      v.labels.push_back({p, model_.objectName(i), colours[i], 14.0f, -14.0f, kObjectPriority});
+      v.labels.push_back({p, objectLabels_[i], colours[i], 14.0f, -14.0f, kObjectPriority});
     if (style_.trails && !crowd()) {
       LineItem l{{}, colours[i], 2.5f};
       for (int s = 0; s <= last; s += stride)
@@ -464,7 +499,7 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
         v.spheres.push_back(
             {c.where, 0.5 * model_.objectRadius().minCoeff(), Rgba(0.9f, 0.05f, 0.05f, 1.0f)});
         if (now++ >= kShownContacts) continue;
-        touching += (touching.empty() ? "" : ", ") + c.a + "-" + c.b;
+        touching += (touching.empty() ? "" : ", ") + contactLabel(c.a) + "-" + contactLabel(c.b);
         // The point lies inside both spheres: a label on top shows where.
         v.labels.push_back(
             {c.where, "x contact", Rgba(0.85f, 0.0f, 0.0f, 1.0f), -5.0f, 18.0f, kContactPriority});
@@ -474,6 +509,16 @@ SceneView SceneBuilder::compose(const Trajectory& trail, int last, const Points&
     if (!touching.empty()) v.alert = "CONTACT " + touching;
   }
   return v;
+}
+
+const std::string& SceneBuilder::fixedLabel(int k) const {
+  const int owner = model_.fixedOwner(k);
+  return owner < 0 ? targetLabels_[k] : obstacleLabels_[owner];
+}
+
+const std::string& SceneBuilder::contactLabel(const std::string& name) const {
+  const auto it = contactLabels_.find(name);
+  return it == contactLabels_.end() ? name : it->second;
 }
 
 double SceneBuilder::posterTime() const {
@@ -514,7 +559,7 @@ SceneView SceneBuilder::poster(const CameraView& camera) const {
   SceneView v;
   if (!crowd()) {
     v = frame(tr_.time.back(), camera);
-    v.overlay = {model_.name() + ": " + toString(model_.controller()) + " controller, " +
+    v.overlay = {title_ + ": " + toString(model_.controller()) + " controller, " +
                  toString(model_.avoidance()) + " avoidance, t = 0 to " +
                  fixed(tr_.time.back(), 1) + " s"};
     // Where each object started, as a small faint sphere.
@@ -532,9 +577,9 @@ SceneView SceneBuilder::poster(const CameraView& camera) const {
     std::string names;
     for (int i : paths) {
       if (i >= 0 && i < model_.objectCount())
-        names += (names.empty() ? "" : ", ") + model_.objectName(i);
+        names += (names.empty() ? "" : ", ") + objectLabels_[i];
     }
-    v.overlay = {model_.name() + ": " + toString(model_.controller()) + " controller, " +
+    v.overlay = {title_ + ": " + toString(model_.controller()) + " controller, " +
                      toString(model_.avoidance()) + " avoidance",
                  "the crowd at t = " + fixed(t, 1) + " s, when closest together",
                  "paths of " + names,

@@ -60,5 +60,8 @@ std::string defaultFontFile();
 // The letters of UTF-8 `text` that the font has no glyph for, as UTF-8 (empty: it has them
 // all). They would be drawn as a replacement mark: a command refuses such names up front.
 std::string lettersMissing(const std::string& text, const std::string& fontFile = "");
+// The same for each of `texts`, the font opened once.
+std::vector<std::string> lettersMissingEach(const std::vector<std::string>& texts,
+                                            const std::string& fontFile = "");
 
 }  // namespace findpath

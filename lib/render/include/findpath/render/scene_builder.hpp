@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "findpath/core/metrics.hpp"
@@ -22,6 +23,10 @@ constexpr int kFewObjects = 40;
 inline bool isCrowd(int objects) {
   return objects > kFewObjects;
 }
+
+// The most columns a name takes where it is drawn (a label, the overlay, an alert); a longer one
+// is shortened around an ellipsis (report.json keeps it whole).
+constexpr int kLabelColumns = 24;
 
 // Which names a frame shows beside what it draws.
 enum class Labels {
@@ -107,6 +112,11 @@ class SceneBuilder {
   // Trails and labels may be switched while showing.
   SceneStyle& style() { return style_; }
 
+  // The names drawn otherwise because the font has no glyph for some of their letters, each as
+  // '"NAME" (FIELD) as FALLBACK' (the fallback is the field: "objects[0]"): for a command to say
+  // once. Empty when the font draws every name.
+  const std::vector<std::string>& namesReplaced() const { return replaced_; }
+
  private:
   void addStatic(SceneView& v) const;
   SceneView compose(const Trajectory& trail, int last, const Points& x, double t,
@@ -123,6 +133,10 @@ class SceneBuilder {
   bool showTargetLabels() const;
   bool showObstacleLabels() const;
   double progress(int i, const Eigen::Vector3d& x) const;
+  // What labels and alerts show for a fixed antitarget (a target or an obstacle's sphere) and
+  // for a name of a contact event.
+  const std::string& fixedLabel(int k) const;
+  const std::string& contactLabel(const std::string& name) const;
 
   const Model& model_;
   std::vector<MeshHandle> obstacleMeshes_, modelMeshes_;  // by obstacle, by model
@@ -137,6 +151,10 @@ class SceneBuilder {
   // What the cameras frame: the grid's box's corners; a crowd's positions over the run, its
   // targets and obstacles.
   std::vector<Eigen::Vector3d> framed_;
+  // The names as drawn (the scenario's, by object, by target, by obstacle), and the replaced.
+  std::string title_;
+  std::vector<std::string> objectLabels_, targetLabels_, obstacleLabels_, replaced_;
+  std::unordered_map<std::string, std::string> contactLabels_;
 };
 
 }  // namespace findpath
