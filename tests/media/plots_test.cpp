@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/rk4.hpp"
 #include "findpath/io/scenario_json.hpp"
 #include "findpath/media/run_plots.hpp"
@@ -72,4 +73,20 @@ TEST_CASE("The plots say what they show", "[media][plots]") {
   }
   CHECK(scale > 0.0);
   CHECK(worst < 0.05 * scale);
+}
+
+TEST_CASE("A long name is shortened in the legends, the report keeps it whole", "[media][plots]") {
+  Scenario sc = loadScenario(test::scenarioPath("example1"));
+  sc.objects[0].name = "A1-" + std::string(60, 'x') + "-end";
+  const Model m(sc);
+  const Trajectory tr = runRk4(m, {20});
+  const Report rep = analyse(m, tr);
+  const auto specs = runPlots(m, rep, nullptr);
+  for (const PlotSpec* spec : {&specs[0], &specs[3]}) {
+    INFO(spec->name);
+    const std::string& legend = spec->panels[0].series[0].title;
+    CHECK(textColumns(legend) <= 28);
+    CHECK_THAT(legend, Catch::StartsWith("A1-xxx") && Catch::EndsWith("-end"));
+  }
+  CHECK(m.objectName(0) == sc.objects[0].name);
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "findpath/core/format.hpp"
 #include "findpath/core/palette.hpp"
 
 namespace findpath {
@@ -37,6 +38,14 @@ void addContacts(PlotPanel& panel, const Validation* val, double duration) {
 
 const char* kGrey[4] = {"#9ecae1", "#4292c6", "#08519c", "#08306b"};
 
+// The legend's room right of the plots (rmargin at 0.78 of 1000 pixels, DejaVu Sans at 10
+// points) holds about this many columns: a longer name is shortened around an ellipsis there.
+constexpr int kLegendColumns = 28;
+
+std::string legendName(const Model& m, int i) {
+  return shortenText(m.objectName(i), kLegendColumns);
+}
+
 }  // namespace
 
 std::vector<PlotSpec> runPlots(const Model& m, const Report& rep, const Validation* val) {
@@ -54,7 +63,7 @@ std::vector<PlotSpec> runPlots(const Model& m, const Report& rep, const Validati
     for (int a = 0; a < 3; ++a) {
       PlotPanel panel(std::string(axes[a]) + " (units/s^2)", false, {{0.0, ""}});
       for (int i = 0; i < n; ++i)
-        panel.series.push_back(line((*per[a])[i], m.objectName(i), objectHex(i)));
+        panel.series.push_back(line((*per[a])[i], legendName(m, i), objectHex(i)));
       controls.panels.push_back(std::move(panel));
     }
   } else {
@@ -117,7 +126,7 @@ std::vector<PlotSpec> runPlots(const Model& m, const Report& rep, const Validati
   PlotPanel dpanel("|x_i - p_i| (units)", true);
   if (few) {
     for (int i = 0; i < n; ++i)
-      dpanel.series.push_back(line(s.distance[i], m.objectName(i), objectHex(i)));
+      dpanel.series.push_back(line(s.distance[i], legendName(m, i), objectHex(i)));
   } else {
     dist.title = m.name() + ": distance to target over the " + std::to_string(n) + " objects";
     for (size_t k = 0; k < s.distancePercentiles.size(); ++k) {
