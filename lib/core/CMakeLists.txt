@@ -9,6 +9,7 @@ add_library(findpath_core
   src/memory.cpp
   src/mesh.cpp
   src/model.cpp
+  src/normalization.cpp
   src/rk4.cpp
   src/data.cpp
   src/sample_loop.cpp

@@ -108,6 +108,22 @@ TEST_CASE("Bad names and starts outside D(L) are clear errors", "[model][errors]
   CHECK_THAT(errorOf(sc), Catch::StartsWith("objects[1].position: A2 starts inside object A3"));
 }
 
+TEST_CASE("Names that differ only in how their accents are encoded are refused",
+          "[model][errors]") {
+  Scenario sc = example2();
+  // Letters that differ are names that differ, accented or not.
+  sc.objects[0].name = "e1";
+  sc.objects[1].name = "\u00e91";
+  CHECK(errorOf(sc).empty());
+  // U+1EBF is U+00EA and an acute, U+00EA an e and a circumflex.
+  sc.objects[0].name = "\u1ebf";
+  sc.obstacles[0].name = "e\u0302\u0301";
+  CHECK(errorOf(sc) ==
+        "obstacles[0].name: \"e\u0302\u0301\" differs from \"\u1ebf\" "
+        "(objects[0].name) only in how its accents are encoded (composed or "
+        "decomposed Unicode); expected names that differ in their letters");
+}
+
 TEST_CASE("Generated lattices start inside D(L) in both senses", "[model][synthetic]") {
   for (int n : {1, 8, 100, 500}) {
     Scenario sc = latticeScenario(n, n / 4, 5);

@@ -9,6 +9,7 @@
 #include "findpath/core/format.hpp"
 #include "findpath/core/limits.hpp"
 #include "findpath/core/memory.hpp"
+#include "normalization.hpp"
 
 namespace findpath {
 
@@ -98,12 +99,23 @@ void Model::validate(const Scenario& sc) const {
     }
   }
   // Objects, targets and obstacles share one name space, so that a pair override is unambiguous.
+  // Names that differ only in composed against decomposed accents look the same everywhere
+  // they are shown: refused as well.
   std::unordered_map<std::string, std::string> fieldOf;
+  std::unordered_map<std::string, std::pair<std::string, std::string>> lookalike;
   auto claim = [&](const std::string& name, const std::string& field) {
     auto [it, fresh] = fieldOf.emplace(name, field);
     if (!fresh) {
       throw ScenarioError("", field,
                           "duplicate name \"" + name + "\" (already used by " + it->second + ")");
+    }
+    auto [same, first] = lookalike.emplace(decomposedLetters(name), std::pair{name, field});
+    if (!first) {
+      throw ScenarioError("", field,
+                          "\"" + name + "\" differs from \"" + same->second.first + "\" (" +
+                              same->second.second +
+                              ") only in how its accents are encoded (composed or decomposed "
+                              "Unicode); expected names that differ in their letters");
     }
   };
   std::unordered_map<std::string, int> objectIndex, targetOf;
