@@ -1,5 +1,7 @@
 #include "findpath/core/format.hpp"
 
+#include "normalization.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -90,7 +92,51 @@ int columnsOf(char32_t c) {
   return wide ? 2 : 1;
 }
 
+void appendUtf8(std::string& out, char32_t c) {
+  if (c < 0x80) {
+    out += static_cast<char>(c);
+  } else if (c < 0x800) {
+    out += static_cast<char>(0xc0 | (c >> 6));
+    out += static_cast<char>(0x80 | (c & 0x3f));
+  } else if (c < 0x10000) {
+    out += static_cast<char>(0xe0 | (c >> 12));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
+    out += static_cast<char>(0x80 | (c & 0x3f));
+  } else {
+    out += static_cast<char>(0xf0 | (c >> 18));
+    out += static_cast<char>(0x80 | ((c >> 12) & 0x3f));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
+    out += static_cast<char>(0x80 | (c & 0x3f));
+  }
+}
+
+// c decomposed into `out`, recursively (U+1EA5 is U+00E2 and an acute, U+00E2 is a and a
+// circumflex).
+void decompose(char32_t c, std::string& out) {
+  const auto [base, mark] = decomposition(c);
+  if (mark == 0) {
+    appendUtf8(out, c);
+    return;
+  }
+  decompose(base, out);
+  appendUtf8(out, mark);
+}
+
 }  // namespace
+
+std::string decomposedLetters(const std::string& utf8) {
+  std::string out;
+  for (size_t at = 0; at < utf8.size();) {
+    const auto [c, n] = codePoint(utf8, at);
+    if (n == 1) {
+      out += utf8[at];  // ASCII, or a malformed byte as it is
+    } else {
+      decompose(c, out);
+    }
+    at += n;
+  }
+  return out;
+}
 
 int textColumns(const std::string& utf8) {
   int columns = 0;

@@ -1,7 +1,6 @@
 #include "normalization.hpp"
 
 #include <algorithm>
-#include <array>
 #include <iterator>
 
 namespace findpath {
@@ -277,59 +276,14 @@ constexpr Decomposition kDecompositions[] = {
     {0x1ffc, 0x03a9, 0x0345},
 };
 
-void appendUtf8(std::string& out, char32_t c) {
-  if (c < 0x80) {
-    out += static_cast<char>(c);
-  } else if (c < 0x800) {
-    out += static_cast<char>(0xc0 | (c >> 6));
-    out += static_cast<char>(0x80 | (c & 0x3f));
-  } else if (c < 0x10000) {
-    out += static_cast<char>(0xe0 | (c >> 12));
-    out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
-    out += static_cast<char>(0x80 | (c & 0x3f));
-  } else {
-    out += static_cast<char>(0xf0 | (c >> 18));
-    out += static_cast<char>(0x80 | ((c >> 12) & 0x3f));
-    out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
-    out += static_cast<char>(0x80 | (c & 0x3f));
-  }
-}
+}  // namespace
 
-// c decomposed into `out`, recursively (U+1EA5 is U+00E2 and an acute, U+00E2 is a and a
-// circumflex).
-void decompose(char32_t c, std::string& out) {
+std::pair<char32_t, char32_t> decomposition(char32_t c) {
   const auto it =
       std::lower_bound(std::begin(kDecompositions), std::end(kDecompositions), c,
                        [](const Decomposition& d, char32_t v) { return d.composed < v; });
-  if (it == std::end(kDecompositions) || it->composed != c) {
-    appendUtf8(out, c);
-    return;
-  }
-  decompose(it->base, out);
-  appendUtf8(out, it->mark);
-}
-
-}  // namespace
-
-std::string decomposedLetters(const std::string& utf8) {
-  std::string out;
-  for (size_t at = 0; at < utf8.size();) {
-    const auto b = static_cast<unsigned char>(utf8[at]);
-    const size_t n = b < 0x80           ? 1
-                     : (b >> 5) == 0x6  ? 2
-                     : (b >> 4) == 0xe  ? 3
-                     : (b >> 3) == 0x1e ? 4
-                                        : 1;
-    if (n == 1 || at + n > utf8.size()) {
-      out += utf8[at++];
-      continue;
-    }
-    char32_t c = b & (0x7f >> n);
-    for (size_t k = 1; k < n; ++k) c = (c << 6) | (static_cast<unsigned char>(utf8[at + k]) & 0x3f);
-    decompose(c, out);
-    at += n;
-  }
-  return out;
+  if (it == std::end(kDecompositions) || it->composed != c) return {c, 0};
+  return {it->base, it->mark};
 }
 
 }  // namespace findpath
