@@ -6,6 +6,7 @@ add_library(findpath_io
   src/output.cpp
   src/results.cpp
   src/trajectory_file.cpp
+  src/trajectory_reader.cpp
   src/scenario_json.cpp)
 add_library(findpath::io ALIAS findpath_io)
 target_include_directories(findpath_io PUBLIC include)
