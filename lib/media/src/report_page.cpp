@@ -1,7 +1,9 @@
 #include "findpath/media/report_page.hpp"
 
+#include "base64.hpp"
 #include "findpath/io/output.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -28,33 +30,6 @@ std::string escape(const std::string& s) {
       default:
         out += c;
     }
-  }
-  return out;
-}
-
-std::string base64(const std::string& in) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) |
-                       (static_cast<unsigned char>(in[i + 1]) << 8) |
-                       static_cast<unsigned char>(in[i + 2]);
-    for (int k = 3; k >= 0; --k) out += table[(v >> (6 * k)) & 63];
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = static_cast<unsigned char>(in[i]) << 16;
-    out += table[(v >> 18) & 63];
-    out += table[(v >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == in.size()) {
-    const unsigned v =
-        (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
-    out += table[(v >> 18) & 63];
-    out += table[(v >> 12) & 63];
-    out += table[(v >> 6) & 63];
-    out += '=';
   }
   return out;
 }
@@ -87,6 +62,27 @@ window.addEventListener('load', function () {
 });
 </script>)";
 
+std::string megabytes(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f MB", bytes / 1e6);
+  return buf;
+}
+
+// The run in 3D: the replay's script draws into #replay from the files beside the page.
+void writeReplaySection(std::ostringstream& h, const ReplaySummary& r) {
+  char quantum[32];
+  std::snprintf(quantum, sizeof quantum, "%.3g", r.quantum);
+  h << "<h2>The run in 3D</h2>\n<p>Drag to turn, right-drag (or shift-drag) to pan, scroll to "
+       "zoom; click an object, or its row, to pick it. "
+    << r.samples << " samples" << (r.subsample.empty() ? "" : " (" + escape(r.subsample) + ")")
+    << "; positions quantized to steps of " << quantum
+    << " scene units (16 bits over the box the objects moved in); the replay's files, in "
+       "replay/ beside this page, take "
+    << megabytes(r.bytes) << ".</p>\n<div id=\"replay\"></div>\n";
+  for (const char* script : {"three.min.js", "OrbitControls.js", "data.js", "replay.js"})
+    h << "<script src=\"replay/" << script << "\"></script>\n";
+}
+
 }  // namespace
 
 void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
@@ -102,6 +98,9 @@ void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
     << "th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}\n"
     << "img,video{max-width:100%;border:1px solid #ddd;margin:.5em 0}.missing{color:#c00}\n"
     << "dl{display:grid;grid-template-columns:max-content auto;gap:.2em 1em}dt{color:#666}\n"
+    << "#replay canvas{border:1px solid #ddd;display:block;margin:.5em 0;touch-action:none}\n"
+    << ".replay-bar button{margin-right:.2em}.replay-selected{background:#fde0dd}\n"
+    << "#replay-table td{cursor:pointer}\n"
     << "</style></head>\n<body>\n<h1>findpath: " << escape(c.title) << "</h1>\n"
     << "<p class=\"verdict "
     << (c.tone == PageTone::Good      ? "good"
@@ -121,6 +120,7 @@ void writeReportPage(const std::filesystem::path& file, const PageContent& c) {
     h << "</tr>\n";
   }
   h << "</table>\n";
+  if (c.replay) writeReplaySection(h, *c.replay);
   if (!c.poster.empty())
     h << "<h2>The paths</h2>\n<img alt=\"poster\" src=\"" << embedPng(c.poster) << "\">\n";
   if (!c.video.empty()) {

@@ -1,12 +1,15 @@
 // DIR/index.html: one page, readable offline, with the verdict, the results per object, the
-// poster, the video and the plots. Images are embedded; the video, large, is linked beside it.
+// run in 3D (replay.hpp), the poster, the video and the plots. Images are embedded; the video
+// and the replay's files, large, are beside it.
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "findpath/media/png.hpp"
+#include "findpath/media/replay.hpp"
 
 namespace findpath {
 
@@ -21,6 +24,7 @@ struct PageContent {
   std::string tableTitle = "Objects";                      // the results table's heading
   std::vector<std::string> header;                         // the results table
   std::vector<std::vector<std::string>> rows;
+  std::optional<ReplaySummary> replay;       // DIR/replay/ written: the page shows the run in 3D
   std::filesystem::path poster;              // PNG to embed, or empty
   std::filesystem::path video;               // MP4 beside the page, or empty
   std::vector<std::filesystem::path> plots;  // PNGs to embed

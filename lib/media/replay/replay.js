@@ -1,0 +1,470 @@
+// findpath's replay of a run in 3D, on the run's page: the samples of replay/data.js drawn with
+// three.js r111 (Debian's libjs-three, the classic global THREE), as render draws them. Its state
+// is on window.findpathReplay, for the tests and the benchmark to read.
+(function () {
+  'use strict';
+  var root = document.getElementById('replay');
+  var data = window.findpathReplayData;
+  if (!root) return;
+  if (!window.THREE || !THREE.OrbitControls || !data) {
+    root.insertAdjacentHTML('beforeend', '<p class="missing">The replay could not start: ' +
+      (!window.THREE ? 'three.js' : !data ? 'its data (replay/data.js)' : 'OrbitControls') +
+      ' did not load.</p>');
+    return;
+  }
+  var M = data.meta, n = M.objects, S = M.times.length, times = M.times;
+  var few = !M.crowd;
+
+  // Samples, decoded when first needed (a few kept): x, y, z of each object, then its speed.
+  var cache = new Map();
+  function sample(k) {
+    var f = cache.get(k);
+    if (f) return f;
+    var bin = atob(data.frames[k]), bytes = new Uint8Array(bin.length);
+    for (var j = 0; j < bin.length; ++j) bytes[j] = bin.charCodeAt(j);
+    f = new Uint16Array(bytes.buffer);
+    if (cache.size >= 8) cache.delete(cache.keys().next().value);
+    cache.set(k, f);
+    return f;
+  }
+  function coord(f, i, a) { return M.lo[a] + f[3 * i + a] * M.step[a]; }
+  function sampleBefore(t) {
+    var lo = 0, hi = S - 1;
+    if (t >= times[hi]) return hi;
+    while (hi - lo > 1) {
+      var mid = (lo + hi) >> 1;
+      if (times[mid] <= t) lo = mid; else hi = mid;
+    }
+    return lo;
+  }
+
+  // The scene, lit from the camera.
+  var canvas = document.createElement('canvas');
+  var width = 960, height = M.poster ? Math.round(960 * M.poster.height / M.poster.width) : 540;
+  canvas.style.width = width + 'px';
+  canvas.style.height = height + 'px';
+  canvas.id = 'replay-canvas';
+  var renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true,
+                                         preserveDrawingBuffer: true });
+  } catch (e) {
+    root.insertAdjacentHTML('beforeend', '<p class="missing">The replay needs WebGL, which this ' +
+                            'browser did not give: ' + e.message + '</p>');
+    return;
+  }
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.setSize(width, height, false);
+  renderer.setClearColor(0xffffff, 1);
+  var scene = new THREE.Scene();
+  var camera = new THREE.PerspectiveCamera(35, width / height, 0.01, 1000);
+  camera.up.set(0, 0, 1);
+  scene.add(camera);
+  scene.add(new THREE.AmbientLight(0xffffff, 0.45));
+  var light = new THREE.DirectionalLight(0xffffff, 0.7);
+  light.position.set(0.3, 0.5, 1);
+  camera.add(light);
+
+  function rgb(c) { return new THREE.Color(c[0], c[1], c[2]); }
+  var grey = new THREE.Color(0.55, 0.55, 0.58);
+  var detail = n <= 40 ? [32, 16] : n <= 2000 ? [16, 10] : n <= 20000 ? [10, 6] : [6, 4];
+  var unitSphere = new THREE.SphereBufferGeometry(1, detail[0], detail[1]);
+  function ball(center, radius, colour, opacity) {
+    var m = new THREE.Mesh(unitSphere, new THREE.MeshLambertMaterial({
+      color: colour, transparent: opacity < 1, opacity: opacity, depthWrite: opacity >= 1 }));
+    m.position.set(center[0], center[1], center[2]);
+    m.scale.setScalar(radius);
+    scene.add(m);
+    return m;
+  }
+
+  // Fixed obstacles, and the mesh obstacles' triangles.
+  M.spheres.forEach(function (s) { ball(s.center, s.radius, grey, 0.9); });
+  M.meshes.forEach(function (m) {
+    var g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(m.vertices, 3));
+    g.setIndex(m.triangles);
+    g.computeVertexNormals();
+    scene.add(new THREE.Mesh(g, new THREE.MeshLambertMaterial({
+      color: rgb(m.colour), side: THREE.DoubleSide })));
+  });
+
+  // Where each object started and its target, as the poster shows them (a few objects only: a
+  // crowd's colours say how far each is from its own).
+  var first = sample(0), start = new Float64Array(3 * n), colours = [];
+  for (var i = 0; i < n; ++i) {
+    for (var a = 0; a < 3; ++a) start[3 * i + a] = coord(first, i, a);
+    colours.push(few ? rgb(M.colours[i % M.colours.length]) : new THREE.Color());
+  }
+  if (few) {
+    for (i = 0; i < n; ++i) {
+      ball([M.targets[3 * i], M.targets[3 * i + 1], M.targets[3 * i + 2]], M.targetRadii[i],
+           colours[i], 0.28);
+      ball([start[3 * i], start[3 * i + 1], start[3 * i + 2]], M.radii[i], colours[i], 0.45);
+    }
+  }
+
+  // The objects: one instanced sphere each, in render's colours (a per-instance colour
+  // attribute read by three's vertex colours).
+  var objects = new THREE.InstancedMesh(unitSphere.clone(), new THREE.MeshLambertMaterial({
+    vertexColors: THREE.VertexColors }), n);
+  var instanceColour = new THREE.InstancedBufferAttribute(new Float32Array(3 * n), 3);
+  objects.geometry.setAttribute('color', instanceColour);
+  objects.frustumCulled = false;
+  scene.add(objects);
+
+  // Each object's path so far: whole for a few objects; for a crowd, a short tail fading into
+  // the background, with fewer segments as the crowd grows (none beyond 200,000 segments).
+  var paths = [], tailSegments = few ? 0 : Math.min(8, Math.floor(200000 / n)), tails = null;
+  if (few) {
+    for (i = 0; i < n; ++i) {
+      var pts = new Float32Array(3 * S);
+      for (var k = 0; k < S; ++k) {
+        var f = sample(k);
+        for (a = 0; a < 3; ++a) pts[3 * k + a] = coord(f, i, a);
+      }
+      var g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(pts, 3));
+      var line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: colours[i] }));
+      line.frustumCulled = false;
+      paths.push(line);
+      scene.add(line);
+    }
+  } else if (tailSegments >= 1) {
+    var tg = new THREE.BufferGeometry();
+    tg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6 * n * tailSegments), 3));
+    tg.setAttribute('color', new THREE.BufferAttribute(new Float32Array(6 * n * tailSegments), 3));
+    tails = new THREE.LineSegments(tg, new THREE.LineBasicMaterial({
+      vertexColors: THREE.VertexColors }));
+    tails.frustumCulled = false;
+    scene.add(tails);
+  }
+
+  // The closest pair so far, joined by a red line; the picked object, ringed.
+  var closestLine = new THREE.Line(new THREE.BufferGeometry().setFromPoints(
+    [new THREE.Vector3(), new THREE.Vector3()]), new THREE.LineBasicMaterial({ color: 0xd62728 }));
+  closestLine.frustumCulled = false;
+  scene.add(closestLine);
+  var ring = new THREE.Mesh(unitSphere, new THREE.MeshBasicMaterial({
+    color: 0xd62728, wireframe: true }));
+  ring.visible = false;
+  scene.add(ring);
+
+  // The state: the time shown, the positions there (between the samples around it, as render
+  // interpolates), the speed of play and the object picked.
+  var state = { t: times[0], playing: false, loop: false, speed: 1, selected: -1, frames: 0,
+                firstFrameMs: null, dirty: true };
+  var x = new Float64Array(3 * n), speed = new Float64Array(n);
+  function progressColour(p, out) {
+    var c = M.progressColours, at = Math.min(Math.max(p, 0), 1) * (c.length - 1);
+    var k = Math.min(c.length - 2, Math.floor(at)), f = at - k;
+    out.setRGB((1 - f) * c[k][0] + f * c[k + 1][0], (1 - f) * c[k][1] + f * c[k + 1][1],
+               (1 - f) * c[k][2] + f * c[k + 1][2]);
+  }
+  function progress(i) {
+    var dx = x[3 * i] - M.targets[3 * i], dy = x[3 * i + 1] - M.targets[3 * i + 1],
+        dz = x[3 * i + 2] - M.targets[3 * i + 2], r = M.targetRadii[i];
+    var d = Math.sqrt(dx * dx + dy * dy + dz * dz);
+    if (d <= r) return 1;
+    var ex = start[3 * i] - M.targets[3 * i], ey = start[3 * i + 1] - M.targets[3 * i + 1],
+        ez = start[3 * i + 2] - M.targets[3 * i + 2];
+    var d0 = Math.sqrt(ex * ex + ey * ey + ez * ez);
+    return d0 <= r ? 0 : Math.min(Math.max((d0 - d) / (d0 - r), 0), 1);
+  }
+  function place() {
+    var k = sampleBefore(state.t), f0 = sample(k), k1 = Math.min(k + 1, S - 1), f1 = sample(k1);
+    var w = k1 > k ? (state.t - times[k]) / (times[k1] - times[k]) : 0;
+    w = Math.min(Math.max(w, 0), 1);
+    var m = objects.instanceMatrix.array, c = instanceColour.array, col = new THREE.Color();
+    for (var i = 0; i < n; ++i) {
+      for (var a = 0; a < 3; ++a)
+        x[3 * i + a] = (1 - w) * coord(f0, i, a) + w * coord(f1, i, a);
+      speed[i] = ((1 - w) * f0[3 * n + i] + w * f1[3 * n + i]) * M.speedStep;
+      var r = M.radii[i], o = 16 * i;
+      m[o] = r; m[o + 5] = r; m[o + 10] = r; m[o + 15] = 1;
+      m[o + 12] = x[3 * i]; m[o + 13] = x[3 * i + 1]; m[o + 14] = x[3 * i + 2];
+      if (few) col.copy(colours[i]); else progressColour(progress(i), col);
+      colours[i].copy(col);
+      c[3 * i] = col.r; c[3 * i + 1] = col.g; c[3 * i + 2] = col.b;
+    }
+    objects.instanceMatrix.needsUpdate = true;
+    instanceColour.needsUpdate = true;
+    paths.forEach(function (p) { p.geometry.setDrawRange(0, k + 1); });
+    if (tails) placeTails(k);
+    var pair = M.closest[k], cp = closestLine.geometry.attributes.position.array;
+    closestLine.visible = !!pair;
+    if (pair) {
+      for (a = 0; a < 3; ++a) { cp[a] = x[3 * pair[0] + a]; cp[3 + a] = x[3 * pair[1] + a]; }
+      closestLine.geometry.attributes.position.needsUpdate = true;
+    }
+    if (state.selected >= 0) {
+      var s = state.selected;
+      ring.position.set(x[3 * s], x[3 * s + 1], x[3 * s + 2]);
+      ring.scale.setScalar(1.25 * M.radii[s]);
+    }
+    return k;
+  }
+  // A crowd's tails: through the samples before now, back to tailSegments of them.
+  function placeTails(k) {
+    var p = tails.geometry.attributes.position.array, c = tails.geometry.attributes.color.array;
+    var from = Math.max(0, k - tailSegments + 1), frames = [];
+    for (var j = from; j <= k; ++j) frames.push(sample(j));
+    for (var i = 0; i < n; ++i) {
+      for (var s = 0; s < tailSegments; ++s) {
+        var o = 6 * (i * tailSegments + s), j0 = s - (tailSegments - frames.length);
+        for (var e = 0; e < 2; ++e) {
+          var at = j0 + e, fade = (s + e) / tailSegments;
+          for (var a = 0; a < 3; ++a) {
+            p[o + 3 * e + a] = at < 0 ? x[3 * i + a]
+              : at >= frames.length ? x[3 * i + a] : coord(frames[at], i, a);
+          }
+          c[o + 3 * e] = 1 - fade * (1 - colours[i].r);
+          c[o + 3 * e + 1] = 1 - fade * (1 - colours[i].g);
+          c[o + 3 * e + 2] = 1 - fade * (1 - colours[i].b);
+        }
+      }
+    }
+    tails.geometry.attributes.position.needsUpdate = true;
+    tails.geometry.attributes.color.needsUpdate = true;
+  }
+
+  // The controls: orbit, pan and zoom; play, the time, the speed, the cameras.
+  var controls = new THREE.OrbitControls(camera, canvas);
+  controls.addEventListener('change', function () { state.dirty = true; });
+  var bar = document.createElement('div');
+  bar.className = 'replay-bar';
+  bar.innerHTML =
+    '<button id="replay-play">play</button> ' +
+    '<input id="replay-time" type="range" min="0" max="1000" step="1" value="0" style="width:40%"> ' +
+    '<span id="replay-clock"></span> speed <select id="replay-speed"></select> camera ' +
+    '<span id="replay-cameras"></span>';
+  root.appendChild(bar);
+  root.appendChild(canvas);
+  var info = document.createElement('div');
+  info.id = 'replay-pick';
+  info.textContent = 'Click an object to see its name, position and speed.';
+  root.appendChild(info);
+  var closestInfo = document.createElement('div');
+  closestInfo.id = 'replay-closest';
+  root.appendChild(closestInfo);
+  var table = document.createElement('table');
+  table.id = 'replay-table';
+  table.innerHTML = '<tr><th>object</th><th>position</th><th>speed</th>' +
+                    '<th>distance to target</th><th>nearest neighbour (surface to surface)</th></tr>';
+  root.appendChild(table);
+
+  var playButton = bar.querySelector('#replay-play'), slider = bar.querySelector('#replay-time');
+  var clock = bar.querySelector('#replay-clock'), speedSelect = bar.querySelector('#replay-speed');
+  [0.25, 0.5, 1, 2, 4, 8, 16].forEach(function (v) {
+    var o = document.createElement('option');
+    o.value = v; o.textContent = 'x' + v; o.selected = v === 1;
+    speedSelect.appendChild(o);
+  });
+  var t0 = times[0], t1 = times[S - 1];
+  function setTime(t) {
+    state.t = Math.min(Math.max(t, t0), t1);
+    slider.value = t1 > t0 ? Math.round(1000 * (state.t - t0) / (t1 - t0)) : 0;
+    state.dirty = true;
+    state.placed = false;
+  }
+  slider.addEventListener('input', function () {
+    setTime(t0 + (t1 - t0) * slider.value / 1000);
+  });
+  speedSelect.addEventListener('change', function () { state.speed = +speedSelect.value; });
+  function play() {
+    if (state.t >= t1) setTime(t0);
+    state.playing = true;
+    playButton.textContent = 'pause';
+    last = null;
+  }
+  function pause() {
+    state.playing = false;
+    playButton.textContent = 'play';
+  }
+  playButton.addEventListener('click', function () { if (state.playing) pause(); else play(); });
+
+  // The cameras: render's presets, and the poster's own matrices where render drew one.
+  var presets = {};
+  M.cameras.forEach(function (c) { presets[c.name] = c; });
+  var posterMatrix = null;
+  if (M.poster) {
+    presets.poster = M.poster.camera;
+    posterMatrix = new THREE.Matrix4().fromArray(M.poster.viewProjection);
+  }
+  function usePreset(name) {
+    var c = presets[name];
+    if (!c) throw new Error('no camera "' + name + '"');
+    camera.up.set(c.up[0], c.up[1], c.up[2]);
+    camera.position.set(c.eye[0], c.eye[1], c.eye[2]);
+    controls.target.set(c.target[0], c.target[1], c.target[2]);
+    camera.fov = c.fov;
+    var dist = camera.position.distanceTo(controls.target);
+    camera.near = Math.max(1e-3, 0.01 * dist);
+    camera.far = 50 * dist;
+    camera.lookAt(controls.target);
+    camera.updateProjectionMatrix();
+    camera.updateMatrixWorld(true);
+    if (name === 'poster') {
+      // render's world-to-clip matrix, less three's view of the same camera: render's projection.
+      camera.projectionMatrix.copy(posterMatrix).multiply(camera.matrixWorld);
+      camera.projectionMatrixInverse.getInverse(camera.projectionMatrix);
+      setTime(M.poster.t);
+    }
+    controls.update();
+    state.preset = name;
+    state.dirty = true;
+  }
+  var cameraBar = bar.querySelector('#replay-cameras');
+  Object.keys(presets).concat(['reset']).forEach(function (name) {
+    var b = document.createElement('button');
+    b.textContent = name;
+    b.addEventListener('click', function () {
+      if (name === 'reset') { pause(); setTime(t0); usePreset(Object.keys(presets)[0]); }
+      else usePreset(name);
+    });
+    cameraBar.appendChild(b);
+    cameraBar.appendChild(document.createTextNode(' '));
+  });
+
+  // Picking: a click (not a drag) on an object's sphere; a click on a table row.
+  function fmt(v, d) { return (+v).toFixed(d === undefined ? 3 : d); }
+  function nearest(i) {
+    var best = -1, bestD = Infinity;
+    for (var j = 0; j < n; ++j) {
+      if (j === i) continue;
+      var dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+      var d = Math.sqrt(dx * dx + dy * dy + dz * dz) - M.radii[i] - M.radii[j];
+      if (d < bestD) { bestD = d; best = j; }
+    }
+    return { index: best, distance: bestD };
+  }
+  function describe(i) {
+    var dx = x[3 * i] - M.targets[3 * i], dy = x[3 * i + 1] - M.targets[3 * i + 1],
+        dz = x[3 * i + 2] - M.targets[3 * i + 2], nb = nearest(i);
+    return { index: i, name: M.names[i], position: [x[3 * i], x[3 * i + 1], x[3 * i + 2]],
+             speed: speed[i], distanceToTarget: Math.sqrt(dx * dx + dy * dy + dz * dz),
+             nearest: nb.index >= 0 ? M.names[nb.index] : null, nearestDistance: nb.distance };
+  }
+  var rows = new Map();
+  function showPick() {
+    rows.forEach(function (tr, i) {
+      var d = describe(i);
+      tr.cells[1].textContent = d.position.map(function (v) { return fmt(v, 2); }).join(', ');
+      tr.cells[2].textContent = fmt(d.speed);
+      tr.cells[3].textContent = fmt(d.distanceToTarget);
+      tr.cells[4].textContent = d.nearest === null ? 'none' : d.nearest + ', ' + fmt(d.nearestDistance);
+      tr.className = i === state.selected ? 'replay-selected' : '';
+    });
+    if (state.selected < 0) return;
+    var d = describe(state.selected);
+    info.textContent = d.name + ' at t = ' + fmt(state.t, 2) + ' s: position (' +
+      d.position.map(function (v) { return fmt(v, 3); }).join(', ') + '), speed ' + fmt(d.speed) +
+      ', distance to target ' + fmt(d.distanceToTarget) + ', nearest ' +
+      (d.nearest === null ? 'none' : d.nearest + ' (' + fmt(d.nearestDistance) + ' apart)');
+  }
+  function select(i) {
+    state.selected = i;
+    ring.visible = i >= 0;
+    if (i >= 0 && !rows.has(i)) {
+      var tr = table.insertRow(-1);
+      tr.dataset.index = i;
+      tr.insertCell(-1).textContent = M.names[i];
+      for (var c = 0; c < 4; ++c) tr.insertCell(-1);
+      tr.addEventListener('click', function () { select(+tr.dataset.index); });
+      rows.set(i, tr);
+    }
+    state.dirty = true;
+    state.placed = false;
+  }
+  if (few) for (var r = 0; r < n; ++r) { select(r); }
+  select(-1);
+  var raycaster = new THREE.Raycaster(), down = null;
+  canvas.addEventListener('pointerdown', function (e) { down = [e.clientX, e.clientY]; });
+  canvas.addEventListener('pointerup', function (e) {
+    if (!down || Math.abs(e.clientX - down[0]) + Math.abs(e.clientY - down[1]) > 4) return;
+    var rect = canvas.getBoundingClientRect();
+    var ndc = new THREE.Vector2((e.clientX - rect.left) / rect.width * 2 - 1,
+                                1 - (e.clientY - rect.top) / rect.height * 2);
+    raycaster.setFromCamera(ndc, camera);
+    var hits = raycaster.intersectObject(objects);
+    if (hits.length) select(hits[0].instanceId);
+  });
+
+  function placed() {
+    if (state.placed) return state.k;
+    state.k = place();
+    state.placed = true;
+    return state.k;
+  }
+
+  // The drawing: at every animation frame while playing, else when something changed.
+  var last = null;
+  var started = performance.now();
+  function draw(now) {
+    requestAnimationFrame(draw);
+    if (state.playing) {
+      if (last !== null) {
+        var t = state.t + (now - last) / 1000 * state.speed;
+        if (t >= t1 && state.loop) t = t0 + (t - t1) % Math.max(t1 - t0, 1e-9);
+        else if (t >= t1) { t = t1; pause(); }
+        setTime(t);
+      }
+      last = now;
+    }
+    if (!state.dirty) return;
+    var k = placed();
+    clock.textContent = 't = ' + fmt(state.t, 2) + ' s';
+    var pair = M.closest[k];
+    closestInfo.textContent = pair
+      ? 'closest pair so far (red line; surface to surface, over the samples shown): ' +
+        M.names[pair[0]] + '\u2013' + M.names[pair[1]] + ', ' + fmt(pair[2])
+      : 'closest pair so far: ' + (M.closestNote || 'none');
+    showPick();
+    renderer.render(scene, camera);
+    state.frames += 1;
+    if (state.firstFrameMs === null) state.firstFrameMs = performance.now();
+    state.dirty = state.playing;
+  }
+  usePreset(M.poster ? 'poster' : Object.keys(presets)[0]);
+  setTime(M.poster ? M.poster.t : t0);
+  requestAnimationFrame(draw);
+
+  // For the tests and the benchmark.
+  window.findpathReplay = {
+    objects: n,
+    samples: S,
+    times: times,
+    quantum: Math.max(M.step[0], M.step[1], M.step[2]),
+    names: M.names,
+    cameras: Object.keys(presets),
+    get frames() { return state.frames; },
+    get time() { return state.t; },
+    get selected() { return state.selected >= 0 ? M.names[state.selected] : null; },
+    get preset() { return state.preset; },
+    get playing() { return state.playing; },
+    // Milliseconds from the navigation's start to the first frame drawn.
+    get firstFrame() { return state.firstFrameMs; },
+    setTime: function (t) { pause(); setTime(t); },
+    play: function (loop) { state.loop = !!loop; play(); },
+    pause: pause,
+    usePreset: usePreset,
+    select: select,
+    describe: function (i) { return describe(i); },
+    // Positions shown now (x, y, z of each object), and those of sample k as the page holds it.
+    positions: function () { placed(); return Array.from(x); },
+    samplePositions: function (k) {
+      var f = sample(k), out = new Array(3 * n);
+      for (var i = 0; i < 3 * n; ++i) out[i] = coord(f, Math.floor(i / 3), i % 3);
+      return out;
+    },
+    // Where object i's centre is on the page now: client pixels, as a mouse event has them.
+    project: function (i) {
+      placed();
+      var v = new THREE.Vector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]).project(camera);
+      var rect = canvas.getBoundingClientRect();
+      return { x: rect.left + (v.x + 1) / 2 * rect.width, y: rect.top + (1 - v.y) / 2 * rect.height,
+               canvasX: (v.x + 1) / 2 * rect.width, canvasY: (1 - v.y) / 2 * rect.height };
+    },
+    startedAt: started
+  };
+})();
