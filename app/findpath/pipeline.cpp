@@ -13,12 +13,14 @@
 #include "findpath/core/validation.hpp"
 #include "findpath/io/results.hpp"
 #include "findpath/io/scenario_json.hpp"
+#include "findpath/io/trajectory_reader.hpp"
 #include "findpath/media/png.hpp"
 #include "findpath/media/report_page.hpp"
 #include "findpath/media/run_plots.hpp"
 #include "findpath/physics/bullet_engine.hpp"
 #include "findpath/platform/memory.hpp"
 #include "findpath/render/renderer.hpp"
+#include "findpath/render/scene_builder.hpp"
 #include "verdict.hpp"
 
 namespace findpath {
@@ -241,6 +243,8 @@ namespace {
 std::vector<std::filesystem::path> runFiles() {
   std::vector<std::filesystem::path> owned = {"report.json", "trajectory.csv", "trajectory.npy",
                                               "time.npy", "index.html"};
+  for (const char* name : {"three.min.js", "OrbitControls.js", "replay.js", "data.js"})
+    owned.push_back(std::filesystem::path("replay") / name);
   for (const std::string& name : runPlotNames()) {
     for (const char* ext : {".png", ".dat", ".gp"})
       owned.push_back(std::filesystem::path("plots") / (name + ext));
@@ -287,6 +291,9 @@ void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
   }
   if (plotsHere && std::filesystem::is_directory(dir / "plots", ec))
     std::filesystem::remove(dir / "plots", ec);  // only where it is empty now
+  if (std::filesystem::is_directory(dir / "replay", ec) &&
+      !std::filesystem::is_symlink(dir / "replay", ec))
+    std::filesystem::remove(dir / "replay", ec);  // likewise
 }
 
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,
@@ -297,6 +304,80 @@ RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPo
   run.samples = file.samples();
   return run;
 }
+
+std::vector<ReplayCamera> replayCameras(const SceneBuilder& scene, double aspect) {
+  std::vector<ReplayCamera> cameras;
+  for (const std::string& name : scene.cameraNames()) {
+    if (name == "orbit") continue;  // it turns with the time
+    const CameraView c = scene.camera(name, 0.0, aspect);
+    cameras.push_back({name, c.eye, c.target, c.up, c.fovY});
+  }
+  return cameras;
+}
+
+namespace {
+
+// The replay's presets framed as render frames them, from the samples of DIR's trajectory file
+// (a crowd's from a few of them: render frames a crowd on 32 times of its run).
+std::vector<ReplayCamera> framedCameras(const std::filesystem::path& dir, const Model& m,
+                                        const RunResult& run, const std::vector<ViewSpec>& views) {
+  const SceneStyle style;
+  if (run.trajectory.samples() > 0) {
+    return replayCameras(SceneBuilder(m, run.trajectory, run.report, nullptr, views, style),
+                         16.0 / 9.0);
+  }
+  TrajectoryReader reader(dir, m.objectCount());
+  const int n = m.objectCount(), written = reader.samples();
+  const int keep = isCrowd(n) ? std::clamp(static_cast<int>(1e6 / n), 2, 32) : written;
+  Trajectory tr;
+  tr.reserve(std::min(keep, written), n);
+  Points x, v;
+  const Points u = Points::Zero(n, 3);
+  for (int k = 0; k < std::min(keep, written); ++k) {
+    const int s =
+        keep >= written
+            ? k
+            : static_cast<int>(std::lround(static_cast<double>(k) * (written - 1) / (keep - 1)));
+    reader.read(s, x, v);
+    tr.append(reader.time()[s], x, v, u);
+  }
+  return replayCameras(SceneBuilder(m, tr, run.report, nullptr, views, style), 16.0 / 9.0);
+}
+
+// DIR/replay/ for the page, or why not (a note on the page, and a warning where something
+// failed that should not have).
+std::optional<ReplaySummary> writePageReplay(const std::filesystem::path& dir, const Model& m,
+                                             const RunResult& run, const PageMedia& media,
+                                             std::vector<std::string>& notes) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir / "trajectory.csv", ec) &&
+      !std::filesystem::exists(dir / "trajectory.npy", ec)) {
+    notes.push_back("No 3D replay: the run wrote no trajectory (--trajectory none).");
+    return std::nullopt;
+  }
+  try {
+    ReplayLook look;
+    const int n = m.objectCount();
+    look.crowd = isCrowd(n);
+    for (int i = 0; i < std::min(n, kFewObjects); ++i) {
+      const Rgba c = SceneBuilder::objectColour(i);
+      look.objectColours.push_back({c(0), c(1), c(2)});
+    }
+    for (int k = 0; k <= 24; ++k) {
+      const Rgba c = SceneBuilder::progressColour(k / 24.0);
+      look.progressColours.push_back({c(0), c(1), c(2)});
+    }
+    look.cameras = media.cameras.empty() ? framedCameras(dir, m, run, media.views) : media.cameras;
+    look.poster = media.replayPoster;
+    return writeReplay(dir, m, look);
+  } catch (const std::exception& e) {
+    notes.push_back(std::string("The 3D replay was skipped: ") + e.what());
+    std::cerr << "findpath: warning: the 3D replay was skipped: " << e.what() << "\n";
+    return std::nullopt;
+  }
+}
+
+}  // namespace
 
 bool writeRunPage(const std::filesystem::path& dir, const Model& m, const RunResult& run,
                   const Verdict& verdict, const PageMedia& media) {
@@ -368,6 +449,7 @@ bool writeRunPage(const std::filesystem::path& dir, const Model& m, const RunRes
                          formatNumber(o->finalDistanceToTarget, 3), formatNumber(o->pathLength, 5),
                          formatNumber(o->maxControl, 4), formatNumber(o->minClearance, 4)});
   }
+  page.replay = writePageReplay(dir, m, run, media, page.notes);
   page.poster = media.poster;
   page.video = media.video;
   writeReportPage(dir / "index.html", page);

@@ -17,6 +17,8 @@
 #include "findpath/core/trajectory.hpp"
 #include "findpath/core/validation.hpp"
 #include "findpath/io/trajectory_file.hpp"
+#include "findpath/media/replay.hpp"
+#include "findpath/render/scene_builder.hpp"
 #include "progress.hpp"
 
 namespace findpath {
@@ -106,7 +108,15 @@ void writeRunFiles(const std::filesystem::path& dir, const Model& model, const R
                    TrajectoryFormat format, bool interrupted = false);
 struct PageMedia {
   std::filesystem::path poster, video;  // empty: none made by this run
+  // render's cameras and its poster's, for the page's 3D replay (empty: framed from the
+  // trajectory file, as render would frame them).
+  std::vector<ReplayCamera> cameras;
+  std::optional<ReplayPoster> replayPoster;
+  std::vector<ViewSpec> views;  // the scenario's own cameras, for the framing above
 };
+// The replay's presets as render frames them (iso, top, front, side, the scenario's views) at
+// this aspect (width / height).
+std::vector<ReplayCamera> replayCameras(const SceneBuilder& scene, double aspect);
 struct Verdict;
 // DIR made ready for a run (prepareOutputDir), the files a run writes there refused where they
 // are folders (OutputError, before anything runs: the run could not replace them at its end),

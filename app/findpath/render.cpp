@@ -10,6 +10,7 @@
 #include "findpath/media/frame_pipeline.hpp"
 #include "findpath/platform/context.hpp"
 #include "findpath/platform/memory.hpp"
+#include "findpath/render/camera.hpp"
 #include "findpath/render/renderer.hpp"
 #include "findpath/render/scene_builder.hpp"
 #include "pipeline.hpp"
@@ -162,13 +163,25 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
               << " frames; the video and the frames hold those\n";
     return interrupted();
   }
-  renderer.draw(scene.poster(scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect)));
+  const CameraView posterCamera = scene.camera(a.camera == "orbit" ? "iso" : a.camera, 0.0, aspect);
+  renderer.draw(scene.poster(posterCamera));
   const std::filesystem::path poster = dir / (sc.name + ".png");
   writePng(poster, renderer.readBack());
   const Verdict verdict = verdictOf(model, run);
   if (!a.run.noPlots) {
-    writeRunPage(dir, model, run, verdict,
-                 {poster, a.noVideo ? std::filesystem::path() : po.video});
+    PageMedia media;
+    media.poster = poster;
+    media.video = a.noVideo ? std::filesystem::path() : po.video;
+    // The replay's cameras are render's own, and its "poster" preset the poster's matrix.
+    media.cameras = replayCameras(scene, aspect);
+    media.replayPoster = ReplayPoster{
+        {"poster", posterCamera.eye, posterCamera.target, posterCamera.up, posterCamera.fovY},
+        viewProjection(posterCamera, a.width, a.height),
+        a.width,
+        a.height,
+        scene.crowd() ? scene.posterTime() : run.trajectory.time.back()};
+    media.views = sc.views;
+    writeRunPage(dir, model, run, verdict, media);
   }
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

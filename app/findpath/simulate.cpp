@@ -133,7 +133,9 @@ int simulate(const SimulateArgs& a) {
     return kExitInterrupted;
   }
   const Verdict verdict = verdictOf(model, run);
-  const bool plotted = a.run.noPlots || writeRunPage(dir, model, run, verdict);
+  PageMedia media;
+  media.views = sc.views;
+  const bool plotted = a.run.noPlots || writeRunPage(dir, model, run, verdict, media);
   if (!a.run.quiet) {
     printSummary(model, run);
     std::cout << "  " << verdict.line << "\n";

@@ -41,6 +41,7 @@ struct Prepared {
   std::unique_ptr<Model> model;
   std::filesystem::path dir;
   TrajectoryFormat format = TrajectoryFormat::Csv;
+  std::vector<ViewSpec> views;  // the scenario's cameras, for the page
 };
 
 // names: the scenario name of each file prepared so far, whose outputs a second scenario of the
@@ -56,7 +57,7 @@ Prepared prepare(const ValidateArgs& a, const std::string& file, bool many,
                         "\"" + sc.name + "\" is also the name of " + it->second +
                             ", whose outputs it would overwrite; expected distinct names");
   }
-  Prepared p{file, sc.name, std::make_unique<Model>(compileModel(sc, file)), {}, {}};
+  Prepared p{file, sc.name, std::make_unique<Model>(compileModel(sc, file)), {}, {}, sc.views};
   checkRun(*p.model, eo, file);
   p.dir = outputDir(a.run.out, sc.name);
   if (many && !a.run.out.empty()) p.dir /= sc.name;
@@ -96,7 +97,11 @@ Validated validateOne(const ValidateArgs& a, const Prepared& p, EngineOptions eo
             run.end, run.judgeFailure, run.judgeEnd};
   }
   const Verdict verdict = verdictOf(*p.model, run);
-  if (!a.run.noPlots) writeRunPage(p.dir, *p.model, run, verdict);
+  if (!a.run.noPlots) {
+    PageMedia media;
+    media.views = p.views;
+    writeRunPage(p.dir, *p.model, run, verdict, media);
+  }
   // As simulate does, quiet or not: a run that failed says why on the error stream.
   if (!run.failure.empty()) {
     std::cerr << "findpath: " << p.file << ": the run failed: " << run.failure << "\n";
