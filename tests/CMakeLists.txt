@@ -68,6 +68,27 @@ if(FINDPATH_BUILD_GL_TESTS)
     LOCK xvfb)
   add_dependencies(cli_view_tests findpath)
 endif()
+# The run's page in headless Chromium: its 3D replay checked against the run's trajectory, driven
+# over --remote-debugging-pipe by Debian's python3 (its standard library alone, whichever python3
+# comes first in PATH).
+if(FINDPATH_BUILD_GL_TESTS)
+  set(_browser_tests
+    "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click"
+    "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click")
+  foreach(t ${_browser_tests})
+    string(REPLACE "|" ";" t "${t}")
+    list(GET t 0 scenario)
+    list(GET t 1 command)
+    list(GET t 2 what)
+    add_test(NAME "browser: ${what}"
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_test.py
+        $<TARGET_FILE:findpath> assets/scenarios/${scenario}.json
+        ${CMAKE_CURRENT_BINARY_DIR}/browser --${command}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties("browser: ${what}" PROPERTIES LABELS browser TIMEOUT 120
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
 findpath_test_suite(media_tests media
   SOURCES media/media_test.cpp media/plots_test.cpp
   LIBS findpath::media findpath::io)
