@@ -23,7 +23,7 @@
     var bin = atob(data.frames[k]), bytes = new Uint8Array(bin.length);
     for (var j = 0; j < bin.length; ++j) bytes[j] = bin.charCodeAt(j);
     f = new Uint16Array(bytes.buffer);
-    if (cache.size >= 8) cache.delete(cache.keys().next().value);
+    if (cache.size >= 24) cache.delete(cache.keys().next().value);
     cache.set(k, f);
     return f;
   }
@@ -46,7 +46,7 @@
   canvas.id = 'replay-canvas';
   var renderer;
   try {
-    renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true,
+    renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: few,
                                          preserveDrawingBuffer: true });
   } catch (e) {
     root.insertAdjacentHTML('beforeend', '<p class="missing">The replay needs WebGL, which this ' +
@@ -105,17 +105,65 @@
   }
 
   // The objects: one instanced sphere each, in render's colours (a per-instance colour
-  // attribute read by three's vertex colours).
+  // attribute read by three's vertex colours). A crowd's are drawn as shaded discs, one point
+  // each (SwiftShader draws 10,000 spheres of triangles at a few frames a second), and its
+  // instanced spheres, not drawn, are placed only to be picked.
   var objects = new THREE.InstancedMesh(unitSphere.clone(), new THREE.MeshLambertMaterial({
     vertexColors: THREE.VertexColors }), n);
-  var instanceColour = new THREE.InstancedBufferAttribute(new Float32Array(3 * n), 3);
+  var colourArray = new Float32Array(3 * n);
+  var instanceColour = new THREE.InstancedBufferAttribute(colourArray, 3);
   objects.geometry.setAttribute('color', instanceColour);
   objects.frustumCulled = false;
+  objects.material.visible = few;
   scene.add(objects);
+  var dots = null;
+  if (!few) {
+    var dg = new THREE.BufferGeometry();
+    dg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * n), 3));
+    var dotColour = new THREE.BufferAttribute(colourArray, 3);
+    dg.setAttribute('colour', dotColour);
+    dg.setAttribute('radius', new THREE.BufferAttribute(new Float32Array(M.radii), 1));
+    dots = new THREE.Points(dg, new THREE.ShaderMaterial({
+      uniforms: { viewportHeight: { value: height * renderer.getPixelRatio() } },
+      vertexShader: [
+        'attribute vec3 colour;', 'attribute float radius;', 'uniform float viewportHeight;',
+        'varying vec3 vColour;',
+        'void main() {',
+        '  vec4 mv = modelViewMatrix * vec4(position, 1.0);',
+        '  gl_Position = projectionMatrix * mv;',
+        '  gl_PointSize = radius * projectionMatrix[1][1] * viewportHeight / max(-mv.z, 1e-6);',
+        '  vColour = colour;',
+        '}'].join('\n'),
+      fragmentShader: [
+        'varying vec3 vColour;',
+        'void main() {',
+        '  vec2 q = gl_PointCoord * 2.0 - 1.0;',
+        '  float rr = dot(q, q);',
+        '  if (rr > 1.0) discard;',
+        '  vec3 normal = vec3(q.x, -q.y, sqrt(1.0 - rr));',
+        '  float lit = max(dot(normal, normalize(vec3(0.3, 0.5, 1.0))), 0.0);',
+        '  gl_FragColor = vec4(vColour * (0.45 + 0.7 * lit), 1.0);',
+        '}'].join('\n')
+    }));
+    dots.frustumCulled = false;
+    scene.add(dots);
+  }
+  // The instanced spheres where the objects are now (a crowd's: when one is to be picked).
+  function placeSpheres() {
+    var m = objects.instanceMatrix.array;
+    for (var i = 0; i < n; ++i) {
+      var r = M.radii[i], o = 16 * i;
+      m[o] = r; m[o + 5] = r; m[o + 10] = r; m[o + 15] = 1;
+      m[o + 12] = x[3 * i]; m[o + 13] = x[3 * i + 1]; m[o + 14] = x[3 * i + 2];
+    }
+    objects.instanceMatrix.needsUpdate = true;
+  }
 
   // Each object's path so far: whole for a few objects; for a crowd, a short tail fading into
-  // the background, with fewer segments as the crowd grows (none beyond 200,000 segments).
-  var paths = [], tailSegments = few ? 0 : Math.min(8, Math.floor(200000 / n)), tails = null;
+  // the background, in render's 4,000 segments among them all (at least one each; none above
+  // 5,000 objects, whose tails would cost SwiftShader more than their discs).
+  var paths = [], tails = null;
+  var tailSegments = few || n > 5000 ? 0 : Math.min(8, Math.max(1, Math.floor(4000 / n)));
   if (few) {
     for (i = 0; i < n; ++i) {
       var pts = new Float32Array(3 * S);
@@ -175,22 +223,24 @@
     var k = sampleBefore(state.t), f0 = sample(k), k1 = Math.min(k + 1, S - 1), f1 = sample(k1);
     var w = k1 > k ? (state.t - times[k]) / (times[k1] - times[k]) : 0;
     w = Math.min(Math.max(w, 0), 1);
-    var m = objects.instanceMatrix.array, c = instanceColour.array, col = new THREE.Color();
+    var c = colourArray, col = new THREE.Color();
     for (var i = 0; i < n; ++i) {
       for (var a = 0; a < 3; ++a)
         x[3 * i + a] = (1 - w) * coord(f0, i, a) + w * coord(f1, i, a);
       speed[i] = ((1 - w) * f0[3 * n + i] + w * f1[3 * n + i]) * M.speedStep;
-      var r = M.radii[i], o = 16 * i;
-      m[o] = r; m[o + 5] = r; m[o + 10] = r; m[o + 15] = 1;
-      m[o + 12] = x[3 * i]; m[o + 13] = x[3 * i + 1]; m[o + 14] = x[3 * i + 2];
       if (few) col.copy(colours[i]); else progressColour(progress(i), col);
       colours[i].copy(col);
       c[3 * i] = col.r; c[3 * i + 1] = col.g; c[3 * i + 2] = col.b;
     }
-    objects.instanceMatrix.needsUpdate = true;
+    if (few) placeSpheres();
+    else {
+      dots.geometry.attributes.position.array.set(x);
+      dots.geometry.attributes.position.needsUpdate = true;
+      dotColour.needsUpdate = true;
+    }
     instanceColour.needsUpdate = true;
     paths.forEach(function (p) { p.geometry.setDrawRange(0, k + 1); });
-    if (tails) placeTails(k);
+    if (tails) placeTails();
     var pair = M.closest[k], cp = closestLine.geometry.attributes.position.array;
     closestLine.visible = !!pair;
     if (pair) {
@@ -204,20 +254,32 @@
     }
     return k;
   }
-  // A crowd's tails: through the samples before now, back to tailSegments of them.
-  function placeTails(k) {
-    var p = tails.geometry.attributes.position.array, c = tails.geometry.attributes.color.array;
-    var from = Math.max(0, k - tailSegments + 1), frames = [];
-    for (var j = from; j <= k; ++j) frames.push(sample(j));
+  // A crowd's tails, as render draws them: each object's way over the last 1/25 of the run, in
+  // tailSegments segments at equal times, fading into the background behind it.
+  var tailPoints = [];
+  function positionsAt(t, out) {
+    var k = sampleBefore(t), f0 = sample(k), k1 = Math.min(k + 1, S - 1), f1 = sample(k1);
+    var w = k1 > k ? Math.min(Math.max((t - times[k]) / (times[k1] - times[k]), 0), 1) : 0;
     for (var i = 0; i < n; ++i) {
-      for (var s = 0; s < tailSegments; ++s) {
-        var o = 6 * (i * tailSegments + s), j0 = s - (tailSegments - frames.length);
+      for (var a = 0; a < 3; ++a) out[3 * i + a] = (1 - w) * coord(f0, i, a) + w * coord(f1, i, a);
+    }
+  }
+  function placeTails() {
+    var p = tails.geometry.attributes.position.array, c = tails.geometry.attributes.color.array;
+    var from = Math.max(t0, state.t - M.duration / 25);
+    for (var s = 0; s < tailSegments; ++s) {
+      if (!tailPoints[s]) tailPoints[s] = new Float32Array(3 * n);
+      positionsAt(from + (state.t - from) * s / tailSegments, tailPoints[s]);
+    }
+    tailPoints[tailSegments] = x;
+    for (var i = 0; i < n; ++i) {
+      for (s = 0; s < tailSegments; ++s) {
+        var o = 6 * (i * tailSegments + s);
         for (var e = 0; e < 2; ++e) {
-          var at = j0 + e, fade = (s + e) / tailSegments;
-          for (var a = 0; a < 3; ++a) {
-            p[o + 3 * e + a] = at < 0 ? x[3 * i + a]
-              : at >= frames.length ? x[3 * i + a] : coord(frames[at], i, a);
-          }
+          var from3 = tailPoints[s + e], fade = 0.8 * (s + e) / tailSegments;
+          p[o + 3 * e] = from3[3 * i];
+          p[o + 3 * e + 1] = from3[3 * i + 1];
+          p[o + 3 * e + 2] = from3[3 * i + 2];
           c[o + 3 * e] = 1 - fade * (1 - colours[i].r);
           c[o + 3 * e + 1] = 1 - fade * (1 - colours[i].g);
           c[o + 3 * e + 2] = 1 - fade * (1 - colours[i].b);
@@ -303,6 +365,7 @@
     camera.far = 50 * dist;
     camera.lookAt(controls.target);
     camera.updateProjectionMatrix();
+    controls.update();
     camera.updateMatrixWorld(true);
     if (name === 'poster') {
       // render's world-to-clip matrix, less three's view of the same camera: render's projection.
@@ -310,7 +373,6 @@
       camera.projectionMatrixInverse.getInverse(camera.projectionMatrix);
       setTime(M.poster.t);
     }
-    controls.update();
     state.preset = name;
     state.dirty = true;
   }
@@ -385,6 +447,8 @@
     var rect = canvas.getBoundingClientRect();
     var ndc = new THREE.Vector2((e.clientX - rect.left) / rect.width * 2 - 1,
                                 1 - (e.clientY - rect.top) / rect.height * 2);
+    if (!few) placeSpheres();
+    objects.updateMatrixWorld();
     raycaster.setFromCamera(ndc, camera);
     var hits = raycaster.intersectObject(objects);
     if (hits.length) select(hits[0].instanceId);
