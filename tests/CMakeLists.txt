@@ -74,7 +74,8 @@ endif()
 if(FINDPATH_BUILD_GL_TESTS)
   set(_browser_tests
     "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click"
-    "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click")
+    "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click"
+    "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2")
   foreach(t ${_browser_tests})
     string(REPLACE "|" ";" t "${t}")
     list(GET t 0 scenario)
@@ -90,8 +91,8 @@ if(FINDPATH_BUILD_GL_TESTS)
   endforeach()
 endif()
 findpath_test_suite(media_tests media
-  SOURCES media/media_test.cpp media/plots_test.cpp
-  LIBS findpath::media findpath::io)
+  SOURCES media/media_test.cpp media/plots_test.cpp media/replay_test.cpp
+  LIBS findpath::media findpath::io nlohmann_json::nlohmann_json)
 
 # The Python module's tests (pytest, Debian's python3-pytest; app/python/tests), one CTest test a
 # file, labelled python. The top-level CMakeLists leaves the module, and so these, out of a

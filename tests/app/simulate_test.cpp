@@ -297,6 +297,7 @@ TEST_CASE("simulate into a used folder leaves nothing of the earlier run beside 
               .code == 1);
   REQUIRE(std::filesystem::exists(dir / "trajectory.csv"));
   REQUIRE(std::filesystem::exists(dir / "plots" / "controls.png"));  // gnuplot drew them
+  REQUIRE(std::filesystem::exists(dir / "replay" / "data.js"));      // the page's replay
   writeText(dir / "notes.txt", "mine\n");                            // not findpath's: kept
   REQUIRE(run("simulate assets/scenarios/example1.json -q --no-plots --trajectory npy --out " +
               dir.string())
@@ -306,6 +307,7 @@ TEST_CASE("simulate into a used folder leaves nothing of the earlier run beside 
   CHECK_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
   CHECK_FALSE(std::filesystem::exists(dir / "index.html"));
   CHECK_FALSE(std::filesystem::exists(dir / "plots"));
+  CHECK_FALSE(std::filesystem::exists(dir / "replay"));
   CHECK(readText(dir / "notes.txt") == "mine\n");
   // A page of that name that findpath did not write is the user's: kept (--out . in a site).
   const auto site = madeDir("findpath_cli_reused_site");

@@ -7,15 +7,20 @@ Runs `findpath simulate SCENARIO --out WORKDIR/NAME` (or `render`, whose page ha
 camera), opens the page, and fails (exit 1, naming what) unless: no console error or exception;
 a first frame drawn, not blank; the replay at its first and last samples within the quantization
 step the page states of the trajectory's positions; the slider moves the objects; a click at an
-object's projected centre names it; no request left file:// (the network is cut as well)."""
+object's projected centre names it; no request left file:// (the network is cut as well); and
+under --render, the page's poster preset puts each object within 2 pixels of where render's
+poster projects it, and both pictures show the object's colour there."""
 
+import colorsys
 import csv
 import json
 import math
 import os
 import re
 import subprocess
+import struct
 import sys
+import zlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from devtools import Browser  # noqa: E402
@@ -39,9 +44,110 @@ def trajectory(path):
     return samples
 
 
+def read_png(path):
+    """An 8-bit RGB or RGBA PNG, not interlaced (what findpath and Chromium write): (w, h, rows
+    of (r, g, b))."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    at, idat, width = 8, b"", 0
+    while at < len(data):
+        length, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and colour in (2, 6) and body[12] == 0, "an 8-bit RGB(A) PNG"
+            channels = 3 if colour == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + length
+    raw, stride, rows, prev = zlib.decompress(idat), width * channels, [], bytearray(width * channels)
+    for y in range(height):
+        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - channels] if i >= channels else 0
+            b, c = prev[i], prev[i - channels] if i >= channels else 0
+            if kind == 1:
+                line[i] = (line[i] + a) & 255
+            elif kind == 2:
+                line[i] = (line[i] + b) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif kind == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[x * channels:x * channels + 3]) for x in range(width)])
+        prev = line
+    return width, height, rows
+
+
+def nearest_colour(pixel, colours):
+    """The index of the colour (0..1 RGB) whose hue is nearest the pixel's; None for a grey one."""
+    r, g, b = (v / 255 for v in pixel)
+    if max(r, g, b) - min(r, g, b) < 0.12:
+        return None
+    hue = colorsys.rgb_to_hsv(r, g, b)[0]
+
+    def distance(c):
+        d = abs(colorsys.rgb_to_hsv(*c)[0] - hue)
+        return min(d, 1 - d)
+    return min(range(len(colours)), key=lambda k: distance(colours[k]))
+
+
+def check_poster(b, out, name, samples):
+    """The page's poster preset shows each object where render's poster has it."""
+    r = "findpathReplay"
+    meta = b.evaluate("findpathReplayData.meta")
+    poster = meta.get("poster")
+    check(poster is not None, "render's poster camera is in the data")
+    if poster is None:
+        return
+    b.evaluate(r + ".usePreset('poster')")
+    t = b.evaluate(r + ".time")
+    check(abs(t - poster["t"]) < 1e-9, "the poster preset shows the poster's time (%g)" % t)
+    run = samples[min(samples, key=lambda s: abs(s - poster["t"]))]
+    vp, w, h = poster["viewProjection"], poster["width"], poster["height"]
+    png_w, png_h, png = read_png(os.path.join(out, name + ".png"))
+    check((png_w, png_h) == (w, h), "the poster is %dx%d" % (png_w, png_h))
+    b.wait_for(r + ".preset === 'poster' && " + r + ".frames > 0")
+    shot = b.evaluate(CANVAS_PIXELS)
+    worst, hues = 0.0, []
+    for i, p in enumerate(run):
+        # render's projection (lib/render/src/camera.cpp) by its own column-major matrix.
+        clip = [sum(vp[4 * k + row] * v for k, v in enumerate(p + [1.0])) for row in range(4)]
+        rx, ry = (clip[0] / clip[3] * 0.5 + 0.5) * w, (0.5 - clip[1] / clip[3] * 0.5) * h
+        at = b.evaluate(r + ".project(%d)" % i)
+        scale = w / shot["width"]
+        px, py = at["canvasX"] * scale, at["canvasY"] * scale
+        worst = max(worst, math.hypot(px - rx, py - ry))
+        colour = meta["colours"][i % len(meta["colours"])]
+        hues.append((nearest_colour(png[int(ry)][int(rx)], meta["colours"]) == i % len(meta["colours"]),
+                     nearest_colour(shot_pixel(shot, at["canvasX"], at["canvasY"]), meta["colours"])
+                     == i % len(meta["colours"]), colour))
+    check(worst <= 2.0, "at the poster's camera each centre is within 2 pixels of render's "
+          "(largest %.3f)" % worst)
+    check(all(a for a, _, _ in hues), "render's poster shows each object in its colour there")
+    check(all(c for _, c, _ in hues), "the replay shows each object in its colour there")
+
+
+def shot_pixel(shot, x, y):
+    k = 3 * (int(y) * shot["width"] + int(x))
+    return tuple(shot["rgb"][k:k + 3])
+
+
 def largest_error(page, run):
     return max(abs(page[3 * i + a] - run[i][a]) for i in range(len(run)) for a in range(3))
 
+
+# The replay's canvas as RGB bytes.
+CANVAS_PIXELS = """(() => {
+  const c = document.getElementById('replay-canvas'), d = document.createElement('canvas');
+  d.width = c.clientWidth; d.height = c.clientHeight;
+  const g = d.getContext('2d'); g.drawImage(c, 0, 0, d.width, d.height);
+  const p = g.getImageData(0, 0, d.width, d.height).data, rgb = [];
+  for (let i = 0; i < p.length; i += 4) rgb.push(p[i], p[i + 1], p[i + 2]);
+  return {width: d.width, height: d.height, rgb: rgb};
+})()"""
 
 # The number of pixels of the replay's canvas that are not its white background.
 PAINTED = """(() => {
@@ -130,6 +236,9 @@ def main():
         other = (alone + 1) % len(names)
         b.evaluate("document.querySelector('#replay-table tr[data-index=\"%d\"]').click()" % other)
         check(b.evaluate(r + ".selected") == names[other], "a click on a row selects its object")
+
+        if command == "render":
+            check_poster(b, out, name, samples)
 
         errors = b.errors()
         check(not errors, "no console error or exception" + ("".join("\n  " + e for e in errors)))

@@ -11,6 +11,7 @@
 #include "findpath/core/data.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/trajectory_file.hpp"
+#include "findpath/io/trajectory_reader.hpp"
 
 using namespace findpath;
 
@@ -63,4 +64,54 @@ TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory
   REQUIRE(times.good());
   CHECK(t.back() == 0.5 * (samples - 1));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("TrajectoryReader reads back what TrajectoryFile wrote, in CSV and in .npy",
+          "[io][trajectory]") {
+  const SwarmSpec spec{.count = 7};
+  const Model m(randomSwarm(spec));
+  RunData d(m, nullptr);
+  const int n = m.objectCount(), samples = 5;
+  auto value = [&](int s, int i, int f) { return s * 100.0 + i + f / 16.0 + 1.0 / 3.0; };
+  for (TrajectoryFormat format : {TrajectoryFormat::Csv, TrajectoryFormat::Npy}) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("findpath_trajectory_reader_" + std::string(toString(format)) + "_" +
+                      std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    {
+      TrajectoryFile file(dir, format, m, 1);
+      d.x.resize(n, 3), d.v.resize(n, 3), d.u.resize(n, 3);
+      for (int s = 0; s < samples; ++s) {
+        d.t = 0.25 * s;
+        for (int i = 0; i < n; ++i) {
+          for (int a = 0; a < 3; ++a) {
+            d.x(i, a) = value(s, i, a);
+            d.v(i, a) = value(s, i, 3 + a);
+            d.u(i, a) = value(s, i, 6 + a);
+          }
+        }
+        file.observe(d);
+      }
+      file.finish();
+    }
+    TrajectoryReader reader(dir, n);
+    REQUIRE(reader.samples() == samples);
+    Points x, v;
+    long long wrong = 0;
+    // Out of order, as the replay's two passes read them.
+    for (int s : {4, 0, 2, 3, 1}) {
+      reader.read(s, x, v);
+      wrong += reader.time()[s] != 0.25 * s;
+      for (int i = 0; i < n; ++i) {
+        for (int a = 0; a < 3; ++a)
+          wrong += x(i, a) != value(s, i, a) || v(i, a) != value(s, i, 3 + a);
+      }
+    }
+    CHECK(wrong == 0);
+    std::filesystem::remove_all(dir);
+  }
+  // No trajectory: the error names the file.
+  CHECK_THROWS_WITH(TrajectoryReader(std::filesystem::temp_directory_path() / "findpath_none", 3),
+                    Catch::Contains("trajectory.csv: cannot be read"));
 }
