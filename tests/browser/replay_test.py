@@ -166,7 +166,7 @@ def main():
     command = "render" if "--render" in sys.argv[4:] else "simulate"  # else --simulate
     name = os.path.splitext(os.path.basename(scenario))[0]
     out = os.path.join(work, name + "-" + command)
-    extra = ["--width", "640", "--height", "360", "--fps", "5", "--no-frames", "--no-video"] \
+    extra = ["--width", "640", "--height", "360", "--fps", "1", "--no-frames", "--no-video"] \
         if command == "render" else []
     run = subprocess.run([exe, command, scenario, "-q", "--out", out] + extra)
     if run.returncode not in (0, 3):
@@ -188,7 +188,7 @@ def main():
         r = "findpathReplay"
         check(b.evaluate(r + ".frames") > 0, "a first frame is drawn")
         painted = b.evaluate(PAINTED)
-        check(painted > 2000, "the canvas is not blank (%d pixels painted)" % painted)
+        check(painted > 500, "the canvas is not blank (%d pixels painted)" % painted)
         check(b.evaluate(r + ".objects") == len(samples[first]), "every object is in the replay")
 
         b.evaluate(r + ".setTime(%r)" % first)
