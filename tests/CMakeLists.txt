@@ -148,6 +148,11 @@ add_test(NAME "configure: the Python module is built with a python3 that has Num
 set_tests_properties("configure: the Python module is built with a python3 that has NumPy, and only the user's choice is cached"
   PROPERTIES LABELS configure SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+add_test(NAME "configure: without three.js (libjs-three) the configure fails and says what to install"
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/configure/three_js ${PROJECT_SOURCE_DIR})
+set_tests_properties("configure: without three.js (libjs-three) the configure fails and says what to install"
+  PROPERTIES LABELS configure TIMEOUT 300)
+
 # The plug-in installed and used from another CMake project (the README's example), and refused
 # by a program of another build; then the same from a plug-in-only build (Eigen and Bullet alone),
 # which configures and compiles findpath's core again: labelled, so that the sanitizer pass,

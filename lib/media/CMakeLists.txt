@@ -6,12 +6,14 @@ pkg_check_modules(Png REQUIRED IMPORTED_TARGET libpng)
 find_file(FINDPATH_THREE_JS three.min.js PATHS /usr/share/javascript/three/build NO_DEFAULT_PATH)
 find_file(FINDPATH_ORBIT_CONTROLS_JS OrbitControls.js
   PATHS /usr/share/javascript/three/examples/js/controls NO_DEFAULT_PATH)
-if(NOT FINDPATH_THREE_JS OR NOT FINDPATH_ORBIT_CONTROLS_JS)
-  message(FATAL_ERROR "findpath: three.js not found (three.min.js and OrbitControls.js under "
-    "/usr/share/javascript/three): every run's page draws its 3D replay with it; Debian: "
-    "apt-get install libjs-three (.ci/install does), or -DFINDPATH_THREE_JS=... and "
-    "-DFINDPATH_ORBIT_CONTROLS_JS=... for copies of three.js r111 elsewhere")
-endif()
+foreach(_file FINDPATH_THREE_JS FINDPATH_ORBIT_CONTROLS_JS)
+  if(NOT ${_file} OR NOT EXISTS "${${_file}}")
+    message(FATAL_ERROR "findpath: three.js not found (${_file} is \"${${_file}}\"; Debian "
+      "installs three.min.js and OrbitControls.js under /usr/share/javascript/three): every "
+      "run's page draws its 3D replay with it; expected apt-get install libjs-three "
+      "(.ci/install does), or -D${_file}=... naming a copy of three.js r111's file")
+  endif()
+endforeach()
 # The page's own script (replay/replay.js), compiled in: the page writer writes it beside the
 # page. Editing it configures again.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
