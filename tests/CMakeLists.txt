@@ -75,12 +75,14 @@ if(FINDPATH_BUILD_GL_TESTS)
   set(_browser_tests
     "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click"
     "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click"
-    "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2")
+    "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2"
+    "example1|validate --controller paper|a validate page with Bullet's contacts (the printed controller) marks them while they last")
   foreach(t ${_browser_tests})
     string(REPLACE "|" ";" t "${t}")
     list(GET t 0 scenario)
     list(GET t 1 command)
     list(GET t 2 what)
+    separate_arguments(command)
     add_test(NAME "browser: ${what}"
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_test.py
         $<TARGET_FILE:findpath> assets/scenarios/${scenario}.json

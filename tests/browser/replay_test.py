@@ -1,15 +1,16 @@
 """The run's page in a real browser: headless Chromium opens DIR/index.html from file://, with the
 network cut, and its 3D replay is checked against the run's own trajectory.csv.
 
-  replay_test.py FINDPATH_EXE SCENARIO WORKDIR [--render]
+  replay_test.py FINDPATH_EXE SCENARIO WORKDIR --simulate|--validate|--render [FINDPATH ARGS...]
 
-Runs `findpath simulate SCENARIO --out WORKDIR/NAME` (or `render`, whose page has the poster's
-camera), opens the page, and fails (exit 1, naming what) unless: no console error or exception;
+Runs `findpath simulate SCENARIO --out WORKDIR/NAME...` (or validate, or render, whose page has
+the poster's camera), opens the page, and fails (exit 1, naming what) unless: no console error or exception;
 a first frame drawn, not blank; the replay at its first and last samples within the quantization
 step the page states of the trajectory's positions; the slider moves the objects; a click at an
 object's projected centre names it; no request left file:// (the network is cut as well); and
 under --render, the page's poster preset puts each object within 2 pixels of where render's
-poster projects it, and both pictures show the object's colour there."""
+poster projects it, and both pictures show the object's colour there; where Bullet reported
+contacts, each is in the replay, marked and named while it lasts, and none after."""
 
 import colorsys
 import csv
@@ -130,6 +131,22 @@ def check_poster(b, out, name, samples):
     check(all(c for _, c, _ in hues), "the replay shows each object in its colour there")
 
 
+def check_contacts(b, contacts):
+    """Bullet's contacts are marked while they last, and said."""
+    r = "findpathReplay"
+    check(len(b.evaluate(r + ".contacts")) == len(contacts),
+          "every contact of report.json is in the replay (%d)" % len(contacts))
+    c = contacts[0]
+    b.evaluate(r + ".setTime(%r)" % (0.5 * (c["t_start"] + c["t_end"])))
+    shown = b.wait_for(r + ".contactsShown", timeout=10)
+    text = b.evaluate("document.getElementById('replay-closest').textContent")
+    check(shown >= 1 and (c["a"] + "\u2013" + c["b"]) in text,
+          "during %s-%s's contact it is marked and named: %s" % (c["a"], c["b"], text[-80:]))
+    b.evaluate(r + ".setTime(%r)" % (max(x["t_end"] for x in contacts) + 1.0))
+    b.wait_for(r + ".contactsShown === 0", timeout=10)
+    check(b.evaluate(r + ".contactsShown") == 0, "after the last contact none is marked")
+
+
 def shot_pixel(shot, x, y):
     k = 3 * (int(y) * shot["width"] + int(x))
     return tuple(shot["rgb"][k:k + 3])
@@ -162,14 +179,15 @@ PAINTED = """(() => {
 
 
 def main():
-    exe, scenario, work = sys.argv[1], sys.argv[2], sys.argv[3]
-    command = "render" if "--render" in sys.argv[4:] else "simulate"  # else --simulate
+    exe, scenario, work, mode = sys.argv[1:5]
+    command, given = mode.lstrip("-"), sys.argv[5:]
     name = os.path.splitext(os.path.basename(scenario))[0]
-    out = os.path.join(work, name + "-" + command)
+    out = os.path.join(work, "-".join([name, command] + [a.lstrip("-") for a in given]))
     extra = ["--width", "640", "--height", "360", "--fps", "1", "--no-frames", "--no-video"] \
         if command == "render" else []
-    run = subprocess.run([exe, command, scenario, "-q", "--out", out] + extra)
-    if run.returncode not in (0, 3):
+    run = subprocess.run([exe, command, scenario, "-q", "--out", out] + extra + given)
+    # 1: a contact, 3: not every object arrived; the page is written all the same.
+    if run.returncode not in (0, 1, 3):
         sys.exit("findpath %s %s exited %d" % (command, scenario, run.returncode))
     page = os.path.join(out, "index.html")
     html = open(page, encoding="utf-8").read()
@@ -239,6 +257,9 @@ def main():
 
         if command == "render":
             check_poster(b, out, name, samples)
+        report = json.load(open(os.path.join(out, "report.json")))
+        if report.get("contacts"):
+            check_contacts(b, report["contacts"])
 
         errors = b.errors()
         check(not errors, "no console error or exception" + ("".join("\n  " + e for e in errors)))

@@ -188,6 +188,25 @@
     scene.add(tails);
   }
 
+  // Bullet's contacts, each a red sphere where it touched, shown while it lasted (to within the
+  // samples' spacing, so that a contact between two samples is not skipped).
+  var minRadius = M.radii.reduce(function (a, b) { return Math.min(a, b); }, Infinity);
+  var contactMarks = M.contacts.map(function (c) {
+    var m = ball(c.where, 0.5 * minRadius, new THREE.Color(0.9, 0.05, 0.05), 1);
+    m.visible = false;
+    return m;
+  });
+  var spacing = S > 1 ? (times[S - 1] - times[0]) / (S - 1) : 0;
+  function contactsNow() {
+    var now = [];
+    M.contacts.forEach(function (c, k) {
+      var on = c.tStart - spacing / 2 <= state.t && state.t <= c.tEnd + spacing / 2;
+      contactMarks[k].visible = on;
+      if (on) now.push(c.a + '\u2013' + c.b);
+    });
+    return now;
+  }
+
   // The closest pair so far, joined by a red line; the picked object, ringed.
   var closestLine = new THREE.Line(new THREE.BufferGeometry().setFromPoints(
     [new THREE.Vector3(), new THREE.Vector3()]), new THREE.LineBasicMaterial({ color: 0xd62728 }));
@@ -483,6 +502,13 @@
       ? 'closest pair so far (red line; surface to surface, over the samples shown): ' +
         M.names[pair[0]] + '\u2013' + M.names[pair[1]] + ', ' + fmt(pair[2])
       : 'closest pair so far: ' + (M.closestNote || 'none');
+    var touching = contactsNow();
+    state.contactsShown = touching.length;
+    if (M.contactCount > 0) {
+      closestInfo.textContent += '; Bullet reported ' + M.contactCount + ' contact' +
+        (M.contactCount > 1 ? 's' : '') + (M.contactCount > M.contacts.length ? ' (the first ' +
+        M.contacts.length + ' marked)' : '') + (touching.length ? ', now: ' + touching.join(', ') : '');
+    }
     showPick();
     renderer.render(scene, camera);
     state.frames += 1;
@@ -506,6 +532,9 @@
     get selected() { return state.selected >= 0 ? M.names[state.selected] : null; },
     get preset() { return state.preset; },
     get playing() { return state.playing; },
+    // Bullet's contacts marked at the time shown.
+    get contactsShown() { return state.contactsShown; },
+    contacts: M.contacts,
     // Milliseconds from the navigation's start to the first frame drawn.
     get firstFrame() { return state.firstFrameMs; },
     setTime: function (t) { pause(); setTime(t); },

@@ -25,6 +25,8 @@ constexpr double kLevels = 65535.0;  // uint16
 constexpr double kSampleBytes = 8.0 * 4.0 / 3.0;
 // The closest pair is looked for among at most this many objects (a grid's search, each sample).
 constexpr int kClosestObjects = 20000;
+// Bullet's contacts marked in the scene; the rest are counted.
+constexpr size_t kShownContacts = 10000;
 
 using Json = nlohmann::json;
 
@@ -205,6 +207,17 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
                       {"height", look.poster->height},
                       {"t", look.poster->t}};
   }
+  meta["contacts"] = Json::array();
+  for (size_t k = 0; k < std::min(look.contacts.size(), kShownContacts); ++k) {
+    const ContactEvent& c = look.contacts[k];
+    meta["contacts"].push_back({{"a", c.a},
+                                {"b", c.b},
+                                {"tStart", c.tStart},
+                                {"tEnd", c.tEnd},
+                                {"depth", c.maxDepth},
+                                {"where", vec(c.where)}});
+  }
+  meta["contactCount"] = look.contacts.size();
   ReplaySummary summary;
   summary.samples = static_cast<int>(chosen.size());
   summary.written = reader.samples();

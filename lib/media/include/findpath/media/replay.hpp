@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "findpath/core/model.hpp"
+#include "findpath/core/validation.hpp"
 
 namespace findpath {
 
@@ -39,6 +40,7 @@ struct ReplayLook {
   std::vector<std::array<float, 3>> progressColours;  // a crowd's, from start to arrived
   std::vector<ReplayCamera> cameras;                  // iso, top, side, the scenario's views
   std::optional<ReplayPoster> poster;
+  std::vector<ContactEvent> contacts;  // Bullet's, where it judged the run
 };
 
 // What the replay holds, for the page to say.
