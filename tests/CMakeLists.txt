@@ -76,7 +76,8 @@ if(FINDPATH_BUILD_GL_TESTS)
     "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click"
     "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click"
     "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2"
-    "example1|validate --controller paper|a validate page with Bullet's contacts (the printed controller) marks them while they last")
+    "example1|validate --controller paper|a validate page with Bullet's contacts (the printed controller) marks them while they last"
+    "lattice1000|simulate --sample-every 50|a crowd's page (1000 objects) draws its discs offline, as the run went, and picks by click")
   foreach(t ${_browser_tests})
     string(REPLACE "|" ";" t "${t}")
     list(GET t 0 scenario)

@@ -237,7 +237,7 @@ def main():
         # A click at the projected centre of the object farthest (on the screen) from the others.
         b.evaluate("document.getElementById('replay-canvas').scrollIntoView()")
         b.wait_for(r + ".frames > 1")
-        at = [b.evaluate(r + ".project(%d)" % i) for i in range(len(moved) // 3)]
+        at = b.evaluate("Array.from({length: %s.objects}, (_, i) => %s.project(i))" % (r, r))
         alone = max(range(len(at)), key=lambda i: min(
             [math.hypot(at[i]["x"] - q["x"], at[i]["y"] - q["y"]) for j, q in enumerate(at) if j != i]
             or [0.0]))
@@ -250,8 +250,10 @@ def main():
                           timeout=10)
         check(pick.startswith(names[alone] + " at t = "), "the pick names it: " + pick[:100])
 
-        # A click on another object's row selects that one.
+        # A click on another object's row selects that one (a crowd's table has a row for each
+        # object picked: the other is picked first, then this one again).
         other = (alone + 1) % len(names)
+        b.evaluate(r + ".select(%d); %s.select(%d)" % (other, r, alone))
         b.evaluate("document.querySelector('#replay-table tr[data-index=\"%d\"]').click()" % other)
         check(b.evaluate(r + ".selected") == names[other], "a click on a row selects its object")
 
