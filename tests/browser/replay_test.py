@@ -9,10 +9,12 @@ a first frame drawn, not blank; the replay at its first and last samples within 
 step the page states of the trajectory's positions; the slider moves the objects; a click at an
 object's projected centre names it; no request left file:// (the network is cut as well); and
 under --render, the page's poster preset puts each object within 2 pixels of where render's
-poster projects it, and both pictures show the object's colour there; where Bullet reported
+poster projects it, and both pictures show the object's colour there (nearest in chromaticity
+among the palette's: a scene where something covers an object at the poster's time, or where
+render's highlights wash a red into pink, as cube-swap's, cannot be checked so; Example 1 can);
+where Bullet reported
 contacts, each is in the replay, marked and named while it lasts, and none after."""
 
-import colorsys
 import csv
 import json
 import math
@@ -82,17 +84,19 @@ def read_png(path):
     return width, height, rows
 
 
-def nearest_colour(pixel, colours):
-    """The index of the colour (0..1 RGB) whose hue is nearest the pixel's; None for a grey one."""
-    r, g, b = (v / 255 for v in pixel)
-    if max(r, g, b) - min(r, g, b) < 0.12:
-        return None
-    hue = colorsys.rgb_to_hsv(r, g, b)[0]
+def chroma(rgb):
+    total = sum(rgb) or 1.0
+    return rgb[0] / total, rgb[1] / total
 
-    def distance(c):
-        d = abs(colorsys.rgb_to_hsv(*c)[0] - hue)
-        return min(d, 1 - d)
-    return min(range(len(colours)), key=lambda k: distance(colours[k]))
+
+def nearest_colour(pixel, colours):
+    """The index of the colour (0..1 RGB) whose chromaticity (shading aside) is nearest the
+    pixel's; None for a grey pixel (the background, an obstacle)."""
+    if max(pixel) - min(pixel) < 0.12 * 255:
+        return None
+    r, g = chroma(pixel)
+    return min(range(len(colours)),
+               key=lambda k: math.hypot(chroma(colours[k])[0] - r, chroma(colours[k])[1] - g))
 
 
 def check_poster(b, out, name, samples):
@@ -103,6 +107,7 @@ def check_poster(b, out, name, samples):
     check(poster is not None, "render's poster camera is in the data")
     if poster is None:
         return
+    b.evaluate(r + ".select(-1)")  # no pick's ring over an object
     b.evaluate(r + ".usePreset('poster')")
     t = b.evaluate(r + ".time")
     check(abs(t - poster["t"]) < 1e-9, "the poster preset shows the poster's time (%g)" % t)
@@ -113,6 +118,8 @@ def check_poster(b, out, name, samples):
     b.wait_for(r + ".preset === 'poster' && " + r + ".frames > 0")
     shot = b.evaluate(CANVAS_PIXELS)
     worst, hues = 0.0, []
+    # A grey object (Tableau's eighth) cannot be told from the background or an obstacle by its
+    # colour: its centre is checked, not its colour.
     for i, p in enumerate(run):
         # render's projection (lib/render/src/camera.cpp) by its own column-major matrix.
         clip = [sum(vp[4 * k + row] * v for k, v in enumerate(p + [1.0])) for row in range(4)]
@@ -122,13 +129,18 @@ def check_poster(b, out, name, samples):
         px, py = at["canvasX"] * scale, at["canvasY"] * scale
         worst = max(worst, math.hypot(px - rx, py - ry))
         colour = meta["colours"][i % len(meta["colours"])]
-        hues.append((nearest_colour(png[int(ry)][int(rx)], meta["colours"]) == i % len(meta["colours"]),
-                     nearest_colour(shot_pixel(shot, at["canvasX"], at["canvasY"]), meta["colours"])
-                     == i % len(meta["colours"]), colour))
+        if max(colour) - min(colour) < 0.12:
+            continue
+        k, seen = i % len(meta["colours"]), shot_pixel(shot, at["canvasX"], at["canvasY"])
+        hues.append((nearest_colour(png[int(ry)][int(rx)], meta["colours"]) == k,
+                     nearest_colour(seen, meta["colours"]) == k,
+                     (meta["names"][i], png[int(ry)][int(rx)], seen)))
     check(worst <= 2.0, "at the poster's camera each centre is within 2 pixels of render's "
           "(largest %.3f)" % worst)
-    check(all(a for a, _, _ in hues), "render's poster shows each object in its colour there")
-    check(all(c for _, c, _ in hues), "the replay shows each object in its colour there")
+    check(all(a for a, _, _ in hues), "render's poster shows each object in its colour there" +
+          "".join(" (not %s: %s)" % (n, p) for (a, _, (n, p, _)) in hues if not a))
+    check(all(c for _, c, _ in hues), "the replay shows each object in its colour there" +
+          "".join(" (not %s: %s)" % (n, q) for (_, c, (n, _, q)) in hues if not c))
 
 
 def check_contacts(b, contacts):
@@ -165,6 +177,10 @@ CANVAS_PIXELS = """(() => {
   for (let i = 0; i < p.length; i += 4) rgb.push(p[i], p[i + 1], p[i + 2]);
   return {width: d.width, height: d.height, rgb: rgb};
 })()"""
+
+# A click on the replay's camera button of this name.
+BUTTON = ("Array.from(document.querySelectorAll('#replay-cameras button'))"
+          ".find(b => b.textContent === '%s').click()")
 
 # The number of pixels of the replay's canvas that are not its white background.
 PAINTED = """(() => {
@@ -208,6 +224,7 @@ def main():
         painted = b.evaluate(PAINTED)
         check(painted > 500, "the canvas is not blank (%d pixels painted)" % painted)
         check(b.evaluate(r + ".objects") == len(samples[first]), "every object is in the replay")
+        opened = b.evaluate("[%s.preset, %s.time]" % (r, r))
 
         b.evaluate(r + ".setTime(%r)" % first)
         start = b.evaluate(r + ".positions()")
@@ -262,6 +279,15 @@ def main():
         report = json.load(open(os.path.join(out, "report.json")))
         if report.get("contacts"):
             check_contacts(b, report["contacts"])
+
+        # Each camera button sets its preset; reset goes back to how the page opened.
+        for name in b.evaluate(r + ".cameras"):
+            b.evaluate(BUTTON % name)
+            check(b.evaluate(r + ".preset") == name, "the %s button sets its camera" % name)
+        b.evaluate(r + ".setTime(%r)" % last)
+        b.evaluate(BUTTON % "reset")
+        check(b.evaluate("[%s.preset, %s.time]" % (r, r)) == opened,
+              "reset goes back to the camera and time the page opened with (%s at %g)" % tuple(opened))
 
         errors = b.errors()
         check(not errors, "no console error or exception" + ("".join("\n  " + e for e in errors)))

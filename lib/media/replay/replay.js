@@ -395,13 +395,19 @@
     state.preset = name;
     state.dirty = true;
   }
+  // Back to how the page opened: the poster's camera and time where render drew one, else the
+  // first preset at the start.
+  function reset() {
+    pause();
+    usePreset(M.poster ? 'poster' : Object.keys(presets)[0]);
+    setTime(M.poster ? M.poster.t : t0);
+  }
   var cameraBar = bar.querySelector('#replay-cameras');
   Object.keys(presets).concat(['reset']).forEach(function (name) {
     var b = document.createElement('button');
     b.textContent = name;
     b.addEventListener('click', function () {
-      if (name === 'reset') { pause(); setTime(t0); usePreset(Object.keys(presets)[0]); }
-      else usePreset(name);
+      if (name === 'reset') reset(); else usePreset(name);
     });
     cameraBar.appendChild(b);
     cameraBar.appendChild(document.createTextNode(' '));
@@ -464,8 +470,9 @@
   canvas.addEventListener('pointerup', function (e) {
     if (!down || Math.abs(e.clientX - down[0]) + Math.abs(e.clientY - down[1]) > 4) return;
     var rect = canvas.getBoundingClientRect();
-    var ndc = new THREE.Vector2((e.clientX - rect.left) / rect.width * 2 - 1,
-                                1 - (e.clientY - rect.top) / rect.height * 2);
+    var ndc = new THREE.Vector2(
+      (e.clientX - rect.left - canvas.clientLeft) / canvas.clientWidth * 2 - 1,
+      1 - (e.clientY - rect.top - canvas.clientTop) / canvas.clientHeight * 2);
     if (!few) placeSpheres();
     objects.updateMatrixWorld();
     raycaster.setFromCamera(ndc, camera);
@@ -515,8 +522,7 @@
     if (state.firstFrameMs === null) state.firstFrameMs = performance.now();
     state.dirty = state.playing;
   }
-  usePreset(M.poster ? 'poster' : Object.keys(presets)[0]);
-  setTime(M.poster ? M.poster.t : t0);
+  reset();
   requestAnimationFrame(draw);
 
   // For the tests and the benchmark.
@@ -541,6 +547,7 @@
     play: function (loop) { state.loop = !!loop; play(); },
     pause: pause,
     usePreset: usePreset,
+    reset: reset,
     select: select,
     describe: function (i) { return describe(i); },
     // Positions shown now (x, y, z of each object), and those of sample k as the page holds it.
@@ -554,9 +561,11 @@
     project: function (i) {
       placed();
       var v = new THREE.Vector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]).project(camera);
+      // Inside the canvas's border: its drawing is clientWidth x clientHeight pixels.
       var rect = canvas.getBoundingClientRect();
-      return { x: rect.left + (v.x + 1) / 2 * rect.width, y: rect.top + (1 - v.y) / 2 * rect.height,
-               canvasX: (v.x + 1) / 2 * rect.width, canvasY: (1 - v.y) / 2 * rect.height };
+      var cx = (v.x + 1) / 2 * canvas.clientWidth, cy = (1 - v.y) / 2 * canvas.clientHeight;
+      return { x: rect.left + canvas.clientLeft + cx, y: rect.top + canvas.clientTop + cy,
+               canvasX: cx, canvasY: cy };
     },
     startedAt: started
   };
