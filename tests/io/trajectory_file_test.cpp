@@ -15,11 +15,37 @@
 
 using namespace findpath;
 
+namespace {
+
+// `samples` samples written to DIR as a run would stream them: sample s at t = dt * s, field f
+// of object i (x, y, z, then v, then u) value(s, i, f).
+template <class Value>
+void writeSamples(const std::filesystem::path& dir, TrajectoryFormat format, const Model& m,
+                  int samples, double dt, Value value) {
+  Data d(m, nullptr);
+  const int n = m.objectCount();
+  TrajectoryFile file(dir, format, m, 1);
+  d.x.resize(n, 3), d.v.resize(n, 3), d.u.resize(n, 3);
+  for (int s = 0; s < samples; ++s) {
+    d.t = dt * s;
+    for (int i = 0; i < n; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        d.x(i, a) = value(s, i, a);
+        d.v(i, a) = value(s, i, 3 + a);
+        d.u(i, a) = value(s, i, 6 + a);
+      }
+    }
+    file.observe(d);
+  }
+  file.finish();
+}
+
+}  // namespace
+
 TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory]") {
   // 3,000 objects: 216,000 bytes a sample, 400 samples: 86 MB of .npy, windows of 32 MB.
   const SwarmSpec spec{.count = 3000};
   const Model m(randomSwarm(spec));
-  Data d(m, nullptr);
   const int n = m.objectCount(), samples = 400;
   const auto dir = std::filesystem::temp_directory_path() /
                    ("findpath_trajectory_windows_" + std::to_string(::getpid()));
@@ -27,22 +53,7 @@ TEST_CASE("A .npy trajectory of many windows reads back whole", "[io][trajectory
   std::filesystem::create_directories(dir);
   // Sample s, object i, field f: a value that names all three.
   auto value = [&](int s, int i, int f) { return s * 1e6 + i * 10.0 + f + 0.25; };
-  {
-    TrajectoryFile file(dir, TrajectoryFormat::Npy, m, 1);
-    d.x.resize(n, 3), d.v.resize(n, 3), d.u.resize(n, 3);
-    for (int s = 0; s < samples; ++s) {
-      d.t = 0.5 * s;
-      for (int i = 0; i < n; ++i) {
-        for (int a = 0; a < 3; ++a) {
-          d.x(i, a) = value(s, i, a);
-          d.v(i, a) = value(s, i, 3 + a);
-          d.u(i, a) = value(s, i, 6 + a);
-        }
-      }
-      file.observe(d);
-    }
-    file.finish();
-  }
+  writeSamples(dir, TrajectoryFormat::Npy, m, samples, 0.5, value);
   const auto path = dir / "trajectory.npy";
   REQUIRE(std::filesystem::file_size(path) == 128 + 9ull * sizeof(double) * n * samples);
   std::ifstream in(path, std::ios::binary);
@@ -70,7 +81,6 @@ TEST_CASE("TrajectoryReader reads back what TrajectoryFile wrote, in CSV and in 
           "[io][trajectory]") {
   const SwarmSpec spec{.count = 7};
   const Model m(randomSwarm(spec));
-  RunData d(m, nullptr);
   const int n = m.objectCount(), samples = 5;
   auto value = [&](int s, int i, int f) { return s * 100.0 + i + f / 16.0 + 1.0 / 3.0; };
   for (TrajectoryFormat format : {TrajectoryFormat::Csv, TrajectoryFormat::Npy}) {
@@ -79,22 +89,7 @@ TEST_CASE("TrajectoryReader reads back what TrajectoryFile wrote, in CSV and in 
                       std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    {
-      TrajectoryFile file(dir, format, m, 1);
-      d.x.resize(n, 3), d.v.resize(n, 3), d.u.resize(n, 3);
-      for (int s = 0; s < samples; ++s) {
-        d.t = 0.25 * s;
-        for (int i = 0; i < n; ++i) {
-          for (int a = 0; a < 3; ++a) {
-            d.x(i, a) = value(s, i, a);
-            d.v(i, a) = value(s, i, 3 + a);
-            d.u(i, a) = value(s, i, 6 + a);
-          }
-        }
-        file.observe(d);
-      }
-      file.finish();
-    }
+    writeSamples(dir, format, m, samples, 0.25, value);
     TrajectoryReader reader(dir, n);
     REQUIRE(reader.samples() == samples);
     Points x, v;
