@@ -370,6 +370,7 @@ std::optional<ReplaySummary> writePageReplay(const std::filesystem::path& dir, c
     look.cameras = media.cameras.empty() ? framedCameras(dir, m, run, media.views) : media.cameras;
     look.poster = media.replayPoster;
     if (run.validation) look.contacts = run.validation->contacts;
+    for (const ObjectResult& o : run.report.objects) look.timeToTarget.push_back(o.timeToTarget);
     return writeReplay(dir, m, look);
   } catch (const std::exception& e) {
     notes.push_back(std::string("The 3D replay was skipped: ") + e.what());

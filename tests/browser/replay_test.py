@@ -213,6 +213,7 @@ def main():
         sys.exit(1)
     quantum = float(stated.group(1))
     samples = trajectory(os.path.join(out, "trajectory.csv"))
+    report = json.load(open(os.path.join(out, "report.json")))
     first, last = min(samples), max(samples)
 
     with Browser() as b:
@@ -266,6 +267,9 @@ def main():
                           "'replay-pick').textContent)" % json.dumps(names[alone] + " at t = "),
                           timeout=10)
         check(pick.startswith(names[alone] + " at t = "), "the pick names it: " + pick[:100])
+        home = report["objects"][alone]["time_to_target"]
+        said = "never arrived for good" if home is None else "for good from t = %.2f s" % home
+        check(said in pick, "the pick says when it arrived, as report.json does: " + said)
 
         # A click on another object's row selects that one (a crowd's table has a row for each
         # object picked: the other is picked first, then this one again).
@@ -276,7 +280,6 @@ def main():
 
         if command == "render":
             check_poster(b, out, name, samples)
-        report = json.load(open(os.path.join(out, "report.json")))
         if report.get("contacts"):
             check_contacts(b, report["contacts"])
 

@@ -331,7 +331,8 @@
   var table = document.createElement('table');
   table.id = 'replay-table';
   table.innerHTML = '<tr><th>object</th><th>position</th><th>speed</th>' +
-                    '<th>distance to target</th><th>nearest neighbour (surface to surface)</th></tr>';
+                    '<th>distance to target</th><th>nearest neighbour (surface to surface)</th>' +
+                    '<th>time to target</th></tr>';
   root.appendChild(table);
 
   var playButton = bar.querySelector('#replay-play'), slider = bar.querySelector('#replay-time');
@@ -428,8 +429,10 @@
   function describe(i) {
     var dx = x[3 * i] - M.targets[3 * i], dy = x[3 * i + 1] - M.targets[3 * i + 1],
         dz = x[3 * i + 2] - M.targets[3 * i + 2], nb = nearest(i);
+    var home = M.timeToTarget[i];
     return { index: i, name: M.names[i], position: [x[3 * i], x[3 * i + 1], x[3 * i + 2]],
              speed: speed[i], distanceToTarget: Math.sqrt(dx * dx + dy * dy + dz * dz),
+             timeToTarget: home === undefined ? null : home,
              nearest: nb.index >= 0 ? M.names[nb.index] : null, nearestDistance: nb.distance };
   }
   var rows = new Map();
@@ -440,6 +443,7 @@
       tr.cells[2].textContent = fmt(d.speed);
       tr.cells[3].textContent = fmt(d.distanceToTarget);
       tr.cells[4].textContent = d.nearest === null ? 'none' : d.nearest + ', ' + fmt(d.nearestDistance);
+      tr.cells[5].textContent = d.timeToTarget === null ? 'never' : fmt(d.timeToTarget, 2) + ' s';
       tr.className = i === state.selected ? 'replay-selected' : '';
     });
     if (state.selected < 0) return;
@@ -447,7 +451,9 @@
     info.textContent = d.name + ' at t = ' + fmt(state.t, 2) + ' s: position (' +
       d.position.map(function (v) { return fmt(v, 3); }).join(', ') + '), speed ' + fmt(d.speed) +
       ', distance to target ' + fmt(d.distanceToTarget) + ', nearest ' +
-      (d.nearest === null ? 'none' : d.nearest + ' (' + fmt(d.nearestDistance) + ' apart)');
+      (d.nearest === null ? 'none' : d.nearest + ' (' + fmt(d.nearestDistance) + ' apart)') +
+      (d.timeToTarget === null ? '; never arrived for good'
+                               : '; in its target for good from t = ' + fmt(d.timeToTarget, 2) + ' s');
   }
   function select(i) {
     state.selected = i;
@@ -456,7 +462,7 @@
       var tr = table.insertRow(-1);
       tr.dataset.index = i;
       tr.insertCell(-1).textContent = M.names[i];
-      for (var c = 0; c < 4; ++c) tr.insertCell(-1);
+      for (var c = 0; c < 5; ++c) tr.insertCell(-1);
       tr.addEventListener('click', function () { select(+tr.dataset.index); });
       rows.set(i, tr);
     }

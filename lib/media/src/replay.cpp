@@ -218,6 +218,9 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
                                 {"where", vec(c.where)}});
   }
   meta["contactCount"] = look.contacts.size();
+  meta["timeToTarget"] = Json::array();
+  for (const std::optional<double>& t : look.timeToTarget)
+    meta["timeToTarget"].push_back(t ? Json(*t) : Json());
   ReplaySummary summary;
   summary.samples = static_cast<int>(chosen.size());
   summary.written = reader.samples();

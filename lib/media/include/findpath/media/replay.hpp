@@ -41,6 +41,8 @@ struct ReplayLook {
   std::vector<ReplayCamera> cameras;                  // iso, top, side, the scenario's views
   std::optional<ReplayPoster> poster;
   std::vector<ContactEvent> contacts;  // Bullet's, where it judged the run
+  // By object: when it arrived for good (report.json's time_to_target), or none.
+  std::vector<std::optional<double>> timeToTarget;
 };
 
 // What the replay holds, for the page to say.
