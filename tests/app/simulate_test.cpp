@@ -433,3 +433,22 @@ TEST_CASE("simulate: limits that held up to a failure do not read as held by the
   CHECK(report["failure_objects"] == nlohmann::json::array({"A3"}));
   CHECK_THAT(report["failure"].get<std::string>(), Catch::StartsWith("at t = 0.15 s the speed"));
 }
+
+TEST_CASE(
+    "simulate writes the page's 3D replay from its trajectory, and says why where it wrote none",
+    "[cli][page]") {
+  const auto dir = freshDir("findpath_cli_replay");
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --out " + (dir / "csv").string()).code ==
+          0);
+  for (const char* f : {"three.min.js", "OrbitControls.js", "replay.js", "data.js"})
+    CHECK(std::filesystem::file_size(dir / "csv" / "replay" / f) > 0);
+  CHECK_THAT(readText(dir / "csv" / "index.html"),
+             Catch::Contains("4001 samples; positions quantized to steps of"));
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --trajectory none --out " +
+              (dir / "none").string())
+              .code == 0);
+  CHECK_FALSE(std::filesystem::exists(dir / "none" / "replay"));
+  CHECK_THAT(readText(dir / "none" / "index.html"),
+             Catch::Contains("No 3D replay: the run wrote no trajectory (--trajectory none)."));
+  std::filesystem::remove_all(dir);
+}
