@@ -70,19 +70,25 @@ if(FINDPATH_BUILD_GL_TESTS)
 endif()
 # The run's page in headless Chromium: its 3D replay checked against the run's trajectory, driven
 # over --remote-debugging-pipe by Debian's python3 (its standard library alone, whichever python3
-# comes first in PATH).
+# comes first in PATH). Under the sanitizers the warehouse's run took 3 minutes and the lattice's
+# most of one, and they run no code of findpath that Example 1's pages do not: there they are
+# left to the plain build (the last field: "plain").
 if(FINDPATH_BUILD_GL_TESTS)
   set(_browser_tests
-    "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click"
-    "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click"
-    "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2"
-    "example1|validate --controller paper|a validate page with Bullet's contacts (the printed controller) marks them while they last"
-    "lattice1000|simulate --sample-every 50|a crowd's page (1000 objects) draws its discs offline, as the run went, and picks by click")
+    "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click|"
+    "warehouse|simulate|the warehouse's page (mesh shelves) draws its replay offline, as the run went, and picks by click|plain"
+    "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2|"
+    "example1|validate --controller paper|a validate page with Bullet's contacts (the printed controller) marks them while they last|"
+    "lattice1000|simulate --sample-every 50|a crowd's page (1000 objects) draws its discs offline, as the run went, and picks by click|plain")
   foreach(t ${_browser_tests})
     string(REPLACE "|" ";" t "${t}")
     list(GET t 0 scenario)
     list(GET t 1 command)
     list(GET t 2 what)
+    list(GET t 3 where)
+    if(FINDPATH_SANITIZE AND where STREQUAL "plain")
+      continue()
+    endif()
     separate_arguments(command)
     add_test(NAME "browser: ${what}"
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_test.py
