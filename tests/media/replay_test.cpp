@@ -10,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "findpath/core/run_data.hpp"
+#include "findpath/core/data.hpp"
 #include "findpath/core/synthetic.hpp"
 #include "findpath/io/trajectory_file.hpp"
 #include "findpath/media/replay.hpp"
@@ -42,7 +42,7 @@ TEST_CASE("The replay's data holds each sample's positions within half its state
           "[media][replay]") {
   const SwarmSpec spec{.count = 6};
   const Model m(randomSwarm(spec));
-  RunData d(m, nullptr);
+  Data d(m, nullptr);
   const int n = m.objectCount(), samples = 9;
   const auto dir = std::filesystem::temp_directory_path() /
                    ("findpath_replay_test_" + std::to_string(::getpid()));
