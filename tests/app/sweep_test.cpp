@@ -366,7 +366,7 @@ TEST_CASE("merge refuses a shard whose rows were cut or lost, naming the shard a
   Result r = merge("m1");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("shard-1-of-3: sweep.csv's line 4 is not a row findpath "
-                                    "writes (expected 21 cells, got 11)"));
+                                    "writes (expected 23 cells, got 11)"));
   writeText(one, whole.substr(0, whole.size() - 2));
   r = merge("m2");
   CHECK(r.code == 2);
