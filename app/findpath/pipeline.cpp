@@ -256,6 +256,16 @@ std::vector<std::filesystem::path> runFiles() {
 
 void checkRunFolder(const std::filesystem::path& dir, bool plots) {
   std::error_code ec;
+  // A study's folder is the study's: a run's report.json would replace the one that says which
+  // sweep or tune its rows belong to.
+  for (const char* table : {"sweep.csv", "tune.csv"}) {
+    if (std::filesystem::exists(dir / table, ec)) {
+      throw OutputError(dir.string() + ": holds a " +
+                        std::string(table == std::string("sweep.csv") ? "sweep" : "tune") +
+                        "'s files (" + table +
+                        ", report.json); a run would overwrite its report: expected another --out");
+    }
+  }
   if (plots && std::filesystem::exists(dir / "plots", ec) &&
       !std::filesystem::is_directory(dir / "plots", ec)) {
     throw OutputError((dir / "plots").string() +

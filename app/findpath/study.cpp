@@ -718,12 +718,22 @@ StudyFolder::StudyFolder(std::filesystem::path dir, const StudyGrid& grid, Study
 std::map<long long, std::string> StudyFolder::resume(bool restart) const {
   std::map<long long, std::string> rows;
   const std::filesystem::path csv = dir_ / "sweep.csv";
-  if (!std::filesystem::exists(csv)) return rows;
-  const std::optional<SweepSummary> before = readSweepReport(dir_ / "report.json");
   auto refuse = [&](const std::string& why) {
     return OutputError(dir_.string() + ": holds " + why +
                        "; run with --restart to start afresh, or choose another --out");
   };
+  // Another command's report where the sweep's goes (simulate into the sweep's folder, say):
+  // --restart replaces it, as it says; else the folder is not silently taken over.
+  std::optional<SweepSummary> before;
+  try {
+    before = readSweepReport(dir_ / "report.json");
+  } catch (const OutputError&) {
+    if (!restart) throw refuse("a report.json that is not a sweep's (another command's run?)");
+    // Restarted there: the run's files go with its report, none left beside the sweep's.
+    prepareRunFolder(dir_, true);
+    return rows;
+  }
+  if (!std::filesystem::exists(csv)) return rows;
   if (!before) {
     if (restart) return rows;
     throw refuse("a sweep.csv without the report.json that says which sweep it belongs to");

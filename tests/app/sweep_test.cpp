@@ -450,3 +450,34 @@ TEST_CASE("sweep --shard slurm reads the array task's variables, and resumes a c
   CHECK_THAT(resumed.out, Catch::Contains("(1 kept from before)"));
   CHECK(readText(shard / "sweep.csv") == csv);
 }
+
+TEST_CASE("sweep and a run never take over each other's folder silently, and --restart restarts",
+          "[cli][sweep][folders]") {
+  // Issue 38: simulate overwrote a sweep's report.json without a word, and then sweep --restart
+  // exited 2 with nlohmann's "[json.exception.out_of_range.403] key 'fingerprint' not found".
+  const auto dir = freshDir("findpath_cli_sweep_folder");
+  const std::string sweep =
+      "sweep assets/scenarios/example1.json --vary alpha=3,6 -q --no-plots --out ";
+  REQUIRE(run(sweep + (dir / "s").string()).code == 0);
+  const std::string before = readText(dir / "s" / "report.json");
+  const Result into = run("simulate assets/scenarios/example1.json -q --no-plots --out " +
+                          (dir / "s").string());
+  CHECK(into.code == 2);
+  CHECK_THAT(into.err, Catch::Contains("holds a sweep's files (sweep.csv, report.json)"));
+  CHECK(readText(dir / "s" / "report.json") == before);  // nothing written
+  // A run's folder: sweep refuses it without --restart, naming what is there, and replaces the
+  // run's files with --restart.
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --out " + (dir / "r").string()).code ==
+          0);
+  const Result taken = run(sweep + (dir / "r").string());
+  CHECK(taken.code == 2);
+  CHECK_THAT(taken.err, Catch::Contains("holds a report.json that is not a sweep's"));
+  CHECK_THAT(taken.err, !Catch::Contains("json.exception"));
+  const Result restarted = run(sweep + (dir / "r").string() + " --restart");
+  INFO(restarted.err);
+  CHECK(restarted.code == 0);
+  CHECK(csvRows(dir / "r" / "sweep.csv").size() == 3);
+  CHECK_FALSE(std::filesystem::exists(dir / "r" / "trajectory.csv"));
+  CHECK_FALSE(std::filesystem::exists(dir / "r" / "replay"));
+  CHECK(nlohmann::json::parse(readText(dir / "r" / "report.json")).contains("fingerprint"));
+}

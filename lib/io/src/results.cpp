@@ -269,7 +269,9 @@ std::optional<SweepSummary> readSweepReport(const std::filesystem::path& file) {
     if (doc.contains("shard")) s.shard = doc.at("shard").get<std::string>();
     return s;
   } catch (const json::exception& e) {
-    throw OutputError(file.string() + ": is not the report of a findpath sweep (" + e.what() + ")");
+    // The library's own text names its exception's number, not what the reader needs.
+    (void)e;
+    throw OutputError(file.string() + ": is not the report of a findpath sweep");
   }
 }
 
