@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "findpath/core/format.hpp"
 #include "findpath/core/integrator.hpp"
@@ -289,7 +290,30 @@ void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
   const bool plotsHere = !std::filesystem::is_symlink(dir / "plots", ec);
   const bool runFolder = std::filesystem::is_regular_file(dir / "report.json", ec) &&
                          writtenByFindpath(dir / "report.json", false);
-  for (const std::filesystem::path& p : runFiles()) {
+  std::vector<std::filesystem::path> files = runFiles();
+  if (runFolder) {
+    // What an earlier render there drew: its poster and video (named after the scenario its
+    // report names) and its frames; they would otherwise sit beside this run's files.
+    try {
+      std::ifstream in(dir / "report.json", std::ios::binary);
+      const nlohmann::json doc = nlohmann::json::parse(in);
+      const std::string name = doc.at("scenario").get<std::string>();
+      if (!name.empty() && name.find('/') == std::string::npos && name != "." && name != "..") {
+        files.emplace_back(name + ".png");
+        files.emplace_back(name + ".mp4");
+      }
+    } catch (const nlohmann::json::exception&) {
+    }
+    if (std::filesystem::is_directory(dir / "frames", ec) &&
+        !std::filesystem::is_symlink(dir / "frames", ec)) {
+      for (const auto& e : std::filesystem::directory_iterator(dir / "frames", ec)) {
+        const std::string f = e.path().filename().string();
+        if (f.rfind("frame_", 0) == 0 && e.path().extension() == ".png")
+          files.push_back(std::filesystem::path("frames") / f);
+      }
+    }
+  }
+  for (const std::filesystem::path& p : files) {
     if (!std::filesystem::exists(dir / p, ec)) continue;  // none (or plots/ is a file)
     if (*p.begin() == "plots" && !plotsHere) continue;
     if (!std::filesystem::is_symlink(dir / p, ec) && !writtenByFindpath(dir / p, runFolder))
@@ -301,9 +325,10 @@ void prepareRunFolder(const std::filesystem::path& dir, bool plots) {
   }
   if (plotsHere && std::filesystem::is_directory(dir / "plots", ec))
     std::filesystem::remove(dir / "plots", ec);  // only where it is empty now
-  if (std::filesystem::is_directory(dir / "replay", ec) &&
-      !std::filesystem::is_symlink(dir / "replay", ec))
-    std::filesystem::remove(dir / "replay", ec);  // likewise
+  for (const char* sub : {"replay", "frames"}) {
+    if (std::filesystem::is_directory(dir / sub, ec) && !std::filesystem::is_symlink(dir / sub, ec))
+      std::filesystem::remove(dir / sub, ec);  // likewise
+  }
 }
 
 RunResult runRecorded(const Model& model, const EngineOptions& options, ThreadPool* pool,

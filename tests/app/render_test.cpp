@@ -175,3 +175,29 @@ TEST_CASE("render --no-frames --no-video draws the poster alone", "[cli][render]
   CHECK_FALSE(std::filesystem::exists(dir / "frames"));
   CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4"));
 }
+
+TEST_CASE("A reused folder keeps nothing of an earlier render: no video, frames or poster",
+          "[cli][render][folders]") {
+  // Issue 38: after a render at 160x96, a render --no-video --no-frames at 320x180 into the same
+  // folder left the old .mp4 and frames beside the new poster, and a later validate left them
+  // all.
+  const auto dir = freshDir("findpath_cli_render_reused");
+  const std::string e1 = "assets/scenarios/example1.json";
+  REQUIRE(run("render " + e1 + " --width 160 --height 96 --fps 2 -q --out " + dir.string()).code ==
+          0);
+  REQUIRE(std::filesystem::exists(dir / "example1.mp4"));
+  REQUIRE(std::filesystem::exists(dir / "frames" / "frame_00000.png"));
+  REQUIRE(run("render " + e1 + " --width 320 --height 180 --no-video --no-frames -q --out " +
+              dir.string())
+              .code == 0);
+  CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4"));
+  CHECK_FALSE(std::filesystem::exists(dir / "frames"));
+  REQUIRE(std::filesystem::exists(dir / "example1.png"));
+  REQUIRE(run("validate " + e1 + " -q --out " + dir.string()).code == 0);
+  CHECK_FALSE(std::filesystem::exists(dir / "example1.png"));
+  CHECK(std::filesystem::exists(dir / "report.json"));
+  // A file findpath did not write stays.
+  writeText(dir / "notes.png", "mine");
+  REQUIRE(run("validate " + e1 + " -q --out " + dir.string()).code == 0);
+  CHECK(readText(dir / "notes.png") == "mine");
+}
