@@ -1,5 +1,7 @@
 #include "pipeline.hpp"
 
+#include "verdict.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -461,6 +463,17 @@ bool writeRunPage(const std::filesystem::path& dir, const Model& m, const RunRes
   page.facts.push_back(
       {"arrived", std::to_string(arrived) + " of " + std::to_string(rep.objects.size()) +
                       (stalled ? ", " + std::to_string(stalled) + " stalled" : "")});
+  // What the run asked of the vehicles, and the limits, as the console says them: top speed,
+  // largest |u|, paths, makespan and flowtime; whether the limits held.
+  const std::string vehicles =
+      vehicleLine(m, rep, run.failure.empty() ? std::nullopt : std::optional(run.end));
+  const size_t cut = vehicles.find("\n  limits: ");
+  page.facts.push_back({"vehicles", vehicles.substr(std::string("vehicles: ").size(),
+                                                    cut == std::string::npos
+                                                        ? std::string::npos
+                                                        : cut - std::string("vehicles: ").size())});
+  if (cut != std::string::npos)
+    page.facts.push_back({"limits", vehicles.substr(cut + std::string("\n  limits: ").size())});
   page.header = {
       "object",      "arrived",     "time to target (s)",          "final distance to target",
       "path length", "largest |u|", "closest (surface to surface)"};

@@ -200,6 +200,10 @@ Verdict renderRun(const RenderArgs& a, const Scenario* given, const std::atomic<
                 << formatNumber(total, 3) << " s\n";
     }
     std::cout << "  " << verdict.line << "\n";
+    std::cout << "  "
+              << vehicleLine(model, run.report,
+                             run.failure.empty() ? std::nullopt : std::optional(run.end))
+              << "\n";
     std::cout << "wrote " << poster.string();
     if (!a.noVideo) std::cout << ", " << po.video.string();
     if (!a.noFrames) std::cout << ", " << frames.string() << "/frame_*.png";

@@ -171,6 +171,8 @@ TEST_CASE("render --no-frames --no-video draws the poster alone", "[cli][render]
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("example1: the poster alone at 160x96 (no frames, no video)"));
   CHECK_THAT(r.out, !Catch::Contains(" frames at "));
+  // What the run asked of the vehicles, as simulate says it (issue 38: render said nothing).
+  CHECK_THAT(r.out, Catch::Contains("\n  vehicles: top speed "));
   CHECK(std::filesystem::is_regular_file(dir / "example1.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "frames"));
   CHECK_FALSE(std::filesystem::exists(dir / "example1.mp4"));

@@ -452,3 +452,25 @@ TEST_CASE(
              Catch::Contains("No 3D replay: the run wrote no trajectory (--trajectory none)."));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("simulate: the page says what the run asked of the vehicles, and whether limits held",
+          "[cli][page][limits]") {
+  // Issue 38: the page, the poster and render's console showed no limits, makespan or flowtime.
+  const auto dir = madeDir("findpath_cli_page_vehicles");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["max_speed"] = 40.0;
+  writeText(dir / "limited.json", sc.dump());
+  const Result r = run("simulate " + (dir / "limited.json").string() + " -q --out " +
+                       (dir / "out").string());
+  REQUIRE(r.code == 0);
+  const std::string page = readText(dir / "out" / "index.html");
+  CHECK_THAT(page, Catch::Contains("<dt>vehicles</dt><dd>top speed "));
+  CHECK_THAT(page, Catch::Contains("; makespan 20.24 s, flowtime "));
+  CHECK_THAT(page, Catch::Contains("<dt>limits</dt><dd>max_speed 40: held</dd>"));
+  // Without limits the page has no limits line, and still the vehicles'.
+  REQUIRE(run("simulate assets/scenarios/example1.json -q --out " + (dir / "free").string()).code ==
+          0);
+  const std::string free = readText(dir / "free" / "index.html");
+  CHECK_THAT(free, Catch::Contains("<dt>vehicles</dt>"));
+  CHECK_THAT(free, !Catch::Contains("<dt>limits</dt>"));
+}
