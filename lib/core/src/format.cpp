@@ -55,10 +55,7 @@ double onStepGrid(double t, double step) {
   return v;
 }
 
-namespace {
-
-// The code point starting at text[at] and its length in bytes (a malformed byte: itself, 1).
-std::pair<char32_t, size_t> codePoint(const std::string& text, size_t at) {
+std::pair<char32_t, size_t> utf8CodePoint(const std::string& text, size_t at) {
   const auto b = static_cast<unsigned char>(text[at]);
   const size_t n = b < 0x80           ? 1
                    : (b >> 5) == 0x6  ? 2
@@ -74,6 +71,8 @@ std::pair<char32_t, size_t> codePoint(const std::string& text, size_t at) {
   }
   return {c, n};
 }
+
+namespace {
 
 // Unicode's East Asian Wide and Fullwidth blocks and the emoji, coarsely; zero-width marks.
 int columnsOf(char32_t c) {
@@ -91,6 +90,8 @@ int columnsOf(char32_t c) {
                     (c >= 0x20000 && c <= 0x3fffd);
   return wide ? 2 : 1;
 }
+
+}  // namespace
 
 void appendUtf8(std::string& out, char32_t c) {
   if (c < 0x80) {
@@ -110,6 +111,8 @@ void appendUtf8(std::string& out, char32_t c) {
   }
 }
 
+namespace {
+
 // c decomposed into `out`, recursively (U+1EA5 is U+00E2 and an acute, U+00E2 is a and a
 // circumflex).
 void decompose(char32_t c, std::string& out) {
@@ -127,7 +130,7 @@ void decompose(char32_t c, std::string& out) {
 std::string decomposedLetters(const std::string& utf8) {
   std::string out;
   for (size_t at = 0; at < utf8.size();) {
-    const auto [c, n] = codePoint(utf8, at);
+    const auto [c, n] = utf8CodePoint(utf8, at);
     if (n == 1) {
       out += utf8[at];  // ASCII, or a malformed byte as it is
     } else {
@@ -141,7 +144,7 @@ std::string decomposedLetters(const std::string& utf8) {
 int textColumns(const std::string& utf8) {
   int columns = 0;
   for (size_t at = 0; at < utf8.size();) {
-    const auto [c, n] = codePoint(utf8, at);
+    const auto [c, n] = utf8CodePoint(utf8, at);
     columns += columnsOf(c);
     at += n;
   }
@@ -154,7 +157,7 @@ std::string shortenText(const std::string& utf8, int columns) {
   // The letters with their columns, so that the cut falls between letters.
   std::vector<std::pair<std::string, int>> letters;
   for (size_t at = 0; at < utf8.size();) {
-    const auto [c, n] = codePoint(utf8, at);
+    const auto [c, n] = utf8CodePoint(utf8, at);
     letters.push_back({utf8.substr(at, n), columnsOf(c)});
     at += n;
   }

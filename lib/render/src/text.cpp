@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "findpath/core/format.hpp"
 #include "findpath/render/renderer.hpp"
 
 namespace findpath {
@@ -10,47 +11,16 @@ namespace findpath {
 std::u32string decodeUtf8(const std::string& s) {
   std::u32string out;
   for (size_t k = 0; k < s.size();) {
-    const auto b = static_cast<unsigned char>(s[k]);
-    const int extra = b < 0x80           ? 0
-                      : (b >> 5) == 0x6  ? 1
-                      : (b >> 4) == 0xE  ? 2
-                      : (b >> 3) == 0x1E ? 3
-                                         : -1;
-    if (extra < 0 || (extra > 0 && k + extra >= s.size())) {
-      out += U'\uFFFD';
-      ++k;
-      continue;
-    }
-    char32_t c = extra == 0 ? b : b & (0x3F >> extra);
-    bool ok = true;
-    for (int j = 1; j <= extra; ++j) {
-      const auto n = static_cast<unsigned char>(s[k + j]);
-      ok = ok && (n >> 6) == 0x2;
-      c = (c << 6) | (n & 0x3F);
-    }
-    out += ok ? c : U'\uFFFD';
-    k += ok ? extra + 1 : 1;
+    const auto [c, n] = utf8CodePoint(s, k);
+    out += n == 1 && c >= 0x80 ? U'\uFFFD' : c;  // a byte that starts no valid sequence
+    k += n;
   }
   return out;
 }
 
 std::string encodeUtf8(char32_t c) {
   std::string out;
-  if (c < 0x80) {
-    out += static_cast<char>(c);
-  } else if (c < 0x800) {
-    out += static_cast<char>(0xC0 | (c >> 6));
-    out += static_cast<char>(0x80 | (c & 0x3F));
-  } else if (c < 0x10000) {
-    out += static_cast<char>(0xE0 | (c >> 12));
-    out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (c & 0x3F));
-  } else {
-    out += static_cast<char>(0xF0 | (c >> 18));
-    out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
-    out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (c & 0x3F));
-  }
+  appendUtf8(out, c);
   return out;
 }
 

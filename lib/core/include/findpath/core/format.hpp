@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace findpath {
@@ -19,6 +20,12 @@ double onStepGrid(double t, double step);
 
 // "1 object", "2 objects": n and the word for that many.
 std::string countOf(long long n, const std::string& one, const std::string& many);
+
+// The code point starting at text[at] and its length in bytes; a byte that starts no valid
+// sequence is returned as itself, of length 1 (so a code point >= 0x80 of length 1 is malformed).
+std::pair<char32_t, size_t> utf8CodePoint(const std::string& text, size_t at);
+// c appended to `out` as UTF-8.
+void appendUtf8(std::string& out, char32_t c);
 
 // The columns a terminal gives UTF-8 text: 2 for East Asian wide letters and emoji, 0 for
 // combining marks, joiners and variation selectors, 1 for the rest (a malformed byte counts 1).
