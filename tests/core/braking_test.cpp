@@ -28,7 +28,7 @@ Eigen::Vector3d randomVector(std::mt19937_64& rng, double scale) {
 double bruteSeparation(const Eigen::Vector3d& d, const Eigen::Vector3d& wi,
                        const Eigen::Vector3d& wj, std::mt19937_64& rng) {
   auto f = [&](const Eigen::Vector3d& m) {
-    return m.dot(d) - support(-m, wi).value - support(m, wj).value;
+    return m.dot(d) - supportValue(-m, wi) - supportValue(m, wj);
   };
   Eigen::Vector3d best = d.normalized();
   double value = f(best);

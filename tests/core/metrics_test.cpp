@@ -147,17 +147,22 @@ TEST_CASE("The certificate residual tells the gradient controller from the paper
 TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
           "[metrics][determinism]") {
   // 400 objects under limits (the clearances through the lists, the per-object pass, the
-  // limits' nearest and the percentiles, all in parts), observed on pools that split every job.
+  // limits' nearest and the percentiles, all in parts; braking.hpp's L and controller), observed
+  // on pools that split every job.
   const SwarmSpec spec{.count = 400};
   Scenario sc = randomSwarm(spec);
   sc.duration = 1.0;
   sc.maxSpeed = 3.0;
   sc.maxAcceleration = 4.0;
+  // And under a top speed alone (limits.hpp's construction without braking.hpp's).
+  const bool speedAlone = GENERATE(false, true);
+  if (speedAlone) sc.maxAcceleration = 0.0;
+  INFO((speedAlone ? "a top speed alone" : "a top speed and an acceleration limit"));
   const std::vector<Report> reports = reportsOnSplitPools(sc);
   const Report& one = reports[0];
   // What the comparison rests on is there to compare: limits named, clearances known.
   REQUIRE_FALSE(one.limits.speed.object.empty());
-  REQUIRE_FALSE(one.limits.acceleration.object.empty());
+  REQUIRE(one.limits.acceleration.object.empty() == speedAlone);
   REQUIRE(one.solidClearance.known());
   REQUIRE(one.series.distancePercentiles.size() == 4);
   for (const Report& r : reports) {
@@ -171,6 +176,11 @@ TEST_CASE("The report of many objects is the same on 1, 2 and 3 threads, split",
     CHECK(r.limits.speed.t == one.limits.speed.t);
     CHECK(r.limits.acceleration.object == one.limits.acceleration.object);
     CHECK(r.limits.acceleration.value == one.limits.acceleration.value);
+    // L and the dissipation, summed object by object in one order: under braking.hpp they were
+    // summed part by part, and their last bits followed the threads.
+    CHECK(r.liapunov.initial == one.liapunov.initial);
+    CHECK(r.liapunov.final == one.liapunov.final);
+    CHECK(r.liapunov.certificateResidual == one.liapunov.certificateResidual);
     int differ = 0;
     for (size_t i = 0; i < one.objects.size(); ++i) {
       const ObjectResult &a = r.objects[i], &b = one.objects[i];

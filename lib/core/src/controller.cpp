@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "findpath/core/braking.hpp"
 #include "records_simd.hpp"
 
 namespace findpath {
@@ -746,7 +747,7 @@ long long Controller::control(const Points& position, const Points& velocity, Po
 
 // The construction of limits.hpp under top speeds alone: the rows' -dL/dx_i, then per object
 // u_i = rows_i / c_i - K_i r_i (+ gyroscopic steering); in parts of the objects, each object's
-// numbers its own, the parts' sums added in order.
+// numbers its own, their sums added in the objects' order (the same bits for any pool).
 Evaluation Controller::limited(const Points& x, const Points& r, Points& u) {
   const Model& m = model_;
   const int n = m.objectCount();
@@ -755,31 +756,29 @@ Evaluation Controller::limited(const Points& x, const Points& r, Points& u) {
   const bool turned = m.gyroscopic() > 0.0;
   if (turned) gyroscopicSteering(m, *lists_, pool_, x, r, gyro_);
   u.resize(n, 3);
-  const Partition parts = Partition::uniform(n, partsFor(pool_, n, kLocalRowGrain));
-  limitParts_.assign(parts.parts(), LimitPart{});
-  parallelFor(pool_, parts, [&](int begin, int end, int part) {
-    LimitPart& acc = limitParts_[part];
+  shares_.resize(n, 3);  // K_i, the dissipation's share, the speed's room
+  parallelFor(pool_, n, kLocalRowGrain, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
       const Eigen::Vector3d ri = r.row(i).transpose();
       const double s = ri.squaredNorm();
       const double top = m.maxSpeed()(i), eta = m.speedBarrier()(i);
-      if (eta > 0.0) acc.speedRoom = std::min(acc.speedRoom, (top * top - s) / (top * top));
+      shares_(i, 2) = eta > 0.0 ? (top * top - s) / (top * top) : 1.0;
       const double c = speedSlope(s, top, eta);
-      acc.kinetic += kineticTerm(s, top, eta);
+      shares_(i, 0) = kineticTerm(s, top, eta);
       const Eigen::Vector3d minusQ = rows_.row(i).transpose();
       const Eigen::Vector3d k = m.convergence().row(i).transpose();
       Eigen::Vector3d nominal = minusQ / c - k.cwiseProduct(ri);
       if (turned) nominal += gyro_.row(i).transpose();
       u.row(i) = nominal.transpose();
-      acc.dissipation += minusQ.dot(ri) - c * ri.dot(nominal);
+      shares_(i, 1) = minusQ.dot(ri) - c * ri.dot(nominal);
     }
   });
   // No control is limited here: nothing is projected, nothing saturates.
   double kinetic = 0.0, room = 1.0;
-  for (const LimitPart& acc : limitParts_) {
-    kinetic += acc.kinetic;
-    room = std::min(room, acc.speedRoom);
-    e.dissipation += acc.dissipation;
+  for (int i = 0; i < n; ++i) {
+    kinetic += shares_(i, 0);
+    e.dissipation += shares_(i, 1);
+    room = std::min(room, shares_(i, 2));
   }
   e.liapunov = (g_.array() * (1.0 + f_.array())).sum() + kinetic;
   // D(L) now also asks every limited object to stay below its top speed.

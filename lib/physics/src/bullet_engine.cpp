@@ -342,6 +342,12 @@ constexpr double kLeastSubstep = 1e-6;
 // Under limits the control may change by this share of an object's largest acceleration over a
 // substep (measured, for the next one).
 constexpr double kControlChange = 0.1;
+// ... but that rule shortens a substep to no less than this share of the scenario's step: in a
+// crowd the one object whose admissible control turns fastest set everyone's substep, which fell
+// to 0.002 s in the 637-vehicle limited swap (a quarter of an hour for its run). At 1/16 of its
+// step of 0.125 s Bullet's run of it is collision-free, the limits held and L never rose
+// (docs/vehicle-limits.md); the speed limit's own bound (speedStep) may still shorten a substep.
+constexpr double kControlChangeFloor = 1.0 / 16.0;
 
 // The longest substep in which no body moves more than `limit` at its speed and control now.
 // Bullet's integrator is semi-implicit Euler (v += u h, then x += v h), so a body moves
@@ -532,7 +538,7 @@ StepFailure BulletSession::advanceTo(double t) {
         s.controlStep = change > 0.0
                             ? std::min(2.0 * s.lastSubstep, s.lastSubstep * kControlChange / change)
                             : 2.0 * s.lastSubstep;
-        s.controlStep = std::max(s.controlStep, kLeastSubstep * s.model.step());
+        s.controlStep = std::max(s.controlStep, kControlChangeFloor * s.model.step());
       }
       s.lastControl = d.u;
       allowed = std::min(

@@ -58,6 +58,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include "findpath/core/points.hpp"
 
 namespace findpath {
 
@@ -93,25 +96,39 @@ inline double supportBound(double length) {
   return 0.5 * length * (1.0 + std::sqrt(1.0 + kBrakingWidth * kBrakingWidth));
 }
 
-// sigma(m; w) of a unit m, its gradient in m (of the homogeneous extension) and its Hessian.
-struct Support {
-  double value = 0.0;
-  Eigen::Vector3d grad = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d hess = Eigen::Matrix3d::Zero();
+// sigma(n; w) of a unit n, and its gradient and Hessian (of the homogeneous extension) read on
+// the plane tangent to n in an orthonormal basis (e1, e2) of it: with t = n.w, k2 = k^2 |w|^2,
+// nu = sqrt(t^2 + k2) and w_a = e_a.w (e_a.n = 0),
+//   sigma = (t + nu) / 2,   g_a = w_a (1 + t / nu) / 2,   H_ab = k2 (w_a w_b / nu^3 + delta_ab / nu) / 2
+// (all 0 where w = 0).
+struct TangentSupport {
+  double value = 0.0, g1 = 0.0, g2 = 0.0, h11 = 0.0, h12 = 0.0, h22 = 0.0;
 };
 
-inline Support support(const Eigen::Vector3d& m, const Eigen::Vector3d& w) {
-  Support s;
-  const double w2 = w.squaredNorm();
-  if (!(w2 > 0.0)) return s;
-  const double k2 = kBrakingWidth * kBrakingWidth * w2;
-  const double t = m.dot(w);
-  const double nu = std::sqrt(t * t + k2 * m.squaredNorm());
-  const Eigen::Vector3d g = t * w + k2 * m;
+// sigma(n; w) alone, of a unit n, with k2 = k^2 |w|^2.
+inline double supportValue(const Eigen::Vector3d& n, const Eigen::Vector3d& w, double k2) {
+  const double t = n.dot(w);
+  return 0.5 * (t + std::sqrt(t * t + k2));
+}
+inline double supportValue(const Eigen::Vector3d& n, const Eigen::Vector3d& w) {
+  return supportValue(n, w, kBrakingWidth * kBrakingWidth * w.squaredNorm());
+}
+
+inline TangentSupport tangentSupport(const Eigen::Vector3d& n, const Eigen::Vector3d& e1,
+                                     const Eigen::Vector3d& e2, const Eigen::Vector3d& w,
+                                     double k2) {
+  TangentSupport s;
+  if (!(k2 > 0.0)) return s;
+  const double t = n.dot(w), nu = std::sqrt(t * t + k2);
+  const double w1 = e1.dot(w), w2 = e2.dot(w);
   s.value = 0.5 * (t + nu);
-  s.grad = 0.5 * (w + g / nu);
-  s.hess = 0.5 * ((w * w.transpose() + k2 * Eigen::Matrix3d::Identity()) / nu -
-                  (g * g.transpose()) / (nu * nu * nu));
+  const double slope = 0.5 * (1.0 + t / nu);
+  s.g1 = slope * w1;
+  s.g2 = slope * w2;
+  const double across = 0.5 * k2 / nu, along = across / (nu * nu);
+  s.h11 = along * w1 * w1 + across;
+  s.h12 = along * w1 * w2;
+  s.h22 = along * w2 * w2 + across;
   return s;
 }
 
@@ -141,12 +158,6 @@ struct Separation {
   int iterations = 0;
 };
 
-// sigma(m; w) alone, of a unit m.
-inline double supportValue(const Eigen::Vector3d& m, const Eigen::Vector3d& w) {
-  const double t = m.dot(w);
-  return 0.5 * (t + std::sqrt(t * t + kBrakingWidth * kBrakingWidth * w.squaredNorm()));
-}
-
 // f(m) along the line of the objects' centres, m = d / |d|, and along that of the spheroids'
 // centres (x + w / 2): each at most the maximum, so a pair whose f there already clears the
 // range needs no solve.
@@ -175,61 +186,68 @@ inline CentreLines separationAlongCentres(const Eigen::Vector3d& d, const Eigen:
 // max over unit m of f(m) = m.d - sigma(-m; wi) - sigma(m; wj), d = x_i - x_j, by Newton's
 // method on the sphere from the line of centres. f is concave in m and 1-homogeneous, so where the
 // spheroids are apart (f(m*) > 0) its Hessian on the sphere, P f'' P - f P, is negative definite:
-// each step is an ascent, kept so by halving. It stops where the gradient on the sphere is within
-// rounding of 0 (kSeparationTolerance of the scene's lengths) or a step no longer moves m. Where
-// the braking paths already meet (f <= 0 along the line of centres and every step), the value
-// returned is at most the maximum: the caller then finds h <= 0, outside D(L).
+// each step is an ascent, kept so by halving. On the plane tangent to m (basis e1, e2) f's
+// gradient is e_a.d + g_a(sigma_i at -m) - g_a(sigma_j at m) and its Hessian -H_i - H_j - f
+// (tangentSupport; the two sign changes of sigma(-m) cancel in H). It stops where that gradient
+// is within rounding of 0 (kSeparationTolerance of the scene's lengths), where a full Newton step
+// was below kConverged (the next gradient, quadratic in it, would be below that tolerance), or
+// where a step no longer moves m. Where the braking paths already meet (f <= 0 along the line of
+// centres and every step), the value returned is at most the maximum: the caller then finds
+// h <= 0, outside D(L).
 inline Separation separation(const Eigen::Vector3d& d, const Eigen::Vector3d& wi,
                              const Eigen::Vector3d& wj) {
   constexpr double kSeparationTolerance = 1e-12;
+  constexpr double kConverged = 1e-7;
   Separation out;
   const double dist = d.norm();
   if (!(dist > 0.0)) {
     out.value = -std::numeric_limits<double>::infinity();
     return out;
   }
+  const double k2i = kBrakingWidth * kBrakingWidth * wi.squaredNorm();
+  const double k2j = kBrakingWidth * kBrakingWidth * wj.squaredNorm();
+  auto value = [&](const Eigen::Vector3d& m) {
+    return m.dot(d) - supportValue(-m, wi, k2i) - supportValue(m, wj, k2j);
+  };
   // From the line of the spheroids' centres (x + w / 2), nearer m* than the line of the objects'
   // where the braking vectors differ, if it is as good a start.
   Eigen::Vector3d m = d / dist;
-  Support si = support(-m, wi), sj = support(m, wj);
-  double f = dist - si.value - sj.value;
+  double f = value(m);
   const Eigen::Vector3d centres = d + 0.5 * (wi - wj);
   if (centres.squaredNorm() > 0.0) {
     const Eigen::Vector3d c = centres.normalized();
-    const Support ci = support(-c, wi), cj = support(c, wj);
-    const double fc = c.dot(d) - ci.value - cj.value;
-    if (fc > f) m = c, si = ci, sj = cj, f = fc;
+    const double fc = value(c);
+    if (fc > f) m = c, f = fc;
   }
   const double scale = dist + wi.norm() + wj.norm();
-  const bool still = !(wi.squaredNorm() > 0.0) && !(wj.squaredNorm() > 0.0);
+  const bool still = !(k2i > 0.0) && !(k2j > 0.0);
   for (int it = 0; !still && it < 16; ++it) {
-    const Eigen::Vector3d grad = d + si.grad - sj.grad;
-    const Eigen::Matrix3d hess = -si.hess - sj.hess;
     const Eigen::Vector3d e1 = m.unitOrthogonal(), e2 = m.cross(e1);
-    const Eigen::Vector2d g(e1.dot(grad), e2.dot(grad));
+    const TangentSupport si = tangentSupport(-m, e1, e2, wi, k2i);
+    const TangentSupport sj = tangentSupport(m, e1, e2, wj, k2j);
+    const Eigen::Vector2d g(e1.dot(d) + si.g1 - sj.g1, e2.dot(d) + si.g2 - sj.g2);
     out.iterations = it + 1;
     if (g.norm() <= kSeparationTolerance * scale) break;
     // The Hessian on the sphere, [[a, b], [b, c]], and the Newton step -H^-1 g.
-    const double ha = e1.dot(hess * e1) - f, hb = e1.dot(hess * e2), hc = e2.dot(hess * e2) - f;
+    const double ha = -si.h11 - sj.h11 - f, hb = -si.h12 - sj.h12, hc = -si.h22 - sj.h22 - f;
     const double det = ha * hc - hb * hb;
     Eigen::Vector2d step(-(hc * g(0) - hb * g(1)) / det, -(ha * g(1) - hb * g(0)) / det);
     // Where the Hessian is not negative definite (f <= 0), or the solve failed: a gradient step.
-    if (!(ha < 0.0 && det > 0.0) || !step.allFinite()) step = g / std::max(scale, g.norm());
-    bool moved = false;
+    const bool newton = ha < 0.0 && det > 0.0 && step.allFinite();
+    if (!newton) step = g / std::max(scale, g.norm());
+    bool moved = false, converged = false;
     for (int half = 0; half < 12 && !moved; ++half, step *= 0.5) {
       const Eigen::Vector3d next = (m + step(0) * e1 + step(1) * e2).normalized();
-      const Support ni = support(-next, wi), nj = support(next, wj);
-      const double fn = next.dot(d) - ni.value - nj.value;
+      const double fn = value(next);
       // Within rounding of f is no worse: near m* f is flat to second order.
       if (fn >= f - 1e-15 * scale) {
         moved = (next - m).squaredNorm() > 1e-30;
+        converged = newton && half == 0 && step.norm() <= kConverged;
         m = next;
-        si = ni;
-        sj = nj;
         f = std::max(f, fn);
       }
     }
-    if (!moved) break;
+    if (!moved || converged) break;
   }
   out.value = f;
   out.m = m;
@@ -237,5 +255,31 @@ inline Separation separation(const Eigen::Vector3d& d, const Eigen::Vector3d& wi
   out.byWj = -supportByW(m, wj);
   return out;
 }
+
+// One pair of neighbours as braking.cpp solves it, once for both: from the side of the object of
+// the lower index ("first"), d = x_first - x_second.
+struct PairSolve {
+  double dist = 0.0;   // |d|
+  double along = 0.0;  // f along the line of the objects' centres
+  bool solved = false; // the pair's barrier may be > 0: separation() was run
+  Separation sep;      // its maximum, m* (from second toward first) and the gradients in w
+};
+
+// braking.cpp's buffers between calls (Controller::braking): each object's braking vector and
+// reach, each list entry's solve, each object's shares of the evaluation.
+struct BrakingWork {
+  Points w;                 // w_i
+  Eigen::VectorXd reach;    // supportBound(|w_i|)
+  // Per list entry from a first object to a second: where its PairSolve is, part << 32 | index
+  // into solves[part] (-1: the pair is surely out of every reach, or the entry is a second's).
+  std::vector<long long> slot;
+  std::vector<std::vector<PairSolve>> solves;  // per part of the lists' work
+  // Per object: its share of L, of the dissipation and of the rise where saturated; its least
+  // braking clearance and speed room; its pair terms; whether its control was projected and
+  // whether it saturated.
+  Eigen::VectorXd value, dissipation, rise, low, speedRoom;
+  std::vector<long long> terms;
+  std::vector<unsigned char> projected, saturated;
+};
 
 }  // namespace findpath

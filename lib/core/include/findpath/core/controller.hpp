@@ -14,6 +14,8 @@
 
 namespace findpath {
 
+struct BrakingWork;
+
 // What one evaluation of the controller found at a state (x, r), beside the u it wrote.
 struct Evaluation {
   // L of eq. (3) (or the local L) at (x, r): sum_i G_i (1 + F_i) + |r_i|^2 / 2.
@@ -99,15 +101,9 @@ class Controller {
   Points gyro_;                    // the part gyroscopic steering adds
   Eigen::VectorXd weight_;         // w_i of the bounded attraction at the current call
   Points rows_;                    // -dL/dx_i, where objects have limits
-  Points brakingVectors_;          // w_i of braking.hpp at the current call
-  struct alignas(128) LimitPart {  // one part's sums of the limits' pass, on lines of its own
-    double kinetic = 0.0, dissipation = 0.0, rise = 0.0, speedRoom = 1.0;
-    double value = 0.0, low = std::numeric_limits<double>::infinity();  // braking's L and least h
-    long long terms = 0;
-    int projected = 0, saturated = 0;
-    int first[Evaluation::kSaturatedNamed] = {-1, -1, -1, -1};
-  };
-  std::vector<LimitPart> limitParts_;
+  // braking.cpp's buffers: the braking vectors, each pair's solve, each object's shares.
+  std::unique_ptr<BrakingWork> braking_;
+  Points shares_;  // per object, under top speeds alone: K_i, its dissipation, its speed room
 };
 
 // Gyroscopic steering's part of u at (x, r), into out, from the neighbour lists as of x (rows

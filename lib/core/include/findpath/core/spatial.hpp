@@ -100,6 +100,8 @@ class NeighbourLists {
     count = static_cast<int>(start_[s + 1] - start_[s]);
     return entries_.data() + start_[s];
   }
+  // Where the row of sorted position s starts among all the rows' entries (row(s)'s first).
+  long long rowStart(int s) const { return start_[s]; }
   long long builds() const { return builds_; }
   long long entries() const { return static_cast<long long>(entries_.size()); }
   // Where a padding entry sits: far enough that nothing is near it, near enough that its squares
