@@ -338,6 +338,7 @@ Evaluation Controller::braking(const Points& x, const Points& r, Points& u) {
   e.liapunov = total;
   // D(L): every braking clearance positive, every object below its top speed.
   e.inDomain = low > 0.0 && room > 0.0;
+  e.leastClearance = low;
   return e;
 }
 

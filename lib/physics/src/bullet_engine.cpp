@@ -342,12 +342,16 @@ constexpr double kLeastSubstep = 1e-6;
 // Under limits the control may change by this share of an object's largest acceleration over a
 // substep (measured, for the next one).
 constexpr double kControlChange = 0.1;
-// ... but that rule shortens a substep to no less than this share of the scenario's step: in a
-// crowd the one object whose admissible control turns fastest set everyone's substep, which fell
-// to 0.002 s in the 637-vehicle limited swap (a quarter of an hour for its run). At 1/16 of its
-// step of 0.125 s Bullet's run of it is collision-free, the limits held and L never rose
-// (docs/vehicle-limits.md); the speed limit's own bound (speedStep) may still shorten a substep.
+// ... but that rule shortens a substep to no less than this share of the scenario's step, nor
+// than the time in which the fastest object covers 1/kFloorMoves of the least braking clearance:
+// in a crowd the one object whose admissible control turns fastest set everyone's substep, which
+// fell to 0.002 s in the 637-vehicle limited swap (a quarter of an hour for its run), where the
+// least clearance stays above 0.12. Over a substep the held control's error moves a stopping
+// distance by about 2 |v| tau (|du| <= 2 a, b = 0.9 a): at tau = h / (8 |v|) that is a quarter of
+// the least clearance h. Bullet's run of that swap is then collision-free, the limits held and L
+// never rose (docs/vehicle-limits.md); a dense crowd, whose clearances are small, keeps the rule.
 constexpr double kControlChangeFloor = 1.0 / 16.0;
+constexpr double kFloorMoves = 8.0;
 
 // The longest substep in which no body moves more than `limit` at its speed and control now.
 // Bullet's integrator is semi-implicit Euler (v += u h, then x += v h), so a body moves
@@ -538,7 +542,10 @@ StepFailure BulletSession::advanceTo(double t) {
         s.controlStep = change > 0.0
                             ? std::min(2.0 * s.lastSubstep, s.lastSubstep * kControlChange / change)
                             : 2.0 * s.lastSubstep;
-        s.controlStep = std::max(s.controlStep, kControlChangeFloor * s.model.step());
+        const double fastest = d.v.rows() ? d.v.rowwise().norm().maxCoeff() : 0.0;
+        double floor = kControlChangeFloor * s.model.step();
+        if (fastest > 0.0) floor = std::min(floor, d.now.leastClearance / (kFloorMoves * fastest));
+        s.controlStep = std::max({s.controlStep, floor, kLeastSubstep * s.model.step()});
       }
       s.lastControl = d.u;
       allowed = std::min(

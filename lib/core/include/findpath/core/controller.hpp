@@ -30,6 +30,9 @@ struct Evaluation {
   // of eq. (3) (and, as the identity it fails, for the paper's), sum_i Delta_i where objects have
   // limits (limits.hpp). The certificate the report checks along a run.
   double dissipation = 0.0;
+  // Under braking.hpp: the least braking clearance h of any object's pair (its barriers'
+  // argument), +inf where no pair is within reach; +inf without acceleration limits.
+  double leastClearance = std::numeric_limits<double>::infinity();
   // Limits (limits.hpp): objects whose gradient control asked for more than their largest
   // acceleration (and got the nearest control that keeps the certificate), objects for which no
   // such control existed (saturated: the hardest braking, their share of dL/dt possibly > 0), the
