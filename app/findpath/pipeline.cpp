@@ -368,14 +368,13 @@ std::vector<ReplayCamera> framedCameras(const std::filesystem::path& dir, const 
   const int keep = isCrowd(n) ? std::clamp(static_cast<int>(1e6 / n), 2, 32) : written;
   Trajectory tr;
   tr.reserve(std::min(keep, written), n);
-  Points x, v;
-  const Points u = Points::Zero(n, 3);
+  Points x, v, u;
   for (int k = 0; k < std::min(keep, written); ++k) {
     const int s =
         keep >= written
             ? k
             : static_cast<int>(std::lround(static_cast<double>(k) * (written - 1) / (keep - 1)));
-    reader.read(s, x, v);
+    reader.read(s, x, v, u);
     tr.append(reader.time()[s], x, v, u);
   }
   return replayCameras(SceneBuilder(m, tr, run.report, nullptr, views, style), 16.0 / 9.0);

@@ -92,15 +92,17 @@ TEST_CASE("TrajectoryReader reads back what TrajectoryFile wrote, in CSV and in 
     writeSamples(dir, format, m, samples, 0.25, value);
     TrajectoryReader reader(dir, n);
     REQUIRE(reader.samples() == samples);
-    Points x, v;
+    Points x, v, u;
     long long wrong = 0;
     // Out of order, as the replay's two passes read them.
     for (int s : {4, 0, 2, 3, 1}) {
-      reader.read(s, x, v);
+      reader.read(s, x, v, u);
       wrong += reader.time()[s] != 0.25 * s;
       for (int i = 0; i < n; ++i) {
-        for (int a = 0; a < 3; ++a)
-          wrong += x(i, a) != value(s, i, a) || v(i, a) != value(s, i, 3 + a);
+        for (int a = 0; a < 3; ++a) {
+          wrong += x(i, a) != value(s, i, a) || v(i, a) != value(s, i, 3 + a) ||
+                   u(i, a) != value(s, i, 6 + a);
+        }
       }
     }
     CHECK(wrong == 0);

@@ -38,10 +38,13 @@ std::string decode64(const std::string& in) {
 
 }  // namespace
 
-TEST_CASE("The replay's data holds each sample's positions within half its stated step",
+TEST_CASE("The replay's data holds positions, speeds and |u| within half their steps, and limits",
           "[media][replay]") {
   const SwarmSpec spec{.count = 6};
-  const Model m(randomSwarm(spec));
+  Scenario sc = randomSwarm(spec);
+  const bool limited = GENERATE(false, true);
+  if (limited) sc.maxSpeed = 50.0, sc.objects[2].maxAcceleration = 7.0;
+  const Model m(sc);
   Data d(m, nullptr);
   const int n = m.objectCount(), samples = 9;
   const auto dir = std::filesystem::temp_directory_path() /
@@ -49,13 +52,18 @@ TEST_CASE("The replay's data holds each sample's positions within half its state
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   auto position = [&](int s, int i, int a) { return 10.0 * std::sin(0.3 * s + i + 2.0 * a); };
+  // |u| = 0.5 s + i, along y.
   {
     TrajectoryFile file(dir, TrajectoryFormat::Csv, m, 1);
-    d.x.resize(n, 3), d.v.resize(n, 3), d.u.setZero(n, 3);
+    d.x.resize(n, 3), d.v.resize(n, 3), d.u.resize(n, 3);
     for (int s = 0; s < samples; ++s) {
       d.t = 0.5 * s;
       for (int i = 0; i < n; ++i) {
-        for (int a = 0; a < 3; ++a) d.x(i, a) = position(s, i, a), d.v(i, a) = a == 0 ? i : 0.0;
+        for (int a = 0; a < 3; ++a) {
+          d.x(i, a) = position(s, i, a);
+          d.v(i, a) = a == 0 ? i : 0.0;
+          d.u(i, a) = a == 1 ? -(0.5 * s + i) : 0.0;
+        }
       }
       file.observe(d);
     }
@@ -80,11 +88,21 @@ TEST_CASE("The replay's data holds each sample's positions within half its state
   REQUIRE(data["frames"].size() == static_cast<size_t>(samples));
   CHECK(meta["objects"] == n);
   CHECK(meta["cameras"][0]["name"] == "iso");
-  double worst = 0.0, worstSpeed = 0.0;
+  if (limited) {
+    REQUIRE(meta["maxSpeed"].size() == static_cast<size_t>(n));
+    REQUIRE(meta["maxAcceleration"].size() == static_cast<size_t>(n));
+    CHECK(meta["maxSpeed"][0] == 50.0);
+    CHECK(meta["maxAcceleration"][2] == 7.0);
+    CHECK(meta["maxAcceleration"][0].is_null());
+  } else {
+    CHECK(meta["maxSpeed"].empty());
+    CHECK(meta["maxAcceleration"].empty());
+  }
+  double worst = 0.0, worstSpeed = 0.0, worstControl = 0.0;
   for (int s = 0; s < samples; ++s) {
     CHECK(meta["times"][s].get<double>() == 0.5 * s);
     const std::string bytes = decode64(data["frames"][s].get<std::string>());
-    REQUIRE(bytes.size() == 8u * n);
+    REQUIRE(bytes.size() == 10u * n);
     auto word = [&](int k) {
       return static_cast<unsigned char>(bytes[2 * k]) | static_cast<unsigned char>(bytes[2 * k + 1])
                                                             << 8;
@@ -98,11 +116,17 @@ TEST_CASE("The replay's data holds each sample's positions within half its state
       worstSpeed =
           std::max(worstSpeed, std::abs(word(3 * n + i) * meta["speedStep"].get<double>() - i) /
                                    meta["speedStep"].get<double>());
+      const double control = meta["controlStep"].get<double>();
+      worstControl =
+          std::max(worstControl, std::abs(word(4 * n + i) * control - (0.5 * s + i)) / control);
     }
   }
   // Half a step, and a little for the rounding of the step itself.
   CHECK(worst <= 0.5 + 1e-6);
   CHECK(worstSpeed <= 0.5 + 1e-6);
+  CHECK(worstControl <= 0.5 + 1e-6);
+  // The largest |u|, 0.5 (samples - 1) + n - 1, is the top of the 16 bits.
+  CHECK(meta["controlStep"].get<double>() * 65535.0 == Approx(0.5 * (samples - 1) + n - 1));
   CHECK(summary.quantum ==
         Approx(std::max({meta["step"][0].get<double>(), meta["step"][1].get<double>(),
                          meta["step"][2].get<double>()})));
@@ -111,9 +135,10 @@ TEST_CASE("The replay's data holds each sample's positions within half its state
 
 TEST_CASE("The replay's budget keeps a 10,000-object page within 50 MB and 100,000 within 200",
           "[media][replay]") {
-  // The budget is data.js's; three.js (0.9 MB), the script, the names and radii (about 30 bytes
-  // an object) and the page come on top.
-  CHECK(replayBudget(10000) + 1e6 + 30.0 * 10000 + 2e6 < 50e6);
-  CHECK(replayBudget(100000) + 1e6 + 30.0 * 100000 + 2e6 < 200e6);
+  // The budget is data.js's; three.js (0.9 MB), the script, what data.js says of each object
+  // (names, radii, targets, limits: 110 bytes an object in the limited swap's) and the page come
+  // on top.
+  CHECK(replayBudget(10000) + 1e6 + 110.0 * 10000 + 2e6 < 50e6);
+  CHECK(replayBudget(100000) + 1e6 + 110.0 * 100000 + 2e6 < 200e6);
   CHECK(replayBudget(3) == replayBudget(10000));
 }

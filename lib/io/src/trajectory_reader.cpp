@@ -83,9 +83,10 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& dir, int objects
   in_.clear();
 }
 
-void TrajectoryReader::read(int s, Points& x, Points& v) {
+void TrajectoryReader::read(int s, Points& x, Points& v, Points& u) {
   x.resize(n_, 3);
   v.resize(n_, 3);
+  u.resize(n_, 3);
   if (npy_) {
     buffer_.resize(static_cast<size_t>(n_) * 9);
     in_.seekg(data_ + static_cast<std::streamoff>(s) * n_ * 9 * 8);
@@ -93,7 +94,11 @@ void TrajectoryReader::read(int s, Points& x, Points& v) {
                   static_cast<std::streamsize>(buffer_.size() * sizeof(double))))
       throw OutputError(file_.string() + ": sample " + std::to_string(s) + " cannot be read");
     for (int i = 0; i < n_; ++i) {
-      for (int a = 0; a < 3; ++a) x(i, a) = buffer_[9 * i + a], v(i, a) = buffer_[9 * i + 3 + a];
+      for (int a = 0; a < 3; ++a) {
+        x(i, a) = buffer_[9 * i + a];
+        v(i, a) = buffer_[9 * i + 3 + a];
+        u(i, a) = buffer_[9 * i + 6 + a];
+      }
     }
     return;
   }
@@ -104,13 +109,13 @@ void TrajectoryReader::read(int s, Points& x, Points& v) {
       throw OutputError(file_.string() + ": sample " + std::to_string(s) + " is cut short");
     const char* end = line.data() + line.size();
     const char* p = skipCell(skipCell(line.data(), end), end);
-    for (int a = 0; a < 6; ++a) {
+    for (int a = 0; a < 9; ++a) {
       double value = 0.0;
       const auto r = std::from_chars(p, end, value);
       if (r.ec != std::errc())
         throw OutputError(file_.string() + ": sample " + std::to_string(s) + ", object " +
                           std::to_string(i) + ": a number cannot be read");
-      (a < 3 ? x(i, a) : v(i, a - 3)) = value;
+      (a < 3 ? x(i, a) : a < 6 ? v(i, a - 3) : u(i, a - 6)) = value;
       p = r.ptr < end ? r.ptr + 1 : r.ptr;
     }
   }

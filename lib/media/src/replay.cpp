@@ -21,8 +21,8 @@ namespace findpath {
 namespace {
 
 constexpr double kLevels = 65535.0;  // uint16
-// Bytes of one object in one sample: x, y, z and the speed, 16 bits each, then base64's 4/3.
-constexpr double kSampleBytes = 8.0 * 4.0 / 3.0;
+// Bytes of one object in one sample: x, y, z, the speed and |u|, 16 bits each, then base64's 4/3.
+constexpr double kSampleBytes = 10.0 * 4.0 / 3.0;
 // The closest pair is looked for among at most this many objects (a grid's search, each sample).
 constexpr int kClosestObjects = 20000;
 // Bullet's contacts marked in the scene; the rest are counted.
@@ -134,19 +134,22 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
   TrajectoryReader reader(dir, n);
   if (reader.samples() == 0) throw OutputError(reader.file().string() + ": holds no samples");
   const std::vector<int> chosen = chooseSamples(reader.samples(), n);
-  // The first pass: the box the objects moved in, and their top speed, over the kept samples.
-  Points x, v;
+  // The first pass: the box the objects moved in, their top speed and largest |u|, over the kept
+  // samples.
+  Points x, v, u;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
-  double topSpeed = 0.0;
+  double topSpeed = 0.0, topControl = 0.0;
   for (int s : chosen) {
-    reader.read(s, x, v);
+    reader.read(s, x, v, u);
     lo = lo.cwiseMin(x.colwise().minCoeff().transpose());
     hi = hi.cwiseMax(x.colwise().maxCoeff().transpose());
     topSpeed = std::max(topSpeed, v.rowwise().norm().maxCoeff());
+    topControl = std::max(topControl, u.rowwise().norm().maxCoeff());
   }
   const Eigen::Vector3d step = ((hi - lo) / kLevels).cwiseMax(1e-12);
   const double speedStep = std::max(topSpeed / kLevels, 1e-12);
+  const double controlStep = std::max(topControl / kLevels, 1e-12);
 
   Json meta;
   meta["name"] = model.name();
@@ -156,6 +159,7 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
   meta["lo"] = vec(lo);
   meta["step"] = vec(step);
   meta["speedStep"] = speedStep;
+  meta["controlStep"] = controlStep;
   meta["written"] = reader.samples();
   Json names = Json::array(), radii = Json::array(), targets = Json::array(),
        targetRadii = Json::array(), colours = Json::array();
@@ -171,6 +175,15 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
   meta["targets"] = std::move(targets);
   meta["targetRadii"] = std::move(targetRadii);
   meta["colours"] = std::move(colours);
+  // Each object's limits (null: none), where the run has any.
+  Json topSpeeds = Json::array(), topControls = Json::array();
+  auto limit = [](double l) { return std::isfinite(l) ? Json(l) : Json(); };
+  for (int i = 0; model.limited() && i < n; ++i) {
+    topSpeeds.push_back(limit(model.maxSpeed()(i)));
+    topControls.push_back(limit(model.maxAcceleration()(i)));
+  }
+  meta["maxSpeed"] = std::move(topSpeeds);
+  meta["maxAcceleration"] = std::move(topControls);
   meta["progressColours"] = Json::array();
   for (const auto& c : look.progressColours) meta["progressColours"].push_back({c[0], c[1], c[2]});
   // Fixed obstacles (a mesh's cover spheres are the controller's: the mesh itself is drawn).
@@ -239,19 +252,20 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
     std::ofstream js(data.temp(), std::ios::binary);
     Json times = Json::array(), closest = Json::array();
     js << "window.findpathReplayData = {\"frames\": [\n";
-    std::string bytes(static_cast<size_t>(n) * 8, '\0');
+    std::string bytes(static_cast<size_t>(n) * 10, '\0');
     Pair soFar;
     for (size_t k = 0; k < chosen.size(); ++k) {
-      reader.read(chosen[k], x, v);
+      reader.read(chosen[k], x, v, u);
       times.push_back(reader.time()[chosen[k]]);
       auto put = [&](size_t at, double q) {
-        const auto u = static_cast<std::uint16_t>(std::clamp(std::lround(q), 0L, 65535L));
-        bytes[2 * at] = static_cast<char>(u & 0xff);
-        bytes[2 * at + 1] = static_cast<char>(u >> 8);
+        const auto w = static_cast<std::uint16_t>(std::clamp(std::lround(q), 0L, 65535L));
+        bytes[2 * at] = static_cast<char>(w & 0xff);
+        bytes[2 * at + 1] = static_cast<char>(w >> 8);
       };
       for (int i = 0; i < n; ++i) {
         for (int a = 0; a < 3; ++a) put(3 * i + a, (x(i, a) - lo(a)) / step(a));
         put(3 * static_cast<size_t>(n) + i, v.row(i).norm() / speedStep);
+        put(4 * static_cast<size_t>(n) + i, u.row(i).norm() / controlStep);
       }
       js << (k ? ",\n\"" : "\"") << base64(bytes) << '"';
       if (n >= 2 && n <= kClosestObjects) {

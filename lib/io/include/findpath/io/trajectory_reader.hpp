@@ -19,8 +19,8 @@ class TrajectoryReader {
   TrajectoryReader(const std::filesystem::path& dir, int objects);
   int samples() const { return static_cast<int>(time_.size()); }
   const std::vector<double>& time() const { return time_; }
-  // Positions and velocities of sample s (0 <= s < samples()), n x 3 each.
-  void read(int s, Points& x, Points& v);
+  // Positions, velocities and controls of sample s (0 <= s < samples()), n x 3 each.
+  void read(int s, Points& x, Points& v, Points& u);
   const std::filesystem::path& file() const { return file_; }
 
  private:

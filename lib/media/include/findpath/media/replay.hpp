@@ -1,7 +1,8 @@
 // The run in 3D on its page: DIR/replay/ holds three.js (copied from Debian's libjs-three, so
 // that the page opens from file:// with no network), the page's script, and data.js, the run's
 // samples read back from DIR's trajectory file, positions quantized to 16 bits over the box the
-// objects moved in, and thinned in time to keep within a budget of bytes.
+// objects moved in, speeds and |u| to 16 bits up to their largest, and thinned in time to keep
+// within a budget of bytes.
 #pragma once
 
 #include <Eigen/Core>
