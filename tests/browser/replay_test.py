@@ -13,7 +13,10 @@ poster projects it, and both pictures show the object's colour there (nearest in
 among the palette's: a scene where something covers an object at the poster's time, or where
 render's highlights wash a red into pink, as cube-swap's, cannot be checked so; Example 1 can);
 where Bullet reported
-contacts, each is in the replay, marked and named while it lasts, and none after."""
+contacts, each is in the replay, marked and named while it lasts, and none after; each object's
+|u| is the trajectory's, in its pick and its row; where the run has limits, the object nearest its
+top speed and the one nearest its acceleration limit are ringed and said to be there (within 1%),
+or not (short of it)."""
 
 import csv
 import json
@@ -38,12 +41,14 @@ def check(ok, what):
 
 
 def trajectory(path):
-    """{time: [[x, y, z] of each object]} in the file's order."""
+    """{time: [[x, y, z, speed, |u|] of each object]} in the file's order."""
     samples = {}
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             samples.setdefault(float(row["t"]), []).append(
-                [float(row["x"]), float(row["y"]), float(row["z"])])
+                [float(row["x"]), float(row["y"]), float(row["z"]),
+                 math.hypot(float(row["vx"]), float(row["vy"]), float(row["vz"])),
+                 math.hypot(float(row["ux"]), float(row["uy"]), float(row["uz"]))])
     return samples
 
 
@@ -122,7 +127,7 @@ def check_poster(b, out, name, samples):
     # colour: its centre is checked, not its colour.
     for i, p in enumerate(run):
         # render's projection (lib/render/src/camera.cpp) by its own column-major matrix.
-        clip = [sum(vp[4 * k + row] * v for k, v in enumerate(p + [1.0])) for row in range(4)]
+        clip = [sum(vp[4 * k + row] * v for k, v in enumerate(p[:3] + [1.0])) for row in range(4)]
         rx, ry = (clip[0] / clip[3] * 0.5 + 0.5) * w, (0.5 - clip[1] / clip[3] * 0.5) * h
         at = b.evaluate(r + ".project(%d)" % i)
         scale = w / shot["width"]
@@ -157,6 +162,121 @@ def check_contacts(b, contacts):
     b.evaluate(r + ".setTime(%r)" % (max(x["t_end"] for x in contacts) + 1.0))
     b.wait_for(r + ".contactsShown === 0", timeout=10)
     check(b.evaluate(r + ".contactsShown") == 0, "after the last contact none is marked")
+
+
+def wait_pick(b, i, t):
+    """The pick's text once it names object i at time t."""
+    said = "%s at t = %.2f s" % (b.evaluate("findpathReplay.names[%d]" % i), t)
+    return b.wait_for("(p => p.startsWith(%s) && p)(document.getElementById('replay-pick')"
+                      ".textContent)" % json.dumps(said), timeout=10)
+
+
+def check_controls(b, samples, last):
+    """Each object's |u| on the page is the trajectory's, within the step the data holds."""
+    r = "findpathReplay"
+    b.evaluate(r + ".setTime(%r)" % last)
+    step = b.evaluate("findpathReplayData.meta.controlStep")
+    shown = b.evaluate("Array.from({length: %s.objects}, (_, i) => %s.describe(i).control)" % (r, r))
+    err = max(abs(c - p[4]) for c, p in zip(shown, samples[last]))
+    check(err <= 0.5 * step * (1 + 1e-6) + 1e-12,
+          "t = %g: each |u| within half its step (%g) of trajectory.csv's (largest error %.3g)"
+          % (last, step, err))
+    b.evaluate(r + ".select(0)")
+    pick = wait_pick(b, 0, last)
+    check(("|u| %.3f" % shown[0]) in pick, "the pick says |u|: " + pick[:160])
+    row = b.evaluate("document.querySelector('#replay-table tr[data-index=\"0\"]').cells[3]"
+                     ".textContent")
+    check(row == "%.3f" % shown[0], "its row says |u| (%s)" % row)
+
+
+def limit_ratios(report, samples):
+    """{kind: (ratio, t, object)}: the object and sample nearest its top speed ("speed") and its
+    largest acceleration ("acceleration"), of those that have such a limit."""
+    limits, worst = [o["limits"] for o in report["objects"]], {}
+    for t, objects in samples.items():
+        for i, p in enumerate(objects):
+            for kind, key, value in (("speed", "max_speed", p[3]),
+                                     ("acceleration", "max_acceleration", p[4])):
+                if limits[i][key] and value / limits[i][key] > worst.get(kind, (0,))[0]:
+                    worst[kind] = (value / limits[i][key], t, i)
+    return worst
+
+
+def check_limits(b, report, samples, worst):
+    """An object at its top speed or its acceleration limit (within 1%) is ringed and said so;
+    one short of it is not."""
+    r = "findpathReplay"
+    check(bool(worst), "report.json gives the objects limits")
+    facts = b.evaluate("document.getElementById('replay-limits').textContent")
+    said = ", ".join("no " + key if report["limits"][key] is None else
+                     key + " per object" if report["limits"][key] == "per object" else
+                     "%s %.3f" % (key, report["limits"][key])
+                     for key in ("max_speed", "max_acceleration"))
+    check(said in facts, "the replay says the limits as report.json does (%s): %s"
+          % (said, facts[:100]))
+    limits = [o["limits"] for o in report["objects"]]
+    for kind, (ratio, t, i) in sorted(worst.items()):
+        name = report["objects"][i]["name"]
+        if ratio >= 0.99:
+            check_ringed(b, kind, i, t, "%s at %.4g of its %s limit" % (name, ratio, kind))
+            continue
+        b.evaluate(r + ".setTime(%r); %s.select(%d)" % (t, r, i))
+        pick = wait_pick(b, i, t)
+        check(i not in b.evaluate(r + ".atLimits()")[kind] and LIMIT_WORDS[kind] not in pick,
+              "%s, at %.4g of its %s limit at most, is never said to be %s"
+              % (name, ratio, kind, LIMIT_WORDS[kind]))
+        # An object short of both limits there is not ringed.
+        below = [j for j, p in enumerate(samples[t]) if all(
+            not limits[j][key] or value / limits[j][key] < 0.98
+            for key, value in (("max_speed", p[3]), ("max_acceleration", p[4])))]
+        marked = b.evaluate(r + ".atLimits()")
+        check(not set(below) & set(marked["speed"] + marked["acceleration"]),
+              "none of the %d objects short of their limits at t = %g is ringed" % (len(below), t))
+
+
+LIMIT_WORDS = {"speed": "at its top speed", "acceleration": "at its acceleration limit"}
+
+
+def check_ringed(b, kind, i, t, who):
+    """At time t object i is ringed in its limit's colour, and its pick and row say so."""
+    r = "findpathReplay"
+    words = LIMIT_WORDS[kind]
+    b.evaluate(r + ".setTime(%r); %s.select(%d)" % (t, r, i))
+    check(i in b.evaluate(r + ".atLimits()")[kind], "at t = %g %s is ringed" % (t, who))
+    pick = wait_pick(b, i, t)
+    check(words in pick, "its pick says it is %s: %s" % (words, pick[:200]))
+    row = b.evaluate("document.querySelector('#replay-table tr[data-index=\"%d\"]').cells[7]"
+                     ".textContent" % i)
+    check(words in row, "its row says so (%s)" % row)
+    # The ring in its colour round the object (something nearer may hide part of it), with no
+    # pick's ring over it.
+    frames = b.evaluate(r + ".frames")
+    b.evaluate(r + ".select(-1)")
+    b.wait_for(r + ".frames > %d" % frames)
+    shot = b.evaluate(CANVAS_PIXELS)
+    at, ring = b.evaluate(r + ".project(%d)" % i), b.evaluate(r + ".ringRadius(%d)" % i)
+    want = [round(255 * c) for c in b.evaluate(r + ".limitColours")[kind]]
+    seen = []
+    for k in range(16):
+        a = 2 * math.pi * k / 16
+        x, y = at["canvasX"] + (ring - 1) * math.cos(a), at["canvasY"] + (ring - 1) * math.sin(a)
+        if 0 <= x < shot["width"] and 0 <= y < shot["height"]:
+            seen.append(shot_pixel(shot, x, y))
+    other = [round(255 * c) for c in b.evaluate(r + ".limitColours")[
+        "acceleration" if kind == "speed" else "speed"]]
+    near = lambda p, q: max(abs(p[c] - q[c]) for c in range(3)) <= 40  # noqa: E731
+    close = [p for p in seen if near(p, want)]
+    check(len(close) >= 4, "its ring is drawn in %s (%d of 16 points round it: %s)"
+          % (want, len(close), seen[:4]))
+    # At one limit, with no other ring near on the page: none of it in the other's colour.
+    rung = b.evaluate(r + ".atLimits()")
+    others = [j for j in set(rung["speed"] + rung["acceleration"]) if j != i]
+    ats = b.evaluate("[%s].map(j => [%s.project(j), %s.ringRadius(j)])" % (
+        ",".join(map(str, others)), r, r)) if others else []
+    alone = all(math.hypot(q["canvasX"] - at["canvasX"], q["canvasY"] - at["canvasY"]) > ring + rr
+                for q, rr in ats)
+    if i not in rung["acceleration" if kind == "speed" else "speed"] and alone:
+        check(not any(near(p, other) for p in seen), "and not in %s (%s)" % (other, seen))
 
 
 def shot_pixel(shot, x, y):
@@ -268,8 +388,10 @@ def main():
                           timeout=10)
         check(pick.startswith(names[alone] + " at t = "), "the pick names it: " + pick[:100])
         home = report["objects"][alone]["time_to_target"]
-        said = "never arrived for good" if home is None else "for good from t = %.2f s" % home
-        check(said in pick, "the pick says when it arrived, as report.json does: " + said)
+        said = re.search(r"for good from t = ([0-9.]+) s", pick)
+        check("never arrived for good" in pick if home is None else
+              said is not None and abs(float(said.group(1)) - home) <= 0.005 + 1e-9,
+              "the pick says when it arrived, as report.json does (%s): %s" % (home, pick[-60:]))
 
         # A click on another object's row selects that one (a crowd's table has a row for each
         # object picked: the other is picked first, then this one again).
@@ -278,6 +400,10 @@ def main():
         b.evaluate("document.querySelector('#replay-table tr[data-index=\"%d\"]').click()" % other)
         check(b.evaluate(r + ".selected") == names[other], "a click on a row selects its object")
 
+        check_controls(b, samples, last)
+        worst = limit_ratios(report, samples)
+        if report["limits"]["max_speed"] is not None or report["limits"]["max_acceleration"] is not None:
+            check_limits(b, report, samples, worst)
         if command == "render":
             check_poster(b, out, name, samples)
         if report.get("contacts"):

@@ -15,7 +15,8 @@
   var M = data.meta, n = M.objects, S = M.times.length, times = M.times;
   var few = !M.crowd;
 
-  // Samples, decoded when first needed (a few kept): x, y, z of each object, then its speed.
+  // Samples, decoded when first needed (a few kept): x, y, z of each object, then the speeds,
+  // then |u|.
   var cache = new Map();
   function sample(k) {
     var f = cache.get(k);
@@ -148,6 +149,65 @@
     dots.frustumCulled = false;
     scene.add(dots);
   }
+  // The limits: an object within 1% of its max_speed is ringed in black, one whose |u| is within
+  // 1% of its max_acceleration in magenta (inside the black where both), a ring of 1.5 radii
+  // and at least 8 pixels, drawn as a point each and over everything, so that one deep in a
+  // crowd shows too.
+  var kNear = 0.01, limited = M.maxSpeed.length > 0;
+  var limitColours = { speed: [0.05, 0.05, 0.05], acceleration: [0.9, 0.0, 0.9] };
+  var limitMarks = null, limitKind = new Float32Array(n);
+  if (limited) {
+    var lg = new THREE.BufferGeometry();
+    lg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * n), 3));
+    lg.setAttribute('radius', new THREE.BufferAttribute(new Float32Array(M.radii), 1));
+    lg.setAttribute('kind', new THREE.BufferAttribute(limitKind, 1));
+    limitMarks = new THREE.Points(lg, new THREE.ShaderMaterial({
+      uniforms: { viewportHeight: { value: height * renderer.getPixelRatio() },
+                  minimum: { value: 16 * renderer.getPixelRatio() },
+                  speedColour: { value: new THREE.Vector3().fromArray(limitColours.speed) },
+                  pushColour: { value: new THREE.Vector3().fromArray(limitColours.acceleration) } },
+      depthTest: false,
+      depthWrite: false,
+      vertexShader: [
+        'attribute float radius;', 'attribute float kind;', 'uniform float viewportHeight;',
+        'uniform float minimum;', 'varying float vSpeed;', 'varying float vPush;',
+        'varying float vHalf;',
+        'void main() {',
+        '  vec4 mv = modelViewMatrix * vec4(position, 1.0);',
+        '  gl_Position = projectionMatrix * mv;',
+        '  float size = 1.5 * radius * projectionMatrix[1][1] * viewportHeight / max(-mv.z, 1e-6);',
+        '  gl_PointSize = kind > 0.5 ? max(size, minimum) : 0.0;',
+        // Decided here, from the exact attribute: a varying may reach the fragments a little off.
+        '  vSpeed = kind > 0.5 && kind < 1.5 || kind > 2.5 ? 1.0 : 0.0;',
+        '  vPush = kind > 1.5 ? 1.0 : 0.0;',
+        '  vHalf = 0.5 * gl_PointSize;',
+        '}'].join('\n'),
+      fragmentShader: [
+        'uniform vec3 speedColour;', 'uniform vec3 pushColour;',
+        'varying float vSpeed;', 'varying float vPush;', 'varying float vHalf;',
+        'void main() {',
+        '  float px = length(gl_PointCoord * 2.0 - 1.0) * vHalf, w = max(2.0, 0.12 * vHalf);',
+        '  float band = (vHalf - px) / w;',
+        '  bool speed = vSpeed > 0.5, push = vPush > 0.5;',
+        '  if (band >= 0.0 && band < 1.0 && (speed || push))',
+        '    gl_FragColor = vec4(speed ? speedColour : pushColour, 1.0);',
+        '  else if (band >= 1.25 && band < 2.25 && speed && push)',
+        '    gl_FragColor = vec4(pushColour, 1.0);',
+        '  else discard;',
+        '}'].join('\n')
+    }));
+    limitMarks.frustumCulled = false;
+    limitMarks.renderOrder = 1;
+    scene.add(limitMarks);
+  }
+  // 1: object i at its top speed, 2: at its acceleration limit, 3: both; 0: neither or none.
+  function limitsOf(i) {
+    if (!limited) return 0;
+    var top = M.maxSpeed[i], push = M.maxAcceleration[i];
+    return (top !== null && speed[i] >= (1 - kNear) * top ? 1 : 0) +
+           (push !== null && control[i] >= (1 - kNear) * push ? 2 : 0);
+  }
+
   // The instanced spheres where the objects are now (a crowd's: when one is to be picked).
   function placeSpheres() {
     var m = objects.instanceMatrix.array;
@@ -221,7 +281,7 @@
   // interpolates), the speed of play and the object picked.
   var state = { t: times[0], playing: false, loop: false, speed: 1, selected: -1, frames: 0,
                 firstFrameMs: null, dirty: true };
-  var x = new Float64Array(3 * n), speed = new Float64Array(n);
+  var x = new Float64Array(3 * n), speed = new Float64Array(n), control = new Float64Array(n);
   function progressColour(p, out) {
     var c = M.progressColours, at = Math.min(Math.max(p, 0), 1) * (c.length - 1);
     var k = Math.min(c.length - 2, Math.floor(at)), f = at - k;
@@ -247,6 +307,7 @@
       for (var a = 0; a < 3; ++a)
         x[3 * i + a] = (1 - w) * coord(f0, i, a) + w * coord(f1, i, a);
       speed[i] = ((1 - w) * f0[3 * n + i] + w * f1[3 * n + i]) * M.speedStep;
+      control[i] = ((1 - w) * f0[4 * n + i] + w * f1[4 * n + i]) * M.controlStep;
       if (few) col.copy(colours[i]); else progressColour(progress(i), col);
       colours[i].copy(col);
       c[3 * i] = col.r; c[3 * i + 1] = col.g; c[3 * i + 2] = col.b;
@@ -258,6 +319,7 @@
       dotColour.needsUpdate = true;
     }
     instanceColour.needsUpdate = true;
+    if (limitMarks) placeLimits();
     paths.forEach(function (p) { p.geometry.setDrawRange(0, k + 1); });
     if (tails) placeTails();
     var pair = M.closest[k], cp = closestLine.geometry.attributes.position.array;
@@ -272,6 +334,21 @@
       ring.scale.setScalar(1.25 * M.radii[s]);
     }
     return k;
+  }
+  // The rings of the objects at a limit now, and how many there are of each kind.
+  var atLimit = { speed: 0, acceleration: 0 };
+  function placeLimits() {
+    atLimit.speed = 0;
+    atLimit.acceleration = 0;
+    for (var i = 0; i < n; ++i) {
+      var kind = limitsOf(i);
+      limitKind[i] = kind;
+      atLimit.speed += kind & 1;
+      atLimit.acceleration += kind >> 1;
+    }
+    limitMarks.geometry.attributes.position.array.set(x);
+    limitMarks.geometry.attributes.position.needsUpdate = true;
+    limitMarks.geometry.attributes.kind.needsUpdate = true;
   }
   // A crowd's tails, as render draws them: each object's way over the last 1/25 of the run, in
   // tailSegments segments at equal times, fading into the background behind it.
@@ -328,11 +405,15 @@
   var closestInfo = document.createElement('div');
   closestInfo.id = 'replay-closest';
   root.appendChild(closestInfo);
+  var limitsInfo = document.createElement('div');
+  limitsInfo.id = 'replay-limits';
+  root.appendChild(limitsInfo);
   var table = document.createElement('table');
   table.id = 'replay-table';
-  table.innerHTML = '<tr><th>object</th><th>position</th><th>speed</th>' +
+  table.innerHTML = '<tr><th>object</th><th>position</th><th>speed</th><th>|u|</th>' +
                     '<th>distance to target</th><th>nearest neighbour (surface to surface)</th>' +
-                    '<th>time to target</th></tr>';
+                    '<th>time to target</th>' + (limited ? '<th>at a limit</th>' : '') + '</tr>';
+  var columns = limited ? 7 : 6;
   root.appendChild(table);
 
   var playButton = bar.querySelector('#replay-play'), slider = bar.querySelector('#replay-time');
@@ -429,11 +510,23 @@
   function describe(i) {
     var dx = x[3 * i] - M.targets[3 * i], dy = x[3 * i + 1] - M.targets[3 * i + 1],
         dz = x[3 * i + 2] - M.targets[3 * i + 2], nb = nearest(i);
-    var home = M.timeToTarget[i];
+    var home = M.timeToTarget[i], kind = limitsOf(i);
     return { index: i, name: M.names[i], position: [x[3 * i], x[3 * i + 1], x[3 * i + 2]],
-             speed: speed[i], distanceToTarget: Math.sqrt(dx * dx + dy * dy + dz * dz),
+             speed: speed[i], control: control[i],
+             distanceToTarget: Math.sqrt(dx * dx + dy * dy + dz * dz),
              timeToTarget: home === undefined ? null : home,
-             nearest: nb.index >= 0 ? M.names[nb.index] : null, nearestDistance: nb.distance };
+             nearest: nb.index >= 0 ? M.names[nb.index] : null, nearestDistance: nb.distance,
+             maxSpeed: limited ? M.maxSpeed[i] : null,
+             maxAcceleration: limited ? M.maxAcceleration[i] : null,
+             atTopSpeed: (kind & 1) === 1, atAccelerationLimit: kind >= 2 };
+  }
+  // What a pick says of the limits: '' for an object at neither.
+  function limitWords(d) {
+    var said = [];
+    if (d.atTopSpeed) said.push('at its top speed (max_speed ' + fmt(d.maxSpeed, 3) + ')');
+    if (d.atAccelerationLimit)
+      said.push('at its acceleration limit (max_acceleration ' + fmt(d.maxAcceleration, 3) + ')');
+    return said.join(' and ');
   }
   var rows = new Map();
   function showPick() {
@@ -441,15 +534,18 @@
       var d = describe(i);
       tr.cells[1].textContent = d.position.map(function (v) { return fmt(v, 2); }).join(', ');
       tr.cells[2].textContent = fmt(d.speed);
-      tr.cells[3].textContent = fmt(d.distanceToTarget);
-      tr.cells[4].textContent = d.nearest === null ? 'none' : d.nearest + ', ' + fmt(d.nearestDistance);
-      tr.cells[5].textContent = d.timeToTarget === null ? 'never' : fmt(d.timeToTarget, 2) + ' s';
+      tr.cells[3].textContent = fmt(d.control);
+      tr.cells[4].textContent = fmt(d.distanceToTarget);
+      tr.cells[5].textContent = d.nearest === null ? 'none' : d.nearest + ', ' + fmt(d.nearestDistance);
+      tr.cells[6].textContent = d.timeToTarget === null ? 'never' : fmt(d.timeToTarget, 2) + ' s';
+      if (limited) tr.cells[7].textContent = limitWords(d).replace(/ \(.*?\)/g, '') || 'no';
       tr.className = i === state.selected ? 'replay-selected' : '';
     });
     if (state.selected < 0) return;
     var d = describe(state.selected);
     info.textContent = d.name + ' at t = ' + fmt(state.t, 2) + ' s: position (' +
       d.position.map(function (v) { return fmt(v, 3); }).join(', ') + '), speed ' + fmt(d.speed) +
+      ', |u| ' + fmt(d.control) + (limitWords(d) ? ' (' + limitWords(d) + ')' : '') +
       ', distance to target ' + fmt(d.distanceToTarget) + ', nearest ' +
       (d.nearest === null ? 'none' : d.nearest + ' (' + fmt(d.nearestDistance) + ' apart)') +
       (d.timeToTarget === null ? '; never arrived for good'
@@ -462,7 +558,7 @@
       var tr = table.insertRow(-1);
       tr.dataset.index = i;
       tr.insertCell(-1).textContent = M.names[i];
-      for (var c = 0; c < 5; ++c) tr.insertCell(-1);
+      for (var c = 0; c < columns; ++c) tr.insertCell(-1);
       tr.addEventListener('click', function () { select(+tr.dataset.index); });
       rows.set(i, tr);
     }
@@ -485,6 +581,17 @@
     var hits = raycaster.intersectObject(objects);
     if (hits.length) select(hits[0].instanceId);
   });
+
+  // The limits the objects share, or 'per object'.
+  function limitText() {
+    function shared(l, name) {
+      var set = l.filter(function (v) { return v !== null; });
+      if (!set.length) return 'no ' + name;
+      return name + ' ' + (set.length === l.length && set.every(function (v) { return v === set[0]; })
+                           ? fmt(set[0], 3) : 'per object');
+    }
+    return shared(M.maxSpeed, 'max_speed') + ', ' + shared(M.maxAcceleration, 'max_acceleration');
+  }
 
   function placed() {
     if (state.placed) return state.k;
@@ -522,6 +629,12 @@
         (M.contactCount > 1 ? 's' : '') + (M.contactCount > M.contacts.length ? ' (the first ' +
         M.contacts.length + ' marked)' : '') + (touching.length ? ', now: ' + touching.join(', ') : '');
     }
+    if (limited) {
+      limitsInfo.textContent = 'limits (report.json\'s per object): ' + limitText() +
+        '; a black ring: at its top speed (within 1% of max_speed), a magenta ring: at its ' +
+        'acceleration limit (|u| within 1% of max_acceleration); now ' + atLimit.speed +
+        ' at top speed, ' + atLimit.acceleration + ' at the acceleration limit';
+    }
     showPick();
     renderer.render(scene, camera);
     state.frames += 1;
@@ -546,6 +659,24 @@
     get playing() { return state.playing; },
     // Bullet's contacts marked at the time shown.
     get contactsShown() { return state.contactsShown; },
+    // The objects ringed at a limit at the time shown: {speed: [i...], acceleration: [i...]}.
+    atLimits: function () {
+      placed();
+      var out = { speed: [], acceleration: [] };
+      for (var i = 0; limited && i < n; ++i) {
+        if (limitKind[i] === 1 || limitKind[i] === 3) out.speed.push(i);
+        if (limitKind[i] >= 2) out.acceleration.push(i);
+      }
+      return out;
+    },
+    limitColours: limitColours,
+    // The half width of object i's limit ring on the page, in client pixels.
+    ringRadius: function (i) {
+      placed();
+      var v = new THREE.Vector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]).applyMatrix4(camera.matrixWorldInverse);
+      var size = 1.5 * M.radii[i] * camera.projectionMatrix.elements[5] * height / Math.max(-v.z, 1e-6);
+      return 0.5 * Math.max(size, 16);
+    },
     contacts: M.contacts,
     // Milliseconds from the navigation's start to the first frame drawn.
     get firstFrame() { return state.firstFrameMs; },
@@ -555,7 +686,7 @@
     usePreset: usePreset,
     reset: reset,
     select: select,
-    describe: function (i) { return describe(i); },
+    describe: function (i) { placed(); return describe(i); },
     // Positions shown now (x, y, z of each object), and those of sample k as the page holds it.
     positions: function () { placed(); return Array.from(x); },
     samplePositions: function (k) {
