@@ -72,9 +72,11 @@ endif()
 # over --remote-debugging-pipe by Debian's python3 (its standard library alone, whichever python3
 # comes first in PATH). Under the sanitizers the warehouse's run took 3 minutes and the lattice's
 # most of one, and they run no code of findpath that Example 1's pages do not: there they are
-# left to the plain build (the last field: "plain"), as is the limited swap's (637 objects, a
-# 10 s run here, minutes under the sanitizers; every other sample, so that the one where an
-# object came nearest its top speed, t = 68.25 s, is in the page).
+# left to the plain build (the last field: "plain"). The limited swap's (637 objects, a 10 s run
+# here, minutes under the sanitizers; every other sample, so that the one where an object came
+# nearest its top speed, t = 68.25 s, is in the page) also saves the README's picture of the
+# replay in browser/sphere-swap-limited-replay.png (tests/browser/readme-picture copies it to
+# renders/).
 if(FINDPATH_BUILD_GL_TESTS)
   set(_browser_tests
     "example1|simulate|Example 1's page draws its replay offline, as the run went, and picks by click|"
@@ -82,7 +84,7 @@ if(FINDPATH_BUILD_GL_TESTS)
     "example1|render|a render's page: the replay's poster camera shows each object at the poster's pixel, within 2|"
     "example1|validate --controller paper|a validate page with Bullet's contacts (the printed controller) marks them while they last|"
     "lattice1000|simulate --sample-every 50|a crowd's page (1000 objects) draws its discs offline, as the run went, and picks by click|plain"
-    "sphere-swap-limited|simulate --sample-every 2|the limited swap's page rings the objects at a limit and says the limits|plain")
+    "sphere-swap-limited|simulate --sample-every 2 --screenshot=${CMAKE_CURRENT_BINARY_DIR}/browser/sphere-swap-limited-replay.png|the limited swap's page rings the objects at a limit and says the limits, and its screenshot (the README's) is the replay's drawing|plain")
   foreach(t ${_browser_tests})
     string(REPLACE "|" ";" t "${t}")
     list(GET t 0 scenario)

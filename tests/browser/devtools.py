@@ -2,6 +2,7 @@
 standard library alone: Chromium reads commands on its fd 3 and answers on fd 4, each message
 JSON ended by a NUL byte. Used by the browser tests and the replay benchmark."""
 
+import base64
 import fcntl
 import json
 import os
@@ -114,6 +115,20 @@ class Browser:
         for kind in ("mousePressed", "mouseReleased"):
             self.send("Input.dispatchMouseEvent", {"type": kind, "x": x, "y": y,
                                                    "button": "left", "clickCount": 1})
+
+    def wheel(self, x, y, delta):
+        """A turn of the mouse wheel at (x, y): delta < 0 away from the reader."""
+        self.send("Input.dispatchMouseEvent", {"type": "mouseWheel", "x": x, "y": y,
+                                               "deltaX": 0, "deltaY": delta})
+
+    def screenshot(self, clip, path):
+        """Saves the page's rectangle clip {x, y, width, height} (page pixels, inside the
+        window: capturing beyond it resizes the window, which moves what the clip was measured
+        on) as a PNG at path."""
+        shot = self.send("Page.captureScreenshot", {
+            "format": "png", "clip": dict(clip, scale=1)})
+        with open(path, "wb") as f:
+            f.write(base64.b64decode(shot["data"]))
 
     def errors(self):
         """Console errors, exceptions and error log entries seen so far."""

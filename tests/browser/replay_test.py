@@ -1,7 +1,8 @@
 """The run's page in a real browser: headless Chromium opens DIR/index.html from file://, with the
 network cut, and its 3D replay is checked against the run's own trajectory.csv.
 
-  replay_test.py FINDPATH_EXE SCENARIO WORKDIR --simulate|--validate|--render [FINDPATH ARGS...]
+  replay_test.py FINDPATH_EXE SCENARIO WORKDIR --simulate|--validate|--render [--screenshot=PNG]
+                 [FINDPATH ARGS...]
 
 Runs `findpath simulate SCENARIO --out WORKDIR/NAME...` (or validate, or render, whose page has
 the poster's camera), opens the page, and fails (exit 1, naming what) unless: no console error or exception;
@@ -16,7 +17,10 @@ where Bullet reported
 contacts, each is in the replay, marked and named while it lasts, and none after; each object's
 |u| is the trajectory's, in its pick and its row; where the run has limits, the object nearest its
 top speed and the one nearest its acceleration limit are ringed and said to be there (within 1%),
-or not (short of it)."""
+or not (short of it). With --screenshot=PNG, the replay section at 15% of the run (the iso
+camera zoomed in by 22 turns of the wheel, an object at a limit picked) is saved there (the
+README's picture) and checked: the canvas's drawing, not blank, each object in colour at its
+projected centre."""
 
 import csv
 import json
@@ -279,6 +283,89 @@ def check_ringed(b, kind, i, t, who):
         check(not any(near(p, other) for p in seen), "and not in %s (%s)" % (other, seen))
 
 
+# Where the replay's parts are on the page (page pixels): the whole section, and its canvas's
+# drawing inside its border.
+LAYOUT = """(() => {
+  const box = e => { const r = e.getBoundingClientRect();
+    return {x: r.left + scrollX, y: r.top + scrollY, width: r.width, height: r.height}; };
+  const c = document.getElementById('replay-canvas'), at = box(c);
+  at.x += c.clientLeft; at.y += c.clientTop; at.width = c.clientWidth; at.height = c.clientHeight;
+  return {replay: box(document.getElementById('replay')), canvas: at};
+})()"""
+
+
+def save_screenshot(b, path, when, zoom):
+    """The replay section at `when` of the run (a share of it), the iso camera zoomed in by `zoom`
+    turns of the mouse wheel, an object picked (one at a limit where any is), saved through
+    DevTools' Page.captureScreenshot at path; checked: the picture is of the section's size, its
+    canvas is the canvas's own drawing, not blank, and every object's projected centre shows an
+    object's colour (not the background, not grey)."""
+    r = "findpathReplay"
+    times = b.evaluate(r + ".times")
+    t = times[0] + when * (times[-1] - times[0])
+    b.evaluate("document.getElementById('replay').scrollIntoView()")
+    b.evaluate(r + ".usePreset('iso'); %s.setTime(%r)" % (r, t))
+    middle = b.evaluate("(c => { const r = c.getBoundingClientRect(); "
+                        "return [r.left + r.width / 2, r.top + r.height / 2]; })"
+                        "(document.getElementById('replay-canvas'))")
+    for _ in range(zoom):
+        b.wheel(middle[0], middle[1], -100)
+    limited = b.evaluate(r + ".atLimits()")
+    at = b.evaluate("Array.from({length: %s.objects}, (_, i) => %s.project(i))" % (r, r))
+    picked = (limited["acceleration"] + limited["speed"] + [len(at) // 2])[0]
+    frames = b.evaluate(r + ".frames")
+    b.evaluate(r + ".select(%d)" % picked)
+    b.wait_for(r + ".frames > %d" % frames)
+    layout = b.evaluate(LAYOUT)
+    # The clip in whole pixels, as Chromium takes it.
+    box = {k: math.floor(v) for k, v in layout["replay"].items()}
+    box["width"], box["height"] = (math.ceil(layout["replay"][k]) for k in ("width", "height"))
+    b.screenshot(box, path)
+    width, height, png = read_png(path)
+    canvas = layout["canvas"]
+    check((width, height) == (box["width"], box["height"]),
+          "the screenshot %s is the replay's %dx%d" % (path, box["width"], box["height"]))
+    if (width, height) != (box["width"], box["height"]):
+        return
+    drawn = b.evaluate(CANVAS_PIXELS)
+
+    # The mean difference between the canvas's drawing and the screenshot where the canvas's
+    # corner is at (ox, oy), over every `every`-th pixel.
+    def difference(ox, oy, every):
+        diff, count = 0, 0
+        for y in range(0, drawn["height"], every):
+            for x in range(0, drawn["width"], every):
+                p, q = png[oy + y][ox + x], shot_pixel(drawn, x, y)
+                diff, count = diff + sum(abs(p[c] - q[c]) for c in range(3)), count + 3
+        return diff / count
+
+    # Chromium snaps the canvas, at half pixels on the page, to whole ones: which way is its own.
+    ox, oy = min(((int(canvas["x"] - box["x"]) + dx, int(canvas["y"] - box["y"]) + dy)
+                  for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+                  if 0 <= int(canvas["x"] - box["x"]) + dx <= width - drawn["width"] and
+                  0 <= int(canvas["y"] - box["y"]) + dy <= height - drawn["height"]),
+                 key=lambda o: difference(o[0], o[1], 4))
+    mean = difference(ox, oy, 1)
+    check(mean < 0.5, "the screenshot's canvas is the replay's drawing (mean difference %.3g of "
+          "255)" % mean)
+    painted = sum(min(png[oy + y][ox + x]) < 245
+                  for y in range(drawn["height"]) for x in range(drawn["width"]))
+    check(painted > 5000, "the screenshot is not blank (%d pixels painted)" % painted)
+    # A crowd's tails, pale where they start, may cross a disc's centre: the pixel or one of its
+    # eight neighbours.
+    inside = [(i, p) for i, p in enumerate(at)
+              if 1 <= p["canvasX"] < drawn["width"] - 1 and 1 <= p["canvasY"] < drawn["height"] - 1]
+
+    def coloured(x, y):
+        return any(max(png[oy + y + dy][ox + x + dx]) - min(png[oy + y + dy][ox + x + dx]) >=
+                   0.12 * 255 for dx in (-1, 0, 1) for dy in (-1, 0, 1))
+    bare = [i for i, p in inside if not coloured(int(p["canvasX"]), int(p["canvasY"]))]
+    check(inside and not bare, "each of the %d objects in view shows in colour at its projected "
+          "centre (%d do not: %s)" % (len(inside), len(bare), bare[:8]))
+    # Back to how the page opened, for the checks after this.
+    b.evaluate(r + ".select(-1); %s.reset()" % r)
+
+
 def shot_pixel(shot, x, y):
     k = 3 * (int(y) * shot["width"] + int(x))
     return tuple(shot["rgb"][k:k + 3])
@@ -317,6 +404,8 @@ PAINTED = """(() => {
 def main():
     exe, scenario, work, mode = sys.argv[1:5]
     command, given = mode.lstrip("-"), sys.argv[5:]
+    screenshot = next((a.split("=", 1)[1] for a in given if a.startswith("--screenshot=")), None)
+    given = [a for a in given if not a.startswith("--screenshot=")]
     name = os.path.splitext(os.path.basename(scenario))[0]
     out = os.path.join(work, "-".join([name, command] + [a.lstrip("-") for a in given]))
     extra = ["--width", "640", "--height", "360", "--fps", "1", "--no-frames", "--no-video"] \
@@ -346,6 +435,8 @@ def main():
         check(painted > 500, "the canvas is not blank (%d pixels painted)" % painted)
         check(b.evaluate(r + ".objects") == len(samples[first]), "every object is in the replay")
         opened = b.evaluate("[%s.preset, %s.time]" % (r, r))
+        if screenshot:
+            save_screenshot(b, screenshot, 0.15, 22)
 
         b.evaluate(r + ".setTime(%r)" % first)
         start = b.evaluate(r + ".positions()")
