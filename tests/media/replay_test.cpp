@@ -142,3 +142,21 @@ TEST_CASE("The replay's budget keeps a 10,000-object page within 50 MB and 100,0
   CHECK(replayBudget(100000) + 1e6 + 110.0 * 100000 + 2e6 < 200e6);
   CHECK(replayBudget(3) == replayBudget(10000));
 }
+
+TEST_CASE("The replay keeps as many samples as its budget holds, evenly spread",
+          "[media][replay]") {
+  // The 10,000-object swap over 60 s at --sample-every 10: 601 written, 300 fit in 40 MB.
+  const std::vector<int> kept = replaySamples(601, 10000);
+  REQUIRE(kept.size() == 300u);
+  CHECK(kept.front() == 0);
+  CHECK(kept.back() == 600);
+  for (size_t k = 1; k < kept.size(); ++k) {
+    INFO("sample " << k);
+    CHECK((kept[k] - kept[k - 1] == 2 || kept[k] - kept[k - 1] == 3));
+  }
+  CHECK(static_cast<double>(kept.size()) * 10000 * 10 * 4 / 3 <= replayBudget(10000));
+  // What fits is kept whole: the 100,000 swap over 6 s at --sample-every 5.
+  const std::vector<int> all = replaySamples(121, 100000);
+  REQUIRE(all.size() == 121u);
+  CHECK(all.back() == 120);
+}

@@ -101,22 +101,18 @@ Pair closestPair(const Points& x, const Eigen::VectorXd& radius, const Eigen::Ve
   return best;
 }
 
-// The samples the replay keeps of `written`: all within the budget, else evenly thinned, the
-// first and the last always.
-std::vector<int> chooseSamples(int written, int objects) {
+}  // namespace
+
+std::vector<int> replaySamples(int written, int objects) {
   const int fit = std::max(2, static_cast<int>(replayBudget(objects) / (kSampleBytes * objects)));
   std::vector<int> chosen;
-  if (written <= fit) {
-    for (int s = 0; s < written; ++s) chosen.push_back(s);
-    return chosen;
+  for (int k = 0, keep = std::min(written, fit); k < keep; ++k) {
+    chosen.push_back(keep == written ? k
+                                     : static_cast<int>(std::lround(static_cast<double>(k) *
+                                                                    (written - 1) / (keep - 1))));
   }
-  const int every = (written - 1 + fit - 2) / (fit - 1);
-  for (int s = 0; s < written - 1; s += every) chosen.push_back(s);
-  chosen.push_back(written - 1);
   return chosen;
 }
-
-}  // namespace
 
 double replayBudget(int objects) {
   return std::min(180e6, 40e6 + 1550.0 * std::max(0, objects - 10000));
@@ -133,7 +129,7 @@ ReplaySummary writeReplay(const std::filesystem::path& dir, const Model& model,
   const int n = model.objectCount();
   TrajectoryReader reader(dir, n);
   if (reader.samples() == 0) throw OutputError(reader.file().string() + ": holds no samples");
-  const std::vector<int> chosen = chooseSamples(reader.samples(), n);
+  const std::vector<int> chosen = replaySamples(reader.samples(), n);
   // The first pass: the box the objects moved in, their top speed and largest |u|, over the kept
   // samples.
   Points x, v, u;

@@ -59,6 +59,11 @@ struct ReplaySummary {
 // 1,550 bytes more an object, to at most 180 MB (a 100,000-object page within 200 MB).
 double replayBudget(int objects);
 
+// The samples data.js keeps of `written` (10 bytes an object each, 13.3 in base64): all within
+// the budget, else as many as fit, evenly spread (to the nearest sample), the first and the last
+// always.
+std::vector<int> replaySamples(int written, int objects);
+
 // Writes DIR/replay/ from DIR's trajectory file; each file through a temporary renamed into
 // place. Throws MediaError (three.js missing) or OutputError (the trajectory unreadable, the
 // folder unwritable).
