@@ -587,8 +587,8 @@
     function shared(l, name) {
       var set = l.filter(function (v) { return v !== null; });
       if (!set.length) return 'no ' + name;
-      return name + ' ' + (set.length === l.length && set.every(function (v) { return v === set[0]; })
-                           ? fmt(set[0], 3) : 'per object');
+      var same = set.length === l.length && set.every(function (v) { return v === set[0]; });
+      return name + ' ' + (same ? fmt(set[0], 3) : 'per object');
     }
     return shared(M.maxSpeed, 'max_speed') + ', ' + shared(M.maxAcceleration, 'max_acceleration');
   }
@@ -673,8 +673,10 @@
     // The half width of object i's limit ring on the page, in client pixels.
     ringRadius: function (i) {
       placed();
-      var v = new THREE.Vector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]).applyMatrix4(camera.matrixWorldInverse);
-      var size = 1.5 * M.radii[i] * camera.projectionMatrix.elements[5] * height / Math.max(-v.z, 1e-6);
+      var v = new THREE.Vector3(x[3 * i], x[3 * i + 1], x[3 * i + 2])
+        .applyMatrix4(camera.matrixWorldInverse);
+      var size = 1.5 * M.radii[i] * camera.projectionMatrix.elements[5] * height /
+                 Math.max(-v.z, 1e-6);
       return 0.5 * Math.max(size, 16);
     },
     contacts: M.contacts,
