@@ -51,6 +51,14 @@ double leastTripTime(double distance, double speed, double push) {
 // (braking.hpp), so they reach no farther than this share of the closest gap at the targets:
 // L is 0 with every object home.
 constexpr double kHomeGapShare = 0.85;
+// ... and no farther than this share of the smallest object's radius: past its braking distance an
+// object needs little room to turn, and a longer reach slows the crowd. Measured 2026-12-24 on
+// `generate sphere-swap --count 800 --max-speed 2 --max-acceleration 2` (targets 7.9 apart), range
+// 6.74 (the gap's share): makespan 162.4 s, flowtime 113 853 s, 58.9 s of wall time; 2: 154.1 s,
+// 109 125 s; 1: 147.2 s, 106 263 s; 0.5 (a third of the radius 1.5): 147.9 s, 105 737 s, 10.5 s;
+// 0.25: 146.5 s, 105 515 s, 21.1 s (stiffer). RVO2-3D's ORCA on the same agents: 149.4 s,
+// 105 227 s, with up to 623 pairs overlapping.
+constexpr double kRadiusRangeShare = 1.0 / 3.0;
 
 void settleForLimits(Scenario& sc, bool rangeGiven) {
   const double speed = sc.maxSpeed > 0.0 ? sc.maxSpeed : std::numeric_limits<double>::infinity();
@@ -62,10 +70,14 @@ void settleForLimits(Scenario& sc, bool rangeGiven) {
   sc.alpha = sc.beta = kLimitedGain;
   sc.step = kLimitedStep;
   if (sc.maxAcceleration > 0.0 && !rangeGiven && sc.objects.size() > 1) {
-    double largest = 0.0;
-    for (const ObjectSpec& o : sc.objects) largest = std::max(largest, o.radius);
+    double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+    for (const ObjectSpec& o : sc.objects) {
+      largest = std::max(largest, o.radius);
+      smallest = std::min(smallest, o.radius);
+    }
     const double gap = closestTargets(sc) - 2.0 * largest;
     if (gap > 0.0) sc.interactionRange = std::min(sc.interactionRange, kHomeGapShare * gap);
+    sc.interactionRange = std::min(sc.interactionRange, kRadiusRangeShare * smallest);
   }
   // Whole tens of seconds, and never shorter than the kind's own duration (60 s, the lattice 40).
   sc.duration =

@@ -121,6 +121,9 @@ TEST_CASE("generate with limits writes a scenario whose vehicles can get home", 
   CHECK(sc["beta"] == 0.4);
   CHECK(sc["step"] == 0.125);
   CHECK(sc["duration"] == 300.0);  // 3 times 200 / 2, the farthest trip at the top speed
+  // The barriers reach a third of the radius (1.5) past the braking paths, not 85% of the
+  // targets' closest gap (40.7 here): a longer reach slowed the crowd (generate.cpp).
+  CHECK(sc["interaction_range"] == 0.5);
   const Result r = run("simulate " + file.string() + " --no-plots --trajectory none --out " +
                        (dir / "run").string());
   INFO(r.out << r.err);
