@@ -134,6 +134,17 @@ TEST_CASE("generate with limits writes a scenario whose vehicles can get home", 
               (dir / "a.json").string())
               .code == 0);
   CHECK(generated(dir / "a.json")["duration"] == 120.0);
+  // A ring of 40 small vehicles (radius 0.5 on a ring of 25.5): with the range of 85% of the
+  // targets' gap (2.55) all 40 jammed at the centre, safe but never home, and the adaptive steps
+  // fell to 3e-6 s; with a third of the radius they come home (35.25 s on 2026-12-24).
+  REQUIRE(run("generate ring-swap --count 40 --object-radius 0.5 --max-speed 2 "
+              "--max-acceleration 2 -q --out " + (dir / "ring40.json").string())
+              .code == 0);
+  const Result ring = run("simulate " + (dir / "ring40.json").string() +
+                          " --no-plots --trajectory none --out " + (dir / "ring40").string());
+  INFO(ring.out << ring.err);
+  CHECK(ring.code == 0);
+  CHECK_THAT(ring.out, Catch::Contains("all 40 objects arrived"));
   // An acceleration limit without a top speed: nothing would bound the braking distances.
   const Result alone = run("generate sphere-swap --count 50 --max-acceleration 0.5 -q --out " +
                            (dir / "b.json").string());

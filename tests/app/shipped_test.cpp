@@ -43,8 +43,9 @@ const std::map<std::string, Verdict>& table() {
       {"lattice1000", {0, -1, "validate takes 30 s; simulate covers its verdict", true}},
       {"sphere-swap-800", {0, 0, "", true}},
       // RVO2-3D's rings under its limits (speed and acceleration 2): see the test below.
-      {"sphere-swap-limited",
-       {0, -1, "validate takes about 15 min; bullet_test checks limits in Bullet", true}},
+      // Bullet's run of it takes about 35 s since its control-change floor (bullet_engine.cpp);
+      // it took a quarter of an hour before.
+      {"sphere-swap-limited", {0, 0, "", true}},
       {"warehouse", {0, 0, ""}},
       {"window", {0, 0, ""}},
   };
