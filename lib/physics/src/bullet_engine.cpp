@@ -342,8 +342,8 @@ constexpr double kLeastSubstep = 1e-6;
 // Under limits the control may change by this share of an object's largest acceleration over a
 // substep (measured, for the next one).
 constexpr double kControlChange = 0.1;
-// ... but that rule shortens a substep to no less than this share of the scenario's step, nor
-// than the time in which the fastest object covers 1/kFloorMoves of the least braking clearance:
+// ... but that rule shortens a substep to no less than the lesser of this share of the scenario's
+// step and the time in which the fastest object covers 1/kFloorMoves of the least braking clearance:
 // in a crowd the one object whose admissible control turns fastest set everyone's substep, which
 // fell to 0.002 s in the 637-vehicle limited swap (a quarter of an hour for its run), where the
 // least clearance stays above 0.12. Over a substep the held control's error moves a stopping

@@ -260,7 +260,8 @@ inline Separation separation(const Eigen::Vector3d& d, const Eigen::Vector3d& wi
 // the lower index ("first"), d = x_first - x_second.
 struct PairSolve {
   double dist = 0.0;   // |d|
-  double along = 0.0;  // f along the line of the objects' centres
+  double along = 0.0;  // f along the line of the objects' centres (where the pair is surely out
+                       // of every reach, a lower bound of it: |d| less both spheroids' reach)
   bool solved = false; // the pair's barrier may be > 0: separation() was run
   Separation sep;      // its maximum, m* (from second toward first) and the gradients in w
 };
@@ -271,7 +272,8 @@ struct BrakingWork {
   Points w;                 // w_i
   Eigen::VectorXd reach;    // supportBound(|w_i|)
   // Per list entry from a first object to a second: where its PairSolve is, part << 32 | index
-  // into solves[part] (-1: the pair is surely out of every reach, or the entry is a second's).
+  // into solves[part] (-1: the pair is surely out of every reach, neither avoids the other, or
+  // the entry is a second's).
   std::vector<long long> slot;
   std::vector<std::vector<PairSolve>> solves;  // per part of the lists' work
   // Per object: its share of L, of the dissipation and of the rise where saturated; its least
