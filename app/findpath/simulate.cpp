@@ -16,6 +16,9 @@ namespace findpath {
 
 namespace {
 
+// A certificate residual above this is said as a warning (printSummary).
+constexpr double kResidualWarning = 1.0;
+
 struct SimulateArgs {
   RunOptions run;
   int sampleEvery = 1;
@@ -87,6 +90,18 @@ void printSummary(const Model& m, const RunResult& run) {
   std::cout << "  L: " << formatNumber(l.initial, 6) << " -> " << formatNumber(l.final, 3) << ", "
             << (l.monotone ? "never rose" : "ROSE by up to " + formatNumber(l.maxIncrease, 3))
             << "; certificate residual " << formatNumber(l.certificateResidual, 2) << "\n";
+  // Under the gradient controller dL/dt is the dissipation the controller gives, exactly; the
+  // residual compares it with L's differences over the samples, so it is O(step^2) where the
+  // samples resolve L. Far above 1 they do not (a start just under a top speed, a pair at its
+  // barrier): said, with where.
+  if (m.controller() == ControllerKind::Gradient && l.certificateResidual > kResidualWarning) {
+    std::cout << "  warning: certificate residual " << formatNumber(l.certificateResidual, 2)
+              << " at t = " << formatNumber(l.certificateResidualAt) << " s: L's rate over the "
+              << "samples there is not the dissipation the controller gives (L changes faster "
+                 "than samples "
+              << formatNumber(m.step()) << " s apart show); a smaller step shows whether the "
+              << "certificate holds there\n";
+  }
   std::cout << "  "
             << vehicleLine(m, rep, run.failure.empty() ? std::nullopt : std::optional(run.end))
             << "\n";

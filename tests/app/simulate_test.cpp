@@ -1,4 +1,5 @@
 // findpath simulate, black box: files, summary, failures.
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -432,6 +433,37 @@ TEST_CASE("simulate: limits that held up to a failure do not read as held by the
   CHECK(report["failure_kind"] == "left_domain");
   CHECK(report["failure_objects"] == nlohmann::json::array({"A3"}));
   CHECK_THAT(report["failure"].get<std::string>(), Catch::StartsWith("at t = 0.15 s the speed"));
+}
+
+TEST_CASE("simulate: a certificate residual far above 1 is a warning, with where it is",
+          "[cli][limits]") {
+  // A new user's report: a start just under the top speed gave a residual of 2.4e3 and no word.
+  // Example 1 under a top speed of 3, its objects released at 2.99: at a step of 0.01 s L's
+  // differences over the samples miss the barrier's rate; at 0.001 s they follow it.
+  const auto dir = madeDir("findpath_cli_residual");
+  auto sc = nlohmann::json::parse(readText(scenarioPath("example1")));
+  sc["max_speed"] = 3.0;
+  sc["duration"] = 2.0;
+  for (auto& o : sc["objects"]) {
+    const double x = o["velocity"][0], y = o["velocity"][1], z = o["velocity"][2];
+    const double norm = std::sqrt(x * x + y * y + z * z);
+    o["velocity"] = {2.99 * x / norm, 2.99 * y / norm, 2.99 * z / norm};
+  }
+  const Result coarse = simulateAs(dir, "coarse", sc);
+  INFO(coarse.out << coarse.err);
+  const auto report = nlohmann::json::parse(readText(dir / "coarse" / "report.json"));
+  const double residual = report["liapunov"]["certificate_residual"];
+  REQUIRE(residual > 1.0);
+  CHECK(report["liapunov"]["certificate_residual_at"] == 0.01);
+  CHECK_THAT(lineWith(coarse.out, "warning: certificate residual"),
+             Catch::Contains("at t = 0.01 s: L's rate over the samples there is not the "
+                             "dissipation the controller gives"));
+  sc["step"] = 0.001;
+  const Result fine = simulateAs(dir, "fine", sc);
+  INFO(fine.out << fine.err);
+  const auto fineReport = nlohmann::json::parse(readText(dir / "fine" / "report.json"));
+  CHECK(fineReport["liapunov"]["certificate_residual"].get<double>() < 1.0);
+  CHECK_THAT(fine.out, !Catch::Contains("warning: certificate residual"));
 }
 
 TEST_CASE(

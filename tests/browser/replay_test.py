@@ -116,15 +116,17 @@ def check_poster(b, out, name, samples):
     check(poster is not None, "render's poster camera is in the data")
     if poster is None:
         return
-    b.evaluate(r + ".select(-1)")  # no pick's ring over an object
-    b.evaluate(r + ".usePreset('poster')")
+    # No pick's ring over an object, the poster's camera, and the frames drawn so far, in one
+    # call: the frame after it is the first that shows both (waiting for any frame read a canvas
+    # still at the camera before, with the ring, on a loaded machine).
+    frames = b.evaluate("(%s.select(-1), %s.usePreset('poster'), %s.frames)" % (r, r, r))
     t = b.evaluate(r + ".time")
     check(abs(t - poster["t"]) < 1e-9, "the poster preset shows the poster's time (%g)" % t)
     run = samples[min(samples, key=lambda s: abs(s - poster["t"]))]
     vp, w, h = poster["viewProjection"], poster["width"], poster["height"]
     png_w, png_h, png = read_png(os.path.join(out, name + ".png"))
     check((png_w, png_h) == (w, h), "the poster is %dx%d" % (png_w, png_h))
-    b.wait_for(r + ".preset === 'poster' && " + r + ".frames > 0")
+    b.wait_for(r + ".preset === 'poster' && " + r + ".frames > %d" % frames)
     shot = b.evaluate(CANVAS_PIXELS)
     worst, hues = 0.0, []
     # A grey object (Tableau's eighth) cannot be told from the background or an obstacle by its

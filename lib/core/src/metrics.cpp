@@ -584,7 +584,10 @@ struct RunMonitor::Impl {
       // dL/dt at the previous step, by central differences, against -sum r^T K r there.
       const double dldt = (L - l2) / (t - t2);
       rep.series.dLdt.add(step - 1, t1, dldt);
-      worst = std::max(worst, std::abs(dldt + d1));
+      if (std::abs(dldt + d1) > worst) {
+        worst = std::abs(dldt + d1);
+        ls.certificateResidualAt = t1;
+      }
       scale = std::max(scale, d1);
     }
     l2 = l1, t2 = t1, d2 = d1;

@@ -196,6 +196,7 @@ std::string reportJson(const Model& m, const Report& rep, const RunInfo& info,
         {"max_increase", l.maxIncrease},
         {"max_increase_at", l.monotone ? json(nullptr) : time(l.maxIncreaseAt)},
         {"certificate_residual", l.certificateResidual},
+        {"certificate_residual_at", l.certificateResidual > 0.0 ? time(l.certificateResidualAt) : json(nullptr)},
         {"suggested_step", l.suggestedStep > 0.0 ? json(l.suggestedStep) : json(nullptr)}}},
   };
   if (val != nullptr) {

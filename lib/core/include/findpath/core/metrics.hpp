@@ -92,6 +92,7 @@ struct LiapunovSummary {
   // max_k |dL/dt(t_k) + sum_i r_i^T K_i r_i| / max_k |sum_i r_i^T K_i r_i|, dL/dt by central
   // differences over the steps: O(h^2) for the gradient controller, O(1) if it is not a gradient.
   double certificateResidual = 0.0;
+  double certificateResidualAt = 0.0;  // the sample where that worst difference is
   // Under the gradient controller L must never rise: where it did, the step was too large for
   // RK4, and this is the largest step (a whole fraction of the scenario's) that would likely
   // hold (see metrics.cpp); 0 where L did not rise or the controller is not a gradient.
