@@ -149,20 +149,11 @@ Evaluation Controller::braking(const Points& x, const Points& r, Points& u) {
   // index), in parts of equal work by the lists; then each object's sums from its row, the
   // other side of a pair read from the first's entry (rows are ascending: found by bisection).
   const Partition* parts = nullptr;
-  Partition uniform;
+  Partition partition;
   if (m.local()) {
     // Parts of the sorted positions of about equal work (entries, plus kRowCost a row).
-    const int want = partsFor(pool_, n, kBrakingGrain);
-    uniform.bounds.assign(1, 0);
-    const double per = (static_cast<double>(lists_->entries()) +
-                        static_cast<double>(NeighbourLists::kRowCost) * n) / want;
-    for (int s = 0, k = 1; s < n && k < want; ++s) {
-      const double done = static_cast<double>(lists_->rowStart(s + 1)) +
-                          static_cast<double>(NeighbourLists::kRowCost) * (s + 1);
-      if (done >= per * k) uniform.bounds.push_back(s + 1), ++k;
-    }
-    uniform.bounds.push_back(n);
-    parts = &uniform;
+    partition = lists_->balanced(partsFor(pool_, n, kBrakingGrain));
+    parts = &partition;
     const std::vector<int>& order = lists_->order();
     bw.slot.assign(static_cast<size_t>(lists_->entries()), -1);
     bw.solves.resize(parts->parts());
@@ -192,8 +183,8 @@ Evaluation Controller::braking(const Points& x, const Points& r, Points& u) {
       }
     });
   } else {
-    uniform = Partition::uniform(n, partsFor(pool_, n, kBrakingGrain));
-    parts = &uniform;
+    partition = Partition::uniform(n, partsFor(pool_, n, kBrakingGrain));
+    parts = &partition;
   }
   auto one = [&](int i) {
     const Eigen::Vector3d xi = x.row(i).transpose(), ri = r.row(i).transpose();

@@ -281,9 +281,15 @@ bool NeighbourLists::update(const Points& x, const Eigen::VectorXd& radius, Thre
     for (int c : p.counts) start_.push_back(start_.back() + c);
     entries_.insert(entries_.end(), p.entries.begin(), p.entries.end());
   }
-  work_.bounds.resize(parts + 1);
-  for (int t = 0; t <= parts; ++t) work_.bounds[t] = balancedBound(t, parts);
+  work_ = balanced(parts);
   return true;
+}
+
+Partition NeighbourLists::balanced(int parts) const {
+  Partition p;
+  p.bounds.resize(parts + 1);
+  for (int t = 0; t <= parts; ++t) p.bounds[t] = balancedBound(t, parts);
+  return p;
 }
 
 int NeighbourLists::balancedBound(int t, int parts) const {

@@ -94,6 +94,9 @@ class NeighbourLists {
   // part t of the sorted copies is refreshed by thread t of the pool, whose cache it is then in:
   // its rows are best read there (a row's result does not depend on the part it is in).
   const Partition& work() const { return work_; }
+  // The sorted positions in `parts` parts of about the same work, counted as work() counts it
+  // (for a job whose grain differs from the update's).
+  Partition balanced(int parts) const;
   static constexpr int kRowCost = 8;
   // The neighbours of the sphere at sorted position s: sorted positions, ascending.
   const int* row(int s, int& count) const {
